@@ -1,0 +1,381 @@
+//! Input sets: the discrete sets of [`CoherentParams`] the planner chooses from, as data.
+//!
+//! A set is a product of named axes. An axis either sets one parameter or a *tied group* of
+//! parameters together from a list of value rows ([`Choices::Tied`]; a row of one value sets
+//! every parameter of the group to it), or is a union of alternative products
+//! ([`Choices::Union`], for patterns such as the paper's two kinds of phase settings). Every
+//! member must set each of the 18 parameters exactly once.
+//!
+//! # Example
+//! ```
+//! use mtran_core::input_set::InputSet;
+//! let set = InputSet::table1();
+//! assert_eq!(set.len(), 2160);
+//! let picks = set.sample(8, 42);
+//! assert_eq!(picks.len(), 8);
+//! assert_eq!(picks, set.sample(8, 42));
+//! let params = set.get(picks[0]).unwrap();
+//! assert!(params.omega() >= 140.0);
+//! ```
+
+use crate::params::{CoherentParams, ParamName};
+use crate::source::{SourceError, from_ron_file, from_ron_str};
+use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+use thiserror::Error;
+
+/// The values one axis can take.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Choices {
+    /// A parameter or tied group and its value rows (degrees, degrees per second).
+    Tied {
+        /// The parameters set together.
+        params: Vec<ParamName>,
+        /// One row per choice: one value for all, or one per parameter.
+        values: Vec<Vec<f64>>,
+    },
+    /// Alternative products; the axis's choices are all members of each, in order.
+    Union(Vec<InputSetDesc>),
+}
+
+/// One named axis of a product.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Axis {
+    /// A name for messages.
+    pub name: String,
+    /// Its choices.
+    pub choices: Choices,
+}
+
+/// The serialisable form of an input set: a product of axes. Validate with [`InputSet::new`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(rename = "InputSet", deny_unknown_fields)]
+pub struct InputSetDesc {
+    /// The axes; the last varies fastest in [`InputSet::get`]'s order.
+    pub axes: Vec<Axis>,
+}
+
+/// Why an input set is not valid.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum InputSetError {
+    /// The file could not be read or parsed.
+    #[error(transparent)]
+    Source(#[from] SourceError),
+    /// An axis has no choices, so the set is empty.
+    #[error("axis `{axis}` has no choices: the input set would be empty")]
+    EmptyAxis {
+        /// The axis.
+        axis: String,
+    },
+    /// A value row of the wrong length.
+    #[error("axis `{axis}`, row {row}: {got} values for {expected} parameters (give 1 or {expected})")]
+    RowLength {
+        /// The axis.
+        axis: String,
+        /// The row.
+        row: usize,
+        /// Parameters in the group.
+        expected: usize,
+        /// Values in the row.
+        got: usize,
+    },
+    /// A value that is NaN or infinite.
+    #[error("axis `{axis}`, row {row}: a value is not a finite number")]
+    NotFinite {
+        /// The axis.
+        axis: String,
+        /// The row.
+        row: usize,
+    },
+    /// A parameter set by two axes of one product.
+    #[error("parameter {param} is set by axis `{axis}` and by an earlier axis")]
+    SetTwice {
+        /// The parameter.
+        param: ParamName,
+        /// The second axis setting it.
+        axis: String,
+    },
+    /// A parameter no axis sets.
+    #[error("no axis sets parameter {param}")]
+    NotSet {
+        /// The parameter.
+        param: ParamName,
+    },
+    /// The alternatives of a union set different parameters.
+    #[error("axis `{axis}`: alternative {alternative} sets other parameters than alternative 0")]
+    AlternativesDiffer {
+        /// The axis.
+        axis: String,
+        /// The alternative.
+        alternative: usize,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum Node {
+    Tied { params: Vec<ParamName>, rows: Vec<Vec<f64>> },
+    Union(Vec<Product>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+struct Product {
+    axes: Vec<(Node, usize)>, // node and its number of choices
+    len: usize,
+}
+
+impl Product {
+    fn build(desc: &InputSetDesc) -> Result<(Product, Vec<ParamName>), InputSetError> {
+        let mut axes = Vec::new();
+        let mut set: Vec<ParamName> = Vec::new();
+        let mut len = 1usize;
+        for axis in &desc.axes {
+            let (node, count, params) = match &axis.choices {
+                Choices::Tied { params, values } => {
+                    let mut rows = Vec::with_capacity(values.len());
+                    for (row, v) in values.iter().enumerate() {
+                        if v.len() != 1 && v.len() != params.len() {
+                            return Err(InputSetError::RowLength {
+                                axis: axis.name.clone(),
+                                row,
+                                expected: params.len(),
+                                got: v.len(),
+                            });
+                        }
+                        if v.iter().any(|x| !x.is_finite()) {
+                            return Err(InputSetError::NotFinite { axis: axis.name.clone(), row });
+                        }
+                        rows.push(if v.len() == 1 { vec![v[0]; params.len()] } else { v.clone() });
+                    }
+                    let n = rows.len();
+                    (Node::Tied { params: params.clone(), rows }, n, params.clone())
+                }
+                Choices::Union(alts) => {
+                    let mut products = Vec::new();
+                    let mut first: Option<Vec<ParamName>> = None;
+                    for (k, alt) in alts.iter().enumerate() {
+                        let (p, mut params) = Product::build(alt)?;
+                        params.sort();
+                        match &first {
+                            None => first = Some(params),
+                            Some(f) if *f != params => {
+                                return Err(InputSetError::AlternativesDiffer {
+                                    axis: axis.name.clone(),
+                                    alternative: k,
+                                });
+                            }
+                            _ => {}
+                        }
+                        products.push(p);
+                    }
+                    let n = products.iter().map(|p| p.len).sum();
+                    (Node::Union(products), n, first.unwrap_or_default())
+                }
+            };
+            if count == 0 {
+                return Err(InputSetError::EmptyAxis { axis: axis.name.clone() });
+            }
+            for p in params {
+                if set.contains(&p) {
+                    return Err(InputSetError::SetTwice { param: p, axis: axis.name.clone() });
+                }
+                set.push(p);
+            }
+            len = len.saturating_mul(count);
+            axes.push((node, count));
+        }
+        Ok((Product { axes, len }, set))
+    }
+
+    fn assign(&self, mut index: usize, out: &mut [f64; ParamName::COUNT]) {
+        for (node, count) in self.axes.iter().rev() {
+            let k = index % count;
+            index /= count;
+            match node {
+                Node::Tied { params, rows } => {
+                    for (p, v) in params.iter().zip(&rows[k]) {
+                        out[p.index()] = *v;
+                    }
+                }
+                Node::Union(alts) => {
+                    let mut k = k;
+                    for alt in alts {
+                        if k < alt.len {
+                            alt.assign(k, out);
+                            break;
+                        }
+                        k -= alt.len;
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A validated input set.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InputSet {
+    desc: InputSetDesc,
+    root: Product,
+}
+
+/// Table I of the paper, as shipped in `scenarios/inputs/table1.ron`.
+pub const TABLE1_RON: &str = include_str!("../../../scenarios/inputs/table1.ron");
+
+impl InputSet {
+    /// Validates a description: no empty axis, rows of the right length and finite, and every
+    /// member sets each parameter exactly once.
+    pub fn new(desc: InputSetDesc) -> Result<Self, InputSetError> {
+        let (root, set) = Product::build(&desc)?;
+        if let Some(param) = ParamName::all().find(|p| !set.contains(p)) {
+            return Err(InputSetError::NotSet { param });
+        }
+        Ok(Self { desc, root })
+    }
+
+    /// The paper's Table I: 2160 inputs.
+    pub fn table1() -> Self {
+        InputSet::from_ron(TABLE1_RON, "table1.ron").expect("the shipped Table I is valid")
+    }
+
+    /// Parses and validates RON text; `file` labels errors.
+    pub fn from_ron(text: &str, file: &str) -> Result<Self, InputSetError> {
+        InputSet::new(from_ron_str(text, file)?)
+    }
+
+    /// Reads and validates a RON file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, InputSetError> {
+        InputSet::new(from_ron_file(path.as_ref())?)
+    }
+
+    /// The description.
+    pub fn description(&self) -> &InputSetDesc {
+        &self.desc
+    }
+
+    /// Number of members.
+    pub fn len(&self) -> usize {
+        self.root.len
+    }
+
+    /// Whether the set has no members (never true for a validated set).
+    pub fn is_empty(&self) -> bool {
+        self.root.len == 0
+    }
+
+    /// Member `index` (the last axis varies fastest), or `None` past the end.
+    pub fn get(&self, index: usize) -> Option<CoherentParams> {
+        if index >= self.root.len {
+            return None;
+        }
+        let mut v = [0.0; ParamName::COUNT];
+        self.root.assign(index, &mut v);
+        let a = |i: usize| [v[i], v[i + 1], v[i + 2], v[i + 3], v[i + 4], v[i + 5]];
+        Some(
+            CoherentParams::new(a(0), a(6), [v[12], v[13], v[14], v[15], v[16]], v[17])
+                .expect("rows were checked finite"),
+        )
+    }
+
+    /// All members in index order.
+    pub fn iter(&self) -> impl Iterator<Item = CoherentParams> + '_ {
+        (0..self.len()).map(|i| self.get(i).expect("in range"))
+    }
+
+    /// `k` distinct member indices drawn uniformly without replacement (all of them, in
+    /// index order, when `k >= len()`); the same `seed` gives the same draw.
+    pub fn sample(&self, k: usize, seed: u64) -> Vec<usize> {
+        if k >= self.len() {
+            return (0..self.len()).collect();
+        }
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        rand::seq::index::sample(&mut rng, self.len(), k).into_vec()
+    }
+}
+
+impl Serialize for InputSet {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        self.desc.serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for InputSet {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        InputSet::new(InputSetDesc::deserialize(d)?).map_err(serde::de::Error::custom)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashSet;
+
+    #[test]
+    fn table1_has_2160_distinct_members_matching_the_paper() {
+        let set = InputSet::table1();
+        assert_eq!(set.len(), 2160);
+        let all: Vec<CoherentParams> = set.iter().collect();
+        let distinct: HashSet<String> = all.iter().map(|p| p.to_string()).collect();
+        assert_eq!(distinct.len(), 2160);
+        // The four gaits of Figs. 5-8 and their reversals are members.
+        for fig in ["fig5", "fig6", "fig7", "fig8"] {
+            let p = CoherentParams::preset(fig).unwrap();
+            assert!(all.contains(&p), "{fig}");
+            assert!(all.contains(&p.reversed()), "{fig} reversed");
+        }
+        // Uniform phases tie phi1-3 and phi5.
+        for p in &all {
+            let phi = p.phi();
+            let legged = phi[0] == -phi[1];
+            if !legged {
+                assert!(phi[0] == phi[1] && phi[1] == phi[2] && phi[2] == phi[4]);
+                assert!([0.0, 20.0, -20.0].contains(&phi[3]));
+            }
+        }
+        assert_eq!(set.get(2160), None);
+    }
+
+    #[test]
+    fn samples_are_distinct_seeded_and_in_range() {
+        let set = InputSet::table1();
+        let a = set.sample(100, 7);
+        let b = set.sample(100, 7);
+        let c = set.sample(100, 8);
+        assert_eq!(a, b);
+        assert_ne!(a, c);
+        assert_eq!(a.iter().collect::<HashSet<_>>().len(), 100);
+        assert!(a.iter().all(|&i| i < 2160));
+        assert_eq!(set.sample(5000, 1).len(), 2160);
+    }
+
+    #[test]
+    fn bad_sets_fail_with_their_own_error() {
+        let bad = |text: &str| InputSet::from_ron(text, "s.ron").unwrap_err();
+        let head = r#"InputSet(axes: [(name: "rest", choices: Tied(params: ["alpha1","alpha2","alpha3","alpha4","alpha5","alpha6","beta1","beta2","beta3","beta4","beta5","beta6","phi1","phi2","phi3","phi4","phi5"], values: [[0]]))"#;
+        assert!(matches!(bad(&format!("{head}])")), InputSetError::NotSet { param: ParamName::Omega }));
+        assert!(matches!(
+            bad(&format!(r#"{head}, (name: "w", choices: Tied(params: ["omega"], values: []))])"#)),
+            InputSetError::EmptyAxis { .. }
+        ));
+        assert!(matches!(
+            bad(&format!(r#"{head}, (name: "w", choices: Tied(params: ["omega", "phi1"], values: [[1, 2, 3]]))])"#)),
+            InputSetError::RowLength { .. }
+        ));
+        assert!(matches!(
+            bad(&format!(r#"{head}, (name: "w", choices: Tied(params: ["omega", "phi1"], values: [[1]]))])"#)),
+            InputSetError::SetTwice { param: ParamName::Phi(1), .. }
+        ));
+        let ok = InputSet::from_ron(
+            &format!(r#"{head}, (name: "w", choices: Tied(params: ["omega"], values: [[1], [2]]))])"#),
+            "s.ron",
+        )
+        .unwrap();
+        assert_eq!(ok.len(), 2);
+        match bad(&format!(r#"{head}, (name: "w", choices: Tied(params: ["omegaa"], values: [[1]]))])"#)) {
+            InputSetError::Source(e) => assert!(e.line == 1 && e.message.contains("omegaa")),
+            e => panic!("{e}"),
+        }
+    }
+}
