@@ -1,1 +1,18 @@
-//! placeholder
+//! # mtran-sim
+//!
+//! M-TRAN modular robots in Rapier: a [`Simulator`] builds the robot of a
+//! [`mtran_core::robot::Robot`] description as one multibody (bonded blocks merged into rigid
+//! bodies, one revolute joint per actuator with a force-based motor, self-contacts off) on a
+//! ground plane among static box obstacles, drives it with the oscillator network, and rolls it
+//! out from compact, exact [`SimState`]s.
+//!
+//! Lengths at the public boundary are in `u` and angles in degrees; the physics runs in SI.
+#![warn(missing_docs)]
+
+pub mod config;
+pub mod simulator;
+pub mod state;
+
+pub use config::{Bounds, MotorConfig, Obstacle, SimConfig};
+pub use simulator::{SimError, Simulator};
+pub use state::{BodyPose, Frame, Invalid, Pose2, Rollout, SimState};
