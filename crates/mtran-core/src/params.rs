@@ -128,25 +128,30 @@ pub struct CoherentParams {
 }
 
 /// The serialised form of [`CoherentParams`] (checked on the way in).
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawParams {
-    alpha: [f64; 6],
-    beta: [f64; 6],
-    phi: [f64; 5],
+    alpha: Vec<f64>,
+    beta: Vec<f64>,
+    phi: Vec<f64>,
     omega: f64,
 }
 
 impl TryFrom<RawParams> for CoherentParams {
-    type Error = ParamError;
-    fn try_from(r: RawParams) -> Result<Self, ParamError> {
-        CoherentParams::new(r.alpha, r.beta, r.phi, r.omega)
+    type Error = String;
+    fn try_from(r: RawParams) -> Result<Self, String> {
+        fn fixed<const N: usize>(name: &str, v: Vec<f64>) -> Result<[f64; N], String> {
+            let n = v.len();
+            v.try_into().map_err(|_| format!("{name} needs {N} values, got {n}"))
+        }
+        CoherentParams::new(fixed("alpha", r.alpha)?, fixed("beta", r.beta)?, fixed("phi", r.phi)?, r.omega)
+            .map_err(|e| e.to_string())
     }
 }
 
 impl From<CoherentParams> for RawParams {
     fn from(p: CoherentParams) -> Self {
-        RawParams { alpha: p.alpha, beta: p.beta, phi: p.phi, omega: p.omega }
+        RawParams { alpha: p.alpha.to_vec(), beta: p.beta.to_vec(), phi: p.phi.to_vec(), omega: p.omega }
     }
 }
 
@@ -295,6 +300,12 @@ mod tests {
         assert!(p.with(ParamName::Omega, f64::NAN).is_err());
         let back: Result<CoherentParams, _> =
             ron::from_str("(alpha: [1,1,1,1,1,1], beta: [0,0,0,0,0,0], phi: [0,0,0,0,0], omega: inf)");
-        assert!(back.is_err());
+        assert!(back.unwrap_err().to_string().contains("omega"));
+        let short: Result<CoherentParams, _> =
+            ron::from_str("(alpha: [1,1,1,1,1,1], beta: [0,0,0,0,0,0], phi: [0,0,0,0], omega: 1)");
+        assert!(short.unwrap_err().to_string().contains("phi needs 5 values, got 4"));
+        let ok: CoherentParams =
+            ron::from_str("(alpha: [1,1,1,1,1,1], beta: [0,0,0,0,0,0], phi: [0,0,0,0,0], omega: 1)").unwrap();
+        assert_eq!(ok.omega(), 1.0);
     }
 }

@@ -299,11 +299,15 @@ impl Simulator {
                 UnitQuaternion::from_axis_angle(&Vector3::z_axis(), o.yaw_deg.to_radians()),
             );
             let h = colliders.insert(
-                ColliderBuilder::cuboid((o.size[0] * U / 2.0) as f32, (o.size[1] * U / 2.0) as f32, (o.size[2] * U / 2.0) as f32)
-                    .position(to_pose(&iso))
-                    .friction(config.friction as f32)
-                    .collision_groups(obstacle_groups)
-                    .build(),
+                ColliderBuilder::cuboid(
+                    (o.size[0] * U / 2.0) as f32,
+                    (o.size[1] * U / 2.0) as f32,
+                    (o.size[2] * U / 2.0) as f32,
+                )
+                .position(to_pose(&iso))
+                .friction(config.friction as f32)
+                .collision_groups(obstacle_groups)
+                .build(),
             );
             obstacle_colliders.push(h);
         }
@@ -375,8 +379,7 @@ impl Simulator {
     /// The parameters that hold the robot still in its assembled (flat) pose: every amplitude
     /// zero, offsets at the assembled angles of the nine-module robot.
     pub fn hold_params() -> CoherentParams {
-        CoherentParams::new([0.0; 6], [0.0, 0.0, 0.0, 0.0, -90.0, 90.0], [0.0; 5], 180.0)
-            .expect("finite values")
+        CoherentParams::new([0.0; 6], [0.0, 0.0, 0.0, 0.0, -90.0, 90.0], [0.0; 5], 180.0).expect("finite values")
     }
 
     /// The robot in its assembled pose just above the ground, placed so that Module 1 is at
@@ -392,7 +395,8 @@ impl Simulator {
         let pivot = Vector3::new(r.translation.x, r.translation.y, 0.0);
         let target = Vector3::new(start.x * U, start.y * U, 0.0);
         let root = self.template_poses[0];
-        let moved = Isometry3::from_parts((target + turn * (root.translation.vector - pivot)).into(), turn * root.rotation);
+        let moved =
+            Isometry3::from_parts((target + turn * (root.translation.vector - pivot)).into(), turn * root.rotation);
         let n = self.robot.joints().len();
         Ok(SimState {
             root_pose: pack(&to_pose(&moved)),
@@ -438,11 +442,8 @@ impl Simulator {
         let mut sets = self.template.clone();
         sets.bodies[self.body_handles[0]].set_position(unpack(&state.root_pose), true);
         if let Some(&h0) = self.joint_handles.first() {
-            let ids: Vec<usize> = self
-                .joint_handles
-                .iter()
-                .map(|h| sets.multibody_joints.get(*h).expect("joint").1)
-                .collect();
+            let ids: Vec<usize> =
+                self.joint_handles.iter().map(|h| sets.multibody_joints.get(*h).expect("joint").1).collect();
             let (mb, _) = sets.multibody_joints.get_mut(h0).expect("joint");
             let mut disp = vec![0.0f32; mb.ndofs()];
             for (j, id) in ids.iter().enumerate() {
@@ -472,7 +473,14 @@ impl Simulator {
             }
             vels.extend(mb.generalized_velocity().iter().copied());
         }
-        SimState { root_pose: pack(root), joint_coords: coords, velocities: vels, phases: osc.phases().to_vec(), params, time }
+        SimState {
+            root_pose: pack(root),
+            joint_coords: coords,
+            velocities: vels,
+            phases: osc.phases().to_vec(),
+            params,
+            time,
+        }
     }
 
     fn body_poses(&self, sets: &Sets) -> Vec<Isometry3<f64>> {
@@ -527,11 +535,8 @@ impl Simulator {
         let limit = JOINT_LIMIT_DEG.to_radians();
         let n_act = self.robot.actuator_count();
         let (mut a, mut da) = (vec![0.0; n_act], vec![0.0; n_act]);
-        let joint_ids: Vec<usize> = self
-            .joint_handles
-            .iter()
-            .map(|h| sets.multibody_joints.get(*h).expect("joint").1)
-            .collect();
+        let joint_ids: Vec<usize> =
+            self.joint_handles.iter().map(|h| sets.multibody_joints.get(*h).expect("joint").1).collect();
         let tip_cos = self.config.tip_angle_deg.to_radians().cos();
         let (k, d) = (self.config.motor.stiffness as f32, self.config.motor.damping as f32);
 

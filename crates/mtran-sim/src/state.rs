@@ -33,10 +33,7 @@ pub struct SimState {
 impl SimState {
     /// Heap and inline size in bytes, for memory budgets.
     pub fn approx_bytes(&self) -> usize {
-        std::mem::size_of::<Self>()
-            + self.joint_coords.len() * 4
-            + self.velocities.len() * 4
-            + self.phases.len() * 8
+        std::mem::size_of::<Self>() + self.joint_coords.len() * 4 + self.velocities.len() * 4 + self.phases.len() * 8
     }
 }
 
