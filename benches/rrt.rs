@@ -1,0 +1,66 @@
+//! Nearest-neighbour queries at 1k, 10k and 100k nodes, and the planner's own cost per
+//! iteration with a free propagator (everything but the rollouts).
+//!
+//! `cargo bench -p mtran-rrt --bench rrt`
+
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use mtran_rrt::*;
+use rand::{RngExt, SeedableRng};
+
+fn nearest(c: &mut Criterion) {
+    let b = Se2Bounds { min: [-6.0, -12.0], max: [24.0, 12.0], position_weight: 1.0, heading_weight: 3.0 };
+    let mut g = c.benchmark_group("nearest");
+    for n in [1_000usize, 10_000, 100_000] {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
+        let mut tree = NearestTree::new();
+        for i in 0..n {
+            tree.add(
+                &b.key_of(rng.random_range(-6.0..24.0), rng.random_range(-12.0..12.0), rng.random_range(-180.0..180.0)),
+                i,
+            );
+        }
+        let queries: Vec<Key<4>> = (0..1024)
+            .map(|_| {
+                b.key_of(rng.random_range(-6.0..24.0), rng.random_range(-12.0..12.0), rng.random_range(-180.0..180.0))
+            })
+            .collect();
+        let mut q = 0;
+        g.bench_with_input(BenchmarkId::from_parameter(n), &n, |bch, _| {
+            bch.iter(|| {
+                q = (q + 1) % queries.len();
+                tree.nearest(&queries[q])
+            })
+        });
+    }
+    g.finish();
+}
+
+fn planner_overhead(c: &mut Criterion) {
+    let bounds = Se2Bounds { min: [-6.0, -12.0], max: [24.0, 12.0], position_weight: 1.0, heading_weight: 3.0 };
+    let pose = |s: &[f64; 3]| (s[0], s[1], s[2]);
+    let space = Se2Space { bounds, pose };
+    let inputs: Vec<[f64; 3]> =
+        (0..2160).map(|i| [(i % 7) as f64 * 0.1 - 0.3, (i % 5) as f64 * 0.1 - 0.2, (i % 11) as f64 - 5.0]).collect();
+    let free =
+        |s: &[f64; 3], u: &[f64; 3], _dt: f64| Outcome { state: [s[0] + u[0], s[1] + u[1], s[2] + u[2]], valid: true };
+    let region =
+        PoseGoal { position: [1e3, 0.0], heading_deg: 0.0, position_tolerance: 0.1, heading_tolerance_deg: 1.0 };
+    let goal = Se2Goal { goal: region, key: bounds.key_of(18.0, 0.0, 0.0), pose };
+    let rrt = Rrt {
+        space: &space,
+        inputs: &inputs,
+        propagator: &free,
+        goal: &goal,
+        validity: None,
+        settings: PlannerSettings { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 3, threads: Some(1) },
+    };
+    let mut g = c.benchmark_group("planner");
+    g.sample_size(10);
+    g.bench_function("10k_iterations_free_propagator", |b| {
+        b.iter(|| rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(10_000)))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, nearest, planner_overhead);
+criterion_main!(benches);

@@ -1,0 +1,306 @@
+//! The goal-biased kinodynamic RRT (LaValle and Kuffner; the paper's Fig. 9 with `GEN_STATE`).
+
+use crate::roles::{Goal, Outcome, StatePropagator, StateValidityChecker, Stop, Termination};
+use crate::space::{Key, StateSpace, dist2};
+use crate::tree::NearestTree;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::time::{Duration, Instant};
+
+/// Planner settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerSettings {
+    /// Duration each input is held for, s.
+    pub dt: f64,
+    /// Candidate inputs tried per extension (`K`); all of them when the set has `K` or fewer.
+    pub candidates: usize,
+    /// Probability of steering toward the goal instead of a uniform sample.
+    pub goal_bias: f64,
+    /// The seed every random choice derives from.
+    pub seed: u64,
+    /// Worker threads for the candidate rollouts (`None`: rayon's global pool). The result does
+    /// not depend on it.
+    pub threads: Option<usize>,
+}
+
+impl Default for PlannerSettings {
+    fn default() -> Self {
+        Self { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 0, threads: None }
+    }
+}
+
+/// How planning ended (OMPL's `PlannerStatus`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum PlannerStatus {
+    /// A node inside the goal region was reached.
+    Exact,
+    /// Stopped first; the path ends at the node nearest the goal, this far from it.
+    Approximate {
+        /// Goal distance of the path's last node.
+        distance: f64,
+    },
+    /// Stopped before the tree grew beyond its start.
+    Timeout,
+    /// The start state is not valid.
+    InvalidStart,
+    /// The goal lies outside the state space's bounds.
+    InvalidGoal,
+}
+
+impl PlannerStatus {
+    /// A short name: `exact`, `approximate`, `timeout`, `invalid_start`, `invalid_goal`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlannerStatus::Exact => "exact",
+            PlannerStatus::Approximate { .. } => "approximate",
+            PlannerStatus::Timeout => "timeout",
+            PlannerStatus::InvalidStart => "invalid_start",
+            PlannerStatus::InvalidGoal => "invalid_goal",
+        }
+    }
+}
+
+/// One vertex of the explored tree.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Vertex<S> {
+    /// The state.
+    pub state: S,
+    /// Its parent (`None` for the start).
+    pub parent: Option<usize>,
+    /// Index of the input that led here from the parent.
+    pub input: Option<usize>,
+}
+
+/// The explored tree (OMPL's `PlannerData`): vertices; each non-root vertex's edge from its
+/// parent carries the input that made it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlannerData<S> {
+    /// Vertices; 0 is the start.
+    pub vertices: Vec<Vertex<S>>,
+}
+
+impl<S> PlannerData<S> {
+    /// Edges as `(parent, child, input)`.
+    pub fn edges(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
+        self.vertices.iter().enumerate().filter_map(|(i, v)| Some((v.parent?, i, v.input?)))
+    }
+
+    /// Vertex indices from the start to `end`.
+    pub fn path_to(&self, end: usize) -> Vec<usize> {
+        let mut path = vec![end];
+        let mut at = end;
+        while let Some(p) = self.vertices[at].parent {
+            path.push(p);
+            at = p;
+        }
+        path.reverse();
+        path
+    }
+}
+
+/// What a run of the planner produced besides its tree.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Solution {
+    /// How it ended.
+    pub status: PlannerStatus,
+    /// Which condition stopped it (`None` for an invalid start or goal).
+    pub stop: Option<Stop>,
+    /// Vertex indices of the path, start first (empty for an invalid start or goal).
+    pub path: Vec<usize>,
+    /// Iterations run.
+    pub iterations: usize,
+    /// Propagations (rollouts) made.
+    pub rollouts: usize,
+    /// Iterations whose candidates were all invalid.
+    pub trapped: usize,
+    /// Wall time.
+    pub elapsed: Duration,
+    /// Wall time spent in propagations (summed over the parallel batches' wall time).
+    pub propagation_time: Duration,
+}
+
+/// A snapshot handed to a progress callback after every iteration.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Iterations so far.
+    pub iterations: usize,
+    /// Vertices in the tree.
+    pub nodes: usize,
+    /// Propagations so far.
+    pub rollouts: usize,
+    /// Smallest goal distance so far.
+    pub best_distance: f64,
+    /// Wall time so far.
+    pub elapsed: Duration,
+}
+
+/// A kinodynamic RRT over a discrete input set.
+///
+/// Each iteration draws a target key uniformly in the bounds (the goal's with probability
+/// `goal_bias`), finds the nearest vertex in a kd-tree of keys, draws `K` distinct candidate
+/// inputs, propagates each from that vertex for `dt` in parallel, drops the invalid ones and
+/// keeps the one ending nearest the target. Every random choice of iteration `i` comes from a
+/// generator seeded by `(seed, i)`, and the candidates' outcomes are reduced in candidate
+/// order, so the tree is identical for any number of threads.
+pub struct Rrt<'a, S, I, const D: usize> {
+    /// The state space.
+    pub space: &'a dyn StateSpace<S, D>,
+    /// The input set.
+    pub inputs: &'a [I],
+    /// The propagator.
+    pub propagator: &'a dyn StatePropagator<S, I>,
+    /// The goal region.
+    pub goal: &'a dyn Goal<S, D>,
+    /// Checks the start state, if given.
+    pub validity: Option<&'a dyn StateValidityChecker<S>>,
+    /// Settings.
+    pub settings: PlannerSettings,
+}
+
+impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
+    /// Plans from `start` until the goal or `termination`.
+    pub fn solve(&self, start: S, termination: &Termination) -> (Solution, PlannerData<S>) {
+        self.solve_with_progress(start, termination, &mut |_| {})
+    }
+
+    /// [`Rrt::solve`], calling `progress` after every iteration.
+    pub fn solve_with_progress(
+        &self,
+        start: S,
+        termination: &Termination,
+        progress: &mut (dyn FnMut(&Progress) + Send),
+    ) -> (Solution, PlannerData<S>) {
+        let pool = self.settings.threads.map(|n| {
+            rayon::ThreadPoolBuilder::new().num_threads(n.max(1)).build().expect("a thread pool can be built")
+        });
+        match &pool {
+            Some(p) => p.install(|| self.run(start, termination, progress)),
+            None => self.run(start, termination, progress),
+        }
+    }
+
+    fn run(
+        &self,
+        start: S,
+        termination: &Termination,
+        progress: &mut (dyn FnMut(&Progress) + Send),
+    ) -> (Solution, PlannerData<S>) {
+        let t0 = Instant::now();
+        let mut sol = Solution {
+            status: PlannerStatus::Timeout,
+            stop: None,
+            path: vec![],
+            iterations: 0,
+            rollouts: 0,
+            trapped: 0,
+            elapsed: Duration::ZERO,
+            propagation_time: Duration::ZERO,
+        };
+        let goal_key = self.goal.target();
+        if !self.space.contains(&goal_key) {
+            sol.status = PlannerStatus::InvalidGoal;
+            return (sol, PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] });
+        }
+        if self.validity.is_some_and(|v| !v.is_valid(&start)) || self.inputs.is_empty() {
+            sol.status = PlannerStatus::InvalidStart;
+            return (sol, PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] });
+        }
+        let start_key = self.space.key(&start);
+        let mut best = (self.goal.distance(&start, &start_key), 0usize);
+        let solved_at_start = self.goal.is_satisfied(&start, &start_key);
+        let mut data = PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] };
+        let mut tree = NearestTree::new();
+        tree.add(&start_key, 0);
+        if solved_at_start {
+            sol.status = PlannerStatus::Exact;
+            sol.stop = Some(Stop::Solved);
+            sol.path = vec![0];
+            sol.elapsed = t0.elapsed();
+            return (sol, data);
+        }
+        let n_inputs = self.inputs.len();
+        let k = self.settings.candidates.max(1);
+        loop {
+            if let Some(stop) = termination.check(sol.iterations, t0) {
+                sol.stop = Some(stop);
+                break;
+            }
+            let mut rng = ChaCha8Rng::seed_from_u64(self.settings.seed);
+            rng.set_stream(sol.iterations as u64);
+            sol.iterations += 1;
+            let target: Key<D> = if rng.random_bool(self.settings.goal_bias.clamp(0.0, 1.0)) {
+                goal_key
+            } else {
+                self.space.sample(&mut rng)
+            };
+            let near = tree.nearest(&target);
+            let candidates: Vec<usize> = if n_inputs <= k {
+                (0..n_inputs).collect()
+            } else {
+                rand::seq::index::sample(&mut rng, n_inputs, k).into_vec()
+            };
+            let from = &data.vertices[near].state;
+            let tp = Instant::now();
+            let outcomes: Vec<Outcome<S>> = candidates
+                .par_iter()
+                .map(|&i| self.propagator.propagate(from, &self.inputs[i], self.settings.dt))
+                .collect();
+            sol.propagation_time += tp.elapsed();
+            sol.rollouts += outcomes.len();
+            let mut chosen: Option<(f64, usize, Key<D>)> = None;
+            for (c, o) in outcomes.iter().enumerate() {
+                if !o.valid {
+                    continue;
+                }
+                let key = self.space.key(&o.state);
+                let d = dist2(&key, &target);
+                if chosen.is_none_or(|(bd, _, _)| d < bd) {
+                    chosen = Some((d, c, key));
+                }
+            }
+            let Some((_, c, key)) = chosen else {
+                sol.trapped += 1;
+                progress(&Progress {
+                    iterations: sol.iterations,
+                    nodes: data.vertices.len(),
+                    rollouts: sol.rollouts,
+                    best_distance: best.0,
+                    elapsed: t0.elapsed(),
+                });
+                continue;
+            };
+            let state = outcomes.into_iter().nth(c).expect("chosen index is in range").state;
+            let id = data.vertices.len();
+            let reached = self.goal.is_satisfied(&state, &key);
+            let gd = self.goal.distance(&state, &key);
+            if gd < best.0 || reached {
+                best = (if reached { 0.0 } else { gd }, id);
+            }
+            data.vertices.push(Vertex { state, parent: Some(near), input: Some(candidates[c]) });
+            tree.add(&key, id);
+            progress(&Progress {
+                iterations: sol.iterations,
+                nodes: data.vertices.len(),
+                rollouts: sol.rollouts,
+                best_distance: best.0,
+                elapsed: t0.elapsed(),
+            });
+            if reached {
+                sol.status = PlannerStatus::Exact;
+                sol.stop = Some(Stop::Solved);
+                break;
+            }
+        }
+        if sol.status != PlannerStatus::Exact {
+            sol.status =
+                if best.1 == 0 { PlannerStatus::Timeout } else { PlannerStatus::Approximate { distance: best.0 } };
+        }
+        sol.path = data.path_to(best.1);
+        sol.elapsed = t0.elapsed();
+        (sol, data)
+    }
+}
