@@ -11,8 +11,7 @@ use mtran_core::params::CoherentParams;
 use mtran_core::robot::{Robot, RobotError};
 use mtran_core::source::{SourceError, from_ron_file, from_ron_str};
 use mtran_rrt::{
-    Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution,
-    Termination,
+    Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution, Termination,
 };
 use mtran_sim::{Bounds, Invalid, Obstacle, Pose2, SimConfig, SimError, SimState, Simulator};
 use serde::{Deserialize, Serialize};
@@ -221,7 +220,9 @@ impl Scenario {
             }
         }
         let g = &self.goal;
-        for (name, v) in [("goal.position_tolerance", g.position_tolerance), ("goal.heading_tolerance_deg", g.heading_tolerance_deg)] {
+        for (name, v) in
+            [("goal.position_tolerance", g.position_tolerance), ("goal.heading_tolerance_deg", g.heading_tolerance_deg)]
+        {
             if !(v.is_finite() && v > 0.0) {
                 return bad(name, v, "must be positive");
             }
@@ -356,7 +357,8 @@ impl System {
             seed: overrides.seed.unwrap_or(p.seed),
             threads: if threads == 0 { None } else { Some(threads) },
         };
-        let rrt = Rrt { space: &space, inputs: &self.inputs, propagator: &propagate, goal: &goal, validity: None, settings };
+        let rrt =
+            Rrt { space: &space, inputs: &self.inputs, propagator: &propagate, goal: &goal, validity: None, settings };
         let mut term = Termination::iterations(overrides.max_iterations.unwrap_or(p.max_iterations))
             .or_time(Duration::from_secs_f64(overrides.time_limit.unwrap_or(p.time_limit)));
         if let Some(c) = &overrides.cancel {

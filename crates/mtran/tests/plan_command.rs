@@ -1,0 +1,103 @@
+//! The `plan` command on the shipped scenarios with a small budget, and on bad input.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn plan(args: &[&str]) -> (i32, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_plan")).args(args).current_dir(root()).output().unwrap();
+    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
+}
+
+#[test]
+fn shipped_scenarios_plan_with_a_small_budget_and_replay() {
+    let tmp = std::env::temp_dir().join(format!("mtran-plan-test-{}", std::process::id()));
+    for name in ["open_field", "fig11_obstacle_front", "fig12_under_obstacle"] {
+        let out = tmp.join(name);
+        let scenario = format!("scenarios/{name}.ron");
+        let (code, err) = plan(&[&scenario, "--max-iterations", "2", "--threads", "2", "--out", out.to_str().unwrap()]);
+        assert_eq!(code, 1, "{name}: not solved in 2 iterations: {err}");
+        let text = std::fs::read_to_string(out.join("plan.json")).unwrap();
+        let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        // Two iterations rarely get nearer the goal than the start: then the status is
+        // "timeout" and the path is empty; otherwise "approximate".
+        let path = v["path"].as_array().unwrap();
+        let want = if path.is_empty() { "timeout" } else { "approximate" };
+        assert_eq!(v["status"], want, "{name}");
+        assert_eq!(v["replay"]["collisions"], 0, "{name}");
+        assert_eq!(v["replay"]["reached_goal"], false, "{name}");
+        // The replay ends exactly where the tree says the path ends.
+        let last = path.last().map_or(v["start"].clone(), |s| s["pose"].clone());
+        assert_eq!(last, v["replay"]["final_pose"], "{name}");
+        for f in ["tree.json", "tree.svg", "trajectory.csv"] {
+            assert!(out.join(f).is_file(), "{name}: {f}");
+        }
+    }
+    let _ = std::fs::remove_dir_all(&tmp);
+}
+
+#[test]
+fn the_path_does_not_depend_on_the_thread_count() {
+    let tmp = std::env::temp_dir().join(format!("mtran-plan-threads-{}", std::process::id()));
+    let mut paths = Vec::new();
+    for t in ["1", "2"] {
+        let out = tmp.join(t);
+        let (code, err) = plan(&[
+            "scenarios/open_field.ron",
+            "--max-iterations",
+            "2",
+            "--threads",
+            t,
+            "--seed",
+            "5",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 1, "{err}");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
+        paths.push(v["path"].clone());
+    }
+    assert_eq!(paths[0], paths[1]);
+    let _ = std::fs::remove_dir_all(&tmp);
+}
+
+#[test]
+fn bad_input_exits_2_with_one_line_and_keeps_earlier_output() {
+    let tmp = std::env::temp_dir().join(format!("mtran-plan-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let earlier = tmp.join("out");
+    std::fs::create_dir_all(&earlier).unwrap();
+    std::fs::write(earlier.join("plan.json"), "earlier").unwrap();
+    let good = std::fs::read_to_string(root().join("scenarios/fig11_obstacle_front.ron")).unwrap();
+    let cases: Vec<(&str, String, &str)> = vec![
+        ("syntax", good.replacen("start: (0, 0, 0),", "start: (0, 0, 0)", 1), ".ron:"),
+        ("start_in_obstacle", good.replacen("start: (0, 0, 0)", "start: (9, 0, 0)", 1), "obstacle"),
+        ("goal_outside", good.replacen("pose: (18, 0, 0)", "pose: (40, 0, 0)", 1), "outside the bounds"),
+        ("unknown_robot", good.replacen("Builtin(\"nine_module\")", "Builtin(\"ten_module\")", 1), "unknown robot"),
+        ("bad_limit", good.replacen("max_iterations: 2000", "max_iterations: 0", 1), "max_iterations"),
+        (
+            "empty_inputs",
+            good.replacen("obstacles:", "inputs: Some((axes: [(name: \"all\", choices: Tied(params: [\"omega\"], values: []))])),\n    obstacles:", 1),
+            "no choices",
+        ),
+    ];
+    for (name, text, expect) in cases {
+        let f = tmp.join(format!("{name}.ron"));
+        std::fs::write(&f, text).unwrap();
+        let (code, err) = plan(&[f.to_str().unwrap(), "--out", earlier.to_str().unwrap()]);
+        assert_eq!(code, 2, "{name}: {err}");
+        assert_eq!(err.trim().lines().count(), 1, "{name}: {err}");
+        assert!(err.contains(expect), "{name}: {err}");
+        assert_eq!(std::fs::read_to_string(earlier.join("plan.json")).unwrap(), "earlier");
+    }
+    let (code, _) = plan(&["scenarios/open_field.ron", "--time-limit", "-1"]);
+    assert_eq!(code, 2);
+    let (code, err) = plan(&["no/such/file.ron"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("no/such/file.ron"));
+    let _ = std::fs::remove_dir_all(&tmp);
+}
