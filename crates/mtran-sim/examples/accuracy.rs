@@ -1,0 +1,34 @@
+//! Time-step accuracy: the 20 s displacement of fig5 and fig6 at the default step against a
+//! 4x finer one, and the heading change of fig7 and fig8. Prints its figures for BENCHMARKS.md.
+//!
+//! `cargo run --release -p mtran-sim --example accuracy`
+use mtran_core::prelude::*;
+use mtran_sim::{Pose2, SimConfig, Simulator};
+
+fn run(cfg: SimConfig, name: &str, reversed: bool) -> (f64, f64, f64, f64) {
+    let sim = Simulator::new(Robot::nine_module(), cfg, vec![], None).unwrap();
+    let s = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let mut p = CoherentParams::preset(name).unwrap();
+    if reversed {
+        p = p.reversed();
+    }
+    let r = sim.rollout(&s, &p, 20.0).unwrap();
+    let (a, b) = (r.poses[0], r.final_pose());
+    (b.x - a.x, b.y - a.y, (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0, r.max_height)
+}
+
+fn main() {
+    let base = SimConfig::default();
+    let fine = SimConfig { dt: base.dt / 4.0, ..base };
+    for name in ["fig5", "fig6", "fig7", "fig8"] {
+        for rev in [false, true] {
+            let a = run(base, name, rev);
+            let b = run(fine, name, rev);
+            println!(
+                "{name}{}: dx {:+.2} dy {:+.2} turn {:+.1} deg max height {:.2} u | 4x finer: dx {:+.2} dy {:+.2} turn {:+.1}",
+                if rev { " reversed" } else { "" },
+                a.0, a.1, a.2, a.3, b.0, b.1, b.2
+            );
+        }
+    }
+}
