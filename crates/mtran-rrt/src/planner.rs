@@ -262,26 +262,20 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                     chosen = Some((d, c, key));
                 }
             }
-            let Some((_, c, key)) = chosen else {
+            let mut reached = false;
+            if let Some((_, c, key)) = chosen {
+                let state = outcomes.into_iter().nth(c).expect("chosen index is in range").state;
+                let id = data.vertices.len();
+                reached = self.goal.is_satisfied(&state, &key);
+                let gd = self.goal.distance(&state, &key);
+                if gd < best.0 || reached {
+                    best = (if reached { 0.0 } else { gd }, id);
+                }
+                data.vertices.push(Vertex { state, parent: Some(near), input: Some(candidates[c]) });
+                tree.add(&key, id);
+            } else {
                 sol.trapped += 1;
-                progress(&Progress {
-                    iterations: sol.iterations,
-                    nodes: data.vertices.len(),
-                    rollouts: sol.rollouts,
-                    best_distance: best.0,
-                    elapsed: t0.elapsed(),
-                });
-                continue;
-            };
-            let state = outcomes.into_iter().nth(c).expect("chosen index is in range").state;
-            let id = data.vertices.len();
-            let reached = self.goal.is_satisfied(&state, &key);
-            let gd = self.goal.distance(&state, &key);
-            if gd < best.0 || reached {
-                best = (if reached { 0.0 } else { gd }, id);
             }
-            data.vertices.push(Vertex { state, parent: Some(near), input: Some(candidates[c]) });
-            tree.add(&key, id);
             progress(&Progress {
                 iterations: sol.iterations,
                 nodes: data.vertices.len(),

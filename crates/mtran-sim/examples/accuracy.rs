@@ -27,7 +27,13 @@ fn main() {
             println!(
                 "{name}{}: dx {:+.2} dy {:+.2} turn {:+.1} deg max height {:.2} u | 4x finer: dx {:+.2} dy {:+.2} turn {:+.1}",
                 if rev { " reversed" } else { "" },
-                a.0, a.1, a.2, a.3, b.0, b.1, b.2
+                a.0,
+                a.1,
+                a.2,
+                a.3,
+                b.0,
+                b.1,
+                b.2
             );
         }
     }

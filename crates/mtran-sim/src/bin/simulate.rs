@@ -82,12 +82,7 @@ fn main() -> ExitCode {
         }
     };
     let wall_seconds = wall.elapsed().as_secs_f64();
-    let (a, b) = (r.poses[0], r.final_pose());
-    let h = a.theta_deg.to_radians();
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let forward = dx * h.cos() + dy * h.sin();
-    let lateral = -dx * h.sin() + dy * h.cos();
-    let turn = (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0;
+    let (forward, lateral, turn) = r.displacement();
     let out = serde_json::json!({
         "params": p,
         "forward_u": forward,

@@ -19,19 +19,7 @@ pub fn settled() -> &'static SimState {
 
 /// Forward and lateral displacement (u) relative to the start heading, heading change (deg).
 pub fn displacement(r: &Rollout) -> (f64, f64, f64) {
-    let (a, b) = (r.poses[0], r.final_pose());
-    let h = a.theta_deg.to_radians();
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let fwd = dx * h.cos() + dy * h.sin();
-    let lat = -dx * h.sin() + dy * h.cos();
-    let mut turn = b.theta_deg - a.theta_deg;
-    if turn > 180.0 {
-        turn -= 360.0;
-    }
-    if turn < -180.0 {
-        turn += 360.0;
-    }
-    (fwd, lat, turn)
+    r.displacement()
 }
 
 /// A preset by name.
