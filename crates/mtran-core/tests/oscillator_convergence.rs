@@ -35,8 +35,8 @@ fn norm(v: &[f64]) -> f64 {
 /// Eq. (2) is linear: the deviation from the pattern decays at least like
 /// `exp(-k lambda_2 t)`, `lambda_2` the network's algebraic connectivity. For the nine-module
 /// tree `lambda_2 = 0.0822`, so at k = 10 the slowest mode has a time constant of 1.22 s: after
-/// 3 s a deviation of a few radians is down only by a factor 12 (measured worst edge error
-/// about 0.02 rad from phases in [0, 2 pi)), and 1e-3 rad is reached after about 10 s. The test
+/// 3 s a deviation of a few radians is down only by a factor 12 (measured: worst edge error
+/// 0.018 rad after 3 s from phases drawn in [-10, 10] rad), and 1e-3 rad takes about 10 s. The test
 /// checks the contraction at 3 s against that bound, and the 1e-3 rad pattern at 12 s.
 #[test]
 fn nine_module_network_converges_for_every_preset() {
