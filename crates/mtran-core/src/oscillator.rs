@@ -167,8 +167,15 @@ impl Oscillators {
     /// Actuator outputs `a_i = beta_i + alpha_i sin theta_i` clamped to `[lo, hi]` (radians),
     /// and their time derivatives (zero where the output is clamped), into `a` and `da`.
     pub fn outputs_into(&self, lo: f64, hi: f64, a: &mut [f64], da: &mut [f64]) {
-        let rates = self.rates();
+        // The rates of eq. (2), accumulated in `da` (no allocation: this runs every physics step).
+        da.fill(self.drive.omega);
+        for (k, e) in self.network.edges().iter().enumerate() {
+            let d = self.theta[e.from.0] - self.theta[e.to.0] - self.drive.phi[k];
+            da[e.from.0] -= self.gain * d;
+            da[e.to.0] += self.gain * d;
+        }
         for i in 0..self.theta.len() {
+            let rate = da[i];
             let (s, c) = self.theta[i].sin_cos();
             let raw = self.drive.beta[i] + self.drive.alpha[i] * s;
             if raw < lo || raw > hi {
@@ -176,7 +183,7 @@ impl Oscillators {
                 da[i] = 0.0;
             } else {
                 a[i] = raw;
-                da[i] = self.drive.alpha[i] * c * rates[i];
+                da[i] = self.drive.alpha[i] * c * rate;
             }
         }
     }
