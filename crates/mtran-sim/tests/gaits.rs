@@ -2,6 +2,7 @@
 
 mod common;
 use common::*;
+use mtran_core::prelude::*;
 
 fn run(name: &str, reversed: bool) -> (f64, f64, f64, bool) {
     let mut p = preset(name);
@@ -48,5 +49,30 @@ fn turning_gaits_turn() {
     for name in ["fig7", "fig8"] {
         let (_, _, t, tipped) = run(name, false);
         assert!(t.abs() >= 20.0 && !tipped, "{name}: {t}");
+    }
+}
+
+/// Table I can turn the robot both ways in each stance: 4 s from the settled flat robot, one
+/// input turns it left (heading up) and one right, by 5 degrees or more, without tipping.
+/// The inputs were picked from a survey of all 2160 (`examples/survey.rs`, BENCHMARKS.md);
+/// what sets the direction is the sign of the phases together with `phi4`.
+#[test]
+fn table1_turns_both_ways_in_each_stance() {
+    let set = InputSet::table1();
+    // (stance, index, turns left?)
+    let cases = [("flat", 1910, true), ("flat", 1862, false), ("legged", 2114, true), ("legged", 2105, false)];
+    for (stance, index, left) in cases {
+        let p = set.get(index).unwrap();
+        let legged = p.beta()[3] > 0.0;
+        assert_eq!(legged, stance == "legged", "input {index} is not in the {stance} stance: {p:?}");
+        let r = sim().rollout(settled(), &p, 4.0).unwrap();
+        let (_, _, turn) = displacement(&r);
+        println!("{stance} input {index}: heading change {turn:.1} deg, {p:?}");
+        assert!(r.invalid.is_none(), "{stance} input {index}: {:?}", r.invalid);
+        if left {
+            assert!(turn >= 5.0, "{stance} input {index} should turn left: {turn:.1} deg");
+        } else {
+            assert!(turn <= -5.0, "{stance} input {index} should turn right: {turn:.1} deg");
+        }
     }
 }
