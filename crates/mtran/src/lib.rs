@@ -6,6 +6,8 @@
 //! both use this one implementation.
 #![warn(missing_docs)]
 
+pub mod report;
+
 use mtran_core::input_set::{InputSet, InputSetDesc};
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::{Robot, RobotError};
@@ -14,6 +16,7 @@ use mtran_rrt::{
     Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution, Termination,
 };
 use mtran_sim::{Bounds, Invalid, Obstacle, Pose2, SimConfig, SimError, SimState, Simulator};
+pub use report::PlanRun;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

@@ -32,9 +32,15 @@ fn shipped_scenarios_plan_with_a_small_budget_and_replay() {
         // The replay ends exactly where the tree says the path ends.
         let last = path.last().map_or(v["start"].clone(), |s| s["pose"].clone());
         assert_eq!(last, v["replay"]["final_pose"], "{name}");
-        for f in ["tree.json", "tree.svg", "trajectory.csv"] {
+        for f in ["tree.json", "tree.svg", "trajectory.csv", "snapshots.svg"] {
             assert!(out.join(f).is_file(), "{name}: {f}");
         }
+        // Snapshots: every block of the robot from above and from the side, at each step's
+        // start and at the end of the path.
+        let svg = std::fs::read_to_string(out.join("snapshots.svg")).unwrap();
+        assert!(svg.starts_with("<svg") && svg.ends_with("</svg>\n"), "{name}");
+        let snapshots = if path.is_empty() { 0 } else { path.len() + 1 };
+        assert_eq!(svg.matches("<polygon").count(), snapshots * 18 * 2, "{name}");
     }
     let _ = std::fs::remove_dir_all(&tmp);
 }
