@@ -1,10 +1,23 @@
 #!/usr/bin/env bash
 # Runs every check and test of the project on a fresh machine: formatting, clippy, the Rust
-# test suite (physics with optimised dependencies, see Cargo.toml) and, once the Python wheel
-# exists, its pytest suite in a virtual environment of its own.
+# test suite (physics with optimised dependencies, see Cargo.toml), then the Python wheel:
+# built by maturin into a fresh virtual environment (.venv-test, with maturin, numpy, pytest
+# and mypy from PyPI), its stubs checked against the built module, and its pytest suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 cargo fmt --all -- --check
-cargo clippy --all-targets -- -D warnings
+cargo clippy --workspace --all-targets -- -D warnings
 cargo test
+
+PYTHON="${PYTHON:-python3}"
+rm -rf .venv-test
+"$PYTHON" -m venv .venv-test
+# shellcheck disable=SC1091
+source .venv-test/bin/activate
+python -m pip install --quiet --upgrade pip
+python -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.21" "pytest>=7" "mypy>=1.8"
+# The dev profile builds the dependencies optimised (Cargo.toml), reusing `cargo test`'s.
+maturin develop --quiet
+python -m mypy.stubtest mtran._mtran
+python -m pytest -q tests

@@ -9,6 +9,7 @@ use mtran_core::units::{U, wrap_pi};
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
 
 /// Why a simulation could not be built or run.
@@ -50,6 +51,9 @@ pub enum SimError {
     /// A start pose that is not finite.
     #[error("start pose {0:?} is not finite")]
     BadPose(Pose2),
+    /// The caller's cancel flag was set during [`Simulator::rollout_cancellable`].
+    #[error("cancelled")]
+    Cancelled,
 }
 
 /// Every physics set of one world: cloned from the template for each rollout.
@@ -522,6 +526,29 @@ impl Simulator {
     /// (obstacle contact, out of bounds, tipped, blow-up) and reports it in
     /// [`Rollout::invalid`]; a blow-up is never a panic.
     pub fn rollout(&self, state: &SimState, params: &CoherentParams, duration: f64) -> Result<Rollout, SimError> {
+        self.rollout_inner(state, params, duration, None)
+    }
+
+    /// [`Simulator::rollout`] that gives up with [`SimError::Cancelled`] soon after `cancel`
+    /// is set (it is read every physics step). Until then the result is bit-identical to
+    /// [`Simulator::rollout`]'s.
+    pub fn rollout_cancellable(
+        &self,
+        state: &SimState,
+        params: &CoherentParams,
+        duration: f64,
+        cancel: &AtomicBool,
+    ) -> Result<Rollout, SimError> {
+        self.rollout_inner(state, params, duration, Some(cancel))
+    }
+
+    fn rollout_inner(
+        &self,
+        state: &SimState,
+        params: &CoherentParams,
+        duration: f64,
+        cancel: Option<&AtomicBool>,
+    ) -> Result<Rollout, SimError> {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::BadDuration(duration));
         }
@@ -553,6 +580,9 @@ impl Simulator {
         };
         let frame_marks = [steps / 4, steps / 2, 3 * steps / 4];
         for step in 1..=steps {
+            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return Err(SimError::Cancelled);
+            }
             osc.outputs_into(-limit, limit, &mut a, &mut da);
             if let Some(&h0) = self.joint_handles.first() {
                 let (mb, _) = sets.multibody_joints.get_mut(h0).expect("joint");

@@ -325,7 +325,23 @@ impl System {
 
     /// One propagation of the planner: a rollout of `input` from `node` for `dt`.
     pub fn propagate(&self, node: &Node, input: &CoherentParams, dt: f64) -> Outcome<Node> {
-        match self.sim.rollout(&node.state, input, dt) {
+        self.propagate_cancellable(node, input, dt, None)
+    }
+
+    /// [`System::propagate`] that stops as soon as `cancel` is set (the outcome is then
+    /// invalid, so the planner drops it).
+    pub fn propagate_cancellable(
+        &self,
+        node: &Node,
+        input: &CoherentParams,
+        dt: f64,
+        cancel: Option<&AtomicBool>,
+    ) -> Outcome<Node> {
+        let r = match cancel {
+            Some(c) => self.sim.rollout_cancellable(&node.state, input, dt, c),
+            None => self.sim.rollout(&node.state, input, dt),
+        };
+        match r {
             Ok(r) => {
                 let valid = r.is_valid();
                 let pose = r.final_pose();
@@ -351,14 +367,21 @@ impl System {
             key: self.space.key_of(self.goal.position[0], self.goal.position[1], self.goal.heading_deg),
             pose,
         };
-        let propagate = |n: &Node, u: &CoherentParams, dt: f64| self.propagate(n, u, dt);
-        let threads = overrides.threads.unwrap_or(p.threads);
+        let cancel = overrides.cancel.as_deref();
+        let propagate = |n: &Node, u: &CoherentParams, dt: f64| self.propagate_cancellable(n, u, dt, cancel);
+        // Always a pool of our own (0: one thread per core), never rayon's global one: the
+        // result does not depend on the count, and a pool built per call keeps working in a
+        // child after `fork` (the global pool's threads do not survive it).
+        let threads = match overrides.threads.unwrap_or(p.threads) {
+            0 => std::thread::available_parallelism().map_or(1, |n| n.get()),
+            n => n,
+        };
         let settings = PlannerSettings {
             dt: p.dt,
             candidates: p.candidates,
             goal_bias: p.goal_bias,
             seed: overrides.seed.unwrap_or(p.seed),
-            threads: if threads == 0 { None } else { Some(threads) },
+            threads: Some(threads),
         };
         let rrt =
             Rrt { space: &space, inputs: &self.inputs, propagator: &propagate, goal: &goal, validity: None, settings };

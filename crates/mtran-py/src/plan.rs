@@ -1,0 +1,349 @@
+//! `Scenario`, `plan` and its result (`PlanResult`, `Tree`, `Replay`).
+
+use crate::core::PyParams;
+use crate::errors::{ScenarioError, scenario_error};
+use crate::interruptible;
+use crate::sim::{PyObstacle, PySimulator, PyState, Samples};
+use mtran::{Overrides, PlanRun, Scenario, System};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+/// A planning problem: robot, bounds, start, goal, obstacles, inputs, planner and physics
+/// settings. Read from a RON file (`scenarios/*.ron`) or built from a dict.
+#[pyclass(name = "Scenario", module = "mtran", frozen)]
+#[derive(Clone)]
+pub struct PyScenario {
+    inner: Scenario,
+}
+
+fn json_of(obj: &Bound<'_, PyAny>) -> PyResult<String> {
+    obj.py().import("json")?.call_method1("dumps", (obj,))?.extract()
+}
+
+#[pymethods]
+impl PyScenario {
+    /// Reads a scenario file (RON); errors carry `file`, `line` and `column`.
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Self> {
+        Ok(Self { inner: Scenario::load(&path).map_err(scenario_error)? })
+    }
+
+    /// Parses scenario RON text; `file` labels errors.
+    #[staticmethod]
+    #[pyo3(signature = (text, file = "<string>"))]
+    fn from_ron(text: &str, file: &str) -> PyResult<Self> {
+        Ok(Self { inner: Scenario::from_ron(text, file).map_err(scenario_error)? })
+    }
+
+    /// Builds a scenario from a dict of the same shape as `to_dict()` returns (missing
+    /// `inputs`, `planner` fields and `physics` take their defaults).
+    #[staticmethod]
+    fn from_dict(d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let json = json_of(d.as_any())?;
+        let inner: Scenario =
+            serde_json::from_str(&json).map_err(|e| ScenarioError::new_err(format!("scenario dict: {e}")))?;
+        Ok(Self { inner })
+    }
+
+    /// The scenario as plain Python data.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let json = serde_json::to_string(&self.inner).expect("a scenario serialises");
+        py.import("json")?.call_method1("loads", (json,))
+    }
+
+    /// The scenario's name.
+    #[getter]
+    fn name(&self) -> String {
+        self.inner.name.clone()
+    }
+
+    /// Start pose `(X, Y, Theta)`.
+    #[getter]
+    fn start(&self) -> (f64, f64, f64) {
+        self.inner.start
+    }
+
+    /// Goal pose `(X, Y, Theta)`.
+    #[getter]
+    fn goal(&self) -> (f64, f64, f64) {
+        self.inner.goal.pose
+    }
+
+    /// The obstacles.
+    #[getter]
+    fn obstacles(&self) -> Vec<PyObstacle> {
+        self.inner.obstacles.iter().map(|o| PyObstacle { inner: *o }).collect()
+    }
+
+    /// Bounds `((xmin, ymin), (xmax, ymax))`, u.
+    #[getter]
+    fn bounds(&self) -> ([f64; 2], [f64; 2]) {
+        (self.inner.bounds.min, self.inner.bounds.max)
+    }
+
+    /// A simulator of this scenario's robot, obstacles, bounds and physics.
+    fn simulator(&self) -> PyResult<PySimulator> {
+        let system = System::new(self.inner.clone()).map_err(scenario_error)?;
+        Ok(PySimulator { inner: Arc::new(system.sim) })
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Scenario(name={:?}, obstacles={})", self.inner.name, self.inner.obstacles.len())
+    }
+}
+
+/// The explored tree: vertex poses and edges.
+#[pyclass(name = "Tree", module = "mtran", frozen)]
+pub struct PyTree {
+    vertices: Vec<f64>,
+    edges: Vec<i64>,
+}
+
+#[pymethods]
+impl PyTree {
+    /// Vertex poses X, Y (u), Theta (degrees), shape (N, 3); vertex 0 is the start.
+    #[getter]
+    fn vertices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        Array2::from_shape_vec((self.vertices.len() / 3, 3), self.vertices.clone())
+            .expect("3 per vertex")
+            .into_pyarray(py)
+    }
+
+    /// Edges `(parent, child, input index)`, shape (N - 1, 3).
+    #[getter]
+    fn edges<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<i64>> {
+        Array2::from_shape_vec((self.edges.len() / 3, 3), self.edges.clone()).expect("3 per edge").into_pyarray(py)
+    }
+
+    fn __len__(&self) -> usize {
+        self.vertices.len() / 3
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Tree(vertices={})", self.vertices.len() / 3)
+    }
+}
+
+/// The path replayed from the start in a fresh simulation.
+#[pyclass(name = "Replay", module = "mtran", frozen)]
+pub struct PyReplay {
+    reached_goal: bool,
+    collisions: usize,
+    final_pose: [f64; 3],
+    samples: Samples,
+}
+
+#[pymethods]
+impl PyReplay {
+    /// Whether the replay ends in the goal region.
+    #[getter]
+    fn reached_goal(&self) -> bool {
+        self.reached_goal
+    }
+
+    /// Steps of the replay that were invalid.
+    #[getter]
+    fn collisions(&self) -> usize {
+        self.collisions
+    }
+
+    /// Final pose `(X, Y, Theta)`.
+    #[getter]
+    fn final_pose(&self) -> (f64, f64, f64) {
+        (self.final_pose[0], self.final_pose[1], self.final_pose[2])
+    }
+
+    /// Sample times along the path, s, shape (N,).
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
+        self.samples.t(py)
+    }
+
+    /// Module 1's pose along the path (X, Y in u, Theta in degrees), shape (N, 3).
+    #[getter]
+    fn pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        self.samples.pose(py)
+    }
+
+    /// Joint angles along the path, degrees, shape (N, actuators).
+    #[getter]
+    fn joints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        self.samples.joints(py)
+    }
+
+    /// `{"reached_goal": ..., "collisions": ..., "final_pose": [...]}` as in `plan.json`.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        d.set_item("reached_goal", self.reached_goal)?;
+        d.set_item("collisions", self.collisions)?;
+        d.set_item("final_pose", self.final_pose.to_vec())?;
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "Replay(reached_goal={}, collisions={}, final_pose={:?})",
+            self.reached_goal, self.collisions, self.final_pose
+        )
+    }
+}
+
+/// The result of `mtran.plan`: the same content as the `plan` command's outputs.
+#[pyclass(name = "PlanResult", module = "mtran", frozen)]
+pub struct PyPlanResult {
+    system: Arc<System>,
+    run: PlanRun,
+}
+
+#[pymethods]
+impl PyPlanResult {
+    /// `"exact"`, `"approximate"`, `"timeout"`, `"invalid_start"` or `"invalid_goal"`.
+    #[getter]
+    fn status(&self) -> &'static str {
+        self.run.solution.status.name()
+    }
+
+    /// Exact, and the replay reached the goal touching nothing.
+    #[getter]
+    fn solved(&self) -> bool {
+        self.run.solved()
+    }
+
+    /// The path: one dict per step with `input_index`, `params` (a `Params`), `pose`
+    /// `(X, Y, Theta)` reached and the exact `state` there.
+    #[getter]
+    fn path<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        let mut out = Vec::new();
+        for &v in self.run.solution.path.iter().skip(1) {
+            let vx = &self.run.data.vertices[v];
+            let d = PyDict::new(py);
+            d.set_item("input_index", vx.input)?;
+            d.set_item("params", vx.input.map(|i| PyParams { inner: self.system.inputs[i] }))?;
+            let p = vx.state.pose;
+            d.set_item("pose", (p.x, p.y, p.theta_deg))?;
+            d.set_item("state", PyState { inner: vx.state.state.clone() })?;
+            out.push(d);
+        }
+        Ok(out)
+    }
+
+    /// The explored tree.
+    #[getter]
+    fn tree(&self) -> PyTree {
+        let d = &self.run.data;
+        let vertices =
+            d.vertices.iter().flat_map(|v| [v.state.pose.x, v.state.pose.y, v.state.pose.theta_deg]).collect();
+        let edges = d.edges().flat_map(|(p, c, i)| [p as i64, c as i64, i as i64]).collect();
+        PyTree { vertices, edges }
+    }
+
+    /// The replay of the path from the start in a fresh simulation, with its trajectory.
+    fn replay(&self) -> PyReplay {
+        let r = &self.run.replay;
+        let mut samples = Samples::new(self.system.sim.robot().actuator_count());
+        for (k, step) in r.steps.iter().enumerate() {
+            samples.push(step, k > 0);
+        }
+        PyReplay { reached_goal: r.reached_goal, collisions: r.collisions, final_pose: r.final_pose, samples }
+    }
+
+    /// Iterations run.
+    #[getter]
+    fn iterations(&self) -> usize {
+        self.run.solution.iterations
+    }
+
+    /// Rollouts made.
+    #[getter]
+    fn rollouts(&self) -> usize {
+        self.run.solution.rollouts
+    }
+
+    /// Wall time of the run, s.
+    #[getter]
+    fn wall_seconds(&self) -> f64 {
+        self.run.wall_seconds
+    }
+
+    /// The seed used.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.run.seed
+    }
+
+    /// `plan.json` as text: the same content the `plan` command writes.
+    fn to_json(&self) -> String {
+        serde_json::to_string_pretty(&self.run.plan_json(&self.system)).expect("json")
+    }
+
+    /// Writes `plan.json`, `tree.json`, `trajectory.csv`, `tree.svg` and `snapshots.svg` into
+    /// `out` (atomically, as the `plan` command does).
+    fn write(&self, out: PathBuf) -> PyResult<()> {
+        self.run.write(&self.system, &out).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
+    }
+
+    /// `tree.svg` as text (the paper's Fig. 13).
+    fn tree_svg(&self) -> String {
+        self.run.tree_svg(&self.system)
+    }
+
+    /// `snapshots.svg` as text (the paper's Figs. 11-12).
+    fn snapshots_svg(&self) -> String {
+        self.run.snapshots_svg(&self.system)
+    }
+
+    fn __repr__(&self) -> String {
+        format!(
+            "PlanResult(status={:?}, steps={}, nodes={})",
+            self.status(),
+            self.run.path_inputs().len(),
+            self.run.data.vertices.len()
+        )
+    }
+}
+
+/// Plans `scenario`; keyword arguments override its planner settings. Releases the GIL;
+/// Ctrl-C stops it with `KeyboardInterrupt`.
+#[pyfunction]
+#[pyo3(signature = (scenario, seed = None, threads = None, time_limit = None, max_iterations = None))]
+fn plan(
+    py: Python<'_>,
+    scenario: &PyScenario,
+    seed: Option<u64>,
+    threads: Option<usize>,
+    time_limit: Option<f64>,
+    max_iterations: Option<usize>,
+) -> PyResult<PyPlanResult> {
+    if let Some(t) = time_limit {
+        if !(t.is_finite() && t > 0.0) {
+            return Err(ScenarioError::new_err(format!("time_limit must be positive, got {t}")));
+        }
+    }
+    if max_iterations == Some(0) {
+        return Err(ScenarioError::new_err("max_iterations must be positive"));
+    }
+    let system = Arc::new(System::new(scenario.inner.clone()).map_err(scenario_error)?);
+    let cancel = Arc::new(AtomicBool::new(false));
+    let overrides = Overrides { seed, threads, time_limit, max_iterations, cancel: Some(cancel.clone()) };
+    let sys = system.clone();
+    let run = interruptible(py, &cancel, move || -> Result<PlanRun, mtran::ScenarioError> {
+        let start = sys.start()?;
+        Ok(sys.run(start, &overrides, &mut |_| {}))
+    })?
+    .map_err(scenario_error)?;
+    Ok(PyPlanResult { system, run })
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyScenario>()?;
+    m.add_class::<PyTree>()?;
+    m.add_class::<PyReplay>()?;
+    m.add_class::<PyPlanResult>()?;
+    m.add_function(wrap_pyfunction!(plan, m)?)?;
+    Ok(())
+}

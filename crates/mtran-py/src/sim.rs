@@ -1,0 +1,347 @@
+//! `Obstacle`, `State`, `Rollout`, `Trajectory` and `Simulator`.
+
+use crate::core::{PyParams, PyRobot};
+use crate::errors::{SimError, sim_error};
+use crate::interruptible;
+use mtran_core::prelude::*;
+use mtran_sim::{Bounds, Invalid, Obstacle, Pose2, Rollout, SimConfig, SimState, Simulator};
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyType};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+/// A static box: centre and full size in u (`z` of the centre is its height above the
+/// ground), turned by `yaw_deg` about the vertical.
+#[pyclass(name = "Obstacle", module = "mtran", frozen, eq)]
+#[derive(Clone, PartialEq)]
+pub struct PyObstacle {
+    pub(crate) inner: Obstacle,
+}
+
+#[pymethods]
+impl PyObstacle {
+    /// A box at `center` of extents `size` (u), turned by `yaw_deg`.
+    #[new]
+    #[pyo3(signature = (center, size, yaw_deg = 0.0))]
+    fn new(center: [f64; 3], size: [f64; 3], yaw_deg: f64) -> Self {
+        Self { inner: Obstacle { center, size, yaw_deg } }
+    }
+
+    /// Centre, u.
+    #[getter]
+    fn center(&self) -> [f64; 3] {
+        self.inner.center
+    }
+
+    /// Full extents, u.
+    #[getter]
+    fn size(&self) -> [f64; 3] {
+        self.inner.size
+    }
+
+    /// Turn about the vertical, degrees.
+    #[getter]
+    fn yaw_deg(&self) -> f64 {
+        self.inner.yaw_deg
+    }
+
+    fn __repr__(&self) -> String {
+        let o = &self.inner;
+        format!("Obstacle(center={:?}, size={:?}, yaw_deg={:?})", o.center, o.size, o.yaw_deg)
+    }
+}
+
+/// An obstacle given as an `Obstacle` or as a dict with `center`, `size` and optionally
+/// `yaw_deg`.
+fn obstacle_of(v: &Bound<'_, PyAny>) -> PyResult<Obstacle> {
+    if let Ok(o) = v.cast::<PyObstacle>() {
+        return Ok(o.get().inner);
+    }
+    if let Ok(d) = v.cast::<PyDict>() {
+        let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
+            d.get_item(k)?.ok_or_else(|| SimError::new_err(format!("obstacle dict needs `{k}`")))
+        };
+        let yaw = match d.get_item("yaw_deg")? {
+            Some(y) => y.extract()?,
+            None => 0.0,
+        };
+        return Ok(Obstacle { center: get("center")?.extract()?, size: get("size")?.extract()?, yaw_deg: yaw });
+    }
+    Err(pyo3::exceptions::PyTypeError::new_err("an obstacle is an mtran.Obstacle or a dict with center and size"))
+}
+
+/// The exact state of a simulation: joint coordinates and velocities, the root body's pose,
+/// oscillator phases, the parameters in force and the simulated time. Picklable; restoring
+/// it and rolling out gives bit-identical results.
+#[pyclass(name = "State", module = "mtran", frozen)]
+#[derive(Clone)]
+pub struct PyState {
+    pub(crate) inner: SimState,
+}
+
+#[pymethods]
+impl PyState {
+    /// Rebuilds a state from the JSON of [`PyState::to_json`].
+    #[new]
+    fn new(json: &str) -> PyResult<Self> {
+        serde_json::from_str(json)
+            .map(|inner| Self { inner })
+            .map_err(|e| SimError::new_err(format!("not a state: {e}")))
+    }
+
+    /// The state as JSON (exact: floats round-trip).
+    fn to_json(&self) -> String {
+        serde_json::to_string(&self.inner).expect("a state serialises")
+    }
+
+    /// Simulated time, s.
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time
+    }
+
+    /// The parameters in force.
+    #[getter]
+    fn params(&self) -> PyParams {
+        PyParams { inner: self.inner.params }
+    }
+
+    /// Oscillator phases, radians.
+    #[getter]
+    fn phases(&self) -> Vec<f64> {
+        self.inner.phases.clone()
+    }
+
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyType>, (String,)) {
+        (slf.get_type(), (slf.get().to_json(),))
+    }
+
+    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+        other.cast::<PyState>().is_ok_and(|o| o.get().inner == self.inner)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("State(time={:.3})", self.inner.time)
+    }
+}
+
+fn invalid_name(i: Option<Invalid>) -> Option<&'static str> {
+    i.map(|v| match v {
+        Invalid::Collision => "collision",
+        Invalid::OutOfBounds => "out_of_bounds",
+        Invalid::Tipped => "tipped",
+        Invalid::BlowUp => "blow_up",
+    })
+}
+
+/// Sampled motion: times, Module 1's poses and joint angles, over one or more rollouts.
+pub(crate) struct Samples {
+    t: Vec<f64>,
+    pose: Vec<f64>,
+    joints: Vec<f64>,
+    n_joints: usize,
+}
+
+impl Samples {
+    pub(crate) fn new(n_joints: usize) -> Self {
+        Self { t: Vec::new(), pose: Vec::new(), joints: Vec::new(), n_joints }
+    }
+    pub(crate) fn push(&mut self, r: &Rollout, skip_first: bool) {
+        for ((t, p), j) in r.times.iter().zip(&r.poses).zip(&r.joints).skip(usize::from(skip_first)) {
+            self.t.push(*t);
+            self.pose.extend([p.x, p.y, p.theta_deg]);
+            self.joints.extend_from_slice(j);
+        }
+    }
+    pub(crate) fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.t.clone().into_pyarray(py)
+    }
+    pub(crate) fn pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        Array2::from_shape_vec((self.t.len(), 3), self.pose.clone()).expect("3 per sample").into_pyarray(py)
+    }
+    pub(crate) fn joints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        Array2::from_shape_vec((self.t.len(), self.n_joints), self.joints.clone())
+            .expect("joints per sample")
+            .into_pyarray(py)
+    }
+}
+
+/// The result of `Simulator.rollout`: the end state, the samples at the simulator's sample
+/// rate and what, if anything, made the motion invalid.
+#[pyclass(name = "Rollout", module = "mtran", frozen)]
+pub struct PyRollout {
+    end: SimState,
+    samples: Samples,
+    invalid: Option<Invalid>,
+    max_height: f64,
+}
+
+#[pymethods]
+impl PyRollout {
+    /// The state where the rollout ended (early, if it became invalid).
+    #[getter]
+    fn end(&self) -> PyState {
+        PyState { inner: self.end.clone() }
+    }
+
+    /// Sample times, s, shape (N,).
+    #[getter]
+    fn t<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        self.samples.t(py)
+    }
+
+    /// Module 1's pose at each sample: X, Y in u and Theta in degrees, shape (N, 3).
+    #[getter]
+    fn pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        self.samples.pose(py)
+    }
+
+    /// Joint angles at each sample, degrees, shape (N, actuators).
+    #[getter]
+    fn joints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        self.samples.joints(py)
+    }
+
+    /// Whether nothing made the motion invalid.
+    #[getter]
+    fn valid(&self) -> bool {
+        self.invalid.is_none()
+    }
+
+    /// `None`, or why the motion is invalid: `"collision"`, `"out_of_bounds"`, `"tipped"`,
+    /// `"blow_up"`.
+    #[getter]
+    fn invalid(&self) -> Option<&'static str> {
+        invalid_name(self.invalid)
+    }
+
+    /// Highest point of the robot during the rollout, u.
+    #[getter]
+    fn max_height(&self) -> f64 {
+        self.max_height
+    }
+
+    /// Module 1's final pose `(X, Y, Theta)`.
+    #[getter]
+    fn final_pose(&self) -> (f64, f64, f64) {
+        let n = self.samples.t.len();
+        let p = &self.samples.pose[3 * (n - 1)..3 * n];
+        (p[0], p[1], p[2])
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Rollout(samples={}, invalid={:?})", self.samples.t.len(), self.invalid())
+    }
+}
+
+impl PyRollout {
+    fn from_rollout(r: Rollout, n_joints: usize) -> Self {
+        let mut samples = Samples::new(n_joints);
+        samples.push(&r, false);
+        Self { end: r.end, samples, invalid: r.invalid, max_height: r.max_height }
+    }
+}
+
+/// A simulator of one robot among fixed obstacles, optionally inside bounds.
+#[pyclass(name = "Simulator", module = "mtran", frozen)]
+pub struct PySimulator {
+    pub(crate) inner: Arc<Simulator>,
+}
+
+#[pymethods]
+impl PySimulator {
+    /// `robot` (default the nine-module robot); `obstacles`: `Obstacle`s or dicts; `bounds`:
+    /// `((xmin, ymin), (xmax, ymax))` in u; `config`: physics settings as a dict
+    /// (`dt`, `solver_iterations`, `friction`, `motor`, ..., see the Rust `SimConfig`).
+    #[new]
+    #[pyo3(signature = (robot = None, obstacles = Vec::new(), bounds = None, config = None))]
+    fn new(
+        robot: Option<PyRef<'_, PyRobot>>,
+        obstacles: Vec<Bound<'_, PyAny>>,
+        bounds: Option<([f64; 2], [f64; 2])>,
+        config: Option<Bound<'_, PyDict>>,
+    ) -> PyResult<Self> {
+        let robot = robot.map_or_else(Robot::nine_module, |r| (*r.inner).clone());
+        let obstacles = obstacles.iter().map(obstacle_of).collect::<PyResult<Vec<_>>>()?;
+        let config = match config {
+            None => SimConfig::default(),
+            Some(d) => {
+                let json: String = d.py().import("json")?.call_method1("dumps", (d,))?.extract()?;
+                serde_json::from_str(&json).map_err(|e| SimError::new_err(format!("config: {e}")))?
+            }
+        };
+        let bounds = bounds.map(|(min, max)| Bounds { min, max });
+        let sim = Simulator::new(robot, config, obstacles, bounds).map_err(sim_error)?;
+        Ok(Self { inner: Arc::new(sim) })
+    }
+
+    /// The robot.
+    #[getter]
+    fn robot(&self) -> PyRobot {
+        PyRobot { inner: Arc::new(self.inner.robot().clone()) }
+    }
+
+    /// The robot in its assembled pose just above the ground at `(x, y)` facing `theta_deg`,
+    /// not settled.
+    #[pyo3(signature = (x = 0.0, y = 0.0, theta_deg = 0.0))]
+    fn initial_state(&self, x: f64, y: f64, theta_deg: f64) -> PyResult<PyState> {
+        let s = self.inner.initial_state(Pose2 { x, y, theta_deg }).map_err(sim_error)?;
+        Ok(PyState { inner: s })
+    }
+
+    /// The robot placed at `(x, y, theta_deg)` and left to come to rest for `seconds`.
+    #[pyo3(signature = (x = 0.0, y = 0.0, theta_deg = 0.0, seconds = 1.0))]
+    fn settle(&self, py: Python<'_>, x: f64, y: f64, theta_deg: f64, seconds: f64) -> PyResult<PyState> {
+        let sim = self.inner.clone();
+        let cancel = Arc::new(AtomicBool::new(false));
+        let c = cancel.clone();
+        let r = interruptible(py, &cancel, move || -> Result<SimState, mtran_sim::SimError> {
+            let s = sim.initial_state(Pose2 { x, y, theta_deg })?;
+            let mut end = sim.rollout_cancellable(&s, &Simulator::hold_params(), seconds, &c)?.end;
+            end.time = 0.0;
+            Ok(end)
+        })?;
+        Ok(PyState { inner: r.map_err(sim_error)? })
+    }
+
+    /// Module 1's pose `(X, Y, Theta)` in a state.
+    fn pose(&self, state: &PyState) -> PyResult<(f64, f64, f64)> {
+        let p = self.inner.pose(&state.inner).map_err(sim_error)?;
+        Ok((p.x, p.y, p.theta_deg))
+    }
+
+    /// The rollout primitive: from `state`, under `params`, for `duration` seconds. Stops
+    /// early at the first invalid step (see `Rollout.invalid`).
+    fn rollout(&self, py: Python<'_>, state: &PyState, params: &PyParams, duration: f64) -> PyResult<PyRollout> {
+        let (sim, s, p) = (self.inner.clone(), state.inner.clone(), params.inner);
+        let cancel = Arc::new(AtomicBool::new(false));
+        let c = cancel.clone();
+        let r = interruptible(py, &cancel, move || sim.rollout_cancellable(&s, &p, duration, &c))?;
+        Ok(PyRollout::from_rollout(r.map_err(sim_error)?, self.inner.robot().actuator_count()))
+    }
+
+    /// Runs `params` for `seconds` from `state` (default: the robot settled at the origin)
+    /// and returns the trajectory. The same as one `rollout`, with the settling done for you.
+    #[pyo3(signature = (params, seconds, state = None))]
+    fn run(&self, py: Python<'_>, params: &PyParams, seconds: f64, state: Option<&PyState>) -> PyResult<PyRollout> {
+        let start = match state {
+            Some(s) => s.clone(),
+            None => self.settle(py, 0.0, 0.0, 0.0, 1.0)?,
+        };
+        self.rollout(py, &start, params, seconds)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Simulator(robot={:?}, obstacles={})", self.inner.robot().name(), self.inner.obstacles().len())
+    }
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyObstacle>()?;
+    m.add_class::<PyState>()?;
+    m.add_class::<PyRollout>()?;
+    m.add_class::<PySimulator>()?;
+    Ok(())
+}

@@ -1,0 +1,94 @@
+//! Success rate and wall time of a scenario over several seeds.
+//!
+//! ```text
+//! cargo run --release -p mtran --example success_rate -- SCENARIO [--seeds 10] [--time-limit 120]
+//!     [--candidates K] [--goal-bias P] [--heading-weight W] [--threads 2]
+//! ```
+//! Plans the scenario once per seed 1..=N with the given limits (overriding the scenario's
+//! planner settings where given) and prints one line per run and a summary: how many runs were
+//! solved (exact, and the replay confirmed it), the median wall time (unsolved runs count as
+//! taking longer than the limit), and how the time splits between rollouts and the rest.
+
+use clap::Parser;
+use mtran::{Overrides, Scenario, System};
+
+/// Command-line arguments.
+#[derive(Parser)]
+struct Args {
+    /// The scenario file.
+    scenario: std::path::PathBuf,
+    /// Number of seeds (1..=N).
+    #[arg(long, default_value_t = 10)]
+    seeds: u64,
+    /// Wall-time limit per run, s.
+    #[arg(long, default_value_t = 120.0)]
+    time_limit: f64,
+    /// Candidates per extension.
+    #[arg(long)]
+    candidates: Option<usize>,
+    /// Goal bias.
+    #[arg(long)]
+    goal_bias: Option<f64>,
+    /// Heading weight of the metric.
+    #[arg(long)]
+    heading_weight: Option<f64>,
+    /// Threads.
+    #[arg(long, default_value_t = 2)]
+    threads: usize,
+}
+
+fn main() {
+    let args = Args::parse();
+    let mut scenario = Scenario::load(&args.scenario).unwrap_or_else(|e| panic!("{e}"));
+    if let Some(k) = args.candidates {
+        scenario.planner.candidates = k;
+    }
+    if let Some(b) = args.goal_bias {
+        scenario.planner.goal_bias = b;
+    }
+    if let Some(w) = args.heading_weight {
+        scenario.planner.heading_weight = w;
+    }
+    let p = scenario.planner;
+    println!(
+        "{}: K = {}, goal bias {}, weights {} / {}, limit {} s, {} threads",
+        scenario.name, p.candidates, p.goal_bias, p.position_weight, p.heading_weight, args.time_limit, args.threads
+    );
+    let system = System::new(scenario).unwrap_or_else(|e| panic!("{e}"));
+    let start = system.start().unwrap_or_else(|e| panic!("{e}"));
+    let (mut solved, mut times, mut physics, mut total) = (0, Vec::new(), 0.0, 0.0);
+    for seed in 1..=args.seeds {
+        let overrides = Overrides {
+            seed: Some(seed),
+            threads: Some(args.threads),
+            time_limit: Some(args.time_limit),
+            max_iterations: Some(usize::MAX),
+            cancel: None,
+        };
+        let mut best = f64::INFINITY;
+        let run = system.run(start.clone(), &overrides, &mut |pr| best = pr.best_distance);
+        let ok = run.solved();
+        solved += usize::from(ok);
+        let wall = run.solution.elapsed.as_secs_f64();
+        times.push(if ok { wall } else { f64::INFINITY });
+        physics += run.solution.propagation_time.as_secs_f64();
+        total += wall;
+        println!(
+            "seed {seed:3}: {:12} {:6.1} s  iterations {:5}  nodes {:5}  best distance {:6.2}  path {} steps",
+            run.solution.status.name(),
+            wall,
+            run.solution.iterations,
+            run.data.vertices.len(),
+            best,
+            run.path_inputs().len()
+        );
+    }
+    times.sort_by(f64::total_cmp);
+    let n = times.len();
+    let median = if n % 2 == 1 { times[n / 2] } else { (times[n / 2 - 1] + times[n / 2]) / 2.0 };
+    let median = if median.is_finite() { format!("{median:.1} s") } else { format!("> {} s", args.time_limit) };
+    println!(
+        "solved {solved}/{n}; median wall time {median}; {:.0}% of the time in rollouts",
+        100.0 * physics / total.max(1e-9)
+    );
+}

@@ -1,0 +1,123 @@
+"""Scenarios and planning from Python (mtran): results, outputs, errors, Ctrl-C, fork."""
+
+import json
+import multiprocessing
+import os
+import pathlib
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import mtran
+from conftest import SCENARIOS
+
+NAMES = ["open_field", "fig11_obstacle_front", "fig12_under_obstacle"]
+
+
+@pytest.mark.parametrize("name", NAMES)
+def test_shipped_scenarios_load(name: str) -> None:
+    s = mtran.Scenario.load(SCENARIOS / f"{name}.ron")
+    assert s.name == name
+    assert s.start == (0, 0, 0) and s.goal == (18, 0, 0)
+    assert s.bounds == ([-6, -12], [24, 12])
+    again = mtran.Scenario.from_dict(s.to_dict())
+    assert again.to_dict() == s.to_dict()
+
+
+def test_scenario_errors_say_where(tmp_path: pathlib.Path) -> None:
+    text = (SCENARIOS / "fig11_obstacle_front.ron").read_text()
+    bad = tmp_path / "bad.ron"
+    bad.write_text(text.replace("start: (0, 0, 0),", "start: (0, 0, 0)", 1))
+    with pytest.raises(mtran.ScenarioError) as e:
+        mtran.Scenario.load(bad)
+    assert e.value.file == str(bad) and e.value.line is not None and e.value.column is not None
+    assert str(e.value).startswith(f"{bad}:{e.value.line}:{e.value.column}:")
+    d = mtran.Scenario.load(SCENARIOS / "open_field.ron").to_dict()
+    d["goal"]["pose"] = [40, 0, 0]
+    with pytest.raises(mtran.ScenarioError, match="outside the bounds"):
+        mtran.plan(mtran.Scenario.from_dict(d), max_iterations=1)
+    d["bonus"] = 1
+    with pytest.raises(mtran.ScenarioError, match="bonus"):
+        mtran.Scenario.from_dict(d)
+    start_in_wall = text.replace("start: (0, 0, 0)", "start: (9, 0, 0)", 1)
+    with pytest.raises(mtran.ScenarioError, match="obstacle"):
+        mtran.plan(mtran.Scenario.from_ron(start_in_wall), max_iterations=1)
+    with pytest.raises(mtran.ScenarioError, match="max_iterations"):
+        mtran.plan(mtran.Scenario.from_ron(text), max_iterations=0)
+
+
+@pytest.fixture(scope="module")
+def result() -> mtran.PlanResult:
+    s = mtran.Scenario.load(SCENARIOS / "open_field.ron")
+    return mtran.plan(s, seed=5, threads=2, max_iterations=3)
+
+
+def test_plan_result(result: mtran.PlanResult) -> None:
+    assert result.status in ("approximate", "timeout") and not result.solved
+    assert result.seed == 5 and result.iterations == 3 and result.rollouts == 24
+    v, e = result.tree.vertices, result.tree.edges
+    assert v.shape == (len(result.tree), 3) and e.shape == (len(result.tree) - 1, 3)
+    assert v.dtype == np.float64 and e.dtype == np.int64
+    assert (e[:, 0] < e[:, 1]).all() and ((0 <= e[:, 2]) & (e[:, 2] < 2160)).all()
+    doc = json.loads(result.to_json())
+    assert doc["status"] == result.status and doc["seed"] == 5
+    assert [s["input_index"] for s in doc["path"]] == [s["input_index"] for s in result.path]
+    replay = result.replay()
+    assert replay.collisions == 0 and not replay.reached_goal
+    assert doc["replay"] == replay.to_dict()
+    last = result.path[-1]["pose"] if result.path else tuple(doc["start"])
+    assert replay.final_pose == pytest.approx(last, abs=0)
+    if result.path:
+        assert replay.pose.shape == (len(replay.t), 3) and replay.joints.shape[1] == 18
+        assert isinstance(result.path[0]["params"], mtran.Params)
+        assert isinstance(result.path[0]["state"], mtran.State)
+
+
+def test_write_outputs(result: mtran.PlanResult, tmp_path: pathlib.Path) -> None:
+    out = tmp_path / "out"
+    result.write(out)
+    for f in ["plan.json", "tree.json", "trajectory.csv", "tree.svg", "snapshots.svg"]:
+        assert (out / f).is_file(), f
+    assert json.loads((out / "plan.json").read_text())["status"] == result.status
+    assert result.tree_svg().startswith("<svg") and result.snapshots_svg().startswith("<svg")
+
+
+def test_the_tree_does_not_depend_on_the_thread_count() -> None:
+    s = mtran.Scenario.load(SCENARIOS / "fig11_obstacle_front.ron")
+    one = mtran.plan(s, seed=9, threads=1, max_iterations=2)
+    two = mtran.plan(s, seed=9, threads=2, max_iterations=2)
+    assert np.array_equal(one.tree.vertices, two.tree.vertices)
+    assert np.array_equal(one.tree.edges, two.tree.edges)
+
+
+def test_ctrl_c_stops_planning() -> None:
+    s = mtran.Scenario.load(SCENARIOS / "open_field.ron")
+
+    def fire() -> None:
+        time.sleep(1.0)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=fire, daemon=True).start()
+    t0 = time.monotonic()
+    with pytest.raises(KeyboardInterrupt):
+        mtran.plan(s, threads=2, max_iterations=10_000, time_limit=600)
+    assert time.monotonic() - t0 < 2.0
+
+
+def _child_plan(q: "multiprocessing.Queue[str]") -> None:
+    s = mtran.Scenario.load(SCENARIOS / "open_field.ron")
+    q.put(mtran.plan(s, seed=2, threads=2, max_iterations=1).status)
+
+
+def test_planning_works_in_a_forked_child(result: mtran.PlanResult) -> None:
+    # The parent has planned (the fixture); a forked child must still be able to.
+    ctx = multiprocessing.get_context("fork")
+    q: "multiprocessing.Queue[str]" = ctx.Queue()
+    p = ctx.Process(target=_child_plan, args=(q,))
+    p.start()
+    p.join(timeout=120)
+    assert p.exitcode == 0, "the forked child hung or failed"
+    assert q.get(timeout=1) in ("approximate", "timeout")

@@ -1,0 +1,94 @@
+"""Simulation from Python (mtran-sim): rollouts, arrays, pickled states, validity, Ctrl-C."""
+
+import os
+import pickle
+import signal
+import threading
+import time
+
+import numpy as np
+import pytest
+
+import mtran
+
+# The legged stance's fastest forward input of Table I (BENCHMARKS.md: +2.6 u in 4 s).
+FORWARD = 2105
+
+
+def test_rollout_arrays(sim: mtran.Simulator, settled: mtran.State) -> None:
+    r = sim.rollout(settled, mtran.Params.preset("fig6"), 2.0)
+    n = r.t.shape[0]
+    assert n == 41  # 20 Hz and the start
+    assert r.pose.shape == (n, 3) and r.joints.shape == (n, 18)
+    assert r.t.dtype == np.float64 and r.pose.dtype == np.float64
+    assert r.t[0] == 0.0 and abs(r.t[-1] - 2.0) < 1e-9
+    assert r.valid and r.invalid is None
+    assert r.end.time == pytest.approx(2.0)
+    assert tuple(r.pose[-1]) == r.final_pose
+    # A state stores joint coordinates (f32); rebuilding the bodies from them lands within
+    # micrometres of where the integrator left them.
+    assert sim.pose(r.end) == pytest.approx(r.final_pose, abs=1e-4)
+
+
+def test_a_pickled_state_continues_bit_identically(sim: mtran.Simulator, settled: mtran.State) -> None:
+    p = mtran.InputSet.table1()[FORWARD]
+    mid = sim.rollout(settled, p, 1.0).end
+    again = pickle.loads(pickle.dumps(mid))
+    assert again == mid
+    a = sim.rollout(mid, p, 1.0)
+    b = sim.rollout(again, p, 1.0)
+    assert np.array_equal(a.pose, b.pose) and np.array_equal(a.joints, b.joints)
+    assert mtran.State(mid.to_json()) == mid
+
+
+def test_the_forward_input_walks(sim: mtran.Simulator, settled: mtran.State) -> None:
+    r = sim.run(mtran.InputSet.table1()[FORWARD], 4.0, state=settled)
+    x, y, _ = r.final_pose
+    assert r.valid
+    assert x > 1.5, f"moved only {x:.2f} u"
+    # run() without a state settles first: the same motion.
+    r2 = sim.run(mtran.InputSet.table1()[FORWARD], 4.0)
+    assert np.array_equal(r.pose, r2.pose)
+
+
+def test_obstacles_and_bounds_make_a_rollout_invalid() -> None:
+    p = mtran.InputSet.table1()[FORWARD]
+    wall = mtran.Simulator(obstacles=[mtran.Obstacle((5.5, 0, 1.5), (1, 10, 3))])
+    r = wall.rollout(wall.settle(), p, 4.0)
+    assert r.invalid == "collision" and not r.valid
+    assert r.t[-1] < 4.0  # it stops at the contact
+    as_dict = mtran.Simulator(obstacles=[{"center": [5.5, 0, 1.5], "size": [1, 10, 3]}])
+    assert as_dict.rollout(as_dict.settle(), p, 4.0).invalid == "collision"
+    fenced = mtran.Simulator(bounds=((-3, -3), (0.5, 3)))
+    assert fenced.rollout(fenced.settle(), p, 4.0).invalid == "out_of_bounds"
+
+
+def test_bad_simulation_input_is_a_sim_error(sim: mtran.Simulator, settled: mtran.State) -> None:
+    with pytest.raises(mtran.SimError, match="duration"):
+        sim.rollout(settled, mtran.Params.preset("fig5"), 0.0)
+    with pytest.raises(mtran.SimError, match="obstacle 0"):
+        mtran.Simulator(obstacles=[mtran.Obstacle((5, 0, 1), (1, -1, 1))])
+    with pytest.raises(mtran.SimError, match="dt"):
+        mtran.Simulator(config={"dt": -1.0})
+    with pytest.raises(mtran.SimError, match="unknown field"):
+        mtran.Simulator(config={"time_step": 0.01})
+    with pytest.raises(mtran.SimError, match="not a state"):
+        mtran.State("{}")
+
+
+def _interrupt_after(seconds: float) -> None:
+    def fire() -> None:
+        time.sleep(seconds)
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Thread(target=fire, daemon=True).start()
+
+
+def test_ctrl_c_stops_a_long_run(sim: mtran.Simulator, settled: mtran.State) -> None:
+    t0 = time.monotonic()
+    _interrupt_after(0.5)
+    with pytest.raises(KeyboardInterrupt):
+        sim.rollout(settled, mtran.Params.preset("fig5"), 600.0)  # about a minute of work
+    assert time.monotonic() - t0 < 1.5
+    # The simulator is still usable.
+    assert sim.rollout(settled, mtran.Params.preset("fig5"), 0.5).valid
