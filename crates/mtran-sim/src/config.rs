@@ -19,7 +19,7 @@ pub struct MotorConfig {
 
 impl Default for MotorConfig {
     fn default() -> Self {
-        Self { max_torque: 2.0, stiffness: 20.0, damping: 0.5 }
+        Self { max_torque: 2.0, stiffness: 100.0, damping: 1.0 }
     }
 }
 

@@ -258,8 +258,8 @@ impl Simulator {
         let limit = JOINT_LIMIT_DEG.to_radians();
         let mut joint_handles = Vec::new();
         for j in robot.joints() {
-            let anchor = lift * (j.anchor.coords * U);
-            let anchor = nalgebra::Point3::from(anchor.xyz());
+            // The joint axis runs through the block's centre (a point: lifted with the robot).
+            let anchor = lift * nalgebra::Point3::from(j.anchor.coords * U);
             // A frame at the anchor whose x is the joint axis.
             let rot = UnitQuaternion::rotation_between(&Vector3::x(), &j.axis)
                 .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));

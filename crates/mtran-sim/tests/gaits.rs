@@ -18,49 +18,65 @@ fn run(name: &str, reversed: bool) -> (f64, f64, f64, bool) {
     (f, l, t, r.invalid == Some(mtran_sim::Invalid::Tipped))
 }
 
-/// The snake wave of Fig. 5 goes toward +x, and with phases reversed toward -x, roughly
-/// straight.
-#[test]
-fn fig5_goes_forward_and_reversed_goes_back() {
-    let (f, l, t, tipped) = run("fig5", false);
-    assert!(f > 0.5 && l.abs() <= 0.4 * f && t.abs() <= 20.0 && !tipped);
-    let (f, l, t, tipped) = run("fig5", true);
-    assert!(f < -0.5 && l.abs() <= 0.4 * -f && t.abs() <= 20.0 && !tipped);
+/// Checks the floors for a straight gait: at least `floor` u along the start heading
+/// (backward when reversed), lateral drift at most `lat` times that, heading within 20 deg,
+/// not tipped.
+fn straight(name: &str, reversed: bool, floor: f64, lat: f64) {
+    let (f, l, t, tipped) = run(name, reversed);
+    let f = if reversed { -f } else { f };
+    assert!(f >= floor, "{name} reversed={reversed}: {f:.2} u, floor {floor}");
+    assert!(l.abs() <= lat * f, "{name} reversed={reversed}: lateral {l:.2} u for {f:.2} u");
+    assert!(t.abs() <= 20.0 && !tipped, "{name} reversed={reversed}: heading {t:.1} deg, tipped {tipped}");
 }
 
-/// The floors for the straight gaits. Not met yet: fig5 measures about +0.9 u in 20 s
-/// (floor 3 u), fig6 about +0.3 u (floor 1 u); see BENCHMARKS.md.
+/// The snake wave of Fig. 5 goes toward +x, at least 3 u in 20 s, roughly straight.
 #[test]
-#[ignore = "not met yet: fig5 +0.9 u against 3 u, fig6 +0.3 u against 1 u"]
-fn straight_gaits_meet_their_floors() {
-    for (name, floor, lat) in [("fig5", 3.0, 0.4), ("fig6", 1.0, 0.5)] {
-        for rev in [false, true] {
-            let (f, l, t, tipped) = run(name, rev);
-            let f = if rev { -f } else { f };
-            assert!(f >= floor && l.abs() <= lat * f && t.abs() <= 20.0 && !tipped, "{name} rev {rev}");
-        }
-    }
+fn fig5_snake_goes_forward() {
+    straight("fig5", false, 3.0, 0.4);
 }
 
-/// The turning gaits of Figs. 7-8: heading changes by 20 deg or more in 20 s.
+/// Fig. 5 with its phases reversed goes toward -x.
 #[test]
-#[ignore = "not met yet: see BENCHMARKS.md for the measured heading changes"]
-fn turning_gaits_turn() {
+fn fig5_reversed_goes_back() {
+    straight("fig5", true, 3.0, 0.4);
+}
+
+/// The four-legged walk of Fig. 6 goes toward +x, at least 1 u in 20 s.
+#[test]
+fn fig6_walk_goes_forward() {
+    straight("fig6", false, 1.0, 0.5);
+}
+
+/// Fig. 6 reversed. Not met: it goes back, but 0.58 u at the default step (1.23 u at a 4x
+/// finer one); the 5 deg legged gait sits at the edge of stick and slip (BENCHMARKS.md).
+#[test]
+#[ignore = "not met: -0.58 u in 20 s at the default step (floor 1 u)"]
+fn fig6_reversed_walks_back() {
+    straight("fig6", true, 1.0, 0.5);
+}
+
+/// The turning gaits of Figs. 7-8: the heading changes by 20 deg or more in 20 s, the
+/// other way round when reversed, without tipping.
+#[test]
+fn turning_gaits_turn_and_reversed_turn_the_other_way() {
     for name in ["fig7", "fig8"] {
         let (_, _, t, tipped) = run(name, false);
-        assert!(t.abs() >= 20.0 && !tipped, "{name}: {t}");
+        let (_, _, tr, tipped_r) = run(name, true);
+        assert!(t.abs() >= 20.0 && !tipped, "{name}: {t:.1} deg");
+        assert!(tr.abs() >= 20.0 && !tipped_r, "{name} reversed: {tr:.1} deg");
+        assert!(t.signum() != tr.signum(), "{name}: {t:.1} deg, reversed {tr:.1} deg");
     }
 }
 
 /// Table I can turn the robot both ways in each stance: 4 s from the settled flat robot, one
-/// input turns it left (heading up) and one right, by 5 degrees or more, without tipping.
+/// input turns it left (heading up) and one right, by 15 degrees or more, without tipping.
 /// The inputs were picked from a survey of all 2160 (`examples/survey.rs`, BENCHMARKS.md);
-/// what sets the direction is the sign of the phases together with `phi4`.
+/// what sets the direction is the sign of the phases (with `alpha5,6 = 5` and `beta5,6 = -80, 80`).
 #[test]
 fn table1_turns_both_ways_in_each_stance() {
     let set = InputSet::table1();
     // (stance, index, turns left?)
-    let cases = [("flat", 1910, true), ("flat", 1862, false), ("legged", 2114, true), ("legged", 2105, false)];
+    let cases = [("flat", 440, true), ("flat", 1895, false), ("legged", 2102, true), ("legged", 2114, false)];
     for (stance, index, left) in cases {
         let p = set.get(index).unwrap();
         let legged = p.beta()[3] > 0.0;
@@ -70,9 +86,9 @@ fn table1_turns_both_ways_in_each_stance() {
         println!("{stance} input {index}: heading change {turn:.1} deg, {p:?}");
         assert!(r.invalid.is_none(), "{stance} input {index}: {:?}", r.invalid);
         if left {
-            assert!(turn >= 5.0, "{stance} input {index} should turn left: {turn:.1} deg");
+            assert!(turn >= 15.0, "{stance} input {index} should turn left: {turn:.1} deg");
         } else {
-            assert!(turn <= -5.0, "{stance} input {index} should turn right: {turn:.1} deg");
+            assert!(turn <= -15.0, "{stance} input {index} should turn right: {turn:.1} deg");
         }
     }
 }

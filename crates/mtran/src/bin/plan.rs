@@ -9,12 +9,12 @@
 
 use clap::Parser;
 use mtran::{Overrides, Scenario, System};
-use std::io::Write;
+use indicatif::{ProgressBar, ProgressStyle};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Instant;
+use std::time::Duration;
 
 /// Plan how an M-TRAN robot reaches the goal of a scenario.
 #[derive(Parser, Debug)]
@@ -80,19 +80,19 @@ fn main() -> ExitCode {
     };
     let name = system.scenario.name.clone();
     eprintln!("planning {name}: {} inputs, K = {}", system.inputs.len(), system.scenario.planner.candidates);
-    let mut last = Instant::now();
+    // A live status line on a terminal (drawn at most a few times a second; nothing when
+    // stderr is not a terminal).
+    let bar = ProgressBar::new_spinner();
+    bar.set_style(ProgressStyle::with_template("{spinner} {elapsed_precise} {msg}").expect("a valid template"));
+    bar.enable_steady_tick(Duration::from_millis(250));
     let run = system.run(start, &overrides, &mut |p| {
-        if last.elapsed().as_secs_f64() >= 1.0 {
-            last = Instant::now();
-            let rate = p.rollouts as f64 / p.elapsed.as_secs_f64().max(1e-9);
-            eprint!(
-                "\r  iteration {:6}  nodes {:6}  best distance {:7.2}  rollouts/s {:6.1}   ",
-                p.iterations, p.nodes, p.best_distance, rate
-            );
-            let _ = std::io::stderr().flush();
-        }
+        let rate = p.rollouts as f64 / p.elapsed.as_secs_f64().max(1e-9);
+        bar.set_message(format!(
+            "iteration {}  nodes {}  best distance {:.2}  rollouts/s {:.1}",
+            p.iterations, p.nodes, p.best_distance, rate
+        ));
     });
-    eprintln!();
+    bar.finish_and_clear();
     let out = args.out.unwrap_or_else(|| Path::new("out").join(&name));
     if let Err(e) = run.write(&system, &out) {
         return fail(format!("cannot write {}: {e}", out.display()));

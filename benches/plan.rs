@@ -1,0 +1,55 @@
+//! End-to-end planning: one full plan of fig11 at a fixed seed and iteration budget, and the
+//! rate of candidate rollouts with 1 and 2 threads (parallel efficiency).
+//!
+//! `cargo bench -p mtran --bench plan`. Besides criterion's timings it prints rollouts per
+//! second for each thread count and the efficiency of 2 threads against 1.
+
+use criterion::{Criterion, criterion_group, criterion_main};
+use mtran::{Overrides, Scenario, System};
+use std::path::Path;
+use std::time::Instant;
+
+fn system() -> System {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig11_obstacle_front.ron");
+    System::new(Scenario::load(path).expect("shipped scenario")).expect("valid scenario")
+}
+
+fn overrides(threads: usize, iterations: usize) -> Overrides {
+    Overrides {
+        seed: Some(1),
+        threads: Some(threads),
+        time_limit: Some(3600.0),
+        max_iterations: Some(iterations),
+        cancel: None,
+    }
+}
+
+fn plan(c: &mut Criterion) {
+    let system = system();
+    let start = system.start().expect("start");
+    let mut g = c.benchmark_group("plan");
+    g.sample_size(10);
+    // 5 iterations of K = 8 candidates: 40 rollouts of 2 s, then the replay.
+    g.bench_function("fig11_seed1_5_iterations_2_threads", |b| {
+        b.iter(|| system.run(start.clone(), &overrides(2, 5), &mut |_| {}))
+    });
+    g.finish();
+
+    let mut rates = Vec::new();
+    for threads in [1, 2] {
+        let t0 = Instant::now();
+        let run = system.run(start.clone(), &overrides(threads, 10), &mut |_| {});
+        let planning = run.solution.elapsed.as_secs_f64();
+        let rate = run.solution.rollouts as f64 / planning;
+        println!(
+            "plan/rollouts_per_second threads={threads}: {rate:.2} ({} rollouts in {planning:.1} s, {:.1} s with replay)",
+            run.solution.rollouts,
+            t0.elapsed().as_secs_f64()
+        );
+        rates.push(rate);
+    }
+    println!("plan/parallel_efficiency 2 threads: {:.0}%", 100.0 * rates[1] / (2.0 * rates[0]));
+}
+
+criterion_group!(benches, plan);
+criterion_main!(benches);
