@@ -20,8 +20,8 @@ def test_nine_module_robot() -> None:
 def test_a_network_with_a_loop_is_a_network_error() -> None:
     text = (SCENARIOS / "robots" / "nine_module.ron").read_text()
     looped = text.replace(
-        '(from: "M5", to: "M6", phi: "phi5"),',
-        '(from: "M5", to: "M6", phi: "phi5"),\n        (from: "FL4", to: "FR4", phi: "phi1"),',
+        '(from: "M6", to: "M5", phi: "phi5"),',
+        '(from: "M6", to: "M5", phi: "phi5"),\n        (from: "FL4", to: "FR4", phi: "phi1"),',
     )
     assert looped != text
     with pytest.raises(mtran.NetworkError, match="loop") as e:

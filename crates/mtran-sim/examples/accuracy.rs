@@ -1,7 +1,8 @@
 //! Time-step accuracy: the 20 s displacement of fig5 and fig6 at the default step against a
 //! 4x finer one, and the heading change of fig7 and fig8. Prints its figures for BENCHMARKS.md.
 //!
-//! `cargo run --release -p mtran-sim --example accuracy`
+//! `cargo run --release -p mtran-sim --example accuracy [-- STEPS_PER_SECOND [ITERATIONS]]`
+//! (default: the model's 240 steps per second and 4 solver iterations)
 use mtran_core::prelude::*;
 use mtran_sim::{Pose2, SimConfig, Simulator};
 
@@ -18,7 +19,15 @@ fn run(cfg: SimConfig, name: &str, reversed: bool) -> (f64, f64, f64, f64) {
 }
 
 fn main() {
-    let base = SimConfig::default();
+    let mut args = std::env::args().skip(1).map(|a| a.parse::<f64>().expect("a number"));
+    let mut base = SimConfig::default();
+    if let Some(hz) = args.next() {
+        base.dt = 1.0 / hz;
+    }
+    if let Some(it) = args.next() {
+        base.solver_iterations = it as usize;
+    }
+    println!("step 1/{:.0} s, {} solver iterations", 1.0 / base.dt, base.solver_iterations);
     let fine = SimConfig { dt: base.dt / 4.0, ..base };
     for name in ["fig5", "fig6", "fig7", "fig8"] {
         for rev in [false, true] {

@@ -8,8 +8,8 @@
 //! approximate result is still written); 2: bad input.
 
 use clap::Parser;
-use mtran::{Overrides, Scenario, System};
 use indicatif::{ProgressBar, ProgressStyle};
+use mtran::{Overrides, Scenario, System};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
