@@ -13,48 +13,7 @@ a kinodynamic RRT searches the oscillator parameters for a path to a goal.
 Everything lives in the native module ``mtran._mtran``; this package re-exports it.
 """
 
-from ._mtran import (
-    InputSet,
-    InputSetError,
-    MtranError,
-    NetworkError,
-    Obstacle,
-    ParamError,
-    Params,
-    PlanResult,
-    Replay,
-    Robot,
-    RobotError,
-    Rollout,
-    Scenario,
-    ScenarioError,
-    SimError,
-    Simulator,
-    State,
-    Tree,
-    __version__,
-    plan,
-)
+from . import _mtran
+from ._mtran import *  # noqa: F401,F403  (the native module's __all__ lists every class)
 
-__all__ = [
-    "InputSet",
-    "InputSetError",
-    "MtranError",
-    "NetworkError",
-    "Obstacle",
-    "ParamError",
-    "Params",
-    "PlanResult",
-    "Replay",
-    "Robot",
-    "RobotError",
-    "Rollout",
-    "Scenario",
-    "ScenarioError",
-    "SimError",
-    "Simulator",
-    "State",
-    "Tree",
-    "__version__",
-    "plan",
-]
+__all__ = list(_mtran.__all__)

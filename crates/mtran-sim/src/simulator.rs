@@ -659,8 +659,17 @@ impl Simulator {
                 return Some(Invalid::BlowUp);
             }
         }
+        // Touching: a contact point closer than 1 mm, or one the solver pushed on. (Rapier also
+        // reports predictive contacts up to 2 cm apart; those are near misses, not touches.)
+        const TOUCH_M: f32 = 1e-3;
         for h in &self.obstacle_colliders {
-            if sets.narrow_phase.contact_pairs_with(*h).any(|p| p.has_any_active_contact()) {
+            let touching = sets.narrow_phase.contact_pairs_with(*h).any(|p| {
+                p.solver_manifolds()
+                    .iter()
+                    .chain(p.manifolds())
+                    .any(|m| m.points.iter().any(|c| c.dist <= TOUCH_M || c.data.impulse > 0.0))
+            });
+            if touching {
                 return Some(Invalid::Collision);
             }
         }

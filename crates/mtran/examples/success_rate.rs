@@ -73,8 +73,14 @@ fn main() {
         times.push(if ok { wall } else { f64::INFINITY });
         physics += run.solution.propagation_time.as_secs_f64();
         total += wall;
+        let under = run.steps_under_overhead(&system);
+        let under = if under.is_empty() {
+            String::new()
+        } else {
+            format!("  under overhead: {} steps, {} flat", under.len(), under.iter().filter(|u| u.flat).count())
+        };
         println!(
-            "seed {seed:3}: {:12} {:6.1} s  iterations {:5}  nodes {:5}  best distance {:6.2}  path {} steps",
+            "seed {seed:3}: {:12} {:6.1} s  iterations {:5}  nodes {:5}  best distance {:6.2}  path {} steps{under}",
             run.solution.status.name(),
             wall,
             run.solution.iterations,

@@ -16,7 +16,7 @@ use mtran_rrt::{
     Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution, Termination,
 };
 use mtran_sim::{Bounds, Invalid, Obstacle, Pose2, SimConfig, SimError, SimState, Simulator};
-pub use report::PlanRun;
+pub use report::{PlanRun, UnderStep};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;

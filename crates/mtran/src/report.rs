@@ -26,6 +26,27 @@ pub struct PlanRun {
 }
 
 impl System {
+    /// The steps of a replayed path (`inputs` in order) that have the robot under an overhead
+    /// obstacle (one whose underside is above the ground) at any of the step's snapshots, with
+    /// whether the step's input keeps the flat stance (leg offsets beta2..4 all at or below
+    /// zero). In fig12 every such step should be flat: the legged stance does not fit.
+    pub fn steps_under_overhead(&self, replay: &Replay, inputs: &[usize]) -> Vec<UnderStep> {
+        let overhead: Vec<&mtran_sim::Obstacle> =
+            self.scenario.obstacles.iter().filter(|o| o.center[2] - o.size[2] / 2.0 > 0.0).collect();
+        let mut out = Vec::new();
+        for (k, (step, &input)) in replay.steps.iter().zip(inputs).enumerate() {
+            let under = step
+                .frames
+                .iter()
+                .any(|f| f.blocks.iter().any(|b| overhead.iter().any(|o| inside_footprint(o, b[0], b[1]))));
+            if under {
+                let beta = self.inputs[input].beta();
+                out.push(UnderStep { step: k, input, flat: beta[1..4].iter().all(|&v| v <= 0.0) });
+            }
+        }
+        out
+    }
+
     /// Plans from `start` (see [`System::start`]) with `overrides`, and replays the path.
     pub fn run(&self, start: Node, overrides: &Overrides, progress: &mut (dyn FnMut(&Progress) + Send)) -> PlanRun {
         let t0 = Instant::now();
@@ -56,6 +77,12 @@ impl PlanRun {
     /// Solved: an exact solution whose replay reaches the goal without touching anything.
     pub fn solved(&self) -> bool {
         self.solution.status == PlannerStatus::Exact && self.replay.reached_goal && self.replay.collisions == 0
+    }
+
+    /// The path's steps that have the robot under an overhead obstacle, with their stance:
+    /// see [`System::steps_under_overhead`].
+    pub fn steps_under_overhead(&self, system: &System) -> Vec<UnderStep> {
+        system.steps_under_overhead(&self.replay, &self.path_inputs())
     }
 
     /// The content of `plan.json`.
@@ -89,6 +116,7 @@ impl PlanRun {
                         "propagation_seconds": s.propagation_time.as_secs_f64(),
                         "path_sim_seconds": n_steps as f64 * system.scenario.planner.dt},
             "replay": self.replay,
+            "under_overhead": self.steps_under_overhead(system),
         })
     }
 
@@ -248,6 +276,26 @@ impl PlanRun {
             ],
         )
     }
+}
+
+/// A path step with the robot under an overhead obstacle: see
+/// [`PlanRun::steps_under_overhead`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub struct UnderStep {
+    /// Index of the step along the path (0 is the first input).
+    pub step: usize,
+    /// The step's input index.
+    pub input: usize,
+    /// Whether that input keeps the flat stance.
+    pub flat: bool,
+}
+
+/// Whether `(x, y)` (u) lies inside the footprint of an obstacle turned by its yaw.
+fn inside_footprint(o: &mtran_sim::Obstacle, x: f64, y: f64) -> bool {
+    let (s, c) = o.yaw_deg.to_radians().sin_cos();
+    let (dx, dy) = (x - o.center[0], y - o.center[1]);
+    let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
+    lx.abs() <= o.size[0] / 2.0 && ly.abs() <= o.size[1] / 2.0
 }
 
 /// The scenario's bounds mapped to pixels, `s` pixels per u, Y up.
