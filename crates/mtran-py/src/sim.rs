@@ -297,12 +297,7 @@ impl PySimulator {
         let sim = self.inner.clone();
         let cancel = Arc::new(AtomicBool::new(false));
         let c = cancel.clone();
-        let r = interruptible(py, &cancel, move || -> Result<SimState, mtran_sim::SimError> {
-            let s = sim.initial_state(Pose2 { x, y, theta_deg })?;
-            let mut end = sim.rollout_cancellable(&s, &Simulator::hold_params(), seconds, &c)?.end;
-            end.time = 0.0;
-            Ok(end)
-        })?;
+        let r = interruptible(py, &cancel, move || sim.settle_cancellable(Pose2 { x, y, theta_deg }, seconds, &c))?;
         Ok(PyState { inner: r.map_err(sim_error)? })
     }
 

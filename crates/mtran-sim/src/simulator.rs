@@ -415,8 +415,18 @@ impl Simulator {
     /// Places the robot as [`Simulator::initial_state`] does and lets it come to rest for
     /// `seconds` under [`Simulator::hold_params`]; returns the settled state (time reset to 0).
     pub fn settle(&self, start: Pose2, seconds: f64) -> Result<SimState, SimError> {
+        self.settle_inner(start, seconds, None)
+    }
+
+    /// [`Simulator::settle`] that gives up with [`SimError::Cancelled`] soon after `cancel` is
+    /// set.
+    pub fn settle_cancellable(&self, start: Pose2, seconds: f64, cancel: &AtomicBool) -> Result<SimState, SimError> {
+        self.settle_inner(start, seconds, Some(cancel))
+    }
+
+    fn settle_inner(&self, start: Pose2, seconds: f64, cancel: Option<&AtomicBool>) -> Result<SimState, SimError> {
         let s = self.initial_state(start)?;
-        let mut end = self.rollout(&s, &Self::hold_params(), seconds)?.end;
+        let mut end = self.rollout_inner(&s, &Self::hold_params(), seconds, cancel)?.end;
         end.time = 0.0;
         Ok(end)
     }
