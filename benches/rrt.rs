@@ -52,7 +52,14 @@ fn planner_overhead(c: &mut Criterion) {
         propagator: &free,
         goal: &goal,
         validity: None,
-        settings: PlannerSettings { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 3, threads: Some(1) },
+        settings: PlannerSettings {
+            dt: 2.0,
+            candidates: 8,
+            goal_bias: 0.05,
+            seed: 3,
+            threads: Some(1),
+            ..Default::default()
+        },
     };
     let mut g = c.benchmark_group("planner");
     g.sample_size(10);

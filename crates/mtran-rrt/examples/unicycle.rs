@@ -29,7 +29,14 @@ fn main() {
         propagator: &propagate,
         goal: &goal,
         validity: None,
-        settings: PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.1, seed: 42, threads: None },
+        settings: PlannerSettings {
+            dt: 1.0,
+            candidates: 4,
+            goal_bias: 0.1,
+            seed: 42,
+            threads: None,
+            ..Default::default()
+        },
     };
     let (solution, tree) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(5000));
     println!("{} after {} iterations, {} vertices", solution.status.name(), solution.iterations, tree.vertices.len());

@@ -19,7 +19,7 @@
 //! let goal = PoseGoal { position: [5.0, 5.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
 //! let goal = Se2Goal { goal, key: bounds.key_of(5.0, 5.0, 0.0), pose };
 //! let rrt = Rrt { space: &space, inputs: &steps, propagator: &step, goal: &goal, validity: None,
-//!                 settings: PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.2, seed: 1, threads: Some(1) } };
+//!                 settings: PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.2, seed: 1, threads: Some(1), ..Default::default() } };
 //! let (solution, tree) = rrt.solve([0.0, 0.0], &Termination::iterations(2000));
 //! assert_eq!(solution.status, PlannerStatus::Exact);
 //! assert_eq!(tree.vertices[*solution.path.last().unwrap()].state, [5.0, 5.0]);

@@ -24,11 +24,19 @@ pub struct PlannerSettings {
     /// Worker threads for the candidate rollouts (`None`: rayon's global pool). The result does
     /// not depend on it.
     pub threads: Option<usize>,
+    /// How many of the `K` candidates are chosen by the learned input model instead of at
+    /// random: the inputs whose average motion so far, made from the nearest vertex, is
+    /// predicted to end nearest the target (see [`Rrt`]). 0 draws them all at random, as the
+    /// paper does; at least one is always drawn at random.
+    pub guided: usize,
+    /// Add every valid candidate to the tree (`true`), not only the one ending nearest the
+    /// target.
+    pub keep_all: bool,
 }
 
 impl Default for PlannerSettings {
     fn default() -> Self {
-        Self { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 0, threads: None }
+        Self { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 0, threads: None, guided: 0, keep_all: false }
     }
 }
 
@@ -143,9 +151,19 @@ pub struct Progress {
 /// Each iteration draws a target key uniformly in the bounds (the goal's with probability
 /// `goal_bias`), finds the nearest vertex in a kd-tree of keys, draws `K` distinct candidate
 /// inputs, propagates each from that vertex for `dt` in parallel, drops the invalid ones and
-/// keeps the one ending nearest the target. Every random choice of iteration `i` comes from a
-/// generator seeded by `(seed, i)`, and the candidates' outcomes are reduced in candidate
-/// order, so the tree is identical for any number of threads.
+/// keeps the one ending nearest the target (or, with `keep_all`, every valid one). Every random
+/// choice of iteration `i` comes from a generator seeded by `(seed, i)`, and the candidates'
+/// outcomes are reduced in candidate order, so the tree is identical for any number of threads.
+///
+/// **Input model.** Every valid propagation is also a lesson: the planner keeps, per input, the
+/// mean of the motions it made ([`StateSpace::motion`]: for the plane, the displacement and
+/// turn in the start state's own frame). With `guided = G > 0`, `G` of the `K` candidates are
+/// the inputs already tried whose mean motion, made from the nearest vertex
+/// ([`StateSpace::apply`]), is predicted to end nearest the target; the other `K - G` are drawn
+/// at random, so every input keeps being tried and the model keeps learning. The prediction
+/// only orders the candidates: every vertex still comes from a real propagation. The model is
+/// updated after each batch in candidate order, so it too is the same for any number of
+/// threads.
 pub struct Rrt<'a, S, I, const D: usize> {
     /// The state space.
     pub space: &'a dyn StateSpace<S, D>,
@@ -224,6 +242,8 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
         }
         let n_inputs = self.inputs.len();
         let k = self.settings.candidates.max(1);
+        let guided = self.settings.guided.min(k - 1);
+        let mut model = InputModel::<D>::new(n_inputs);
         loop {
             if let Some(stop) = termination.check(sol.iterations, t0) {
                 sol.stop = Some(stop);
@@ -238,12 +258,20 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                 self.space.sample(&mut rng)
             };
             let near = tree.nearest(&target);
+            let from = &data.vertices[near].state;
             let candidates: Vec<usize> = if n_inputs <= k {
                 (0..n_inputs).collect()
             } else {
-                rand::seq::index::sample(&mut rng, n_inputs, k).into_vec()
+                let random = rand::seq::index::sample(&mut rng, n_inputs, k).into_vec();
+                if guided == 0 {
+                    random
+                } else {
+                    let mut chosen = model.best(guided, |m| dist2(&self.space.apply(from, m), &target));
+                    let picked = chosen.clone();
+                    chosen.extend(random.into_iter().filter(|i| !picked.contains(i)).take(k - picked.len()));
+                    chosen
+                }
             };
-            let from = &data.vertices[near].state;
             let tp = Instant::now();
             let outcomes: Vec<Outcome<S>> = candidates
                 .par_iter()
@@ -251,28 +279,39 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                 .collect();
             sol.propagation_time += tp.elapsed();
             sol.rollouts += outcomes.len();
-            let mut chosen: Option<(f64, usize, Key<D>)> = None;
+            let mut chosen: Option<(f64, usize)> = None;
+            let mut keys = Vec::with_capacity(outcomes.len());
             for (c, o) in outcomes.iter().enumerate() {
+                let key = self.space.key(&o.state);
+                keys.push(key);
                 if !o.valid {
                     continue;
                 }
-                let key = self.space.key(&o.state);
+                if guided > 0 {
+                    model.observe(candidates[c], &self.space.motion(from, &o.state));
+                }
                 let d = dist2(&key, &target);
-                if chosen.is_none_or(|(bd, _, _)| d < bd) {
-                    chosen = Some((d, c, key));
+                if chosen.is_none_or(|(bd, _)| d < bd) {
+                    chosen = Some((d, c));
                 }
             }
             let mut reached = false;
-            if let Some((_, c, key)) = chosen {
-                let state = outcomes.into_iter().nth(c).expect("chosen index is in range").state;
-                let id = data.vertices.len();
-                reached = self.goal.is_satisfied(&state, &key);
-                let gd = self.goal.distance(&state, &key);
-                if gd < best.0 || reached {
-                    best = (if reached { 0.0 } else { gd }, id);
+            if let Some((_, c_best)) = chosen {
+                for (c, o) in outcomes.into_iter().enumerate() {
+                    if !o.valid || !(self.settings.keep_all || c == c_best) {
+                        continue;
+                    }
+                    let key = keys[c];
+                    let id = data.vertices.len();
+                    let here = self.goal.is_satisfied(&o.state, &key);
+                    let gd = self.goal.distance(&o.state, &key);
+                    if !reached && (gd < best.0 || here) {
+                        best = (if here { 0.0 } else { gd }, id);
+                    }
+                    reached |= here;
+                    data.vertices.push(Vertex { state: o.state, parent: Some(near), input: Some(candidates[c]) });
+                    tree.add(&key, id);
                 }
-                data.vertices.push(Vertex { state, parent: Some(near), input: Some(candidates[c]) });
-                tree.add(&key, id);
             } else {
                 sol.trapped += 1;
             }
@@ -296,5 +335,50 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
         sol.path = data.path_to(best.1);
         sol.elapsed = t0.elapsed();
         (sol, data)
+    }
+}
+
+/// The mean motion of each input over its valid propagations so far.
+struct InputModel<const D: usize> {
+    sums: Vec<Key<D>>,
+    counts: Vec<u32>,
+    tried: Vec<usize>,
+}
+
+impl<const D: usize> InputModel<D> {
+    fn new(n: usize) -> Self {
+        Self { sums: vec![[0.0; D]; n], counts: vec![0; n], tried: Vec::new() }
+    }
+
+    fn observe(&mut self, input: usize, motion: &Key<D>) {
+        if self.counts[input] == 0 {
+            self.tried.push(input);
+        }
+        self.counts[input] += 1;
+        for (s, m) in self.sums[input].iter_mut().zip(motion) {
+            *s += m;
+        }
+    }
+
+    /// Up to `n` tried inputs with the smallest `score` of their mean motion, best first (ties
+    /// to the lower index).
+    fn best(&self, n: usize, score: impl Fn(&Key<D>) -> f64) -> Vec<usize> {
+        let mut scored: Vec<(f64, usize)> = self
+            .tried
+            .iter()
+            .map(|&i| {
+                let c = f64::from(self.counts[i]);
+                let mean: Key<D> = std::array::from_fn(|j| self.sums[i][j] / c);
+                (score(&mean), i)
+            })
+            .filter(|(s, _)| s.is_finite())
+            .collect();
+        let by = |a: &(f64, usize), b: &(f64, usize)| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1));
+        if scored.len() > n {
+            scored.select_nth_unstable_by(n, by);
+            scored.truncate(n);
+        }
+        scored.sort_by(by);
+        scored.into_iter().map(|(_, i)| i).collect()
     }
 }

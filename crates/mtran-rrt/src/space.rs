@@ -15,6 +15,18 @@ pub trait StateSpace<S, const D: usize>: Sync {
     fn sample(&self, rng: &mut dyn Rng) -> Key<D>;
     /// Whether a key lies inside the bounds (used to reject a goal outside them).
     fn contains(&self, key: &Key<D>) -> bool;
+    /// The motion from `from` to `to`, expressed so that it can be replayed from another state
+    /// with [`StateSpace::apply`]: the planner's input model averages these per input. The
+    /// default is the difference of the keys (a translation in key space).
+    fn motion(&self, from: &S, to: &S) -> Key<D> {
+        let (a, b) = (self.key(from), self.key(to));
+        std::array::from_fn(|i| b[i] - a[i])
+    }
+    /// The key reached by making `motion` (from [`StateSpace::motion`]) from `from`.
+    fn apply(&self, from: &S, motion: &Key<D>) -> Key<D> {
+        let a = self.key(from);
+        std::array::from_fn(|i| a[i] + motion[i])
+    }
 }
 
 /// The plane with heading, `(X, Y, Theta)`, in a rectangle, keyed as
@@ -83,6 +95,22 @@ impl<S, F: Fn(&S) -> (f64, f64, f64) + Sync> StateSpace<S, 4> for Se2Space<F> {
     }
     fn contains(&self, key: &Key<4>) -> bool {
         self.bounds.contains_key(key)
+    }
+    /// The motion in `from`'s own frame: `(forward, left, cos turn, sin turn)`, unweighted, so
+    /// that a walk forward predicts a walk forward whichever way the next state faces.
+    fn motion(&self, from: &S, to: &S) -> Key<4> {
+        let (x0, y0, t0) = (self.pose)(from);
+        let (x1, y1, t1) = (self.pose)(to);
+        let (s, c) = t0.to_radians().sin_cos();
+        let (dx, dy) = (x1 - x0, y1 - y0);
+        let turn = (t1 - t0).to_radians();
+        [c * dx + s * dy, -s * dx + c * dy, turn.cos(), turn.sin()]
+    }
+    fn apply(&self, from: &S, motion: &Key<4>) -> Key<4> {
+        let (x0, y0, t0) = (self.pose)(from);
+        let (s, c) = t0.to_radians().sin_cos();
+        let turn = motion[3].atan2(motion[2]).to_degrees();
+        self.bounds.key_of(x0 + c * motion[0] - s * motion[1], y0 + s * motion[0] + c * motion[1], t0 + turn)
     }
 }
 

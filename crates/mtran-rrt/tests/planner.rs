@@ -85,7 +85,14 @@ fn time_limit_stops() {
         propagator: &slow,
         goal: &goal,
         validity: None,
-        settings: PlannerSettings { dt: 1.0, candidates: 2, goal_bias: 0.0, seed: 1, threads: Some(1) },
+        settings: PlannerSettings {
+            dt: 1.0,
+            candidates: 2,
+            goal_bias: 0.0,
+            seed: 1,
+            threads: Some(1),
+            ..Default::default()
+        },
     };
     let (sol, data) =
         rrt.solve([0.0, 0.0, 0.0], &Termination::time(Duration::from_millis(100)).or_iterations(1_000_000));

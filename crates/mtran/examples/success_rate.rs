@@ -2,9 +2,10 @@
 //!
 //! ```text
 //! cargo run --release -p mtran --example success_rate -- SCENARIO [--seeds 10] [--time-limit 120]
-//!     [--candidates K] [--goal-bias P] [--heading-weight W] [--threads 2]
+//!     [--candidates K] [--guided G] [--keep-all true|false] [--goal-bias P] [--heading-weight W]
+//!     [--first-seed 1] [--threads 2]
 //! ```
-//! Plans the scenario once per seed 1..=N with the given limits (overriding the scenario's
+//! Plans the scenario once per seed (1..=N by default) with the given limits (overriding the scenario's
 //! planner settings where given) and prints one line per run and a summary: how many runs were
 //! solved (exact, and the replay confirmed it), the median wall time (unsolved runs count as
 //! taking longer than the limit), and how the time splits between rollouts and the rest.
@@ -26,12 +27,21 @@ struct Args {
     /// Candidates per extension.
     #[arg(long)]
     candidates: Option<usize>,
+    /// Candidates chosen by the learned input model.
+    #[arg(long)]
+    guided: Option<usize>,
+    /// Add every valid candidate to the tree.
+    #[arg(long)]
+    keep_all: Option<bool>,
     /// Goal bias.
     #[arg(long)]
     goal_bias: Option<f64>,
     /// Heading weight of the metric.
     #[arg(long)]
     heading_weight: Option<f64>,
+    /// The first seed: runs use seeds FIRST..FIRST+N.
+    #[arg(long, default_value_t = 1)]
+    first_seed: u64,
     /// Threads.
     #[arg(long, default_value_t = 2)]
     threads: usize,
@@ -43,6 +53,12 @@ fn main() {
     if let Some(k) = args.candidates {
         scenario.planner.candidates = k;
     }
+    if let Some(g) = args.guided {
+        scenario.planner.guided = g;
+    }
+    if let Some(a) = args.keep_all {
+        scenario.planner.keep_all = a;
+    }
     if let Some(b) = args.goal_bias {
         scenario.planner.goal_bias = b;
     }
@@ -51,13 +67,21 @@ fn main() {
     }
     let p = scenario.planner;
     println!(
-        "{}: K = {}, goal bias {}, weights {} / {}, limit {} s, {} threads",
-        scenario.name, p.candidates, p.goal_bias, p.position_weight, p.heading_weight, args.time_limit, args.threads
+        "{}: K = {}, guided {}, keep all {}, goal bias {}, weights {} / {}, limit {} s, {} threads",
+        scenario.name,
+        p.candidates,
+        p.guided,
+        p.keep_all,
+        p.goal_bias,
+        p.position_weight,
+        p.heading_weight,
+        args.time_limit,
+        args.threads
     );
     let system = System::new(scenario).unwrap_or_else(|e| panic!("{e}"));
     let start = system.start().unwrap_or_else(|e| panic!("{e}"));
     let (mut solved, mut times, mut physics, mut total) = (0, Vec::new(), 0.0, 0.0);
-    for seed in 1..=args.seeds {
+    for seed in args.first_seed..args.first_seed + args.seeds {
         let overrides = Overrides {
             seed: Some(seed),
             threads: Some(args.threads),

@@ -67,6 +67,11 @@ pub struct PlannerSpec {
     pub seed: u64,
     /// Threads for candidate rollouts (0: all cores).
     pub threads: usize,
+    /// Candidates chosen by the planner's learned input model rather than at random (0: all
+    /// at random, as in the paper; must be less than `candidates`).
+    pub guided: usize,
+    /// Add every valid candidate to the tree, not only the one nearest the target.
+    pub keep_all: bool,
 }
 
 impl Default for PlannerSpec {
@@ -81,6 +86,8 @@ impl Default for PlannerSpec {
             time_limit: 300.0,
             seed: 0,
             threads: 0,
+            guided: 0,
+            keep_all: false,
         }
     }
 }
@@ -207,6 +214,9 @@ impl Scenario {
         }
         if p.candidates == 0 {
             return bad("candidates", 0.0, "must be at least 1");
+        }
+        if p.guided > 0 && p.guided >= p.candidates {
+            return bad("guided", p.guided as f64, "must be less than candidates (one is always random)");
         }
         if !(0.0..=1.0).contains(&p.goal_bias) {
             return bad("goal_bias", p.goal_bias, "must be in [0, 1]");
@@ -382,6 +392,8 @@ impl System {
             goal_bias: p.goal_bias,
             seed: overrides.seed.unwrap_or(p.seed),
             threads: Some(threads),
+            guided: p.guided,
+            keep_all: p.keep_all,
         };
         let rrt =
             Rrt { space: &space, inputs: &self.inputs, propagator: &propagate, goal: &goal, validity: None, settings };

@@ -1,0 +1,122 @@
+//! The learned input model (`guided`) and `keep_all`: what they promise and what they buy.
+
+mod unicycle;
+use mtran_rrt::*;
+use unicycle::*;
+
+/// 400 inputs, most of them slow: 20 speeds from 0.05 to 1.5 times 20 turn rates.
+fn many_inputs() -> Vec<Input> {
+    let mut v = Vec::new();
+    for i in 0..20 {
+        let s = 0.05 + 1.45 * (i as f64 / 19.0).powi(3);
+        for j in 0..20 {
+            v.push([s, -90.0 + 180.0 * j as f64 / 19.0]);
+        }
+    }
+    v
+}
+
+fn plan_with(inputs: &[Input], settings: PlannerSettings, iterations: usize) -> (Solution, PlannerData<State>) {
+    let pose = |s: &State| (s[0], s[1], s[2]);
+    let space = Se2Space { bounds: BOUNDS, pose };
+    let g = goal();
+    let goal = Se2Goal { goal: g, key: BOUNDS.key_of(g.position[0], g.position[1], g.heading_deg), pose };
+    let validity = |s: &State| !hits(s);
+    let rrt = Rrt { space: &space, inputs, propagator: &propagate, goal: &goal, validity: Some(&validity), settings };
+    rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(iterations))
+}
+
+fn settings(seed: u64, guided: usize, keep_all: bool) -> PlannerSettings {
+    PlannerSettings { dt: 1.0, candidates: 8, goal_bias: 0.1, seed, threads: Some(1), guided, keep_all }
+}
+
+#[test]
+fn se2_motion_is_in_the_start_frame_and_apply_inverts_it() {
+    let bounds = Se2Bounds { min: [-50.0, -50.0], max: [50.0, 50.0], position_weight: 1.0, heading_weight: 2.0 };
+    let pose = |s: &State| (s[0], s[1], s[2]);
+    let space = Se2Space { bounds, pose };
+    let from = [1.0, 2.0, 90.0];
+    let to = [1.0, 5.0, 120.0];
+    // Facing +Y, moving 3 along +Y is 3 forward; the turn is +30 deg.
+    let m = space.motion(&from, &to);
+    assert!((m[0] - 3.0).abs() < 1e-12 && m[1].abs() < 1e-12, "{m:?}");
+    assert!((m[3].atan2(m[2]).to_degrees() - 30.0).abs() < 1e-9);
+    let k = space.apply(&from, &m);
+    let want = bounds.key_of(to[0], to[1], to[2]);
+    assert!(dist2(&k, &want) < 1e-20);
+    // The same motion from a state facing -X moves along -X.
+    let k = space.apply(&[0.0, 0.0, 180.0], &m);
+    let (x, y, t) = bounds.pose_of(&k);
+    assert!((x + 3.0).abs() < 1e-9 && y.abs() < 1e-9 && (t.rem_euclid(360.0) - 210.0).abs() < 1e-9, "{x} {y} {t}");
+}
+
+/// A walker with 100 inputs of which one goes 1 u forward and the rest shuffle about 0.1 u.
+/// Always steering to a goal 30 u ahead, the planner that learns which input does what finds
+/// the fast one and keeps choosing it; drawing 4 of 100 at random finds it 4% of the time.
+#[test]
+fn guided_candidates_learn_the_fast_input() {
+    let inputs: Vec<Input> =
+        (0..100).map(|i| if i == 37 { [1.0, 0.0] } else { [0.1 * ((i % 7) as f64 - 3.0) / 3.0, 0.0] }).collect();
+    let bounds = Se2Bounds { min: [-5.0, -5.0], max: [35.0, 5.0], position_weight: 1.0, heading_weight: 1.0 };
+    let pose = |s: &State| (s[0], s[1], s[2]);
+    let space = Se2Space { bounds, pose };
+    let g = PoseGoal { position: [30.0, 0.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
+    let goal = Se2Goal { goal: g, key: bounds.key_of(30.0, 0.0, 0.0), pose };
+    let walk = |s: &State, u: &Input, dt: f64| Outcome { state: [s[0] + u[0] * dt, s[1], s[2]], valid: true };
+    let iterations = |guided: usize| {
+        let settings = PlannerSettings {
+            dt: 1.0,
+            candidates: 4,
+            goal_bias: 1.0,
+            seed: 9,
+            threads: Some(1),
+            guided,
+            keep_all: false,
+        };
+        let rrt = Rrt { space: &space, inputs: &inputs, propagator: &walk, goal: &goal, validity: None, settings };
+        let (sol, data) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(5000));
+        assert_eq!(sol.status, PlannerStatus::Exact, "guided {guided}");
+        let fast = sol.path[1..].iter().filter(|&&v| data.vertices[v].input == Some(37)).count();
+        let first = data.vertices.iter().position(|v| v.input == Some(37)).expect("the fast input was found");
+        let after_first = data.vertices[first..].iter().all(|v| v.input == Some(37));
+        (sol.iterations, fast, after_first)
+    };
+    let (random, _, _) = iterations(0);
+    let (guided, fast, after_first) = iterations(1);
+    println!("iterations to the goal: random {random}, guided {guided} ({fast} fast steps)");
+    // Once tried, the fast input is the guided pick, and the extension it makes, every time.
+    assert!(after_first, "every vertex after the fast input's first is the fast input");
+    assert!(fast >= 25, "the path uses the fast input {fast} times");
+    assert!(guided <= 30 + 100, "guided took {guided} iterations");
+    assert!(random >= 4 * guided, "random took {random} iterations, guided {guided}");
+}
+
+#[test]
+fn guided_and_keep_all_trees_do_not_depend_on_threads() {
+    let inputs = many_inputs();
+    for (g, all) in [(4, false), (0, true), (3, true)] {
+        let (s1, d1) = plan_with(&inputs, settings(5, g, all), 300);
+        let (s2, d2) = plan_with(&inputs, PlannerSettings { threads: Some(3), ..settings(5, g, all) }, 300);
+        assert_eq!(d1, d2, "guided {g}, keep_all {all}");
+        assert_eq!(s1.path, s2.path);
+    }
+}
+
+#[test]
+fn keep_all_adds_every_valid_candidate() {
+    let inputs = many_inputs();
+    let (sol, data) = plan_with(&inputs, settings(2, 3, true), 40);
+    // Every vertex but the start came from a valid rollout; a batch adds at most K of them.
+    assert!(
+        data.vertices.len() > 1 + sol.iterations,
+        "{} vertices after {} iterations",
+        data.vertices.len(),
+        sol.iterations
+    );
+    assert!(data.vertices.len() <= 1 + 8 * sol.iterations);
+    for (i, v) in data.vertices.iter().enumerate().skip(1) {
+        let p = &data.vertices[v.parent.unwrap()];
+        let o = propagate(&p.state, &inputs[v.input.unwrap()], 1.0);
+        assert!(o.valid && o.state == v.state, "vertex {i} is a valid rollout of its edge");
+    }
+}
