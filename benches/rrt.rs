@@ -52,6 +52,7 @@ fn planner_overhead(c: &mut Criterion) {
         propagator: &free,
         goal: &goal,
         validity: None,
+        context: None,
         settings: PlannerSettings {
             dt: 2.0,
             candidates: 8,

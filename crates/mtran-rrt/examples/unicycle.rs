@@ -29,6 +29,7 @@ fn main() {
         propagator: &propagate,
         goal: &goal,
         validity: None,
+        context: None,
         settings: PlannerSettings {
             dt: 1.0,
             candidates: 4,

@@ -18,7 +18,7 @@
 //! let step = |s: &[f64; 2], d: &[f64; 2], _dt: f64| Outcome { state: [s[0] + d[0], s[1] + d[1]], valid: true };
 //! let goal = PoseGoal { position: [5.0, 5.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
 //! let goal = Se2Goal { goal, key: bounds.key_of(5.0, 5.0, 0.0), pose };
-//! let rrt = Rrt { space: &space, inputs: &steps, propagator: &step, goal: &goal, validity: None,
+//! let rrt = Rrt { space: &space, inputs: &steps, propagator: &step, goal: &goal, validity: None, context: None,
 //!                 settings: PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.2, seed: 1, threads: Some(1), ..Default::default() } };
 //! let (solution, tree) = rrt.solve([0.0, 0.0], &Termination::iterations(2000));
 //! assert_eq!(solution.status, PlannerStatus::Exact);
@@ -32,6 +32,8 @@ pub mod space;
 pub mod tree;
 
 pub use planner::{PlannerData, PlannerSettings, PlannerStatus, Progress, Rrt, Solution, Vertex};
-pub use roles::{Goal, Outcome, PoseGoal, Se2Goal, StatePropagator, StateValidityChecker, Stop, Termination};
+pub use roles::{
+    Goal, InputContext, Outcome, PoseGoal, Se2Goal, StatePropagator, StateValidityChecker, Stop, Termination,
+};
 pub use space::{Key, Se2Bounds, Se2Space, StateSpace, dist2};
 pub use tree::NearestTree;

@@ -1,6 +1,6 @@
 //! The goal-biased kinodynamic RRT (LaValle and Kuffner; the paper's Fig. 9 with `GEN_STATE`).
 
-use crate::roles::{Goal, Outcome, StatePropagator, StateValidityChecker, Stop, Termination};
+use crate::roles::{Goal, InputContext, Outcome, StatePropagator, StateValidityChecker, Stop, Termination};
 use crate::space::{Key, StateSpace, dist2};
 use crate::tree::NearestTree;
 use rand::{RngExt, SeedableRng};
@@ -32,11 +32,29 @@ pub struct PlannerSettings {
     /// Add every valid candidate to the tree (`true`), not only the one ending nearest the
     /// target.
     pub keep_all: bool,
+    /// Dynamic domain (Yershova et al., 2005), in key units: a vertex whose candidates were
+    /// all invalid is from then on extended only toward targets within this distance of it;
+    /// targets beyond it are drawn again. It stops a vertex pressed against an obstacle from
+    /// winning the Voronoi region behind the obstacle over and over. 0 turns it off (the
+    /// paper's planner).
+    pub dynamic_domain: f64,
 }
+
+/// Redraws of a target per iteration before the last one is taken anyway.
+const MAX_DRAWS: usize = 1000;
 
 impl Default for PlannerSettings {
     fn default() -> Self {
-        Self { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 0, threads: None, guided: 0, keep_all: false }
+        Self {
+            dt: 2.0,
+            candidates: 8,
+            goal_bias: 0.05,
+            seed: 0,
+            threads: None,
+            guided: 0,
+            keep_all: false,
+            dynamic_domain: 0.0,
+        }
     }
 }
 
@@ -160,10 +178,13 @@ pub struct Progress {
 /// turn in the start state's own frame). With `guided = G > 0`, `G` of the `K` candidates are
 /// the inputs already tried whose mean motion, made from the nearest vertex
 /// ([`StateSpace::apply`]), is predicted to end nearest the target; the other `K - G` are drawn
-/// at random, so every input keeps being tried and the model keeps learning. The prediction
-/// only orders the candidates: every vertex still comes from a real propagation. The model is
-/// updated after each batch in candidate order, so it too is the same for any number of
-/// threads.
+/// at random, so every input keeps being tried and the model keeps learning. With a
+/// [`Rrt::context`], the means are kept per context label (an input's mean from the nearest
+/// vertex's label is used when it has one, its mean over all labels otherwise). An input
+/// already propagated from a vertex is not chosen for it again (a propagation is
+/// deterministic). The prediction only orders the candidates: every vertex still comes from a
+/// real propagation. The model is updated after each batch in candidate order, so it too is
+/// the same for any number of threads.
 pub struct Rrt<'a, S, I, const D: usize> {
     /// The state space.
     pub space: &'a dyn StateSpace<S, D>,
@@ -175,6 +196,8 @@ pub struct Rrt<'a, S, I, const D: usize> {
     pub goal: &'a dyn Goal<S, D>,
     /// Checks the start state, if given.
     pub validity: Option<&'a dyn StateValidityChecker<S>>,
+    /// Labels states for the input model (`None`: one label for all).
+    pub context: Option<&'a dyn InputContext<S>>,
     /// Settings.
     pub settings: PlannerSettings,
 }
@@ -244,6 +267,10 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
         let k = self.settings.candidates.max(1);
         let guided = self.settings.guided.min(k - 1);
         let mut model = InputModel::<D>::new(n_inputs);
+        // Dynamic-domain radius of each vertex (infinite until it is trapped).
+        let mut radius = vec![f64::INFINITY];
+        // Inputs already propagated from each vertex (kept when `guided > 0`).
+        let mut tried: Vec<Vec<u32>> = vec![Vec::new()];
         loop {
             if let Some(stop) = termination.check(sol.iterations, t0) {
                 sol.stop = Some(stop);
@@ -252,13 +279,23 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
             let mut rng = ChaCha8Rng::seed_from_u64(self.settings.seed);
             rng.set_stream(sol.iterations as u64);
             sol.iterations += 1;
-            let target: Key<D> = if rng.random_bool(self.settings.goal_bias.clamp(0.0, 1.0)) {
-                goal_key
-            } else {
-                self.space.sample(&mut rng)
-            };
-            let near = tree.nearest(&target);
+            // Dynamic domain: a target whose nearest vertex has a finite radius (it was trapped
+            // before) and lies beyond it is redrawn, up to a bound.
+            let (mut target, mut near) = (goal_key, 0);
+            for _ in 0..MAX_DRAWS {
+                target = if rng.random_bool(self.settings.goal_bias.clamp(0.0, 1.0)) {
+                    goal_key
+                } else {
+                    self.space.sample(&mut rng)
+                };
+                near = tree.nearest(&target);
+                let r = radius[near];
+                if r.is_infinite() || dist2(&self.space.key(&data.vertices[near].state), &target) <= r * r {
+                    break;
+                }
+            }
             let from = &data.vertices[near].state;
+            let ctx = self.context.map_or(0, |c| c.context(from));
             let candidates: Vec<usize> = if n_inputs <= k {
                 (0..n_inputs).collect()
             } else {
@@ -266,12 +303,16 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                 if guided == 0 {
                     random
                 } else {
-                    let mut chosen = model.best(guided, |m| dist2(&self.space.apply(from, m), &target));
+                    let done = &tried[near];
+                    let mut chosen = model.best(guided, ctx, done, |m| dist2(&self.space.apply(from, m), &target));
                     let picked = chosen.clone();
                     chosen.extend(random.into_iter().filter(|i| !picked.contains(i)).take(k - picked.len()));
                     chosen
                 }
             };
+            if guided > 0 {
+                tried[near].extend(candidates.iter().map(|&i| i as u32));
+            }
             let tp = Instant::now();
             let outcomes: Vec<Outcome<S>> = candidates
                 .par_iter()
@@ -288,7 +329,7 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                     continue;
                 }
                 if guided > 0 {
-                    model.observe(candidates[c], &self.space.motion(from, &o.state));
+                    model.observe(ctx, candidates[c], &self.space.motion(from, &o.state));
                 }
                 let d = dist2(&key, &target);
                 if chosen.is_none_or(|(bd, _)| d < bd) {
@@ -311,9 +352,14 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                     reached |= here;
                     data.vertices.push(Vertex { state: o.state, parent: Some(near), input: Some(candidates[c]) });
                     tree.add(&key, id);
+                    radius.push(f64::INFINITY);
+                    tried.push(Vec::new());
                 }
             } else {
                 sol.trapped += 1;
+                if self.settings.dynamic_domain > 0.0 {
+                    radius[near] = self.settings.dynamic_domain;
+                }
             }
             progress(&Progress {
                 iterations: sol.iterations,
@@ -338,38 +384,60 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
     }
 }
 
-/// The mean motion of each input over its valid propagations so far.
+/// The mean motion of each input over its valid propagations so far, over all contexts and
+/// per context.
 struct InputModel<const D: usize> {
-    sums: Vec<Key<D>>,
-    counts: Vec<u32>,
+    all: Vec<Mean<D>>,
+    by_context: std::collections::HashMap<(u64, usize), Mean<D>>,
     tried: Vec<usize>,
+}
+
+#[derive(Clone, Copy)]
+struct Mean<const D: usize> {
+    sum: Key<D>,
+    n: u32,
+}
+
+impl<const D: usize> Mean<D> {
+    const EMPTY: Self = Self { sum: [0.0; D], n: 0 };
+
+    fn add(&mut self, m: &Key<D>) {
+        self.n += 1;
+        for (s, x) in self.sum.iter_mut().zip(m) {
+            *s += x;
+        }
+    }
+
+    fn mean(&self) -> Key<D> {
+        let n = f64::from(self.n);
+        std::array::from_fn(|j| self.sum[j] / n)
+    }
 }
 
 impl<const D: usize> InputModel<D> {
     fn new(n: usize) -> Self {
-        Self { sums: vec![[0.0; D]; n], counts: vec![0; n], tried: Vec::new() }
+        Self { all: vec![Mean::EMPTY; n], by_context: Default::default(), tried: Vec::new() }
     }
 
-    fn observe(&mut self, input: usize, motion: &Key<D>) {
-        if self.counts[input] == 0 {
+    fn observe(&mut self, context: u64, input: usize, motion: &Key<D>) {
+        if self.all[input].n == 0 {
             self.tried.push(input);
         }
-        self.counts[input] += 1;
-        for (s, m) in self.sums[input].iter_mut().zip(motion) {
-            *s += m;
-        }
+        self.all[input].add(motion);
+        self.by_context.entry((context, input)).or_insert(Mean::EMPTY).add(motion);
     }
 
-    /// Up to `n` tried inputs with the smallest `score` of their mean motion, best first (ties
-    /// to the lower index).
-    fn best(&self, n: usize, score: impl Fn(&Key<D>) -> f64) -> Vec<usize> {
+    /// Up to `n` tried inputs not in `exclude` with the smallest `score` of their mean motion
+    /// in `context` (or over all contexts where they have none there), best first (ties to the
+    /// lower index).
+    fn best(&self, n: usize, context: u64, exclude: &[u32], score: impl Fn(&Key<D>) -> f64) -> Vec<usize> {
         let mut scored: Vec<(f64, usize)> = self
             .tried
             .iter()
+            .filter(|&&i| !exclude.contains(&(i as u32)))
             .map(|&i| {
-                let c = f64::from(self.counts[i]);
-                let mean: Key<D> = std::array::from_fn(|j| self.sums[i][j] / c);
-                (score(&mean), i)
+                let m = self.by_context.get(&(context, i)).unwrap_or(&self.all[i]);
+                (score(&m.mean()), i)
             })
             .filter(|(s, _)| s.is_finite())
             .collect();

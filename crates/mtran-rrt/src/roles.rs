@@ -31,6 +31,19 @@ impl<S, I, F: Fn(&S, &I, f64) -> Outcome<S> + Sync> StatePropagator<S, I> for F 
     }
 }
 
+/// What about a state changes how the inputs act from it, as a small label (for M-TRAN: the
+/// stance in force). The planner's input model keeps its means per label and input.
+pub trait InputContext<S>: Sync {
+    /// The label of `state`.
+    fn context(&self, state: &S) -> u64;
+}
+
+impl<S, F: Fn(&S) -> u64 + Sync> InputContext<S> for F {
+    fn context(&self, state: &S) -> u64 {
+        self(state)
+    }
+}
+
 /// Whether a single state is acceptable (OMPL's `StateValidityChecker`); used on the start.
 pub trait StateValidityChecker<S>: Sync {
     /// Whether `state` is valid.

@@ -22,12 +22,29 @@ fn plan_with(inputs: &[Input], settings: PlannerSettings, iterations: usize) -> 
     let g = goal();
     let goal = Se2Goal { goal: g, key: BOUNDS.key_of(g.position[0], g.position[1], g.heading_deg), pose };
     let validity = |s: &State| !hits(s);
-    let rrt = Rrt { space: &space, inputs, propagator: &propagate, goal: &goal, validity: Some(&validity), settings };
+    let rrt = Rrt {
+        space: &space,
+        inputs,
+        propagator: &propagate,
+        goal: &goal,
+        validity: Some(&validity),
+        context: None,
+        settings,
+    };
     rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(iterations))
 }
 
 fn settings(seed: u64, guided: usize, keep_all: bool) -> PlannerSettings {
-    PlannerSettings { dt: 1.0, candidates: 8, goal_bias: 0.1, seed, threads: Some(1), guided, keep_all }
+    PlannerSettings {
+        dt: 1.0,
+        candidates: 8,
+        goal_bias: 0.1,
+        seed,
+        threads: Some(1),
+        guided,
+        keep_all,
+        dynamic_domain: 0.0,
+    }
 }
 
 #[test]
@@ -72,8 +89,17 @@ fn guided_candidates_learn_the_fast_input() {
             threads: Some(1),
             guided,
             keep_all: false,
+            dynamic_domain: 0.0,
         };
-        let rrt = Rrt { space: &space, inputs: &inputs, propagator: &walk, goal: &goal, validity: None, settings };
+        let rrt = Rrt {
+            space: &space,
+            inputs: &inputs,
+            propagator: &walk,
+            goal: &goal,
+            validity: None,
+            context: None,
+            settings,
+        };
         let (sol, data) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(5000));
         assert_eq!(sol.status, PlannerStatus::Exact, "guided {guided}");
         let fast = sol.path[1..].iter().filter(|&&v| data.vertices[v].input == Some(37)).count();

@@ -85,6 +85,7 @@ fn time_limit_stops() {
         propagator: &slow,
         goal: &goal,
         validity: None,
+        context: None,
         settings: PlannerSettings {
             dt: 1.0,
             candidates: 2,
@@ -120,6 +121,7 @@ fn cancel_flag_stops() {
         propagator: &cancelling,
         goal: &goal,
         validity: None,
+        context: None,
         settings: PlannerSettings { seed: 2, threads: Some(1), ..Default::default() },
     };
     let (sol, _) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(1000).or_cancel(flag));
@@ -140,6 +142,7 @@ fn invalid_start_and_goal_are_reported() {
         propagator: &propagate,
         goal: &outside,
         validity: Some(&validity),
+        context: None,
         settings: PlannerSettings::default(),
     };
     assert_eq!(rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(10)).0.status, PlannerStatus::InvalidGoal);

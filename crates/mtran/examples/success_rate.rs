@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! cargo run --release -p mtran --example success_rate -- SCENARIO [--seeds 10] [--time-limit 120]
-//!     [--candidates K] [--guided G] [--keep-all true|false] [--goal-bias P] [--heading-weight W]
+//!     [--candidates K] [--guided G] [--keep-all true|false] [--dynamic-domain R] [--goal-bias P]
+//!     [--heading-weight W]
 //!     [--first-seed 1] [--threads 2]
 //! ```
 //! Plans the scenario once per seed (1..=N by default) with the given limits (overriding the scenario's
@@ -33,6 +34,9 @@ struct Args {
     /// Add every valid candidate to the tree.
     #[arg(long)]
     keep_all: Option<bool>,
+    /// Dynamic-domain radius, u.
+    #[arg(long)]
+    dynamic_domain: Option<f64>,
     /// Goal bias.
     #[arg(long)]
     goal_bias: Option<f64>,
@@ -59,6 +63,9 @@ fn main() {
     if let Some(a) = args.keep_all {
         scenario.planner.keep_all = a;
     }
+    if let Some(r) = args.dynamic_domain {
+        scenario.planner.dynamic_domain = r;
+    }
     if let Some(b) = args.goal_bias {
         scenario.planner.goal_bias = b;
     }
@@ -67,11 +74,12 @@ fn main() {
     }
     let p = scenario.planner;
     println!(
-        "{}: K = {}, guided {}, keep all {}, goal bias {}, weights {} / {}, limit {} s, {} threads",
+        "{}: K = {}, guided {}, keep all {}, dynamic domain {}, goal bias {}, weights {} / {}, limit {} s, {} threads",
         scenario.name,
         p.candidates,
         p.guided,
         p.keep_all,
+        p.dynamic_domain,
         p.goal_bias,
         p.position_weight,
         p.heading_weight,

@@ -72,6 +72,9 @@ pub struct PlannerSpec {
     pub guided: usize,
     /// Add every valid candidate to the tree, not only the one nearest the target.
     pub keep_all: bool,
+    /// Dynamic-domain radius in metric units (u): a node whose candidates were all invalid is
+    /// extended only toward targets this near it (0: off, as in the paper).
+    pub dynamic_domain: f64,
 }
 
 impl Default for PlannerSpec {
@@ -88,6 +91,7 @@ impl Default for PlannerSpec {
             threads: 0,
             guided: 0,
             keep_all: false,
+            dynamic_domain: 0.0,
         }
     }
 }
@@ -227,7 +231,11 @@ impl Scenario {
         if !(p.time_limit.is_finite() && p.time_limit > 0.0) {
             return bad("time_limit", p.time_limit, "must be positive");
         }
-        for (name, v) in [("position_weight", p.position_weight), ("heading_weight", p.heading_weight)] {
+        for (name, v) in [
+            ("position_weight", p.position_weight),
+            ("heading_weight", p.heading_weight),
+            ("dynamic_domain", p.dynamic_domain),
+        ] {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(name, v, "must be non-negative");
             }
@@ -394,9 +402,25 @@ impl System {
             threads: Some(threads),
             guided: p.guided,
             keep_all: p.keep_all,
+            dynamic_domain: p.dynamic_domain,
         };
-        let rrt =
-            Rrt { space: &space, inputs: &self.inputs, propagator: &propagate, goal: &goal, validity: None, settings };
+        // The input model's context: the stance in force (beta1-4 of the parameters the node
+        // was reached with). An input moves the robot very differently from the flat and the
+        // legged stance (the first seconds of a change of stance go into the change).
+        let stance = |n: &Node| {
+            n.state.params.beta()[..4]
+                .iter()
+                .fold(0u64, |h, b| h.wrapping_mul(1_000_003) ^ (b * 1000.0).round() as i64 as u64)
+        };
+        let rrt = Rrt {
+            space: &space,
+            inputs: &self.inputs,
+            propagator: &propagate,
+            goal: &goal,
+            validity: None,
+            context: Some(&stance),
+            settings,
+        };
         let mut term = Termination::iterations(overrides.max_iterations.unwrap_or(p.max_iterations))
             .or_time(Duration::from_secs_f64(overrides.time_limit.unwrap_or(p.time_limit)));
         if let Some(c) = &overrides.cancel {

@@ -72,6 +72,7 @@ pub fn plan(seed: u64, threads: Option<usize>, term: &Termination) -> (Solution,
         propagator: &propagate,
         goal: &goal,
         validity: Some(&validity),
+        context: None,
         settings: PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.1, seed, threads, ..Default::default() },
     };
     rrt.solve([0.0, 0.0, 0.0], term)
