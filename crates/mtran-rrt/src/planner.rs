@@ -38,6 +38,10 @@ pub struct PlannerSettings {
     /// winning the Voronoi region behind the obstacle over and over. 0 turns it off (the
     /// paper's planner).
     pub dynamic_domain: f64,
+    /// Connect (RRT-Connect's greedy extension, kinodynamic): after an extension, extend the
+    /// new vertex toward the same target again, up to this many more times, while each step
+    /// ends nearer the target. 0 extends once per iteration (the paper's planner).
+    pub connect: usize,
 }
 
 /// Redraws of a target per iteration before the last one is taken anyway.
@@ -54,6 +58,7 @@ impl Default for PlannerSettings {
             guided: 0,
             keep_all: false,
             dynamic_domain: 0.0,
+            connect: 0,
         }
     }
 }
@@ -141,7 +146,7 @@ pub struct Solution {
     pub iterations: usize,
     /// Propagations (rollouts) made.
     pub rollouts: usize,
-    /// Iterations whose candidates were all invalid.
+    /// Extensions whose candidates were all invalid.
     pub trapped: usize,
     /// Wall time.
     pub elapsed: Duration,
@@ -294,71 +299,92 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                     break;
                 }
             }
-            let from = &data.vertices[near].state;
-            let ctx = self.context.map_or(0, |c| c.context(from));
-            let candidates: Vec<usize> = if n_inputs <= k {
-                (0..n_inputs).collect()
-            } else {
-                let random = rand::seq::index::sample(&mut rng, n_inputs, k).into_vec();
-                if guided == 0 {
-                    random
-                } else {
-                    let done = &tried[near];
-                    let mut chosen = model.best(guided, ctx, done, |m| dist2(&self.space.apply(from, m), &target));
-                    let picked = chosen.clone();
-                    chosen.extend(random.into_iter().filter(|i| !picked.contains(i)).take(k - picked.len()));
-                    chosen
-                }
-            };
-            if guided > 0 {
-                tried[near].extend(candidates.iter().map(|&i| i as u32));
-            }
-            let tp = Instant::now();
-            let outcomes: Vec<Outcome<S>> = candidates
-                .par_iter()
-                .map(|&i| self.propagator.propagate(from, &self.inputs[i], self.settings.dt))
-                .collect();
-            sol.propagation_time += tp.elapsed();
-            sol.rollouts += outcomes.len();
-            let mut chosen: Option<(f64, usize)> = None;
-            let mut keys = Vec::with_capacity(outcomes.len());
-            for (c, o) in outcomes.iter().enumerate() {
-                let key = self.space.key(&o.state);
-                keys.push(key);
-                if !o.valid {
-                    continue;
-                }
-                if guided > 0 {
-                    model.observe(ctx, candidates[c], &self.space.motion(from, &o.state));
-                }
-                let d = dist2(&key, &target);
-                if chosen.is_none_or(|(bd, _)| d < bd) {
-                    chosen = Some((d, c));
-                }
-            }
             let mut reached = false;
-            if let Some((_, c_best)) = chosen {
-                for (c, o) in outcomes.into_iter().enumerate() {
-                    if !o.valid || !(self.settings.keep_all || c == c_best) {
+            let mut steps = 0;
+            loop {
+                let near_d = dist2(&self.space.key(&data.vertices[near].state), &target);
+                let from = &data.vertices[near].state;
+                let ctx = self.context.map_or(0, |c| c.context(from));
+                let candidates: Vec<usize> = if n_inputs <= k {
+                    (0..n_inputs).collect()
+                } else {
+                    let random = rand::seq::index::sample(&mut rng, n_inputs, k).into_vec();
+                    if guided == 0 {
+                        random
+                    } else {
+                        let done = &tried[near];
+                        let mut chosen = model.best(guided, ctx, done, |m| dist2(&self.space.apply(from, m), &target));
+                        let picked = chosen.clone();
+                        chosen.extend(random.into_iter().filter(|i| !picked.contains(i)).take(k - picked.len()));
+                        chosen
+                    }
+                };
+                if guided > 0 {
+                    tried[near].extend(candidates.iter().map(|&i| i as u32));
+                }
+                let tp = Instant::now();
+                let outcomes: Vec<Outcome<S>> = candidates
+                    .par_iter()
+                    .map(|&i| self.propagator.propagate(from, &self.inputs[i], self.settings.dt))
+                    .collect();
+                sol.propagation_time += tp.elapsed();
+                sol.rollouts += outcomes.len();
+                let mut chosen: Option<(f64, usize)> = None;
+                let mut keys = Vec::with_capacity(outcomes.len());
+                for (c, o) in outcomes.iter().enumerate() {
+                    let key = self.space.key(&o.state);
+                    keys.push(key);
+                    if !o.valid {
                         continue;
                     }
-                    let key = keys[c];
-                    let id = data.vertices.len();
-                    let here = self.goal.is_satisfied(&o.state, &key);
-                    let gd = self.goal.distance(&o.state, &key);
-                    if !reached && (gd < best.0 || here) {
-                        best = (if here { 0.0 } else { gd }, id);
+                    if guided > 0 {
+                        model.observe(ctx, candidates[c], &self.space.motion(from, &o.state));
                     }
-                    reached |= here;
-                    data.vertices.push(Vertex { state: o.state, parent: Some(near), input: Some(candidates[c]) });
-                    tree.add(&key, id);
-                    radius.push(f64::INFINITY);
-                    tried.push(Vec::new());
+                    let d = dist2(&key, &target);
+                    if chosen.is_none_or(|(bd, _)| d < bd) {
+                        chosen = Some((d, c));
+                    }
                 }
-            } else {
-                sol.trapped += 1;
-                if self.settings.dynamic_domain > 0.0 {
-                    radius[near] = self.settings.dynamic_domain;
+                let mut best_child = None;
+                if let Some((d_best, c_best)) = chosen {
+                    for (c, o) in outcomes.into_iter().enumerate() {
+                        if !o.valid || !(self.settings.keep_all || c == c_best) {
+                            continue;
+                        }
+                        let key = keys[c];
+                        let id = data.vertices.len();
+                        let here = self.goal.is_satisfied(&o.state, &key);
+                        let gd = self.goal.distance(&o.state, &key);
+                        if !reached && (gd < best.0 || here) {
+                            best = (if here { 0.0 } else { gd }, id);
+                        }
+                        reached |= here;
+                        if c == c_best {
+                            best_child = Some((id, d_best));
+                        }
+                        data.vertices.push(Vertex { state: o.state, parent: Some(near), input: Some(candidates[c]) });
+                        tree.add(&key, id);
+                        radius.push(f64::INFINITY);
+                        tried.push(Vec::new());
+                    }
+                } else {
+                    sol.trapped += 1;
+                    if self.settings.dynamic_domain > 0.0 {
+                        radius[near] = self.settings.dynamic_domain;
+                    }
+                }
+                // Connect: keep extending toward the same target while each step gets nearer.
+                steps += 1;
+                match best_child {
+                    Some((id, d))
+                        if !reached
+                            && steps <= self.settings.connect
+                            && d < near_d
+                            && termination.check(sol.iterations, t0).is_none() =>
+                    {
+                        near = id;
+                    }
+                    _ => break,
                 }
             }
             progress(&Progress {

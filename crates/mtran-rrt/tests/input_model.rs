@@ -44,6 +44,7 @@ fn settings(seed: u64, guided: usize, keep_all: bool) -> PlannerSettings {
         guided,
         keep_all,
         dynamic_domain: 0.0,
+        connect: 0,
     }
 }
 
@@ -90,6 +91,7 @@ fn guided_candidates_learn_the_fast_input() {
             guided,
             keep_all: false,
             dynamic_domain: 0.0,
+            connect: 0,
         };
         let rrt = Rrt {
             space: &space,
@@ -145,4 +147,47 @@ fn keep_all_adds_every_valid_candidate() {
         let o = propagate(&p.state, &inputs[v.input.unwrap()], 1.0);
         assert!(o.valid && o.state == v.state, "vertex {i} is a valid rollout of its edge");
     }
+}
+
+/// With `connect`, one iteration keeps extending toward its target while it gets nearer: the
+/// walker of the test above reaches the goal 30 u away in a few iterations, each many steps.
+#[test]
+fn connect_extends_toward_one_target_many_times() {
+    let inputs: Vec<Input> = vec![[1.0, 0.0], [0.5, 0.0], [-0.5, 0.0], [0.0, 90.0]];
+    let bounds = Se2Bounds { min: [-5.0, -5.0], max: [35.0, 5.0], position_weight: 1.0, heading_weight: 1.0 };
+    let pose = |s: &State| (s[0], s[1], s[2]);
+    let space = Se2Space { bounds, pose };
+    let g = PoseGoal { position: [30.0, 0.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
+    let goal = Se2Goal { goal: g, key: bounds.key_of(30.0, 0.0, 0.0), pose };
+    let walk =
+        |s: &State, u: &Input, dt: f64| Outcome { state: [s[0] + u[0] * dt, s[1], s[2] + u[1] * dt], valid: true };
+    let run = |connect: usize| {
+        let settings = PlannerSettings {
+            candidates: 4,
+            goal_bias: 1.0,
+            seed: 3,
+            threads: Some(1),
+            connect,
+            dt: 1.0,
+            ..Default::default()
+        };
+        let rrt = Rrt {
+            space: &space,
+            inputs: &inputs,
+            propagator: &walk,
+            goal: &goal,
+            validity: None,
+            context: None,
+            settings,
+        };
+        rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(1000))
+    };
+    let (once, _) = run(0);
+    let (sol, data) = run(100);
+    assert_eq!(once.status, PlannerStatus::Exact);
+    assert_eq!(once.iterations, 30, "one step per iteration, each the 1 u input");
+    assert_eq!(sol.status, PlannerStatus::Exact);
+    assert_eq!(sol.iterations, 1, "one iteration connects all the way");
+    assert_eq!(sol.path.len(), 31);
+    assert!(sol.path[1..].iter().all(|&v| data.vertices[v].input == Some(0)));
 }

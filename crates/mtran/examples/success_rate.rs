@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! cargo run --release -p mtran --example success_rate -- SCENARIO [--seeds 10] [--time-limit 120]
-//!     [--candidates K] [--guided G] [--keep-all true|false] [--dynamic-domain R] [--goal-bias P]
+//!     [--candidates K] [--guided G] [--keep-all true|false] [--dynamic-domain R] [--connect N]
+//!     [--goal-bias P]
 //!     [--heading-weight W]
 //!     [--first-seed 1] [--threads 2]
 //! ```
@@ -37,6 +38,9 @@ struct Args {
     /// Dynamic-domain radius, u.
     #[arg(long)]
     dynamic_domain: Option<f64>,
+    /// Connect steps.
+    #[arg(long)]
+    connect: Option<usize>,
     /// Goal bias.
     #[arg(long)]
     goal_bias: Option<f64>,
@@ -66,6 +70,9 @@ fn main() {
     if let Some(r) = args.dynamic_domain {
         scenario.planner.dynamic_domain = r;
     }
+    if let Some(c) = args.connect {
+        scenario.planner.connect = c;
+    }
     if let Some(b) = args.goal_bias {
         scenario.planner.goal_bias = b;
     }
@@ -74,12 +81,13 @@ fn main() {
     }
     let p = scenario.planner;
     println!(
-        "{}: K = {}, guided {}, keep all {}, dynamic domain {}, goal bias {}, weights {} / {}, limit {} s, {} threads",
+        "{}: K = {}, guided {}, keep all {}, dynamic domain {}, connect {}, goal bias {}, weights {} / {}, limit {} s, {} threads",
         scenario.name,
         p.candidates,
         p.guided,
         p.keep_all,
         p.dynamic_domain,
+        p.connect,
         p.goal_bias,
         p.position_weight,
         p.heading_weight,

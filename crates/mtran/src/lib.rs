@@ -75,6 +75,9 @@ pub struct PlannerSpec {
     /// Dynamic-domain radius in metric units (u): a node whose candidates were all invalid is
     /// extended only toward targets this near it (0: off, as in the paper).
     pub dynamic_domain: f64,
+    /// Extend a new node toward the same target up to this many more times while it gets
+    /// nearer (0: once per iteration, as in the paper).
+    pub connect: usize,
 }
 
 impl Default for PlannerSpec {
@@ -92,6 +95,7 @@ impl Default for PlannerSpec {
             guided: 0,
             keep_all: false,
             dynamic_domain: 0.0,
+            connect: 0,
         }
     }
 }
@@ -403,6 +407,7 @@ impl System {
             guided: p.guided,
             keep_all: p.keep_all,
             dynamic_domain: p.dynamic_domain,
+            connect: p.connect,
         };
         // The input model's context: the stance in force (beta1-4 of the parameters the node
         // was reached with). An input moves the robot very differently from the flat and the

@@ -85,6 +85,8 @@ fn bad_input_exits_2_with_one_line_and_keeps_earlier_output() {
         ("goal_outside", good.replacen("pose: (18, 0, 0)", "pose: (40, 0, 0)", 1), "outside the bounds"),
         ("unknown_robot", good.replacen("Builtin(\"nine_module\")", "Builtin(\"ten_module\")", 1), "unknown robot"),
         ("bad_limit", good.replacen("max_iterations: 2000", "max_iterations: 0", 1), "max_iterations"),
+        ("guided_not_below_k", good.replacen("candidates: 8,", "candidates: 8, guided: 8,", 1), "guided"),
+        ("negative_domain", good.replacen("candidates: 8,", "candidates: 8, dynamic_domain: -1,", 1), "dynamic_domain"),
         (
             "empty_inputs",
             good.replacen("obstacles:", "inputs: Some((axes: [(name: \"all\", choices: Tied(params: [\"omega\"], values: []))])),\n    obstacles:", 1),
