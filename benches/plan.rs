@@ -29,7 +29,8 @@ fn plan(c: &mut Criterion) {
     let start = system.start().expect("start");
     let mut g = c.benchmark_group("plan");
     g.sample_size(10);
-    // 5 iterations of K = 8 candidates: 40 rollouts of 2 s, then the replay.
+    // 5 iterations at the scenario's settings (K = 8 candidates per extension, up to 1 + connect
+    // extensions per iteration), then the replay.
     g.bench_function("fig11_seed1_5_iterations_2_threads", |b| {
         b.iter(|| system.run(start.clone(), &overrides(2, 5), &mut |_| {}))
     });

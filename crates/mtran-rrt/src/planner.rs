@@ -178,6 +178,13 @@ pub struct Progress {
 /// choice of iteration `i` comes from a generator seeded by `(seed, i)`, and the candidates'
 /// outcomes are reduced in candidate order, so the tree is identical for any number of threads.
 ///
+/// **Beyond the paper's planner** (all off by default): `keep_all` adds every valid candidate;
+/// `dynamic_domain` (Yershova et al., 2005) gives a vertex whose candidates were all invalid a
+/// finite radius, and a target farther than that from its nearest vertex is drawn again (up to
+/// 1000 draws); `connect` extends the newest vertex toward the same target again, up to that
+/// many more times, while each extension ends nearer the target (the kinodynamic form of
+/// RRT-Connect's greedy step).
+///
 /// **Input model.** Every valid propagation is also a lesson: the planner keeps, per input, the
 /// mean of the motions it made ([`StateSpace::motion`]: for the plane, the displacement and
 /// turn in the start state's own frame). With `guided = G > 0`, `G` of the `K` candidates are

@@ -68,7 +68,8 @@ pub struct PlannerSpec {
     /// Threads for candidate rollouts (0: all cores).
     pub threads: usize,
     /// Candidates chosen by the planner's learned input model rather than at random (0: all
-    /// at random, as in the paper; must be less than `candidates`).
+    /// at random, as in the paper; must be less than `candidates`). The defaults of this and
+    /// the three settings below are the ones measured best on fig11 (`BENCHMARKS.md`).
     pub guided: usize,
     /// Add every valid candidate to the tree, not only the one nearest the target.
     pub keep_all: bool,
@@ -92,10 +93,10 @@ impl Default for PlannerSpec {
             time_limit: 300.0,
             seed: 0,
             threads: 0,
-            guided: 0,
-            keep_all: false,
-            dynamic_domain: 0.0,
-            connect: 0,
+            guided: 4,
+            keep_all: true,
+            dynamic_domain: 3.0,
+            connect: 5,
         }
     }
 }

@@ -85,8 +85,8 @@ fn bad_input_exits_2_with_one_line_and_keeps_earlier_output() {
         ("goal_outside", good.replacen("pose: (18, 0, 0)", "pose: (40, 0, 0)", 1), "outside the bounds"),
         ("unknown_robot", good.replacen("Builtin(\"nine_module\")", "Builtin(\"ten_module\")", 1), "unknown robot"),
         ("bad_limit", good.replacen("max_iterations: 2000", "max_iterations: 0", 1), "max_iterations"),
-        ("guided_not_below_k", good.replacen("candidates: 8,", "candidates: 8, guided: 8,", 1), "guided"),
-        ("negative_domain", good.replacen("candidates: 8,", "candidates: 8, dynamic_domain: -1,", 1), "dynamic_domain"),
+        ("guided_not_below_k", good.replacen("guided: 4", "guided: 8", 1), "guided = 8"),
+        ("negative_domain", good.replacen("dynamic_domain: 3.0", "dynamic_domain: -1.0", 1), "dynamic_domain = -1"),
         (
             "empty_inputs",
             good.replacen("obstacles:", "inputs: Some((axes: [(name: \"all\", choices: Tied(params: [\"omega\"], values: []))])),\n    obstacles:", 1),
