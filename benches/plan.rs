@@ -1,4 +1,4 @@
-//! End-to-end planning: one full plan of fig11 at a fixed seed and iteration budget, and the
+//! End-to-end planning: one plan of fig11 at a fixed seed and iteration budget, and the
 //! rate of candidate rollouts with 1 and 2 threads (parallel efficiency).
 //!
 //! `cargo bench -p mtran --bench plan`. Besides criterion's timings it prints rollouts per
@@ -29,17 +29,24 @@ fn plan(c: &mut Criterion) {
     let start = system.start().expect("start");
     let mut g = c.benchmark_group("plan");
     g.sample_size(10);
-    // 5 iterations at the scenario's settings (K = 8 candidates per extension, up to 1 + connect
+    // 2 iterations at the scenario's settings (K = 8 candidates per extension, up to 1 + connect
     // extensions per iteration), then the replay.
-    g.bench_function("fig11_seed1_5_iterations_2_threads", |b| {
-        b.iter(|| system.run(start.clone(), &overrides(2, 5), &mut |_| {}))
+    g.bench_function("fig11_seed1_2_iterations_2_threads", |b| {
+        b.iter(|| system.run(start.clone(), &overrides(2, 2), &mut |_| {}))
     });
+    let run = system.run(start.clone(), &overrides(2, 2), &mut |_| {});
+    println!(
+        "plan/fig11_seed1_2_iterations: {} rollouts, {} nodes, path {} steps",
+        run.solution.rollouts,
+        run.data.vertices.len(),
+        run.path_inputs().len()
+    );
     g.finish();
 
     let mut rates = Vec::new();
     for threads in [1, 2] {
         let t0 = Instant::now();
-        let run = system.run(start.clone(), &overrides(threads, 10), &mut |_| {});
+        let run = system.run(start.clone(), &overrides(threads, 3), &mut |_| {});
         let planning = run.solution.elapsed.as_secs_f64();
         let rate = run.solution.rollouts as f64 / planning;
         println!(

@@ -1,5 +1,6 @@
 //! Nearest-neighbour queries at 1k, 10k and 100k nodes, and the planner's own cost per
-//! iteration with a free propagator (everything but the rollouts).
+//! iteration with a free propagator (everything but the rollouts), with the paper's settings
+//! and with the shipped M-TRAN ones.
 //!
 //! `cargo bench -p mtran-rrt --bench rrt`
 
@@ -67,6 +68,20 @@ fn planner_overhead(c: &mut Criterion) {
     g.bench_function("10k_iterations_free_propagator", |b| {
         b.iter(|| rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(10_000)))
     });
+    // The shipped M-TRAN settings: guided 4 (ranking every tried input), keep_all, dynamic
+    // domain, connect 5; 1000 iterations (up to 6 extensions each).
+    let shipped = Rrt {
+        settings: PlannerSettings { guided: 4, keep_all: true, dynamic_domain: 3.0, connect: 5, ..rrt.settings },
+        ..rrt
+    };
+    g.bench_function("1k_iterations_free_propagator_shipped_settings", |b| {
+        b.iter(|| {
+            let (sol, data) = shipped.solve([0.0, 0.0, 0.0], &Termination::iterations(1_000));
+            (sol.rollouts, data.vertices.len())
+        })
+    });
+    let (sol, data) = shipped.solve([0.0, 0.0, 0.0], &Termination::iterations(1_000));
+    println!("planner/shipped settings, 1k iterations: {} rollouts, {} vertices", sol.rollouts, data.vertices.len());
     g.finish();
 }
 
