@@ -68,6 +68,21 @@ fn se2_motion_is_in_the_start_frame_and_apply_inverts_it() {
     assert!((x + 3.0).abs() < 1e-9 && y.abs() < 1e-9 && (t.rem_euclid(360.0) - 210.0).abs() < 1e-9, "{x} {y} {t}");
 }
 
+/// Walks along X from the origin to a goal 30 u ahead (within 0.5 u): `(speed, turn rate)`
+/// inputs, always valid, with `settings` (dt 1 s, goal bias 1, one thread, as given).
+fn walk_to_30(inputs: &[Input], settings: PlannerSettings, iterations: usize) -> (Solution, PlannerData<State>) {
+    let bounds = Se2Bounds { min: [-5.0, -5.0], max: [35.0, 5.0], position_weight: 1.0, heading_weight: 1.0 };
+    let pose = |s: &State| (s[0], s[1], s[2]);
+    let space = Se2Space { bounds, pose };
+    let g = PoseGoal { position: [30.0, 0.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
+    let goal = Se2Goal { goal: g, key: bounds.key_of(30.0, 0.0, 0.0), pose };
+    let walk =
+        |s: &State, u: &Input, dt: f64| Outcome { state: [s[0] + u[0] * dt, s[1], s[2] + u[1] * dt], valid: true };
+    let settings = PlannerSettings { dt: 1.0, goal_bias: 1.0, threads: Some(1), ..settings };
+    let rrt = Rrt { space: &space, inputs, propagator: &walk, goal: &goal, validity: None, context: None, settings };
+    rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(iterations))
+}
+
 /// A walker with 100 inputs of which one goes 1 u forward and the rest shuffle about 0.1 u.
 /// Always steering to a goal 30 u ahead, the planner that learns which input does what finds
 /// the fast one and keeps choosing it; drawing 4 of 100 at random finds it 4% of the time.
@@ -75,34 +90,9 @@ fn se2_motion_is_in_the_start_frame_and_apply_inverts_it() {
 fn guided_candidates_learn_the_fast_input() {
     let inputs: Vec<Input> =
         (0..100).map(|i| if i == 37 { [1.0, 0.0] } else { [0.1 * ((i % 7) as f64 - 3.0) / 3.0, 0.0] }).collect();
-    let bounds = Se2Bounds { min: [-5.0, -5.0], max: [35.0, 5.0], position_weight: 1.0, heading_weight: 1.0 };
-    let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds, pose };
-    let g = PoseGoal { position: [30.0, 0.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
-    let goal = Se2Goal { goal: g, key: bounds.key_of(30.0, 0.0, 0.0), pose };
-    let walk = |s: &State, u: &Input, dt: f64| Outcome { state: [s[0] + u[0] * dt, s[1], s[2]], valid: true };
     let iterations = |guided: usize| {
-        let settings = PlannerSettings {
-            dt: 1.0,
-            candidates: 4,
-            goal_bias: 1.0,
-            seed: 9,
-            threads: Some(1),
-            guided,
-            keep_all: false,
-            dynamic_domain: 0.0,
-            connect: 0,
-        };
-        let rrt = Rrt {
-            space: &space,
-            inputs: &inputs,
-            propagator: &walk,
-            goal: &goal,
-            validity: None,
-            context: None,
-            settings,
-        };
-        let (sol, data) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(5000));
+        let settings = PlannerSettings { candidates: 4, seed: 9, guided, ..Default::default() };
+        let (sol, data) = walk_to_30(&inputs, settings, 5000);
         assert_eq!(sol.status, PlannerStatus::Exact, "guided {guided}");
         let fast = sol.path[1..].iter().filter(|&&v| data.vertices[v].input == Some(37)).count();
         let first = data.vertices.iter().position(|v| v.input == Some(37)).expect("the fast input was found");
@@ -154,33 +144,9 @@ fn keep_all_adds_every_valid_candidate() {
 #[test]
 fn connect_extends_toward_one_target_many_times() {
     let inputs: Vec<Input> = vec![[1.0, 0.0], [0.5, 0.0], [-0.5, 0.0], [0.0, 90.0]];
-    let bounds = Se2Bounds { min: [-5.0, -5.0], max: [35.0, 5.0], position_weight: 1.0, heading_weight: 1.0 };
-    let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds, pose };
-    let g = PoseGoal { position: [30.0, 0.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
-    let goal = Se2Goal { goal: g, key: bounds.key_of(30.0, 0.0, 0.0), pose };
-    let walk =
-        |s: &State, u: &Input, dt: f64| Outcome { state: [s[0] + u[0] * dt, s[1], s[2] + u[1] * dt], valid: true };
     let run = |connect: usize| {
-        let settings = PlannerSettings {
-            candidates: 4,
-            goal_bias: 1.0,
-            seed: 3,
-            threads: Some(1),
-            connect,
-            dt: 1.0,
-            ..Default::default()
-        };
-        let rrt = Rrt {
-            space: &space,
-            inputs: &inputs,
-            propagator: &walk,
-            goal: &goal,
-            validity: None,
-            context: None,
-            settings,
-        };
-        rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(1000))
+        let settings = PlannerSettings { candidates: 4, seed: 3, connect, ..Default::default() };
+        walk_to_30(&inputs, settings, 1000)
     };
     let (once, _) = run(0);
     let (sol, data) = run(100);
