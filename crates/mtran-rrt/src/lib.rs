@@ -5,7 +5,9 @@
 //! a [`StatePropagator`], a [`Goal`], [`Termination`] conditions, and the [`PlannerData`] of
 //! the explored tree. It knows nothing about M-TRAN; every role accepts a trait object or a
 //! closure. Candidate propagations run in parallel with rayon, and the same seed gives the
-//! same tree for any number of threads.
+//! same tree for any number of threads. Beyond the paper's planner, [`PlannerSettings`] offers
+//! a learned input model (`guided`, with an optional [`InputContext`]), `keep_all`,
+//! `dynamic_domain` and `connect`; all are off by default (see [`Rrt`]).
 //!
 //! # Example
 //! A point that moves by one of four steps, from `(0, 0)` to `(5, 5)`:
