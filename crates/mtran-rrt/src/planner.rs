@@ -308,8 +308,8 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
             }
             let mut reached = false;
             let mut steps = 0;
+            let mut near_d = dist2(&self.space.key(&data.vertices[near].state), &target);
             loop {
-                let near_d = dist2(&self.space.key(&data.vertices[near].state), &target);
                 let from = &data.vertices[near].state;
                 let ctx = self.context.map_or(0, |c| c.context(from));
                 let candidates: Vec<usize> = if n_inputs <= k {
@@ -321,8 +321,9 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                     } else {
                         let done = &tried[near];
                         let mut chosen = model.best(guided, ctx, done, |m| dist2(&self.space.apply(from, m), &target));
-                        let picked = chosen.clone();
-                        chosen.extend(random.into_iter().filter(|i| !picked.contains(i)).take(k - picked.len()));
+                        let fill: Vec<usize> =
+                            random.into_iter().filter(|i| !chosen.contains(i)).take(k - chosen.len()).collect();
+                        chosen.extend(fill);
                         chosen
                     }
                 };
@@ -389,7 +390,7 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                             && d < near_d
                             && termination.check(sol.iterations, t0).is_none() =>
                     {
-                        near = id;
+                        (near, near_d) = (id, d);
                     }
                     _ => break,
                 }

@@ -3,12 +3,10 @@
 //! ```text
 //! cargo run --release -p mtran --example success_rate -- SCENARIO [--seeds 10] [--time-limit 120]
 //!     [--candidates K] [--guided G] [--keep-all true|false] [--dynamic-domain R] [--connect N]
-//!     [--goal-bias P]
-//!     [--heading-weight W]
-//!     [--first-seed 1] [--threads 2]
+//!     [--goal-bias P] [--heading-weight W] [--first-seed 1] [--threads 2]
 //! ```
-//! Plans the scenario once per seed (1..=N by default) with the given limits (overriding the scenario's
-//! planner settings where given) and prints one line per run and a summary: how many runs were
+//! Plans the scenario once per seed (1..=N by default) with the given limits (overriding the
+//! scenario's planner settings where given) and prints one line per run and a summary: how many runs were
 //! solved (exact, and the replay confirmed it), the median wall time (unsolved runs count as
 //! taking longer than the limit), and how the time splits between rollouts and the rest.
 
@@ -55,30 +53,24 @@ struct Args {
     threads: usize,
 }
 
+/// Overrides a scenario setting when the option was given.
+fn set<T>(setting: &mut T, option: Option<T>) {
+    if let Some(v) = option {
+        *setting = v;
+    }
+}
+
 fn main() {
     let args = Args::parse();
     let mut scenario = Scenario::load(&args.scenario).unwrap_or_else(|e| panic!("{e}"));
-    if let Some(k) = args.candidates {
-        scenario.planner.candidates = k;
-    }
-    if let Some(g) = args.guided {
-        scenario.planner.guided = g;
-    }
-    if let Some(a) = args.keep_all {
-        scenario.planner.keep_all = a;
-    }
-    if let Some(r) = args.dynamic_domain {
-        scenario.planner.dynamic_domain = r;
-    }
-    if let Some(c) = args.connect {
-        scenario.planner.connect = c;
-    }
-    if let Some(b) = args.goal_bias {
-        scenario.planner.goal_bias = b;
-    }
-    if let Some(w) = args.heading_weight {
-        scenario.planner.heading_weight = w;
-    }
+    let p = &mut scenario.planner;
+    set(&mut p.candidates, args.candidates);
+    set(&mut p.guided, args.guided);
+    set(&mut p.keep_all, args.keep_all);
+    set(&mut p.dynamic_domain, args.dynamic_domain);
+    set(&mut p.connect, args.connect);
+    set(&mut p.goal_bias, args.goal_bias);
+    set(&mut p.heading_weight, args.heading_weight);
     let p = scenario.planner;
     println!(
         "{}: K = {}, guided {}, keep all {}, dynamic domain {}, connect {}, goal bias {}, weights {} / {}, limit {} s, {} threads",
