@@ -1,8 +1,8 @@
 //! Time-step accuracy: the 20 s displacement of fig5 and fig6 at the default step against a
 //! 4x finer one, and the heading change of fig7 and fig8. Prints its figures for BENCHMARKS.md.
 //!
-//! `cargo run --release -p mtran-sim --example accuracy [-- STEPS_PER_SECOND [ITERATIONS]]`
-//! (default: the model's 240 steps per second and 4 solver iterations)
+//! `cargo run --release -p mtran-sim --example accuracy [-- STEPS_PER_SECOND [ITERATIONS [PGS_SWEEPS]]]`
+//! (default: the model's 300 steps per second, 1 solver iteration of 4 PGS sweeps)
 use mtran_core::prelude::*;
 use mtran_sim::{Pose2, SimConfig, Simulator};
 
@@ -27,7 +27,15 @@ fn main() {
     if let Some(it) = args.next() {
         base.solver_iterations = it as usize;
     }
-    println!("step 1/{:.0} s, {} solver iterations", 1.0 / base.dt, base.solver_iterations);
+    if let Some(pgs) = args.next() {
+        base.pgs_iterations = pgs as usize;
+    }
+    println!(
+        "step 1/{:.0} s, {} solver iterations, {} PGS sweeps each",
+        1.0 / base.dt,
+        base.solver_iterations,
+        base.pgs_iterations
+    );
     let fine = SimConfig { dt: base.dt / 4.0, ..base };
     for name in ["fig5", "fig6", "fig7", "fig8"] {
         for rev in [false, true] {

@@ -32,8 +32,12 @@ impl Default for MotorConfig {
 pub struct SimConfig {
     /// Physics time step, s.
     pub dt: f64,
-    /// Solver iterations per step.
+    /// Solver iterations per step. Rapier treats them as substeps: each one updates the
+    /// multibody's mass matrix and factorises it again, which is most of the cost of a step.
     pub solver_iterations: usize,
+    /// Projected Gauss-Seidel sweeps over the contacts and joints inside each solver
+    /// iteration (cheap next to the mass matrix).
+    pub pgs_iterations: usize,
     /// Coulomb friction of every contact (rubber-like).
     pub friction: f64,
     /// Solve one Coulomb friction constraint per contact point (`true`) rather than Rapier's
@@ -59,8 +63,9 @@ pub struct SimConfig {
 impl Default for SimConfig {
     fn default() -> Self {
         Self {
-            dt: 1.0 / 240.0,
-            solver_iterations: 4,
+            dt: 1.0 / 300.0,
+            solver_iterations: 1,
+            pgs_iterations: 4,
             friction: 1.0,
             coulomb_friction: true,
             block_mass: 0.18,

@@ -163,6 +163,9 @@ impl Simulator {
         if config.solver_iterations == 0 || config.solver_iterations > 100 {
             return bad("solver_iterations", config.solver_iterations as f64, "must be 1..=100");
         }
+        if config.pgs_iterations == 0 || config.pgs_iterations > 100 {
+            return bad("pgs_iterations", config.pgs_iterations as f64, "must be 1..=100");
+        }
         for (name, v) in [
             ("friction", config.friction),
             ("block_mass", config.block_mass),
@@ -318,6 +321,7 @@ impl Simulator {
 
         let mut integration = IntegrationParameters { dt: config.dt as f32, ..Default::default() };
         integration.num_solver_iterations = config.solver_iterations;
+        integration.num_internal_pgs_iterations = config.pgs_iterations;
         if config.coulomb_friction {
             integration.friction_model = FrictionModel::Coulomb;
         }

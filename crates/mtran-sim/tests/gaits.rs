@@ -47,10 +47,9 @@ fn fig6_walk_goes_forward() {
     straight("fig6", false, 1.0, 0.5);
 }
 
-/// Fig. 6 reversed. Not met: it goes back, but 0.58 u at the default step (1.23 u at a 4x
-/// finer one); the 5 deg legged gait sits at the edge of stick and slip (BENCHMARKS.md).
+/// Fig. 6 reversed goes toward -x, at least 1 u in 20 s. (With one PGS sweep per solver
+/// iteration it did not: the 5 deg gait needs the contacts solved to convergence, BENCHMARKS.md.)
 #[test]
-#[ignore = "not met: -0.58 u in 20 s at the default step (floor 1 u)"]
 fn fig6_reversed_walks_back() {
     straight("fig6", true, 1.0, 0.5);
 }
