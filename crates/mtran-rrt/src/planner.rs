@@ -192,7 +192,9 @@ pub struct Progress {
 /// ([`StateSpace::apply`]), is predicted to end nearest the target; the other `K - G` are drawn
 /// at random, so every input keeps being tried and the model keeps learning. With a
 /// [`Rrt::context`], the means are kept per context label (an input's mean from the nearest
-/// vertex's label is used when it has one, its mean over all labels otherwise). An input
+/// vertex's label is used when it has one, its mean over all labels otherwise), and so are the
+/// invalid propagations: an input that was invalid from a label more often than valid is not
+/// chosen from that label again (it can still come up among the random ones). An input
 /// already propagated from a vertex is not chosen for it again (a propagation is
 /// deterministic). The prediction only orders the candidates: every vertex still comes from a
 /// real propagation. The model is updated after each batch in candidate order, so it too is
@@ -343,6 +345,9 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                     let key = self.space.key(&o.state);
                     keys.push(key);
                     if !o.valid {
+                        if guided > 0 {
+                            model.observe_invalid(ctx, candidates[c]);
+                        }
                         continue;
                     }
                     if guided > 0 {
@@ -429,11 +434,14 @@ struct InputModel<const D: usize> {
 #[derive(Clone, Copy)]
 struct Mean<const D: usize> {
     sum: Key<D>,
+    /// Valid rollouts summed.
     n: u32,
+    /// Invalid rollouts (kept per context only).
+    fails: u32,
 }
 
 impl<const D: usize> Mean<D> {
-    const EMPTY: Self = Self { sum: [0.0; D], n: 0 };
+    const EMPTY: Self = Self { sum: [0.0; D], n: 0, fails: 0 };
 
     fn add(&mut self, m: &Key<D>) {
         self.n += 1;
@@ -461,17 +469,22 @@ impl<const D: usize> InputModel<D> {
         self.by_context.entry((context, input)).or_insert(Mean::EMPTY).add(motion);
     }
 
+    fn observe_invalid(&mut self, context: u64, input: usize) {
+        self.by_context.entry((context, input)).or_insert(Mean::EMPTY).fails += 1;
+    }
+
     /// Up to `n` tried inputs not in `exclude` with the smallest `score` of their mean motion
     /// in `context` (or over all contexts where they have none there), best first (ties to the
-    /// lower index).
+    /// lower index). An input that was invalid from `context` more often than valid is left out.
     fn best(&self, n: usize, context: u64, exclude: &[u32], score: impl Fn(&Key<D>) -> f64) -> Vec<usize> {
         let mut scored: Vec<(f64, usize)> = self
             .tried
             .iter()
             .filter(|&&i| !exclude.contains(&(i as u32)))
-            .map(|&i| {
-                let m = self.by_context.get(&(context, i)).unwrap_or(&self.all[i]);
-                (score(&m.mean()), i)
+            .filter_map(|&i| match self.by_context.get(&(context, i)) {
+                Some(m) if m.fails > m.n => None,
+                Some(m) if m.n > 0 => Some((score(&m.mean()), i)),
+                _ => Some((score(&self.all[i].mean()), i)),
             })
             .filter(|(s, _)| s.is_finite())
             .collect();

@@ -157,3 +157,76 @@ fn connect_extends_toward_one_target_many_times() {
     assert_eq!(sol.path.len(), 31);
     assert!(sol.path[1..].iter().all(|&v| data.vertices[v].input == Some(0)));
 }
+
+/// The walker under a low ceiling: from x = 10 to 20 its fast input (1 u per step) is invalid
+/// and a slower one (0.4 u) passes. With the ceiling's neighbourhood as a context, the model
+/// learns there that the fast input fails and stops proposing it, while it keeps using it
+/// before and after the ceiling.
+#[test]
+fn guided_candidates_stop_proposing_an_input_that_fails_in_a_context() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    let inputs: Vec<Input> = (0..100)
+        .map(|i| match i {
+            37 => [1.0, 0.0],
+            12 => [0.4, 0.0],
+            _ => [0.1 * ((i % 7) as f64 - 3.0) / 3.0, 0.0],
+        })
+        .collect();
+    let bounds = Se2Bounds { min: [-5.0, -5.0], max: [35.0, 5.0], position_weight: 1.0, heading_weight: 1.0 };
+    let pose = |s: &State| (s[0], s[1], s[2]);
+    let space = Se2Space { bounds, pose };
+    let g = PoseGoal { position: [30.0, 0.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
+    let goal = Se2Goal { goal: g, key: bounds.key_of(30.0, 0.0, 0.0), pose };
+    let near = |s: &State| (9.0..=21.0).contains(&s[0]);
+    let fast_near = AtomicUsize::new(0);
+    let walk = |s: &State, u: &Input, dt: f64| {
+        let x = s[0] + u[0] * dt;
+        let fast = u[0] > 0.5;
+        if fast && near(s) {
+            fast_near.fetch_add(1, Ordering::Relaxed);
+        }
+        Outcome { state: [x, s[1], s[2]], valid: !(fast && (10.0..=20.0).contains(&x)) }
+    };
+    let context = |s: &State| u64::from(near(s));
+    let settings = PlannerSettings {
+        dt: 1.0,
+        candidates: 4,
+        goal_bias: 1.0,
+        seed: 4,
+        threads: Some(1),
+        guided: 1,
+        ..Default::default()
+    };
+    let rrt = Rrt {
+        space: &space,
+        inputs: &inputs,
+        propagator: &walk,
+        goal: &goal,
+        validity: None,
+        context: Some(&context),
+        settings,
+    };
+    let (sol, data) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(5000));
+    assert_eq!(sol.status, PlannerStatus::Exact);
+    let path: Vec<usize> = sol.path[1..].iter().map(|&v| data.vertices[v].input.unwrap()).collect();
+    let slow_steps = path.iter().filter(|&&i| i == 12).count();
+    let fast_steps = path.iter().filter(|&&i| i == 37).count();
+    let tries = fast_near.load(Ordering::Relaxed);
+    println!(
+        "{} iterations, path: {fast_steps} fast, {slow_steps} slow steps; fast input tried {tries} times near the ceiling",
+        sol.iterations
+    );
+    // The ceiling is crossed with the slow input (23 steps of 0.4 u with this seed) and the
+    // rest mostly with the fast one.
+    assert!(slow_steps >= 20, "{slow_steps} slow steps");
+    assert!(fast_steps >= 10, "{fast_steps} fast steps");
+    // Near the ceiling the guided pick would be the fast input at almost every extension (its
+    // mean motion is the largest): 80 times with this seed when failures are not counted.
+    // Once it has failed there more often than not, only the random draws (3 of 100 per
+    // extension) bring it up.
+    assert!(
+        tries <= 8,
+        "the fast input was rolled out {tries} times near the ceiling in {} iterations",
+        sol.iterations
+    );
+}

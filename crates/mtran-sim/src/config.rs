@@ -25,8 +25,7 @@ impl Default for MotorConfig {
 
 /// Everything physical the simulation needs besides the robot and the obstacles.
 ///
-/// The defaults are the project's chosen model (see `crates/mtran-sim/README.md` and
-/// `BENCHMARKS.md` for why).
+/// The defaults are the project's chosen model (`BENCHMARKS.md` says why).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimConfig {

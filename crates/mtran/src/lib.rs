@@ -411,12 +411,19 @@ impl System {
             connect: p.connect,
         };
         // The input model's context: the stance in force (beta1-4 of the parameters the node
-        // was reached with). An input moves the robot very differently from the flat and the
-        // legged stance (the first seconds of a change of stance go into the change).
+        // was reached with), since an input moves the robot very differently from the flat and
+        // the legged stance (the first seconds of a change of stance go into the change); and
+        // whether an overhead obstacle is within the robot's reach plus one step of Module 1,
+        // since there the inputs that lift the robot high are invalid and the model learns
+        // which ones pass.
+        let overhead = self.overhead_obstacles();
+        let reach = self.reach() + OVERHEAD_STEP_MARGIN;
         let stance = |n: &Node| {
-            n.state.params.beta()[..4]
+            let h = n.state.params.beta()[..4]
                 .iter()
-                .fold(0u64, |h, b| h.wrapping_mul(1_000_003) ^ (b * 1000.0).round() as i64 as u64)
+                .fold(0u64, |h, b| h.wrapping_mul(1_000_003) ^ (b * 1000.0).round() as i64 as u64);
+            let near = overhead.iter().any(|o| footprint_distance(o, n.pose.x, n.pose.y) <= reach);
+            if near { h ^ 0x9e37_79b9_7f4a_7c15 } else { h }
         };
         let rrt = Rrt {
             space: &space,
@@ -433,6 +440,25 @@ impl System {
             term = term.or_cancel(c.clone());
         }
         rrt.solve_with_progress(start, &term, progress)
+    }
+
+    /// The obstacles whose underside is above the ground: the robot may pass under them.
+    pub fn overhead_obstacles(&self) -> Vec<&Obstacle> {
+        self.scenario.obstacles.iter().filter(|o| o.center[2] - o.size[2] / 2.0 > 0.0).collect()
+    }
+
+    /// How far the robot reaches across the ground from Module 1 in its description's pose, u:
+    /// the farthest block centre plus half a block's diagonal.
+    pub fn reach(&self) -> f64 {
+        let robot = self.sim.robot();
+        let origin = robot.bodies()[robot.reference_body()].pose.translation.vector;
+        let far = robot
+            .bodies()
+            .iter()
+            .flat_map(|b| b.blocks.iter().map(|&(m, block)| robot.block_pose(m, block).translation.vector))
+            .map(|p| (p - origin).xy().norm())
+            .fold(0.0, f64::max);
+        far + std::f64::consts::FRAC_1_SQRT_2
     }
 
     /// Replays a path's inputs from the start node, chaining rollouts as the planner did.
@@ -463,6 +489,20 @@ impl System {
     }
 }
 
+/// How far beyond [`System::reach`] an overhead obstacle counts as near for the input model, u:
+/// about the longest step of the input set (2 s of the fastest gait).
+const OVERHEAD_STEP_MARGIN: f64 = 1.0;
+
+/// Distance across the ground from `(x, y)` to an obstacle's footprint, u (0 inside it).
+pub(crate) fn footprint_distance(o: &Obstacle, x: f64, y: f64) -> f64 {
+    let (s, c) = o.yaw_deg.to_radians().sin_cos();
+    let (dx, dy) = (x - o.center[0], y - o.center[1]);
+    let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
+    let ex = (lx.abs() - o.size[0] / 2.0).max(0.0);
+    let ey = (ly.abs() - o.size[1] / 2.0).max(0.0);
+    ex.hypot(ey)
+}
+
 /// Command-line or caller overrides of a scenario's planner settings.
 #[derive(Clone, Debug, Default)]
 pub struct Overrides {
@@ -476,4 +516,21 @@ pub struct Overrides {
     pub max_iterations: Option<usize>,
     /// Stops the search when set.
     pub cancel: Option<Arc<AtomicBool>>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn footprint_distance_is_zero_inside_and_euclidean_outside() {
+        let o = Obstacle { center: [9.0, 0.0, 2.0], size: [2.0, 4.0, 1.0], yaw_deg: 0.0 };
+        assert_eq!(footprint_distance(&o, 9.5, 1.9), 0.0);
+        assert!((footprint_distance(&o, 12.0, 0.0) - 2.0).abs() < 1e-12);
+        assert!((footprint_distance(&o, 13.0, 6.0) - 5.0).abs() < 1e-12, "corner: 3-4-5");
+        // Turned by 90 deg the box is 4 u along x and 2 u along y.
+        let t = Obstacle { yaw_deg: 90.0, ..o };
+        assert_eq!(footprint_distance(&t, 10.9, 0.0), 0.0);
+        assert!((footprint_distance(&t, 9.0, 3.0) - 2.0).abs() < 1e-9);
+    }
 }

@@ -31,8 +31,7 @@ impl System {
     /// whether the step's input keeps the flat stance (leg offsets beta2..4 all at or below
     /// zero). In fig12 every such step should be flat: the legged stance does not fit.
     pub fn steps_under_overhead(&self, replay: &Replay, inputs: &[usize]) -> Vec<UnderStep> {
-        let overhead: Vec<&mtran_sim::Obstacle> =
-            self.scenario.obstacles.iter().filter(|o| o.center[2] - o.size[2] / 2.0 > 0.0).collect();
+        let overhead = self.overhead_obstacles();
         let mut out = Vec::new();
         for (k, (step, &input)) in replay.steps.iter().zip(inputs).enumerate() {
             let under = step
@@ -292,10 +291,7 @@ pub struct UnderStep {
 
 /// Whether `(x, y)` (u) lies inside the footprint of an obstacle turned by its yaw.
 fn inside_footprint(o: &mtran_sim::Obstacle, x: f64, y: f64) -> bool {
-    let (s, c) = o.yaw_deg.to_radians().sin_cos();
-    let (dx, dy) = (x - o.center[0], y - o.center[1]);
-    let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
-    lx.abs() <= o.size[0] / 2.0 && ly.abs() <= o.size[1] / 2.0
+    crate::footprint_distance(o, x, y) == 0.0
 }
 
 /// The scenario's bounds mapped to pixels, `s` pixels per u, Y up.

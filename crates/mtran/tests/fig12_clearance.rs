@@ -63,3 +63,19 @@ fn path_steps_under_the_bar_are_classified_by_stance() {
     let replay = system.replay(&mtran::Node { state: away, pose }, &[snake]);
     assert!(system.steps_under_overhead(&replay, &[snake]).is_empty());
 }
+
+/// The input model's "near an overhead obstacle" context: fig12's bar is overhead, fig11's
+/// wall stands on the ground; the nine-module robot reaches a few u from Module 1.
+#[test]
+fn the_bar_is_overhead_and_the_wall_is_not() {
+    let fig12 = system();
+    let over = fig12.overhead_obstacles();
+    assert_eq!(over.len(), 1);
+    assert_eq!(over[0].center[0], 9.0);
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig11_obstacle_front.ron");
+    let fig11 = System::new(Scenario::load(path).unwrap()).unwrap();
+    assert!(fig11.overhead_obstacles().is_empty());
+    let reach = fig12.reach();
+    println!("reach {reach:.2} u");
+    assert!((1.5..=6.0).contains(&reach), "reach {reach:.2} u");
+}
