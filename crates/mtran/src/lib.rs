@@ -413,16 +413,20 @@ impl System {
         // The input model's context: the stance in force (beta1-4 of the parameters the node
         // was reached with), since an input moves the robot very differently from the flat and
         // the legged stance (the first seconds of a change of stance go into the change); and
-        // whether an overhead obstacle is within the robot's reach plus one step of Module 1,
-        // since there the inputs that lift the robot high are invalid and the model learns
-        // which ones pass.
+        // whether a block of the robot is within a step of an overhead obstacle's footprint,
+        // since there the inputs that lift the robot high fail and the model learns which pass.
         let overhead = self.overhead_obstacles();
-        let reach = self.reach() + OVERHEAD_STEP_MARGIN;
+        let blocks = if overhead.is_empty() { Vec::new() } else { self.block_offsets(&start) };
+        let margin = OVERHEAD_STEP_MARGIN + std::f64::consts::FRAC_1_SQRT_2;
         let stance = |n: &Node| {
             let h = n.state.params.beta()[..4]
                 .iter()
                 .fold(0u64, |h, b| h.wrapping_mul(1_000_003) ^ (b * 1000.0).round() as i64 as u64);
-            let near = overhead.iter().any(|o| footprint_distance(o, n.pose.x, n.pose.y) <= reach);
+            let (s, c) = n.pose.theta_deg.to_radians().sin_cos();
+            let near = blocks.iter().any(|&[bx, by]| {
+                let (x, y) = (n.pose.x + c * bx - s * by, n.pose.y + s * bx + c * by);
+                overhead.iter().any(|o| footprint_distance(o, x, y) <= margin)
+            });
             if near { h ^ 0x9e37_79b9_7f4a_7c15 } else { h }
         };
         let rrt = Rrt {
@@ -447,18 +451,22 @@ impl System {
         self.scenario.obstacles.iter().filter(|o| o.center[2] - o.size[2] / 2.0 > 0.0).collect()
     }
 
-    /// How far the robot reaches across the ground from Module 1 in its description's pose, u:
-    /// the farthest block centre plus half a block's diagonal.
-    pub fn reach(&self) -> f64 {
-        let robot = self.sim.robot();
-        let origin = robot.bodies()[robot.reference_body()].pose.translation.vector;
-        let far = robot
-            .bodies()
-            .iter()
-            .flat_map(|b| b.blocks.iter().map(|&(m, block)| robot.block_pose(m, block).translation.vector))
-            .map(|p| (p - origin).xy().norm())
-            .fold(0.0, f64::max);
-        far + std::f64::consts::FRAC_1_SQRT_2
+    /// The centres of the robot's blocks in `node` as seen from Module 1: `[forward, left]` in
+    /// Module 1's ground frame (along its heading), u. Empty if the physics cannot say.
+    pub fn block_offsets(&self, node: &Node) -> Vec<[f64; 2]> {
+        let Ok(r) = self.sim.rollout(&node.state, &Simulator::hold_params(), self.sim.config().dt) else {
+            return Vec::new();
+        };
+        let (s, c) = node.pose.theta_deg.to_radians().sin_cos();
+        r.frames.first().map_or_else(Vec::new, |f| {
+            f.blocks
+                .iter()
+                .map(|b| {
+                    let (dx, dy) = (b[0] - node.pose.x, b[1] - node.pose.y);
+                    [c * dx + s * dy, -s * dx + c * dy]
+                })
+                .collect()
+        })
     }
 
     /// Replays a path's inputs from the start node, chaining rollouts as the planner did.
@@ -489,7 +497,7 @@ impl System {
     }
 }
 
-/// How far beyond [`System::reach`] an overhead obstacle counts as near for the input model, u:
+/// How far beyond a block's edge an overhead obstacle counts as near for the input model, u:
 /// about the longest step of the input set (2 s of the fastest gait).
 const OVERHEAD_STEP_MARGIN: f64 = 1.0;
 

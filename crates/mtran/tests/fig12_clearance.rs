@@ -65,7 +65,7 @@ fn path_steps_under_the_bar_are_classified_by_stance() {
 }
 
 /// The input model's "near an overhead obstacle" context: fig12's bar is overhead, fig11's
-/// wall stands on the ground; the nine-module robot reaches a few u from Module 1.
+/// wall stands on the ground; the robot's blocks are placed round Module 1 as it lies.
 #[test]
 fn the_bar_is_overhead_and_the_wall_is_not() {
     let fig12 = system();
@@ -75,7 +75,18 @@ fn the_bar_is_overhead_and_the_wall_is_not() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig11_obstacle_front.ron");
     let fig11 = System::new(Scenario::load(path).unwrap()).unwrap();
     assert!(fig11.overhead_obstacles().is_empty());
-    let reach = fig12.reach();
-    println!("reach {reach:.2} u");
-    assert!((1.5..=6.0).contains(&reach), "reach {reach:.2} u");
+    // Turned by 90 deg, the blocks keep their places relative to Module 1.
+    let at = |theta_deg: f64| {
+        let s = fig12.sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg }, 1.0).unwrap();
+        let pose = fig12.sim.pose(&s).unwrap();
+        fig12.block_offsets(&mtran::Node { state: s, pose })
+    };
+    let (a, b) = (at(0.0), at(90.0));
+    assert_eq!(a.len(), 18, "nine modules of two blocks");
+    let far = a.iter().map(|p| p[0].hypot(p[1])).fold(0.0, f64::max);
+    println!("farthest block centre {far:.2} u from Module 1");
+    assert!((1.0..=6.0).contains(&far), "{far:.2} u");
+    for (p, q) in a.iter().zip(&b) {
+        assert!((p[0] - q[0]).abs() < 0.05 && (p[1] - q[1]).abs() < 0.05, "{p:?} vs {q:?}");
+    }
 }
