@@ -29,7 +29,8 @@ impl System {
     /// The steps of a replayed path (`inputs` in order) that have the robot under an overhead
     /// obstacle (one whose underside is above the ground) at any of the step's snapshots, with
     /// whether the step's input keeps the flat stance (leg offsets beta2..4 all at or below
-    /// zero). In fig12 every such step should be flat: the legged stance does not fit.
+    /// zero). In fig12 a step with the robot's middle under the bar must be flat (the legged
+    /// stance does not fit); one with only an end of the robot under it need not be.
     pub fn steps_under_overhead(&self, replay: &Replay, inputs: &[usize]) -> Vec<UnderStep> {
         let overhead = self.overhead_obstacles();
         let mut out = Vec::new();
