@@ -313,7 +313,8 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
             let mut near_d = dist2(&self.space.key(&data.vertices[near].state), &target);
             loop {
                 let from = &data.vertices[near].state;
-                let ctx = self.context.map_or(0, |c| c.context(from));
+                // The context only serves the input model.
+                let ctx = if guided > 0 { self.context.map_or(0, |c| c.context(from)) } else { 0 };
                 let candidates: Vec<usize> = if n_inputs <= k {
                     (0..n_inputs).collect()
                 } else {

@@ -416,7 +416,7 @@ impl System {
         // whether a block of the robot is within a step of an overhead obstacle's footprint,
         // since there the inputs that lift the robot high fail and the model learns which pass.
         let overhead = self.overhead_obstacles();
-        let blocks = if overhead.is_empty() || p.guided == 0 { Vec::new() } else { self.block_offsets(&start) };
+        let blocks = if overhead.is_empty() { Vec::new() } else { self.block_offsets(&start) };
         let margin = OVERHEAD_STEP_MARGIN + std::f64::consts::FRAC_1_SQRT_2;
         let stance = |n: &Node| {
             let h = n.state.params.beta()[..4]

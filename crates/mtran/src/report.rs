@@ -35,10 +35,9 @@ impl System {
         let overhead = self.overhead_obstacles();
         let mut out = Vec::new();
         for (k, (step, &input)) in replay.steps.iter().zip(inputs).enumerate() {
-            let under = step
-                .frames
-                .iter()
-                .any(|f| f.blocks.iter().any(|b| overhead.iter().any(|o| inside_footprint(o, b[0], b[1]))));
+            let under = step.frames.iter().any(|f| {
+                f.blocks.iter().any(|b| overhead.iter().any(|o| crate::footprint_distance(o, b[0], b[1]) == 0.0))
+            });
             if under {
                 let beta = self.inputs[input].beta();
                 out.push(UnderStep { step: k, input, flat: beta[1..4].iter().all(|&v| v <= 0.0) });
@@ -288,11 +287,6 @@ pub struct UnderStep {
     pub input: usize,
     /// Whether that input keeps the flat stance.
     pub flat: bool,
-}
-
-/// Whether `(x, y)` (u) lies inside the footprint of an obstacle turned by its yaw.
-fn inside_footprint(o: &mtran_sim::Obstacle, x: f64, y: f64) -> bool {
-    crate::footprint_distance(o, x, y) == 0.0
 }
 
 /// The scenario's bounds mapped to pixels, `s` pixels per u, Y up.
