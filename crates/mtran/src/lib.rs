@@ -53,7 +53,8 @@ pub struct PlannerSpec {
     pub dt: f64,
     /// Candidate inputs per extension.
     pub candidates: usize,
-    /// Probability of steering to the goal.
+    /// Probability of steering to the goal. The default, 0.3, is the one measured best on
+    /// both fig11 and fig12 (`BENCHMARKS.md`; the paper used 0.05).
     pub goal_bias: f64,
     /// Weight of one u of position in the metric.
     pub position_weight: f64,
@@ -86,7 +87,7 @@ impl Default for PlannerSpec {
         Self {
             dt: 2.0,
             candidates: 8,
-            goal_bias: 0.05,
+            goal_bias: 0.3,
             position_weight: 1.0,
             heading_weight: 3.0,
             max_iterations: 2000,

@@ -100,13 +100,16 @@ fn main() -> ExitCode {
     let (sol, replay) = (&run.solution, &run.replay);
     let steps = run.path_inputs().len();
     eprintln!(
-        "{}: {} iterations, {} nodes, {} rollouts, {:.1} s wall ({:.1} s in rollouts), path {} steps = {:.0} s simulated",
+        "{}: {} iterations, {} nodes, {} rollouts, {:.1} s wall = {:.1} s planning ({:.1} s of it in rollouts) \
+         + {:.1} s replay, path {} steps = {:.0} s simulated",
         sol.status.name(),
         sol.iterations,
         run.data.vertices.len(),
         sol.rollouts,
         run.wall_seconds,
+        sol.elapsed.as_secs_f64(),
         sol.propagation_time.as_secs_f64(),
+        run.wall_seconds - sol.elapsed.as_secs_f64(),
         steps,
         steps as f64 * system.scenario.planner.dt
     );
