@@ -53,8 +53,9 @@ pub struct PlannerSpec {
     pub dt: f64,
     /// Candidate inputs per extension.
     pub candidates: usize,
-    /// Probability of steering to the goal. The default, 0.3, is the one measured best on
-    /// both fig11 and fig12 (`BENCHMARKS.md`; the paper used 0.05).
+    /// Probability of steering to the goal. The default, 0.3, did well on both shipped
+    /// problems (`BENCHMARKS.md`): fig11 7/10 (best 0.4: 9/10), fig12 4/10 with connect 5 (the
+    /// best; 0.4: 2/10). The paper used 0.05.
     pub goal_bias: f64,
     /// Weight of one u of position in the metric.
     pub position_weight: f64,
