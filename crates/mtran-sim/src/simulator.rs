@@ -704,4 +704,10 @@ impl Simulator {
         let sets = self.restore(state)?;
         Ok(self.pose_of(&self.body_poses(&sets)))
     }
+
+    /// Where every block is in a state (the same snapshot a rollout from it records first).
+    pub fn frame_of(&self, state: &SimState) -> Result<Frame, SimError> {
+        let sets = self.restore(state)?;
+        Ok(self.frame(&self.body_poses(&sets), state.time))
+    }
 }

@@ -456,19 +456,17 @@ impl System {
     /// The centres of the robot's blocks in `node` as seen from Module 1: `[forward, left]` in
     /// Module 1's ground frame (along its heading), u. Empty if the physics cannot say.
     pub fn block_offsets(&self, node: &Node) -> Vec<[f64; 2]> {
-        let Ok(r) = self.sim.rollout(&node.state, &Simulator::hold_params(), self.sim.config().dt) else {
+        let Ok(f) = self.sim.frame_of(&node.state) else {
             return Vec::new();
         };
         let (s, c) = node.pose.theta_deg.to_radians().sin_cos();
-        r.frames.first().map_or_else(Vec::new, |f| {
-            f.blocks
-                .iter()
-                .map(|b| {
-                    let (dx, dy) = (b[0] - node.pose.x, b[1] - node.pose.y);
-                    [c * dx + s * dy, -s * dx + c * dy]
-                })
-                .collect()
-        })
+        f.blocks
+            .iter()
+            .map(|b| {
+                let (dx, dy) = (b[0] - node.pose.x, b[1] - node.pose.y);
+                [c * dx + s * dy, -s * dx + c * dy]
+            })
+            .collect()
     }
 
     /// Replays a path's inputs from the start node, chaining rollouts as the planner did.
