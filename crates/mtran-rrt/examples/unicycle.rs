@@ -5,9 +5,9 @@ use mtran_rrt::*;
 type State = [f64; 3]; // x, y, heading in degrees
 
 fn main() {
-    let bounds = Se2Bounds { min: [-2.0, -6.0], max: [14.0, 6.0], position_weight: 1.0, heading_weight: 1.0 };
+    let bounds = Se2Bounds::new([-2.0, -6.0], [14.0, 6.0], 1.0, 1.0);
     let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds, pose };
+    let space = Se2Space::new(bounds, pose);
     // Inputs: (speed, turn rate deg/s).
     let inputs: Vec<[f64; 2]> = [0.5, 1.0, 1.5].iter().flat_map(|&v| [-45.0, 0.0, 45.0].map(|w| [v, w])).collect();
     // The propagator: integrate, and the motion is invalid if it enters the disc.
@@ -22,23 +22,11 @@ fn main() {
     };
     let region =
         PoseGoal { position: [12.0, 0.0], heading_deg: 0.0, position_tolerance: 0.8, heading_tolerance_deg: 60.0 };
-    let goal = Se2Goal { goal: region, key: bounds.key_of(12.0, 0.0, 0.0), pose };
-    let rrt = Rrt {
-        space: &space,
-        inputs: &inputs,
-        propagator: &propagate,
-        goal: &goal,
-        validity: None,
-        context: None,
-        settings: PlannerSettings {
-            dt: 1.0,
-            candidates: 4,
-            goal_bias: 0.1,
-            seed: 42,
-            threads: None,
-            ..Default::default()
-        },
-    };
+    let goal = Se2Goal::new(region, &bounds, pose);
+    // The paper's planner: a goal bias, K random candidates, the nearest one kept. Threads 0
+    // is one per core; the tree is the same for any count.
+    let settings = PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.1, seed: 42, threads: 0, ..PlannerSettings::paper() };
+    let rrt = Rrt::new(&space, &inputs, &propagate, &goal).settings(settings);
     let (solution, tree) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(5000));
     println!("{} after {} iterations, {} vertices", solution.status.name(), solution.iterations, tree.vertices.len());
     for &v in &solution.path {

@@ -18,19 +18,11 @@ fn many_inputs() -> Vec<Input> {
 
 fn plan_with(inputs: &[Input], settings: PlannerSettings, iterations: usize) -> (Solution, PlannerData<State>) {
     let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds: BOUNDS, pose };
+    let space = Se2Space::new(BOUNDS, pose);
     let g = goal();
-    let goal = Se2Goal { goal: g, key: BOUNDS.key_of(g.position[0], g.position[1], g.heading_deg), pose };
+    let goal = Se2Goal::new(g, &BOUNDS, pose);
     let validity = |s: &State| !hits(s);
-    let rrt = Rrt {
-        space: &space,
-        inputs,
-        propagator: &propagate,
-        goal: &goal,
-        validity: Some(&validity),
-        context: None,
-        settings,
-    };
+    let rrt = Rrt::new(&space, inputs, &propagate, &goal).validity(&validity).settings(settings);
     rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(iterations))
 }
 
@@ -40,19 +32,20 @@ fn settings(seed: u64, guided: usize, keep_all: bool) -> PlannerSettings {
         candidates: 8,
         goal_bias: 0.1,
         seed,
-        threads: Some(1),
+        threads: 1,
         guided,
         keep_all,
         dynamic_domain: 0.0,
         connect: 0,
+        ..PlannerSettings::paper()
     }
 }
 
 #[test]
 fn se2_motion_is_in_the_start_frame_and_apply_inverts_it() {
-    let bounds = Se2Bounds { min: [-50.0, -50.0], max: [50.0, 50.0], position_weight: 1.0, heading_weight: 2.0 };
+    let bounds = Se2Bounds::new([-50.0, -50.0], [50.0, 50.0], 1.0, 2.0);
     let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds, pose };
+    let space = Se2Space::new(bounds, pose);
     let from = [1.0, 2.0, 90.0];
     let to = [1.0, 5.0, 120.0];
     // Facing +Y, moving 3 along +Y is 3 forward; the turn is +30 deg.
@@ -71,15 +64,15 @@ fn se2_motion_is_in_the_start_frame_and_apply_inverts_it() {
 /// Walks along X from the origin to a goal 30 u ahead (within 0.5 u): `(speed, turn rate)`
 /// inputs, always valid, with `settings` (dt 1 s, goal bias 1, one thread, as given).
 fn walk_to_30(inputs: &[Input], settings: PlannerSettings, iterations: usize) -> (Solution, PlannerData<State>) {
-    let bounds = Se2Bounds { min: [-5.0, -5.0], max: [35.0, 5.0], position_weight: 1.0, heading_weight: 1.0 };
+    let bounds = Se2Bounds::new([-5.0, -5.0], [35.0, 5.0], 1.0, 1.0);
     let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds, pose };
+    let space = Se2Space::new(bounds, pose);
     let g = PoseGoal { position: [30.0, 0.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
-    let goal = Se2Goal { goal: g, key: bounds.key_of(30.0, 0.0, 0.0), pose };
+    let goal = Se2Goal::new(g, &bounds, pose);
     let walk =
         |s: &State, u: &Input, dt: f64| Outcome { state: [s[0] + u[0] * dt, s[1], s[2] + u[1] * dt], valid: true };
-    let settings = PlannerSettings { dt: 1.0, goal_bias: 1.0, threads: Some(1), ..settings };
-    let rrt = Rrt { space: &space, inputs, propagator: &walk, goal: &goal, validity: None, context: None, settings };
+    let settings = PlannerSettings { dt: 1.0, goal_bias: 1.0, threads: 1, ..settings };
+    let rrt = Rrt::new(&space, inputs, &walk, &goal).settings(settings);
     rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(iterations))
 }
 
@@ -91,7 +84,7 @@ fn guided_candidates_learn_the_fast_input() {
     let inputs: Vec<Input> =
         (0..100).map(|i| if i == 37 { [1.0, 0.0] } else { [0.1 * ((i % 7) as f64 - 3.0) / 3.0, 0.0] }).collect();
     let iterations = |guided: usize| {
-        let settings = PlannerSettings { candidates: 4, seed: 9, guided, ..Default::default() };
+        let settings = PlannerSettings { candidates: 4, seed: 9, guided, ..PlannerSettings::paper() };
         let (sol, data) = walk_to_30(&inputs, settings, 5000);
         assert_eq!(sol.status, PlannerStatus::Exact, "guided {guided}");
         let fast = sol.path[1..].iter().filter(|&&v| data.vertices[v].input == Some(37)).count();
@@ -114,29 +107,45 @@ fn guided_and_keep_all_trees_do_not_depend_on_threads() {
     let inputs = many_inputs();
     for (g, all) in [(4, false), (0, true), (3, true)] {
         let (s1, d1) = plan_with(&inputs, settings(5, g, all), 300);
-        let (s2, d2) = plan_with(&inputs, PlannerSettings { threads: Some(3), ..settings(5, g, all) }, 300);
+        let (s2, d2) = plan_with(&inputs, PlannerSettings { threads: 3, ..settings(5, g, all) }, 300);
         assert_eq!(d1, d2, "guided {g}, keep_all {all}");
         assert_eq!(s1.path, s2.path);
     }
 }
 
+/// With `keep_all`, every valid candidate of every batch becomes a vertex (and nothing else
+/// does): the tree has exactly one vertex per valid rollout besides the start, each a
+/// rollout of its edge; without it, one per extension that had a valid candidate.
 #[test]
 fn keep_all_adds_every_valid_candidate() {
+    use std::sync::atomic::{AtomicUsize, Ordering};
     let inputs = many_inputs();
-    let (sol, data) = plan_with(&inputs, settings(2, 3, true), 40);
-    // Every vertex but the start came from a valid rollout; a batch adds at most K of them.
-    assert!(
-        data.vertices.len() > 1 + sol.iterations,
-        "{} vertices after {} iterations",
-        data.vertices.len(),
-        sol.iterations
-    );
-    assert!(data.vertices.len() <= 1 + 8 * sol.iterations);
+    let pose = |s: &State| (s[0], s[1], s[2]);
+    let space = Se2Space::new(BOUNDS, pose);
+    let goal = Se2Goal::new(goal(), &BOUNDS, pose);
+    let run = |keep_all: bool| {
+        let valid = AtomicUsize::new(0);
+        let counting = |s: &State, u: &Input, dt: f64| {
+            let o = propagate(s, u, dt);
+            if o.valid {
+                valid.fetch_add(1, Ordering::Relaxed);
+            }
+            o
+        };
+        let rrt = Rrt::new(&space, &inputs, &counting, &goal).settings(settings(2, 3, keep_all));
+        let (sol, data) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(40));
+        (sol, data, valid.load(Ordering::Relaxed))
+    };
+    let (sol, data, valid) = run(true);
+    assert!(sol.rollouts > valid, "some candidates hit a disc ({valid} of {} valid)", sol.rollouts);
+    assert_eq!(data.vertices.len(), 1 + valid, "one vertex per valid rollout");
     for (i, v) in data.vertices.iter().enumerate().skip(1) {
         let p = &data.vertices[v.parent.unwrap()];
         let o = propagate(&p.state, &inputs[v.input.unwrap()], 1.0);
         assert!(o.valid && o.state == v.state, "vertex {i} is a valid rollout of its edge");
     }
+    let (one, data, _) = run(false);
+    assert_eq!(data.vertices.len(), 1 + one.iterations - one.trapped, "one vertex per untrapped extension");
 }
 
 /// With `connect`, one iteration keeps extending toward its target while it gets nearer: the
@@ -145,7 +154,7 @@ fn keep_all_adds_every_valid_candidate() {
 fn connect_extends_toward_one_target_many_times() {
     let inputs: Vec<Input> = vec![[1.0, 0.0], [0.5, 0.0], [-0.5, 0.0], [0.0, 90.0]];
     let run = |connect: usize| {
-        let settings = PlannerSettings { candidates: 4, seed: 3, connect, ..Default::default() };
+        let settings = PlannerSettings { candidates: 4, seed: 3, connect, ..PlannerSettings::paper() };
         walk_to_30(&inputs, settings, 1000)
     };
     let (once, _) = run(0);
@@ -172,11 +181,11 @@ fn guided_candidates_stop_proposing_an_input_that_fails_in_a_context() {
             _ => [0.1 * ((i % 7) as f64 - 3.0) / 3.0, 0.0],
         })
         .collect();
-    let bounds = Se2Bounds { min: [-5.0, -5.0], max: [35.0, 5.0], position_weight: 1.0, heading_weight: 1.0 };
+    let bounds = Se2Bounds::new([-5.0, -5.0], [35.0, 5.0], 1.0, 1.0);
     let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds, pose };
+    let space = Se2Space::new(bounds, pose);
     let g = PoseGoal { position: [30.0, 0.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
-    let goal = Se2Goal { goal: g, key: bounds.key_of(30.0, 0.0, 0.0), pose };
+    let goal = Se2Goal::new(g, &bounds, pose);
     let near = |s: &State| (9.0..=21.0).contains(&s[0]);
     let fast_near = AtomicUsize::new(0);
     let walk = |s: &State, u: &Input, dt: f64| {
@@ -193,19 +202,11 @@ fn guided_candidates_stop_proposing_an_input_that_fails_in_a_context() {
         candidates: 4,
         goal_bias: 1.0,
         seed: 4,
-        threads: Some(1),
+        threads: 1,
         guided: 1,
-        ..Default::default()
+        ..PlannerSettings::paper()
     };
-    let rrt = Rrt {
-        space: &space,
-        inputs: &inputs,
-        propagator: &walk,
-        goal: &goal,
-        validity: None,
-        context: Some(&context),
-        settings,
-    };
+    let rrt = Rrt::new(&space, &inputs, &walk, &goal).context(&context).settings(settings);
     let (sol, data) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(5000));
     assert_eq!(sol.status, PlannerStatus::Exact);
     let path: Vec<usize> = sol.path[1..].iter().map(|&v| data.vertices[v].input.unwrap()).collect();

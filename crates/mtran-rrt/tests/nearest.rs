@@ -5,7 +5,7 @@ use rand::{RngExt, SeedableRng};
 
 #[test]
 fn nearest_matches_brute_force_including_headings_near_180() {
-    let b = Se2Bounds { min: [-6.0, -12.0], max: [24.0, 12.0], position_weight: 1.0, heading_weight: 3.0 };
+    let b = Se2Bounds::new([-6.0, -12.0], [24.0, 12.0], 1.0, 3.0);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(99);
     for n in [1usize, 10, 1000, 5000] {
         let mut tree = NearestTree::new();

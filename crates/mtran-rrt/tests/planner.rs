@@ -15,7 +15,7 @@ fn reaches_the_goal_in_95_percent_of_seeds_and_paths_replay() {
     let inputs = inputs();
     let mut solved = 0;
     for seed in 0..50 {
-        let (sol, data) = plan(seed, Some(1), &Termination::iterations(3000));
+        let (sol, data) = plan(seed, 1, &Termination::iterations(3000));
         if sol.status != PlannerStatus::Exact {
             continue;
         }
@@ -38,20 +38,20 @@ fn reaches_the_goal_in_95_percent_of_seeds_and_paths_replay() {
 #[test]
 fn same_tree_for_any_thread_count() {
     let term = Termination::iterations(400);
-    let (s1, d1) = plan(7, Some(1), &term);
+    let (s1, d1) = plan(7, 1, &term);
     for t in [2, 8] {
-        let (s, d) = plan(7, Some(t), &term);
+        let (s, d) = plan(7, t, &term);
         assert_eq!(d, d1, "{t} threads");
         assert_eq!(s.path, s1.path);
         assert_eq!(s.status, s1.status);
     }
-    let (_, other) = plan(8, Some(1), &term);
+    let (_, other) = plan(8, 1, &term);
     assert_ne!(other, d1, "another seed gives another tree");
 }
 
 #[test]
 fn iteration_limit_stops_with_the_best_approximate_solution() {
-    let (sol, data) = plan(3, Some(1), &Termination::iterations(5));
+    let (sol, data) = plan(3, 1, &Termination::iterations(5));
     assert_eq!(sol.stop, Some(Stop::Iterations));
     assert_eq!(sol.iterations, 5);
     match sol.status {
@@ -76,25 +76,12 @@ fn time_limit_stops() {
         propagate(s, u, dt)
     };
     let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds: BOUNDS, pose };
-    let goal = Se2Goal { goal: goal(), key: BOUNDS.key_of(12.0, 0.0, 0.0), pose };
+    let space = Se2Space::new(BOUNDS, pose);
+    let goal = Se2Goal::new(goal(), &BOUNDS, pose);
     let inputs = inputs();
-    let rrt = Rrt {
-        space: &space,
-        inputs: &inputs,
-        propagator: &slow,
-        goal: &goal,
-        validity: None,
-        context: None,
-        settings: PlannerSettings {
-            dt: 1.0,
-            candidates: 2,
-            goal_bias: 0.0,
-            seed: 1,
-            threads: Some(1),
-            ..Default::default()
-        },
-    };
+    let settings =
+        PlannerSettings { dt: 1.0, candidates: 2, goal_bias: 0.0, seed: 1, threads: 1, ..PlannerSettings::paper() };
+    let rrt = Rrt::new(&space, &inputs, &slow, &goal).settings(settings);
     let (sol, data) =
         rrt.solve([0.0, 0.0, 0.0], &Termination::time(Duration::from_millis(100)).or_iterations(1_000_000));
     assert_eq!(sol.stop, Some(Stop::Time));
@@ -112,18 +99,11 @@ fn cancel_flag_stops() {
         propagate(s, u, dt)
     };
     let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds: BOUNDS, pose };
-    let goal = Se2Goal { goal: goal(), key: BOUNDS.key_of(12.0, 0.0, 0.0), pose };
+    let space = Se2Space::new(BOUNDS, pose);
+    let goal = Se2Goal::new(goal(), &BOUNDS, pose);
     let inputs = inputs();
-    let rrt = Rrt {
-        space: &space,
-        inputs: &inputs,
-        propagator: &cancelling,
-        goal: &goal,
-        validity: None,
-        context: None,
-        settings: PlannerSettings { seed: 2, threads: Some(1), ..Default::default() },
-    };
+    let settings = PlannerSettings { seed: 2, threads: 1, ..PlannerSettings::paper() };
+    let rrt = Rrt::new(&space, &inputs, &cancelling, &goal).settings(settings);
     let (sol, _) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(1000).or_cancel(flag));
     assert_eq!(sol.stop, Some(Stop::Cancelled));
     assert_eq!(sol.iterations, 1);
@@ -132,21 +112,13 @@ fn cancel_flag_stops() {
 #[test]
 fn invalid_start_and_goal_are_reported() {
     let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds: BOUNDS, pose };
+    let space = Se2Space::new(BOUNDS, pose);
     let inputs = inputs();
     let validity = |s: &State| !hits(s);
-    let outside = Se2Goal { goal: goal(), key: BOUNDS.key_of(40.0, 0.0, 0.0), pose };
-    let mut rrt = Rrt {
-        space: &space,
-        inputs: &inputs,
-        propagator: &propagate,
-        goal: &outside,
-        validity: Some(&validity),
-        context: None,
-        settings: PlannerSettings::default(),
-    };
+    let outside = Se2Goal::new(PoseGoal { position: [40.0, 0.0], ..goal() }, &BOUNDS, pose);
+    let mut rrt = Rrt::new(&space, &inputs, &propagate, &outside).validity(&validity).settings(PlannerSettings::paper());
     assert_eq!(rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(10)).0.status, PlannerStatus::InvalidGoal);
-    let inside = Se2Goal { goal: goal(), key: BOUNDS.key_of(12.0, 0.0, 0.0), pose };
+    let inside = Se2Goal::new(goal(), &BOUNDS, pose);
     rrt.goal = &inside;
     assert_eq!(rrt.solve([5.0, 0.0, 0.0], &Termination::iterations(10)).0.status, PlannerStatus::InvalidStart);
 }

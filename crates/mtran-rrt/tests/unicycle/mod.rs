@@ -12,7 +12,7 @@ pub type Input = [f64; 2];
 pub const DISCS: [[f64; 3]; 3] = [[5.0, 0.0, 1.5], [9.0, 3.0, 1.2], [9.0, -3.0, 1.2]];
 /// The bounds.
 pub const BOUNDS: Se2Bounds =
-    Se2Bounds { min: [-2.0, -6.0], max: [14.0, 6.0], position_weight: 1.0, heading_weight: 1.0 };
+    Se2Bounds::new([-2.0, -6.0], [14.0, 6.0], 1.0, 1.0);
 
 /// Nine inputs: three speeds times three turn rates.
 pub fn inputs() -> Vec<Input> {
@@ -59,21 +59,14 @@ pub fn goal() -> PoseGoal {
 }
 
 /// Plans with `seed` and `threads` for at most `iterations`.
-pub fn plan(seed: u64, threads: Option<usize>, term: &Termination) -> (Solution, PlannerData<State>) {
+pub fn plan(seed: u64, threads: usize, term: &Termination) -> (Solution, PlannerData<State>) {
     let pose = |s: &State| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds: BOUNDS, pose };
+    let space = Se2Space::new(BOUNDS, pose);
     let g = goal();
-    let goal = Se2Goal { goal: g, key: BOUNDS.key_of(g.position[0], g.position[1], g.heading_deg), pose };
+    let goal = Se2Goal::new(g, &BOUNDS, pose);
     let inputs = inputs();
     let validity = |s: &State| !hits(s);
-    let rrt = Rrt {
-        space: &space,
-        inputs: &inputs,
-        propagator: &propagate,
-        goal: &goal,
-        validity: Some(&validity),
-        context: None,
-        settings: PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.1, seed, threads, ..Default::default() },
-    };
+    let settings = PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.1, seed, threads, ..PlannerSettings::paper() };
+    let rrt = Rrt::new(&space, &inputs, &propagate, &goal).validity(&validity).settings(settings);
     rrt.solve([0.0, 0.0, 0.0], term)
 }

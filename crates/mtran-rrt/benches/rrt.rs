@@ -9,7 +9,7 @@ use mtran_rrt::*;
 use rand::{RngExt, SeedableRng};
 
 fn nearest(c: &mut Criterion) {
-    let b = Se2Bounds { min: [-6.0, -12.0], max: [24.0, 12.0], position_weight: 1.0, heading_weight: 3.0 };
+    let b = Se2Bounds::new([-6.0, -12.0], [24.0, 12.0], 1.0, 3.0);
     let mut g = c.benchmark_group("nearest");
     for n in [1_000usize, 10_000, 100_000] {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(1);
@@ -37,32 +37,20 @@ fn nearest(c: &mut Criterion) {
 }
 
 fn planner_overhead(c: &mut Criterion) {
-    let bounds = Se2Bounds { min: [-6.0, -12.0], max: [24.0, 12.0], position_weight: 1.0, heading_weight: 3.0 };
+    let bounds = Se2Bounds::new([-6.0, -12.0], [24.0, 12.0], 1.0, 3.0);
     let pose = |s: &[f64; 3]| (s[0], s[1], s[2]);
-    let space = Se2Space { bounds, pose };
+    let space = Se2Space::new(bounds, pose);
     let inputs: Vec<[f64; 3]> =
         (0..2160).map(|i| [(i % 7) as f64 * 0.1 - 0.3, (i % 5) as f64 * 0.1 - 0.2, (i % 11) as f64 - 5.0]).collect();
     let free =
         |s: &[f64; 3], u: &[f64; 3], _dt: f64| Outcome { state: [s[0] + u[0], s[1] + u[1], s[2] + u[2]], valid: true };
+    // Steered toward (18, 0, 0) with tolerances no step can meet, so every run lasts its
+    // iteration limit.
     let region =
-        PoseGoal { position: [1e3, 0.0], heading_deg: 0.0, position_tolerance: 0.1, heading_tolerance_deg: 1.0 };
-    let goal = Se2Goal { goal: region, key: bounds.key_of(18.0, 0.0, 0.0), pose };
-    let rrt = Rrt {
-        space: &space,
-        inputs: &inputs,
-        propagator: &free,
-        goal: &goal,
-        validity: None,
-        context: None,
-        settings: PlannerSettings {
-            dt: 2.0,
-            candidates: 8,
-            goal_bias: 0.05,
-            seed: 3,
-            threads: Some(1),
-            ..Default::default()
-        },
-    };
+        PoseGoal { position: [18.0, 0.0], heading_deg: 0.0, position_tolerance: 1e-9, heading_tolerance_deg: 1e-9 };
+    let goal = Se2Goal::new(region, &bounds, pose);
+    let paper = PlannerSettings { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 3, threads: 1, ..PlannerSettings::paper() };
+    let rrt = Rrt::new(&space, &inputs, &free, &goal).settings(paper);
     let mut g = c.benchmark_group("planner");
     g.sample_size(10);
     g.bench_function("10k_iterations_free_propagator", |b| {
@@ -70,10 +58,8 @@ fn planner_overhead(c: &mut Criterion) {
     });
     // The shipped M-TRAN settings: guided 4 (ranking every tried input), keep_all, dynamic
     // domain, connect 5; 1000 iterations (up to 6 extensions each).
-    let shipped = Rrt {
-        settings: PlannerSettings { guided: 4, keep_all: true, dynamic_domain: 3.0, connect: 5, ..rrt.settings },
-        ..rrt
-    };
+    let shipped = Rrt::new(&space, &inputs, &free, &goal)
+        .settings(PlannerSettings { guided: 4, keep_all: true, dynamic_domain: 3.0, connect: 5, ..paper });
     g.bench_function("1k_iterations_free_propagator_shipped_settings", |b| {
         b.iter(|| {
             let (sol, data) = shipped.solve([0.0, 0.0, 0.0], &Termination::iterations(1_000));

@@ -1,0 +1,113 @@
+//! What a planning run produces: the explored tree ([`PlannerData`]), the [`Solution`] with
+//! its [`PlannerStatus`], and the [`Progress`] reported after every iteration.
+
+use crate::roles::Stop;
+use serde::{Deserialize, Serialize};
+use std::time::Duration;
+
+/// How planning ended (OMPL's `PlannerStatus`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum PlannerStatus {
+    /// A node inside the goal region was reached.
+    Exact,
+    /// Stopped first; the path ends at the node nearest the goal, this far from it.
+    Approximate {
+        /// Goal distance of the path's last node.
+        distance: f64,
+    },
+    /// Stopped before the tree grew beyond its start.
+    Timeout,
+    /// The start state is not valid.
+    InvalidStart,
+    /// The goal lies outside the state space's bounds.
+    InvalidGoal,
+}
+
+impl PlannerStatus {
+    /// A short name: `exact`, `approximate`, `timeout`, `invalid_start`, `invalid_goal`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PlannerStatus::Exact => "exact",
+            PlannerStatus::Approximate { .. } => "approximate",
+            PlannerStatus::Timeout => "timeout",
+            PlannerStatus::InvalidStart => "invalid_start",
+            PlannerStatus::InvalidGoal => "invalid_goal",
+        }
+    }
+}
+
+/// One vertex of the explored tree.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Vertex<S> {
+    /// The state.
+    pub state: S,
+    /// Its parent (`None` for the start).
+    pub parent: Option<usize>,
+    /// Index of the input that led here from the parent.
+    pub input: Option<usize>,
+}
+
+/// The explored tree (OMPL's `PlannerData`): vertices; each non-root vertex's edge from its
+/// parent carries the input that made it.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PlannerData<S> {
+    /// Vertices; 0 is the start.
+    pub vertices: Vec<Vertex<S>>,
+}
+
+impl<S> PlannerData<S> {
+    /// Edges as `(parent, child, input)`.
+    pub fn edges(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
+        self.vertices.iter().enumerate().filter_map(|(i, v)| Some((v.parent?, i, v.input?)))
+    }
+
+    /// Vertex indices from the start to `end`.
+    pub fn path_to(&self, end: usize) -> Vec<usize> {
+        let mut path = vec![end];
+        let mut at = end;
+        while let Some(p) = self.vertices[at].parent {
+            path.push(p);
+            at = p;
+        }
+        path.reverse();
+        path
+    }
+}
+
+/// What a run of the planner produced besides its tree.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Solution {
+    /// How it ended.
+    pub status: PlannerStatus,
+    /// Which condition stopped it (`None` for an invalid start or goal).
+    pub stop: Option<Stop>,
+    /// Vertex indices of the path, start first (empty for an invalid start or goal).
+    pub path: Vec<usize>,
+    /// Iterations run.
+    pub iterations: usize,
+    /// Propagations (rollouts) made.
+    pub rollouts: usize,
+    /// Extensions whose candidates were all invalid.
+    pub trapped: usize,
+    /// Wall time.
+    pub elapsed: Duration,
+    /// Wall time spent in propagations (summed over the parallel batches' wall time).
+    pub propagation_time: Duration,
+}
+
+/// A snapshot handed to a progress callback after every iteration.
+#[derive(Clone, Copy, Debug)]
+pub struct Progress {
+    /// Iterations so far.
+    pub iterations: usize,
+    /// Vertices in the tree.
+    pub nodes: usize,
+    /// Propagations so far.
+    pub rollouts: usize,
+    /// Smallest goal distance so far.
+    pub best_distance: f64,
+    /// Wall time so far.
+    pub elapsed: Duration,
+}
+

@@ -1,0 +1,77 @@
+//! When the planner stops (OMPL's `PlannerTerminationCondition`).
+
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// When to stop: any combination of an iteration limit, a time limit and a cancel flag
+/// (OMPL's `PlannerTerminationCondition`); the planner stops at the first one met.
+#[derive(Clone, Debug, Default)]
+pub struct Termination {
+    max_iterations: Option<usize>,
+    time_limit: Option<Duration>,
+    cancel: Option<Arc<AtomicBool>>,
+}
+
+/// Which condition stopped the planner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Stop {
+    /// The goal was reached.
+    Solved,
+    /// The iteration limit.
+    Iterations,
+    /// The time limit.
+    Time,
+    /// The cancel flag.
+    Cancelled,
+}
+
+impl Termination {
+    /// Never stops by itself (give at least one limit before planning).
+    pub fn none() -> Self {
+        Self::default()
+    }
+    /// Stop after `n` iterations.
+    pub fn iterations(n: usize) -> Self {
+        Self::none().or_iterations(n)
+    }
+    /// Stop after `d` of wall time.
+    pub fn time(d: Duration) -> Self {
+        Self::none().or_time(d)
+    }
+    /// Also stop after `n` iterations.
+    pub fn or_iterations(mut self, n: usize) -> Self {
+        self.max_iterations = Some(n);
+        self
+    }
+    /// Also stop after `d` of wall time.
+    pub fn or_time(mut self, d: Duration) -> Self {
+        self.time_limit = Some(d);
+        self
+    }
+    /// Also stop when `flag` becomes true (set it from another thread or a signal handler).
+    pub fn or_cancel(mut self, flag: Arc<AtomicBool>) -> Self {
+        self.cancel = Some(flag);
+        self
+    }
+    /// Whether any limit is set.
+    pub fn is_bounded(&self) -> bool {
+        self.max_iterations.is_some() || self.time_limit.is_some() || self.cancel.is_some()
+    }
+    /// Which condition, if any, holds after `iterations` iterations started at `start`.
+    pub fn check(&self, iterations: usize, start: Instant) -> Option<Stop> {
+        if let Some(f) = &self.cancel {
+            if f.load(Ordering::Relaxed) {
+                return Some(Stop::Cancelled);
+            }
+        }
+        if self.max_iterations.is_some_and(|n| iterations >= n) {
+            return Some(Stop::Iterations);
+        }
+        if self.time_limit.is_some_and(|d| start.elapsed() >= d) {
+            return Some(Stop::Time);
+        }
+        None
+    }
+}

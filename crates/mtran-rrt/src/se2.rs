@@ -1,0 +1,174 @@
+//! Everything planar, `(X, Y, Theta)`: the bounds and metric ([`Se2Bounds`]), the state space
+//! of states that expose a pose ([`Se2Space`]), the goal pose with its tolerances
+//! ([`PoseGoal`]) and the goal region for the planner ([`Se2Goal`]).
+
+use crate::roles::Goal;
+use crate::space::{Key, StateSpace, dist2};
+use rand::{Rng, RngExt};
+use serde::{Deserialize, Serialize};
+
+/// The plane with heading, `(X, Y, Theta)`, in a rectangle, keyed as
+/// `(wx X, wy Y, wt cos Theta, wt sin Theta)` so that headings near +-180 deg are near each
+/// other. Theta is in degrees.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Se2Bounds {
+    /// Lower corner `(x, y)`.
+    pub min: [f64; 2],
+    /// Upper corner `(x, y)`.
+    pub max: [f64; 2],
+    /// Weight of a unit of position.
+    pub position_weight: f64,
+    /// Weight of the heading embedding: two headings `d` radians apart are
+    /// `2 wt sin(d / 2)` apart (about `wt d` for small `d`).
+    pub heading_weight: f64,
+}
+
+impl Se2Bounds {
+    /// The rectangle from `min` to `max` with the metric's weights.
+    pub const fn new(min: [f64; 2], max: [f64; 2], position_weight: f64, heading_weight: f64) -> Self {
+        Self { min, max, position_weight, heading_weight }
+    }
+
+    /// The key of `(x, y, theta_deg)`.
+    pub fn key_of(&self, x: f64, y: f64, theta_deg: f64) -> Key<4> {
+        let t = theta_deg.to_radians();
+        [
+            self.position_weight * x,
+            self.position_weight * y,
+            self.heading_weight * t.cos(),
+            self.heading_weight * t.sin(),
+        ]
+    }
+
+    /// The pose `(x, y, theta_deg)` of a key.
+    pub fn pose_of(&self, k: &Key<4>) -> (f64, f64, f64) {
+        (k[0] / self.position_weight, k[1] / self.position_weight, k[3].atan2(k[2]).to_degrees())
+    }
+
+    /// A uniformly random key: position uniform in the rectangle, heading uniform.
+    pub fn sample_key(&self, rng: &mut dyn Rng) -> Key<4> {
+        let x = rng.random_range(self.min[0]..=self.max[0]);
+        let y = rng.random_range(self.min[1]..=self.max[1]);
+        let t = rng.random_range(-180.0..180.0);
+        self.key_of(x, y, t)
+    }
+
+    /// Whether the key's position lies in the rectangle.
+    pub fn contains_key(&self, k: &Key<4>) -> bool {
+        let (x, y, _) = self.pose_of(k);
+        x >= self.min[0] && x <= self.max[0] && y >= self.min[1] && y <= self.max[1]
+    }
+}
+
+/// A planar state space for states that expose a pose.
+pub struct Se2Space<F> {
+    /// The bounds and metric weights.
+    pub bounds: Se2Bounds,
+    /// The pose `(x, y, theta_deg)` of a state.
+    pub pose: F,
+}
+
+impl<F> Se2Space<F> {
+    /// The space of states whose pose `(x, y, theta_deg)` is `pose(state)`, within `bounds`.
+    pub fn new(bounds: Se2Bounds, pose: F) -> Self {
+        Self { bounds, pose }
+    }
+}
+
+impl<S, F: Fn(&S) -> (f64, f64, f64) + Sync> StateSpace<S, 4> for Se2Space<F> {
+    fn key(&self, state: &S) -> Key<4> {
+        let (x, y, t) = (self.pose)(state);
+        self.bounds.key_of(x, y, t)
+    }
+    fn sample(&self, rng: &mut dyn Rng) -> Key<4> {
+        self.bounds.sample_key(rng)
+    }
+    fn contains(&self, key: &Key<4>) -> bool {
+        self.bounds.contains_key(key)
+    }
+    /// The motion in `from`'s own frame: `(forward, left, cos turn, sin turn)`, unweighted, so
+    /// that a walk forward predicts a walk forward whichever way the next state faces.
+    fn motion(&self, from: &S, to: &S) -> Key<4> {
+        let (x0, y0, t0) = (self.pose)(from);
+        let (x1, y1, t1) = (self.pose)(to);
+        let (s, c) = t0.to_radians().sin_cos();
+        let (dx, dy) = (x1 - x0, y1 - y0);
+        let turn = (t1 - t0).to_radians();
+        [c * dx + s * dy, -s * dx + c * dy, turn.cos(), turn.sin()]
+    }
+    fn apply(&self, from: &S, motion: &Key<4>) -> Key<4> {
+        let (x0, y0, t0) = (self.pose)(from);
+        let (s, c) = t0.to_radians().sin_cos();
+        let turn = motion[3].atan2(motion[2]).to_degrees();
+        self.bounds.key_of(x0 + c * motion[0] - s * motion[1], y0 + s * motion[0] + c * motion[1], t0 + turn)
+    }
+}
+
+/// A planar goal: a pose with a position tolerance and a heading tolerance.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PoseGoal {
+    /// Goal position `(x, y)`.
+    pub position: [f64; 2],
+    /// Goal heading, degrees.
+    pub heading_deg: f64,
+    /// Position tolerance (same unit as the position).
+    pub position_tolerance: f64,
+    /// Heading tolerance, degrees.
+    pub heading_tolerance_deg: f64,
+}
+
+impl PoseGoal {
+    /// Position error and heading error (degrees, in `[0, 180]`) of a pose.
+    pub fn errors(&self, x: f64, y: f64, theta_deg: f64) -> (f64, f64) {
+        let dp = ((x - self.position[0]).powi(2) + (y - self.position[1]).powi(2)).sqrt();
+        let dh = ((theta_deg - self.heading_deg + 540.0).rem_euclid(360.0) - 180.0).abs();
+        (dp, dh)
+    }
+
+    /// Whether a pose is within both tolerances.
+    pub fn contains(&self, x: f64, y: f64, theta_deg: f64) -> bool {
+        let (dp, dh) = self.errors(x, y, theta_deg);
+        dp <= self.position_tolerance && dh <= self.heading_tolerance_deg
+    }
+}
+
+/// A [`PoseGoal`] for states whose pose a closure gives, keyed in the metric of the
+/// [`Se2Bounds`] it was made with: the planner steers toward the goal pose's key, and the
+/// distance to the goal is the metric distance of keys.
+pub struct Se2Goal<F> {
+    goal: PoseGoal,
+    key: Key<4>,
+    pose: F,
+}
+
+impl<F> Se2Goal<F> {
+    /// The goal region `goal` in the metric of `bounds`, for states whose pose
+    /// `(x, y, theta_deg)` is `pose(state)`.
+    pub fn new(goal: PoseGoal, bounds: &Se2Bounds, pose: F) -> Self {
+        let key = bounds.key_of(goal.position[0], goal.position[1], goal.heading_deg);
+        Self { goal, key, pose }
+    }
+
+    /// The goal region.
+    pub fn region(&self) -> &PoseGoal {
+        &self.goal
+    }
+
+    /// The key of the goal pose.
+    pub fn key(&self) -> Key<4> {
+        self.key
+    }
+}
+
+impl<S, F: Fn(&S) -> (f64, f64, f64) + Sync> Goal<S, 4> for Se2Goal<F> {
+    fn is_satisfied(&self, state: &S, _key: &Key<4>) -> bool {
+        let (x, y, t) = (self.pose)(state);
+        self.goal.contains(x, y, t)
+    }
+    fn distance(&self, _state: &S, key: &Key<4>) -> f64 {
+        dist2(key, &self.key).sqrt()
+    }
+    fn target(&self) -> Key<4> {
+        self.key
+    }
+}
