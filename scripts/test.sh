@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# Runs every check and test of the project on a fresh machine: formatting, clippy, the Rust
-# test suite (physics with optimised dependencies, see Cargo.toml), then the Python wheel:
+# Runs every check and test of the project on a fresh machine: formatting, clippy, the API
+# docs (warnings denied), the Rust test suite (physics with optimised dependencies, see
+# Cargo.toml), then the Python wheel:
 # built by maturin into a fresh virtual environment (.venv-test, with maturin, numpy, pytest
 # and mypy from PyPI), its stubs checked against the built module, and its pytest suite.
 set -euo pipefail
@@ -8,6 +9,7 @@ cd "$(dirname "$0")/.."
 
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
 cargo test
 
 PYTHON="${PYTHON:-python3}"

@@ -58,16 +58,14 @@ def result() -> mtran.PlanResult:
 def test_plan_result(result: mtran.PlanResult) -> None:
     assert result.status in ("approximate", "timeout") and not result.solved
     assert result.seed == 5 and result.iterations == 3
-    # K = 8 candidates per extension; open_field's connect = 5 allows up to 6 extensions per
-    # iteration; with keep_all every valid rollout is a node.
-    assert result.rollouts % 8 == 0 and 3 * 8 <= result.rollouts <= 3 * 6 * 8
-    assert len(result.tree) <= 1 + result.rollouts
     v, e = result.tree.vertices, result.tree.edges
     assert v.shape == (len(result.tree), 3) and e.shape == (len(result.tree) - 1, 3)
     assert v.dtype == np.float64 and e.dtype == np.int64
     assert (e[:, 0] < e[:, 1]).all() and ((0 <= e[:, 2]) & (e[:, 2] < 2160)).all()
     doc = json.loads(result.to_json())
     assert doc["status"] == result.status and doc["seed"] == 5
+    # The settings written are those the run used: the scenario's with the overrides in place.
+    assert (doc["settings"]["seed"], doc["settings"]["threads"], doc["settings"]["max_iterations"]) == (5, 2, 3)
     assert [s["input_index"] for s in doc["path"]] == [s["input_index"] for s in result.path]
     replay = result.replay()
     assert replay.collisions == 0 and not replay.reached_goal

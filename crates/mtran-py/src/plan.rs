@@ -319,21 +319,15 @@ fn plan(
     time_limit: Option<f64>,
     max_iterations: Option<usize>,
 ) -> PyResult<PyPlanResult> {
-    if let Some(t) = time_limit {
-        if !(t.is_finite() && t > 0.0) {
-            return Err(ScenarioError::new_err(format!("time_limit must be positive, got {t}")));
-        }
-    }
-    if max_iterations == Some(0) {
-        return Err(ScenarioError::new_err("max_iterations must be positive"));
-    }
     let system = Arc::new(System::new(scenario.inner.clone()).map_err(scenario_error)?);
     let cancel = Arc::new(AtomicBool::new(false));
     let overrides = Overrides { seed, threads, time_limit, max_iterations, cancel: Some(cancel.clone()) };
+    // The overrides are checked with the scenario's own settings, before the robot settles.
+    system.settings(&overrides).map_err(scenario_error)?;
     let sys = system.clone();
     let run = interruptible(py, &cancel, move || -> Result<PlanRun, mtran::ScenarioError> {
         let start = sys.start()?;
-        Ok(sys.run(start, &overrides, &mut |_| {}))
+        sys.run(start, &overrides, &mut |_| {})
     })?
     .map_err(scenario_error)?;
     Ok(PyPlanResult { system, run })

@@ -46,14 +46,6 @@ fn fail(msg: impl std::fmt::Display) -> ExitCode {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    if let Some(t) = args.time_limit {
-        if !(t.is_finite() && t > 0.0) {
-            return fail(format!("--time-limit must be positive, got {t}"));
-        }
-    }
-    if args.max_iterations == Some(0) {
-        return fail("--max-iterations must be positive");
-    }
     let scenario = match Scenario::load(&args.scenario) {
         Ok(s) => s,
         Err(e) => return fail(e),
@@ -62,22 +54,23 @@ fn main() -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    let start = match system.start() {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
     let cancel = Arc::new(AtomicBool::new(false));
-    {
-        let c = cancel.clone();
-        let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
-    }
     let overrides = Overrides {
         seed: args.seed,
         threads: args.threads,
         time_limit: args.time_limit,
         max_iterations: args.max_iterations,
-        cancel: Some(cancel),
+        cancel: Some(cancel.clone()),
     };
+    // The overrides are checked with the scenario's own settings, before the robot settles.
+    if let Err(e) = system.settings(&overrides) {
+        return fail(e);
+    }
+    let start = match system.start() {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let _ = ctrlc::set_handler(move || cancel.store(true, Ordering::Relaxed));
     let name = system.scenario.name.clone();
     eprintln!("planning {name}: {} inputs, K = {}", system.inputs.len(), system.scenario.planner.candidates);
     // A live status line on a terminal (drawn at most a few times a second; nothing when
@@ -93,6 +86,10 @@ fn main() -> ExitCode {
         ));
     });
     bar.finish_and_clear();
+    let run = match run {
+        Ok(run) => run,
+        Err(e) => return fail(e),
+    };
     let out = args.out.unwrap_or_else(|| Path::new("out").join(&name));
     if let Err(e) = run.write(&system, &out) {
         return fail(format!("cannot write {}: {e}", out.display()));

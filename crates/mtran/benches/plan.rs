@@ -32,9 +32,9 @@ fn plan(c: &mut Criterion) {
     // 2 iterations at the scenario's settings (K = 8 candidates per extension, up to 1 + connect
     // extensions per iteration), then the replay.
     g.bench_function("fig11_seed1_2_iterations_2_threads", |b| {
-        b.iter(|| system.run(start.clone(), &overrides(2, 2), &mut |_| {}))
+        b.iter(|| system.run(start.clone(), &overrides(2, 2), &mut |_| {}).expect("valid overrides"))
     });
-    let run = system.run(start.clone(), &overrides(2, 2), &mut |_| {});
+    let run = system.run(start.clone(), &overrides(2, 2), &mut |_| {}).expect("valid overrides");
     println!(
         "plan/fig11_seed1_2_iterations: {} rollouts, {} nodes, path {} steps",
         run.solution.rollouts,
@@ -46,7 +46,7 @@ fn plan(c: &mut Criterion) {
     let mut rates = Vec::new();
     for threads in [1, 2] {
         let t0 = Instant::now();
-        let run = system.run(start.clone(), &overrides(threads, 3), &mut |_| {});
+        let run = system.run(start.clone(), &overrides(threads, 3), &mut |_| {}).expect("valid overrides");
         let planning = run.solution.elapsed.as_secs_f64();
         let rate = run.solution.rollouts as f64 / planning;
         println!(

@@ -1,0 +1,111 @@
+//! `simulate`: settle the nine-module robot, run one parameter set, report how it moved.
+//!
+//! ```text
+//! cargo run --release --bin simulate -- --preset fig6 --seconds 20 [--reversed] [--json]
+//! cargo run --release --bin simulate -- --params '(alpha: [..6], beta: [..6], phi: [..5], omega: 180)'
+//! cargo run --release --bin simulate -- --params my_params.ron
+//! ```
+
+use clap::Parser;
+use mtran_core::params::{CoherentParams, PRESETS};
+use mtran_core::robot::Robot;
+use mtran_core::source::{from_ron_file, from_ron_str};
+use mtran_sim::{Invalid, Pose2, SimConfig, Simulator};
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Settle the nine-module M-TRAN robot, run a parameter set, print how it moved.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Args {
+    /// One of the paper's parameter sets: fig5, fig6, fig7, fig8.
+    #[arg(long, conflicts_with = "params")]
+    preset: Option<String>,
+    /// Explicit parameters: RON text `(alpha: [..], beta: [..], phi: [..], omega: ..)` (degrees)
+    /// or the path of a RON file holding it.
+    #[arg(long)]
+    params: Option<String>,
+    /// Simulated seconds to run after settling.
+    #[arg(long, default_value_t = 20.0)]
+    seconds: f64,
+    /// Negate every phase difference (runs the gait backwards).
+    #[arg(long)]
+    reversed: bool,
+    /// Print exactly one JSON object.
+    #[arg(long)]
+    json: bool,
+}
+
+fn params(args: &Args) -> Result<CoherentParams, String> {
+    match (&args.preset, &args.params) {
+        (Some(name), _) => CoherentParams::preset(name)
+            .ok_or_else(|| format!("unknown preset `{name}` (choose one of {})", PRESETS.join(", "))),
+        (None, Some(text)) => {
+            let r =
+                if Path::new(text).is_file() { from_ron_file(Path::new(text)) } else { from_ron_str(text, "--params") };
+            r.map_err(|e| e.to_string())
+        }
+        (None, None) => Err("give --preset NAME or --params RON".into()),
+    }
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let p = match params(&args) {
+        Ok(p) => {
+            if args.reversed {
+                p.reversed()
+            } else {
+                p
+            }
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let sim = match Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None) {
+        Ok(s) => s,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let wall = std::time::Instant::now();
+    let result =
+        sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).and_then(|s| sim.rollout(&s, &p, args.seconds));
+    let r = match result {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
+    };
+    let wall_seconds = wall.elapsed().as_secs_f64();
+    let (forward, lateral, turn) = r.displacement();
+    let out = serde_json::json!({
+        "params": p,
+        "forward_u": forward,
+        "lateral_u": lateral,
+        "heading_change_deg": turn,
+        "tipped": r.invalid == Some(Invalid::Tipped),
+        "invalid": r.invalid,
+        "max_height_u": r.max_height,
+        "sim_seconds": r.end.time - r.times[0],
+        "wall_seconds": wall_seconds,
+    });
+    if args.json {
+        println!("{out}");
+    } else {
+        println!("parameters          {p}");
+        println!("forward_u           {forward:.3}");
+        println!("lateral_u           {lateral:.3}");
+        println!("heading_change_deg  {turn:.2}");
+        println!("tipped              {}", r.invalid == Some(Invalid::Tipped));
+        println!("invalid             {:?}", r.invalid);
+        println!("max_height_u        {:.3}", r.max_height);
+        println!("sim_seconds         {:.2}", r.end.time - r.times[0]);
+        println!("wall_seconds        {wall_seconds:.3} (including 1 s of settling)");
+    }
+    ExitCode::SUCCESS
+}

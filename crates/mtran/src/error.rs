@@ -1,0 +1,57 @@
+//! Why a scenario cannot be planned.
+
+use mtran_core::input_set::InputSetError;
+use mtran_core::robot::RobotError;
+use mtran_core::source::SourceError;
+use mtran_rrt::SettingError;
+use mtran_sim::SimError;
+use thiserror::Error;
+
+/// Why a scenario cannot be planned.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// RON syntax or schema error, with file, line and column.
+    #[error(transparent)]
+    Source(#[from] SourceError),
+    /// The robot cannot be loaded or is invalid.
+    #[error("robot: {0}")]
+    Robot(#[from] RobotError),
+    /// An unknown built-in robot.
+    #[error("unknown robot `{0}` (built in: nine_module)")]
+    UnknownRobot(String),
+    /// The input set is invalid or empty.
+    #[error("input set: {0}")]
+    Inputs(#[from] InputSetError),
+    /// The simulation cannot be built (bad obstacle, bounds, physics setting).
+    #[error("{0}")]
+    Sim(#[from] SimError),
+    /// A planner setting outside its range (in the scenario or an override).
+    #[error(transparent)]
+    Setting(#[from] SettingError),
+    /// A goal tolerance that cannot work.
+    #[error("planner setting {name} = {value}: {why}")]
+    BadGoal {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why not.
+        why: &'static str,
+    },
+    /// The goal lies outside the bounds.
+    #[error("goal ({0}, {1}) lies outside the bounds")]
+    GoalOutOfBounds(f64, f64),
+    /// The start pose touches an obstacle or lies outside the bounds.
+    #[error("start ({x}, {y}, {theta}): {why}")]
+    BadStart {
+        /// X, u.
+        x: f64,
+        /// Y, u.
+        y: f64,
+        /// Theta, degrees.
+        theta: f64,
+        /// What is wrong.
+        why: &'static str,
+    },
+}

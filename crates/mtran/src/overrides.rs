@@ -1,0 +1,35 @@
+//! Command-line or caller overrides of a scenario's planner settings.
+
+use mtran_rrt::PlannerSettings;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+/// Command-line or caller overrides of a scenario's planner settings. They are applied with
+/// [`Overrides::apply`] and the result is checked once, by [`PlannerSettings::validate`]
+/// (see [`crate::System::settings`]).
+#[derive(Clone, Debug, Default)]
+pub struct Overrides {
+    /// Seed.
+    pub seed: Option<u64>,
+    /// Threads.
+    pub threads: Option<usize>,
+    /// Time limit, s.
+    pub time_limit: Option<f64>,
+    /// Iteration limit.
+    pub max_iterations: Option<usize>,
+    /// Stops the search when set.
+    pub cancel: Option<Arc<AtomicBool>>,
+}
+
+impl Overrides {
+    /// `settings` with every given override in place (not yet checked).
+    pub fn apply(&self, settings: &PlannerSettings) -> PlannerSettings {
+        PlannerSettings {
+            seed: self.seed.unwrap_or(settings.seed),
+            threads: self.threads.unwrap_or(settings.threads),
+            time_limit: self.time_limit.unwrap_or(settings.time_limit),
+            max_iterations: self.max_iterations.unwrap_or(settings.max_iterations),
+            ..*settings
+        }
+    }
+}

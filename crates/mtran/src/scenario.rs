@@ -1,0 +1,142 @@
+//! Scenario files: the planning problem as written in RON (`scenarios/README.md`), read with
+//! errors that say file, line and column, and checked before anything is built.
+
+use crate::error::ScenarioError;
+use mtran_core::input_set::{InputSet, InputSetDesc};
+use mtran_core::robot::Robot;
+use mtran_core::source::{from_ron_file, from_ron_str};
+use mtran_rrt::{PlannerSettings, PoseGoal};
+use mtran_sim::{Bounds, Obstacle, SimConfig};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Which robot a scenario uses.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum RobotSource {
+    /// A robot built into the library: `"nine_module"`.
+    Builtin(String),
+    /// A robot description file, relative to the scenario file.
+    File(PathBuf),
+}
+
+impl RobotSource {
+    /// Builds the robot: the built-in one, or the description file read and validated.
+    pub fn robot(&self) -> Result<Robot, ScenarioError> {
+        match self {
+            RobotSource::Builtin(n) if n == "nine_module" => Ok(Robot::nine_module()),
+            RobotSource::Builtin(n) => Err(ScenarioError::UnknownRobot(n.clone())),
+            RobotSource::File(p) => Ok(Robot::load(p)?),
+        }
+    }
+}
+
+fn nine() -> RobotSource {
+    RobotSource::Builtin("nine_module".into())
+}
+
+/// The goal region of a scenario.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GoalSpec {
+    /// Goal pose `(X, Y, Theta)`, u and degrees.
+    pub pose: (f64, f64, f64),
+    /// Position tolerance, u. Range: `(0, inf)`.
+    pub position_tolerance: f64,
+    /// Heading tolerance, degrees. Range: `(0, inf)` (180 or more: any heading).
+    pub heading_tolerance_deg: f64,
+}
+
+impl GoalSpec {
+    /// Checks the tolerances, and that the goal lies inside `bounds`.
+    pub fn validate(&self, bounds: &Bounds) -> Result<(), ScenarioError> {
+        for (name, v) in
+            [("goal.position_tolerance", self.position_tolerance), ("goal.heading_tolerance_deg", self.heading_tolerance_deg)]
+        {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(ScenarioError::BadGoal { name, value: v, why: "must be positive" });
+            }
+        }
+        if !bounds.contains(self.pose.0, self.pose.1) {
+            return Err(ScenarioError::GoalOutOfBounds(self.pose.0, self.pose.1));
+        }
+        Ok(())
+    }
+
+    /// The goal region for the planner.
+    pub fn region(&self) -> PoseGoal {
+        PoseGoal {
+            position: [self.pose.0, self.pose.1],
+            heading_deg: self.pose.2,
+            position_tolerance: self.position_tolerance,
+            heading_tolerance_deg: self.heading_tolerance_deg,
+        }
+    }
+}
+
+/// A planning problem, as written in a RON scenario file (see `scenarios/README.md`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name (used for the output folder).
+    pub name: String,
+    /// The robot.
+    #[serde(default = "nine")]
+    pub robot: RobotSource,
+    /// Bounds Module 1 must stay in, u.
+    pub bounds: Bounds,
+    /// Start pose `(X, Y, Theta)`, u and degrees.
+    pub start: (f64, f64, f64),
+    /// Goal region.
+    pub goal: GoalSpec,
+    /// Static box obstacles.
+    #[serde(default)]
+    pub obstacles: Vec<Obstacle>,
+    /// The input set (Table I when absent).
+    #[serde(default)]
+    pub inputs: Option<InputSetDesc>,
+    /// Planner settings (each checked by [`PlannerSettings::validate`]).
+    #[serde(default)]
+    pub planner: PlannerSettings,
+    /// Physics settings (each checked by [`SimConfig::validate`]).
+    #[serde(default)]
+    pub physics: SimConfig,
+}
+
+impl Scenario {
+    /// Reads a scenario file; a robot file is resolved relative to it.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        let path = path.as_ref();
+        let mut s: Scenario = from_ron_file(path)?;
+        if let RobotSource::File(f) = &s.robot {
+            if f.is_relative() {
+                s.robot = RobotSource::File(path.parent().unwrap_or(Path::new(".")).join(f));
+            }
+        }
+        Ok(s)
+    }
+
+    /// Parses scenario text; `file` labels errors.
+    pub fn from_ron(text: &str, file: &str) -> Result<Self, ScenarioError> {
+        Ok(from_ron_str(text, file)?)
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> Result<Robot, ScenarioError> {
+        self.robot.robot()
+    }
+
+    /// The input set.
+    pub fn input_set(&self) -> Result<InputSet, ScenarioError> {
+        Ok(match &self.inputs {
+            None => InputSet::table1(),
+            Some(d) => InputSet::new(d.clone())?,
+        })
+    }
+
+    /// Checks the planner settings and the goal (the physics, the bounds and the obstacles are
+    /// checked where the simulator is built, [`mtran_sim::Simulator::new`]).
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        self.planner.validate()?;
+        self.goal.validate(&self.bounds)
+    }
+}

@@ -1,0 +1,209 @@
+//! The M-TRAN planning system: the planner of `mtran-rrt` over the physics of `mtran-sim` and
+//! the input set of a scenario, from the settled start through the plan to its replay.
+
+use crate::context::MtranContext;
+use crate::error::ScenarioError;
+use crate::overrides::Overrides;
+use crate::replay::{Replay, UnderStep};
+use crate::report::PlanRun;
+use crate::scenario::Scenario;
+use mtran_core::params::CoherentParams;
+use mtran_rrt::{Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution};
+use mtran_sim::{Invalid, Obstacle, Pose2, SimState, Simulator};
+use serde::{Deserialize, Serialize};
+use std::sync::atomic::AtomicBool;
+use std::time::Instant;
+
+/// A node of the M-TRAN planning tree: the exact simulation state and the pose it has.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Node {
+    /// The simulation state.
+    pub state: SimState,
+    /// Module 1's pose in it.
+    pub pose: Pose2,
+}
+
+/// Everything needed to plan one scenario: the simulator, the inputs, the planner's
+/// geometry. Build it with [`System::new`].
+pub struct System {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The simulator (robot, obstacles, bounds).
+    pub sim: Simulator,
+    /// The input set, enumerated.
+    pub inputs: Vec<CoherentParams>,
+    /// Bounds and metric of the planner.
+    pub space: Se2Bounds,
+    /// The goal region.
+    pub goal: PoseGoal,
+}
+
+/// Seconds of settling before planning starts.
+pub const SETTLE_SECONDS: f64 = 1.0;
+
+impl System {
+    /// Validates the scenario and builds the simulator.
+    pub fn new(scenario: Scenario) -> Result<Self, ScenarioError> {
+        scenario.validate()?;
+        let robot = scenario.robot()?;
+        let set = scenario.input_set()?;
+        let sim = Simulator::new(robot, scenario.physics, scenario.obstacles.clone(), Some(scenario.bounds))?;
+        let p = &scenario.planner;
+        let space = Se2Bounds::new(scenario.bounds.min, scenario.bounds.max, p.position_weight, p.heading_weight);
+        let goal = scenario.goal.region();
+        Ok(Self { inputs: set.iter().collect(), scenario, sim, space, goal })
+    }
+
+    /// The scenario's planner settings with `overrides` in place, checked
+    /// ([`PlannerSettings::validate`]).
+    pub fn settings(&self, overrides: &Overrides) -> Result<PlannerSettings, ScenarioError> {
+        let settings = overrides.apply(&self.scenario.planner);
+        settings.validate()?;
+        Ok(settings)
+    }
+
+    /// The settled start node; an error if the start touches an obstacle or leaves the bounds.
+    pub fn start(&self) -> Result<Node, ScenarioError> {
+        let (x, y, theta) = self.scenario.start;
+        let bad = |why| ScenarioError::BadStart { x, y, theta, why };
+        if !self.scenario.bounds.contains(x, y) {
+            return Err(bad("outside the bounds"));
+        }
+        let s0 = self.sim.initial_state(Pose2 { x, y, theta_deg: theta })?;
+        let r = self.sim.rollout(&s0, &Simulator::hold_params(), SETTLE_SECONDS)?;
+        match r.invalid {
+            Some(Invalid::Collision) => return Err(bad("the robot touches an obstacle there")),
+            Some(Invalid::OutOfBounds) => return Err(bad("the robot leaves the bounds while settling")),
+            Some(_) => return Err(bad("the robot does not come to rest there")),
+            None => {}
+        }
+        let pose = r.final_pose();
+        let mut state = r.end;
+        state.time = 0.0;
+        Ok(Node { state, pose })
+    }
+
+    /// One propagation of the planner: a rollout of `input` from `node` for `dt`.
+    pub fn propagate(&self, node: &Node, input: &CoherentParams, dt: f64) -> Outcome<Node> {
+        self.propagate_cancellable(node, input, dt, None)
+    }
+
+    /// [`System::propagate`] that stops as soon as `cancel` is set (the outcome is then
+    /// invalid, so the planner drops it).
+    pub fn propagate_cancellable(
+        &self,
+        node: &Node,
+        input: &CoherentParams,
+        dt: f64,
+        cancel: Option<&AtomicBool>,
+    ) -> Outcome<Node> {
+        let r = match cancel {
+            Some(c) => self.sim.rollout_cancellable(&node.state, input, dt, c),
+            None => self.sim.rollout(&node.state, input, dt),
+        };
+        match r {
+            Ok(r) => {
+                let valid = r.is_valid();
+                let pose = r.final_pose();
+                Outcome { state: Node { state: r.end, pose }, valid }
+            }
+            Err(_) => Outcome { state: node.clone(), valid: false },
+        }
+    }
+
+    /// Plans with the scenario's settings, overridden by `overrides` (seed, threads, limits
+    /// and a cancel flag); `progress` is called after every iteration. The states are
+    /// [`Node`]s, the propagator is a rollout, and the input model's context is
+    /// [`MtranContext`].
+    pub fn plan(
+        &self,
+        start: Node,
+        overrides: &Overrides,
+        progress: &mut (dyn FnMut(&Progress) + Send),
+    ) -> Result<(Solution, PlannerData<Node>), ScenarioError> {
+        let settings = self.settings(overrides)?;
+        let pose = |n: &Node| (n.pose.x, n.pose.y, n.pose.theta_deg);
+        let space = Se2Space::new(self.space, pose);
+        let goal = Se2Goal::new(self.goal, &self.space, pose);
+        let cancel = overrides.cancel.as_deref();
+        let propagate = |n: &Node, u: &CoherentParams, dt: f64| self.propagate_cancellable(n, u, dt, cancel);
+        let context = MtranContext::new(self, &start);
+        let rrt = Rrt::new(&space, &self.inputs, &propagate, &goal).context(&context).settings(settings);
+        let mut term = settings.termination();
+        if let Some(c) = &overrides.cancel {
+            term = term.or_cancel(c.clone());
+        }
+        Ok(rrt.solve_with_progress(start, &term, progress))
+    }
+
+    /// Plans from `start` (see [`System::start`]) with `overrides`, and replays the path.
+    pub fn run(
+        &self,
+        start: Node,
+        overrides: &Overrides,
+        progress: &mut (dyn FnMut(&Progress) + Send),
+    ) -> Result<PlanRun, ScenarioError> {
+        let t0 = Instant::now();
+        let settings = self.settings(overrides)?;
+        let (solution, data) = self.plan(start.clone(), overrides, progress)?;
+        let inputs = PlanRun::inputs_along(&solution, &data);
+        let replay = self.replay(&start, &inputs);
+        let wall_seconds = t0.elapsed().as_secs_f64();
+        Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds })
+    }
+
+    /// Replays a path's inputs from the start node, chaining rollouts as the planner did.
+    pub fn replay(&self, start: &Node, inputs: &[usize]) -> Replay {
+        let mut state = start.state.clone();
+        let mut collisions = 0;
+        let mut pose = start.pose;
+        let mut steps = Vec::new();
+        for &i in inputs {
+            match self.sim.rollout(&state, &self.inputs[i], self.scenario.planner.dt) {
+                Ok(r) => {
+                    if !r.is_valid() {
+                        collisions += 1;
+                    }
+                    pose = r.final_pose();
+                    state = r.end.clone();
+                    steps.push(r);
+                }
+                Err(_) => collisions += 1,
+            }
+        }
+        Replay {
+            reached_goal: self.goal.contains(pose.x, pose.y, pose.theta_deg),
+            collisions,
+            final_pose: [pose.x, pose.y, pose.theta_deg],
+            steps,
+        }
+    }
+
+    /// The steps of a replayed path (`inputs` in order) that have the robot under an overhead
+    /// obstacle, with their stance: [`Replay::steps_under_overhead`] with this scenario's
+    /// obstacles and inputs.
+    pub fn steps_under_overhead(&self, replay: &Replay, inputs: &[usize]) -> Vec<UnderStep> {
+        replay.steps_under_overhead(&self.scenario.obstacles, &self.inputs, inputs)
+    }
+
+    /// The obstacles whose underside is above the ground: the robot may pass under them.
+    pub fn overhead_obstacles(&self) -> Vec<&Obstacle> {
+        self.scenario.obstacles.iter().filter(|o| o.is_overhead()).collect()
+    }
+
+    /// The centres of the robot's blocks in `node` as seen from Module 1: `[forward, left]` in
+    /// Module 1's ground frame (along its heading), u. Empty if the physics cannot say.
+    pub fn block_offsets(&self, node: &Node) -> Vec<[f64; 2]> {
+        let Ok(f) = self.sim.frame_of(&node.state) else {
+            return Vec::new();
+        };
+        let (s, c) = node.pose.theta_deg.to_radians().sin_cos();
+        f.blocks
+            .iter()
+            .map(|b| {
+                let (dx, dy) = (b[0] - node.pose.x, b[1] - node.pose.y);
+                [c * dx + s * dy, -s * dx + c * dy]
+            })
+            .collect()
+    }
+}
