@@ -70,7 +70,7 @@ impl System {
             return Err(bad("outside the bounds"));
         }
         let s0 = self.sim.initial_state(Pose2 { x, y, theta_deg: theta })?;
-        let r = self.sim.rollout(&s0, &Simulator::hold_params(), SETTLE_SECONDS)?;
+        let r = self.sim.rollout(&s0, &self.sim.robot().hold_params(), SETTLE_SECONDS)?;
         match r.invalid {
             Some(Invalid::Collision) => return Err(bad("the robot touches an obstacle there")),
             Some(Invalid::OutOfBounds) => return Err(bad("the robot leaves the bounds while settling")),
