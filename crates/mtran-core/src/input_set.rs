@@ -221,8 +221,9 @@ pub struct InputSet {
     root: Product,
 }
 
-/// Table I of the paper, as shipped in `scenarios/inputs/table1.ron`.
-pub const TABLE1_RON: &str = include_str!("../../../scenarios/inputs/table1.ron");
+/// Table I of the paper: the crate's `data/table1.ron`, which the repository also links as
+/// `scenarios/inputs/table1.ron`.
+pub const TABLE1_RON: &str = include_str!("../data/table1.ron");
 
 impl InputSet {
     /// Validates a description: no empty axis, rows of the right length and finite, and every

@@ -3,7 +3,8 @@
 //! The physics-free heart of mtran: how a modular robot built of M-TRAN modules is described
 //! ([`robot`]), the phase-synchronised oscillator network that drives its joints
 //! ([`network`], [`oscillator`]), the shared parameters of the paper's coherent structure
-//! ([`params`]) and the planner's input sets ([`input_set`]).
+//! ([`params`]), the stance those parameters put the legs in ([`stance`]) and the planner's input
+//! sets ([`input_set`]).
 //!
 //! Lengths are in `u` (one block edge, [`units::U`] metres) and angles in degrees at every
 //! public boundary; radians inside.
@@ -26,6 +27,7 @@ pub mod oscillator;
 pub mod params;
 pub mod robot;
 pub mod source;
+pub mod stance;
 pub mod units;
 
 /// The common imports.
@@ -35,5 +37,6 @@ pub mod prelude {
     pub use crate::oscillator::{Drive, Oscillators};
     pub use crate::params::{CoherentParams, ParamError, ParamName};
     pub use crate::robot::{Robot, RobotDescription, RobotError};
+    pub use crate::stance::Stance;
     pub use crate::units::U;
 }

@@ -1,6 +1,7 @@
 //! The coherent parameters of paper Fig. 4: six shared amplitudes and offsets, five shared
 //! phase differences and one angular velocity, in degrees (and degrees per second).
 
+use crate::stance::Stance;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -229,6 +230,11 @@ impl CoherentParams {
     /// Angular velocity, degrees per second.
     pub fn omega(&self) -> f64 {
         self.omega
+    }
+
+    /// The stance: the leg offsets `beta1..4` ([`Stance`]).
+    pub fn stance(&self) -> Stance {
+        Stance { beta: [self.beta[0], self.beta[1], self.beta[2], self.beta[3]] }
     }
 
     /// One parameter by name, degrees (or degrees per second).

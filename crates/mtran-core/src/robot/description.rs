@@ -1,0 +1,171 @@
+//! The serialisable description of a robot: modules, bonds, actuators, oscillator edges, and
+//! the reference and heading used for planning (RON, see the crate's `data/nine_module.ron`).
+
+use super::error::RobotError;
+use crate::params::ParamName;
+use crate::source::{from_ron_file, from_ron_str};
+use serde::{Deserialize, Serialize};
+use std::path::Path;
+
+/// One of a module's two blocks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Block {
+    /// The active block.
+    A,
+    /// The passive block.
+    B,
+}
+
+impl Block {
+    /// The block's place in a module: `A` is 0, `B` is 1.
+    pub(super) fn index(self) -> usize {
+        match self {
+            Block::A => 0,
+            Block::B => 1,
+        }
+    }
+}
+
+/// One of a block's three connecting faces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Face {
+    /// The flat face pointing away from the link.
+    End,
+    /// The side face whose normal is the joint axis (`+y` of the module).
+    SidePlus,
+    /// The side face whose normal is minus the joint axis.
+    SideMinus,
+}
+
+/// A connector: one face of one block of a named module.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Connector {
+    /// The module's name.
+    pub module: String,
+    /// Which block.
+    pub block: Block,
+    /// Which face.
+    pub face: Face,
+}
+
+impl std::fmt::Display for Connector {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}.{:?}.{:?}", self.module, self.block, self.face)
+    }
+}
+
+/// One module: where its link is and how it is turned, in the assembled robot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModuleDesc {
+    /// Unique name.
+    pub name: String,
+    /// Middle of the link, u.
+    pub position: [f64; 3],
+    /// Direction from block A's joint axis to block B's.
+    pub x_axis: [f64; 3],
+    /// Direction of the joint axes (perpendicular to `x_axis`).
+    pub joint_axis: [f64; 3],
+    /// Physical angles `(q_A, q_B)` of the two joints in the assembled robot, degrees.
+    #[serde(default)]
+    pub angles: [f64; 2],
+}
+
+/// A rigid magnetic bond between two connectors of different modules.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Bond(pub Connector, pub Connector);
+
+/// An actuator: the motor of one joint (one block of one module), and the shared amplitude and
+/// offset it takes.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorDesc {
+    /// Unique name (also the oscillator's name).
+    pub name: String,
+    /// The module.
+    pub module: String,
+    /// The block whose joint this actuator drives.
+    pub block: Block,
+    /// `+1` or `-1`: the physical angle is `sign * a`.
+    pub sign: f64,
+    /// The shared amplitude, one of `alpha1..6`.
+    pub alpha: ParamName,
+    /// The shared offset, one of `beta1..6`.
+    pub beta: ParamName,
+}
+
+/// An oscillator edge `from -> to`: it carries `sign * phi`, the phase difference
+/// `theta_from - theta_to` converges to.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EdgeDesc {
+    /// The leading actuator.
+    pub from: String,
+    /// The following actuator.
+    pub to: String,
+    /// The shared phase difference, one of `phi1..5`.
+    pub phi: ParamName,
+    /// `+1` (default) or `-1`.
+    #[serde(default = "one")]
+    pub sign: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn default_forward() -> [f64; 3] {
+    [1.0, 0.0, 0.0]
+}
+
+/// A block named by module and block.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BlockRef {
+    /// The module's name.
+    pub module: String,
+    /// Which block.
+    pub block: Block,
+}
+
+/// The serialisable description of a modular robot. Validate it with
+/// [`Robot::new`](super::Robot::new).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotDescription {
+    /// A name for messages and file names.
+    pub name: String,
+    /// The modules.
+    pub modules: Vec<ModuleDesc>,
+    /// The bonds between modules.
+    pub bonds: Vec<Bond>,
+    /// One actuator per joint (two per module).
+    pub actuators: Vec<ActuatorDesc>,
+    /// The oscillator network: a tree over the actuators.
+    pub edges: Vec<EdgeDesc>,
+    /// The module whose link frame is the robot's position for planning.
+    pub reference: String,
+    /// The blocks whose mean forward direction is the robot's heading.
+    pub heading: Vec<BlockRef>,
+    /// The robot's forward direction in the assembled description (default `+x`).
+    #[serde(default = "default_forward")]
+    pub forward: [f64; 3],
+}
+
+impl RobotDescription {
+    /// Parses a description from RON text; `file` labels errors.
+    pub fn from_ron(text: &str, file: &str) -> Result<Self, RobotError> {
+        Ok(from_ron_str(text, file)?)
+    }
+
+    /// Reads a description from a RON file.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, RobotError> {
+        Ok(from_ron_file(path.as_ref())?)
+    }
+
+    /// The description as pretty RON.
+    pub fn to_ron(&self) -> String {
+        ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default()).expect("a description always serialises")
+    }
+}
