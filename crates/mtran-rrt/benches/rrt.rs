@@ -49,7 +49,8 @@ fn planner_overhead(c: &mut Criterion) {
     let region =
         PoseGoal { position: [18.0, 0.0], heading_deg: 0.0, position_tolerance: 1e-9, heading_tolerance_deg: 1e-9 };
     let goal = Se2Goal::new(region, &bounds, pose);
-    let paper = PlannerSettings { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 3, threads: 1, ..PlannerSettings::paper() };
+    let paper =
+        PlannerSettings { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 3, threads: 1, ..PlannerSettings::paper() };
     let rrt = Rrt::new(&space, &inputs, &free, &goal).settings(paper);
     let mut g = c.benchmark_group("planner");
     g.sample_size(10);
@@ -58,8 +59,13 @@ fn planner_overhead(c: &mut Criterion) {
     });
     // The shipped M-TRAN settings: guided 4 (ranking every tried input), keep_all, dynamic
     // domain, connect 5; 1000 iterations (up to 6 extensions each).
-    let shipped = Rrt::new(&space, &inputs, &free, &goal)
-        .settings(PlannerSettings { guided: 4, keep_all: true, dynamic_domain: 3.0, connect: 5, ..paper });
+    let shipped = Rrt::new(&space, &inputs, &free, &goal).settings(PlannerSettings {
+        guided: 4,
+        keep_all: true,
+        dynamic_domain: 3.0,
+        connect: 5,
+        ..paper
+    });
     g.bench_function("1k_iterations_free_propagator_shipped_settings", |b| {
         b.iter(|| {
             let (sol, data) = shipped.solve([0.0, 0.0, 0.0], &Termination::iterations(1_000));

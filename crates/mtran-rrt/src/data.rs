@@ -110,4 +110,3 @@ pub struct Progress {
     /// Wall time so far.
     pub elapsed: Duration,
 }
-

@@ -128,9 +128,10 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
         let t0 = Instant::now();
         let mut search = match Search::begin(self, start) {
             Ok(search) => search,
-            Err(mut done) => {
-                done.0.elapsed = t0.elapsed();
-                return done;
+            Err(done) => {
+                let (mut sol, data) = *done;
+                sol.elapsed = t0.elapsed();
+                return (sol, data);
             }
         };
         loop {
@@ -189,7 +190,7 @@ struct Search<'r, 'a, S, I, const D: usize> {
 impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, I, D> {
     /// A tree holding only `start`, or the finished answer when the goal lies outside the
     /// space, the start is invalid, there is no input, or the start is already in the goal.
-    fn begin(rrt: &'r Rrt<'a, S, I, D>, start: S) -> Result<Self, (Solution, PlannerData<S>)> {
+    fn begin(rrt: &'r Rrt<'a, S, I, D>, start: S) -> Result<Self, Box<(Solution, PlannerData<S>)>> {
         let mut sol = Solution {
             status: PlannerStatus::Timeout,
             stop: None,
@@ -207,17 +208,17 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
         let data = PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] };
         if !rrt.space.contains(&goal_key) {
             sol.status = PlannerStatus::InvalidGoal;
-            return Err((sol, data));
+            return Err(Box::new((sol, data)));
         }
         if rrt.validity.is_some_and(|v| !v.is_valid(&data.vertices[0].state)) || rrt.inputs.is_empty() {
             sol.status = PlannerStatus::InvalidStart;
-            return Err((sol, data));
+            return Err(Box::new((sol, data)));
         }
         if start_in_goal {
             sol.status = PlannerStatus::Exact;
             sol.stop = Some(Stop::Solved);
             sol.path = vec![0];
-            return Err((sol, data));
+            return Err(Box::new((sol, data)));
         }
         let mut tree = NearestTree::new();
         tree.add(&start_key, 0);

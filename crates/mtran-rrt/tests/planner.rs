@@ -116,7 +116,8 @@ fn invalid_start_and_goal_are_reported() {
     let inputs = inputs();
     let validity = |s: &State| !hits(s);
     let outside = Se2Goal::new(PoseGoal { position: [40.0, 0.0], ..goal() }, &BOUNDS, pose);
-    let mut rrt = Rrt::new(&space, &inputs, &propagate, &outside).validity(&validity).settings(PlannerSettings::paper());
+    let mut rrt =
+        Rrt::new(&space, &inputs, &propagate, &outside).validity(&validity).settings(PlannerSettings::paper());
     assert_eq!(rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(10)).0.status, PlannerStatus::InvalidGoal);
     let inside = Se2Goal::new(goal(), &BOUNDS, pose);
     rrt.goal = &inside;

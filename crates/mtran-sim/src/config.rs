@@ -1,6 +1,10 @@
-//! Physical settings, obstacles and bounds.
+//! Physical settings, and (re-exported from their own modules) obstacles and bounds.
 
+use crate::error::SimError;
 use serde::{Deserialize, Serialize};
+
+pub use crate::bounds::Bounds;
+pub use crate::obstacle::Obstacle;
 
 /// The motors of every joint: force-based, velocity control with position correction.
 ///
@@ -78,32 +82,83 @@ impl Default for SimConfig {
     }
 }
 
-/// A static box obstacle, in `u` and degrees.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Obstacle {
-    /// Centre of the box, u (`z` is the height of the centre above the ground).
-    pub center: [f64; 3],
-    /// Full extents along its own x, y, z, u.
-    pub size: [f64; 3],
-    /// Turn about the vertical, degrees.
-    #[serde(default)]
-    pub yaw_deg: f64,
+impl SimConfig {
+    /// Checks every setting, in the order they are declared, and reports the first one that
+    /// cannot work as [`SimError::BadConfig`]: the time step must be in `(0, 0.05]` s, the
+    /// iteration counts in `1..=100`, the motor gains non-negative and every other number
+    /// positive (all finite).
+    pub fn validate(&self) -> Result<(), SimError> {
+        let bad = |name, value: f64, why| Err(SimError::BadConfig { name, value, why });
+        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.05) {
+            return bad("dt", self.dt, "must be in (0, 0.05] s");
+        }
+        if self.solver_iterations == 0 || self.solver_iterations > 100 {
+            return bad("solver_iterations", self.solver_iterations as f64, "must be 1..=100");
+        }
+        if self.pgs_iterations == 0 || self.pgs_iterations > 100 {
+            return bad("pgs_iterations", self.pgs_iterations as f64, "must be 1..=100");
+        }
+        for (name, v) in [
+            ("friction", self.friction),
+            ("block_mass", self.block_mass),
+            ("link_mass", self.link_mass),
+            ("motor.max_torque", self.motor.max_torque),
+            ("gain", self.gain),
+            ("tip_angle_deg", self.tip_angle_deg),
+            ("max_speed", self.max_speed),
+            ("sample_rate", self.sample_rate),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(name, v, "must be a positive number");
+            }
+        }
+        for (name, v) in [("motor.stiffness", self.motor.stiffness), ("motor.damping", self.motor.damping)] {
+            if !(v.is_finite() && v >= 0.0) {
+                return bad(name, v, "must be a non-negative number");
+            }
+        }
+        Ok(())
+    }
 }
 
-/// A rectangle of the ground plane the robot must stay in, u.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Bounds {
-    /// Lower corner `(x, y)`, u.
-    pub min: [f64; 2],
-    /// Upper corner `(x, y)`, u.
-    pub max: [f64; 2],
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-impl Bounds {
-    /// Whether `(x, y)` lies inside.
-    pub fn contains(&self, x: f64, y: f64) -> bool {
-        x >= self.min[0] && x <= self.max[0] && y >= self.min[1] && y <= self.max[1]
+    fn rejected(c: SimConfig) -> &'static str {
+        match c.validate() {
+            Err(SimError::BadConfig { name, .. }) => name,
+            other => panic!("expected a bad setting, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_defaults_are_valid() {
+        assert_eq!(SimConfig::default().validate(), Ok(()));
+        let d = SimConfig::default();
+        assert_eq!(
+            SimConfig { motor: MotorConfig { stiffness: 0.0, damping: 0.0, ..d.motor }, ..d }.validate(),
+            Ok(())
+        );
+    }
+
+    #[test]
+    fn the_first_bad_setting_is_reported() {
+        let d = SimConfig::default();
+        assert_eq!(rejected(SimConfig { dt: 0.0, friction: -1.0, ..d }), "dt");
+        assert_eq!(rejected(SimConfig { dt: 0.06, ..d }), "dt");
+        assert_eq!(rejected(SimConfig { solver_iterations: 0, pgs_iterations: 0, ..d }), "solver_iterations");
+        assert_eq!(rejected(SimConfig { pgs_iterations: 101, ..d }), "pgs_iterations");
+        assert_eq!(rejected(SimConfig { friction: 0.0, gain: -1.0, ..d }), "friction");
+        assert_eq!(rejected(SimConfig { sample_rate: f64::NAN, ..d }), "sample_rate");
+        let motor = MotorConfig { max_torque: 0.0, stiffness: -1.0, ..d.motor };
+        assert_eq!(rejected(SimConfig { motor, ..d }), "motor.max_torque");
+        let motor = MotorConfig { stiffness: f64::INFINITY, damping: -1.0, ..d.motor };
+        assert_eq!(rejected(SimConfig { motor, ..d }), "motor.stiffness");
+        let e = SimConfig { motor: MotorConfig { damping: -1.0, ..d.motor }, ..d }.validate().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "simulation setting motor.damping = -1 is not allowed: must be a non-negative number"
+        );
     }
 }

@@ -9,9 +9,17 @@
 //! Lengths at the public boundary are in `u` and angles in degrees; the physics runs in SI.
 #![warn(missing_docs)]
 
+mod bounds;
 pub mod config;
+mod error;
+mod geometry;
+mod obstacle;
+mod restore;
+mod rollout;
 pub mod simulator;
 pub mod state;
+mod validity;
+mod world;
 
 pub use config::{Bounds, MotorConfig, Obstacle, SimConfig};
 pub use simulator::{SimError, Simulator};

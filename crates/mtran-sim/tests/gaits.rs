@@ -78,7 +78,7 @@ fn table1_turns_both_ways_in_each_stance() {
     let cases = [("flat", 440, true), ("flat", 1895, false), ("legged", 2102, true), ("legged", 2114, false)];
     for (stance, index, left) in cases {
         let p = set.get(index).unwrap();
-        let legged = p.beta()[3] > 0.0;
+        let legged = p.stance().is_legged();
         assert_eq!(legged, stance == "legged", "input {index} is not in the {stance} stance: {p:?}");
         let r = sim().rollout(settled(), &p, 4.0).unwrap();
         let (_, _, turn) = displacement(&r);

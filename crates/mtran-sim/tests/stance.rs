@@ -6,7 +6,7 @@ use mtran_core::prelude::*;
 
 #[test]
 fn legged_offsets_lift_the_body_core_onto_four_leg_tips() {
-    let flat = sim().rollout(settled(), &mtran_sim::Simulator::hold_params(), 1.0).unwrap();
+    let flat = sim().rollout(settled(), &sim().robot().hold_params(), 1.0).unwrap();
     let flat_h = flat.max_height;
     assert!((flat_h - 1.0).abs() < 0.05, "flat pose is one block high, measured {flat_h}");
     let stance = CoherentParams::new([0.0; 6], [0.0, 10.0, 20.0, 40.0, -90.0, 90.0], [0.0; 5], 180.0).unwrap();

@@ -98,7 +98,8 @@ fn main() {
             cancel: None,
         };
         let mut best = f64::INFINITY;
-        let run = system.run(start.clone(), &overrides, &mut |pr| best = pr.best_distance).unwrap_or_else(|e| panic!("{e}"));
+        let run =
+            system.run(start.clone(), &overrides, &mut |pr| best = pr.best_distance).unwrap_or_else(|e| panic!("{e}"));
         let ok = run.solved();
         solved += usize::from(ok);
         let wall = run.solution.elapsed.as_secs_f64();

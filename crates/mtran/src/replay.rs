@@ -46,9 +46,10 @@ impl Replay {
         let overhead: Vec<&Obstacle> = obstacles.iter().filter(|o| o.is_overhead()).collect();
         let mut out = Vec::new();
         for (k, (step, &input)) in self.steps.iter().zip(path).enumerate() {
-            let under = step.frames.iter().any(|f| {
-                f.blocks.iter().any(|b| overhead.iter().any(|o| o.footprint_distance(b[0], b[1]) == 0.0))
-            });
+            let under = step
+                .frames
+                .iter()
+                .any(|f| f.blocks.iter().any(|b| overhead.iter().any(|o| o.footprint_distance(b[0], b[1]) == 0.0)));
             if under {
                 out.push(UnderStep { step: k, input, flat: inputs[input].stance().is_flat() });
             }

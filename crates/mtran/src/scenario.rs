@@ -49,9 +49,10 @@ pub struct GoalSpec {
 impl GoalSpec {
     /// Checks the tolerances, and that the goal lies inside `bounds`.
     pub fn validate(&self, bounds: &Bounds) -> Result<(), ScenarioError> {
-        for (name, v) in
-            [("goal.position_tolerance", self.position_tolerance), ("goal.heading_tolerance_deg", self.heading_tolerance_deg)]
-        {
+        for (name, v) in [
+            ("goal.position_tolerance", self.position_tolerance),
+            ("goal.heading_tolerance_deg", self.heading_tolerance_deg),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(ScenarioError::BadGoal { name, value: v, why: "must be positive" });
             }

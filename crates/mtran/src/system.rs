@@ -8,7 +8,9 @@ use crate::replay::{Replay, UnderStep};
 use crate::report::PlanRun;
 use crate::scenario::Scenario;
 use mtran_core::params::CoherentParams;
-use mtran_rrt::{Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution};
+use mtran_rrt::{
+    Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution,
+};
 use mtran_sim::{Invalid, Obstacle, Pose2, SimState, Simulator};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::AtomicBool;

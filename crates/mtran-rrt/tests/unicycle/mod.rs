@@ -11,8 +11,7 @@ pub type Input = [f64; 2];
 /// Disc obstacles `(x, y, r)`.
 pub const DISCS: [[f64; 3]; 3] = [[5.0, 0.0, 1.5], [9.0, 3.0, 1.2], [9.0, -3.0, 1.2]];
 /// The bounds.
-pub const BOUNDS: Se2Bounds =
-    Se2Bounds::new([-2.0, -6.0], [14.0, 6.0], 1.0, 1.0);
+pub const BOUNDS: Se2Bounds = Se2Bounds::new([-2.0, -6.0], [14.0, 6.0], 1.0, 1.0);
 
 /// Nine inputs: three speeds times three turn rates.
 pub fn inputs() -> Vec<Input> {
@@ -66,7 +65,8 @@ pub fn plan(seed: u64, threads: usize, term: &Termination) -> (Solution, Planner
     let goal = Se2Goal::new(g, &BOUNDS, pose);
     let inputs = inputs();
     let validity = |s: &State| !hits(s);
-    let settings = PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.1, seed, threads, ..PlannerSettings::paper() };
+    let settings =
+        PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.1, seed, threads, ..PlannerSettings::paper() };
     let rrt = Rrt::new(&space, &inputs, &propagate, &goal).validity(&validity).settings(settings);
     rrt.solve([0.0, 0.0, 0.0], term)
 }

@@ -90,4 +90,3 @@ fn write_atomically(dir: &Path, files: &[(&str, String)]) -> std::io::Result<()>
     let _ = std::fs::remove_dir_all(&old);
     Ok(())
 }
-

@@ -1,0 +1,50 @@
+//! Why a simulation could not be built or run.
+
+use crate::bounds::Bounds;
+use crate::state::Pose2;
+use thiserror::Error;
+
+/// Why a simulation could not be built or run.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// A duration that is not a positive finite number of seconds.
+    #[error("duration must be a positive number of seconds, got {0}")]
+    BadDuration(f64),
+    /// An obstacle of non-positive or non-finite size, or with a non-finite position.
+    #[error("obstacle {index}: {what}")]
+    BadObstacle {
+        /// Index of the obstacle.
+        index: usize,
+        /// What is wrong.
+        what: String,
+    },
+    /// Bounds that are empty or not finite.
+    #[error("bounds {0:?} are empty or not finite")]
+    BadBounds(Bounds),
+    /// A setting that cannot work (non-positive time step, ...).
+    #[error("simulation setting {name} = {value} is not allowed: {why}")]
+    BadConfig {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// Why not.
+        why: &'static str,
+    },
+    /// A state made for another robot.
+    #[error("the state has {got} joints, the robot {expected}")]
+    StateMismatch {
+        /// The robot's joint count.
+        expected: usize,
+        /// The state's.
+        got: usize,
+    },
+    /// A start pose that is not finite.
+    #[error("start pose {0:?} is not finite")]
+    BadPose(Pose2),
+    /// The caller's cancel flag was set during
+    /// [`Simulator::rollout_cancellable`](crate::Simulator::rollout_cancellable).
+    #[error("cancelled")]
+    Cancelled,
+}

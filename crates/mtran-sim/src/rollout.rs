@@ -1,0 +1,238 @@
+//! Rollouts: stepping the oscillators and the physics together from a [`SimState`], settling,
+//! and sampling what a rollout records (Module 1's pose, the joint angles, the height, frames).
+
+use crate::error::SimError;
+use crate::geometry::from_pose;
+use crate::simulator::Simulator;
+use crate::state::{Frame, Pose2, Rollout, SimState};
+use crate::world::Sets;
+use mtran_core::oscillator::Oscillators;
+use mtran_core::params::CoherentParams;
+use mtran_core::robot::JOINT_LIMIT_DEG;
+use mtran_core::units::{U, wrap_pi};
+use nalgebra::Isometry3;
+use rapier3d::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+impl Simulator {
+    /// Places the robot as [`Simulator::initial_state`] does and lets it come to rest for
+    /// `seconds` under the robot's hold input ([`Robot::hold_params`](mtran_core::robot::Robot::hold_params)); returns the settled state (time reset to 0).
+    pub fn settle(&self, start: Pose2, seconds: f64) -> Result<SimState, SimError> {
+        self.settle_inner(start, seconds, None)
+    }
+
+    /// [`Simulator::settle`] that gives up with [`SimError::Cancelled`] soon after `cancel` is
+    /// set.
+    pub fn settle_cancellable(&self, start: Pose2, seconds: f64, cancel: &AtomicBool) -> Result<SimState, SimError> {
+        self.settle_inner(start, seconds, Some(cancel))
+    }
+
+    fn settle_inner(&self, start: Pose2, seconds: f64, cancel: Option<&AtomicBool>) -> Result<SimState, SimError> {
+        let s = self.initial_state(start)?;
+        let mut end = self.rollout_inner(&s, &self.robot.hold_params(), seconds, cancel)?.end;
+        end.time = 0.0;
+        Ok(end)
+    }
+
+    /// Rolls the robot out from `state` under `params` for `duration` seconds.
+    ///
+    /// Every physics step the oscillators advance and each motor is set from `a_i` and
+    /// `da_i/dt`. The rollout stops early at the first step that makes the motion invalid
+    /// (obstacle contact, out of bounds, tipped, blow-up) and reports it in
+    /// [`Rollout::invalid`]; a blow-up is never a panic.
+    pub fn rollout(&self, state: &SimState, params: &CoherentParams, duration: f64) -> Result<Rollout, SimError> {
+        self.rollout_inner(state, params, duration, None)
+    }
+
+    /// [`Simulator::rollout`] that gives up with [`SimError::Cancelled`] soon after `cancel`
+    /// is set (it is read every physics step). Until then the result is bit-identical to
+    /// [`Simulator::rollout`]'s.
+    pub fn rollout_cancellable(
+        &self,
+        state: &SimState,
+        params: &CoherentParams,
+        duration: f64,
+        cancel: &AtomicBool,
+    ) -> Result<Rollout, SimError> {
+        self.rollout_inner(state, params, duration, Some(cancel))
+    }
+
+    /// The rollout: restore, then per step drive the motors, step the physics and the
+    /// oscillators, check validity and record the samples due.
+    fn rollout_inner(
+        &self,
+        state: &SimState,
+        params: &CoherentParams,
+        duration: f64,
+        cancel: Option<&AtomicBool>,
+    ) -> Result<Rollout, SimError> {
+        if !(duration.is_finite() && duration > 0.0) {
+            return Err(SimError::BadDuration(duration));
+        }
+        let mut sets = self.restore(state)?;
+        let mut osc = Oscillators::new(self.robot.network().clone(), self.config.gain, self.robot.drive(params));
+        osc.set_phases(&state.phases);
+        let mut pipeline = PhysicsPipeline::new();
+        let dt = self.config.dt;
+        let steps = ((duration / dt).round() as usize).max(1);
+        let every = ((1.0 / (self.config.sample_rate * dt)).round() as usize).max(1);
+        let limit = JOINT_LIMIT_DEG.to_radians();
+        let n_act = self.robot.actuator_count();
+        let (mut a, mut da) = (vec![0.0; n_act], vec![0.0; n_act]);
+        let joint_ids: Vec<usize> =
+            self.joint_handles.iter().map(|h| sets.multibody_joints.get(*h).expect("joint").1).collect();
+        let tip_cos = self.tip_cos();
+
+        let mut time = state.time;
+        let mut out = self.first_sample(state, &sets);
+        let frame_marks = [steps / 4, steps / 2, 3 * steps / 4];
+        for step in 1..=steps {
+            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                return Err(SimError::Cancelled);
+            }
+            osc.outputs_into(-limit, limit, &mut a, &mut da);
+            self.drive_motors(&mut sets, &joint_ids, &a, &da);
+            self.step_physics(&mut pipeline, &mut sets);
+            osc.step(dt);
+            time = state.time + step as f64 * dt;
+
+            let invalid = self.check(&sets, tip_cos);
+            out.max_height = out.max_height.max(self.height(&sets));
+            let last = step == steps || invalid.is_some();
+            self.record(&mut out, &sets, time, step % every == 0 || last, frame_marks.contains(&step) || last);
+            if let Some(inv) = invalid {
+                out.invalid = Some(inv);
+                break;
+            }
+        }
+        out.end = self.capture(&sets, &osc, *params, time);
+        Ok(out)
+    }
+
+    /// Sets every joint's motor to follow its actuator's output `a` (rad) and rate `da`
+    /// (rad/s), in the joint's own convention.
+    fn drive_motors(&self, sets: &mut Sets, joint_ids: &[usize], a: &[f64], da: &[f64]) {
+        let (k, d) = (self.config.motor.stiffness as f32, self.config.motor.damping as f32);
+        if let Some(&h0) = self.joint_handles.first() {
+            let (mb, _) = sets.multibody_joints.get_mut(h0).expect("joint");
+            for (j, info) in self.robot.joints().iter().enumerate() {
+                let i = info.actuator;
+                let target = info.direction * (info.sign * a[i] - info.assembled_angle);
+                let vel = info.direction * info.sign * da[i];
+                mb.link_mut(joint_ids[j]).expect("link").joint.data.set_motor(
+                    JointAxis::AngX,
+                    target as f32,
+                    vel as f32,
+                    k,
+                    d,
+                );
+            }
+        }
+    }
+
+    /// One physics step under gravity.
+    fn step_physics(&self, pipeline: &mut PhysicsPipeline, sets: &mut Sets) {
+        pipeline.step(
+            Vector::new(0.0, 0.0, -9.81),
+            &self.integration,
+            &mut sets.islands,
+            &mut sets.broad_phase,
+            &mut sets.narrow_phase,
+            &mut sets.bodies,
+            &mut sets.colliders,
+            &mut sets.impulse_joints,
+            &mut sets.multibody_joints,
+            &mut sets.soft_bodies,
+            &mut sets.ccd,
+            &(),
+            &(),
+        );
+    }
+
+    /// A rollout holding only its start: the first sample and frame, ending where it starts.
+    fn first_sample(&self, state: &SimState, sets: &Sets) -> Rollout {
+        let poses = self.body_poses(sets);
+        Rollout {
+            end: state.clone(),
+            times: vec![state.time],
+            poses: vec![self.pose_of(&poses)],
+            joints: vec![self.joint_angles(sets)],
+            max_height: self.height(sets),
+            frames: vec![self.frame(&poses, state.time)],
+            invalid: None,
+        }
+    }
+
+    /// Records a sample (time, Module 1's pose, joint angles) if `sample`, a frame if `frame`.
+    fn record(&self, out: &mut Rollout, sets: &Sets, time: f64, sample: bool, frame: bool) {
+        if !(sample || frame) {
+            return;
+        }
+        let poses = self.body_poses(sets);
+        if sample {
+            out.times.push(time);
+            out.poses.push(self.pose_of(&poses));
+            out.joints.push(self.joint_angles(sets));
+        }
+        if frame {
+            out.frames.push(self.frame(&poses, time));
+        }
+    }
+
+    /// Every body's pose (m).
+    pub(crate) fn body_poses(&self, sets: &Sets) -> Vec<Isometry3<f64>> {
+        self.body_handles.iter().map(|h| from_pose(sets.bodies[*h].position())).collect()
+    }
+
+    /// Planar pose from body poses (m): Module 1's position, and the mean heading of the
+    /// robot's heading bodies.
+    pub(crate) fn pose_of(&self, poses: &[Isometry3<f64>]) -> Pose2 {
+        let r = &poses[self.robot.reference_body()];
+        let (mut cx, mut cy) = (0.0, 0.0);
+        for (b, fwd) in self.robot.heading_bodies() {
+            let d = poses[*b].rotation * fwd;
+            let n = d.xy().norm().max(1e-12);
+            cx += d.x / n;
+            cy += d.y / n;
+        }
+        Pose2 { x: r.translation.x / U, y: r.translation.y / U, theta_deg: wrap_pi(cy.atan2(cx)).to_degrees() }
+    }
+
+    /// Joint angles in the actuators' convention (`a = sign * q`, degrees), actuator order.
+    fn joint_angles(&self, sets: &Sets) -> Vec<f64> {
+        let mut out = vec![0.0; self.robot.actuator_count()];
+        if let Some(&h0) = self.joint_handles.first() {
+            let (mb, _) = sets.multibody_joints.get(h0).expect("joint");
+            for (j, info) in self.robot.joints().iter().enumerate() {
+                let (_, id) = sets.multibody_joints.get(self.joint_handles[j]).expect("joint");
+                let c = mb.link(id).expect("link").joint().coords()[3] as f64;
+                out[info.actuator] = info.sign * (info.assembled_angle + info.direction * c).to_degrees();
+            }
+        }
+        out
+    }
+
+    /// Every block's centre (u) and orientation, from body poses (m).
+    pub(crate) fn frame(&self, poses: &[Isometry3<f64>], time: f64) -> Frame {
+        let blocks = self
+            .blocks
+            .iter()
+            .map(|(b, local)| {
+                let p = poses[*b] * local;
+                let q = p.rotation.coords;
+                let t = p.translation.vector / U;
+                [t.x, t.y, t.z, q.x, q.y, q.z, q.w]
+            })
+            .collect();
+        Frame { time, blocks }
+    }
+
+    /// Highest point of the robot, u.
+    fn height(&self, sets: &Sets) -> f64 {
+        self.robot_colliders
+            .iter()
+            .map(|h| sets.colliders[*h].compute_aabb().maxs.z as f64)
+            .fold(f64::NEG_INFINITY, f64::max)
+            / U
+    }
+}

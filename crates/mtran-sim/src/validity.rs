@@ -1,0 +1,67 @@
+//! The check after every physics step of a rollout: is the motion still acceptable?
+//!
+//! In this order, the first that applies wins: a numerical blow-up (a body not finite or too
+//! fast), touching an obstacle, Module 1 tipped over, Module 1 out of the bounds.
+
+use crate::geometry::from_pose;
+use crate::simulator::Simulator;
+use crate::state::Invalid;
+use crate::world::Sets;
+use mtran_core::units::U;
+
+/// Touching: a contact point closer than this (m), or one the solver pushed on. (Rapier also
+/// reports predictive contacts up to 2 cm apart; those are near misses, not touches.)
+const TOUCH_M: f32 = 1e-3;
+
+/// Any body turning faster than this is a numerical blow-up, rad/s.
+const MAX_ANGULAR_SPEED: f32 = 200.0;
+
+impl Simulator {
+    /// The cosine of the tip angle: Module 1 has tipped over when its up axis's vertical
+    /// component falls below it.
+    pub(crate) fn tip_cos(&self) -> f64 {
+        self.config.tip_angle_deg.to_radians().cos()
+    }
+
+    /// What, if anything, makes the current step invalid; `tip_cos` is [`Simulator::tip_cos`].
+    pub(crate) fn check(&self, sets: &Sets, tip_cos: f64) -> Option<Invalid> {
+        if self.blown_up(sets) {
+            return Some(Invalid::BlowUp);
+        }
+        if self.touches_obstacle(sets) {
+            return Some(Invalid::Collision);
+        }
+        let r = from_pose(sets.bodies[self.body_handles[self.robot.reference_body()]].position());
+        if (r.rotation * self.reference_up).z < tip_cos {
+            return Some(Invalid::Tipped);
+        }
+        if let Some(b) = self.bounds {
+            if !b.contains(r.translation.x / U, r.translation.y / U) {
+                return Some(Invalid::OutOfBounds);
+            }
+        }
+        None
+    }
+
+    /// Whether any body's pose or velocity is not finite, or it moves absurdly fast.
+    fn blown_up(&self, sets: &Sets) -> bool {
+        self.body_handles.iter().any(|h| {
+            let b = &sets.bodies[*h];
+            let (t, v, w) = (b.translation(), b.linvel(), b.angvel());
+            let finite = t.is_finite() && v.is_finite() && w.is_finite();
+            !finite || v.length() as f64 > self.config.max_speed || w.length() > MAX_ANGULAR_SPEED
+        })
+    }
+
+    /// Whether any obstacle is touched.
+    fn touches_obstacle(&self, sets: &Sets) -> bool {
+        self.obstacle_colliders.iter().any(|h| {
+            sets.narrow_phase.contact_pairs_with(*h).any(|p| {
+                p.solver_manifolds()
+                    .iter()
+                    .chain(p.manifolds())
+                    .any(|m| m.points.iter().any(|c| c.dist <= TOUCH_M || c.data.impulse > 0.0))
+            })
+        })
+    }
+}
