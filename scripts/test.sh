@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs every check and test of the project on a fresh machine: formatting, clippy, the API
 # docs (warnings denied), the Rust test suite (physics with optimised dependencies, see
-# Cargo.toml), then the Python wheel:
+# Cargo.toml), packaging of each crate, then the Python wheel:
 # built by maturin into a fresh virtual environment (.venv-test, with maturin, numpy, pytest
 # and mypy from PyPI), its stubs checked against the built module, and its pytest suite.
 set -euo pipefail
@@ -11,6 +11,9 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --quiet
 cargo test
+# Each published crate packs and builds on its own (no file reached outside it); the crates
+# of the workspace stand in for each other's registry versions.
+cargo package --workspace --exclude mtran-py --allow-dirty --quiet
 
 PYTHON="${PYTHON:-python3}"
 rm -rf .venv-test
