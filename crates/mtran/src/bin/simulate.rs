@@ -15,13 +15,8 @@ use std::path::Path;
 use std::process::ExitCode;
 
 /// Settle the nine-module M-TRAN robot, run a parameter set, print how it moved.
-// The command reports itself as it always has: by the simulator crate's name and description.
 #[derive(Parser, Debug)]
-#[command(
-    name = "mtran-sim",
-    version,
-    about = "Rapier physics of M-TRAN modular robots driven by phase-synchronised oscillators: settling, rollouts, exact snapshots"
-)]
+#[command(name = "simulate", version)]
 struct Args {
     /// One of the paper's parameter sets: fig5, fig6, fig7, fig8.
     #[arg(long, conflicts_with = "params")]
