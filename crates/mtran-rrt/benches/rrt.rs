@@ -36,6 +36,21 @@ fn nearest(c: &mut Criterion) {
     g.finish();
 }
 
+/// A goal region no state is in, steered toward its key.
+struct Unreachable(Key<4>);
+
+impl<S> Goal<S, 4> for Unreachable {
+    fn is_satisfied(&self, _state: &S, _key: &Key<4>) -> bool {
+        false
+    }
+    fn distance(&self, _state: &S, key: &Key<4>) -> f64 {
+        dist2(key, &self.0).sqrt()
+    }
+    fn target(&self) -> Key<4> {
+        self.0
+    }
+}
+
 fn planner_overhead(c: &mut Criterion) {
     let bounds = Se2Bounds::new([-6.0, -12.0], [24.0, 12.0], 1.0, 3.0);
     let pose = |s: &[f64; 3]| (s[0], s[1], s[2]);
@@ -44,11 +59,8 @@ fn planner_overhead(c: &mut Criterion) {
         (0..2160).map(|i| [(i % 7) as f64 * 0.1 - 0.3, (i % 5) as f64 * 0.1 - 0.2, (i % 11) as f64 - 5.0]).collect();
     let free =
         |s: &[f64; 3], u: &[f64; 3], _dt: f64| Outcome { state: [s[0] + u[0], s[1] + u[1], s[2] + u[2]], valid: true };
-    // Steered toward (18, 0, 0) with tolerances no step can meet, so every run lasts its
-    // iteration limit.
-    let region =
-        PoseGoal { position: [18.0, 0.0], heading_deg: 0.0, position_tolerance: 1e-9, heading_tolerance_deg: 1e-9 };
-    let goal = Se2Goal::new(region, &bounds, pose);
+    // Steered toward (18, 0, 0) and never reached, so every run lasts its iteration limit.
+    let goal = Unreachable(bounds.key_of(18.0, 0.0, 0.0));
     let paper =
         PlannerSettings { dt: 2.0, candidates: 8, goal_bias: 0.05, seed: 3, threads: 1, ..PlannerSettings::paper() };
     let rrt = Rrt::new(&space, &inputs, &free, &goal).settings(paper);
