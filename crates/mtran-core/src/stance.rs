@@ -1,6 +1,6 @@
 //! The stance of the coherent structure: the posture the legs oscillate about.
 //!
-//! In the coherent structure of the nine-module robot (MODEL.md section 3) every leg takes the
+//! In the coherent structure of the nine-module robot (the paper's Fig. 3) every leg takes the
 //! same offsets `beta1..4`, numbered from the body core (1) to the leg tip (4), and a positive
 //! offset bends the outer part of the leg toward the ground. Those four offsets are the robot's
 //! *stance*: whatever the amplitudes, phases and speed, they decide what the robot stands on.
@@ -8,7 +8,7 @@
 //! lie on the ground and the gaits are snake-like; with the legs curled down (for example
 //! `{0, 10, 20, 40}`) the body core stands on the four leg tips and the gaits are legged.
 //!
-//! The paper's Table I (the crate's `data/table1.ron`, MODEL.md section 6) offers three
+//! The paper's Table I (the crate's `data/table1.ron`) offers three
 //! stances: `{0, 0, 0, 0}` and `{0, -5, -5, -5}`, both flat, and `{0, 10, 20, 40}`, legged.
 //! An input moves the robot very differently from one stance and from another, and the first
 //! seconds of a change of stance go into the change, so the planner's input model keeps its

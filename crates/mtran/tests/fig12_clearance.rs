@@ -23,7 +23,7 @@ fn the_flat_snake_crawls_under_the_bar_and_the_legged_stance_does_not_fit() {
     // Module 1 right under the middle of the bar, flat.
     let under = sim.settle(Pose2 { x: 9.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
     let snake = InputSet::table1().get(LOW_SNAKE).unwrap();
-    assert_eq!((snake.alpha()[0], snake.beta()[3]), (5.0, 0.0), "{snake:?}");
+    assert!(snake.alpha()[0] == 5.0 && snake.stance().is_flat(), "{snake:?}");
     let r = sim.rollout(&under, &snake, 4.0).unwrap();
     assert_eq!(r.invalid, None, "the alpha = 5 snake touches the bar (max height {:.2} u)", r.max_height);
     let (forward, _, _) = r.displacement();
@@ -50,7 +50,7 @@ fn path_steps_under_the_bar_are_classified_by_stance() {
         mtran::Node { state: s, pose }
     };
     let snake = LOW_SNAKE;
-    let legged = system.inputs.iter().position(|p| p.beta()[3] == 40.0 && p.alpha()[0] == 5.0).unwrap();
+    let legged = system.inputs.iter().position(|p| p.stance().is_legged() && p.alpha()[0] == 5.0).unwrap();
     let replay = system.replay(&start, &[snake, legged]);
     assert_eq!(replay.steps.len(), 2);
     let under = system.steps_under_overhead(&replay, &[snake, legged]);

@@ -102,8 +102,18 @@ fn bad_input_exits_2_with_one_line_and_keeps_earlier_output() {
         assert!(err.contains(expect), "{name}: {err}");
         assert_eq!(std::fs::read_to_string(earlier.join("plan.json")).unwrap(), "earlier");
     }
-    let (code, _) = plan(&["scenarios/open_field.ron", "--time-limit", "-1"]);
+    // An unknown field inside the planner section names its file, line and column.
+    let line = good.lines().position(|l| l.contains("guided: 4")).unwrap() + 1;
+    let f = tmp.join("unknown_planner_field.ron");
+    std::fs::write(&f, good.replacen("guided: 4,", "guided: 4, bogus: 1,", 1)).unwrap();
+    let (code, err) = plan(&[f.to_str().unwrap(), "--out", earlier.to_str().unwrap()]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains(&format!("unknown_planner_field.ron:{line}:")) && err.contains("bogus"), "{err}");
+    // Overrides are checked by the same rules as the scenario's settings.
+    let (code, err) = plan(&["scenarios/open_field.ron", "--time-limit=-1", "--out", earlier.to_str().unwrap()]);
     assert_eq!(code, 2);
+    assert!(err.contains("time_limit = -1"), "{err}");
+    assert_eq!(std::fs::read_to_string(earlier.join("plan.json")).unwrap(), "earlier");
     let (code, err) = plan(&["no/such/file.ron"]);
     assert_eq!(code, 2);
     assert!(err.contains("no/such/file.ron"));

@@ -67,7 +67,7 @@ impl PlanRun {
         );
         for ob in &system.scenario.obstacles {
             let (x0, x1) = ob.x_extent();
-            let (z0, z1) = (ob.center[2] - ob.size[2] / 2.0, ob.center[2] + ob.size[2] / 2.0);
+            let (z0, z1) = (ob.underside(), ob.top());
             let (z0, z1) = (z0.max(0.0), z1.min(6.0));
             if z1 > z0 {
                 let _ = writeln!(
