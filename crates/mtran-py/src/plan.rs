@@ -135,6 +135,7 @@ pub struct PyReplay {
     reached_goal: bool,
     collisions: usize,
     final_pose: [f64; 3],
+    cancelled: bool,
     samples: Samples,
 }
 
@@ -158,6 +159,12 @@ impl PyReplay {
         (self.final_pose[0], self.final_pose[1], self.final_pose[2])
     }
 
+    /// Whether the replay was cancelled (Ctrl-C) before its end; it then confirms nothing.
+    #[getter]
+    fn cancelled(&self) -> bool {
+        self.cancelled
+    }
+
     /// Sample times along the path, s, shape (N,).
     #[getter]
     fn t<'py>(&self, py: Python<'py>) -> Bound<'py, numpy::PyArray1<f64>> {
@@ -176,19 +183,21 @@ impl PyReplay {
         self.samples.joints(py)
     }
 
-    /// `{"reached_goal": ..., "collisions": ..., "final_pose": [...]}` as in `plan.json`.
+    /// `{"reached_goal": ..., "collisions": ..., "final_pose": [...], "cancelled": ...}` as in
+    /// `plan.json`.
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("reached_goal", self.reached_goal)?;
         d.set_item("collisions", self.collisions)?;
         d.set_item("final_pose", self.final_pose.to_vec())?;
+        d.set_item("cancelled", self.cancelled)?;
         Ok(d)
     }
 
     fn __repr__(&self) -> String {
         format!(
-            "Replay(reached_goal={}, collisions={}, final_pose={:?})",
-            self.reached_goal, self.collisions, self.final_pose
+            "Replay(reached_goal={}, collisions={}, final_pose={:?}, cancelled={})",
+            self.reached_goal, self.collisions, self.final_pose, self.cancelled
         )
     }
 }
@@ -249,7 +258,13 @@ impl PyPlanResult {
         for (k, step) in r.steps.iter().enumerate() {
             samples.push(step, k > 0);
         }
-        PyReplay { reached_goal: r.reached_goal, collisions: r.collisions, final_pose: r.final_pose, samples }
+        PyReplay {
+            reached_goal: r.reached_goal,
+            collisions: r.collisions,
+            final_pose: r.final_pose,
+            cancelled: r.cancelled,
+            samples,
+        }
     }
 
     /// Iterations run.

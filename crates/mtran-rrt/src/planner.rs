@@ -126,7 +126,7 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
         progress: &mut (dyn FnMut(&Progress) + Send),
     ) -> (Solution, PlannerData<S>) {
         let t0 = Instant::now();
-        let mut search = match Search::begin(self, start) {
+        let mut search = match Search::begin(self, start, termination, t0) {
             Ok(search) => search,
             Err(done) => {
                 let (mut sol, data) = *done;
@@ -161,6 +161,10 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                 }
             }
             progress(&search.progress(t0));
+            if let Some(stop) = search.interrupted {
+                search.sol.stop = Some(stop);
+                break;
+            }
             if search.reached {
                 search.sol.status = PlannerStatus::Exact;
                 search.sol.stop = Some(Stop::Solved);
@@ -185,12 +189,22 @@ struct Search<'r, 'a, S, I, const D: usize> {
     /// Goal distance of the best vertex so far (0 once reached), and the vertex.
     best: (f64, usize),
     reached: bool,
+    termination: &'r Termination,
+    t0: Instant,
+    /// Set when the time limit or the cancel flag came during an extension: its batch was
+    /// discarded and the run ends.
+    interrupted: Option<Stop>,
 }
 
 impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, I, D> {
     /// A tree holding only `start`, or the finished answer when the goal lies outside the
     /// space, the start is invalid, there is no input, or the start is already in the goal.
-    fn begin(rrt: &'r Rrt<'a, S, I, D>, start: S) -> Result<Self, Box<(Solution, PlannerData<S>)>> {
+    fn begin(
+        rrt: &'r Rrt<'a, S, I, D>,
+        start: S,
+        termination: &'r Termination,
+        t0: Instant,
+    ) -> Result<Self, Box<(Solution, PlannerData<S>)>> {
         let mut sol = Solution {
             status: PlannerStatus::Timeout,
             stop: None,
@@ -224,7 +238,21 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
         tree.add(&start_key, 0);
         let s = &rrt.settings;
         let sampler = DirectedInputSampler::new(rrt.space, rrt.context, rrt.inputs.len(), s.candidates, s.guided);
-        Ok(Self { rrt, sol, data, tree, radius: vec![f64::INFINITY], sampler, goal_key, best, reached: false })
+        let radius = vec![f64::INFINITY];
+        Ok(Self {
+            rrt,
+            sol,
+            data,
+            tree,
+            radius,
+            sampler,
+            goal_key,
+            best,
+            reached: false,
+            termination,
+            t0,
+            interrupted: None,
+        })
     }
 
     /// Samples a target (the goal's key with probability `goal_bias`, else uniform) and finds
@@ -250,7 +278,8 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
     /// One extension of vertex `near` toward `target`: choose the candidate inputs, propagate
     /// them in parallel, and add the valid one ending nearest the target (every valid one with
     /// `keep_all`). Returns the vertex of that nearest one and its squared distance to the
-    /// target; `None` when every candidate was invalid (the vertex is trapped).
+    /// target; `None` when every candidate was invalid (the vertex is trapped) or the batch
+    /// was cut by the time limit or the cancel flag.
     fn extend(&mut self, near: usize, target: &Key<D>, rng: &mut ChaCha8Rng) -> Option<(usize, f64)> {
         let rrt = self.rrt;
         let from = self.data.vertices[near].state.clone();
@@ -263,6 +292,13 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
             .collect();
         self.sol.propagation_time += tp.elapsed();
         self.sol.rollouts += outcomes.len();
+        // A limit or a cancel that came during the batch may have cut some propagations short
+        // (a propagator may stop early then): the batch is discarded whole, so that what the
+        // tree holds does not depend on where the cut fell.
+        if let Some(stop) = self.termination.interrupted(self.t0) {
+            self.interrupted = Some(stop);
+            return None;
+        }
         self.sampler.learn(&from, &candidates, &outcomes);
         self.add(near, target, &candidates, outcomes)
     }

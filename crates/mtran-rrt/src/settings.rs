@@ -17,30 +17,31 @@ use thiserror::Error;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerSettings {
-    /// Duration each input is held for, s. Range: `(0, inf)`.
+    /// Duration each input is held for, s. Range: `(0, 60]`.
     pub dt: f64,
     /// Candidate inputs tried per extension (`K`); all of them when the set has `K` or fewer.
-    /// Range: at least 1.
+    /// Range: `1..=65536`.
     pub candidates: usize,
     /// Probability of steering toward the goal instead of a uniform sample. The default, 0.3,
     /// did well on both shipped problems (`BENCHMARKS.md`): fig11 7/10 (best 0.4: 9/10), fig12
     /// 4/10 with connect 5 (the best; 0.4: 2/10). The paper used 0.05. Range: `[0, 1]`.
     pub goal_bias: f64,
     /// Weight of one unit of position in the metric ([`crate::Se2Bounds::position_weight`]).
-    /// Range: `[0, inf)`.
+    /// Range: `(0, 1000]`.
     pub position_weight: f64,
     /// Weight of the heading embedding, `w` in `(w cos Theta, w sin Theta)`
-    /// ([`crate::Se2Bounds::heading_weight`]). Range: `[0, inf)`.
+    /// ([`crate::Se2Bounds::heading_weight`]). Range: `[0, 1000]`.
     pub heading_weight: f64,
-    /// Iteration limit. Range: at least 1.
+    /// Iteration limit. Range: `1..=100000000`.
     pub max_iterations: usize,
-    /// Wall-time limit, s. Range: `(0, inf)`.
+    /// Wall-time limit, s. Range: `(0, 604800]` (a week). The planner and its propagations
+    /// stop within one propagation step of it (see [`Termination::or_deadline`]).
     pub time_limit: f64,
     /// The seed every random choice derives from.
     pub seed: u64,
     /// Worker threads for the candidate propagations (0: one per core). The planner always
     /// runs them in a pool of its own, never rayon's global one, and the result does not
-    /// depend on the count.
+    /// depend on the count. Range: `0..=256` (more than the machine has is allowed).
     pub threads: usize,
     /// How many of the `K` candidates are chosen by the learned input model instead of at
     /// random: the inputs whose average motion so far, made from the nearest vertex, is
@@ -56,11 +57,12 @@ pub struct PlannerSettings {
     /// all invalid is from then on extended only toward targets within this distance of it;
     /// targets beyond it are drawn again. It stops a vertex pressed against an obstacle from
     /// winning the Voronoi region behind the obstacle over and over. 0 turns it off (the
-    /// paper's planner). Range: `[0, inf)`.
+    /// paper's planner). Range: `[0, 1000000]`.
     pub dynamic_domain: f64,
     /// Connect (RRT-Connect's greedy extension, kinodynamic): after an extension, extend the
     /// new vertex toward the same target again, up to this many more times, while each step
-    /// ends nearer the target. 0 extends once per iteration (the paper's planner).
+    /// ends nearer the target. 0 extends once per iteration (the paper's planner). Range:
+    /// `0..=10000`.
     pub connect: usize,
 }
 
@@ -84,6 +86,24 @@ impl Default for PlannerSettings {
     }
 }
 
+/// The longest `dt`, s: a minute holds one input for dozens of oscillator periods.
+const MAX_DT: f64 = 60.0;
+/// The most candidates per extension.
+const MAX_CANDIDATES: usize = 65_536;
+/// The highest iteration limit.
+const MAX_ITERATIONS: usize = 100_000_000;
+/// The longest time limit, s (a week).
+const MAX_TIME_LIMIT: f64 = 604_800.0;
+/// The most worker threads (more than the machine has is allowed: the result does not
+/// depend on the count).
+const MAX_THREADS: usize = 256;
+/// The largest metric weight.
+const MAX_WEIGHT: f64 = 1000.0;
+/// The largest dynamic-domain radius.
+const MAX_DOMAIN: f64 = 1_000_000.0;
+/// The most connect steps per iteration.
+const MAX_CONNECT: usize = 10_000;
+
 /// A setting outside its range: which, its value, and what is allowed.
 #[derive(Clone, Debug, PartialEq, Error)]
 #[error("planner setting {name} = {value}: {why}")]
@@ -105,35 +125,42 @@ impl PlannerSettings {
     }
 
     /// Checks every setting against its range (see the fields); the first one outside it is
-    /// the error.
+    /// the error, naming the setting, its value and the range.
     pub fn validate(&self) -> Result<(), SettingError> {
         let bad = |name, value: f64, why| Err(SettingError { name, value, why });
-        if !(self.dt.is_finite() && self.dt > 0.0) {
-            return bad("dt", self.dt, "must be positive");
+        let within = |v: f64, lo: f64, hi: f64| v.is_finite() && v > lo && v <= hi;
+        if !within(self.dt, 0.0, MAX_DT) {
+            return bad("dt", self.dt, "must be in (0, 60] s");
         }
-        if self.candidates == 0 {
-            return bad("candidates", 0.0, "must be at least 1");
+        if !(1..=MAX_CANDIDATES).contains(&self.candidates) {
+            return bad("candidates", self.candidates as f64, "must be in 1..=65536");
         }
         if self.guided > 0 && self.guided >= self.candidates {
-            return bad("guided", self.guided as f64, "must be less than candidates (one is always random)");
+            return bad("guided", self.guided as f64, "must be 0 or less than candidates (one is always random)");
         }
         if !(0.0..=1.0).contains(&self.goal_bias) {
             return bad("goal_bias", self.goal_bias, "must be in [0, 1]");
         }
-        if self.max_iterations == 0 {
-            return bad("max_iterations", 0.0, "must be positive");
+        if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
+            return bad("max_iterations", self.max_iterations as f64, "must be in 1..=100000000");
         }
-        if !(self.time_limit.is_finite() && self.time_limit > 0.0) {
-            return bad("time_limit", self.time_limit, "must be positive");
+        if !within(self.time_limit, 0.0, MAX_TIME_LIMIT) {
+            return bad("time_limit", self.time_limit, "must be in (0, 604800] s (a week)");
         }
-        for (name, v) in [
-            ("position_weight", self.position_weight),
-            ("heading_weight", self.heading_weight),
-            ("dynamic_domain", self.dynamic_domain),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return bad(name, v, "must be non-negative");
-            }
+        if self.threads > MAX_THREADS {
+            return bad("threads", self.threads as f64, "must be in 0..=256 (0: one per core)");
+        }
+        if !within(self.position_weight, 0.0, MAX_WEIGHT) {
+            return bad("position_weight", self.position_weight, "must be in (0, 1000]");
+        }
+        if !(self.heading_weight.is_finite() && (0.0..=MAX_WEIGHT).contains(&self.heading_weight)) {
+            return bad("heading_weight", self.heading_weight, "must be in [0, 1000]");
+        }
+        if !(self.dynamic_domain.is_finite() && (0.0..=MAX_DOMAIN).contains(&self.dynamic_domain)) {
+            return bad("dynamic_domain", self.dynamic_domain, "must be in [0, 1000000]");
+        }
+        if self.connect > MAX_CONNECT {
+            return bad("connect", self.connect as f64, "must be in 0..=10000");
         }
         Ok(())
     }
@@ -161,21 +188,37 @@ mod tests {
     fn defaults_and_the_paper_are_valid_and_each_range_is_checked() {
         PlannerSettings::default().validate().unwrap();
         PlannerSettings::paper().validate().unwrap();
-        let cases: [(PlannerSettings, &str); 9] = [
+        let cases: [(PlannerSettings, &str); 17] = [
             (PlannerSettings { dt: 0.0, ..Default::default() }, "dt"),
             (PlannerSettings { dt: f64::NAN, ..Default::default() }, "dt"),
+            (PlannerSettings { dt: 1e9, ..Default::default() }, "dt"),
             (PlannerSettings { candidates: 0, ..Default::default() }, "candidates"),
+            (PlannerSettings { candidates: 100_000_000, ..Default::default() }, "candidates"),
             (PlannerSettings { guided: 8, ..Default::default() }, "guided"),
             (PlannerSettings { goal_bias: 1.5, ..Default::default() }, "goal_bias"),
             (PlannerSettings { max_iterations: 0, ..Default::default() }, "max_iterations"),
             (PlannerSettings { time_limit: -5.0, ..Default::default() }, "time_limit"),
+            (PlannerSettings { time_limit: 1e308, ..Default::default() }, "time_limit"),
+            (PlannerSettings { threads: 100_000, ..Default::default() }, "threads"),
+            (PlannerSettings { position_weight: 0.0, ..Default::default() }, "position_weight"),
             (PlannerSettings { heading_weight: -1.0, ..Default::default() }, "heading_weight"),
+            (PlannerSettings { heading_weight: f64::INFINITY, ..Default::default() }, "heading_weight"),
             (PlannerSettings { dynamic_domain: f64::INFINITY, ..Default::default() }, "dynamic_domain"),
+            (PlannerSettings { dynamic_domain: -1.0, ..Default::default() }, "dynamic_domain"),
+            (PlannerSettings { connect: 1_000_000, ..Default::default() }, "connect"),
         ];
+        // The edges of each range are allowed: more threads than cores, the longest step.
+        for ok in [
+            PlannerSettings { threads: 256, dt: 60.0, candidates: 65_536, time_limit: 604_800.0, ..Default::default() },
+            PlannerSettings { heading_weight: 0.0, dynamic_domain: 0.0, connect: 0, guided: 0, ..Default::default() },
+        ] {
+            ok.validate().unwrap();
+        }
         for (s, name) in cases {
             let e = s.validate().unwrap_err();
             assert_eq!(e.name, name, "{e}");
             assert!(e.to_string().starts_with(&format!("planner setting {name} = ")), "{e}");
+            assert!(e.why.starts_with("must be"), "{e}: names the range");
         }
     }
 }

@@ -16,7 +16,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 
 impl Simulator {
     /// Places the robot as [`Simulator::initial_state`] does and lets it come to rest for
-    /// `seconds` under the robot's hold input ([`Robot::hold_params`](mtran_core::robot::Robot::hold_params)); returns the settled state (time reset to 0).
+    /// `seconds` under the robot's hold input
+    /// ([`Robot::hold_params`](mtran_core::robot::Robot::hold_params)); returns the settled
+    /// state (time reset to 0).
     pub fn settle(&self, start: Pose2, seconds: f64) -> Result<SimState, SimError> {
         self.settle_inner(start, seconds, None)
     }
@@ -24,12 +26,12 @@ impl Simulator {
     /// [`Simulator::settle`] that gives up with [`SimError::Cancelled`] soon after `cancel` is
     /// set.
     pub fn settle_cancellable(&self, start: Pose2, seconds: f64, cancel: &AtomicBool) -> Result<SimState, SimError> {
-        self.settle_inner(start, seconds, Some(cancel))
+        self.settle_inner(start, seconds, Some(&|| cancel.load(Ordering::Relaxed)))
     }
 
-    fn settle_inner(&self, start: Pose2, seconds: f64, cancel: Option<&AtomicBool>) -> Result<SimState, SimError> {
+    fn settle_inner(&self, start: Pose2, seconds: f64, stop: Option<&dyn Fn() -> bool>) -> Result<SimState, SimError> {
         let s = self.initial_state(start)?;
-        let mut end = self.rollout_inner(&s, &self.robot.hold_params(), seconds, cancel)?.end;
+        let mut end = self.rollout_inner(&s, &self.robot.hold_params(), seconds, stop)?.end;
         end.time = 0.0;
         Ok(end)
     }
@@ -54,7 +56,20 @@ impl Simulator {
         duration: f64,
         cancel: &AtomicBool,
     ) -> Result<Rollout, SimError> {
-        self.rollout_inner(state, params, duration, Some(cancel))
+        self.rollout_inner(state, params, duration, Some(&|| cancel.load(Ordering::Relaxed)))
+    }
+
+    /// [`Simulator::rollout`] that gives up with [`SimError::Cancelled`] at the first physics
+    /// step at which `stop()` is true (it is asked before every step: a cancel flag, a
+    /// deadline, or both). Until then the result is bit-identical to [`Simulator::rollout`]'s.
+    pub fn rollout_until(
+        &self,
+        state: &SimState,
+        params: &CoherentParams,
+        duration: f64,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<Rollout, SimError> {
+        self.rollout_inner(state, params, duration, Some(stop))
     }
 
     /// The rollout: restore, then per step drive the motors, step the physics and the
@@ -64,7 +79,7 @@ impl Simulator {
         state: &SimState,
         params: &CoherentParams,
         duration: f64,
-        cancel: Option<&AtomicBool>,
+        stop: Option<&dyn Fn() -> bool>,
     ) -> Result<Rollout, SimError> {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::BadDuration(duration));
@@ -87,7 +102,7 @@ impl Simulator {
         let mut out = self.first_sample(state, &sets);
         let frame_marks = [steps / 4, steps / 2, 3 * steps / 4];
         for step in 1..=steps {
-            if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+            if stop.is_some_and(|stop| stop()) {
                 return Err(SimError::Cancelled);
             }
             osc.outputs_into(-limit, limit, &mut a, &mut da);

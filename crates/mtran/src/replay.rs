@@ -14,6 +14,8 @@ pub struct Replay {
     pub collisions: usize,
     /// Final pose `[X, Y, Theta]`.
     pub final_pose: [f64; 3],
+    /// Whether the replay was cancelled before its end (it then confirms nothing).
+    pub cancelled: bool,
     /// The rollouts of the path's steps, in order.
     #[serde(skip)]
     pub steps: Vec<Rollout>,

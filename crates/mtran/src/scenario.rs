@@ -40,9 +40,9 @@ fn nine() -> RobotSource {
 pub struct GoalSpec {
     /// Goal pose `(X, Y, Theta)`, u and degrees.
     pub pose: (f64, f64, f64),
-    /// Position tolerance, u. Range: `(0, inf)`.
+    /// Position tolerance, u. Range: `(0, 1000000]`.
     pub position_tolerance: f64,
-    /// Heading tolerance, degrees. Range: `(0, inf)` (180 or more: any heading).
+    /// Heading tolerance, degrees. Range: `(0, 180]` (180: any heading).
     pub heading_tolerance_deg: f64,
 }
 

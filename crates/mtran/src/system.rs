@@ -9,12 +9,12 @@ use crate::report::PlanRun;
 use crate::scenario::Scenario;
 use mtran_core::params::CoherentParams;
 use mtran_rrt::{
-    Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution,
+    Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution, Termination,
 };
 use mtran_sim::{Invalid, Obstacle, Pose2, SimState, Simulator};
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::AtomicBool;
-use std::time::Instant;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
 
 /// A node of the M-TRAN planning tree: the exact simulation state and the pose it has.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -99,10 +99,25 @@ impl System {
         dt: f64,
         cancel: Option<&AtomicBool>,
     ) -> Outcome<Node> {
-        let r = match cancel {
-            Some(c) => self.sim.rollout_cancellable(&node.state, input, dt, c),
-            None => self.sim.rollout(&node.state, input, dt),
-        };
+        match cancel {
+            Some(c) => self.propagate_until(node, input, dt, &|| c.load(Ordering::Relaxed)),
+            None => Self::outcome(node, self.sim.rollout(&node.state, input, dt)),
+        }
+    }
+
+    /// [`System::propagate`] that stops at the first physics step at which `stop()` is true
+    /// (the outcome is then invalid, so the planner drops it).
+    pub fn propagate_until(
+        &self,
+        node: &Node,
+        input: &CoherentParams,
+        dt: f64,
+        stop: &dyn Fn() -> bool,
+    ) -> Outcome<Node> {
+        Self::outcome(node, self.sim.rollout_until(&node.state, input, dt, stop))
+    }
+
+    fn outcome(node: &Node, r: Result<mtran_sim::Rollout, mtran_sim::SimError>) -> Outcome<Node> {
         match r {
             Ok(r) => {
                 let valid = r.is_valid();
@@ -116,7 +131,9 @@ impl System {
     /// Plans with the scenario's settings, overridden by `overrides` (seed, threads, limits
     /// and a cancel flag); `progress` is called after every iteration. The states are
     /// [`Node`]s, the propagator is a rollout, and the input model's context is
-    /// [`MtranContext`].
+    /// [`MtranContext`]. The time limit and the cancel flag hold within one physics step:
+    /// every rollout stops at the first step past the deadline or after the flag is set, and
+    /// the planner discards the batch it cut short.
     pub fn plan(
         &self,
         start: Node,
@@ -128,10 +145,12 @@ impl System {
         let space = Se2Space::new(self.space, pose);
         let goal = Se2Goal::new(self.goal, &self.space, pose);
         let cancel = overrides.cancel.as_deref();
-        let propagate = |n: &Node, u: &CoherentParams, dt: f64| self.propagate_cancellable(n, u, dt, cancel);
+        let deadline = Instant::now() + Duration::from_secs_f64(settings.time_limit);
+        let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed)) || Instant::now() >= deadline;
+        let propagate = |n: &Node, u: &CoherentParams, dt: f64| self.propagate_until(n, u, dt, &stop);
         let context = MtranContext::new(self, &start);
         let rrt = Rrt::new(&space, &self.inputs, &propagate, &goal).context(&context).settings(settings);
-        let mut term = settings.termination();
+        let mut term = Termination::iterations(settings.max_iterations).or_deadline(deadline);
         if let Some(c) = &overrides.cancel {
             term = term.or_cancel(c.clone());
         }
@@ -149,19 +168,35 @@ impl System {
         let settings = self.settings(overrides)?;
         let (solution, data) = self.plan(start.clone(), overrides, progress)?;
         let inputs = PlanRun::inputs_along(&solution, &data);
-        let replay = self.replay(&start, &inputs);
+        let replay = self.replay_cancellable(&start, &inputs, overrides.cancel.as_deref());
         let wall_seconds = t0.elapsed().as_secs_f64();
         Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds })
     }
 
     /// Replays a path's inputs from the start node, chaining rollouts as the planner did.
     pub fn replay(&self, start: &Node, inputs: &[usize]) -> Replay {
+        self.replay_cancellable(start, inputs, None)
+    }
+
+    /// [`System::replay`] that stops soon after `cancel` is set (within one physics step); the
+    /// replay is then marked cancelled and does not confirm the path.
+    pub fn replay_cancellable(&self, start: &Node, inputs: &[usize], cancel: Option<&AtomicBool>) -> Replay {
         let mut state = start.state.clone();
         let mut collisions = 0;
         let mut pose = start.pose;
         let mut steps = Vec::new();
+        let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
         for &i in inputs {
-            match self.sim.rollout(&state, &self.inputs[i], self.scenario.planner.dt) {
+            match self.sim.rollout_until(&state, &self.inputs[i], self.scenario.planner.dt, &stop) {
+                Err(mtran_sim::SimError::Cancelled) => {
+                    return Replay {
+                        reached_goal: false,
+                        collisions,
+                        final_pose: [pose.x, pose.y, pose.theta_deg],
+                        cancelled: true,
+                        steps,
+                    };
+                }
                 Ok(r) => {
                     if !r.is_valid() {
                         collisions += 1;
@@ -177,6 +212,7 @@ impl System {
             reached_goal: self.goal.contains(pose.x, pose.y, pose.theta_deg),
             collisions,
             final_pose: [pose.x, pose.y, pose.theta_deg],
+            cancelled: false,
             steps,
         }
     }

@@ -11,6 +11,7 @@ use std::time::{Duration, Instant};
 pub struct Termination {
     max_iterations: Option<usize>,
     time_limit: Option<Duration>,
+    deadline: Option<Instant>,
     cancel: Option<Arc<AtomicBool>>,
 }
 
@@ -50,6 +51,12 @@ impl Termination {
         self.time_limit = Some(d);
         self
     }
+    /// Also stop at the instant `deadline` (a time limit shared with a propagator that stops
+    /// its own work at the same instant).
+    pub fn or_deadline(mut self, deadline: Instant) -> Self {
+        self.deadline = Some(deadline);
+        self
+    }
     /// Also stop when `flag` becomes true (set it from another thread or a signal handler).
     pub fn or_cancel(mut self, flag: Arc<AtomicBool>) -> Self {
         self.cancel = Some(flag);
@@ -57,8 +64,22 @@ impl Termination {
     }
     /// Whether any limit is set.
     pub fn is_bounded(&self) -> bool {
-        self.max_iterations.is_some() || self.time_limit.is_some() || self.cancel.is_some()
+        self.max_iterations.is_some() || self.time_limit.is_some() || self.deadline.is_some() || self.cancel.is_some()
     }
+    /// Whether the time limit or the cancel flag holds (the conditions that can come true in
+    /// the middle of an iteration), for a run started at `start`.
+    pub fn interrupted(&self, start: Instant) -> Option<Stop> {
+        if self.cancel.as_ref().is_some_and(|f| f.load(Ordering::Relaxed)) {
+            return Some(Stop::Cancelled);
+        }
+        self.out_of_time(start).then_some(Stop::Time)
+    }
+
+    /// Whether the time limit or the deadline has passed, for a run started at `start`.
+    fn out_of_time(&self, start: Instant) -> bool {
+        self.time_limit.is_some_and(|d| start.elapsed() >= d) || self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
     /// Which condition, if any, holds after `iterations` iterations started at `start`.
     pub fn check(&self, iterations: usize, start: Instant) -> Option<Stop> {
         if let Some(f) = &self.cancel {
@@ -69,9 +90,6 @@ impl Termination {
         if self.max_iterations.is_some_and(|n| iterations >= n) {
             return Some(Stop::Iterations);
         }
-        if self.time_limit.is_some_and(|d| start.elapsed() >= d) {
-            return Some(Stop::Time);
-        }
-        None
+        self.out_of_time(start).then_some(Stop::Time)
     }
 }

@@ -1,0 +1,51 @@
+//! The time limit and the cancel flag hold wherever the planner is: inside an extension whose
+//! rollouts would take seconds, planning ends within one physics step of the limit; a
+//! cancelled replay says so instead of confirming anything.
+
+use mtran::mtran_rrt::{PlannerStatus, Stop};
+use mtran::{Overrides, Scenario, System};
+use std::path::Path;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+/// fig11 with 20 s steps and one thread: one extension is 8 rollouts of 20 s simulated, many
+/// seconds of wall time.
+fn slow_system() -> System {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig11_obstacle_front.ron");
+    let mut scenario = Scenario::load(path).unwrap();
+    scenario.planner.dt = 20.0;
+    scenario.planner.threads = 1;
+    System::new(scenario).unwrap()
+}
+
+#[test]
+fn a_time_limit_far_shorter_than_one_extension_holds() {
+    let system = slow_system();
+    let start = system.start().unwrap();
+    let overrides = Overrides { time_limit: Some(0.05), ..Default::default() };
+    let run = system.run(start, &overrides, &mut |_| {}).unwrap();
+    let sol = &run.solution;
+    println!("stopped after {:?} ({} rollouts started)", sol.elapsed, sol.rollouts);
+    assert_eq!(sol.stop, Some(Stop::Time));
+    assert!(sol.elapsed.as_secs_f64() < 1.0, "planning took {:?} with a 0.05 s limit", sol.elapsed);
+    // The batch the limit cut short is discarded: the tree is the start alone.
+    assert_eq!(run.data.vertices.len(), 1);
+    assert_eq!(sol.status, PlannerStatus::Timeout);
+    assert!(!run.solved() && !run.replay.cancelled);
+}
+
+#[test]
+fn a_cancel_flag_stops_planning_and_marks_the_replay() {
+    let system = slow_system();
+    let start = system.start().unwrap();
+    let cancel = Arc::new(AtomicBool::new(true));
+    let overrides = Overrides { cancel: Some(cancel.clone()), ..Default::default() };
+    let run = system.run(start.clone(), &overrides, &mut |_| {}).unwrap();
+    assert_eq!(run.solution.stop, Some(Stop::Cancelled));
+    assert_eq!(run.solution.iterations, 0);
+    // A replay cancelled before its end confirms nothing, and says so.
+    let replay = system.replay_cancellable(&start, &[0, 1, 2], Some(&cancel));
+    assert!(replay.cancelled && !replay.reached_goal && replay.steps.is_empty(), "{replay:?}");
+    let plain = system.replay(&start, &[]);
+    assert!(!plain.cancelled);
+}
