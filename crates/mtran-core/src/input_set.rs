@@ -82,6 +82,14 @@ pub enum InputSetError {
         /// Values in the row.
         got: usize,
     },
+    /// More inputs than a planner can enumerate.
+    #[error("the input set has {len} inputs; at most {max} are allowed")]
+    TooLarge {
+        /// Inputs in the set (saturated at `usize::MAX`).
+        len: usize,
+        /// The most allowed, [`MAX_INPUTS`].
+        max: usize,
+    },
     /// A value that is NaN or infinite.
     #[error("axis `{axis}`, row {row}: a value is not a finite number")]
     NotFinite {
@@ -170,7 +178,7 @@ impl Product {
                         }
                         products.push(p);
                     }
-                    let n = products.iter().map(|p| p.len).sum();
+                    let n = products.iter().fold(0usize, |n, p| n.saturating_add(p.len));
                     (Node::Union(products), n, first.unwrap_or_default())
                 }
             };
@@ -214,6 +222,10 @@ impl Product {
     }
 }
 
+/// The most inputs a set may hold: a planner enumerates them (a million parameter sets are
+/// about 150 MB).
+pub const MAX_INPUTS: usize = 1_000_000;
+
 /// A validated input set.
 #[derive(Clone, Debug, PartialEq)]
 pub struct InputSet {
@@ -226,12 +238,15 @@ pub struct InputSet {
 pub const TABLE1_RON: &str = include_str!("../data/table1.ron");
 
 impl InputSet {
-    /// Validates a description: no empty axis, rows of the right length and finite, and every
-    /// member sets each parameter exactly once.
+    /// Validates a description: no empty axis, rows of the right length and finite, every
+    /// member sets each parameter exactly once, and at most [`MAX_INPUTS`] inputs.
     pub fn new(desc: InputSetDesc) -> Result<Self, InputSetError> {
         let (root, set) = Product::build(&desc)?;
         if let Some(param) = ParamName::all().find(|p| !set.contains(p)) {
             return Err(InputSetError::NotSet { param });
+        }
+        if root.len > MAX_INPUTS {
+            return Err(InputSetError::TooLarge { len: root.len, max: MAX_INPUTS });
         }
         Ok(Self { desc, root })
     }

@@ -27,13 +27,17 @@ impl Default for MotorConfig {
     }
 }
 
+/// The shortest physics step, s: below it a rollout of a few seconds would take millions of
+/// steps.
+const MIN_DT: f64 = 1e-4;
+
 /// Everything physical the simulation needs besides the robot and the obstacles.
 ///
 /// The defaults are the project's chosen model (`BENCHMARKS.md` says why).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SimConfig {
-    /// Physics time step, s.
+    /// Physics time step, s. Range: `[0.0001, 0.05]`.
     pub dt: f64,
     /// Solver iterations per step. Rapier treats them as substeps: each one updates the
     /// multibody's mass matrix and factorises it again, which is most of the cost of a step.
@@ -89,8 +93,14 @@ impl SimConfig {
     /// positive (all finite).
     pub fn validate(&self) -> Result<(), SimError> {
         let bad = |name, value: f64, why| Err(SimError::BadConfig { name, value, why });
-        if !(self.dt.is_finite() && self.dt > 0.0 && self.dt <= 0.05) {
-            return bad("dt", self.dt, "must be in (0, 0.05] s");
+        if !(self.dt.is_finite() && (MIN_DT..=0.05).contains(&self.dt)) {
+            return bad("dt", self.dt, "must be in [0.0001, 0.05] s");
+        }
+        if !(self.tip_angle_deg.is_finite() && self.tip_angle_deg > 0.0 && self.tip_angle_deg <= 180.0) {
+            return bad("tip_angle_deg", self.tip_angle_deg, "must be in (0, 180] deg");
+        }
+        if !(self.sample_rate.is_finite() && self.sample_rate > 0.0 && self.sample_rate <= 1000.0) {
+            return bad("sample_rate", self.sample_rate, "must be in (0, 1000] Hz");
         }
         if self.solver_iterations == 0 || self.solver_iterations > 100 {
             return bad("solver_iterations", self.solver_iterations as f64, "must be 1..=100");
@@ -147,6 +157,9 @@ mod tests {
         let d = SimConfig::default();
         assert_eq!(rejected(SimConfig { dt: 0.0, friction: -1.0, ..d }), "dt");
         assert_eq!(rejected(SimConfig { dt: 0.06, ..d }), "dt");
+        assert_eq!(rejected(SimConfig { dt: 1e-320, ..d }), "dt");
+        assert_eq!(rejected(SimConfig { tip_angle_deg: 720.0, ..d }), "tip_angle_deg");
+        assert_eq!(rejected(SimConfig { sample_rate: 1e9, ..d }), "sample_rate");
         assert_eq!(rejected(SimConfig { solver_iterations: 0, pgs_iterations: 0, ..d }), "solver_iterations");
         assert_eq!(rejected(SimConfig { pgs_iterations: 101, ..d }), "pgs_iterations");
         assert_eq!(rejected(SimConfig { friction: 0.0, gain: -1.0, ..d }), "friction");
