@@ -2,8 +2,9 @@
 # Runs every check and test of the project on a fresh machine: formatting, clippy, the API
 # docs (warnings denied), the Rust test suite (physics with optimised dependencies, see
 # Cargo.toml), packaging of each crate, then the Python wheel:
-# built by maturin into a fresh virtual environment (.venv-test, with maturin, numpy, pytest
-# and mypy from PyPI), its stubs checked against the built module, and its pytest suite.
+# built by maturin into a fresh virtual environment (.venv-test, with maturin, numpy, pytest,
+# mypy and hypothesis from PyPI), its stubs checked against the built module, and its pytest
+# suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -21,7 +22,7 @@ rm -rf .venv-test
 # shellcheck disable=SC1091
 source .venv-test/bin/activate
 python -m pip install --quiet --upgrade pip
-python -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.21" "pytest>=7" "mypy>=1.8"
+python -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.21" "pytest>=7" "mypy>=1.8" "hypothesis>=6"
 # The dev profile builds the dependencies optimised (Cargo.toml), reusing `cargo test`'s.
 maturin develop --quiet
 python -m mypy.stubtest mtran._mtran
