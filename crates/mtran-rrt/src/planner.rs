@@ -139,6 +139,10 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                 search.sol.stop = Some(stop);
                 break;
             }
+            if search.data.vertices.len() >= self.settings.max_nodes {
+                search.sol.stop = Some(Stop::Nodes);
+                break;
+            }
             let mut rng = ChaCha8Rng::seed_from_u64(self.settings.seed);
             rng.set_stream(search.sol.iterations as u64);
             search.sol.iterations += 1;
@@ -151,6 +155,7 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                 match best_child {
                     Some((id, d))
                         if !search.reached
+                            && search.interrupted.is_none()
                             && step <= self.settings.connect
                             && d < near_d
                             && termination.check(search.sol.iterations, t0).is_none() =>
@@ -191,8 +196,8 @@ struct Search<'r, 'a, S, I, const D: usize> {
     reached: bool,
     termination: &'r Termination,
     t0: Instant,
-    /// Set when the time limit or the cancel flag came during an extension: its batch was
-    /// discarded and the run ends.
+    /// Set when the time limit or the cancel flag came during an extension (its batch was
+    /// discarded) or the tree reached its node limit: the run ends.
     interrupted: Option<Stop>,
 }
 
@@ -347,6 +352,11 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
             self.tree.add(&key, id);
             self.radius.push(f64::INFINITY);
             self.sampler.add_vertex();
+            if self.data.vertices.len() >= rrt.settings.max_nodes {
+                // The node limit: the rest of the batch is dropped and the run ends.
+                self.interrupted = Some(Stop::Nodes);
+                break;
+            }
         }
         best_child
     }

@@ -8,7 +8,7 @@ use thiserror::Error;
 /// Every setting of a planning run: the algorithm (`dt`, `candidates`, `goal_bias`, `guided`,
 /// `keep_all`, `dynamic_domain`, `connect`), the metric of the plane
 /// (`position_weight`, `heading_weight`, see [`crate::Se2Bounds`]), the limits
-/// (`max_iterations`, `time_limit`) and the run (`seed`, `threads`).
+/// (`max_iterations`, `max_nodes`, `time_limit`) and the run (`seed`, `threads`).
 ///
 /// This is also the `planner` section of a scenario file: unknown fields are errors. The
 /// defaults are the settings measured best on the shipped M-TRAN problems (`BENCHMARKS.md`);
@@ -34,6 +34,10 @@ pub struct PlannerSettings {
     pub heading_weight: f64,
     /// Iteration limit. Range: `1..=100000000`.
     pub max_iterations: usize,
+    /// Limit on the vertices of the tree (about 1.8 KB each for the nine-module
+    /// robot, `BENCHMARKS.md`): planning stops cleanly once the tree has this many. Range:
+    /// `1..=100000000`.
+    pub max_nodes: usize,
     /// Wall-time limit, s. Range: `(0, 604800]` (a week). The planner and its propagations
     /// stop within one propagation step of it (see [`Termination::or_deadline`]).
     pub time_limit: f64,
@@ -75,6 +79,7 @@ impl Default for PlannerSettings {
             position_weight: 1.0,
             heading_weight: 3.0,
             max_iterations: 2000,
+            max_nodes: 1_000_000,
             time_limit: 300.0,
             seed: 0,
             threads: 0,
@@ -92,6 +97,8 @@ const MAX_DT: f64 = 60.0;
 const MAX_CANDIDATES: usize = 65_536;
 /// The highest iteration limit.
 const MAX_ITERATIONS: usize = 100_000_000;
+/// The highest node limit.
+const MAX_NODES: usize = 100_000_000;
 /// The longest time limit, s (a week).
 const MAX_TIME_LIMIT: f64 = 604_800.0;
 /// The most worker threads (more than the machine has is allowed: the result does not
@@ -144,6 +151,9 @@ impl PlannerSettings {
         if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
             return bad("max_iterations", self.max_iterations as f64, "must be in 1..=100000000");
         }
+        if !(1..=MAX_NODES).contains(&self.max_nodes) {
+            return bad("max_nodes", self.max_nodes as f64, "must be in 1..=100000000");
+        }
         if !within(self.time_limit, 0.0, MAX_TIME_LIMIT) {
             return bad("time_limit", self.time_limit, "must be in (0, 604800] s (a week)");
         }
@@ -188,7 +198,8 @@ mod tests {
     fn defaults_and_the_paper_are_valid_and_each_range_is_checked() {
         PlannerSettings::default().validate().unwrap();
         PlannerSettings::paper().validate().unwrap();
-        let cases: [(PlannerSettings, &str); 17] = [
+        let cases: [(PlannerSettings, &str); 18] = [
+            (PlannerSettings { max_nodes: 0, ..Default::default() }, "max_nodes"),
             (PlannerSettings { dt: 0.0, ..Default::default() }, "dt"),
             (PlannerSettings { dt: f64::NAN, ..Default::default() }, "dt"),
             (PlannerSettings { dt: 1e9, ..Default::default() }, "dt"),

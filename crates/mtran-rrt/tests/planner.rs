@@ -123,3 +123,24 @@ fn invalid_start_and_goal_are_reported() {
     rrt.goal = &inside;
     assert_eq!(rrt.solve([5.0, 0.0, 0.0], &Termination::iterations(10)).0.status, PlannerStatus::InvalidStart);
 }
+
+/// `max_nodes` stops planning cleanly: the tree holds exactly that many vertices (a batch is
+/// cut where the limit falls), the path leads to the best of them, and a limit of one (the
+/// start) runs no iteration.
+#[test]
+fn the_node_limit_stops_planning_with_that_many_vertices() {
+    let pose = |s: &State| (s[0], s[1], s[2]);
+    let space = Se2Space::new(BOUNDS, pose);
+    let goal = Se2Goal::new(goal(), &BOUNDS, pose);
+    let inputs = inputs();
+    for max_nodes in [1, 7, 50] {
+        let settings = PlannerSettings { dt: 1.0, candidates: 4, seed: 5, threads: 1, max_nodes, ..Default::default() };
+        let rrt = Rrt::new(&space, &inputs, &propagate, &goal).settings(settings);
+        let (sol, data) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(100_000));
+        assert_eq!(sol.stop, Some(Stop::Nodes), "max_nodes {max_nodes}");
+        assert_eq!(data.vertices.len(), max_nodes);
+        assert_eq!(sol.iterations == 0, max_nodes == 1);
+        let end = *sol.path.last().unwrap();
+        assert!(end < max_nodes && data.path_to(end) == sol.path);
+    }
+}

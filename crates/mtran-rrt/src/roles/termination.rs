@@ -26,6 +26,8 @@ pub enum Stop {
     Time,
     /// The cancel flag.
     Cancelled,
+    /// The tree reached its node limit ([`crate::PlannerSettings::max_nodes`]).
+    Nodes,
 }
 
 impl Termination {
