@@ -20,7 +20,7 @@ pub enum SimError {
         what: String,
     },
     /// Bounds that are empty or not finite.
-    #[error("bounds {0:?} are empty or not finite")]
+    #[error("bounds min {:?} to max {:?}: each coordinate of min must be finite and below max's", .0.min, .0.max)]
     BadBounds(Bounds),
     /// A setting that cannot work (non-positive time step, ...).
     #[error("simulation setting {name} = {value} is not allowed: {why}")]

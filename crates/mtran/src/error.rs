@@ -40,7 +40,7 @@ pub enum ScenarioError {
         why: &'static str,
     },
     /// The goal lies outside the bounds.
-    #[error("goal ({0}, {1}) lies outside the bounds")]
+    #[error("goal ({0:?}, {1:?}) lies outside the bounds")]
     GoalOutOfBounds(f64, f64),
     /// The start pose touches an obstacle or lies outside the bounds.
     #[error("start ({x}, {y}, {theta}): {why}")]

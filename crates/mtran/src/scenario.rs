@@ -49,12 +49,18 @@ pub struct GoalSpec {
 impl GoalSpec {
     /// Checks the tolerances, and that the goal lies inside `bounds`.
     pub fn validate(&self, bounds: &Bounds) -> Result<(), ScenarioError> {
-        for (name, v) in [
-            ("goal.position_tolerance", self.position_tolerance),
-            ("goal.heading_tolerance_deg", self.heading_tolerance_deg),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(ScenarioError::BadGoal { name, value: v, why: "must be positive" });
+        let checks = [
+            ("goal.position_tolerance", self.position_tolerance, 1e6, "must be in (0, 1000000] u"),
+            (
+                "goal.heading_tolerance_deg",
+                self.heading_tolerance_deg,
+                180.0,
+                "must be in (0, 180] deg (180: any heading)",
+            ),
+        ];
+        for (name, value, max, why) in checks {
+            if !(value.is_finite() && value > 0.0 && value <= max) {
+                return Err(ScenarioError::BadGoal { name, value, why });
             }
         }
         if !bounds.contains(self.pose.0, self.pose.1) {
@@ -134,10 +140,11 @@ impl Scenario {
         })
     }
 
-    /// Checks the planner settings and the goal (the physics, the bounds and the obstacles are
-    /// checked where the simulator is built, [`mtran_sim::Simulator::new`]).
+    /// Checks the planner settings, the bounds and the goal (the physics and the obstacles
+    /// are checked where the simulator is built, [`mtran_sim::Simulator::new`]).
     pub fn validate(&self) -> Result<(), ScenarioError> {
         self.planner.validate()?;
+        self.bounds.validate()?;
         self.goal.validate(&self.bounds)
     }
 }

@@ -83,6 +83,11 @@ fn bad_input_exits_2_with_one_line_and_keeps_earlier_output() {
         ("syntax", good.replacen("start: (0, 0, 0),", "start: (0, 0, 0)", 1), ".ron:"),
         ("start_in_obstacle", good.replacen("start: (0, 0, 0)", "start: (9, 0, 0)", 1), "obstacle"),
         ("goal_outside", good.replacen("pose: (18, 0, 0)", "pose: (40, 0, 0)", 1), "outside the bounds"),
+        (
+            "inverted_bounds",
+            good.replacen("bounds: (min: (-6, -12), max: (24, 12))", "bounds: (min: (24, 12), max: (-6, -12))", 1),
+            "each coordinate of min must be finite and below max's",
+        ),
         ("unknown_robot", good.replacen("Builtin(\"nine_module\")", "Builtin(\"ten_module\")", 1), "unknown robot"),
         ("bad_limit", good.replacen("max_iterations: 2000", "max_iterations: 0", 1), "max_iterations"),
         ("guided_not_below_k", good.replacen("guided: 4", "guided: 8", 1), "guided = 8"),
