@@ -12,9 +12,11 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 cargo test
-# Each published crate packs and builds on its own (no file reached outside it); the crates
-# of the workspace stand in for each other's registry versions.
-cargo package --workspace --exclude mtran-py --allow-dirty --quiet
+# Each published crate packs on its own (no file reached outside it). The two without
+# workspace dependencies are also built from their packages; the other two would build
+# against copies of those that cargo keeps from an earlier run of this line.
+cargo package --workspace --exclude mtran-py --allow-dirty --quiet --no-verify
+cargo package -p mtran-core -p mtran-rrt --allow-dirty --quiet
 
 PYTHON="${PYTHON:-python3}"
 rm -rf .venv-test
