@@ -9,10 +9,14 @@
 //! ```
 //! Exit code 1 if any case panicked.
 
+#[path = "../tests/common/mutate.rs"]
+mod mutate;
+
 use clap::Parser;
 use mtran::{Scenario, System};
 use mtran_core::input_set::{InputSet, TABLE1_RON};
 use mtran_core::robot::{NINE_MODULE_RON, Robot, RobotDescription};
+use mutate::{Edit, TOKENS, mutate};
 use rand::{Rng, RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use std::panic::{AssertUnwindSafe, catch_unwind};
@@ -31,65 +35,18 @@ struct Args {
     seed: u64,
 }
 
-const TOKENS: &[&str] = &[
-    "(",
-    ")",
-    "[",
-    "]",
-    ",",
-    ":",
-    "\"",
-    "NaN",
-    "inf",
-    "-inf",
-    "1e308",
-    "-1e308",
-    "1e-320",
-    "1e-9",
-    "-0",
-    "0",
-    "-1",
-    "1e9",
-    "18446744073709551616",
-    "A",
-    "B",
-    "End",
-    "Top",
-    "alpha1",
-    "beta7",
-    "phi0",
-    "omega",
-    "Some(",
-    "None",
-    "Tied",
-    "Union",
-    "Builtin(\"ten_module\")",
-    "File(\"nope.ron\")",
-    "bogus",
-    "\u{feff}",
-    "\u{0}",
-];
-
-/// `text` with 1 to 5 random edits.
-fn mutate(text: &str, rng: &mut impl Rng) -> String {
-    let mut t = text.to_string();
-    for _ in 0..rng.random_range(1..=5) {
-        let mut i = rng.random_range(0..=t.len());
-        while !t.is_char_boundary(i) {
-            i -= 1;
-        }
-        let mut j = (i + rng.random_range(0..24)).min(t.len());
-        while !t.is_char_boundary(j) {
-            j += 1;
-        }
-        let insert = match rng.random_range(0..3) {
-            0 => TOKENS[rng.random_range(0..TOKENS.len())].to_string(),
-            1 => format!("{:?}", f64::from_bits(rng.random())),
-            _ => (0..rng.random_range(0..8)).map(|_| char::from(rng.random_range(32u8..127))).collect(),
-        };
-        t.replace_range(i..j, &insert);
-    }
-    t
+/// 1 to 5 random edits: a token, a random `f64`, or random printable bytes.
+fn edits(rng: &mut impl Rng) -> Vec<Edit> {
+    (0..rng.random_range(1..=5))
+        .map(|_| {
+            let insert = match rng.random_range(0..3) {
+                0 => TOKENS[rng.random_range(0..TOKENS.len())].to_string(),
+                1 => format!("{:?}", f64::from_bits(rng.random())),
+                _ => (0..rng.random_range(0..8)).map(|_| char::from(rng.random_range(32u8..127))).collect(),
+            };
+            (rng.random_range(0.0..=1.0), rng.random_range(0..24), insert)
+        })
+        .collect()
 }
 
 fn main() -> ExitCode {
@@ -106,7 +63,7 @@ fn main() -> ExitCode {
         let mut rng = ChaCha8Rng::seed_from_u64(args.seed);
         rng.set_stream(cases);
         let kind = cases % 3;
-        let text = mutate([&fig11[..], NINE_MODULE_RON, TABLE1_RON][kind as usize], &mut rng);
+        let text = mutate([&fig11[..], NINE_MODULE_RON, TABLE1_RON][kind as usize], &edits(&mut rng));
         let tc = Instant::now();
         let outcome = catch_unwind(AssertUnwindSafe(|| match kind {
             0 => {
