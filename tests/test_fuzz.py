@@ -20,7 +20,14 @@ FLOATS = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True),
     st.sampled_from([0.0, -0.0, -1.0, 1e308, -1e308, 1e-320, 90.0, 1e9]),
 )
-SHORT = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+# Derandomized: the suite runs the same examples every time, and keeps no example database.
+SHORT = settings(
+    max_examples=60,
+    deadline=None,
+    derandomize=True,
+    database=None,
+    suppress_health_check=[HealthCheck.function_scoped_fixture],
+)
 
 
 def typed(f, *args, **kwargs):  # type: ignore[no-untyped-def]

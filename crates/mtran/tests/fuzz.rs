@@ -80,7 +80,13 @@ fn deeply_nested_and_huge_inputs_are_errors_not_crashes() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(128))]
+    // A fixed seed: the suite runs the same cases every time (the fuzz example explores).
+    #![proptest_config(ProptestConfig {
+        cases: 128,
+        rng_seed: prop::test_runner::RngSeed::Fixed(1),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn mutated_scenarios_never_panic(e in edits()) {
