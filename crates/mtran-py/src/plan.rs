@@ -336,7 +336,14 @@ fn plan(
 ) -> PyResult<PyPlanResult> {
     let system = Arc::new(System::new(scenario.inner.clone()).map_err(scenario_error)?);
     let cancel = Arc::new(AtomicBool::new(false));
-    let overrides = Overrides { seed, threads, time_limit, max_iterations, cancel: Some(cancel.clone()) };
+    let overrides = Overrides {
+        seed,
+        threads,
+        time_limit,
+        max_iterations,
+        cancel: Some(cancel.clone()),
+        cancel_replay: Some(cancel.clone()),
+    };
     // The overrides are checked with the scenario's own settings, before the robot settles.
     system.settings(&overrides).map_err(scenario_error)?;
     let sys = system.clone();

@@ -21,6 +21,7 @@ fn overrides(threads: usize, iterations: usize) -> Overrides {
         time_limit: Some(3600.0),
         max_iterations: Some(iterations),
         cancel: None,
+        cancel_replay: None,
     }
 }
 

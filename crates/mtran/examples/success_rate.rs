@@ -96,6 +96,7 @@ fn main() {
             time_limit: Some(args.time_limit),
             max_iterations: Some(usize::MAX),
             cancel: None,
+            cancel_replay: None,
         };
         let mut best = f64::INFINITY;
         let run =

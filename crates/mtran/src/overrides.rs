@@ -19,6 +19,9 @@ pub struct Overrides {
     pub max_iterations: Option<usize>,
     /// Stops the search when set.
     pub cancel: Option<Arc<AtomicBool>>,
+    /// Stops the replay of the path when set (`None`: the replay runs to its end). The `plan`
+    /// command sets `cancel` at the first Ctrl-C and this at the second.
+    pub cancel_replay: Option<Arc<AtomicBool>>,
 }
 
 impl Overrides {

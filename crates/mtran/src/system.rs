@@ -157,7 +157,8 @@ impl System {
         Ok(rrt.solve_with_progress(start, &term, progress))
     }
 
-    /// Plans from `start` (see [`System::start`]) with `overrides`, and replays the path.
+    /// Plans from `start` (see [`System::start`]) with `overrides`, and replays the path (to
+    /// its end unless `overrides.cancel_replay` is set).
     pub fn run(
         &self,
         start: Node,
@@ -168,7 +169,7 @@ impl System {
         let settings = self.settings(overrides)?;
         let (solution, data) = self.plan(start.clone(), overrides, progress)?;
         let inputs = PlanRun::inputs_along(&solution, &data);
-        let replay = self.replay_cancellable(&start, &inputs, overrides.cancel.as_deref());
+        let replay = self.replay_cancellable(&start, &inputs, overrides.cancel_replay.as_deref());
         let wall_seconds = t0.elapsed().as_secs_f64();
         Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds })
     }

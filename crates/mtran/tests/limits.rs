@@ -43,6 +43,8 @@ fn a_cancel_flag_stops_planning_and_marks_the_replay() {
     let run = system.run(start.clone(), &overrides, &mut |_| {}).unwrap();
     assert_eq!(run.solution.stop, Some(Stop::Cancelled));
     assert_eq!(run.solution.iterations, 0);
+    // Cancelling the search leaves the replay to run unless it is cancelled too.
+    assert!(!run.replay.cancelled);
     // A replay cancelled before its end confirms nothing, and says so.
     let replay = system.replay_cancellable(&start, &[0, 1, 2], Some(&cancel));
     assert!(replay.cancelled && !replay.reached_goal && replay.steps.is_empty(), "{replay:?}");

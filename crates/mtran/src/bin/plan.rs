@@ -5,7 +5,9 @@
 //!                                            [--max-iterations N] [--out DIR]
 //! ```
 //! Exit code 0: solved and the replay confirmed it; 1: not solved within the limits (the
-//! approximate result is still written); 2: bad input.
+//! approximate result is still written); 2: bad input. Ctrl-C stops planning and the path
+//! found so far is replayed and written; a second Ctrl-C stops the replay as well (the result
+//! is written, its replay marked `cancelled`).
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -55,12 +57,14 @@ fn main() -> ExitCode {
         Err(e) => return fail(e),
     };
     let cancel = Arc::new(AtomicBool::new(false));
+    let cancel_replay = Arc::new(AtomicBool::new(false));
     let overrides = Overrides {
         seed: args.seed,
         threads: args.threads,
         time_limit: args.time_limit,
         max_iterations: args.max_iterations,
         cancel: Some(cancel.clone()),
+        cancel_replay: Some(cancel_replay.clone()),
     };
     // The overrides are checked with the scenario's own settings, before the robot settles.
     if let Err(e) = system.settings(&overrides) {
@@ -70,7 +74,13 @@ fn main() -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    let _ = ctrlc::set_handler(move || cancel.store(true, Ordering::Relaxed));
+    // The first Ctrl-C stops planning (the path found so far is still replayed and written);
+    // a second one stops the replay too (the result is written, marked cancelled).
+    let _ = ctrlc::set_handler(move || {
+        if cancel.swap(true, Ordering::Relaxed) {
+            cancel_replay.store(true, Ordering::Relaxed);
+        }
+    });
     let name = system.scenario.name.clone();
     eprintln!("planning {name}: {} inputs, K = {}", system.inputs.len(), system.scenario.planner.candidates);
     // A live status line on a terminal (drawn at most a few times a second; nothing when
@@ -111,7 +121,8 @@ fn main() -> ExitCode {
         steps as f64 * system.scenario.planner.dt
     );
     eprintln!(
-        "replay: reached_goal {} collisions {} final pose {:?}; written to {}",
+        "replay{}: reached_goal {} collisions {} final pose {:?}; written to {}",
+        if replay.cancelled { " (cancelled before its end: the path is not confirmed)" } else { "" },
         replay.reached_goal,
         replay.collisions,
         replay.final_pose,
