@@ -1,10 +1,11 @@
 //! Rollouts: stepping the oscillators and the physics together from a [`SimState`], settling,
-//! and sampling what a rollout records (Module 1's pose, the joint angles, the height, frames).
+//! sampling what a rollout records (Module 1's pose, the joint angles, the height, frames),
+//! and what it returns ([`Rollout`], with its [`Frame`]s).
 
 use crate::error::SimError;
 use crate::geometry::from_pose;
 use crate::simulator::Simulator;
-use crate::state::{Frame, Pose2, Rollout, SimState};
+use crate::state::{Invalid, Pose2, SimState};
 use crate::world::Sets;
 use mtran_core::oscillator::Oscillators;
 use mtran_core::params::CoherentParams;
@@ -12,7 +13,60 @@ use mtran_core::robot::JOINT_LIMIT_DEG;
 use mtran_core::units::{U, wrap_pi};
 use nalgebra::Isometry3;
 use rapier3d::prelude::*;
+use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
+
+/// A snapshot of the robot for drawing: every block's centre and orientation.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Frame {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Per block: centre (u) and unit quaternion `(x, y, z, w)`.
+    pub blocks: Vec<[f64; 7]>,
+}
+
+/// The result of [`Simulator::rollout`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Rollout {
+    /// The state at the end (or where the rollout stopped, if invalid).
+    pub end: SimState,
+    /// Sample times, s.
+    pub times: Vec<f64>,
+    /// Module 1's pose at each sample time.
+    pub poses: Vec<Pose2>,
+    /// Joint angles at each sample time, degrees, in actuator order and in the actuators'
+    /// convention (the oscillator output `a` they follow; for the nine-module robot positive
+    /// bends a leg toward the ground).
+    pub joints: Vec<Vec<f64>>,
+    /// Highest point of the robot above the ground over the rollout, u.
+    pub max_height: f64,
+    /// A few snapshots of the robot for drawing (start, quarter points, end).
+    pub frames: Vec<Frame>,
+    /// What made the motion invalid, if anything (the rollout stops there).
+    pub invalid: Option<Invalid>,
+}
+
+impl Rollout {
+    /// The final pose.
+    pub fn final_pose(&self) -> Pose2 {
+        *self.poses.last().expect("a rollout has at least its start sample")
+    }
+
+    /// Displacement from the first sample to the last: along the starting heading (u), across
+    /// it (u, positive to the left) and the heading change (degrees, in `[-180, 180)`).
+    pub fn displacement(&self) -> (f64, f64, f64) {
+        let (a, b) = (self.poses[0], self.final_pose());
+        let h = a.theta_deg.to_radians();
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let turn = (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0;
+        (dx * h.cos() + dy * h.sin(), -dx * h.sin() + dy * h.cos(), turn)
+    }
+
+    /// Whether nothing made it invalid.
+    pub fn is_valid(&self) -> bool {
+        self.invalid.is_none()
+    }
+}
 
 impl Simulator {
     /// Places the robot as [`Simulator::initial_state`] does and lets it come to rest for

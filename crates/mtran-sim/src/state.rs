@@ -1,4 +1,5 @@
-//! The compact, exact state of a simulated robot, and what a rollout returns.
+//! The compact, exact state of a simulated robot and its planar pose. (What a rollout returns
+//! is in `rollout.rs`, why a motion is invalid in `validity.rs`; both are re-exported here.)
 
 use mtran_core::params::CoherentParams;
 use serde::{Deserialize, Serialize};
@@ -48,67 +49,5 @@ pub struct Pose2 {
     pub theta_deg: f64,
 }
 
-/// Why a rollout's motion is not acceptable to a planner.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Invalid {
-    /// A part of the robot touched an obstacle.
-    Collision,
-    /// Module 1 left the bounds.
-    OutOfBounds,
-    /// Module 1's up axis turned further from vertical than the configured angle.
-    Tipped,
-    /// The simulation produced NaN or an absurd velocity.
-    BlowUp,
-}
-
-/// A snapshot of the robot for drawing: every block's centre and orientation.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Frame {
-    /// Simulated time, s.
-    pub time: f64,
-    /// Per block: centre (u) and unit quaternion `(x, y, z, w)`.
-    pub blocks: Vec<[f64; 7]>,
-}
-
-/// The result of [`crate::Simulator::rollout`].
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Rollout {
-    /// The state at the end (or where the rollout stopped, if invalid).
-    pub end: SimState,
-    /// Sample times, s.
-    pub times: Vec<f64>,
-    /// Module 1's pose at each sample time.
-    pub poses: Vec<Pose2>,
-    /// Joint angles at each sample time, degrees, in actuator order and in the actuators'
-    /// convention (the oscillator output `a` they follow; for the nine-module robot positive
-    /// bends a leg toward the ground).
-    pub joints: Vec<Vec<f64>>,
-    /// Highest point of the robot above the ground over the rollout, u.
-    pub max_height: f64,
-    /// A few snapshots of the robot for drawing (start, quarter points, end).
-    pub frames: Vec<Frame>,
-    /// What made the motion invalid, if anything (the rollout stops there).
-    pub invalid: Option<Invalid>,
-}
-
-impl Rollout {
-    /// The final pose.
-    pub fn final_pose(&self) -> Pose2 {
-        *self.poses.last().expect("a rollout has at least its start sample")
-    }
-
-    /// Displacement from the first sample to the last: along the starting heading (u), across
-    /// it (u, positive to the left) and the heading change (degrees, in `[-180, 180)`).
-    pub fn displacement(&self) -> (f64, f64, f64) {
-        let (a, b) = (self.poses[0], self.final_pose());
-        let h = a.theta_deg.to_radians();
-        let (dx, dy) = (b.x - a.x, b.y - a.y);
-        let turn = (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0;
-        (dx * h.cos() + dy * h.sin(), -dx * h.sin() + dy * h.cos(), turn)
-    }
-
-    /// Whether nothing made it invalid.
-    pub fn is_valid(&self) -> bool {
-        self.invalid.is_none()
-    }
-}
+pub use crate::rollout::{Frame, Rollout};
+pub use crate::validity::Invalid;

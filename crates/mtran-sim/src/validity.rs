@@ -5,9 +5,22 @@
 
 use crate::geometry::from_pose;
 use crate::simulator::Simulator;
-use crate::state::Invalid;
 use crate::world::Sets;
 use mtran_core::units::U;
+use serde::{Deserialize, Serialize};
+
+/// Why a rollout's motion is not acceptable to a planner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Invalid {
+    /// A part of the robot touched an obstacle.
+    Collision,
+    /// Module 1 left the bounds.
+    OutOfBounds,
+    /// Module 1's up axis turned further from vertical than the configured angle.
+    Tipped,
+    /// The simulation produced NaN or an absurd velocity.
+    BlowUp,
+}
 
 /// Touching: a contact point closer than this (m), or one the solver pushed on. (Rapier also
 /// reports predictive contacts up to 2 cm apart; those are near misses, not touches.)
