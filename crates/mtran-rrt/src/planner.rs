@@ -287,13 +287,14 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
     /// was cut by the time limit or the cancel flag.
     fn extend(&mut self, near: usize, target: &Key<D>, rng: &mut ChaCha8Rng) -> Option<(usize, f64)> {
         let rrt = self.rrt;
-        let from = self.data.vertices[near].state.clone();
-        let candidates = self.sampler.sample_to(&from, near, target, rng);
+        // Borrowed, not cloned: the fields below are disjoint from the tree's vertices.
+        let from = &self.data.vertices[near].state;
+        let candidates = self.sampler.sample_to(from, near, target, rng);
         let tp = Instant::now();
         let outcomes: Vec<Outcome<S>> = candidates
             .inputs
             .par_iter()
-            .map(|&i| rrt.propagator.propagate(&from, &rrt.inputs[i], rrt.settings.dt))
+            .map(|&i| rrt.propagator.propagate(from, &rrt.inputs[i], rrt.settings.dt))
             .collect();
         self.sol.propagation_time += tp.elapsed();
         self.sol.rollouts += outcomes.len();
@@ -304,7 +305,7 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
             self.interrupted = Some(stop);
             return None;
         }
-        self.sampler.learn(&from, &candidates, &outcomes);
+        self.sampler.learn(from, &candidates, &outcomes);
         self.add(near, target, &candidates, outcomes)
     }
 

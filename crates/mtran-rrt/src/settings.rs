@@ -2,7 +2,7 @@
 
 use crate::roles::Termination;
 use serde::{Deserialize, Serialize};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 use thiserror::Error;
 
 /// Every setting of a planning run: the algorithm (`dt`, `candidates`, `goal_bias`, `guided`,
@@ -175,10 +175,16 @@ impl PlannerSettings {
         Ok(())
     }
 
-    /// The limits as a termination condition: `max_iterations` or `time_limit`, whichever
-    /// comes first (add a cancel flag with [`Termination::or_cancel`]).
-    pub fn termination(&self) -> Termination {
-        Termination::iterations(self.max_iterations).or_time(Duration::from_secs_f64(self.time_limit))
+    /// The moment the time limit ends for a run that starts at `start`.
+    pub fn deadline(&self, start: Instant) -> Instant {
+        start + Duration::from_secs_f64(self.time_limit)
+    }
+
+    /// The limits as a termination condition: `max_iterations`, or `deadline` (see
+    /// [`PlannerSettings::deadline`]; a propagator can stop its own work at the same instant),
+    /// whichever comes first. Add a cancel flag with [`Termination::or_cancel`].
+    pub fn termination(&self, deadline: Instant) -> Termination {
+        Termination::iterations(self.max_iterations).or_deadline(deadline)
     }
 
     /// The number of worker threads: `threads`, or one per core when it is 0.

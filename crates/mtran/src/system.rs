@@ -9,12 +9,12 @@ use crate::report::PlanRun;
 use crate::scenario::Scenario;
 use mtran_core::params::CoherentParams;
 use mtran_rrt::{
-    Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution, Termination,
+    Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution,
 };
 use mtran_sim::{Invalid, Obstacle, Pose2, SimState, Simulator};
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
 /// A node of the M-TRAN planning tree: the exact simulation state and the pose it has.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -140,21 +140,31 @@ impl System {
         overrides: &Overrides,
         progress: &mut (dyn FnMut(&Progress) + Send),
     ) -> Result<(Solution, PlannerData<Node>), ScenarioError> {
-        let settings = self.settings(overrides)?;
+        Ok(self.plan_with(start, &self.settings(overrides)?, overrides, progress))
+    }
+
+    /// [`System::plan`] with `settings` already checked.
+    fn plan_with(
+        &self,
+        start: Node,
+        settings: &PlannerSettings,
+        overrides: &Overrides,
+        progress: &mut (dyn FnMut(&Progress) + Send),
+    ) -> (Solution, PlannerData<Node>) {
         let pose = |n: &Node| (n.pose.x, n.pose.y, n.pose.theta_deg);
         let space = Se2Space::new(self.space, pose);
         let goal = Se2Goal::new(self.goal, &self.space, pose);
         let cancel = overrides.cancel.as_deref();
-        let deadline = Instant::now() + Duration::from_secs_f64(settings.time_limit);
+        let deadline = settings.deadline(Instant::now());
         let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed)) || Instant::now() >= deadline;
         let propagate = |n: &Node, u: &CoherentParams, dt: f64| self.propagate_until(n, u, dt, &stop);
         let context = MtranContext::new(self, &start);
-        let rrt = Rrt::new(&space, &self.inputs, &propagate, &goal).context(&context).settings(settings);
-        let mut term = Termination::iterations(settings.max_iterations).or_deadline(deadline);
+        let rrt = Rrt::new(&space, &self.inputs, &propagate, &goal).context(&context).settings(*settings);
+        let mut term = settings.termination(deadline);
         if let Some(c) = &overrides.cancel {
             term = term.or_cancel(c.clone());
         }
-        Ok(rrt.solve_with_progress(start, &term, progress))
+        rrt.solve_with_progress(start, &term, progress)
     }
 
     /// Plans from `start` (see [`System::start`]) with `overrides`, and replays the path (to
@@ -167,7 +177,7 @@ impl System {
     ) -> Result<PlanRun, ScenarioError> {
         let t0 = Instant::now();
         let settings = self.settings(overrides)?;
-        let (solution, data) = self.plan(start.clone(), overrides, progress)?;
+        let (solution, data) = self.plan_with(start.clone(), &settings, overrides, progress);
         let inputs = PlanRun::inputs_along(&solution, &data);
         let replay = self.replay_cancellable(&start, &inputs, overrides.cancel_replay.as_deref());
         let wall_seconds = t0.elapsed().as_secs_f64();
@@ -186,17 +196,13 @@ impl System {
         let mut collisions = 0;
         let mut pose = start.pose;
         let mut steps = Vec::new();
+        let mut cancelled = false;
         let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
         for &i in inputs {
             match self.sim.rollout_until(&state, &self.inputs[i], self.scenario.planner.dt, &stop) {
                 Err(mtran_sim::SimError::Cancelled) => {
-                    return Replay {
-                        reached_goal: false,
-                        collisions,
-                        final_pose: [pose.x, pose.y, pose.theta_deg],
-                        cancelled: true,
-                        steps,
-                    };
+                    cancelled = true;
+                    break;
                 }
                 Ok(r) => {
                     if !r.is_valid() {
@@ -210,10 +216,10 @@ impl System {
             }
         }
         Replay {
-            reached_goal: self.goal.contains(pose.x, pose.y, pose.theta_deg),
+            reached_goal: !cancelled && self.goal.contains(pose.x, pose.y, pose.theta_deg),
             collisions,
             final_pose: [pose.x, pose.y, pose.theta_deg],
-            cancelled: false,
+            cancelled,
             steps,
         }
     }

@@ -71,10 +71,15 @@ impl Termination {
     /// Whether the time limit or the cancel flag holds (the conditions that can come true in
     /// the middle of an iteration), for a run started at `start`.
     pub fn interrupted(&self, start: Instant) -> Option<Stop> {
-        if self.cancel.as_ref().is_some_and(|f| f.load(Ordering::Relaxed)) {
+        if self.cancelled() {
             return Some(Stop::Cancelled);
         }
         self.out_of_time(start).then_some(Stop::Time)
+    }
+
+    /// Whether the cancel flag is set.
+    fn cancelled(&self) -> bool {
+        self.cancel.as_ref().is_some_and(|f| f.load(Ordering::Relaxed))
     }
 
     /// Whether the time limit or the deadline has passed, for a run started at `start`.
@@ -84,10 +89,8 @@ impl Termination {
 
     /// Which condition, if any, holds after `iterations` iterations started at `start`.
     pub fn check(&self, iterations: usize, start: Instant) -> Option<Stop> {
-        if let Some(f) = &self.cancel {
-            if f.load(Ordering::Relaxed) {
-                return Some(Stop::Cancelled);
-            }
+        if self.cancelled() {
+            return Some(Stop::Cancelled);
         }
         if self.max_iterations.is_some_and(|n| iterations >= n) {
             return Some(Stop::Iterations);
