@@ -18,6 +18,7 @@
 
 pub mod context;
 pub mod error;
+pub mod model;
 pub mod overrides;
 pub mod replay;
 pub mod report;

@@ -110,6 +110,23 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// The paper's problem without obstacles: the built-in nine-module robot, Table I, default
+    /// physics and planner, bounds `(-6, -12)` to `(24, 12)`, start `(0, 0, 0)`, goal
+    /// `(18, 0, 0)` within 1.5 u and 30 degrees.
+    pub fn builtin_default() -> Self {
+        Scenario {
+            name: "open_field".into(),
+            robot: nine(),
+            bounds: Bounds { min: [-6.0, -12.0], max: [24.0, 12.0] },
+            start: (0.0, 0.0, 0.0),
+            goal: GoalSpec { pose: (18.0, 0.0, 0.0), position_tolerance: 1.5, heading_tolerance_deg: 30.0 },
+            obstacles: Vec::new(),
+            inputs: None,
+            planner: PlannerSettings::default(),
+            physics: SimConfig::default(),
+        }
+    }
+
     /// Reads a scenario file; a robot file is resolved relative to it.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
         let path = path.as_ref();

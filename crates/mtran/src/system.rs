@@ -56,6 +56,11 @@ impl System {
         Ok(Self { inputs: set.iter().collect(), scenario, sim, space, goal })
     }
 
+    /// The key of this scenario's motion model: its robot, input set, physics and `dt`.
+    pub fn model_key(&self) -> crate::model::ModelKey {
+        crate::model::ModelKey::of(self.sim.robot(), &self.inputs, self.sim.config(), self.scenario.planner.dt)
+    }
+
     /// The scenario's planner settings with `overrides` in place, checked
     /// ([`PlannerSettings::validate`]).
     pub fn settings(&self, overrides: &Overrides) -> Result<PlannerSettings, ScenarioError> {

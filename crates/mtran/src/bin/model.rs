@@ -1,0 +1,95 @@
+//! `model`: build the motion model of a scenario's robot, input set, physics and `dt`.
+//!
+//! ```text
+//! cargo run --release --bin model -- [SCENARIO] [--out FILE] [--threads N]
+//! ```
+//! Without a scenario: the built-in nine-module robot with Table I, the default physics and
+//! `dt = 2 s` (the model shipped as `crates/mtran/data/nine_module_table1.mtm`). The file is
+//! written to `--out`, by default `models/<key>.mtm`, where `plan` looks for it. Exit code 0:
+//! built; 2: bad input or the build failed.
+
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use mtran::model::{MotionModel, build_model};
+use mtran::{Scenario, System};
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+
+/// Build the motion model the model planner searches on.
+#[derive(Parser, Debug)]
+#[command(version, about)]
+struct Args {
+    /// A scenario file (RON): its robot, input set, physics and planner dt. Default: the
+    /// built-in nine-module robot with Table I.
+    scenario: Option<PathBuf>,
+    /// Output file (default `models/<key>.mtm`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Worker threads (0: one per core).
+    #[arg(long, default_value_t = 0)]
+    threads: usize,
+}
+
+fn fail(msg: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {msg}");
+    ExitCode::from(2)
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let scenario = match &args.scenario {
+        Some(p) => match Scenario::load(p) {
+            Ok(s) => s,
+            Err(e) => return fail(e),
+        },
+        None => Scenario::builtin_default(),
+    };
+    let system = match System::new(scenario) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let key = system.model_key();
+    let out = args.out.unwrap_or_else(|| PathBuf::from("models").join(MotionModel::file_name(key)));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let c = cancel.clone();
+    let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
+    eprintln!("building the motion model {key}: {} inputs", system.inputs.len());
+    let bar = ProgressBar::new(0);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} entries  {elapsed_precise} (eta {eta})")
+            .expect("a valid template"),
+    );
+    let model = build_model(
+        system.sim.robot(),
+        &system.inputs,
+        *system.sim.config(),
+        system.scenario.planner.dt,
+        args.threads,
+        &|p| {
+            bar.set_length(p.total as u64);
+            bar.set_position(p.done as u64);
+        },
+        Some(&cancel),
+    );
+    bar.finish_and_clear();
+    let model = match model {
+        Ok(m) => m,
+        Err(e) => return fail(e),
+    };
+    if let Err(e) = model.write(&out) {
+        return fail(e);
+    }
+    let size = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
+    eprintln!(
+        "model {key}: {} contexts x {} inputs, {} rollouts in {:.0} s; {} bytes written to {}",
+        model.contexts.len(),
+        model.inputs,
+        model.build_rollouts,
+        model.build_seconds,
+        size,
+        out.display()
+    );
+    ExitCode::SUCCESS
+}

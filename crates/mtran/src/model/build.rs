@@ -1,0 +1,165 @@
+//! Building a motion model by physics rollouts: the start states of each context (seeded
+//! random histories, recorded in the model), then every (context, input) entry from them, in
+//! parallel on a pool of its own, in a fixed order, so the model does not depend on the
+//! thread count.
+
+use super::{Entry, MotionModel, ModelContext, ModelError, ModelKey, PREP_SEED, SAMPLES, START_CONTEXT, sample_of, merge_rects};
+use crate::system::SETTLE_SECONDS;
+use mtran_core::params::CoherentParams;
+use mtran_core::robot::Robot;
+use mtran_sim::{Pose2, SimConfig, SimState, Simulator};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::time::Instant;
+
+/// Headings (degrees) at which the start context's samples are settled.
+const START_HEADINGS: [f64; SAMPLES] = [0.0, 120.0, -120.0];
+
+/// Draws of a history input before a stance is given up as unreachable.
+const HISTORY_TRIES: usize = 200;
+
+/// Progress of a build: entries done of all.
+#[derive(Clone, Copy, Debug)]
+pub struct BuildProgress {
+    /// Entries done.
+    pub done: usize,
+    /// All entries.
+    pub total: usize,
+}
+
+/// The contexts of a model of `inputs` with their histories: the start, settled at
+/// [`SAMPLES`] headings, and per stance [`SAMPLES`] histories of two inputs of that stance,
+/// drawn from [`PREP_SEED`] among the inputs whose rollout from the settled start (and then
+/// from the first input's end) is valid.
+pub fn histories(sim: &Simulator, inputs: &[CoherentParams], dt: f64) -> Result<Vec<ModelContext>, ModelError> {
+    let mut contexts = vec![ModelContext {
+        name: "start".into(),
+        stance_key: None,
+        histories: START_HEADINGS.iter().map(|&h| vec![h]).collect(),
+    }];
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, SETTLE_SECONDS)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(PREP_SEED);
+    for (name, key) in MotionModel::stances_of(inputs) {
+        let of_stance: Vec<usize> = (0..inputs.len()).filter(|&i| inputs[i].stance().key() == key).collect();
+        let mut hist = Vec::new();
+        for _ in 0..SAMPLES {
+            let mut h = Vec::new();
+            let mut state = start.clone();
+            for _ in 0..2 {
+                let mut found = None;
+                for _ in 0..HISTORY_TRIES {
+                    let i = of_stance[rng.random_range(0..of_stance.len())];
+                    let r = sim.rollout(&state, &inputs[i], dt)?;
+                    if r.is_valid() {
+                        found = Some((i, r.end));
+                        break;
+                    }
+                }
+                let (i, end) = found.ok_or_else(|| ModelError::NoHistory(name.clone()))?;
+                h.push(i as f64);
+                state = end;
+            }
+            hist.push(h);
+        }
+        contexts.push(ModelContext { name, stance_key: Some(key), histories: hist });
+    }
+    Ok(contexts)
+}
+
+/// The start states of every context, made by running its recorded histories.
+pub fn prep_states(
+    sim: &Simulator,
+    inputs: &[CoherentParams],
+    contexts: &[ModelContext],
+    dt: f64,
+) -> Result<Vec<Vec<SimState>>, ModelError> {
+    contexts
+        .iter()
+        .enumerate()
+        .map(|(c, ctx)| {
+            ctx.histories
+                .iter()
+                .map(|h| {
+                    if c == START_CONTEXT {
+                        return Ok(sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: h[0] }, SETTLE_SECONDS)?);
+                    }
+                    let mut state = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, SETTLE_SECONDS)?;
+                    for &i in h {
+                        let i = i as usize;
+                        let p = inputs.get(i).ok_or_else(|| ModelError::NoHistory(ctx.name.clone()))?;
+                        state = sim.rollout(&state, p, dt)?.end;
+                    }
+                    Ok(state)
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// One entry: `input` rolled out for `dt` from each start state in `preps`.
+pub fn entry_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt: f64) -> Result<Entry, ModelError> {
+    let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new() };
+    for s in preps {
+        let r = sim.rollout(s, input, dt)?;
+        let (sample, rects) = sample_of(&r);
+        entry.samples.push(sample);
+        if let Some(r) = rects {
+            merge_rects(&mut entry.rects, &r);
+        }
+    }
+    Ok(entry)
+}
+
+/// The simulator a model is built in: the robot on open ground, no obstacles, no bounds.
+pub fn model_simulator(robot: &Robot, physics: SimConfig) -> Result<Simulator, ModelError> {
+    Ok(Simulator::new(robot.clone(), physics, Vec::new(), None)?)
+}
+
+/// Builds the motion model of `robot` with `inputs` under `physics`, steps of `dt` s: every
+/// (context, input) entry by [`SAMPLES`] rollouts, on `threads` workers (0: one per core);
+/// `progress` is called as entries finish, `cancel` stops the build
+/// ([`ModelError::Cancelled`]). The result is the same for any thread count.
+pub fn build_model(
+    robot: &Robot,
+    inputs: &[CoherentParams],
+    physics: SimConfig,
+    dt: f64,
+    threads: usize,
+    progress: &(dyn Fn(BuildProgress) + Sync),
+    cancel: Option<&AtomicBool>,
+) -> Result<MotionModel, ModelError> {
+    let t0 = Instant::now();
+    let sim = model_simulator(robot, physics)?;
+    let contexts = histories(&sim, inputs, dt)?;
+    let preps = prep_states(&sim, inputs, &contexts, dt)?;
+    let n = inputs.len();
+    let total = contexts.len() * n;
+    let done = AtomicUsize::new(0);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
+    let entries: Result<Vec<Entry>, ModelError> = pool.install(|| {
+        (0..total)
+            .into_par_iter()
+            .map(|e| {
+                if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                    return Err(ModelError::Cancelled);
+                }
+                let entry = entry_of(&sim, &preps[e / n], &inputs[e % n], dt)?;
+                progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total });
+                Ok(entry)
+            })
+            .collect()
+    });
+    let entries = entries?;
+    let history_rollouts: usize = contexts.iter().skip(1).map(|c| c.histories.len() * 2).sum();
+    Ok(MotionModel {
+        key: ModelKey::of(robot, inputs, &physics, dt),
+        dt,
+        inputs: n,
+        contexts,
+        entries,
+        build_seconds: t0.elapsed().as_secs_f64(),
+        build_rollouts: total * SAMPLES + history_rollouts,
+    })
+}

@@ -1,0 +1,134 @@
+//! The model file: a magic number, then the [`MotionModel`] in `postcard`'s compact binary
+//! form, which carries its format version and its [`ModelKey`]. Reading checks all three, and
+//! [`MotionModel::read_for`] refuses a model built for another robot, input set, physics or
+//! `dt` (a stale model is never used silently).
+
+use super::{MotionModel, ModelKey};
+use std::path::{Path, PathBuf};
+use thiserror::Error;
+
+/// The version of the model file format (part of every [`ModelKey`]).
+pub const MODEL_FORMAT: u32 = 1;
+
+const MAGIC: &[u8; 8] = b"MTRANMM\x01";
+
+/// The model of the built-in nine-module robot with Table I, the default physics and
+/// `dt = 2 s`, shipped with the library (rebuild it with the `model` command).
+static BUILTIN: &[u8] = include_bytes!("../../data/nine_module_table1.mtm");
+
+/// Why a motion model cannot be built, read or used.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ModelError {
+    /// Reading or writing the file failed.
+    #[error("model file {path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        source: std::io::Error,
+    },
+    /// The file is not a model file of this format.
+    #[error("model file {path}: {why}")]
+    Format {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong.
+        why: String,
+    },
+    /// The model was built for something else (robot, inputs, physics, `dt` or build method).
+    #[error("model file {path} is stale: built for key {found}, this scenario needs {expected}; rebuild it with the `model` command")]
+    Stale {
+        /// The file.
+        path: PathBuf,
+        /// Its key.
+        found: ModelKey,
+        /// The key needed.
+        expected: ModelKey,
+    },
+    /// No model for this key exists and building was not allowed.
+    #[error("no motion model for key {0} (robot, input set, physics and dt of the scenario); build it with the `model` command or allow building")]
+    Missing(ModelKey),
+    /// A physics rollout of the build failed.
+    #[error("model build: {0}")]
+    Sim(#[from] mtran_sim::SimError),
+    /// No valid history reaches a stance of the input set.
+    #[error("model build: no valid history of two inputs reaches {0}")]
+    NoHistory(String),
+    /// The build's thread pool cannot start.
+    #[error("model build: cannot start threads: {0}")]
+    Pool(String),
+    /// The build was cancelled.
+    #[error("model build cancelled")]
+    Cancelled,
+}
+
+impl MotionModel {
+    /// The model in file form.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = MAGIC.to_vec();
+        out.extend(postcard::to_allocvec(&(MODEL_FORMAT, self)).expect("plain data serialises"));
+        out
+    }
+
+    /// A model from file bytes; `path` labels errors.
+    pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, ModelError> {
+        let bad = |why: String| ModelError::Format { path: path.to_path_buf(), why };
+        let body = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(|| bad("not an mtran motion model file".into()))?;
+        let (format, model): (u32, MotionModel) = postcard::from_bytes(body).map_err(|e| {
+            let version = postcard::from_bytes::<u32>(body).ok();
+            match version {
+                Some(v) if v != MODEL_FORMAT => bad(format!("format version {v}, this mtran reads {MODEL_FORMAT}")),
+                _ => bad(format!("corrupt: {e}")),
+            }
+        })?;
+        if format != MODEL_FORMAT {
+            return Err(bad(format!("format version {format}, this mtran reads {MODEL_FORMAT}")));
+        }
+        if model.entries.len() != model.contexts.len() * model.inputs {
+            return Err(bad("entry count does not match contexts x inputs".into()));
+        }
+        Ok(model)
+    }
+
+    /// Reads a model file.
+    pub fn read(path: &Path) -> Result<Self, ModelError> {
+        let bytes = std::fs::read(path).map_err(|source| ModelError::Io { path: path.to_path_buf(), source })?;
+        Self::from_bytes(&bytes, path)
+    }
+
+    /// Reads a model file and checks it was built for `key` ([`ModelError::Stale`] if not).
+    pub fn read_for(path: &Path, key: ModelKey) -> Result<Self, ModelError> {
+        let m = Self::read(path)?;
+        if m.key != key {
+            return Err(ModelError::Stale { path: path.to_path_buf(), found: m.key, expected: key });
+        }
+        Ok(m)
+    }
+
+    /// Writes the model to `path` (through a temporary file, so a failed write never leaves a
+    /// half-written model).
+    pub fn write(&self, path: &Path) -> Result<(), ModelError> {
+        let io = |source| ModelError::Io { path: path.to_path_buf(), source };
+        if let Some(dir) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(dir).map_err(io)?;
+        }
+        let tmp = path.with_extension(format!("tmp-{}", std::process::id()));
+        std::fs::write(&tmp, self.to_bytes()).map_err(io)?;
+        std::fs::rename(&tmp, path).map_err(io)
+    }
+
+    /// The model shipped with the library (the nine-module robot, Table I, default physics,
+    /// `dt = 2 s`), if this build carries one.
+    pub fn builtin() -> Result<Option<Self>, ModelError> {
+        if BUILTIN.is_empty() {
+            return Ok(None);
+        }
+        Self::from_bytes(BUILTIN, Path::new("<built-in model>")).map(Some)
+    }
+
+    /// The file name of the model for `key` in a model folder: `<key>.mtm`.
+    pub fn file_name(key: ModelKey) -> String {
+        format!("{key}.mtm")
+    }
+}

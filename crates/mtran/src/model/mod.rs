@@ -1,0 +1,282 @@
+//! The motion model of a robot and its input set: what one planning step (an input held for
+//! `dt`) does, learned from physics rollouts, for each input and each start context.
+//!
+//! A step holds one input for `dt` (2 s) while the oscillator network re-synchronises within
+//! a fraction of a second, so what the step does depends mostly on the input and on the stance
+//! the robot starts from (the first seconds of a change of stance go into the change). The
+//! model's contexts are therefore the settled start ([`START_CONTEXT`]) and one per stance of
+//! the input set ([`mtran_core::stance::Stance::key`]): the stance of the input that led to
+//! the state. Each entry (context, input) holds [`SAMPLES`] physics samples, each rolled out
+//! from a different start state of that context (a different earlier history), so the entry
+//! carries the step's motion in the robot's frame *with its spread*, the swept footprint of
+//! all blocks, the highest point and how often the step was valid. `BENCHMARKS.md` reports
+//! how well this predicts physics, and why the previous input is not part of the context.
+//!
+//! Where things are: `build.rs` (building a model by rollouts, in parallel), `file.rs` (the
+//! versioned file, keyed by [`ModelKey`]), this file (the model and its predictions).
+
+mod build;
+mod file;
+
+pub use build::{BuildProgress, build_model, prep_states};
+pub use file::{MODEL_FORMAT, ModelError};
+
+use mtran_core::params::CoherentParams;
+use mtran_core::robot::Robot;
+use mtran_sim::{Rollout, SimConfig};
+use serde::{Deserialize, Serialize};
+use std::collections::HashMap;
+
+/// Physics samples per (context, input) entry: each from a different start state of the
+/// context.
+pub const SAMPLES: usize = 3;
+
+/// The context index of the settled start (before any input of the set has acted).
+pub const START_CONTEXT: usize = 0;
+
+/// The fixed seed of the random histories a model is built from (recorded in every file).
+pub const PREP_SEED: u64 = 0x6d74_7261_6e30;
+
+/// Half the diagonal of a block seen from above, u: a block's centre lies at least this far
+/// inside the footprint of anything it touches.
+pub const BLOCK_RADIUS: f64 = std::f64::consts::FRAC_1_SQRT_2;
+
+/// What a model is a model of: the hash of the robot description, the input set (each input
+/// as enumerated), the physics settings, `dt` and the way models are built (format, samples,
+/// seed). A model is only ever used for the key it was built for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct ModelKey(pub u64);
+
+impl std::fmt::Display for ModelKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{:016x}", self.0)
+    }
+}
+
+#[derive(Serialize)]
+struct KeyMaterial<'a> {
+    format: u32,
+    robot: &'a mtran_core::robot::RobotDescription,
+    inputs: &'a [CoherentParams],
+    physics: &'a SimConfig,
+    dt: f64,
+    settle: f64,
+    samples: usize,
+    seed: u64,
+}
+
+impl ModelKey {
+    /// The key of a model of `robot` with `inputs` under `physics`, steps of `dt` seconds.
+    pub fn of(robot: &Robot, inputs: &[CoherentParams], physics: &SimConfig, dt: f64) -> Self {
+        use std::hash::Hasher;
+        let material = KeyMaterial {
+            format: MODEL_FORMAT,
+            robot: robot.description(),
+            inputs,
+            physics,
+            dt,
+            settle: crate::system::SETTLE_SECONDS,
+            samples: SAMPLES,
+            seed: PREP_SEED,
+        };
+        let bytes = postcard::to_allocvec(&material).expect("plain data serialises");
+        let mut h = fnv::FnvHasher::default();
+        h.write(&bytes);
+        ModelKey(h.finish())
+    }
+}
+
+/// One physics sample of a step.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Sample {
+    /// Motion of Module 1 in the robot's frame at the step's start: forward (u), left (u),
+    /// turn (degrees, in `[-180, 180)`).
+    pub motion: [f64; 3],
+    /// Highest point of the robot above the ground during the step, u.
+    pub max_height: f64,
+    /// Whether the step was valid (did not tip over or blow up; the model is built on open
+    /// ground).
+    pub valid: bool,
+}
+
+/// A rectangle in the robot's frame at a step's start, u: `[min forward, max forward, min
+/// left, max left]` of the block centres.
+pub type Rect = [f32; 4];
+
+/// What the model knows of one input from one context.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Entry {
+    /// The physics samples, one per start state of the context (more once planning has
+    /// taught the model, [`MotionModel::learn`]).
+    pub samples: Vec<Sample>,
+    /// The swept footprint: per snapshot of the step (start, quarter points, end), the
+    /// rectangle holding every block centre of every valid sample, in the robot's frame at
+    /// the step's start. Grow it by [`BLOCK_RADIUS`] for the blocks' extent.
+    pub rects: Vec<Rect>,
+}
+
+/// An entry's prediction: the mean of its valid samples and how far they spread.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Prediction {
+    /// Mean motion `[forward, left, turn]` (u, u, degrees).
+    pub motion: [f64; 3],
+    /// Largest distance of a valid sample's end position from the mean, u.
+    pub spread: f64,
+    /// Largest heading difference of a valid sample from the mean, degrees.
+    pub turn_spread: f64,
+    /// Highest point of any valid sample, u.
+    pub max_height: f64,
+    /// Valid samples over all samples.
+    pub valid_fraction: f64,
+}
+
+impl Entry {
+    /// The prediction; `None` if no sample was valid.
+    pub fn prediction(&self) -> Option<Prediction> {
+        let valid: Vec<&Sample> = self.samples.iter().filter(|s| s.valid).collect();
+        if valid.is_empty() {
+            return None;
+        }
+        let n = valid.len() as f64;
+        let (fx, fy) = (valid.iter().map(|s| s.motion[0]).sum::<f64>() / n, valid.iter().map(|s| s.motion[1]).sum::<f64>() / n);
+        // Mean turn about the first sample's, so that +179 and -179 average to 180, not 0.
+        let t0 = valid[0].motion[2];
+        let dt = valid.iter().map(|s| wrap_deg(s.motion[2] - t0)).sum::<f64>() / n;
+        let turn = wrap_deg(t0 + dt);
+        let spread = valid.iter().map(|s| (s.motion[0] - fx).hypot(s.motion[1] - fy)).fold(0.0, f64::max);
+        let turn_spread = valid.iter().map(|s| wrap_deg(s.motion[2] - turn).abs()).fold(0.0, f64::max);
+        Some(Prediction {
+            motion: [fx, fy, turn],
+            spread,
+            turn_spread,
+            max_height: valid.iter().map(|s| s.max_height).fold(f64::MIN, f64::max),
+            valid_fraction: n / self.samples.len() as f64,
+        })
+    }
+
+    /// Adds a physics sample (a rollout of this entry's input from a state of this entry's
+    /// context) to the entry: its motion, height and validity, and its blocks to the swept
+    /// footprint.
+    pub fn add(&mut self, rollout: &Rollout) {
+        let (sample, rects) = sample_of(rollout);
+        self.samples.push(sample);
+        if let Some(r) = rects {
+            merge_rects(&mut self.rects, &r);
+        }
+    }
+}
+
+/// The sample a rollout makes, and its per-snapshot rectangles when it was valid.
+pub(crate) fn sample_of(r: &Rollout) -> (Sample, Option<Vec<Rect>>) {
+    let (fwd, left, turn) = r.displacement();
+    let sample = Sample { motion: [fwd, left, turn], max_height: r.max_height, valid: r.is_valid() };
+    if !r.is_valid() {
+        return (sample, None);
+    }
+    let p0 = r.poses[0];
+    let (s, c) = p0.theta_deg.to_radians().sin_cos();
+    let rects = r
+        .frames
+        .iter()
+        .map(|f| {
+            let mut rect = [f32::INFINITY, f32::NEG_INFINITY, f32::INFINITY, f32::NEG_INFINITY];
+            for b in &f.blocks {
+                let (dx, dy) = (b[0] - p0.x, b[1] - p0.y);
+                let (u, v) = ((c * dx + s * dy) as f32, (-s * dx + c * dy) as f32);
+                rect = [rect[0].min(u), rect[1].max(u), rect[2].min(v), rect[3].max(v)];
+            }
+            rect
+        })
+        .collect();
+    (sample, Some(rects))
+}
+
+/// Grows `into` to hold `more` (snapshot by snapshot).
+pub(crate) fn merge_rects(into: &mut Vec<Rect>, more: &[Rect]) {
+    if into.is_empty() {
+        into.extend_from_slice(more);
+        return;
+    }
+    for (a, b) in into.iter_mut().zip(more) {
+        *a = [a[0].min(b[0]), a[1].max(b[1]), a[2].min(b[2]), a[3].max(b[3])];
+    }
+}
+
+/// Wraps an angle in degrees into `[-180, 180)`.
+pub fn wrap_deg(a: f64) -> f64 {
+    (a + 180.0).rem_euclid(360.0) - 180.0
+}
+
+/// A context of the model: the settled start, or a stance of the input set.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ModelContext {
+    /// `start`, or the stance's `beta1..4` (for example `stance 0/10/20/40`).
+    pub name: String,
+    /// The stance's [`mtran_core::stance::Stance::key`] (`None` for the start).
+    pub stance_key: Option<u64>,
+    /// How each sample's start state was made: for the start, the heading (degrees) it was
+    /// settled at; for a stance, the two inputs (indices into the set) run one after the
+    /// other, `dt` each, from the start settled at heading 0.
+    pub histories: Vec<Vec<f64>>,
+}
+
+/// The motion model of a robot and its input set (see the [module docs](self)). Load the
+/// built-in one or a file with [`MotionModel::read`], build one with [`build_model`].
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MotionModel {
+    /// What it models.
+    pub key: ModelKey,
+    /// The step duration, s.
+    pub dt: f64,
+    /// The number of inputs in the set.
+    pub inputs: usize,
+    /// The contexts: [`START_CONTEXT`] first, then the stances in the order the set first
+    /// uses them.
+    pub contexts: Vec<ModelContext>,
+    /// The entries, context-major: entry `(c, i)` is at `c * inputs + i`.
+    pub entries: Vec<Entry>,
+    /// How long the build took, s (for the record).
+    pub build_seconds: f64,
+    /// Rollouts the build made.
+    pub build_rollouts: usize,
+}
+
+impl MotionModel {
+    /// The entry of input `input` from context `context`.
+    pub fn entry(&self, context: usize, input: usize) -> &Entry {
+        &self.entries[context * self.inputs + input]
+    }
+
+    /// The context a state is in after `input` acted: its stance's context.
+    pub fn context_after(&self, input: &CoherentParams) -> Option<usize> {
+        let key = input.stance().key();
+        self.contexts.iter().position(|c| c.stance_key == Some(key))
+    }
+
+    /// For each input of `inputs`, the context it leads to.
+    pub fn contexts_after(&self, inputs: &[CoherentParams]) -> Option<Vec<usize>> {
+        inputs.iter().map(|p| self.context_after(p)).collect()
+    }
+
+    /// Teaches the model a step seen in physics: `rollout` of input `input` from a state of
+    /// `context` becomes one more sample of that entry.
+    pub fn learn(&mut self, context: usize, input: usize, rollout: &Rollout) {
+        let n = self.inputs;
+        self.entries[context * n + input].add(rollout);
+    }
+
+    /// The stances of `inputs` as model contexts (after [`START_CONTEXT`]), in the order of
+    /// first use: `(name, key, one input of that stance)`.
+    pub fn stances_of(inputs: &[CoherentParams]) -> Vec<(String, u64)> {
+        let mut seen: HashMap<u64, ()> = HashMap::new();
+        let mut out = Vec::new();
+        for p in inputs {
+            let st = p.stance();
+            if seen.insert(st.key(), ()).is_none() {
+                let b = st.beta;
+                out.push((format!("stance {}/{}/{}/{}", b[0], b[1], b[2], b[3]), st.key()));
+            }
+        }
+        out
+    }
+}
