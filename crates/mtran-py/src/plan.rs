@@ -279,6 +279,15 @@ impl PyPlanResult {
         self.run.solution.rollouts
     }
 
+    /// The `counts` of `plan.json` as a dict: `iterations`, `nodes`, `rollouts` (physics
+    /// rollouts made to plan), `trapped`; for the model planner also `searches`, `repairs`,
+    /// `expansions`, `model_edges`, `discarded`, `primitives`.
+    #[getter]
+    fn counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let json = py.import("json")?;
+        json.call_method1("loads", (self.run.counts_json().to_string(),))
+    }
+
     /// Wall time of the run, s.
     #[getter]
     fn wall_seconds(&self) -> f64 {
@@ -322,10 +331,14 @@ impl PyPlanResult {
     }
 }
 
-/// Plans `scenario`; keyword arguments override its planner settings. Releases the GIL;
+/// Plans `scenario`; keyword arguments override its planner settings (`max_iterations` is
+/// the RRT's iteration limit, or the model planner's limit on physics steps). The model
+/// planner reads motion models other than the built-in one from `model_dir` (default
+/// `models`) and builds a missing one only when `build_model` is true. Releases the GIL;
 /// Ctrl-C stops it with `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(signature = (scenario, seed = None, threads = None, time_limit = None, max_iterations = None))]
+#[pyo3(signature = (scenario, seed = None, threads = None, time_limit = None, max_iterations = None, model_dir = None, build_model = false))]
+#[allow(clippy::too_many_arguments)]
 fn plan(
     py: Python<'_>,
     scenario: &PyScenario,
@@ -333,6 +346,8 @@ fn plan(
     threads: Option<usize>,
     time_limit: Option<f64>,
     max_iterations: Option<usize>,
+    model_dir: Option<PathBuf>,
+    build_model: bool,
 ) -> PyResult<PyPlanResult> {
     let system = Arc::new(System::new(scenario.inner.clone()).map_err(scenario_error)?);
     let cancel = Arc::new(AtomicBool::new(false));
@@ -343,16 +358,61 @@ fn plan(
         max_iterations,
         cancel: Some(cancel.clone()),
         cancel_replay: Some(cancel.clone()),
+        model_dir,
+        build_model,
     };
     // The overrides are checked with the scenario's own settings, before the robot settles.
-    system.settings(&overrides).map_err(scenario_error)?;
+    let settings = system.settings(&overrides).map_err(scenario_error)?;
     let sys = system.clone();
     let run = interruptible(py, &cancel, move || -> Result<PlanRun, mtran::ScenarioError> {
-        let start = sys.start()?;
+        let start = sys.start_for(&settings)?;
         sys.run(start, &overrides, &mut |_| {})
     })?
     .map_err(scenario_error)?;
     Ok(PyPlanResult { system, run })
+}
+
+/// Builds the motion model of `scenario`'s robot, input set, physics and planner `dt` (every
+/// input from every context, by physics rollouts on `threads` workers, 0: one per core) and
+/// writes it to `out`, or by default to `models/<key>.mtm`, where `plan` looks for it.
+/// Returns a dict: `key`, `path`, `contexts`, `inputs`, `rollouts`, `seconds`. Releases the
+/// GIL; Ctrl-C stops it with `KeyboardInterrupt`.
+#[pyfunction]
+#[pyo3(signature = (scenario, out = None, threads = 0))]
+fn build_model<'py>(
+    py: Python<'py>,
+    scenario: &PyScenario,
+    out: Option<PathBuf>,
+    threads: usize,
+) -> PyResult<Bound<'py, PyDict>> {
+    let system = System::new(scenario.inner.clone()).map_err(scenario_error)?;
+    let key = system.model_key();
+    let path = out.unwrap_or_else(|| PathBuf::from("models").join(mtran::model::MotionModel::file_name(key)));
+    let cancel = Arc::new(AtomicBool::new(false));
+    let c = cancel.clone();
+    let p = path.clone();
+    let model = interruptible(py, &cancel, move || -> Result<mtran::model::MotionModel, mtran::ScenarioError> {
+        let m = mtran::model::build_model(
+            system.sim.robot(),
+            &system.inputs,
+            *system.sim.config(),
+            system.scenario.planner.dt,
+            threads,
+            &|_| {},
+            Some(&c),
+        )?;
+        m.write(&p)?;
+        Ok(m)
+    })?
+    .map_err(scenario_error)?;
+    let d = PyDict::new(py);
+    d.set_item("key", key.to_string())?;
+    d.set_item("path", path)?;
+    d.set_item("contexts", model.contexts.iter().map(|c| c.name.clone()).collect::<Vec<_>>())?;
+    d.set_item("inputs", model.inputs)?;
+    d.set_item("rollouts", model.build_rollouts)?;
+    d.set_item("seconds", model.build_seconds)?;
+    Ok(d)
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -361,5 +421,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyReplay>()?;
     m.add_class::<PyPlanResult>()?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
+    m.add_function(wrap_pyfunction!(build_model, m)?)?;
     Ok(())
 }

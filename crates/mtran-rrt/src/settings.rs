@@ -5,7 +5,22 @@ use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 use thiserror::Error;
 
-/// Every setting of a planning run: the algorithm (`dt`, `candidates`, `goal_bias`, `guided`,
+/// Which planner runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlannerKind {
+    /// Weighted A* on a lattice of the motion model's steps ([`crate::lattice`]), each step
+    /// of the path executed in the real propagator and the search repeated from where that
+    /// leaves the plan (physics in the loop). The default. Reads `dt`, `weight`, `margin`,
+    /// `replan_distance`, `replan_heading_deg`, `max_expansions` and the limits;
+    /// `max_iterations` bounds the propagations (executed steps, discarded ones included).
+    #[default]
+    Model,
+    /// The kinodynamic RRT ([`crate::Rrt`]): every candidate step a propagation. Reads the
+    /// settings from `dt` to `connect` and the limits.
+    Rrt,
+}
+
+/// Every setting of a planning run: which planner (`kind`), the algorithm (`dt`, `candidates`, `goal_bias`, `guided`,
 /// `keep_all`, `dynamic_domain`, `connect`), the metric of the plane
 /// (`position_weight`, `heading_weight`, see [`crate::Se2Bounds`]), the limits
 /// (`max_iterations`, `max_nodes`, `time_limit`) and the run (`seed`, `threads`).
@@ -17,6 +32,8 @@ use thiserror::Error;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlannerSettings {
+    /// Which planner runs (default: [`PlannerKind::Model`]).
+    pub kind: PlannerKind,
     /// Duration each input is held for, s. Range: `(0, 60]`.
     pub dt: f64,
     /// Candidate inputs tried per extension (`K`); all of them when the set has `K` or fewer.
@@ -68,11 +85,26 @@ pub struct PlannerSettings {
     /// ends nearer the target. 0 extends once per iteration (the paper's planner). Range:
     /// `0..=10000`.
     pub connect: usize,
+    /// Model planner: the weight of weighted A* (`f = g + weight * h`); 1 is plain A*
+    /// (shortest paths, slowest search), larger searches greedier. Range: `[1, 100]`.
+    pub weight: f64,
+    /// Model planner: clearance kept from walls on top of each step's own spread, u (the
+    /// drift the physics may show before the search is repeated). Range: `[0, 10]`.
+    pub margin: f64,
+    /// Model planner: repeat the search when the executed step ends farther than this from
+    /// where the plan put it, u. Range: `(0, 100]`.
+    pub replan_distance: f64,
+    /// Model planner: repeat the search when the executed step's heading differs from the
+    /// plan's by more than this, degrees. Range: `(0, 180]`.
+    pub replan_heading_deg: f64,
+    /// Model planner: the most lattice states one search expands. Range: `1..=100000000`.
+    pub max_expansions: usize,
 }
 
 impl Default for PlannerSettings {
     fn default() -> Self {
         Self {
+            kind: PlannerKind::Model,
             dt: 2.0,
             candidates: 8,
             goal_bias: 0.3,
@@ -87,6 +119,11 @@ impl Default for PlannerSettings {
             keep_all: true,
             dynamic_domain: 3.0,
             connect: 5,
+            weight: 2.0,
+            margin: 0.3,
+            replan_distance: 0.3,
+            replan_heading_deg: 10.0,
+            max_expansions: 200_000,
         }
     }
 }
@@ -128,7 +165,7 @@ impl PlannerSettings {
     /// nearest the target kept, no dynamic domain, no connect; the other settings as the
     /// defaults.
     pub fn paper() -> Self {
-        Self { goal_bias: 0.05, guided: 0, keep_all: false, dynamic_domain: 0.0, connect: 0, ..Self::default() }
+        Self { kind: PlannerKind::Rrt, goal_bias: 0.05, guided: 0, keep_all: false, dynamic_domain: 0.0, connect: 0, ..Self::default() }
     }
 
     /// Checks every setting against its range (see the fields); the first one outside it is
@@ -171,6 +208,21 @@ impl PlannerSettings {
         }
         if self.connect > MAX_CONNECT {
             return bad("connect", self.connect as f64, "must be in 0..=10000");
+        }
+        if !(self.weight.is_finite() && (1.0..=100.0).contains(&self.weight)) {
+            return bad("weight", self.weight, "must be in [1, 100]");
+        }
+        if !(self.margin.is_finite() && (0.0..=10.0).contains(&self.margin)) {
+            return bad("margin", self.margin, "must be in [0, 10] u");
+        }
+        if !within(self.replan_distance, 0.0, 100.0) {
+            return bad("replan_distance", self.replan_distance, "must be in (0, 100] u");
+        }
+        if !within(self.replan_heading_deg, 0.0, 180.0) {
+            return bad("replan_heading_deg", self.replan_heading_deg, "must be in (0, 180] deg");
+        }
+        if !(1..=MAX_ITERATIONS).contains(&self.max_expansions) {
+            return bad("max_expansions", self.max_expansions as f64, "must be in 1..=100000000");
         }
         Ok(())
     }

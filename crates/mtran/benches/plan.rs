@@ -10,7 +10,7 @@ use std::path::Path;
 use std::time::Instant;
 
 fn system() -> System {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig11_obstacle_front.ron");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/baseline/fig11_obstacle_front_rrt.ron");
     System::new(Scenario::load(path).expect("shipped scenario")).expect("valid scenario")
 }
 
@@ -20,8 +20,7 @@ fn overrides(threads: usize, iterations: usize) -> Overrides {
         threads: Some(threads),
         time_limit: Some(3600.0),
         max_iterations: Some(iterations),
-        cancel: None,
-        cancel_replay: None,
+        ..Default::default()
     }
 }
 

@@ -1,4 +1,4 @@
-//! Success rate and wall time of a scenario over several seeds.
+//! Success rate and wall time of the RRT on a scenario over several seeds.
 //!
 //! ```text
 //! cargo run --release -p mtran --example success_rate -- SCENARIO [--seeds 10] [--time-limit 120]
@@ -64,6 +64,8 @@ fn main() {
     let args = Args::parse();
     let mut scenario = Scenario::load(&args.scenario).unwrap_or_else(|e| panic!("{e}"));
     let p = &mut scenario.planner;
+    // This measures the RRT (the model planner has its own benchmark, `model_bench`).
+    p.kind = mtran::mtran_rrt::PlannerKind::Rrt;
     set(&mut p.candidates, args.candidates);
     set(&mut p.guided, args.guided);
     set(&mut p.keep_all, args.keep_all);
@@ -95,8 +97,7 @@ fn main() {
             threads: Some(args.threads),
             time_limit: Some(args.time_limit),
             max_iterations: Some(usize::MAX),
-            cancel: None,
-            cancel_replay: None,
+            ..Default::default()
         };
         let mut best = f64::INFINITY;
         let run =

@@ -42,6 +42,9 @@ pub enum ScenarioError {
     /// The goal lies outside the bounds.
     #[error("goal ({0:?}, {1:?}) lies outside the bounds")]
     GoalOutOfBounds(f64, f64),
+    /// The motion model cannot be built, read or used.
+    #[error("{0}")]
+    Model(#[from] crate::model::ModelError),
     /// The start pose touches an obstacle or lies outside the bounds.
     #[error("start ({x}, {y}, {theta}): {why}")]
     BadStart {

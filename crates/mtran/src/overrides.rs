@@ -22,6 +22,12 @@ pub struct Overrides {
     /// Stops the replay of the path when set (`None`: the replay runs to its end). The `plan`
     /// command sets `cancel` at the first Ctrl-C and this at the second.
     pub cancel_replay: Option<Arc<AtomicBool>>,
+    /// Where the model planner looks for (and saves) motion models other than the built-in
+    /// one: `<dir>/<key>.mtm` (default `models`).
+    pub model_dir: Option<std::path::PathBuf>,
+    /// Whether the model planner may build a missing motion model (default: no, an error
+    /// says how to build it).
+    pub build_model: bool,
 }
 
 impl Overrides {

@@ -8,8 +8,11 @@ use crate::replay::{Replay, UnderStep};
 use crate::report::PlanRun;
 use crate::scenario::Scenario;
 use mtran_core::params::CoherentParams;
+use crate::model::{BuildProgress, ModelPlanner, MotionModel, build_model};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use mtran_rrt::{
-    Outcome, PlannerData, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution,
+    Outcome, PlannerData, PlannerKind, PlannerSettings, Stop, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution,
 };
 use mtran_sim::{Invalid, Obstacle, Pose2, SimState, Simulator};
 use serde::{Deserialize, Serialize};
@@ -39,6 +42,12 @@ pub struct System {
     /// The goal region.
     pub goal: PoseGoal,
 }
+
+/// How far the seed moves the model planner's start, u ([`System::start_pose`]).
+pub const START_JITTER: f64 = 0.5;
+
+/// How far the seed turns the model planner's start, degrees.
+pub const START_JITTER_DEG: f64 = 10.0;
 
 /// Seconds of settling before planning starts.
 pub const SETTLE_SECONDS: f64 = 1.0;
@@ -71,7 +80,33 @@ impl System {
 
     /// The settled start node; an error if the start touches an obstacle or leaves the bounds.
     pub fn start(&self) -> Result<Node, ScenarioError> {
+        self.start_at(self.scenario.start)
+    }
+
+    /// The start pose a run with `settings` plans from: the scenario's, or for the model
+    /// planner (whose search is deterministic) the scenario's moved by the seed, uniformly
+    /// within [`START_JITTER`] u and [`START_JITTER_DEG`] degrees, so that each seed is a
+    /// problem of its own.
+    pub fn start_pose(&self, settings: &PlannerSettings) -> (f64, f64, f64) {
         let (x, y, theta) = self.scenario.start;
+        if settings.kind != PlannerKind::Model {
+            return (x, y, theta);
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(settings.seed ^ 0x5354_4152_5421);
+        let (u, a, t): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+        let r = START_JITTER * u.sqrt();
+        let a = a * std::f64::consts::TAU;
+        (x + r * a.cos(), y + r * a.sin(), theta + START_JITTER_DEG * (2.0 * t - 1.0))
+    }
+
+    /// The settled start node of a run with `settings` (at [`System::start_pose`]).
+    pub fn start_for(&self, settings: &PlannerSettings) -> Result<Node, ScenarioError> {
+        self.start_at(self.start_pose(settings))
+    }
+
+    /// The node settled at `(x, y, theta)`; an error if it touches an obstacle or leaves the
+    /// bounds.
+    pub fn start_at(&self, (x, y, theta): (f64, f64, f64)) -> Result<Node, ScenarioError> {
         let bad = |why| ScenarioError::BadStart { x, y, theta, why };
         if !self.scenario.bounds.contains(x, y) {
             return Err(bad("outside the bounds"));
@@ -182,11 +217,59 @@ impl System {
     ) -> Result<PlanRun, ScenarioError> {
         let t0 = Instant::now();
         let settings = self.settings(overrides)?;
-        let (solution, data) = self.plan_with(start.clone(), &settings, overrides, progress);
+        let (solution, data, model) = match settings.kind {
+            PlannerKind::Rrt => {
+                let (s, d) = self.plan_with(start.clone(), &settings, overrides, progress);
+                (s, d, None)
+            }
+            PlannerKind::Model => {
+                let model = self.motion_model(overrides, &|_| {})?;
+                let deadline = settings.deadline(t0);
+                let cancel = overrides.cancel.as_deref();
+                let stop = || {
+                    if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                        Some(Stop::Cancelled)
+                    } else if Instant::now() >= deadline {
+                        Some(Stop::Time)
+                    } else {
+                        None
+                    }
+                };
+                let (s, d, m) = ModelPlanner::new(self, model, settings).plan(start.clone(), &stop, progress);
+                (s, d, Some(m))
+            }
+        };
         let inputs = PlanRun::inputs_along(&solution, &data);
         let replay = self.replay_cancellable(&start, &inputs, overrides.cancel_replay.as_deref());
         let wall_seconds = t0.elapsed().as_secs_f64();
-        Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds })
+        Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds, model })
+    }
+
+    /// The motion model of this scenario ([`System::model_key`]): the built-in one when the
+    /// key is its key; else `<model_dir>/<key>.mtm` (read, and refused if stale); else, when
+    /// `overrides.build_model` allows, built ([`build_model`], on all cores; `progress`
+    /// follows it) and saved there; else [`crate::model::ModelError::Missing`].
+    pub fn motion_model(
+        &self,
+        overrides: &Overrides,
+        progress: &(dyn Fn(BuildProgress) + Sync),
+    ) -> Result<MotionModel, ScenarioError> {
+        let key = self.model_key();
+        if let Some(m) = MotionModel::builtin()?.filter(|m| m.key == key) {
+            return Ok(m);
+        }
+        let dir = overrides.model_dir.clone().unwrap_or_else(|| "models".into());
+        let path = dir.join(MotionModel::file_name(key));
+        if path.exists() {
+            return Ok(MotionModel::read_for(&path, key)?);
+        }
+        if !overrides.build_model {
+            return Err(crate::model::ModelError::Missing(key).into());
+        }
+        let cancel = overrides.cancel.as_deref();
+        let m = build_model(self.sim.robot(), &self.inputs, *self.sim.config(), self.scenario.planner.dt, 0, progress, cancel)?;
+        m.write(&path)?;
+        Ok(m)
     }
 
     /// Replays a path's inputs from the start node, chaining rollouts as the planner did.

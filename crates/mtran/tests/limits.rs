@@ -2,17 +2,21 @@
 //! rollouts would take seconds, planning ends within one physics step of the limit; a
 //! cancelled replay says so instead of confirming anything.
 
-use mtran::mtran_rrt::{PlannerStatus, Stop};
+use mtran::mtran_rrt::{PlannerKind, PlannerStatus, Stop};
 use mtran::{Overrides, Scenario, System};
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 
-/// fig11 with 20 s steps and one thread: one extension is 8 rollouts of 20 s simulated, many
-/// seconds of wall time.
+fn fig11() -> Scenario {
+    Scenario::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig11_obstacle_front.ron")).unwrap()
+}
+
+/// fig11 for the RRT with 20 s steps and one thread: one extension is 8 rollouts of 20 s
+/// simulated, many seconds of wall time.
 fn slow_system() -> System {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig11_obstacle_front.ron");
-    let mut scenario = Scenario::load(path).unwrap();
+    let mut scenario = fig11();
+    scenario.planner.kind = PlannerKind::Rrt;
     scenario.planner.dt = 20.0;
     scenario.planner.threads = 1;
     System::new(scenario).unwrap()
@@ -50,4 +54,19 @@ fn a_cancel_flag_stops_planning_and_marks_the_replay() {
     assert!(replay.cancelled && !replay.reached_goal && replay.steps.is_empty(), "{replay:?}");
     let plain = system.replay(&start, &[]);
     assert!(!plain.cancelled);
+}
+
+#[test]
+fn the_model_planners_time_limit_holds_and_its_path_is_replayed() {
+    // The model load and the first search alone take longer than 0.05 s.
+    let system = System::new(fig11()).unwrap();
+    let start = system.start().unwrap();
+    let overrides = Overrides { time_limit: Some(0.05), ..Default::default() };
+    let run = system.run(start, &overrides, &mut |_| {}).unwrap();
+    let sol = &run.solution;
+    println!("stopped after {:?} ({} rollouts)", sol.elapsed, sol.rollouts);
+    assert_eq!(sol.stop, Some(Stop::Time));
+    assert!(sol.elapsed.as_secs_f64() < 1.0, "planning took {:?} with a 0.05 s limit", sol.elapsed);
+    assert!(!run.solved() && !run.replay.cancelled);
+    assert_eq!(run.replay.steps.len(), run.path_inputs().len());
 }

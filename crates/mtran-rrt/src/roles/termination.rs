@@ -28,6 +28,9 @@ pub enum Stop {
     Cancelled,
     /// The tree reached its node limit ([`crate::PlannerSettings::max_nodes`]).
     Nodes,
+    /// The model planner's search found no way on from where the robot is (or only ways
+    /// that end short of the goal, [`crate::lattice`], several times in a row).
+    Exhausted,
 }
 
 impl Termination {

@@ -1,8 +1,10 @@
-//! `plan`: plan a scenario with the kinodynamic RRT over the M-TRAN physics.
+//! `plan`: plan a scenario: by default on the motion model, each step confirmed in physics;
+//! with `planner: (kind: Rrt)` by the paper's kinodynamic RRT over the physics.
 //!
 //! ```text
 //! cargo run --release --bin plan -- SCENARIO [--seed N] [--threads N] [--time-limit S]
 //!                                            [--max-iterations N] [--out DIR]
+//!                                            [--model-dir DIR] [--build-model]
 //! ```
 //! Exit code 0: solved and the replay confirmed it; 1: not solved within the limits (the
 //! approximate result is still written); 2: bad input. Ctrl-C stops planning and the path
@@ -11,6 +13,7 @@
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
+use mtran::mtran_rrt::PlannerKind;
 use mtran::{Overrides, Scenario, System};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -39,6 +42,13 @@ struct Args {
     /// Output folder (default `out/<scenario name>/`).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Where motion models other than the built-in one are kept (default `models`).
+    #[arg(long)]
+    model_dir: Option<PathBuf>,
+    /// Build the scenario's motion model if it is missing (minutes to tens of minutes; the
+    /// built-in robot with Table I and default physics needs none).
+    #[arg(long)]
+    build_model: bool,
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
@@ -65,12 +75,15 @@ fn main() -> ExitCode {
         max_iterations: args.max_iterations,
         cancel: Some(cancel.clone()),
         cancel_replay: Some(cancel_replay.clone()),
+        model_dir: args.model_dir.clone(),
+        build_model: args.build_model,
     };
     // The overrides are checked with the scenario's own settings, before the robot settles.
-    if let Err(e) = system.settings(&overrides) {
-        return fail(e);
-    }
-    let start = match system.start() {
+    let settings = match system.settings(&overrides) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    let start = match system.start_for(&settings) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
@@ -82,7 +95,16 @@ fn main() -> ExitCode {
         }
     });
     let name = system.scenario.name.clone();
-    eprintln!("planning {name}: {} inputs, K = {}", system.inputs.len(), system.scenario.planner.candidates);
+    match settings.kind {
+        PlannerKind::Model => eprintln!(
+            "planning {name}: {} inputs, model planner, start ({:.2}, {:.2}, {:.1})",
+            system.inputs.len(),
+            start.pose.x,
+            start.pose.y,
+            start.pose.theta_deg
+        ),
+        PlannerKind::Rrt => eprintln!("planning {name}: {} inputs, RRT, K = {}", system.inputs.len(), settings.candidates),
+    }
     // A live status line on a terminal (drawn at most a few times a second; nothing when
     // stderr is not a terminal).
     let bar = ProgressBar::new_spinner();
@@ -120,6 +142,12 @@ fn main() -> ExitCode {
         steps,
         steps as f64 * system.scenario.planner.dt
     );
+    if let Some(m) = &run.model {
+        eprintln!(
+            "model planner: {} searches ({} repairs), {} expansions, {} model edges, {} steps discarded",
+            m.searches, m.repairs, m.expansions, m.model_edges, m.discarded
+        );
+    }
     eprintln!(
         "replay{}: reached_goal {} collisions {} final pose {:?}; written to {}",
         if replay.cancelled { " (cancelled before its end: the path is not confirmed)" } else { "" },

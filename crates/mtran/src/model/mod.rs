@@ -17,8 +17,10 @@
 
 mod build;
 mod file;
+mod planner;
 
-pub use build::{BuildProgress, build_model, prep_states};
+pub use build::{BuildProgress, build_model, entry_of, histories, model_simulator, prep_states};
+pub use planner::{CELL, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats};
 pub use file::{MODEL_FORMAT, ModelError};
 
 use mtran_core::params::CoherentParams;

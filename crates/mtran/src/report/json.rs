@@ -32,13 +32,31 @@ impl PlanRun {
             "settings": self.settings,
             "start": [self.start.pose.x, self.start.pose.y, self.start.pose.theta_deg],
             "path": steps,
-            "counts": {"iterations": s.iterations, "nodes": self.data.vertices.len(), "rollouts": s.rollouts, "trapped": s.trapped},
+            "counts": self.counts_json(),
             "timings": {"wall_seconds": self.wall_seconds, "planning_seconds": s.elapsed.as_secs_f64(),
                         "propagation_seconds": s.propagation_time.as_secs_f64(),
                         "path_sim_seconds": n_steps as f64 * system.scenario.planner.dt},
             "replay": self.replay,
             "under_overhead": self.steps_under_overhead(system),
         })
+    }
+
+    /// The `counts` of `plan.json`: iterations, nodes, physics rollouts made to plan (the
+    /// replay and a model build not counted), trapped extensions; for the model planner also
+    /// searches, repairs, lattice expansions, model edges tried, discarded steps and
+    /// primitives.
+    pub fn counts_json(&self) -> serde_json::Value {
+        let s = &self.solution;
+        let mut c = serde_json::json!({"iterations": s.iterations, "nodes": self.data.vertices.len(), "rollouts": s.rollouts, "trapped": s.trapped});
+        if let (Some(m), Some(obj)) = (self.model, c.as_object_mut()) {
+            obj.insert("searches".into(), m.searches.into());
+            obj.insert("repairs".into(), m.repairs.into());
+            obj.insert("expansions".into(), m.expansions.into());
+            obj.insert("model_edges".into(), m.model_edges.into());
+            obj.insert("discarded".into(), m.discarded.into());
+            obj.insert("primitives".into(), m.primitives.into());
+        }
+        c
     }
 
     /// The content of `tree.json`: vertex poses `[X, Y, Theta]` and edges with their inputs.

@@ -29,6 +29,8 @@ pub struct PlanRun {
     pub settings: PlannerSettings,
     /// Wall time of the whole run (planning and replay), s.
     pub wall_seconds: f64,
+    /// What the model planner did (`None` for the RRT).
+    pub model: Option<crate::model::ModelStats>,
 }
 
 impl PlanRun {

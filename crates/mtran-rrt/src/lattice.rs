@@ -1,0 +1,243 @@
+//! Weighted A* over a lattice of motion primitives: the search of the model planner.
+//!
+//! A state is a planar pose `(x, y, theta)` and a context (for a robot, what it is doing: the
+//! stance it stands in); an edge is a [`Primitive`], a step whose motion in the state's own
+//! frame a motion model predicts, and which leads to a context of its own. Poses stay
+//! continuous; states are merged by lattice cell (`cell` u, `heading_cell_deg`, context), as
+//! hybrid A* does (Dolgov et al., 2008), so the search explores each cell once. The cost of a
+//! path is the sum of its primitives' costs (the duration of the behaviour); the heuristic is
+//! the least number of steps the fastest primitive and the fastest turn need to close the
+//! remaining position and heading errors, so with `weight` 1 the search is admissible and
+//! larger weights trade path cost for search time (weighted A*, Pohl 1970).
+//!
+//! Validity of an edge is the caller's (a closure: obstacles, bounds, what was seen to fail);
+//! the search counts the edges it tried.
+
+use crate::se2::PoseGoal;
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap};
+
+/// A motion primitive: one input, the motion it makes from a context, and where it leads.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Primitive {
+    /// The input's index.
+    pub input: usize,
+    /// The context of the state it ends in.
+    pub next: usize,
+    /// Motion in the frame of the state it starts from: forward, left, turn (degrees).
+    pub motion: [f64; 3],
+    /// Its cost (a duration).
+    pub cost: f64,
+}
+
+/// The search's settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LatticeSettings {
+    /// `f = g + weight * h`; 1 is A*.
+    pub weight: f64,
+    /// Lattice cell across the plane.
+    pub cell: f64,
+    /// Lattice cell of heading, degrees.
+    pub heading_cell_deg: f64,
+    /// The most states one search expands.
+    pub max_expansions: usize,
+}
+
+/// One step of a found path.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LatticeStep {
+    /// The context the step starts from.
+    pub context: usize,
+    /// The primitive's index in its context's list.
+    pub primitive: usize,
+    /// The primitive's input.
+    pub input: usize,
+    /// The pose the step starts from.
+    pub from: [f64; 3],
+    /// The pose the model predicts it ends at.
+    pub to: [f64; 3],
+}
+
+/// What a search found.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct LatticeResult {
+    /// The path (to the goal if `reached`, else to the expanded state nearest it by the
+    /// heuristic); empty if nothing could be expanded.
+    pub path: Vec<LatticeStep>,
+    /// Whether the path ends in the goal region.
+    pub reached: bool,
+    /// States expanded.
+    pub expansions: usize,
+    /// Edges tried (primitives checked for validity).
+    pub edges: usize,
+    /// Every state reached (start first) with its parent's index: what the search explored.
+    pub explored: Vec<([f64; 3], Option<usize>)>,
+    /// Whether it stopped because `stop` said so.
+    pub stopped: bool,
+}
+
+struct SNode {
+    pose: [f64; 3],
+    context: usize,
+    g: f64,
+    parent: Option<(usize, usize)>,
+}
+
+/// Applies a motion in the frame of `pose`.
+pub fn apply(pose: [f64; 3], motion: [f64; 3]) -> [f64; 3] {
+    let (s, c) = pose[2].to_radians().sin_cos();
+    let t = pose[2] + motion[2];
+    [pose[0] + c * motion[0] - s * motion[1], pose[1] + s * motion[0] + c * motion[1], (t + 180.0).rem_euclid(360.0) - 180.0]
+}
+
+/// Searches from `start` in `context` to `goal`. `primitives[c]` are the edges out of context
+/// `c`; `valid(from, context, primitive)` says whether an edge may be taken; `stop` is asked
+/// before every expansion.
+pub fn search(
+    primitives: &[Vec<Primitive>],
+    start: [f64; 3],
+    context: usize,
+    goal: &PoseGoal,
+    settings: &LatticeSettings,
+    valid: &mut dyn FnMut([f64; 3], usize, &Primitive) -> bool,
+    stop: &dyn Fn() -> bool,
+) -> LatticeResult {
+    let all = primitives.iter().flatten();
+    let vmax = all.clone().map(|p| p.motion[0].hypot(p.motion[1])).fold(1e-9, f64::max);
+    let wmax = all.clone().map(|p| p.motion[2].abs()).fold(1e-9, f64::max);
+    let cmin = all.map(|p| p.cost).fold(f64::INFINITY, f64::min);
+    let cmin = if cmin.is_finite() { cmin } else { 1.0 };
+    let h = |p: &[f64; 3]| {
+        let (dp, dh) = goal.errors(p[0], p[1], p[2]);
+        let steps = ((dp - goal.position_tolerance).max(0.0) / vmax).max((dh - goal.heading_tolerance_deg).max(0.0) / wmax);
+        steps * cmin
+    };
+    let cell = |p: &[f64; 3], c: usize| {
+        (
+            (p[0] / settings.cell).floor() as i64,
+            (p[1] / settings.cell).floor() as i64,
+            ((p[2] + 180.0) / settings.heading_cell_deg).floor() as i64,
+            c,
+        )
+    };
+    let mut nodes = vec![SNode { pose: start, context, g: 0.0, parent: None }];
+    let mut out = LatticeResult { explored: vec![(start, None)], ..Default::default() };
+    let mut best_g: HashMap<(i64, i64, i64, usize), f64> = HashMap::new();
+    best_g.insert(cell(&start, context), 0.0);
+    let mut closed: HashMap<(i64, i64, i64, usize), ()> = HashMap::new();
+    // Ordered by f, then by insertion (deterministic ties); f >= 0, so its bits order it.
+    let mut open = BinaryHeap::new();
+    open.push(Reverse(((settings.weight * h(&start)).to_bits(), 0usize)));
+    let (mut nearest, mut nearest_h) = (0usize, h(&start));
+    let mut goal_node = goal.contains(start[0], start[1], start[2]).then_some(0);
+    while goal_node.is_none() {
+        let Some(Reverse((_, i))) = open.pop() else { break };
+        if out.expansions >= settings.max_expansions {
+            break;
+        }
+        if stop() {
+            out.stopped = true;
+            break;
+        }
+        let (pose, ctx, g) = (nodes[i].pose, nodes[i].context, nodes[i].g);
+        if closed.insert(cell(&pose, ctx), ()).is_some() {
+            continue;
+        }
+        out.expansions += 1;
+        for (k, prim) in primitives[ctx].iter().enumerate() {
+            out.edges += 1;
+            let to = apply(pose, prim.motion);
+            let key = cell(&to, prim.next);
+            let g2 = g + prim.cost;
+            if closed.contains_key(&key) || best_g.get(&key).is_some_and(|&b| b <= g2) {
+                continue;
+            }
+            if !valid(pose, ctx, prim) {
+                continue;
+            }
+            best_g.insert(key, g2);
+            let j = nodes.len();
+            nodes.push(SNode { pose: to, context: prim.next, g: g2, parent: Some((i, k)) });
+            out.explored.push((to, Some(i)));
+            let hj = h(&to);
+            if hj < nearest_h {
+                (nearest, nearest_h) = (j, hj);
+            }
+            if goal.contains(to[0], to[1], to[2]) {
+                goal_node = Some(j);
+                break;
+            }
+            open.push(Reverse(((g2 + settings.weight * hj).to_bits(), j)));
+        }
+    }
+    out.reached = goal_node.is_some();
+    let mut at = goal_node.unwrap_or(nearest);
+    while let Some((p, k)) = nodes[at].parent {
+        let prim = &primitives[nodes[p].context][k];
+        out.path.push(LatticeStep {
+            context: nodes[p].context,
+            primitive: k,
+            input: prim.input,
+            from: nodes[p].pose,
+            to: nodes[at].pose,
+        });
+        at = p;
+    }
+    out.path.reverse();
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn goal(x: f64, y: f64) -> PoseGoal {
+        PoseGoal { position: [x, y], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 }
+    }
+
+    fn prims() -> Vec<Vec<Primitive>> {
+        // One context: forward 1, turn left or right 90 degrees on the spot.
+        vec![vec![
+            Primitive { input: 0, next: 0, motion: [1.0, 0.0, 0.0], cost: 1.0 },
+            Primitive { input: 1, next: 0, motion: [0.0, 0.0, 90.0], cost: 1.0 },
+            Primitive { input: 2, next: 0, motion: [0.0, 0.0, -90.0], cost: 1.0 },
+        ]]
+    }
+
+    const S: LatticeSettings = LatticeSettings { weight: 1.0, cell: 0.25, heading_cell_deg: 10.0, max_expansions: 100_000 };
+
+    #[test]
+    fn a_star_finds_the_shortest_path_in_open_space() {
+        let r = search(&prims(), [0.0, 0.0, 0.0], 0, &goal(0.0, 3.0), &S, &mut |_, _, _| true, &|| false);
+        assert!(r.reached);
+        // Turn left, then three steps forward.
+        assert_eq!(r.path.iter().map(|s| s.input).collect::<Vec<_>>(), vec![1, 0, 0, 0]);
+        let end = r.path.last().unwrap().to;
+        assert!((end[0]).abs() < 1e-9 && (end[1] - 3.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn walls_from_the_validity_closure_are_walked_round() {
+        // A wall on x = 1.5 for |y| < 1.6: going straight for x = 3 is blocked.
+        let mut valid = |from: [f64; 3], _: usize, p: &Primitive| {
+            let to = apply(from, p.motion);
+            let crosses = (from[0] - 1.5).signum() != (to[0] - 1.5).signum();
+            !(crosses && from[1].abs() < 1.6 && to[1].abs() < 1.6)
+        };
+        let r = search(&prims(), [0.0, 0.0, 0.0], 0, &goal(3.0, 0.0), &S, &mut valid, &|| false);
+        assert!(r.reached);
+        assert!(r.path.iter().any(|s| s.to[1].abs() >= 1.6), "the path goes round the wall");
+        assert!(r.path.len() > 3);
+    }
+
+    #[test]
+    fn an_unreachable_goal_returns_the_nearest_state_and_stop_is_obeyed() {
+        let mut valid = |from: [f64; 3], _: usize, p: &Primitive| apply(from, p.motion)[0] <= 2.0;
+        let r = search(&prims(), [0.0, 0.0, 0.0], 0, &goal(5.0, 0.0), &S, &mut valid, &|| false);
+        assert!(!r.reached);
+        let end = r.path.last().unwrap().to;
+        assert!((end[0] - 2.0).abs() < 1e-9, "{end:?}");
+        let r = search(&prims(), [0.0, 0.0, 0.0], 0, &goal(5.0, 0.0), &S, &mut |_, _, _| true, &|| true);
+        assert!(r.stopped && r.path.is_empty() && r.expansions == 0);
+    }
+}

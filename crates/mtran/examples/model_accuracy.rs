@@ -1,0 +1,148 @@
+//! How well the motion model predicts physics, and which start context predicts best.
+//!
+//! ```text
+//! cargo run --release -p mtran --example model_accuracy -- [--inputs 20] [--previous 5] [--histories 4] [--seed 1]
+//! ```
+//! Draws `--inputs` inputs `i` of Table I; for each, `--previous` previous inputs `p` (of any
+//! stance), and for each `p`, `--histories` earlier inputs `h`. Each trial runs `h`, then `p`,
+//! then `i` (2 s each) from the settled start, and measures the step of `i` in the robot's
+//! frame. It is predicted four ways:
+//! - **model**: the shipped model's entry for `i` from the stance of `p` (built from other
+//!   histories, so it never saw the trial);
+//! - **stance**: the mean of the other trials of `i` after a `p` of the same stance;
+//! - **phase**: the same, restricted to trials whose oscillator phase at the boundary lies in
+//!   the same quarter turn (falls back to **stance** where there is none);
+//! - **previous input**: the mean of the other trials of `i` after the same `p`.
+//!
+//! Prints the median and 90th percentile of the position error (u) and heading error (deg)
+//! of each, and of the step itself (what predicting no motion would miss).
+
+use clap::Parser;
+use mtran::model::{MotionModel, model_simulator, wrap_deg};
+use mtran::{Scenario, System};
+use rand::{RngExt, SeedableRng};
+use rayon::prelude::*;
+
+/// Command-line arguments.
+#[derive(Parser)]
+struct Args {
+    /// Inputs `i` drawn.
+    #[arg(long, default_value_t = 20)]
+    inputs: usize,
+    /// Previous inputs `p` per input.
+    #[arg(long, default_value_t = 5)]
+    previous: usize,
+    /// Earlier inputs `h` per previous input.
+    #[arg(long, default_value_t = 4)]
+    histories: usize,
+    /// Seed of the draws.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+struct Trial {
+    i: usize,
+    p: usize,
+    stance: u64,
+    phase_bin: i64,
+    motion: [f64; 3],
+    valid: bool,
+}
+
+fn quantiles(mut v: Vec<f64>) -> (f64, f64) {
+    v.sort_by(f64::total_cmp);
+    let q = |f: f64| v[((v.len() - 1) as f64 * f).round() as usize];
+    (q(0.5), q(0.9))
+}
+
+fn error(a: [f64; 3], b: [f64; 3]) -> (f64, f64) {
+    ((a[0] - b[0]).hypot(a[1] - b[1]), wrap_deg(a[2] - b[2]).abs())
+}
+
+fn mean(ms: &[[f64; 3]]) -> Option<[f64; 3]> {
+    if ms.is_empty() {
+        return None;
+    }
+    let n = ms.len() as f64;
+    let t0 = ms[0][2];
+    Some([
+        ms.iter().map(|m| m[0]).sum::<f64>() / n,
+        ms.iter().map(|m| m[1]).sum::<f64>() / n,
+        wrap_deg(t0 + ms.iter().map(|m| wrap_deg(m[2] - t0)).sum::<f64>() / n),
+    ])
+}
+
+fn main() {
+    let args = Args::parse();
+    let system = System::new(Scenario::builtin_default()).unwrap();
+    let model = MotionModel::builtin().unwrap().expect("a shipped model");
+    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
+    let inputs = &system.inputs;
+    let start = system.start().unwrap().state;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(args.seed);
+    let mut plan = Vec::new();
+    for _ in 0..args.inputs {
+        let i = rng.random_range(0..inputs.len());
+        for _ in 0..args.previous {
+            let p = rng.random_range(0..inputs.len());
+            for _ in 0..args.histories {
+                plan.push((rng.random_range(0..inputs.len()), p, i));
+            }
+        }
+    }
+    let t0 = std::time::Instant::now();
+    let trials: Vec<Trial> = plan
+        .par_iter()
+        .map(|&(h, p, i)| {
+            let a = sim.rollout(&start, &inputs[h], 2.0).unwrap();
+            let b = sim.rollout(&a.end, &inputs[p], 2.0).unwrap();
+            let c = sim.rollout(&b.end, &inputs[i], 2.0).unwrap();
+            let (f, l, t) = c.displacement();
+            let phase = b.end.phases[0].rem_euclid(std::f64::consts::TAU);
+            Trial {
+                i,
+                p,
+                stance: inputs[p].stance().key(),
+                phase_bin: (phase / std::f64::consts::FRAC_PI_2) as i64,
+                motion: [f, l, t],
+                valid: a.is_valid() && b.is_valid() && c.is_valid(),
+            }
+        })
+        .collect();
+    println!("{} trials ({} rollouts) in {:.0} s", trials.len(), trials.len() * 3, t0.elapsed().as_secs_f64());
+    let ok: Vec<&Trial> = trials.iter().filter(|t| t.valid).collect();
+    let mut errs: Vec<(&str, Vec<f64>, Vec<f64>)> = ["none (the step itself)", "model (stance, shipped)", "stance", "phase", "previous input"]
+        .iter()
+        .map(|n| (*n, Vec::new(), Vec::new()))
+        .collect();
+    for (k, t) in ok.iter().enumerate() {
+        let others = |f: &dyn Fn(&Trial) -> bool| -> Vec<[f64; 3]> {
+            ok.iter().enumerate().filter(|(j, o)| *j != k && o.i == t.i && f(o)).map(|(_, o)| o.motion).collect()
+        };
+        let ctx = model.context_after(&inputs[t.p]).unwrap();
+        let preds = [
+            Some([0.0, 0.0, 0.0]),
+            model.entry(ctx, t.i).prediction().map(|p| p.motion),
+            mean(&others(&|o| o.stance == t.stance)),
+            mean(&others(&|o| o.stance == t.stance && o.phase_bin == t.phase_bin))
+                .or_else(|| mean(&others(&|o| o.stance == t.stance))),
+            mean(&others(&|o| o.p == t.p)),
+        ];
+        // Only trials every predictor can predict, so that all are compared on the same.
+        if preds.iter().any(Option::is_none) {
+            continue;
+        }
+        for (e, p) in errs.iter_mut().zip(preds) {
+            let (dp, dh) = error(t.motion, p.unwrap());
+            e.1.push(dp);
+            e.2.push(dh);
+        }
+    }
+    println!("{} valid trials, {} predicted by all", ok.len(), errs[0].1.len());
+    println!("| predictor | position error median, u | p90 | heading error median, deg | p90 |");
+    println!("|---|---|---|---|---|");
+    for (name, p, h) in errs {
+        let ((pm, p9), (hm, h9)) = (quantiles(p), quantiles(h));
+        println!("| {name} | {pm:.3} | {p9:.3} | {hm:.2} | {h9:.2} |");
+    }
+}

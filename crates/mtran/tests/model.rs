@@ -1,0 +1,159 @@
+//! The shipped motion model and the model planner: the model is the one of the built-in robot
+//! with Table I, its entries re-simulate bit for bit, a model of anything else is refused, and
+//! the model planner's paths are physics paths that reach the goal.
+
+use mtran::model::{MODEL_FORMAT, ModelError, ModelKey, MotionModel, entry_of, model_simulator, prep_states};
+use mtran::mtran_rrt::{PlannerKind, PlannerStatus};
+use mtran::{Overrides, Scenario, ScenarioError, System};
+use rand::{RngExt, SeedableRng};
+use std::path::Path;
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(format!("{name}.ron"))).unwrap()
+}
+
+fn builtin() -> MotionModel {
+    MotionModel::builtin().unwrap().expect("the library ships the nine-module robot's model")
+}
+
+#[test]
+fn the_shipped_model_is_the_one_of_the_shipped_scenarios() {
+    let m = builtin();
+    assert_eq!(m.inputs, 2160);
+    // The start and Table I's three stances.
+    assert_eq!(m.contexts.len(), 4);
+    assert_eq!(m.entries.len(), 4 * 2160);
+    for name in ["fig11_obstacle_front", "fig12_under_obstacle", "open_field", "slalom", "tunnel"] {
+        let system = System::new(scenario(name)).unwrap();
+        assert_eq!(system.model_key(), m.key, "{name}: obstacles and goals do not enter the key");
+    }
+    assert_eq!(System::new(Scenario::builtin_default()).unwrap().model_key(), m.key);
+}
+
+#[test]
+fn entries_of_the_shipped_model_resimulate_bit_for_bit() {
+    let m = builtin();
+    let system = System::new(Scenario::builtin_default()).unwrap();
+    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
+    let preps = prep_states(&sim, &system.inputs, &m.contexts, m.dt).unwrap();
+    // Two entries from every context, chosen by a fixed seed.
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
+    for c in 0..m.contexts.len() {
+        for _ in 0..2 {
+            let i = rng.random_range(0..m.inputs);
+            let fresh = entry_of(&sim, &preps[c], &system.inputs[i], m.dt).unwrap();
+            assert_eq!(&fresh, m.entry(c, i), "context {} input {i}", m.contexts[c].name);
+        }
+    }
+}
+
+#[test]
+fn a_stale_corrupt_or_foreign_model_file_is_refused_with_its_reason() {
+    let m = builtin();
+    let dir = std::env::temp_dir().join(format!("mtran-model-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("a.mtm");
+    m.write(&path).unwrap();
+    assert_eq!(MotionModel::read_for(&path, m.key).unwrap(), m);
+    let other = ModelKey(m.key.0 ^ 1);
+    match MotionModel::read_for(&path, other) {
+        Err(e @ ModelError::Stale { .. }) => assert!(e.to_string().contains("stale"), "{e}"),
+        r => panic!("{r:?}"),
+    }
+    let bytes = m.to_bytes();
+    for (what, b) in [
+        ("garbage", b"not a model at all".to_vec()),
+        ("truncated", bytes[..bytes.len() / 2].to_vec()),
+        ("empty", Vec::new()),
+    ] {
+        std::fs::write(&path, &b).unwrap();
+        assert!(matches!(MotionModel::read(&path), Err(ModelError::Format { .. })), "{what}");
+    }
+    // A file of another format version says which.
+    let mut newer = bytes[..8].to_vec();
+    newer.extend(postcard_u32(MODEL_FORMAT + 1));
+    newer.extend(&bytes[9..]);
+    std::fs::write(&path, &newer).unwrap();
+    let e = MotionModel::read(&path).unwrap_err().to_string();
+    assert!(e.contains(&format!("format version {}", MODEL_FORMAT + 1)), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A small `u32` in postcard's varint form (one byte below 128).
+fn postcard_u32(v: u32) -> Vec<u8> {
+    assert!(v < 128 && MODEL_FORMAT < 128);
+    vec![v as u8]
+}
+
+#[test]
+fn another_physics_or_dt_needs_another_model_and_says_so() {
+    let mut s = scenario("fig11_obstacle_front");
+    s.physics.friction = 0.8;
+    let system = System::new(s.clone()).unwrap();
+    assert_ne!(system.model_key(), builtin().key);
+    let dir = std::env::temp_dir().join(format!("mtran-no-models-{}", std::process::id()));
+    let overrides = Overrides { model_dir: Some(dir), ..Default::default() };
+    let start = system.start().unwrap();
+    match system.run(start, &overrides, &mut |_| {}) {
+        Err(ScenarioError::Model(ModelError::Missing(k))) => assert_eq!(k, system.model_key()),
+        Err(e) => panic!("{e}"),
+        Ok(_) => panic!("planned without a model"),
+    }
+    s.physics.friction = 1.0;
+    s.planner.dt = 1.0;
+    assert_ne!(System::new(s).unwrap().model_key(), builtin().key);
+}
+
+#[test]
+fn a_scenario_without_a_planner_kind_gets_the_model_planner_and_rrt_stays_selectable() {
+    assert_eq!(scenario("fig11_obstacle_front").planner.kind, PlannerKind::Model);
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/open_field.ron"))
+        .unwrap()
+        .replace("planner: (seed: 1)", "planner: (kind: Rrt, seed: 1, candidates: 4)");
+    let s = Scenario::from_ron(&text, "rrt.ron").unwrap();
+    assert_eq!(s.planner.kind, PlannerKind::Rrt);
+    let system = System::new(s).unwrap();
+    let run = system.run(system.start().unwrap(), &Overrides { max_iterations: Some(1), ..Default::default() }, &mut |_| {});
+    let run = run.unwrap();
+    assert!(run.model.is_none());
+    assert_eq!(run.solution.rollouts, 4, "one RRT iteration rolls out K = 4 candidates");
+}
+
+#[test]
+fn the_seed_moves_the_model_planners_start_within_half_a_unit_and_ten_degrees() {
+    let system = System::new(scenario("open_field")).unwrap();
+    let mut poses = Vec::new();
+    for seed in 1..=10 {
+        let settings = mtran::mtran_rrt::PlannerSettings { seed, ..system.scenario.planner };
+        let (x, y, t) = system.start_pose(&settings);
+        assert!(x.hypot(y) <= 0.5 && t.abs() <= 10.0, "seed {seed}: {x} {y} {t}");
+        assert_eq!(system.start_pose(&settings), (x, y, t), "seeded");
+        poses.push((x, y, t));
+        let rrt = mtran::mtran_rrt::PlannerSettings { kind: PlannerKind::Rrt, ..settings };
+        assert_eq!(system.start_pose(&rrt), (0.0, 0.0, 0.0), "the RRT's seed already matters");
+    }
+    poses.dedup();
+    assert_eq!(poses.len(), 10);
+}
+
+#[test]
+fn the_model_planner_walks_round_the_wall_of_fig11_in_physics() {
+    let system = System::new(scenario("fig11_obstacle_front")).unwrap();
+    let settings = system.settings(&Overrides::default()).unwrap();
+    let start = system.start_for(&settings).unwrap();
+    let run = system.run(start.clone(), &Overrides::default(), &mut |_| {}).unwrap();
+    let steps = run.path_inputs().len();
+    let m = run.model.unwrap();
+    println!("{steps} steps, {} rollouts, {m:?}", run.solution.rollouts);
+    assert_eq!(run.solution.status, PlannerStatus::Exact);
+    assert!(run.solved(), "the replay reaches the goal touching nothing: {:?}", run.replay);
+    // Every rollout is a step of the path or a step discarded in physics.
+    assert_eq!(run.solution.rollouts, steps + m.discarded);
+    assert!(run.solution.rollouts <= 3 * steps);
+    // The replay re-simulates the path bit for bit: it ends where planning ended.
+    let end = run.data.vertices[*run.solution.path.last().unwrap()].state.pose;
+    assert_eq!(run.replay.final_pose, [end.x, end.y, end.theta_deg]);
+    // The path goes round the wall (|y| > 5 + half the robot's width where it passes x = 9).
+    let passes = run.replay.steps.iter().flat_map(|r| r.poses.iter()).any(|p| (p.x - 9.0).abs() < 1.0 && p.y.abs() > 5.0);
+    assert!(passes, "passes the wall at its end");
+}
