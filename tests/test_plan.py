@@ -123,3 +123,49 @@ def test_planning_works_in_a_forked_child(result: mtran.PlanResult) -> None:
     p.join(timeout=120)
     assert p.exitcode == 0, "the forked child hung or failed"
     assert q.get(timeout=1) in ("approximate", "timeout")
+
+
+def test_the_model_planner_is_the_default_and_counts_its_work() -> None:
+    s = mtran.Scenario.load(SCENARIOS / "fig11_obstacle_front.ron")
+    r = mtran.plan(s, seed=3, max_iterations=2)
+    c = r.counts
+    # max_iterations bounds the physics steps of the model planner.
+    assert r.iterations == 2 and c["rollouts"] == 2
+    assert c["searches"] >= 1 and c["model_edges"] > 0 and c["expansions"] > 0
+    assert json.loads(r.to_json())["counts"] == c
+    # The seed moves the start: another seed, another start.
+    other = mtran.plan(s, seed=4, max_iterations=1)
+    assert json.loads(other.to_json())["start"] != json.loads(r.to_json())["start"]
+
+
+SMALL_INPUTS = {
+    "axes": [
+        {"name": "alpha", "choices": {"Tied": {"params": ["alpha1", "alpha2", "alpha3", "alpha4"], "values": [[10]]}}},
+        {"name": "alpha5,6", "choices": {"Tied": {"params": ["alpha5", "alpha6"], "values": [[0]]}}},
+        {"name": "beta", "choices": {"Tied": {"params": ["beta1", "beta2", "beta3", "beta4"], "values": [[0, 0, 0, 0]]}}},
+        {"name": "beta5,6", "choices": {"Tied": {"params": ["beta5", "beta6"], "values": [[-90, 90]]}}},
+        {"name": "phi", "choices": {"Tied": {"params": ["phi1", "phi2", "phi3", "phi5"], "values": [[30], [-30]]}}},
+        {"name": "phi4", "choices": {"Tied": {"params": ["phi4"], "values": [[0]]}}},
+        {"name": "omega", "choices": {"Tied": {"params": ["omega"], "values": [[180]]}}},
+    ]
+}
+
+
+def test_a_scenario_with_its_own_inputs_needs_its_model_built(tmp_path: pathlib.Path) -> None:
+    d = mtran.Scenario.load(SCENARIOS / "open_field.ron").to_dict()
+    d["inputs"] = SMALL_INPUTS
+    d["goal"]["pose"] = [3, 0, 0]
+    s = mtran.Scenario.from_dict(d)
+    with pytest.raises(mtran.ScenarioError, match="no motion model"):
+        mtran.plan(s, model_dir=tmp_path, max_iterations=1)
+    info = mtran.build_model(s, out=tmp_path / "m.mtm")
+    assert info["inputs"] == 2 and info["contexts"] == ["start", "stance 0/0/0/0"]
+    # Planning finds it under its key; a stale file under that name is refused.
+    (tmp_path / "m.mtm").rename(tmp_path / f"{info['key']}.mtm")
+    r = mtran.plan(s, model_dir=tmp_path, max_iterations=20)
+    assert r.solved and r.counts["rollouts"] == len(r.path) + r.counts["discarded"]
+    d["physics"] = {"friction": 0.8}
+    stale = tmp_path / f"{mtran.build_model(mtran.Scenario.from_dict(d), out=tmp_path / 'x.mtm')['key']}.mtm"
+    (tmp_path / f"{info['key']}.mtm").rename(stale)
+    with pytest.raises(mtran.ScenarioError, match="stale"):
+        mtran.plan(mtran.Scenario.from_dict(d), model_dir=tmp_path, max_iterations=1)

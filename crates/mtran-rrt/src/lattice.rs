@@ -30,6 +30,59 @@ pub struct Primitive {
     pub cost: f64,
 }
 
+/// The lattice a search runs on: the edges out of each context, their validity, and which
+/// contexts count as one for merging states.
+pub trait Lattice {
+    /// Appends the edges out of `context` to `out`.
+    fn edges(&self, context: usize, out: &mut Vec<Primitive>);
+    /// Whether the edge `p` may be taken from `from` in `context`.
+    fn valid(&self, from: [f64; 3], context: usize, p: &Primitive) -> bool;
+    /// The class of a context: states in one lattice cell whose contexts share a class are
+    /// merged (the first to arrive is kept).
+    fn class(&self, context: usize) -> usize;
+    /// For the heuristic: the longest motion of any edge, the largest turn (degrees) and the
+    /// least cost.
+    fn limits(&self) -> (f64, f64, f64);
+    /// A lower estimate of the cost from `pose` to the goal's position that knows the
+    /// obstacles (for example a grid search of the plane); `None` (the default) uses the
+    /// straight-line distance over the longest motion. The search takes the larger of this
+    /// and the heading's own estimate.
+    fn position_cost_to_go(&self, _pose: [f64; 3]) -> Option<f64> {
+        None
+    }
+}
+
+/// A lattice of fixed primitive lists, one per context (the context is its own class).
+pub struct Fixed<'a, F: Fn([f64; 3], usize, &Primitive) -> bool> {
+    /// `primitives[c]`: the edges out of context `c`.
+    pub primitives: &'a [Vec<Primitive>],
+    /// Edge validity.
+    pub valid: F,
+}
+
+impl<F: Fn([f64; 3], usize, &Primitive) -> bool> Lattice for Fixed<'_, F> {
+    fn edges(&self, context: usize, out: &mut Vec<Primitive>) {
+        out.extend_from_slice(&self.primitives[context]);
+    }
+    fn valid(&self, from: [f64; 3], context: usize, p: &Primitive) -> bool {
+        (self.valid)(from, context, p)
+    }
+    fn class(&self, context: usize) -> usize {
+        context
+    }
+    fn limits(&self) -> (f64, f64, f64) {
+        limits_of(self.primitives.iter().flatten())
+    }
+}
+
+/// [`Lattice::limits`] of a set of primitives.
+pub fn limits_of<'a>(ps: impl Iterator<Item = &'a Primitive> + Clone) -> (f64, f64, f64) {
+    let vmax = ps.clone().map(|p| p.motion[0].hypot(p.motion[1])).fold(1e-9, f64::max);
+    let wmax = ps.clone().map(|p| p.motion[2].abs()).fold(1e-9, f64::max);
+    let cmin = ps.map(|p| p.cost).fold(f64::INFINITY, f64::min);
+    (vmax, wmax, if cmin.is_finite() { cmin } else { 1.0 })
+}
+
 /// The search's settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LatticeSettings {
@@ -48,10 +101,8 @@ pub struct LatticeSettings {
 pub struct LatticeStep {
     /// The context the step starts from.
     pub context: usize,
-    /// The primitive's index in its context's list.
-    pub primitive: usize,
-    /// The primitive's input.
-    pub input: usize,
+    /// The edge taken.
+    pub primitive: Primitive,
     /// The pose the step starts from.
     pub from: [f64; 3],
     /// The pose the model predicts it ends at.
@@ -68,7 +119,7 @@ pub struct LatticeResult {
     pub reached: bool,
     /// States expanded.
     pub expansions: usize,
-    /// Edges tried (primitives checked for validity).
+    /// Edges tried (checked for validity or merged away).
     pub edges: usize,
     /// Every state reached (start first) with its parent's index: what the search explored.
     pub explored: Vec<([f64; 3], Option<usize>)>,
@@ -80,7 +131,7 @@ struct SNode {
     pose: [f64; 3],
     context: usize,
     g: f64,
-    parent: Option<(usize, usize)>,
+    parent: Option<(usize, Primitive)>,
 }
 
 /// Applies a motion in the frame of `pose`.
@@ -90,34 +141,29 @@ pub fn apply(pose: [f64; 3], motion: [f64; 3]) -> [f64; 3] {
     [pose[0] + c * motion[0] - s * motion[1], pose[1] + s * motion[0] + c * motion[1], (t + 180.0).rem_euclid(360.0) - 180.0]
 }
 
-/// Searches from `start` in `context` to `goal`. `primitives[c]` are the edges out of context
-/// `c`; `valid(from, context, primitive)` says whether an edge may be taken; `stop` is asked
-/// before every expansion.
+/// Searches `lattice` from `start` in `context` to `goal`; `stop` is asked before every
+/// expansion.
 pub fn search(
-    primitives: &[Vec<Primitive>],
+    lattice: &dyn Lattice,
     start: [f64; 3],
     context: usize,
     goal: &PoseGoal,
     settings: &LatticeSettings,
-    valid: &mut dyn FnMut([f64; 3], usize, &Primitive) -> bool,
     stop: &dyn Fn() -> bool,
 ) -> LatticeResult {
-    let all = primitives.iter().flatten();
-    let vmax = all.clone().map(|p| p.motion[0].hypot(p.motion[1])).fold(1e-9, f64::max);
-    let wmax = all.clone().map(|p| p.motion[2].abs()).fold(1e-9, f64::max);
-    let cmin = all.map(|p| p.cost).fold(f64::INFINITY, f64::min);
-    let cmin = if cmin.is_finite() { cmin } else { 1.0 };
+    let (vmax, wmax, cmin) = lattice.limits();
     let h = |p: &[f64; 3]| {
         let (dp, dh) = goal.errors(p[0], p[1], p[2]);
-        let steps = ((dp - goal.position_tolerance).max(0.0) / vmax).max((dh - goal.heading_tolerance_deg).max(0.0) / wmax);
-        steps * cmin
+        let turn = (dh - goal.heading_tolerance_deg).max(0.0) / wmax * cmin;
+        let position = lattice.position_cost_to_go(*p).unwrap_or((dp - goal.position_tolerance).max(0.0) / vmax * cmin);
+        turn.max(position)
     };
     let cell = |p: &[f64; 3], c: usize| {
         (
             (p[0] / settings.cell).floor() as i64,
             (p[1] / settings.cell).floor() as i64,
             ((p[2] + 180.0) / settings.heading_cell_deg).floor() as i64,
-            c,
+            lattice.class(c),
         )
     };
     let mut nodes = vec![SNode { pose: start, context, g: 0.0, parent: None }];
@@ -130,6 +176,7 @@ pub fn search(
     open.push(Reverse(((settings.weight * h(&start)).to_bits(), 0usize)));
     let (mut nearest, mut nearest_h) = (0usize, h(&start));
     let mut goal_node = goal.contains(start[0], start[1], start[2]).then_some(0);
+    let mut edges = Vec::new();
     while goal_node.is_none() {
         let Some(Reverse((_, i))) = open.pop() else { break };
         if out.expansions >= settings.max_expansions {
@@ -144,7 +191,9 @@ pub fn search(
             continue;
         }
         out.expansions += 1;
-        for (k, prim) in primitives[ctx].iter().enumerate() {
+        edges.clear();
+        lattice.edges(ctx, &mut edges);
+        for prim in &edges {
             out.edges += 1;
             let to = apply(pose, prim.motion);
             let key = cell(&to, prim.next);
@@ -152,12 +201,12 @@ pub fn search(
             if closed.contains_key(&key) || best_g.get(&key).is_some_and(|&b| b <= g2) {
                 continue;
             }
-            if !valid(pose, ctx, prim) {
+            if !lattice.valid(pose, ctx, prim) {
                 continue;
             }
             best_g.insert(key, g2);
             let j = nodes.len();
-            nodes.push(SNode { pose: to, context: prim.next, g: g2, parent: Some((i, k)) });
+            nodes.push(SNode { pose: to, context: prim.next, g: g2, parent: Some((i, *prim)) });
             out.explored.push((to, Some(i)));
             let hj = h(&to);
             if hj < nearest_h {
@@ -172,15 +221,8 @@ pub fn search(
     }
     out.reached = goal_node.is_some();
     let mut at = goal_node.unwrap_or(nearest);
-    while let Some((p, k)) = nodes[at].parent {
-        let prim = &primitives[nodes[p].context][k];
-        out.path.push(LatticeStep {
-            context: nodes[p].context,
-            primitive: k,
-            input: prim.input,
-            from: nodes[p].pose,
-            to: nodes[at].pose,
-        });
+    while let Some((p, prim)) = nodes[at].parent {
+        out.path.push(LatticeStep { context: nodes[p].context, primitive: prim, from: nodes[p].pose, to: nodes[at].pose });
         at = p;
     }
     out.path.reverse();
@@ -208,10 +250,11 @@ mod tests {
 
     #[test]
     fn a_star_finds_the_shortest_path_in_open_space() {
-        let r = search(&prims(), [0.0, 0.0, 0.0], 0, &goal(0.0, 3.0), &S, &mut |_, _, _| true, &|| false);
+        let p = prims();
+        let r = search(&Fixed { primitives: &p, valid: |_, _, _: &Primitive| true }, [0.0, 0.0, 0.0], 0, &goal(0.0, 3.0), &S, &|| false);
         assert!(r.reached);
         // Turn left, then three steps forward.
-        assert_eq!(r.path.iter().map(|s| s.input).collect::<Vec<_>>(), vec![1, 0, 0, 0]);
+        assert_eq!(r.path.iter().map(|s| s.primitive.input).collect::<Vec<_>>(), vec![1, 0, 0, 0]);
         let end = r.path.last().unwrap().to;
         assert!((end[0]).abs() < 1e-9 && (end[1] - 3.0).abs() < 1e-9);
     }
@@ -219,12 +262,13 @@ mod tests {
     #[test]
     fn walls_from_the_validity_closure_are_walked_round() {
         // A wall on x = 1.5 for |y| < 1.6: going straight for x = 3 is blocked.
-        let mut valid = |from: [f64; 3], _: usize, p: &Primitive| {
+        let valid = |from: [f64; 3], _: usize, p: &Primitive| {
             let to = apply(from, p.motion);
             let crosses = (from[0] - 1.5).signum() != (to[0] - 1.5).signum();
             !(crosses && from[1].abs() < 1.6 && to[1].abs() < 1.6)
         };
-        let r = search(&prims(), [0.0, 0.0, 0.0], 0, &goal(3.0, 0.0), &S, &mut valid, &|| false);
+        let p = prims();
+        let r = search(&Fixed { primitives: &p, valid }, [0.0, 0.0, 0.0], 0, &goal(3.0, 0.0), &S, &|| false);
         assert!(r.reached);
         assert!(r.path.iter().any(|s| s.to[1].abs() >= 1.6), "the path goes round the wall");
         assert!(r.path.len() > 3);
@@ -232,12 +276,14 @@ mod tests {
 
     #[test]
     fn an_unreachable_goal_returns_the_nearest_state_and_stop_is_obeyed() {
-        let mut valid = |from: [f64; 3], _: usize, p: &Primitive| apply(from, p.motion)[0] <= 2.0;
-        let r = search(&prims(), [0.0, 0.0, 0.0], 0, &goal(5.0, 0.0), &S, &mut valid, &|| false);
+        let p = prims();
+        let valid = |from: [f64; 3], _: usize, p: &Primitive| apply(from, p.motion)[0] <= 2.0;
+        let r = search(&Fixed { primitives: &p, valid }, [0.0, 0.0, 0.0], 0, &goal(5.0, 0.0), &S, &|| false);
         assert!(!r.reached);
         let end = r.path.last().unwrap().to;
         assert!((end[0] - 2.0).abs() < 1e-9, "{end:?}");
-        let r = search(&prims(), [0.0, 0.0, 0.0], 0, &goal(5.0, 0.0), &S, &mut |_, _, _| true, &|| true);
+        let open = Fixed { primitives: &p, valid: |_, _, _: &Primitive| true };
+        let r = search(&open, [0.0, 0.0, 0.0], 0, &goal(5.0, 0.0), &S, &|| true);
         assert!(r.stopped && r.path.is_empty() && r.expansions == 0);
     }
 }

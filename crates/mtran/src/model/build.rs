@@ -112,6 +112,52 @@ pub fn entry_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt:
     Ok(entry)
 }
 
+/// The repeat entry of `input`: from each start state in `preps` (those of the input's own
+/// stance), `input` held for `dt`, then for `dt` again; the second step is the sample (the
+/// gait in its steady state).
+pub fn repeat_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt: f64) -> Result<Entry, ModelError> {
+    let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new() };
+    for s in preps {
+        let first = sim.rollout(s, input, dt)?;
+        let r = if first.is_valid() { sim.rollout(&first.end, input, dt)? } else { first };
+        let (sample, rects) = sample_of(&r);
+        entry.samples.push(sample);
+        if let Some(r) = rects {
+            merge_rects(&mut entry.rects, &r);
+        }
+    }
+    Ok(entry)
+}
+
+/// The repeat entries of every input ([`repeat_of`]), in input order, on `pool`.
+pub fn repeats_of(
+    sim: &Simulator,
+    inputs: &[CoherentParams],
+    contexts: &[ModelContext],
+    preps: &[Vec<SimState>],
+    dt: f64,
+    pool: &rayon::ThreadPool,
+    progress: &(dyn Fn() + Sync),
+    cancel: Option<&AtomicBool>,
+) -> Result<Vec<Entry>, ModelError> {
+    let keys: Vec<Option<u64>> = contexts.iter().map(|c| c.stance_key).collect();
+    pool.install(|| {
+        (0..inputs.len())
+            .into_par_iter()
+            .map(|i| {
+                if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                    return Err(ModelError::Cancelled);
+                }
+                let key = inputs[i].stance().key();
+                let c = keys.iter().position(|k| *k == Some(key)).expect("every stance has a context");
+                let e = repeat_of(sim, &preps[c], &inputs[i], dt)?;
+                progress();
+                Ok(e)
+            })
+            .collect()
+    })
+}
+
 /// The simulator a model is built in: the robot on open ground, no obstacles, no bounds.
 pub fn model_simulator(robot: &Robot, physics: SimConfig) -> Result<Simulator, ModelError> {
     Ok(Simulator::new(robot.clone(), physics, Vec::new(), None)?)
@@ -136,6 +182,7 @@ pub fn build_model(
     let preps = prep_states(&sim, inputs, &contexts, dt)?;
     let n = inputs.len();
     let total = contexts.len() * n;
+    let all = total + n;
     let done = AtomicUsize::new(0);
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
     let entries: Result<Vec<Entry>, ModelError> = pool.install(|| {
@@ -146,12 +193,14 @@ pub fn build_model(
                     return Err(ModelError::Cancelled);
                 }
                 let entry = entry_of(&sim, &preps[e / n], &inputs[e % n], dt)?;
-                progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total });
+                progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total: all });
                 Ok(entry)
             })
             .collect()
     });
     let entries = entries?;
+    let tick = || progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total: all });
+    let repeats = repeats_of(&sim, inputs, &contexts, &preps, dt, &pool, &tick, cancel)?;
     let history_rollouts: usize = contexts.iter().skip(1).map(|c| c.histories.len() * 2).sum();
     Ok(MotionModel {
         key: ModelKey::of(robot, inputs, &physics, dt),
@@ -159,7 +208,8 @@ pub fn build_model(
         inputs: n,
         contexts,
         entries,
+        repeats,
         build_seconds: t0.elapsed().as_secs_f64(),
-        build_rollouts: total * SAMPLES + history_rollouts,
+        build_rollouts: total * SAMPLES + n * SAMPLES * 2 + history_rollouts,
     })
 }

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// The version of the model file format (part of every [`ModelKey`]).
-pub const MODEL_FORMAT: u32 = 1;
+pub const MODEL_FORMAT: u32 = 2;
 
 const MAGIC: &[u8; 8] = b"MTRANMM\x01";
 
@@ -85,7 +85,7 @@ impl MotionModel {
         if format != MODEL_FORMAT {
             return Err(bad(format!("format version {format}, this mtran reads {MODEL_FORMAT}")));
         }
-        if model.entries.len() != model.contexts.len() * model.inputs {
+        if model.entries.len() != model.contexts.len() * model.inputs || model.repeats.len() != model.inputs {
             return Err(bad("entry count does not match contexts x inputs".into()));
         }
         Ok(model)

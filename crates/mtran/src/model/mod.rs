@@ -9,7 +9,9 @@
 //! the state. Each entry (context, input) holds [`SAMPLES`] physics samples, each rolled out
 //! from a different start state of that context (a different earlier history), so the entry
 //! carries the step's motion in the robot's frame *with its spread*, the swept footprint of
-//! all blocks, the highest point and how often the step was valid. `BENCHMARKS.md` reports
+//! all blocks, the highest point and how often the step was valid. Besides, each input has a
+//! *repeat* entry ([`MotionModel::repeats`]): its step when the previous step held the same
+//! input, which the stance alone predicts poorly and the previous input well. `BENCHMARKS.md` reports
 //! how well this predicts physics, and why the previous input is not part of the context.
 //!
 //! Where things are: `build.rs` (building a model by rollouts, in parallel), `file.rs` (the
@@ -19,8 +21,8 @@ mod build;
 mod file;
 mod planner;
 
-pub use build::{BuildProgress, build_model, entry_of, histories, model_simulator, prep_states};
-pub use planner::{CELL, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats};
+pub use build::{BuildProgress, build_model, entry_of, histories, model_simulator, prep_states, repeat_of, repeats_of};
+pub use planner::{CELL, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats, TRUSTED_SHARE, TRUSTED_SPREAD};
 pub use file::{MODEL_FORMAT, ModelError};
 
 use mtran_core::params::CoherentParams;
@@ -237,6 +239,11 @@ pub struct MotionModel {
     pub contexts: Vec<ModelContext>,
     /// The entries, context-major: entry `(c, i)` is at `c * inputs + i`.
     pub entries: Vec<Entry>,
+    /// Per input, its repeat entry: the input's second step when it is held for two steps
+    /// in a row from a start state of its own stance, the gait in its steady state (see
+    /// [`repeat_of`]). A held gait is far better predicted than a step after another input
+    /// (`BENCHMARKS.md`), so the previous input is part of the context when it is the same.
+    pub repeats: Vec<Entry>,
     /// How long the build took, s (for the record).
     pub build_seconds: f64,
     /// Rollouts the build made.
@@ -261,10 +268,15 @@ impl MotionModel {
     }
 
     /// Teaches the model a step seen in physics: `rollout` of input `input` from a state of
-    /// `context` becomes one more sample of that entry.
-    pub fn learn(&mut self, context: usize, input: usize, rollout: &Rollout) {
+    /// `context` becomes one more sample of that entry (of the repeat entry if `repeat`: the
+    /// previous step held the same input).
+    pub fn learn(&mut self, context: usize, input: usize, repeat: bool, rollout: &Rollout) {
         let n = self.inputs;
-        self.entries[context * n + input].add(rollout);
+        if repeat {
+            self.repeats[input].add(rollout);
+        } else {
+            self.entries[context * n + input].add(rollout);
+        }
     }
 
     /// The stances of `inputs` as model contexts (after [`START_CONTEXT`]), in the order of

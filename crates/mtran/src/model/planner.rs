@@ -12,12 +12,19 @@ use mtran_rrt::lattice::{LatticeSettings, Primitive, apply, search};
 use mtran_rrt::{PlannerData, PlannerSettings, PlannerStatus, PoseGoal, Progress, Solution, Stop, Vertex};
 use mtran_sim::{Invalid, Obstacle, SimError};
 use serde::Serialize;
-use std::collections::{HashMap, HashSet};
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, HashMap, HashSet};
 use std::time::{Duration, Instant};
 
 /// Height kept between a step's highest measured point and an overhead obstacle's underside,
 /// u (1.2 mm: the measured highest points already hold every sample's swing).
 pub const HEIGHT_MARGIN: f64 = 0.02;
+
+/// A prediction is trusted when its samples' end positions spread at most this (u) ...
+pub const TRUSTED_SPREAD: f64 = 0.1;
+
+/// ... plus this share of the step's length.
+pub const TRUSTED_SHARE: f64 = 0.3;
 
 /// Lattice cell across the plane, u.
 pub const CELL: f64 = 0.25;
@@ -52,18 +59,105 @@ pub struct ModelStats {
 
 /// The model planner of one scenario: the model (it learns as it plans), its primitives and
 /// the obstacles they are checked against.
+///
+/// Its lattice contexts are the settled start (0) and "after input `l`" (`1 + l`): from
+/// there an input `i != l` is predicted by the model's entry for the stance of `l`, and `l`
+/// itself (the gait held) by its repeat entry. States merge per stance.
 pub struct ModelPlanner<'a> {
     system: &'a System,
     model: MotionModel,
     settings: PlannerSettings,
-    /// Per context, the primitives searched.
+    /// Per model context (start, stances), the primitives of the entries searched.
     primitives: Vec<Vec<Primitive>>,
-    /// Per entry `(context, input)`, the current prediction.
+    /// Per entry `(model context, input)`, the current prediction.
     preds: Vec<Option<Prediction>>,
-    /// Per input, the context it leads to.
+    /// Per input, the current prediction of its repeat entry.
+    repeat_preds: Vec<Option<Prediction>>,
+    /// Per input, the model context (stance) it leads to.
     next: Vec<usize>,
-    /// Steps seen to collide: (lattice cell of the pose, context, input).
+    /// Steps seen to collide: (lattice cell of the pose, lattice context, input).
     banned: HashSet<(i64, i64, i64, usize, usize)>,
+    limits: (f64, f64, f64),
+    grid: Option<CostGrid>,
+}
+
+/// Cell of the heuristic's grid, u.
+pub const GRID_CELL: f64 = 0.25;
+
+/// How close to a wall the heuristic's grid lets Module 1 pass, u (half a block: less than
+/// any real clearance, so the estimate stays low).
+const GRID_CLEARANCE: f64 = 0.5;
+
+/// The heuristic of the model planner: the least time to the goal's position over a grid of
+/// the bounds (Dijkstra from the goal, 8-connected), walls blocked, and under each overhead
+/// obstacle only as fast as the fastest trusted step that fits under it.
+struct CostGrid {
+    min: [f64; 2],
+    n: [usize; 2],
+    cost: Vec<f64>,
+}
+
+impl CostGrid {
+    fn build(system: &System, goal: &PoseGoal, vmax: f64, low_speed: &dyn Fn(f64) -> f64, dt: f64) -> Self {
+        let b = &system.scenario.bounds;
+        let n = [((b.max[0] - b.min[0]) / GRID_CELL).ceil() as usize + 1, ((b.max[1] - b.min[1]) / GRID_CELL).ceil() as usize + 1];
+        let centre = |ix: usize, iy: usize| [b.min[0] + ix as f64 * GRID_CELL, b.min[1] + iy as f64 * GRID_CELL];
+        // Time per unit length through each cell (infinite: blocked).
+        let mut pace = vec![dt / vmax; n[0] * n[1]];
+        for iy in 0..n[1] {
+            for ix in 0..n[0] {
+                let [x, y] = centre(ix, iy);
+                for o in &system.scenario.obstacles {
+                    let d = o.footprint_distance(x, y);
+                    if !o.is_overhead() && d < GRID_CLEARANCE {
+                        pace[iy * n[0] + ix] = f64::INFINITY;
+                    } else if o.is_overhead() && d <= BLOCK_RADIUS {
+                        let v = low_speed(o.underside());
+                        let p = if v > 0.0 { dt / v } else { f64::INFINITY };
+                        pace[iy * n[0] + ix] = pace[iy * n[0] + ix].max(p);
+                    }
+                }
+            }
+        }
+        let mut cost = vec![f64::INFINITY; n[0] * n[1]];
+        let mut open = BinaryHeap::new();
+        for iy in 0..n[1] {
+            for ix in 0..n[0] {
+                let [x, y] = centre(ix, iy);
+                if (x - goal.position[0]).hypot(y - goal.position[1]) <= goal.position_tolerance {
+                    cost[iy * n[0] + ix] = 0.0;
+                    open.push(Reverse((0f64.to_bits(), iy * n[0] + ix)));
+                }
+            }
+        }
+        while let Some(Reverse((c, k))) = open.pop() {
+            let c = f64::from_bits(c);
+            if c > cost[k] {
+                continue;
+            }
+            let (ix, iy) = ((k % n[0]) as i64, (k / n[0]) as i64);
+            for (dx, dy) in [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)] {
+                let (jx, jy) = (ix + dx, iy + dy);
+                if jx < 0 || jy < 0 || jx >= n[0] as i64 || jy >= n[1] as i64 {
+                    continue;
+                }
+                let j = jy as usize * n[0] + jx as usize;
+                let len = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * GRID_CELL;
+                let step = len * 0.5 * (pace[k] + pace[j]);
+                if c + step < cost[j] {
+                    cost[j] = c + step;
+                    open.push(Reverse(((c + step).to_bits(), j)));
+                }
+            }
+        }
+        CostGrid { min: b.min, n, cost }
+    }
+
+    fn at(&self, x: f64, y: f64) -> f64 {
+        let ix = ((x - self.min[0]) / GRID_CELL).round().clamp(0.0, (self.n[0] - 1) as f64) as usize;
+        let iy = ((y - self.min[1]) / GRID_CELL).round().clamp(0.0, (self.n[1] - 1) as f64) as usize;
+        self.cost[iy * self.n[0] + ix]
+    }
 }
 
 /// An oriented rectangle on the ground: centre, half extents, angle (radians).
@@ -97,6 +191,17 @@ impl Obb {
     }
 }
 
+/// Whether a prediction moves the robot enough to be worth a step of its own.
+fn moves(p: &Prediction) -> bool {
+    p.motion[0].hypot(p.motion[1]) >= 0.1 || p.motion[2].abs() >= 3.0
+}
+
+/// Whether a prediction is trusted: valid in every sample, and spread little for how far
+/// it goes (at most [`TRUSTED_SPREAD`] u plus [`TRUSTED_SHARE`] of its length).
+fn trusted(p: &Prediction) -> bool {
+    p.valid_fraction >= 1.0 && p.spread <= TRUSTED_SPREAD + TRUSTED_SHARE * p.motion[0].hypot(p.motion[1])
+}
+
 impl<'a> ModelPlanner<'a> {
     /// A planner for `system` on `model` with `settings` (checked).
     pub fn new(system: &'a System, model: MotionModel, settings: PlannerSettings) -> Self {
@@ -104,15 +209,39 @@ impl<'a> ModelPlanner<'a> {
             .contexts_after(&system.inputs)
             .expect("the model has a context for every stance of the set (same key)");
         let preds: Vec<Option<Prediction>> = model.entries.iter().map(|e| e.prediction()).collect();
-        let mut p = ModelPlanner { system, model, settings, primitives: Vec::new(), preds, next, banned: HashSet::new() };
+        let repeat_preds: Vec<Option<Prediction>> = model.repeats.iter().map(|e| e.prediction()).collect();
+        let mut p = ModelPlanner {
+            system,
+            model,
+            settings,
+            primitives: Vec::new(),
+            preds,
+            repeat_preds,
+            next,
+            banned: HashSet::new(),
+            limits: (1.0, 1.0, 1.0),
+            grid: None,
+        };
         p.primitives = p.select_primitives();
+        p.refresh_limits();
         p
     }
 
-    /// The primitives of each context: the inputs valid in every sample, less those that
-    /// barely move without changing stance; of inputs whose mean motions fall in the same
-    /// small cell (and, with overhead obstacles about, the same 5 cm band of height) the one
-    /// with the smallest spread.
+    /// The fastest trusted step (u) whose highest point passes under `underside`.
+    fn low_speed(&self, underside: f64) -> f64 {
+        self.preds
+            .iter()
+            .chain(self.repeat_preds.iter())
+            .flatten()
+            .filter(|p| trusted(p) && p.max_height + HEIGHT_MARGIN < underside)
+            .map(|p| p.motion[0].hypot(p.motion[1]))
+            .fold(0.0, f64::max)
+    }
+
+    /// The primitives of each model context: the trusted entries ([`trusted`]) that move
+    /// the robot or change its stance; of those whose mean motions fall in the same small
+    /// cell (and, with overhead obstacles about, the same 5 cm band of height) the one with
+    /// the smallest spread.
     fn select_primitives(&self) -> Vec<Vec<Primitive>> {
         let n = self.model.inputs;
         let overhead = self.system.scenario.obstacles.iter().any(|o| o.is_overhead());
@@ -120,11 +249,11 @@ impl<'a> ModelPlanner<'a> {
             .map(|c| {
                 let mut best: HashMap<(i64, i64, i64, i64, usize), (f64, usize)> = HashMap::new();
                 for i in 0..n {
-                    let Some(p) = self.preds[c * n + i].filter(|p| p.valid_fraction >= 1.0) else { continue };
-                    let [f, l, t] = p.motion;
-                    if f.hypot(l) < 0.1 && t.abs() < 3.0 && self.next[i] == c {
+                    let Some(p) = self.preds[c * n + i].filter(trusted) else { continue };
+                    if !moves(&p) && self.next[i] == c {
                         continue;
                     }
+                    let [f, l, t] = p.motion;
                     let band = if overhead { (p.max_height / 0.05).floor() as i64 } else { 0 };
                     let key = ((f / 0.2).round() as i64, (l / 0.2).round() as i64, (t / 5.0).round() as i64, band, self.next[i]);
                     let e = best.entry(key).or_insert((p.spread, i));
@@ -138,7 +267,7 @@ impl<'a> ModelPlanner<'a> {
                     .into_iter()
                     .map(|i| Primitive {
                         input: i,
-                        next: self.next[i],
+                        next: 1 + i,
                         motion: self.preds[c * n + i].expect("selected").motion,
                         cost: self.model.dt,
                     })
@@ -147,13 +276,39 @@ impl<'a> ModelPlanner<'a> {
             .collect()
     }
 
-    /// Whether the model's step `prim` from `from` in `context` keeps clear of the obstacles
-    /// and inside the bounds: each snapshot's footprint, grown by the blocks' extent, the
-    /// margin and the step's spread, against each obstacle's footprint, except overhead
-    /// obstacles the step's highest point passes under.
+    fn refresh_limits(&mut self) {
+        let repeats: Vec<Primitive> = (0..self.model.inputs).filter_map(|i| self.repeat_primitive(i)).collect();
+        self.limits = mtran_rrt::lattice::limits_of(self.primitives.iter().flatten().chain(repeats.iter()));
+    }
+
+    /// The model context (start or a stance) of a lattice context.
+    fn model_context(&self, context: usize) -> usize {
+        if context == 0 { START_CONTEXT } else { self.next[context - 1] }
+    }
+
+    /// The edge holding input `l` again, if its repeat entry is trusted and moves.
+    fn repeat_primitive(&self, l: usize) -> Option<Primitive> {
+        let p = self.repeat_preds[l].filter(|p| trusted(p) && moves(p))?;
+        Some(Primitive { input: l, next: 1 + l, motion: p.motion, cost: self.model.dt })
+    }
+
+    /// The prediction an edge is checked with: the repeat entry when it holds the previous
+    /// input, else the entry of the previous input's stance.
+    fn prediction_of(&self, context: usize, input: usize) -> (Option<Prediction>, &super::Entry) {
+        if context == 1 + input {
+            (self.repeat_preds[input], &self.model.repeats[input])
+        } else {
+            let e = self.model_context(context) * self.model.inputs + input;
+            (self.preds[e], &self.model.entries[e])
+        }
+    }
+
+    /// Whether the model's step `prim` from `from` in lattice context `context` keeps clear
+    /// of the obstacles and inside the bounds: each snapshot's footprint, grown by the
+    /// blocks' extent, the margin and the step's spread, against each obstacle's footprint,
+    /// except overhead obstacles the step's highest point passes under.
     fn step_valid(&self, from: [f64; 3], context: usize, prim: &Primitive) -> bool {
-        let e = context * self.model.inputs + prim.input;
-        let Some(pred) = self.preds[e] else { return false };
+        let (Some(pred), entry) = self.prediction_of(context, prim.input) else { return false };
         if self.banned.contains(&ban_key(from, context, prim.input)) {
             return false;
         }
@@ -166,7 +321,7 @@ impl<'a> ModelPlanner<'a> {
         let grow = BLOCK_RADIUS + self.settings.margin + pred.spread;
         let (s, c) = from[2].to_radians().sin_cos();
         let obstacles = &self.system.scenario.obstacles;
-        for r in &self.model.entries[e].rects {
+        for r in &entry.rects {
             let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
             let obb = Obb {
                 c: [from[0] + c * u - s * v, from[1] + s * u + c * v],
@@ -187,12 +342,18 @@ impl<'a> ModelPlanner<'a> {
 
     /// Teaches the model a step seen in physics and refreshes what depends on it.
     fn learn(&mut self, context: usize, input: usize, r: &mtran_sim::Rollout) {
-        self.model.learn(context, input, r);
-        let e = context * self.model.inputs + input;
-        self.preds[e] = self.model.entries[e].prediction();
-        if let Some(p) = self.preds[e] {
-            for prim in self.primitives[context].iter_mut().filter(|q| q.input == input) {
-                prim.motion = p.motion;
+        let repeat = context == 1 + input;
+        let mc = self.model_context(context);
+        self.model.learn(mc, input, repeat, r);
+        if repeat {
+            self.repeat_preds[input] = self.model.repeats[input].prediction();
+        } else {
+            let e = mc * self.model.inputs + input;
+            self.preds[e] = self.model.entries[e].prediction();
+            if let Some(p) = self.preds[e] {
+                for prim in self.primitives[mc].iter_mut().filter(|q| q.input == input) {
+                    prim.motion = p.motion;
+                }
             }
         }
     }
@@ -220,12 +381,14 @@ impl<'a> ModelPlanner<'a> {
             heading_cell_deg: HEADING_CELL_DEG,
             max_expansions: self.settings.max_expansions,
         };
+        let (vmax, _, _) = self.limits;
+        self.grid = Some(CostGrid::build(sys, &aim, vmax, &|u| self.low_speed(u), self.model.dt));
         let mut stats = ModelStats { primitives: self.primitives.iter().map(Vec::len).sum(), ..Default::default() };
         let mut data = PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] };
         let (mut at, mut context) = (0usize, START_CONTEXT);
         let mut plan: std::collections::VecDeque<mtran_rrt::LatticeStep> = Default::default();
         let (mut rollouts, mut propagation) = (0usize, Duration::ZERO);
-        let mut reason = None;
+        let reason;
         let mut unreached = 0;
         let pose_of = |n: &Node| [n.pose.x, n.pose.y, n.pose.theta_deg];
         loop {
@@ -244,16 +407,8 @@ impl<'a> ModelPlanner<'a> {
             }
             if plan.is_empty() {
                 let stop_search = || stop().is_some();
-                let this = &*self;
-                let r = search(
-                    &this.primitives,
-                    here,
-                    context,
-                    &aim,
-                    &lattice,
-                    &mut |from, c, p| this.step_valid(from, c, p),
-                    &stop_search,
-                );
+                self.refresh_limits();
+                let r = search(&*self, here, context, &aim, &lattice, &stop_search);
                 stats.searches += 1;
                 stats.expansions += r.expansions;
                 stats.model_edges += r.edges;
@@ -270,7 +425,7 @@ impl<'a> ModelPlanner<'a> {
             }
             let step = plan.pop_front().expect("a plan");
             let node = &data.vertices[at].state;
-            let input = &sys.inputs[step.input];
+            let input = &sys.inputs[step.primitive.input];
             let tr = Instant::now();
             let rolled = sys.sim.rollout_until(&node.state, input, self.settings.dt, &|| stop().is_some());
             propagation += tr.elapsed();
@@ -279,7 +434,7 @@ impl<'a> ModelPlanner<'a> {
                 Err(SimError::Cancelled) => continue,
                 Err(_) => {
                     stats.discarded += 1;
-                    self.banned.insert(ban_key(here, context, step.input));
+                    self.banned.insert(ban_key(here, context, step.primitive.input));
                     plan.clear();
                     stats.repairs += 1;
                     continue;
@@ -289,22 +444,27 @@ impl<'a> ModelPlanner<'a> {
             match r.invalid {
                 Some(Invalid::Collision) | Some(Invalid::OutOfBounds) => {
                     stats.discarded += 1;
-                    self.banned.insert(ban_key(here, context, step.input));
+                    self.banned.insert(ban_key(here, context, step.primitive.input));
                     plan.clear();
                     stats.repairs += 1;
                 }
                 Some(_) => {
                     stats.discarded += 1;
-                    self.learn(context, step.input, &r);
+                    self.learn(context, step.primitive.input, &r);
                     plan.clear();
                     stats.repairs += 1;
                 }
                 None => {
-                    self.learn(context, step.input, &r);
+                    if std::env::var("MT_DEBUG").is_ok() {
+                        let pr = self.prediction_of(context, step.primitive.input).0.unwrap();
+                        let (f, l, t) = r.displacement();
+                        eprintln!("ctx {context} in {} pred [{:.2} {:.2} {:.1}] got [{f:.2} {l:.2} {t:.1}] spread {:.2} plan left {}", step.primitive.input, pr.motion[0], pr.motion[1], pr.motion[2], pr.spread, plan.len());
+                    }
+                    self.learn(context, step.primitive.input, &r);
                     let pose = r.final_pose();
-                    data.vertices.push(Vertex { state: Node { state: r.end, pose }, parent: Some(at), input: Some(step.input) });
+                    data.vertices.push(Vertex { state: Node { state: r.end, pose }, parent: Some(at), input: Some(step.primitive.input) });
                     at = data.vertices.len() - 1;
-                    context = self.next[step.input];
+                    context = 1 + step.primitive.input;
                     let (dp, dh) = PoseGoal { position: [step.to[0], step.to[1]], heading_deg: step.to[2], ..goal }
                         .errors(pose.x, pose.y, pose.theta_deg);
                     if !plan.is_empty() && (dp > self.settings.replan_distance || dh > self.settings.replan_heading_deg) {
@@ -343,6 +503,33 @@ impl<'a> ModelPlanner<'a> {
             propagation_time: propagation,
         };
         (solution, data, stats)
+    }
+}
+
+impl mtran_rrt::Lattice for ModelPlanner<'_> {
+    fn edges(&self, context: usize, out: &mut Vec<Primitive>) {
+        let l = context.checked_sub(1);
+        let mc = self.model_context(context);
+        out.extend(self.primitives[mc].iter().filter(|p| Some(p.input) != l));
+        if let Some(r) = l.and_then(|l| self.repeat_primitive(l)) {
+            out.push(r);
+        }
+    }
+
+    fn valid(&self, from: [f64; 3], context: usize, p: &Primitive) -> bool {
+        self.step_valid(from, context, p)
+    }
+
+    fn class(&self, context: usize) -> usize {
+        self.model_context(context)
+    }
+
+    fn limits(&self) -> (f64, f64, f64) {
+        self.limits
+    }
+
+    fn position_cost_to_go(&self, pose: [f64; 3]) -> Option<f64> {
+        self.grid.as_ref().map(|g| g.at(pose[0], pose[1]))
     }
 }
 
