@@ -119,7 +119,7 @@ impl Default for PlannerSettings {
             keep_all: true,
             dynamic_domain: 3.0,
             connect: 5,
-            weight: 2.0,
+            weight: 4.0,
             margin: 0.3,
             replan_distance: 0.3,
             replan_heading_deg: 10.0,

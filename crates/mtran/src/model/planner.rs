@@ -36,6 +36,10 @@ pub const HEADING_CELL_DEG: f64 = 10.0;
 /// drifts from the model, still ends inside them.
 pub const GOAL_SHRINK: f64 = 0.6;
 
+fn env(k: &str, d: f64) -> f64 {
+    std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d)
+}
+
 /// Searches in a row that may end short of the goal (the robot then goes to the nearest
 /// state found and searches again) before the planner gives up.
 pub const MAX_UNREACHED: usize = 4;
@@ -79,6 +83,9 @@ pub struct ModelPlanner<'a> {
     banned: HashSet<(i64, i64, i64, usize, usize)>,
     limits: (f64, f64, f64),
     grid: Option<CostGrid>,
+    /// Whether the obstacle check keeps only the blocks' extent (no margin, no spread): for a
+    /// search from a physics state that the margins leave no way out of.
+    relaxed: bool,
 }
 
 /// Cell of the heuristic's grid, u.
@@ -221,6 +228,7 @@ impl<'a> ModelPlanner<'a> {
             banned: HashSet::new(),
             limits: (1.0, 1.0, 1.0),
             grid: None,
+            relaxed: false,
         };
         p.primitives = p.select_primitives();
         p.refresh_limits();
@@ -269,7 +277,7 @@ impl<'a> ModelPlanner<'a> {
                         input: i,
                         next: 1 + i,
                         motion: self.preds[c * n + i].expect("selected").motion,
-                        cost: self.model.dt,
+                        cost: self.model.dt * (1.0 + env("MT_SWITCH", 1.0)),
                     })
                     .collect()
             })
@@ -304,8 +312,8 @@ impl<'a> ModelPlanner<'a> {
     }
 
     /// Whether the model's step `prim` from `from` in lattice context `context` keeps clear
-    /// of the obstacles and inside the bounds: each snapshot's footprint, grown by the
-    /// blocks' extent, the margin and the step's spread, against each obstacle's footprint,
+    /// of the obstacles and inside the bounds: each snapshot's footprint after the first,
+    /// grown by the blocks' extent, the margin and the step's spread, against each obstacle's footprint,
     /// except overhead obstacles the step's highest point passes under.
     fn step_valid(&self, from: [f64; 3], context: usize, prim: &Primitive) -> bool {
         let (Some(pred), entry) = self.prediction_of(context, prim.input) else { return false };
@@ -318,11 +326,21 @@ impl<'a> ModelPlanner<'a> {
         if !(to[0] >= b.min[0] + m && to[0] <= b.max[0] - m && to[1] >= b.min[1] + m && to[1] <= b.max[1] - m) {
             return false;
         }
-        let grow = BLOCK_RADIUS + self.settings.margin + pred.spread;
         let (s, c) = from[2].to_radians().sin_cos();
+        let turn = pred.turn_spread.to_radians().sin();
         let obstacles = &self.system.scenario.obstacles;
-        for r in &entry.rects {
+        // The first snapshot is the step's start, already checked (by physics for the robot's
+        // own state, by the step that led there in the search).
+        for r in entry.rects.iter().skip(1) {
             let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
+            // The blocks' extent, the margin, the step's spread, and how far the heading's
+            // spread swings the rectangle's far corner.
+            let reach = (r[0].abs().max(r[1].abs()) as f64).hypot(r[2].abs().max(r[3].abs()) as f64);
+            let grow = if self.relaxed {
+                BLOCK_RADIUS
+            } else {
+                BLOCK_RADIUS + self.settings.margin + pred.spread + reach * turn
+            };
             let obb = Obb {
                 c: [from[0] + c * u - s * v, from[1] + s * u + c * v],
                 h: [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
@@ -333,6 +351,9 @@ impl<'a> ModelPlanner<'a> {
                     continue;
                 }
                 if obb.overlaps(&Obb::of(o)) {
+                    if std::env::var("MT_DEBUG2").is_ok() {
+                        eprintln!("  in {} collides: rect {:?} grow {:.2} h {:.2} obb {:?}", prim.input, r, grow, pred.max_height, obb);
+                    }
                     return false;
                 }
             }
@@ -371,8 +392,8 @@ impl<'a> ModelPlanner<'a> {
         let sys = self.system;
         let goal = sys.goal;
         let aim = PoseGoal {
-            position_tolerance: goal.position_tolerance * GOAL_SHRINK,
-            heading_tolerance_deg: goal.heading_tolerance_deg * GOAL_SHRINK,
+            position_tolerance: goal.position_tolerance * env("MT_SHRINK", GOAL_SHRINK),
+            heading_tolerance_deg: goal.heading_tolerance_deg * env("MT_SHRINK", GOAL_SHRINK),
             ..goal
         };
         let lattice = LatticeSettings {
@@ -408,8 +429,21 @@ impl<'a> ModelPlanner<'a> {
             if plan.is_empty() {
                 let stop_search = || stop().is_some();
                 self.refresh_limits();
-                let r = search(&*self, here, context, &aim, &lattice, &stop_search);
+                let mut r = search(&*self, here, context, &aim, &lattice, &stop_search);
+                if r.path.is_empty() && !r.stopped {
+                    // Pressed against an obstacle by the margins: look for a way out with the
+                    // blocks' own extent only; physics decides whether it holds.
+                    self.relaxed = true;
+                    let again = search(&*self, here, context, &aim, &lattice, &stop_search);
+                    self.relaxed = false;
+                    stats.expansions += r.expansions;
+                    stats.model_edges += r.edges;
+                    r = again;
+                }
                 stats.searches += 1;
+                if std::env::var("MT_DEBUG").is_ok() {
+                    eprintln!("search from {here:.2?} ctx {context}: reached {} expansions {} path {} stopped {}", r.reached, r.expansions, r.path.len(), r.stopped);
+                }
                 stats.expansions += r.expansions;
                 stats.model_edges += r.edges;
                 if r.stopped {
