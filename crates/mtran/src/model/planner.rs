@@ -83,9 +83,10 @@ pub struct ModelPlanner<'a> {
     banned: HashSet<(i64, i64, i64, usize, usize)>,
     limits: (f64, f64, f64),
     grid: Option<CostGrid>,
-    /// Whether the obstacle check keeps only the blocks' extent (no margin, no spread): for a
-    /// search from a physics state that the margins leave no way out of.
-    relaxed: bool,
+    /// A search start whose edges are not checked against the obstacles: a physics state
+    /// that the model's conservative footprints leave no way out of (physics checks the
+    /// step instead).
+    relaxed: Option<[f64; 3]>,
 }
 
 /// Cell of the heuristic's grid, u.
@@ -228,7 +229,7 @@ impl<'a> ModelPlanner<'a> {
             banned: HashSet::new(),
             limits: (1.0, 1.0, 1.0),
             grid: None,
-            relaxed: false,
+            relaxed: None,
         };
         p.primitives = p.select_primitives();
         p.refresh_limits();
@@ -326,6 +327,9 @@ impl<'a> ModelPlanner<'a> {
         if !(to[0] >= b.min[0] + m && to[0] <= b.max[0] - m && to[1] >= b.min[1] + m && to[1] <= b.max[1] - m) {
             return false;
         }
+        if self.relaxed == Some(from) {
+            return true;
+        }
         let (s, c) = from[2].to_radians().sin_cos();
         let turn = pred.turn_spread.to_radians().sin();
         let obstacles = &self.system.scenario.obstacles;
@@ -336,11 +340,7 @@ impl<'a> ModelPlanner<'a> {
             // The blocks' extent, the margin, the step's spread, and how far the heading's
             // spread swings the rectangle's far corner.
             let reach = (r[0].abs().max(r[1].abs()) as f64).hypot(r[2].abs().max(r[3].abs()) as f64);
-            let grow = if self.relaxed {
-                BLOCK_RADIUS
-            } else {
-                BLOCK_RADIUS + self.settings.margin + pred.spread + reach * turn
-            };
+            let grow = BLOCK_RADIUS + self.settings.margin + pred.spread + reach * turn;
             let obb = Obb {
                 c: [from[0] + c * u - s * v, from[1] + s * u + c * v],
                 h: [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
@@ -431,11 +431,11 @@ impl<'a> ModelPlanner<'a> {
                 self.refresh_limits();
                 let mut r = search(&*self, here, context, &aim, &lattice, &stop_search);
                 if r.path.is_empty() && !r.stopped {
-                    // Pressed against an obstacle by the margins: look for a way out with the
-                    // blocks' own extent only; physics decides whether it holds.
-                    self.relaxed = true;
+                    // Pressed against an obstacle by the model's footprints: let the first step
+                    // go unchecked; physics decides whether it holds.
+                    self.relaxed = Some(here);
                     let again = search(&*self, here, context, &aim, &lattice, &stop_search);
-                    self.relaxed = false;
+                    self.relaxed = None;
                     stats.expansions += r.expansions;
                     stats.model_edges += r.edges;
                     r = again;
