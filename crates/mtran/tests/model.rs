@@ -2,7 +2,7 @@
 //! with Table I, its entries re-simulate bit for bit, a model of anything else is refused, and
 //! the model planner's paths are physics paths that reach the goal.
 
-use mtran::model::{MODEL_FORMAT, ModelError, ModelKey, MotionModel, entry_of, model_simulator, prep_states};
+use mtran::model::{MODEL_FORMAT, ModelError, ModelKey, MotionModel, entry_of, model_simulator, prep_states, repeat_of};
 use mtran::mtran_rrt::{PlannerKind, PlannerStatus};
 use mtran::{Overrides, Scenario, ScenarioError, System};
 use rand::{RngExt, SeedableRng};
@@ -23,6 +23,7 @@ fn the_shipped_model_is_the_one_of_the_shipped_scenarios() {
     // The start and Table I's three stances.
     assert_eq!(m.contexts.len(), 4);
     assert_eq!(m.entries.len(), 4 * 2160);
+    assert_eq!(m.repeats.len(), 2160);
     for name in ["fig11_obstacle_front", "fig12_under_obstacle", "open_field", "slalom", "tunnel"] {
         let system = System::new(scenario(name)).unwrap();
         assert_eq!(system.model_key(), m.key, "{name}: obstacles and goals do not enter the key");
@@ -44,6 +45,13 @@ fn entries_of_the_shipped_model_resimulate_bit_for_bit() {
             let fresh = entry_of(&sim, &preps[c], &system.inputs[i], m.dt).unwrap();
             assert_eq!(&fresh, m.entry(c, i), "context {} input {i}", m.contexts[c].name);
         }
+    }
+    // And two repeat entries (an input held for a second step, from its own stance).
+    for _ in 0..2 {
+        let i = rng.random_range(0..m.inputs);
+        let c = m.context_after(&system.inputs[i]).unwrap();
+        let fresh = repeat_of(&sim, &preps[c], &system.inputs[i], m.dt).unwrap();
+        assert_eq!(fresh, m.repeats[i], "repeat of input {i}");
     }
 }
 
@@ -109,14 +117,14 @@ fn a_scenario_without_a_planner_kind_gets_the_model_planner_and_rrt_stays_select
     assert_eq!(scenario("fig11_obstacle_front").planner.kind, PlannerKind::Model);
     let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/open_field.ron"))
         .unwrap()
-        .replace("planner: (seed: 1)", "planner: (kind: Rrt, seed: 1, candidates: 4)");
+        .replace("planner: (seed: 1)", "planner: (kind: Rrt, seed: 1, candidates: 6, connect: 0)");
     let s = Scenario::from_ron(&text, "rrt.ron").unwrap();
     assert_eq!(s.planner.kind, PlannerKind::Rrt);
     let system = System::new(s).unwrap();
     let run = system.run(system.start().unwrap(), &Overrides { max_iterations: Some(1), ..Default::default() }, &mut |_| {});
     let run = run.unwrap();
     assert!(run.model.is_none());
-    assert_eq!(run.solution.rollouts, 4, "one RRT iteration rolls out K = 4 candidates");
+    assert_eq!(run.solution.rollouts, 6, "one RRT iteration rolls out K = 6 candidates");
 }
 
 #[test]

@@ -22,7 +22,7 @@ mod file;
 mod planner;
 
 pub use build::{BuildProgress, build_model, entry_of, histories, model_simulator, prep_states, repeat_of, repeats_of};
-pub use planner::{CELL, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats, TRUSTED_SHARE, TRUSTED_SPREAD};
+pub use planner::{CELL, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats, SWITCH_COST, TRUSTED_SHARE, TRUSTED_SPREAD};
 pub use file::{MODEL_FORMAT, ModelError};
 
 use mtran_core::params::CoherentParams;

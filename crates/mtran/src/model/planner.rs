@@ -36,9 +36,10 @@ pub const HEADING_CELL_DEG: f64 = 10.0;
 /// drifts from the model, still ends inside them.
 pub const GOAL_SHRINK: f64 = 0.6;
 
-fn env(k: &str, d: f64) -> f64 {
-    std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d)
-}
+/// What a step that switches input costs, in steps of `dt` (the step itself, plus this
+/// much): holding a gait is what the model predicts well (its repeat entry), the first step
+/// of another input much less so, so the search switches only where it pays.
+pub const SWITCH_COST: f64 = 1.0;
 
 /// Searches in a row that may end short of the goal (the robot then goes to the nearest
 /// state found and searches again) before the planner gives up.
@@ -278,7 +279,7 @@ impl<'a> ModelPlanner<'a> {
                         input: i,
                         next: 1 + i,
                         motion: self.preds[c * n + i].expect("selected").motion,
-                        cost: self.model.dt * (1.0 + env("MT_SWITCH", 1.0)),
+                        cost: self.model.dt * (1.0 + SWITCH_COST),
                     })
                     .collect()
             })
@@ -351,9 +352,6 @@ impl<'a> ModelPlanner<'a> {
                     continue;
                 }
                 if obb.overlaps(&Obb::of(o)) {
-                    if std::env::var("MT_DEBUG2").is_ok() {
-                        eprintln!("  in {} collides: rect {:?} grow {:.2} h {:.2} obb {:?}", prim.input, r, grow, pred.max_height, obb);
-                    }
                     return false;
                 }
             }
@@ -392,8 +390,8 @@ impl<'a> ModelPlanner<'a> {
         let sys = self.system;
         let goal = sys.goal;
         let aim = PoseGoal {
-            position_tolerance: goal.position_tolerance * env("MT_SHRINK", GOAL_SHRINK),
-            heading_tolerance_deg: goal.heading_tolerance_deg * env("MT_SHRINK", GOAL_SHRINK),
+            position_tolerance: goal.position_tolerance * GOAL_SHRINK,
+            heading_tolerance_deg: goal.heading_tolerance_deg * GOAL_SHRINK,
             ..goal
         };
         let lattice = LatticeSettings {
@@ -441,9 +439,6 @@ impl<'a> ModelPlanner<'a> {
                     r = again;
                 }
                 stats.searches += 1;
-                if std::env::var("MT_DEBUG").is_ok() {
-                    eprintln!("search from {here:.2?} ctx {context}: reached {} expansions {} path {} stopped {}", r.reached, r.expansions, r.path.len(), r.stopped);
-                }
                 stats.expansions += r.expansions;
                 stats.model_edges += r.edges;
                 if r.stopped {
@@ -489,11 +484,6 @@ impl<'a> ModelPlanner<'a> {
                     stats.repairs += 1;
                 }
                 None => {
-                    if std::env::var("MT_DEBUG").is_ok() {
-                        let pr = self.prediction_of(context, step.primitive.input).0.unwrap();
-                        let (f, l, t) = r.displacement();
-                        eprintln!("ctx {context} in {} pred [{:.2} {:.2} {:.1}] got [{f:.2} {l:.2} {t:.1}] spread {:.2} plan left {}", step.primitive.input, pr.motion[0], pr.motion[1], pr.motion[2], pr.spread, plan.len());
-                    }
                     self.learn(context, step.primitive.input, &r);
                     let pose = r.final_pose();
                     data.vertices.push(Vertex { state: Node { state: r.end, pose }, parent: Some(at), input: Some(step.primitive.input) });
