@@ -96,7 +96,8 @@ def test_the_tree_does_not_depend_on_the_thread_count() -> None:
 
 
 def test_ctrl_c_stops_planning() -> None:
-    s = mtran.Scenario.load(SCENARIOS / "open_field.ron")
+    # The tunnel takes the model planner some seconds: long enough to be interrupted.
+    s = mtran.Scenario.load(SCENARIOS / "tunnel.ron")
 
     def fire() -> None:
         time.sleep(1.0)

@@ -8,9 +8,10 @@
 //! same tree for any number of threads. Beyond the paper's planner, [`PlannerSettings`] offers
 //! a learned input model (`guided`, with an optional [`InputContext`]), `keep_all`,
 //! `dynamic_domain` and `connect`; the defaults turn them on, [`PlannerSettings::paper`] off
-//! (see [`Rrt`]).
+//! (see [`Rrt`]). [`lattice`] is the other planner: weighted A* over motion primitives that a
+//! model predicts (the search of mtran's default planner, [`PlannerKind::Model`]).
 //!
-//! Where things are: `planner.rs` (the loop: sample a target, nearest, choose inputs,
+//! Where things are: `lattice.rs` (the lattice search), `planner.rs` (the loop: sample a target, nearest, choose inputs,
 //! propagate, add), `sampler.rs` (choosing the candidate inputs), `input_model.rs` (what the
 //! inputs did so far), `settings.rs` (every setting and its range), `roles/` (one file per
 //! role), `space.rs` (keys and the state-space trait), `se2.rs` (the plane with heading:

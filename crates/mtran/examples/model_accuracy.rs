@@ -15,7 +15,9 @@
 //! - **previous input**: the mean of the other trials of `i` after the same `p`.
 //!
 //! Prints the median and 90th percentile of the position error (u) and heading error (deg)
-//! of each, and of the step itself (what predicting no motion would miss).
+//! of each, and of the step itself (what predicting no motion would miss). Then the held
+//! gait: for each input `i`, `--histories` trials of `h`, `i`, `i` (the second `i` is the
+//! step), predicted by the model's repeat entry of `i` and by its stance entry.
 
 use clap::Parser;
 use mtran::model::{MotionModel, model_simulator, wrap_deg};
@@ -139,6 +141,44 @@ fn main() {
         }
     }
     println!("{} valid trials, {} predicted by all", ok.len(), errs[0].1.len());
+    // The held gait: h, i, i.
+    let held: Vec<(usize, usize)> = {
+        let mut v = Vec::new();
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(args.seed ^ 0x4845_4c44);
+        for _ in 0..args.inputs * args.previous {
+            let i = rng.random_range(0..inputs.len());
+            for _ in 0..args.histories {
+                v.push((rng.random_range(0..inputs.len()), i));
+            }
+        }
+        v
+    };
+    let held_steps: Vec<Option<[f64; 3]>> = held
+        .par_iter()
+        .map(|&(h, i)| {
+            let a = sim.rollout(&start, &inputs[h], 2.0).unwrap();
+            let b = sim.rollout(&a.end, &inputs[i], 2.0).unwrap();
+            let c = sim.rollout(&b.end, &inputs[i], 2.0).unwrap();
+            let (f, l, t) = c.displacement();
+            (a.is_valid() && b.is_valid() && c.is_valid()).then_some([f, l, t])
+        })
+        .collect();
+    let ctx_of = |i: usize| model.context_after(&inputs[i]).unwrap();
+    for (name, pred) in [
+        ("held gait: none (the step itself)", &(|_i: usize| Some([0.0, 0.0, 0.0])) as &dyn Fn(usize) -> Option<[f64; 3]>),
+        ("held gait: model stance entry", &|i| model.entry(ctx_of(i), i).prediction().map(|p| p.motion)),
+        ("held gait: model repeat entry", &|i| model.repeats[i].prediction().map(|p| p.motion)),
+    ] {
+        let (mut p, mut h) = (Vec::new(), Vec::new());
+        for (&(_, i), m) in held.iter().zip(&held_steps) {
+            if let (Some(m), Some(q)) = (m, pred(i)) {
+                let (dp, dh) = error(*m, q);
+                p.push(dp);
+                h.push(dh);
+            }
+        }
+        errs.push((name, p, h));
+    }
     println!("| predictor | position error median, u | p90 | heading error median, deg | p90 |");
     println!("|---|---|---|---|---|");
     for (name, p, h) in errs {

@@ -1,15 +1,17 @@
 //! # mtran
 //!
 //! Where the crates meet: scenario files ([`Scenario`]), the M-TRAN planning system
-//! ([`System`]: the planner of [`mtran_rrt`] over the physics of [`mtran_sim`] and the input
-//! sets of [`mtran_core`], [`System::plan`]), the replay that confirms a plan ([`Replay`]) and
-//! the outputs of a run ([`PlanRun`]). The `plan` and `simulate` commands and the Python
+//! ([`System`]: the planners of [`mtran_rrt`] over the physics of [`mtran_sim`] and the input
+//! sets of [`mtran_core`], [`System::run`]), the motion model the default planner searches
+//! ([`model`]: learned from physics, confirmed and repaired in physics while planning), the
+//! replay that confirms a plan ([`Replay`]) and the outputs of a run ([`PlanRun`]). The `plan` and `simulate` commands and the Python
 //! bindings all use this one implementation.
 //!
 //! Where things are: `scenario.rs` (the scenario file and its goal), `error.rs`
 //! ([`ScenarioError`]), `overrides.rs` (caller overrides of the planner settings, which are
 //! defined and checked in [`mtran_rrt::PlannerSettings`]), `system.rs` ([`System`], [`Node`]),
-//! `context.rs` (the input model's M-TRAN context), `replay.rs` ([`Replay`] and what it
+//! `context.rs` (the input model's M-TRAN context), `model/` (the motion model, its file and
+//! the model planner), `replay.rs` ([`Replay`] and what it
 //! shows), `report/` (the files a run writes).
 //!
 //! The three crates underneath are re-exported ([`mtran_core`], [`mtran_sim`], [`mtran_rrt`]),

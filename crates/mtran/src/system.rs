@@ -255,13 +255,17 @@ impl System {
         progress: &(dyn Fn(BuildProgress) + Sync),
     ) -> Result<MotionModel, ScenarioError> {
         let key = self.model_key();
+        let dt = self.scenario.planner.dt;
         if let Some(m) = MotionModel::builtin()?.filter(|m| m.key == key) {
+            m.check_fits(&self.inputs, dt, std::path::Path::new("<built-in model>"))?;
             return Ok(m);
         }
         let dir = overrides.model_dir.clone().unwrap_or_else(|| "models".into());
         let path = dir.join(MotionModel::file_name(key));
         if path.exists() {
-            return Ok(MotionModel::read_for(&path, key)?);
+            let m = MotionModel::read_for(&path, key)?;
+            m.check_fits(&self.inputs, dt, &path)?;
+            return Ok(m);
         }
         if !overrides.build_model {
             return Err(crate::model::ModelError::Missing(key).into());

@@ -7,6 +7,7 @@ mod mutate;
 
 use mtran::mtran_core::input_set::{InputSet, MAX_INPUTS, TABLE1_RON};
 use mtran::mtran_core::robot::{NINE_MODULE_RON, Robot, RobotDescription};
+use mtran::model::MotionModel;
 use mtran::{Scenario, System};
 use mutate::{EXTREMES, Edit, TOKENS, mutate, numbers, replace};
 use proptest::prelude::*;
@@ -19,6 +20,15 @@ fn fig11() -> String {
     let end = text.rfind(')').unwrap();
     let physics = "    physics: (dt: 0.003333, sample_rate: 20, tip_angle_deg: 60, max_speed: 5, gain: 10),\n";
     format!("{}{physics}{}", &text[..end], &text[end..])
+}
+
+fn builtin_bytes() -> &'static Vec<u8> {
+    static B: std::sync::OnceLock<Vec<u8>> = std::sync::OnceLock::new();
+    B.get_or_init(|| MotionModel::builtin().unwrap().unwrap().to_bytes())
+}
+
+fn table1() -> Vec<mtran::mtran_core::params::CoherentParams> {
+    InputSet::table1().iter().collect()
 }
 
 fn scenario(text: &str) {
@@ -101,6 +111,21 @@ proptest! {
     #[test]
     fn mutated_input_sets_never_panic(e in edits()) {
         inputs(&mutate(TABLE1_RON, &e));
+    }
+
+    #[test]
+    fn damaged_model_files_never_panic(cuts in prop::collection::vec((0.0f64..1.0, any::<u8>()), 1..6), len in 0.0f64..1.0) {
+        // Bytes of the shipped model with a few bytes changed and the end cut off: a typed
+        // error, or a model that the fit check refuses or accepts, never a panic.
+        let mut bytes = builtin_bytes().clone();
+        for (at, b) in cuts {
+            let i = (at * bytes.len() as f64) as usize % bytes.len();
+            bytes[i] = b;
+        }
+        bytes.truncate(((len * 1.2).min(1.0) * bytes.len() as f64) as usize);
+        if let Ok(m) = MotionModel::from_bytes(&bytes, Path::new("fuzz.mtm")) {
+            let _ = m.check_fits(&table1(), 2.0, Path::new("fuzz.mtm"));
+        }
     }
 
     #[test]

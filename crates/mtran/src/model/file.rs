@@ -106,6 +106,20 @@ impl MotionModel {
         Ok(m)
     }
 
+    /// Checks that the model fits `inputs` and `dt` (as its key says it does; this catches a
+    /// damaged file whose key survived): one entry per context and input, one repeat entry per
+    /// input, a context for every stance of the set, the start first.
+    pub fn check_fits(&self, inputs: &[mtran_core::params::CoherentParams], dt: f64, path: &Path) -> Result<(), ModelError> {
+        let bad = |why: &str| Err(ModelError::Format { path: path.to_path_buf(), why: why.into() });
+        if self.inputs != inputs.len() || self.dt != dt {
+            return bad("built for another input set or dt than its key says");
+        }
+        if self.contexts.first().is_none_or(|c| c.stance_key.is_some()) || self.contexts_after(inputs).is_none() {
+            return bad("its contexts do not match the stances of the input set");
+        }
+        Ok(())
+    }
+
     /// Writes the model to `path` (through a temporary file, so a failed write never leaves a
     /// half-written model).
     pub fn write(&self, path: &Path) -> Result<(), ModelError> {
