@@ -138,7 +138,11 @@ struct SNode {
 pub fn apply(pose: [f64; 3], motion: [f64; 3]) -> [f64; 3] {
     let (s, c) = pose[2].to_radians().sin_cos();
     let t = pose[2] + motion[2];
-    [pose[0] + c * motion[0] - s * motion[1], pose[1] + s * motion[0] + c * motion[1], (t + 180.0).rem_euclid(360.0) - 180.0]
+    [
+        pose[0] + c * motion[0] - s * motion[1],
+        pose[1] + s * motion[0] + c * motion[1],
+        (t + 180.0).rem_euclid(360.0) - 180.0,
+    ]
 }
 
 /// Searches `lattice` from `start` in `context` to `goal`; `stop` is asked before every
@@ -222,7 +226,12 @@ pub fn search(
     out.reached = goal_node.is_some();
     let mut at = goal_node.unwrap_or(nearest);
     while let Some((p, prim)) = nodes[at].parent {
-        out.path.push(LatticeStep { context: nodes[p].context, primitive: prim, from: nodes[p].pose, to: nodes[at].pose });
+        out.path.push(LatticeStep {
+            context: nodes[p].context,
+            primitive: prim,
+            from: nodes[p].pose,
+            to: nodes[at].pose,
+        });
         at = p;
     }
     out.path.reverse();
@@ -246,12 +255,20 @@ mod tests {
         ]]
     }
 
-    const S: LatticeSettings = LatticeSettings { weight: 1.0, cell: 0.25, heading_cell_deg: 10.0, max_expansions: 100_000 };
+    const S: LatticeSettings =
+        LatticeSettings { weight: 1.0, cell: 0.25, heading_cell_deg: 10.0, max_expansions: 100_000 };
 
     #[test]
     fn a_star_finds_the_shortest_path_in_open_space() {
         let p = prims();
-        let r = search(&Fixed { primitives: &p, valid: |_, _, _: &Primitive| true }, [0.0, 0.0, 0.0], 0, &goal(0.0, 3.0), &S, &|| false);
+        let r = search(
+            &Fixed { primitives: &p, valid: |_, _, _: &Primitive| true },
+            [0.0, 0.0, 0.0],
+            0,
+            &goal(0.0, 3.0),
+            &S,
+            &|| false,
+        );
         assert!(r.reached);
         // Turn left, then three steps forward.
         assert_eq!(r.path.iter().map(|s| s.primitive.input).collect::<Vec<_>>(), vec![1, 0, 0, 0]);

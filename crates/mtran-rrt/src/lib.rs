@@ -48,10 +48,10 @@ pub mod space;
 pub mod tree;
 
 pub use data::{PlannerData, PlannerStatus, Progress, Solution, Vertex};
+pub use lattice::{Lattice, LatticeResult, LatticeSettings, LatticeStep, Primitive};
 pub use planner::Rrt;
 pub use roles::{Goal, InputContext, Outcome, StatePropagator, StateValidityChecker, Stop, Termination};
 pub use se2::{PoseGoal, Se2Bounds, Se2Goal, Se2Space};
-pub use lattice::{Lattice, LatticeResult, LatticeSettings, LatticeStep, Primitive};
 pub use settings::{PlannerKind, PlannerSettings, SettingError};
 pub use space::{Key, StateSpace, dist2};
 pub use tree::NearestTree;

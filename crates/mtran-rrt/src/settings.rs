@@ -165,7 +165,15 @@ impl PlannerSettings {
     /// nearest the target kept, no dynamic domain, no connect; the other settings as the
     /// defaults.
     pub fn paper() -> Self {
-        Self { kind: PlannerKind::Rrt, goal_bias: 0.05, guided: 0, keep_all: false, dynamic_domain: 0.0, connect: 0, ..Self::default() }
+        Self {
+            kind: PlannerKind::Rrt,
+            goal_bias: 0.05,
+            guided: 0,
+            keep_all: false,
+            dynamic_domain: 0.0,
+            connect: 0,
+            ..Self::default()
+        }
     }
 
     /// Checks every setting against its range (see the fields); the first one outside it is

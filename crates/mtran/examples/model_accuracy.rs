@@ -113,10 +113,11 @@ fn main() {
         .collect();
     println!("{} trials ({} rollouts) in {:.0} s", trials.len(), trials.len() * 3, t0.elapsed().as_secs_f64());
     let ok: Vec<&Trial> = trials.iter().filter(|t| t.valid).collect();
-    let mut errs: Vec<(&str, Vec<f64>, Vec<f64>)> = ["none (the step itself)", "model (stance, shipped)", "stance", "phase", "previous input"]
-        .iter()
-        .map(|n| (*n, Vec::new(), Vec::new()))
-        .collect();
+    let mut errs: Vec<(&str, Vec<f64>, Vec<f64>)> =
+        ["none (the step itself)", "model (stance, shipped)", "stance", "phase", "previous input"]
+            .iter()
+            .map(|n| (*n, Vec::new(), Vec::new()))
+            .collect();
     for (k, t) in ok.iter().enumerate() {
         let others = |f: &dyn Fn(&Trial) -> bool| -> Vec<[f64; 3]> {
             ok.iter().enumerate().filter(|(j, o)| *j != k && o.i == t.i && f(o)).map(|(_, o)| o.motion).collect()
@@ -165,7 +166,10 @@ fn main() {
         .collect();
     let ctx_of = |i: usize| model.context_after(&inputs[i]).unwrap();
     for (name, pred) in [
-        ("held gait: none (the step itself)", &(|_i: usize| Some([0.0, 0.0, 0.0])) as &dyn Fn(usize) -> Option<[f64; 3]>),
+        (
+            "held gait: none (the step itself)",
+            &(|_i: usize| Some([0.0, 0.0, 0.0])) as &dyn Fn(usize) -> Option<[f64; 3]>,
+        ),
         ("held gait: model stance entry", &|i| model.entry(ctx_of(i), i).prediction().map(|p| p.motion)),
         ("held gait: model repeat entry", &|i| model.repeats[i].prediction().map(|p| p.motion)),
     ] {

@@ -222,7 +222,16 @@ fn main() {
         writeln!(
             f,
             "{},{},{},{},{},{},{:.3},{},{},{:.3}",
-            r.scenario, r.planner, r.seed, r.solved, r.rollouts, r.steps, r.seconds, r.repairs, r.discarded, r.goal_distance
+            r.scenario,
+            r.planner,
+            r.seed,
+            r.solved,
+            r.rollouts,
+            r.steps,
+            r.seconds,
+            r.repairs,
+            r.discarded,
+            r.goal_distance
         )
         .unwrap();
     }

@@ -3,18 +3,19 @@
 
 use crate::context::MtranContext;
 use crate::error::ScenarioError;
+use crate::model::{BuildProgress, ModelPlanner, MotionModel, build_model};
 use crate::overrides::Overrides;
 use crate::replay::{Replay, UnderStep};
 use crate::report::PlanRun;
 use crate::scenario::Scenario;
 use mtran_core::params::CoherentParams;
-use crate::model::{BuildProgress, ModelPlanner, MotionModel, build_model};
-use rand::{RngExt, SeedableRng};
-use rand_chacha::ChaCha8Rng;
 use mtran_rrt::{
-    Outcome, PlannerData, PlannerKind, PlannerSettings, Stop, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution,
+    Outcome, PlannerData, PlannerKind, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space,
+    Solution, Stop,
 };
 use mtran_sim::{Invalid, Obstacle, Pose2, SimState, Simulator};
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -271,7 +272,15 @@ impl System {
             return Err(crate::model::ModelError::Missing(key).into());
         }
         let cancel = overrides.cancel.as_deref();
-        let m = build_model(self.sim.robot(), &self.inputs, *self.sim.config(), self.scenario.planner.dt, 0, progress, cancel)?;
+        let m = build_model(
+            self.sim.robot(),
+            &self.inputs,
+            *self.sim.config(),
+            self.scenario.planner.dt,
+            0,
+            progress,
+            cancel,
+        )?;
         m.write(&path)?;
         Ok(m)
     }

@@ -5,9 +5,9 @@
 #[path = "common/mutate.rs"]
 mod mutate;
 
+use mtran::model::MotionModel;
 use mtran::mtran_core::input_set::{InputSet, MAX_INPUTS, TABLE1_RON};
 use mtran::mtran_core::robot::{NINE_MODULE_RON, Robot, RobotDescription};
-use mtran::model::MotionModel;
 use mtran::{Scenario, System};
 use mutate::{EXTREMES, Edit, TOKENS, mutate, numbers, replace};
 use proptest::prelude::*;

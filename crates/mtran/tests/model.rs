@@ -2,7 +2,9 @@
 //! with Table I, its entries re-simulate bit for bit, a model of anything else is refused, and
 //! the model planner's paths are physics paths that reach the goal.
 
-use mtran::model::{MODEL_FORMAT, ModelError, ModelKey, MotionModel, entry_of, model_simulator, prep_states, repeat_of};
+use mtran::model::{
+    MODEL_FORMAT, ModelError, ModelKey, MotionModel, entry_of, model_simulator, prep_states, repeat_of,
+};
 use mtran::mtran_rrt::{PlannerKind, PlannerStatus};
 use mtran::{Overrides, Scenario, ScenarioError, System};
 use rand::{RngExt, SeedableRng};
@@ -121,7 +123,8 @@ fn a_scenario_without_a_planner_kind_gets_the_model_planner_and_rrt_stays_select
     let s = Scenario::from_ron(&text, "rrt.ron").unwrap();
     assert_eq!(s.planner.kind, PlannerKind::Rrt);
     let system = System::new(s).unwrap();
-    let run = system.run(system.start().unwrap(), &Overrides { max_iterations: Some(1), ..Default::default() }, &mut |_| {});
+    let run =
+        system.run(system.start().unwrap(), &Overrides { max_iterations: Some(1), ..Default::default() }, &mut |_| {});
     let run = run.unwrap();
     assert!(run.model.is_none());
     assert_eq!(run.solution.rollouts, 6, "one RRT iteration rolls out K = 6 candidates");
@@ -162,6 +165,7 @@ fn the_model_planner_walks_round_the_wall_of_fig11_in_physics() {
     let end = run.data.vertices[*run.solution.path.last().unwrap()].state.pose;
     assert_eq!(run.replay.final_pose, [end.x, end.y, end.theta_deg]);
     // The path goes round the wall (|y| > 5 + half the robot's width where it passes x = 9).
-    let passes = run.replay.steps.iter().flat_map(|r| r.poses.iter()).any(|p| (p.x - 9.0).abs() < 1.0 && p.y.abs() > 5.0);
+    let passes =
+        run.replay.steps.iter().flat_map(|r| r.poses.iter()).any(|p| (p.x - 9.0).abs() < 1.0 && p.y.abs() > 5.0);
     assert!(passes, "passes the wall at its end");
 }

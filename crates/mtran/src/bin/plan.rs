@@ -103,7 +103,9 @@ fn main() -> ExitCode {
             start.pose.y,
             start.pose.theta_deg
         ),
-        PlannerKind::Rrt => eprintln!("planning {name}: {} inputs, RRT, K = {}", system.inputs.len(), settings.candidates),
+        PlannerKind::Rrt => {
+            eprintln!("planning {name}: {} inputs, RRT, K = {}", system.inputs.len(), settings.candidates)
+        }
     }
     // A live status line on a terminal (drawn at most a few times a second; nothing when
     // stderr is not a terminal).

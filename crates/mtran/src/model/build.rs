@@ -3,7 +3,9 @@
 //! parallel on a pool of its own, in a fixed order, so the model does not depend on the
 //! thread count.
 
-use super::{Entry, MotionModel, ModelContext, ModelError, ModelKey, PREP_SEED, SAMPLES, START_CONTEXT, sample_of, merge_rects};
+use super::{
+    Entry, ModelContext, ModelError, ModelKey, MotionModel, PREP_SEED, SAMPLES, START_CONTEXT, merge_rects, sample_of,
+};
 use crate::system::SETTLE_SECONDS;
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
@@ -184,7 +186,8 @@ pub fn build_model(
     let total = contexts.len() * n;
     let all = total + n;
     let done = AtomicUsize::new(0);
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
+    let pool =
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
     let entries: Result<Vec<Entry>, ModelError> = pool.install(|| {
         (0..total)
             .into_par_iter()

@@ -3,7 +3,7 @@
 //! [`MotionModel::read_for`] refuses a model built for another robot, input set, physics or
 //! `dt` (a stale model is never used silently).
 
-use super::{MotionModel, ModelKey};
+use super::{ModelKey, MotionModel};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
@@ -37,7 +37,9 @@ pub enum ModelError {
         why: String,
     },
     /// The model was built for something else (robot, inputs, physics, `dt` or build method).
-    #[error("model file {path} is stale: built for key {found}, this scenario needs {expected}; rebuild it with the `model` command")]
+    #[error(
+        "model file {path} is stale: built for key {found}, this scenario needs {expected}; rebuild it with the `model` command"
+    )]
     Stale {
         /// The file.
         path: PathBuf,
@@ -47,7 +49,9 @@ pub enum ModelError {
         expected: ModelKey,
     },
     /// No model for this key exists and building was not allowed.
-    #[error("no motion model for key {0} (robot, input set, physics and dt of the scenario); build it with the `model` command or allow building")]
+    #[error(
+        "no motion model for key {0} (robot, input set, physics and dt of the scenario); build it with the `model` command or allow building"
+    )]
     Missing(ModelKey),
     /// A physics rollout of the build failed.
     #[error("model build: {0}")]
@@ -109,7 +113,12 @@ impl MotionModel {
     /// Checks that the model fits `inputs` and `dt` (as its key says it does; this catches a
     /// damaged file whose key survived): one entry per context and input, one repeat entry per
     /// input, a context for every stance of the set, the start first.
-    pub fn check_fits(&self, inputs: &[mtran_core::params::CoherentParams], dt: f64, path: &Path) -> Result<(), ModelError> {
+    pub fn check_fits(
+        &self,
+        inputs: &[mtran_core::params::CoherentParams],
+        dt: f64,
+        path: &Path,
+    ) -> Result<(), ModelError> {
         let bad = |why: &str| Err(ModelError::Format { path: path.to_path_buf(), why: why.into() });
         if self.inputs != inputs.len() || self.dt != dt {
             return bad("built for another input set or dt than its key says");

@@ -22,8 +22,11 @@ mod file;
 mod planner;
 
 pub use build::{BuildProgress, build_model, entry_of, histories, model_simulator, prep_states, repeat_of, repeats_of};
-pub use planner::{CELL, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats, SWITCH_COST, TRUSTED_SHARE, TRUSTED_SPREAD};
 pub use file::{MODEL_FORMAT, ModelError};
+pub use planner::{
+    CELL, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats, SWITCH_COST,
+    TRUSTED_SHARE, TRUSTED_SPREAD,
+};
 
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
@@ -142,7 +145,8 @@ impl Entry {
             return None;
         }
         let n = valid.len() as f64;
-        let (fx, fy) = (valid.iter().map(|s| s.motion[0]).sum::<f64>() / n, valid.iter().map(|s| s.motion[1]).sum::<f64>() / n);
+        let (fx, fy) =
+            (valid.iter().map(|s| s.motion[0]).sum::<f64>() / n, valid.iter().map(|s| s.motion[1]).sum::<f64>() / n);
         // Mean turn about the first sample's, so that +179 and -179 average to 180, not 0.
         let t0 = valid[0].motion[2];
         let dt = valid.iter().map(|s| wrap_deg(s.motion[2] - t0)).sum::<f64>() / n;

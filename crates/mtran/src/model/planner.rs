@@ -109,7 +109,10 @@ struct CostGrid {
 impl CostGrid {
     fn build(system: &System, goal: &PoseGoal, vmax: f64, low_speed: &dyn Fn(f64) -> f64, dt: f64) -> Self {
         let b = &system.scenario.bounds;
-        let n = [((b.max[0] - b.min[0]) / GRID_CELL).ceil() as usize + 1, ((b.max[1] - b.min[1]) / GRID_CELL).ceil() as usize + 1];
+        let n = [
+            ((b.max[0] - b.min[0]) / GRID_CELL).ceil() as usize + 1,
+            ((b.max[1] - b.min[1]) / GRID_CELL).ceil() as usize + 1,
+        ];
         let centre = |ix: usize, iy: usize| [b.min[0] + ix as f64 * GRID_CELL, b.min[1] + iy as f64 * GRID_CELL];
         // Time per unit length through each cell (infinite: blocked).
         let mut pace = vec![dt / vmax; n[0] * n[1]];
@@ -265,7 +268,13 @@ impl<'a> ModelPlanner<'a> {
                     }
                     let [f, l, t] = p.motion;
                     let band = if overhead { (p.max_height / 0.05).floor() as i64 } else { 0 };
-                    let key = ((f / 0.2).round() as i64, (l / 0.2).round() as i64, (t / 5.0).round() as i64, band, self.next[i]);
+                    let key = (
+                        (f / 0.2).round() as i64,
+                        (l / 0.2).round() as i64,
+                        (t / 5.0).round() as i64,
+                        band,
+                        self.next[i],
+                    );
                     let e = best.entry(key).or_insert((p.spread, i));
                     if p.spread < e.0 {
                         *e = (p.spread, i);
@@ -486,12 +495,17 @@ impl<'a> ModelPlanner<'a> {
                 None => {
                     self.learn(context, step.primitive.input, &r);
                     let pose = r.final_pose();
-                    data.vertices.push(Vertex { state: Node { state: r.end, pose }, parent: Some(at), input: Some(step.primitive.input) });
+                    data.vertices.push(Vertex {
+                        state: Node { state: r.end, pose },
+                        parent: Some(at),
+                        input: Some(step.primitive.input),
+                    });
                     at = data.vertices.len() - 1;
                     context = 1 + step.primitive.input;
                     let (dp, dh) = PoseGoal { position: [step.to[0], step.to[1]], heading_deg: step.to[2], ..goal }
                         .errors(pose.x, pose.y, pose.theta_deg);
-                    if !plan.is_empty() && (dp > self.settings.replan_distance || dh > self.settings.replan_heading_deg) {
+                    if !plan.is_empty() && (dp > self.settings.replan_distance || dh > self.settings.replan_heading_deg)
+                    {
                         plan.clear();
                         stats.repairs += 1;
                     }
