@@ -83,6 +83,22 @@ fn main() -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
+    if settings.kind == PlannerKind::Model && args.build_model {
+        // Build a missing model here, with a progress bar (the run then reads it).
+        let bar = ProgressBar::new(0);
+        bar.set_style(
+            ProgressStyle::with_template("building the motion model {bar:40} {pos}/{len} entries (eta {eta})")
+                .expect("a valid template"),
+        );
+        let built = system.motion_model(&overrides, &|p| {
+            bar.set_length(p.total as u64);
+            bar.set_position(p.done as u64);
+        });
+        bar.finish_and_clear();
+        if let Err(e) = built {
+            return fail(e);
+        }
+    }
     let start = match system.start_for(&settings) {
         Ok(s) => s,
         Err(e) => return fail(e),
