@@ -41,10 +41,10 @@ fn entries_of_the_shipped_model_resimulate_bit_for_bit() {
     let preps = prep_states(&sim, &system.inputs, &m.contexts, m.dt).unwrap();
     // Two entries from every context, chosen by a fixed seed.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
-    for c in 0..m.contexts.len() {
+    for (c, prep) in preps.iter().enumerate() {
         for _ in 0..2 {
             let i = rng.random_range(0..m.inputs);
-            let fresh = entry_of(&sim, &preps[c], &system.inputs[i], m.dt).unwrap();
+            let fresh = entry_of(&sim, prep, &system.inputs[i], m.dt).unwrap();
             assert_eq!(&fresh, m.entry(c, i), "context {} input {i}", m.contexts[c].name);
         }
     }

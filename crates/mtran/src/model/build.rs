@@ -132,6 +132,7 @@ pub fn repeat_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt
 }
 
 /// The repeat entries of every input ([`repeat_of`]), in input order, on `pool`.
+#[allow(clippy::too_many_arguments)] // the build's own state, passed through
 pub fn repeats_of(
     sim: &Simulator,
     inputs: &[CoherentParams],

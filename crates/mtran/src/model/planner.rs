@@ -203,6 +203,10 @@ impl Obb {
     }
 }
 
+/// A cell of mean motions (forward, left, turn), a height band and the context led to: of
+/// the primitives in one cell only the least spread is searched.
+type MotionCell = (i64, i64, i64, i64, usize);
+
 /// Whether a prediction moves the robot enough to be worth a step of its own.
 fn moves(p: &Prediction) -> bool {
     p.motion[0].hypot(p.motion[1]) >= 0.1 || p.motion[2].abs() >= 3.0
@@ -260,7 +264,7 @@ impl<'a> ModelPlanner<'a> {
         let overhead = self.system.scenario.obstacles.iter().any(|o| o.is_overhead());
         (0..self.model.contexts.len())
             .map(|c| {
-                let mut best: HashMap<(i64, i64, i64, i64, usize), (f64, usize)> = HashMap::new();
+                let mut best: HashMap<MotionCell, (f64, usize)> = HashMap::new();
                 for i in 0..n {
                     let Some(p) = self.preds[c * n + i].filter(trusted) else { continue };
                     if !moves(&p) && self.next[i] == c {
