@@ -29,6 +29,7 @@ __all__ = [
     "State",
     "Tree",
     "__version__",
+    "build_model",
     "plan",
 ]
 
