@@ -22,7 +22,7 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--time-limit", type=float, default=120.0)
     ap.add_argument("--max-iterations", type=int, default=None)
-    ap.add_argument("--seed", type=int, default=None)  # None: the scenario's own (solved in about a minute)
+    ap.add_argument("--seed", type=int, default=None)  # None: the scenario's own (solved in about 10 s)
     ap.add_argument("--out", default="fig11_tree.png")
     args = ap.parse_args()
 
