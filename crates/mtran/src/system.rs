@@ -10,8 +10,7 @@ use crate::report::PlanRun;
 use crate::scenario::Scenario;
 use mtran_core::params::CoherentParams;
 use mtran_rrt::{
-    Outcome, PlannerData, PlannerKind, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space,
-    Solution, Stop,
+    Outcome, PlannerData, PlannerKind, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution,
 };
 use mtran_sim::{Invalid, Obstacle, Pose2, SimState, Simulator};
 use rand::{RngExt, SeedableRng};
@@ -225,17 +224,11 @@ impl System {
             }
             PlannerKind::Model => {
                 let model = self.motion_model(overrides, &|_| {})?;
-                let deadline = settings.deadline(t0);
-                let cancel = overrides.cancel.as_deref();
-                let stop = || {
-                    if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                        Some(Stop::Cancelled)
-                    } else if Instant::now() >= deadline {
-                        Some(Stop::Time)
-                    } else {
-                        None
-                    }
-                };
+                let mut term = settings.termination(settings.deadline(t0));
+                if let Some(c) = &overrides.cancel {
+                    term = term.or_cancel(c.clone());
+                }
+                let stop = || term.interrupted(t0);
                 let (s, d, m) = ModelPlanner::new(self, model, settings).plan(start.clone(), &stop, progress);
                 (s, d, Some(m))
             }

@@ -3,9 +3,7 @@
 //! parallel on a pool of its own, in a fixed order, so the model does not depend on the
 //! thread count.
 
-use super::{
-    Entry, ModelContext, ModelError, ModelKey, MotionModel, PREP_SEED, SAMPLES, START_CONTEXT, merge_rects, sample_of,
-};
+use super::{Entry, ModelContext, ModelError, ModelKey, MotionModel, PREP_SEED, SAMPLES, START_CONTEXT};
 use crate::system::SETTLE_SECONDS;
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
@@ -104,12 +102,7 @@ pub fn prep_states(
 pub fn entry_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt: f64) -> Result<Entry, ModelError> {
     let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new() };
     for s in preps {
-        let r = sim.rollout(s, input, dt)?;
-        let (sample, rects) = sample_of(&r);
-        entry.samples.push(sample);
-        if let Some(r) = rects {
-            merge_rects(&mut entry.rects, &r);
-        }
+        entry.add(&sim.rollout(s, input, dt)?);
     }
     Ok(entry)
 }
@@ -121,12 +114,7 @@ pub fn repeat_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt
     let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new() };
     for s in preps {
         let first = sim.rollout(s, input, dt)?;
-        let r = if first.is_valid() { sim.rollout(&first.end, input, dt)? } else { first };
-        let (sample, rects) = sample_of(&r);
-        entry.samples.push(sample);
-        if let Some(r) = rects {
-            merge_rects(&mut entry.rects, &r);
-        }
+        entry.add(&if first.is_valid() { sim.rollout(&first.end, input, dt)? } else { first });
     }
     Ok(entry)
 }

@@ -32,7 +32,7 @@ use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
 use mtran_sim::{Rollout, SimConfig};
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
+use std::collections::HashSet;
 
 /// Physics samples per (context, input) entry: each from a different start state of the
 /// context.
@@ -286,11 +286,11 @@ impl MotionModel {
     /// The stances of `inputs` as model contexts (after [`START_CONTEXT`]), in the order of
     /// first use: `(name, key, one input of that stance)`.
     pub fn stances_of(inputs: &[CoherentParams]) -> Vec<(String, u64)> {
-        let mut seen: HashMap<u64, ()> = HashMap::new();
+        let mut seen = HashSet::new();
         let mut out = Vec::new();
         for p in inputs {
             let st = p.stance();
-            if seen.insert(st.key(), ()).is_none() {
+            if seen.insert(st.key()) {
                 let b = st.beta;
                 out.push((format!("stance {}/{}/{}/{}", b[0], b[1], b[2], b[3]), st.key()));
             }

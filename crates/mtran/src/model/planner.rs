@@ -8,12 +8,12 @@
 
 use super::{BLOCK_RADIUS, MotionModel, Prediction, START_CONTEXT};
 use crate::system::{Node, System};
-use mtran_rrt::lattice::{LatticeSettings, Primitive, apply, search};
+use mtran_rrt::lattice::{LatticeSettings, LatticeStep, Primitive, apply, search};
 use mtran_rrt::{PlannerData, PlannerSettings, PlannerStatus, PoseGoal, Progress, Solution, Stop, Vertex};
 use mtran_sim::{Invalid, Obstacle, SimError};
 use serde::Serialize;
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap, HashSet};
+use std::collections::{BinaryHeap, HashMap, HashSet, VecDeque};
 use std::time::{Duration, Instant};
 
 /// Height kept between a step's highest measured point and an overhead obstacle's underside,
@@ -81,7 +81,7 @@ pub struct ModelPlanner<'a> {
     /// Per input, the model context (stance) it leads to.
     next: Vec<usize>,
     /// Steps seen to collide: (lattice cell of the pose, lattice context, input).
-    banned: HashSet<(i64, i64, i64, usize, usize)>,
+    banned: HashSet<BanKey>,
     limits: (f64, f64, f64),
     grid: Option<CostGrid>,
     /// A search start whose edges are not checked against the obstacles: a physics state
@@ -372,6 +372,17 @@ impl<'a> ModelPlanner<'a> {
         true
     }
 
+    /// Drops a step that was invalid in physics: the rest of the plan goes (the next search is
+    /// a repair), and a step that collided is not taken from that lattice cell again.
+    fn discard(&mut self, stats: &mut ModelStats, plan: &mut VecDeque<LatticeStep>, ban: Option<BanKey>) {
+        stats.discarded += 1;
+        stats.repairs += 1;
+        plan.clear();
+        if let Some(b) = ban {
+            self.banned.insert(b);
+        }
+    }
+
     /// Teaches the model a step seen in physics and refreshes what depends on it.
     fn learn(&mut self, context: usize, input: usize, r: &mtran_sim::Rollout) {
         let repeat = context == 1 + input;
@@ -418,7 +429,7 @@ impl<'a> ModelPlanner<'a> {
         let mut stats = ModelStats { primitives: self.primitives.iter().map(Vec::len).sum(), ..Default::default() };
         let mut data = PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] };
         let (mut at, mut context) = (0usize, START_CONTEXT);
-        let mut plan: std::collections::VecDeque<mtran_rrt::LatticeStep> = Default::default();
+        let mut plan: VecDeque<LatticeStep> = Default::default();
         let (mut rollouts, mut propagation) = (0usize, Duration::ZERO);
         let reason;
         let mut unreached = 0;
@@ -472,29 +483,21 @@ impl<'a> ModelPlanner<'a> {
             let rolled = sys.sim.rollout_until(&node.state, input, self.settings.dt, &|| stop().is_some());
             propagation += tr.elapsed();
             rollouts += 1;
+            let ban = ban_key(here, context, step.primitive.input);
             let r = match rolled {
                 Err(SimError::Cancelled) => continue,
                 Err(_) => {
-                    stats.discarded += 1;
-                    self.banned.insert(ban_key(here, context, step.primitive.input));
-                    plan.clear();
-                    stats.repairs += 1;
+                    self.discard(&mut stats, &mut plan, Some(ban));
                     continue;
                 }
                 Ok(r) => r,
             };
             match r.invalid {
-                Some(Invalid::Collision) | Some(Invalid::OutOfBounds) => {
-                    stats.discarded += 1;
-                    self.banned.insert(ban_key(here, context, step.primitive.input));
-                    plan.clear();
-                    stats.repairs += 1;
-                }
+                Some(Invalid::Collision | Invalid::OutOfBounds) => self.discard(&mut stats, &mut plan, Some(ban)),
                 Some(_) => {
-                    stats.discarded += 1;
+                    // Tipped or blew up: a property of the input from here, which the model learns.
                     self.learn(context, step.primitive.input, &r);
-                    plan.clear();
-                    stats.repairs += 1;
+                    self.discard(&mut stats, &mut plan, None);
                 }
                 None => {
                     self.learn(context, step.primitive.input, &r);
@@ -575,8 +578,11 @@ impl mtran_rrt::Lattice for ModelPlanner<'_> {
     }
 }
 
+/// A lattice cell (x, y, heading), a lattice context and an input.
+type BanKey = (i64, i64, i64, usize, usize);
+
 /// The key of a step seen to collide: the pose's lattice cell, the context and the input.
-fn ban_key(pose: [f64; 3], context: usize, input: usize) -> (i64, i64, i64, usize, usize) {
+fn ban_key(pose: [f64; 3], context: usize, input: usize) -> BanKey {
     (
         (pose[0] / CELL).floor() as i64,
         (pose[1] / CELL).floor() as i64,
