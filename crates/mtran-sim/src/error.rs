@@ -11,6 +11,9 @@ pub enum SimError {
     /// A duration that is not a positive finite number of seconds.
     #[error("duration must be a positive number of seconds, got {0}")]
     BadDuration(f64),
+    /// A recording rate that is not a positive finite number of samples per second.
+    #[error("recording rate must be a positive number of samples per second, got {0}")]
+    BadRate(f64),
     /// An obstacle of non-positive or non-finite size, or with a non-finite position.
     #[error("obstacle {index}: {what}")]
     BadObstacle {

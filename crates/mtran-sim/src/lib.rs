@@ -23,4 +23,4 @@ mod world;
 
 pub use config::{Bounds, MotorConfig, Obstacle, SimConfig};
 pub use simulator::{SimError, Simulator};
-pub use state::{BodyPose, Frame, Invalid, Pose2, Rollout, SimState};
+pub use state::{BodyFrame, BodyPose, Frame, Invalid, Pose2, Rollout, SimState};

@@ -3,9 +3,9 @@
 //! and what it returns ([`Rollout`], with its [`Frame`]s).
 
 use crate::error::SimError;
-use crate::geometry::from_pose;
+use crate::geometry::{from_pose, pack};
 use crate::simulator::Simulator;
-use crate::state::{Invalid, Pose2, SimState};
+use crate::state::{BodyPose, Invalid, Pose2, SimState};
 use crate::world::Sets;
 use mtran_core::oscillator::Oscillators;
 use mtran_core::params::CoherentParams;
@@ -44,6 +44,20 @@ pub struct Rollout {
     pub frames: Vec<Frame>,
     /// What made the motion invalid, if anything (the rollout stops there).
     pub invalid: Option<Invalid>,
+    /// Every body's pose at a steady rate, for animation: empty unless asked for
+    /// ([`Simulator::rollout_recording`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bodies: Vec<BodyFrame>,
+}
+
+/// Every rigid body's pose at one instant, in the physics' frame (m, Z up), in the order of
+/// [`Robot::bodies`](mtran_core::robot::Robot::bodies).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BodyFrame {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Per body: translation (m) and unit quaternion `(x, y, z, w)`.
+    pub poses: Vec<BodyPose>,
 }
 
 impl Rollout {
@@ -85,7 +99,7 @@ impl Simulator {
 
     fn settle_inner(&self, start: Pose2, seconds: f64, stop: Option<&dyn Fn() -> bool>) -> Result<SimState, SimError> {
         let s = self.initial_state(start)?;
-        let mut end = self.rollout_inner(&s, &self.robot.hold_params(), seconds, stop)?.end;
+        let mut end = self.rollout_inner(&s, &self.robot.hold_params(), seconds, stop, None)?.end;
         end.time = 0.0;
         Ok(end)
     }
@@ -97,7 +111,32 @@ impl Simulator {
     /// (obstacle contact, out of bounds, tipped, blow-up) and reports it in
     /// [`Rollout::invalid`]; a blow-up is never a panic.
     pub fn rollout(&self, state: &SimState, params: &CoherentParams, duration: f64) -> Result<Rollout, SimError> {
-        self.rollout_inner(state, params, duration, None)
+        self.rollout_inner(state, params, duration, None, None)
+    }
+
+    /// [`Simulator::rollout_until`] that also records every body's pose
+    /// ([`Rollout::bodies`]) at `rate` Hz (rounded to a whole number of physics steps, at
+    /// least one), from the start state through the last step. The rollout itself is
+    /// bit-identical to [`Simulator::rollout`]'s.
+    pub fn rollout_recording(
+        &self,
+        state: &SimState,
+        params: &CoherentParams,
+        duration: f64,
+        rate: f64,
+        stop: &dyn Fn() -> bool,
+    ) -> Result<Rollout, SimError> {
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(SimError::BadRate(rate));
+        }
+        let every = ((1.0 / (rate * self.config.dt)).round() as usize).max(1);
+        self.rollout_inner(state, params, duration, Some(stop), Some(every))
+    }
+
+    /// Every body's pose (m, Z up) in `state`, in the order of [`Rollout::bodies`]' frames.
+    pub fn body_poses_of(&self, state: &SimState) -> Result<Vec<BodyPose>, SimError> {
+        let sets = self.restore(state)?;
+        Ok(self.body_handles.iter().map(|h| pack(sets.bodies[*h].position())).collect())
     }
 
     /// [`Simulator::rollout`] that gives up with [`SimError::Cancelled`] soon after `cancel`
@@ -110,7 +149,7 @@ impl Simulator {
         duration: f64,
         cancel: &AtomicBool,
     ) -> Result<Rollout, SimError> {
-        self.rollout_inner(state, params, duration, Some(&|| cancel.load(Ordering::Relaxed)))
+        self.rollout_inner(state, params, duration, Some(&|| cancel.load(Ordering::Relaxed)), None)
     }
 
     /// [`Simulator::rollout`] that gives up with [`SimError::Cancelled`] at the first physics
@@ -123,17 +162,19 @@ impl Simulator {
         duration: f64,
         stop: &dyn Fn() -> bool,
     ) -> Result<Rollout, SimError> {
-        self.rollout_inner(state, params, duration, Some(stop))
+        self.rollout_inner(state, params, duration, Some(stop), None)
     }
 
     /// The rollout: restore, then per step drive the motors, step the physics and the
-    /// oscillators, check validity and record the samples due.
+    /// oscillators, check validity and record the samples due (body poses every
+    /// `bodies_every` steps if given).
     fn rollout_inner(
         &self,
         state: &SimState,
         params: &CoherentParams,
         duration: f64,
         stop: Option<&dyn Fn() -> bool>,
+        bodies_every: Option<usize>,
     ) -> Result<Rollout, SimError> {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::BadDuration(duration));
@@ -154,6 +195,9 @@ impl Simulator {
 
         let mut time = state.time;
         let mut out = self.first_sample(state, &sets);
+        if bodies_every.is_some() {
+            out.bodies.push(self.body_frame(&sets, state.time));
+        }
         let frame_marks = [steps / 4, steps / 2, 3 * steps / 4];
         for step in 1..=steps {
             if stop.is_some_and(|stop| stop()) {
@@ -169,6 +213,9 @@ impl Simulator {
             out.max_height = out.max_height.max(self.height(&sets));
             let last = step == steps || invalid.is_some();
             self.record(&mut out, &sets, time, step % every == 0 || last, frame_marks.contains(&step) || last);
+            if bodies_every.is_some_and(|k| step % k == 0 || last) {
+                out.bodies.push(self.body_frame(&sets, time));
+            }
             if let Some(inv) = invalid {
                 out.invalid = Some(inv);
                 break;
@@ -229,7 +276,13 @@ impl Simulator {
             max_height: self.height(sets),
             frames: vec![self.frame(&poses, state.time)],
             invalid: None,
+            bodies: Vec::new(),
         }
+    }
+
+    /// Every body's pose now, packed (m).
+    fn body_frame(&self, sets: &Sets, time: f64) -> BodyFrame {
+        BodyFrame { time, poses: self.body_handles.iter().map(|h| pack(sets.bodies[*h].position())).collect() }
     }
 
     /// Records a sample (time, Module 1's pose, joint angles) if `sample`, a frame if `frame`.

@@ -69,4 +69,19 @@ impl Simulator {
     pub fn bounds(&self) -> Option<Bounds> {
         self.bounds
     }
+
+    /// Where each block sits, indexed `module * 2 + block` (A = 0, B = 1): the index of the
+    /// rigid body it belongs to ([`Robot::bodies`] order) and its pose in that body's frame
+    /// (m). A block's shape in its own frame is the half cube on the side of its end face
+    /// (`x < 0` for A, `x > 0` for B) and the half cylinder of radius 1/2 u about `y` on the
+    /// side of the link.
+    pub fn block_placements(&self) -> &[(usize, Isometry3<f64>)] {
+        &self.blocks
+    }
+
+    /// Body `index`'s pose in the template world (the assembled robot resting above the
+    /// origin), m.
+    pub fn template_pose(&self, index: usize) -> Isometry3<f64> {
+        self.template_poses[index]
+    }
 }

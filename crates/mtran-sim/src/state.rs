@@ -49,5 +49,5 @@ pub struct Pose2 {
     pub theta_deg: f64,
 }
 
-pub use crate::rollout::{Frame, Rollout};
+pub use crate::rollout::{BodyFrame, Frame, Rollout};
 pub use crate::validity::Invalid;

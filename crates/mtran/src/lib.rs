@@ -12,7 +12,8 @@
 //! defined and checked in [`mtran_rrt::PlannerSettings`]), `system.rs` ([`System`], [`Node`]),
 //! `context.rs` (the input model's M-TRAN context), `model/` (the motion model, its file and
 //! the model planner), `replay.rs` ([`Replay`] and what it
-//! shows), `report/` (the files a run writes).
+//! shows), `report/` (the files a run writes), `glb.rs` (a recorded motion as glTF, for
+//! `replay.glb` and `simulate --glb`).
 //!
 //! The three crates underneath are re-exported ([`mtran_core`], [`mtran_sim`], [`mtran_rrt`]),
 //! since [`System`]'s fields expose their types.
@@ -20,6 +21,7 @@
 
 pub mod context;
 pub mod error;
+pub mod glb;
 pub mod model;
 pub mod overrides;
 pub mod replay;

@@ -3,6 +3,7 @@
 
 use crate::context::MtranContext;
 use crate::error::ScenarioError;
+use crate::glb::RECORD_RATE_HZ;
 use crate::model::{BuildProgress, ModelPlanner, MotionModel, build_model};
 use crate::overrides::Overrides;
 use crate::replay::{Replay, UnderStep};
@@ -293,7 +294,7 @@ impl System {
         let mut cancelled = false;
         let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
         for &i in inputs {
-            match self.sim.rollout_until(&state, &self.inputs[i], self.scenario.planner.dt, &stop) {
+            match self.sim.rollout_recording(&state, &self.inputs[i], self.scenario.planner.dt, RECORD_RATE_HZ, &stop) {
                 Err(mtran_sim::SimError::Cancelled) => {
                     cancelled = true;
                     break;

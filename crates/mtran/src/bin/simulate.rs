@@ -4,9 +4,14 @@
 //! cargo run --release --bin simulate -- --preset fig6 --seconds 20 [--reversed] [--json]
 //! cargo run --release --bin simulate -- --params '(alpha: [..6], beta: [..6], phi: [..5], omega: 180)'
 //! cargo run --release --bin simulate -- --params my_params.ron
+//! cargo run --release --bin simulate -- --preset fig7 --seconds 20 --glb fig7.glb
 //! ```
+//!
+//! `--glb FILE` also writes the motion as an animated glTF binary (the settled start through
+//! the end, bodies sampled at 30 Hz; see `mtran::glb`), to watch in Blender or any glTF viewer.
 
 use clap::Parser;
+use mtran::glb::{RECORD_RATE_HZ, Surroundings, write_glb};
 use mtran_core::params::{CoherentParams, PRESETS};
 use mtran_core::robot::Robot;
 use mtran_core::source::{from_ron_file, from_ron_str};
@@ -34,6 +39,9 @@ struct Args {
     /// Print exactly one JSON object.
     #[arg(long)]
     json: bool,
+    /// Also write the motion as an animated glTF binary (`.glb`) to this file.
+    #[arg(long, value_name = "FILE")]
+    glb: Option<std::path::PathBuf>,
 }
 
 fn params(args: &Args) -> Result<CoherentParams, String> {
@@ -72,8 +80,10 @@ fn main() -> ExitCode {
         }
     };
     let wall = std::time::Instant::now();
-    let result =
-        sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).and_then(|s| sim.rollout(&s, &p, args.seconds));
+    let result = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).and_then(|s| match args.glb {
+        Some(_) => sim.rollout_recording(&s, &p, args.seconds, RECORD_RATE_HZ, &|| false),
+        None => sim.rollout(&s, &p, args.seconds),
+    });
     let r = match result {
         Ok(r) => r,
         Err(e) => {
@@ -82,6 +92,14 @@ fn main() -> ExitCode {
         }
     };
     let wall_seconds = wall.elapsed().as_secs_f64();
+    if let Some(path) = &args.glb {
+        let written = write_glb(&sim, &Surroundings::around(&r.bodies, 3.0), &r.bodies)
+            .and_then(|bytes| std::fs::write(path, bytes));
+        if let Err(e) = written {
+            eprintln!("error: cannot write {}: {e}", path.display());
+            return ExitCode::from(2);
+        }
+    }
     let (forward, lateral, turn) = r.displacement();
     let out = serde_json::json!({
         "params": p,

@@ -1,9 +1,10 @@
 //! A finished planning run ([`PlanRun`]) and everything written about it, one file per
 //! output kind: `plan.json` and `tree.json` (`json.rs`), `trajectory.csv` (`csv.rs`),
-//! `tree.svg` and `snapshots.svg` (`svg.rs`). The `plan` command and the Python bindings both
+//! `tree.svg` and `snapshots.svg` (`svg.rs`), `replay.glb` (`glb.rs`, over [`crate::glb`]). The `plan` command and the Python bindings both
 //! produce their outputs here, so the two never disagree.
 
 mod csv;
+mod glb;
 mod json;
 mod svg;
 
@@ -55,7 +56,7 @@ impl PlanRun {
         system.steps_under_overhead(&self.replay, &self.path_inputs())
     }
 
-    /// Writes the five outputs into `dir` atomically: into a fresh sibling folder first, then
+    /// Writes the six outputs into `dir` atomically: into a fresh sibling folder first, then
     /// swapped into place, so a failed run never leaves a half-written or missing result of an
     /// earlier one.
     pub fn write(&self, system: &System, dir: &Path) -> std::io::Result<()> {
@@ -63,18 +64,19 @@ impl PlanRun {
         write_atomically(
             dir,
             &[
-                ("plan.json", plan),
-                ("tree.json", self.tree_json().to_string()),
-                ("trajectory.csv", self.trajectory_csv(system)),
-                ("tree.svg", self.tree_svg(system)),
-                ("snapshots.svg", self.snapshots_svg(system)),
+                ("plan.json", plan.into_bytes()),
+                ("tree.json", self.tree_json().to_string().into_bytes()),
+                ("trajectory.csv", self.trajectory_csv(system).into_bytes()),
+                ("tree.svg", self.tree_svg(system).into_bytes()),
+                ("snapshots.svg", self.snapshots_svg(system).into_bytes()),
+                ("replay.glb", self.replay_glb(system)?),
             ],
         )
     }
 }
 
 /// Writes files into a fresh sibling folder, then swaps it into place.
-fn write_atomically(dir: &Path, files: &[(&str, String)]) -> std::io::Result<()> {
+fn write_atomically(dir: &Path, files: &[(&str, Vec<u8>)]) -> std::io::Result<()> {
     let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent)?;
     let leaf = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());

@@ -1,0 +1,122 @@
+//! `replay.glb`: read back with the `gltf` crate's importer (which validates the file), it
+//! holds one node per rigid body plus the scene, one animation as long as the path, and at
+//! sampled times the bodies where the simulator puts them.
+
+use mtran::glb::RECORD_RATE_HZ;
+use mtran::mtran_sim::BodyPose;
+use mtran::{Overrides, Scenario, System};
+use std::path::Path;
+
+fn scenario(name: &str) -> Scenario {
+    Scenario::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(format!("{name}.ron"))).unwrap()
+}
+
+/// A node's transform as a packed pose in the physics' frame (Z up): undoes the file's Y up.
+fn node_pose(t: [f32; 3], r: [f32; 4]) -> BodyPose {
+    [t[0], -t[2], t[1], r[0], -r[2], r[1], r[3]]
+}
+
+fn assert_close(a: &BodyPose, b: &BodyPose, what: &str) {
+    let dt = ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+    // q and -q are the same turn.
+    let dot: f32 = (3..7).map(|k| a[k] * b[k]).sum();
+    assert!(dt < 1e-5, "{what}: translation differs by {dt} m: {a:?} vs {b:?}");
+    assert!(1.0 - dot.abs() < 1e-5, "{what}: rotation differs: {a:?} vs {b:?}");
+}
+
+#[test]
+fn replay_glb_holds_the_bodies_the_scene_and_the_replayed_motion() {
+    // fig12: the model planner, three physics steps, so the path is a few steps long.
+    let system = System::new(scenario("fig12_under_obstacle")).unwrap();
+    let settings = system.settings(&Overrides::default()).unwrap();
+    let start = system.start_for(&settings).unwrap();
+    let overrides = Overrides { max_iterations: Some(3), ..Default::default() };
+    let run = system.run(start.clone(), &overrides, &mut |_| {}).unwrap();
+    let inputs = run.path_inputs();
+    assert!(!inputs.is_empty(), "three steps of the model planner make a path");
+
+    let dir = std::env::temp_dir().join(format!("mtran-glb-test-{}", std::process::id()));
+    run.write(&system, &dir).unwrap();
+    let bytes = std::fs::read(dir.join("replay.glb")).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    let (doc, buffers, _) = gltf::import_slice(&bytes).expect("a valid glTF binary");
+
+    // Nodes: the nine-module robot's rigid bodies (bonded block groups and nine links), then
+    // the ground, fig12's bar and the start and goal markers.
+    let bodies = system.sim.robot().bodies().len();
+    let obstacles = system.scenario.obstacles.len();
+    assert_eq!(obstacles, 1, "fig12 has one obstacle, the bar");
+    assert_eq!(bodies, 19, "the nine-module robot: 10 bonded block groups and 9 links");
+    assert_eq!(doc.nodes().count(), bodies + 1 + obstacles + 2);
+    let names: Vec<String> = doc.nodes().map(|n| n.name().unwrap_or("").to_string()).collect();
+    assert_eq!(&names[bodies..], ["ground", "obstacle 1", "start", "goal"]);
+    for (n, info) in doc.nodes().zip(system.sim.robot().bodies()) {
+        assert_eq!(n.name(), Some(info.name.as_str()));
+        let mesh = n.mesh().expect("every body has a mesh");
+        // One primitive per block, or the link's connector.
+        assert_eq!(mesh.primitives().count(), info.blocks.len().max(1), "{}", info.name);
+    }
+    // Every block is coloured by its module: 9 block colours (and 9 link shades).
+    let block_colours: std::collections::HashSet<String> = doc
+        .nodes()
+        .take(bodies)
+        .flat_map(|n| {
+            n.mesh()
+                .unwrap()
+                .primitives()
+                .map(|p| format!("{:?}", p.material().pbr_metallic_roughness().base_color_factor()))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    assert_eq!(block_colours.len(), 18);
+
+    // One animation, a translation and a rotation channel per body, as long as the path.
+    assert_eq!(doc.animations().count(), 1);
+    let anim = doc.animations().next().unwrap();
+    assert_eq!(anim.channels().count(), 2 * bodies);
+    let dt = system.scenario.planner.dt;
+    let mut times = Vec::new();
+    let mut tracks: Vec<(Vec<[f32; 3]>, Vec<[f32; 4]>)> = vec![(Vec::new(), Vec::new()); bodies];
+    for ch in anim.channels() {
+        let reader = ch.reader(|b| Some(&buffers[b.index()]));
+        times = reader.read_inputs().unwrap().collect();
+        let node = ch.target().node().index();
+        match reader.read_outputs().unwrap() {
+            gltf::animation::util::ReadOutputs::Translations(t) => tracks[node].0 = t.collect(),
+            gltf::animation::util::ReadOutputs::Rotations(r) => tracks[node].1 = r.into_f32().collect(),
+            _ => panic!("only translations and rotations"),
+        }
+    }
+    let duration = *times.last().unwrap() as f64;
+    assert!((duration - inputs.len() as f64 * dt).abs() < 1e-4, "{duration} s for {} steps", inputs.len());
+    let per_step = (dt * RECORD_RATE_HZ).round() as usize;
+    assert_eq!(times.len(), inputs.len() * per_step + 1, "30 samples per second");
+
+    // At step boundaries and mid-step, the node transforms are the simulator's body poses:
+    // an independent rollout of the path, cut at the sampled time.
+    let sim = &system.sim;
+    let mut state = start.state.clone();
+    for (k, &i) in inputs.iter().enumerate() {
+        for frac in [0.0, 0.5] {
+            let sample = k * per_step + (frac * per_step as f64) as usize;
+            let t = times[sample] as f64;
+            assert!((t - (k as f64 + frac) * dt).abs() < 1e-4);
+            let poses = if frac == 0.0 {
+                sim.body_poses_of(&state).unwrap()
+            } else {
+                let r = sim.rollout(&state, &system.inputs[i], frac * dt).unwrap();
+                sim.body_poses_of(&r.end).unwrap()
+            };
+            for (b, pose) in poses.iter().enumerate() {
+                let got = node_pose(tracks[b].0[sample], tracks[b].1[sample]);
+                assert_close(&got, pose, &format!("body {b} at {t} s"));
+            }
+        }
+        state = sim.rollout(&state, &system.inputs[i], dt).unwrap().end;
+    }
+    let last = sim.body_poses_of(&state).unwrap();
+    for (b, pose) in last.iter().enumerate() {
+        let got = node_pose(*tracks[b].0.last().unwrap(), *tracks[b].1.last().unwrap());
+        assert_close(&got, pose, &format!("body {b} at the end"));
+    }
+}
