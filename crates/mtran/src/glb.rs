@@ -149,9 +149,9 @@ pub fn write_glb(sim: &Simulator, around: &Surroundings, frames: &[BodyFrame]) -
     b.finish()
 }
 
-/// A module's colour (linear RGBA), `shade` times its full value.
-fn module_colour(m: usize, shade: f32) -> [f32; 4] {
-    // sRGB palette (Tableau 10 without its grey), cycled with a lighter variant beyond nine.
+/// A module's colour in sRGB: a palette of nine (Tableau 10 without its grey), lighter
+/// beyond the ninth module. `tree.svg` and `snapshots.svg` use the same colours.
+pub fn module_srgb(m: usize) -> [u8; 3] {
     const PALETTE: [[u8; 3]; 9] = [
         [31, 119, 180],
         [255, 127, 14],
@@ -164,14 +164,18 @@ fn module_colour(m: usize, shade: f32) -> [f32; 4] {
         [23, 190, 207],
     ];
     let c = PALETTE[m % PALETTE.len()];
-    let lift = if (m / PALETTE.len()) % 2 == 1 { 0.5 } else { 0.0 };
+    if (m / PALETTE.len()) % 2 == 1 { c.map(|v| v / 2 + 128) } else { c }
+}
+
+/// A module's colour as glTF wants it (linear RGBA), `shade` times its full value.
+fn module_colour(m: usize, shade: f32) -> [f32; 4] {
     let lin = |v: u8| {
         let s = v as f32 / 255.0;
-        let s = s + (1.0 - s) * lift;
         let l = if s <= 0.04045 { s / 12.92 } else { ((s + 0.055) / 1.055).powf(2.4) };
         l * shade
     };
-    [lin(c[0]), lin(c[1]), lin(c[2]), 1.0]
+    let [r, g, b] = module_srgb(m);
+    [lin(r), lin(g), lin(b), 1.0]
 }
 
 /// A physics vector (Z up) in the file's frame (Y up).

@@ -218,6 +218,7 @@ impl System {
     ) -> Result<PlanRun, ScenarioError> {
         let t0 = Instant::now();
         let settings = self.settings(overrides)?;
+        let mut explored = Vec::new();
         let (solution, data, model) = match settings.kind {
             PlannerKind::Rrt => {
                 let (s, d) = self.plan_with(start.clone(), &settings, overrides, progress);
@@ -230,14 +231,16 @@ impl System {
                     term = term.or_cancel(c.clone());
                 }
                 let stop = || term.interrupted(t0);
-                let (s, d, m) = ModelPlanner::new(self, model, settings).plan(start.clone(), &stop, progress);
+                let mut planner = ModelPlanner::new(self, model, settings);
+                let (s, d, m) = planner.plan(start.clone(), &stop, progress);
+                explored = planner.take_explored();
                 (s, d, Some(m))
             }
         };
         let inputs = PlanRun::inputs_along(&solution, &data);
         let replay = self.replay_cancellable(&start, &inputs, overrides.cancel_replay.as_deref());
         let wall_seconds = t0.elapsed().as_secs_f64();
-        Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds, model })
+        Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds, model, explored })
     }
 
     /// The motion model of this scenario ([`System::model_key`]): the built-in one when the

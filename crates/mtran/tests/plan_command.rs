@@ -7,6 +7,11 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
+/// The number of obstacles of a shipped scenario.
+fn scenario_obstacles(path: &str) -> usize {
+    mtran::Scenario::load(root().join(path)).unwrap().obstacles.len()
+}
+
 fn plan(args: &[&str]) -> (i32, String) {
     let out = Command::new(env!("CARGO_BIN_EXE_plan")).args(args).current_dir(root()).output().unwrap();
     (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stderr).into_owned())
@@ -32,15 +37,54 @@ fn shipped_scenarios_plan_with_a_small_budget_and_replay() {
         // The replay ends exactly where the tree says the path ends.
         let last = path.last().map_or(v["start"].clone(), |s| s["pose"].clone());
         assert_eq!(last, v["replay"]["final_pose"], "{name}");
-        for f in ["tree.json", "tree.svg", "trajectory.csv", "snapshots.svg"] {
+        for f in ["tree.json", "tree.svg", "trajectory.csv", "snapshots.svg", "replay.glb"] {
             assert!(out.join(f).is_file(), "{name}: {f}");
         }
-        // Snapshots: every block of the robot from above and from the side, at each step's
-        // start and at the end of the path.
-        let svg = std::fs::read_to_string(out.join("snapshots.svg")).unwrap();
-        assert!(svg.starts_with("<svg") && svg.ends_with("</svg>\n"), "{name}");
-        let snapshots = if path.is_empty() { 0 } else { path.len() + 1 };
-        assert_eq!(svg.matches("<polygon").count(), snapshots * 18 * 2, "{name}");
+        // The glb is a valid glTF binary: the robot's 19 bodies, the ground, the obstacles,
+        // start and goal; an animation when there is a path.
+        let glb = std::fs::read(out.join("replay.glb")).unwrap();
+        let (doc, _, _) = gltf::import_slice(&glb).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let obstacles = scenario_obstacles(&scenario);
+        assert_eq!(doc.nodes().count(), 19 + 1 + obstacles + 2, "{name}");
+        assert_eq!(doc.animations().count(), usize::from(!path.is_empty()), "{name}");
+
+        // Both SVGs are well-formed XML with a title, axes and a legend.
+        let title = format!("{name} \u{00b7} seed {}", v["seed"]);
+        for f in ["tree.svg", "snapshots.svg"] {
+            let text = std::fs::read_to_string(out.join(f)).unwrap();
+            let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{name}/{f}: {e}"));
+            let by_id = |id: &str| doc.descendants().find(|n| n.attribute("id") == Some(id));
+            let t = by_id("title").unwrap_or_else(|| panic!("{name}/{f}: no title"));
+            assert!(t.text().unwrap_or("").starts_with(&title), "{name}/{f}: title {:?}", t.text());
+            let axes = by_id("axes").unwrap_or_else(|| panic!("{name}/{f}: no axes"));
+            let ticks: Vec<&str> =
+                axes.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text()).collect();
+            // The paper's bounds, X from -6 to 24 and Y from -12 to 12, ticked every 2 u.
+            for t in ["-6", "0", "18", "24", "-12", "12", "X (u; 1 u = 60 mm, the module's block)", "Y (u)"] {
+                assert!(ticks.contains(&t), "{name}/{f}: tick {t} missing from {ticks:?}");
+            }
+            let legend = by_id("legend").unwrap_or_else(|| panic!("{name}/{f}: no legend"));
+            let labels: Vec<&str> =
+                legend.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text()).collect();
+            assert!(labels.iter().any(|l| l.starts_with("start")), "{name}/{f}: {labels:?}");
+            assert!(labels.iter().any(|l| l.starts_with("goal: within 1.5 u")), "{name}/{f}: {labels:?}");
+            if f == "tree.svg" {
+                // The path, thick, through every vertex of the path.
+                let p = by_id("path").unwrap();
+                assert_eq!(p.attribute("points").unwrap().split(' ').count(), path.len() + 1, "{name}");
+                // The model planner shows what its searches expanded.
+                assert!(by_id("expanded").is_some() && by_id("model-edges").is_some(), "{name}");
+            } else {
+                // A frame per path step and the start, at most eight, each the robot's 18
+                // blocks from above and from the side.
+                let frames: Vec<_> = doc.descendants().filter(|n| n.attribute("class") == Some("frame")).collect();
+                let want = if path.is_empty() { 0 } else { (path.len() + 1).min(8) };
+                assert_eq!(frames.len(), want, "{name}");
+                for fr in frames {
+                    assert_eq!(fr.descendants().filter(|n| n.has_tag_name("polygon")).count(), 36, "{name}");
+                }
+            }
+        }
     }
     let _ = std::fs::remove_dir_all(&tmp);
 }

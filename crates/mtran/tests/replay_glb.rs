@@ -7,6 +7,9 @@ use mtran::mtran_sim::BodyPose;
 use mtran::{Overrides, Scenario, System};
 use std::path::Path;
 
+/// A body's animation: translations and rotations at the sample times.
+type Track = (Vec<[f32; 3]>, Vec<[f32; 4]>);
+
 fn scenario(name: &str) -> Scenario {
     Scenario::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios").join(format!("{name}.ron"))).unwrap()
 }
@@ -76,7 +79,7 @@ fn replay_glb_holds_the_bodies_the_scene_and_the_replayed_motion() {
     assert_eq!(anim.channels().count(), 2 * bodies);
     let dt = system.scenario.planner.dt;
     let mut times = Vec::new();
-    let mut tracks: Vec<(Vec<[f32; 3]>, Vec<[f32; 4]>)> = vec![(Vec::new(), Vec::new()); bodies];
+    let mut tracks: Vec<Track> = vec![(Vec::new(), Vec::new()); bodies];
     for ch in anim.channels() {
         let reader = ch.reader(|b| Some(&buffers[b.index()]));
         times = reader.read_inputs().unwrap().collect();
@@ -119,4 +122,41 @@ fn replay_glb_holds_the_bodies_the_scene_and_the_replayed_motion() {
         let got = node_pose(*tracks[b].0.last().unwrap(), *tracks[b].1.last().unwrap());
         assert_close(&got, pose, &format!("body {b} at the end"));
     }
+}
+
+#[test]
+fn simulate_writes_the_gait_as_an_animated_glb() {
+    let path = std::env::temp_dir().join(format!("mtran-fig7-{}.glb", std::process::id()));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_simulate"))
+        .args(["--preset", "fig7", "--seconds", "2", "--json", "--glb", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let bytes = std::fs::read(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    let (doc, buffers, _) = gltf::import_slice(&bytes).expect("a valid glTF binary");
+    // The 19 bodies and the ground; no obstacles or markers without a scenario.
+    assert_eq!(doc.nodes().count(), 19 + 1);
+    let anim = doc.animations().next().expect("one animation");
+    let mut times = Vec::new();
+    let mut reference = Vec::new();
+    for ch in anim.channels() {
+        let reader = ch.reader(|b| Some(&buffers[b.index()]));
+        times = reader.read_inputs().unwrap().collect();
+        if ch.target().node().name() == Some("M1.link") {
+            if let Some(gltf::animation::util::ReadOutputs::Translations(t)) = reader.read_outputs() {
+                reference = t.collect();
+            }
+        }
+    }
+    assert_eq!(times.len(), 61, "2 s at 30 Hz and the start");
+    assert!((times[60] - 2.0).abs() < 1e-5);
+    // The file's motion is the one simulate reports: Module 1's link (the reference body)
+    // moves as far across the ground as the printed forward and lateral displacement.
+    let (a, b) = (reference[0], reference[60]);
+    let moved = ((b[0] - a[0]) as f64).hypot((b[2] - a[2]) as f64) / mtran::mtran_core::units::U;
+    let said = v["forward_u"].as_f64().unwrap().hypot(v["lateral_u"].as_f64().unwrap());
+    assert!((moved - said).abs() < 1e-4, "the file moves {moved} u, simulate says {said} u");
+    assert!(said > 0.05, "fig7 moves in 2 s: {said} u");
 }

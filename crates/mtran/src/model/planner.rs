@@ -62,6 +62,16 @@ pub struct ModelStats {
     pub primitives: usize,
 }
 
+/// What one search of the model planner explored: the lattice states it reached (the first
+/// is the physics state it started from) with their parents, and the path it chose.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Explored {
+    /// Every state reached, `[X, Y, Theta]`, with the index of the state it was reached from.
+    pub states: Vec<([f64; 3], Option<usize>)>,
+    /// The poses the model predicts along the chosen path, from the start state on.
+    pub path: Vec<[f64; 3]>,
+}
+
 /// The model planner of one scenario: the model (it learns as it plans), its primitives and
 /// the obstacles they are checked against.
 ///
@@ -88,6 +98,8 @@ pub struct ModelPlanner<'a> {
     /// that the model's conservative footprints leave no way out of (physics checks the
     /// step instead).
     relaxed: Option<[f64; 3]>,
+    /// What each search explored, in order.
+    explored: Vec<Explored>,
 }
 
 /// Cell of the heuristic's grid, u.
@@ -238,6 +250,7 @@ impl<'a> ModelPlanner<'a> {
             limits: (1.0, 1.0, 1.0),
             grid: None,
             relaxed: None,
+            explored: Vec::new(),
         };
         p.primitives = p.select_primitives();
         p.refresh_limits();
@@ -383,6 +396,12 @@ impl<'a> ModelPlanner<'a> {
         }
     }
 
+    /// What the searches of [`ModelPlanner::plan`] explored, one entry per search, taken
+    /// out of the planner.
+    pub fn take_explored(&mut self) -> Vec<Explored> {
+        std::mem::take(&mut self.explored)
+    }
+
     /// Teaches the model a step seen in physics and refreshes what depends on it.
     fn learn(&mut self, context: usize, input: usize, r: &mtran_sim::Rollout) {
         let repeat = context == 1 + input;
@@ -465,6 +484,9 @@ impl<'a> ModelPlanner<'a> {
                 stats.searches += 1;
                 stats.expansions += r.expansions;
                 stats.model_edges += r.edges;
+                let mut path = vec![here];
+                path.extend(r.path.iter().map(|s| s.to));
+                self.explored.push(Explored { states: std::mem::take(&mut r.explored), path });
                 if r.stopped {
                     continue;
                 }

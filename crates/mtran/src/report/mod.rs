@@ -32,6 +32,8 @@ pub struct PlanRun {
     pub wall_seconds: f64,
     /// What the model planner did (`None` for the RRT).
     pub model: Option<crate::model::ModelStats>,
+    /// What each search of the model planner explored (empty for the RRT).
+    pub explored: Vec<crate::model::Explored>,
 }
 
 impl PlanRun {
