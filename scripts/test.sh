@@ -3,8 +3,8 @@
 # docs (warnings denied), the Rust test suite (physics with optimised dependencies, see
 # Cargo.toml), packaging of each crate, then the Python wheel:
 # built by maturin into a fresh virtual environment (.venv-test, with maturin, numpy, pytest,
-# mypy and hypothesis from PyPI), its stubs checked against the built module, and its pytest
-# suite.
+# mypy and hypothesis from PyPI, and the `viz` extra's rerun-sdk and pygltflib), its stubs
+# checked against the built module, and its pytest suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -24,7 +24,8 @@ rm -rf .venv-test
 # shellcheck disable=SC1091
 source .venv-test/bin/activate
 python -m pip install --quiet --upgrade pip
-python -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.21" "pytest>=7" "mypy>=1.8" "hypothesis>=6"
+python -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.21" "pytest>=7" "mypy>=1.8" "hypothesis>=6" \
+    "pygltflib>=1.16" "rerun-sdk>=0.46"
 # The dev profile builds the dependencies optimised (Cargo.toml), reusing `cargo test`'s.
 maturin develop --quiet
 python -m mypy.stubtest mtran._mtran

@@ -69,6 +69,13 @@ impl PyRobot {
         self.inner.actuator_names().into_iter().map(String::from).collect()
     }
 
+    /// The rigid bodies' names (bonded blocks joined by `+`, links as `<module>.link`), in
+    /// the order of `Simulator.body_poses` and of the body nodes of `replay.glb`.
+    #[getter]
+    fn body_names(&self) -> Vec<String> {
+        self.inner.bodies().iter().map(|b| b.name.clone()).collect()
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Robot(name={:?}, modules={}, actuators={})",

@@ -305,10 +305,18 @@ impl PyPlanResult {
         serde_json::to_string_pretty(&self.run.plan_json(&self.system)).expect("json")
     }
 
-    /// Writes `plan.json`, `tree.json`, `trajectory.csv`, `tree.svg` and `snapshots.svg` into
-    /// `out` (atomically, as the `plan` command does).
+    /// Writes `plan.json`, `tree.json`, `trajectory.csv`, `tree.svg`, `snapshots.svg` and
+    /// `replay.glb` into `out` (atomically, as the `plan` command does).
     fn write(&self, out: PathBuf) -> PyResult<()> {
         self.run.write(&self.system, &out).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
+    }
+
+    /// `replay.glb` as bytes: the replayed path as an animated glTF 2.0 binary (one node per
+    /// rigid body, then the ground, the obstacles, start and goal; Y up, metres).
+    fn replay_glb<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, pyo3::types::PyBytes>> {
+        let bytes =
+            self.run.replay_glb(&self.system).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))?;
+        Ok(pyo3::types::PyBytes::new(py, &bytes))
     }
 
     /// `tree.svg` as text (the paper's Fig. 13).

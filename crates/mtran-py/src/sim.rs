@@ -307,6 +307,16 @@ impl PySimulator {
         Ok((p.x, p.y, p.theta_deg))
     }
 
+    /// Every rigid body's pose in `state` as an `(n_bodies, 7)` float32 array: translation
+    /// (m, the physics' Z-up frame) and unit quaternion `(x, y, z, w)`, in the order of
+    /// `Robot.body_names` (the nodes of `replay.glb`, which are in glTF's Y-up frame).
+    fn body_poses<'py>(&self, py: Python<'py>, state: &PyState) -> PyResult<Bound<'py, PyArray2<f32>>> {
+        let poses = self.inner.body_poses_of(&state.inner).map_err(sim_error)?;
+        let flat: Vec<f32> = poses.iter().flatten().copied().collect();
+        let a = Array2::from_shape_vec((poses.len(), 7), flat).expect("n x 7");
+        Ok(a.into_pyarray(py))
+    }
+
     /// The rollout primitive: from `state`, under `params`, for `duration` seconds. Stops
     /// early at the first invalid step (see `Rollout.invalid`).
     fn rollout(&self, py: Python<'_>, state: &PyState, params: &PyParams, duration: f64) -> PyResult<PyRollout> {
