@@ -48,7 +48,7 @@ def read_glb(source: Union["PlanResult", bytes, str, os.PathLike[str]]) -> dict[
     ``(positions (V, 3), triangles (F, 3), rgba)``) and, if it is animated, ``track``:
     ``(translations (T, 3), rotations (T, 4))``.
     """
-    import pygltflib
+    import pygltflib  # type: ignore[import-untyped]
 
     if isinstance(source, (bytes, bytearray)):
         gltf = pygltflib.GLTF2.load_from_bytes(bytes(source))

@@ -131,7 +131,7 @@ pub fn write_glb(sim: &Simulator, around: &Surroundings, frames: &[BodyFrame]) -
     for (k, o) in around.obstacles.iter().enumerate() {
         let mat = b.material(&format!("obstacle {}", k + 1), [0.45, 0.45, 0.48, 1.0]);
         let size = o.size.map(|v| v * U);
-        let prim = b.primitive(&box_mesh([0.0; 3], size), mat);
+        let prim = b.primitive(&box_mesh([0.0; 3], size).placed(&Isometry3::identity()), mat);
         let mesh = b.mesh(&format!("obstacle {}", k + 1), vec![prim]);
         let c = o.center.map(|v| v * U);
         b.node(&format!("obstacle {}", k + 1), mesh, yup([c[0] as f32, c[1] as f32, c[2] as f32]), yaw_q(o.yaw_deg));

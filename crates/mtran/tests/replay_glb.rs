@@ -59,6 +59,40 @@ fn replay_glb_holds_the_bodies_the_scene_and_the_replayed_motion() {
         // One primitive per block, or the link's connector.
         assert_eq!(mesh.primitives().count(), info.blocks.len().max(1), "{}", info.name);
     }
+    // The bar where the scenario puts it: its box in the file's frame (Y up, metres) spans
+    // the obstacle's extents, the height along +Y.
+    let bar = doc.nodes().nth(bodies + 1).unwrap();
+    let (t, _, _) = bar.transform().decomposed();
+    let bb = bar.mesh().unwrap().primitives().next().unwrap().bounding_box();
+    let o = &system.scenario.obstacles[0];
+    let u = mtran::mtran_core::units::U as f32;
+    let want_lo = [o.center[0] - o.size[0] / 2.0, o.center[2] - o.size[2] / 2.0, -(o.center[1] + o.size[1] / 2.0)];
+    let want_hi = [o.center[0] + o.size[0] / 2.0, o.center[2] + o.size[2] / 2.0, -(o.center[1] - o.size[1] / 2.0)];
+    for k in 0..3 {
+        assert!((t[k] + bb.min[k] - want_lo[k] as f32 * u).abs() < 1e-5, "bar min {k}: {:?} {:?}", bb, t);
+        assert!((t[k] + bb.max[k] - want_hi[k] as f32 * u).abs() < 1e-5, "bar max {k}: {:?} {:?}", bb, t);
+    }
+    // The robot rests on the ground (Y = 0 is the ground's top) at the start: its lowest
+    // block corner is within a few mm of it.
+    let lowest = doc
+        .nodes()
+        .take(bodies)
+        .filter_map(|n| {
+            let (t, r, _) = n.transform().decomposed();
+            let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(r[3], r[0], r[1], r[2]));
+            let bb = n.mesh()?.primitives().map(|p| p.bounding_box()).next()?;
+            let corners = (0..8).map(move |c| {
+                let p = nalgebra::Vector3::new(
+                    if c & 1 == 0 { bb.min[0] } else { bb.max[0] },
+                    if c & 2 == 0 { bb.min[1] } else { bb.max[1] },
+                    if c & 4 == 0 { bb.min[2] } else { bb.max[2] },
+                );
+                (q * p).y + t[1]
+            });
+            corners.reduce(f32::min)
+        })
+        .fold(f32::INFINITY, f32::min);
+    assert!(lowest.abs() < 0.005, "lowest point {lowest} m off the ground");
     // Every block is coloured by its module: 9 block colours (and 9 link shades).
     let block_colours: std::collections::HashSet<String> = doc
         .nodes()
