@@ -1,6 +1,7 @@
 """Scenarios and planning from Python (mtran): results, outputs, errors, Ctrl-C, fork."""
 
 import json
+import xml.etree.ElementTree as ET
 import multiprocessing
 import os
 import pathlib
@@ -81,10 +82,16 @@ def test_plan_result(result: mtran.PlanResult) -> None:
 def test_write_outputs(result: mtran.PlanResult, tmp_path: pathlib.Path) -> None:
     out = tmp_path / "out"
     result.write(out)
-    for f in ["plan.json", "tree.json", "trajectory.csv", "tree.svg", "snapshots.svg"]:
+    for f in ["plan.json", "tree.json", "trajectory.csv", "tree.svg", "snapshots.svg", "replay.glb"]:
         assert (out / f).is_file(), f
     assert json.loads((out / "plan.json").read_text())["status"] == result.status
-    assert result.tree_svg().startswith("<svg") and result.snapshots_svg().startswith("<svg")
+    assert (out / "replay.glb").read_bytes()[:4] == b"glTF"
+    # Both figures are XML with a title, axes and a legend, the same as the strings.
+    for f, text in [("tree.svg", result.tree_svg()), ("snapshots.svg", result.snapshots_svg())]:
+        assert (out / f).read_text() == text
+        root = ET.fromstring(text)
+        ids = {e.get("id") for e in root.iter()}
+        assert {"title", "axes", "legend"} <= ids, f
 
 
 def test_the_tree_does_not_depend_on_the_thread_count() -> None:

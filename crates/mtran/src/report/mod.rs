@@ -8,6 +8,8 @@ mod glb;
 mod json;
 mod svg;
 
+pub use svg::MAX_SNAPSHOTS;
+
 use crate::replay::{Replay, UnderStep};
 use crate::system::{Node, System};
 use mtran_rrt::{PlannerData, PlannerSettings, PlannerStatus, Solution};
