@@ -264,6 +264,7 @@ def plan(
     threads: Optional[int] = None,
     time_limit: Optional[float] = None,
     max_iterations: Optional[int] = None,
+    max_rollouts: Optional[int] = None,
     model_dir: Optional[_Path] = None,
     build_model: bool = False,
 ) -> PlanResult: ...

@@ -340,12 +340,13 @@ impl PyPlanResult {
 }
 
 /// Plans `scenario`; keyword arguments override its planner settings (`max_iterations` is
-/// the RRT's iteration limit, or the model planner's limit on physics steps). The model
+/// the RRT's iteration limit, or the model planner's limit on physics steps; `max_rollouts`
+/// the budget of physics rollouts for either). The model
 /// planner reads motion models other than the built-in one from `model_dir` (default
 /// `models`) and builds a missing one only when `build_model` is true. Releases the GIL;
 /// Ctrl-C stops it with `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(signature = (scenario, seed = None, threads = None, time_limit = None, max_iterations = None, model_dir = None, build_model = false))]
+#[pyo3(signature = (scenario, seed = None, threads = None, time_limit = None, max_iterations = None, max_rollouts = None, model_dir = None, build_model = false))]
 #[allow(clippy::too_many_arguments)]
 fn plan(
     py: Python<'_>,
@@ -354,6 +355,7 @@ fn plan(
     threads: Option<usize>,
     time_limit: Option<f64>,
     max_iterations: Option<usize>,
+    max_rollouts: Option<usize>,
     model_dir: Option<PathBuf>,
     build_model: bool,
 ) -> PyResult<PyPlanResult> {
@@ -364,6 +366,7 @@ fn plan(
         threads,
         time_limit,
         max_iterations,
+        max_rollouts,
         cancel: Some(cancel.clone()),
         cancel_replay: Some(cancel.clone()),
         model_dir,

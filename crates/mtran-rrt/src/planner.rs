@@ -143,6 +143,10 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                 search.sol.stop = Some(Stop::Nodes);
                 break;
             }
+            if search.sol.rollouts >= self.settings.max_rollouts {
+                search.sol.stop = Some(Stop::Rollouts);
+                break;
+            }
             let mut rng = ChaCha8Rng::seed_from_u64(self.settings.seed);
             rng.set_stream(search.sol.iterations as u64);
             search.sol.iterations += 1;
@@ -158,7 +162,8 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                             && search.interrupted.is_none()
                             && step <= self.settings.connect
                             && d < near_d
-                            && termination.check(search.sol.iterations, t0).is_none() =>
+                            && termination.check(search.sol.iterations, t0).is_none()
+                            && search.sol.rollouts < self.settings.max_rollouts =>
                     {
                         (near, near_d) = (id, d);
                     }

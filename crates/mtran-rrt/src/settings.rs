@@ -51,6 +51,11 @@ pub struct PlannerSettings {
     pub heading_weight: f64,
     /// Iteration limit. Range: `1..=100000000`.
     pub max_iterations: usize,
+    /// Physics rollout budget: planning stops once this many propagations were made (checked
+    /// before each iteration and each connect step, so an RRT batch of `candidates` may end
+    /// past it by less than one batch; for the model planner a propagation is an iteration).
+    /// Range: `1..=100000000`.
+    pub max_rollouts: usize,
     /// Limit on the vertices of the tree (about 1.8 KB each for the nine-module
     /// robot, `BENCHMARKS.md`): planning stops cleanly once the tree has this many. Range:
     /// `1..=100000000`.
@@ -111,6 +116,7 @@ impl Default for PlannerSettings {
             position_weight: 1.0,
             heading_weight: 3.0,
             max_iterations: 2000,
+            max_rollouts: MAX_ITERATIONS,
             max_nodes: 1_000_000,
             time_limit: 300.0,
             seed: 0,
@@ -195,6 +201,9 @@ impl PlannerSettings {
         }
         if !(1..=MAX_ITERATIONS).contains(&self.max_iterations) {
             return bad("max_iterations", self.max_iterations as f64, "must be in 1..=100000000");
+        }
+        if !(1..=MAX_ITERATIONS).contains(&self.max_rollouts) {
+            return bad("max_rollouts", self.max_rollouts as f64, "must be in 1..=100000000");
         }
         if !(1..=MAX_NODES).contains(&self.max_nodes) {
             return bad("max_nodes", self.max_nodes as f64, "must be in 1..=100000000");

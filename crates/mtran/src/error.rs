@@ -45,6 +45,9 @@ pub enum ScenarioError {
     /// The motion model cannot be built, read or used.
     #[error("{0}")]
     Model(#[from] crate::model::ModelError),
+    /// A benchmark sweep file that cannot work (see [`crate::bench::BenchSpec::validate`]).
+    #[error("sweep: {0}")]
+    Bench(String),
     /// The start pose touches an obstacle or lies outside the bounds.
     #[error("start ({x}, {y}, {theta}): {why}")]
     BadStart {

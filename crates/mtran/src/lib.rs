@@ -19,6 +19,7 @@
 //! since [`System`]'s fields expose their types.
 #![warn(missing_docs)]
 
+pub mod bench;
 pub mod context;
 pub mod error;
 pub mod glb;

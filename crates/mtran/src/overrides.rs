@@ -17,6 +17,8 @@ pub struct Overrides {
     pub time_limit: Option<f64>,
     /// Iteration limit.
     pub max_iterations: Option<usize>,
+    /// Physics rollout budget.
+    pub max_rollouts: Option<usize>,
     /// Stops the search when set.
     pub cancel: Option<Arc<AtomicBool>>,
     /// Stops the replay of the path when set (`None`: the replay runs to its end). The `plan`
@@ -38,6 +40,7 @@ impl Overrides {
             threads: self.threads.unwrap_or(settings.threads),
             time_limit: self.time_limit.unwrap_or(settings.time_limit),
             max_iterations: self.max_iterations.unwrap_or(settings.max_iterations),
+            max_rollouts: self.max_rollouts.unwrap_or(settings.max_rollouts),
             ..*settings
         }
     }

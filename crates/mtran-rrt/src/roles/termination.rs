@@ -31,6 +31,8 @@ pub enum Stop {
     /// The model planner's search found no way on from where the robot is (or only ways
     /// that end short of the goal, [`crate::lattice`], several times in a row).
     Exhausted,
+    /// The physics rollout budget ([`crate::PlannerSettings::max_rollouts`]).
+    Rollouts,
 }
 
 impl Termination {

@@ -39,6 +39,9 @@ struct Args {
     /// Iteration limit.
     #[arg(long)]
     max_iterations: Option<usize>,
+    /// Physics rollout budget.
+    #[arg(long)]
+    max_rollouts: Option<usize>,
     /// Output folder (default `out/<scenario name>/`).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -73,6 +76,7 @@ fn main() -> ExitCode {
         threads: args.threads,
         time_limit: args.time_limit,
         max_iterations: args.max_iterations,
+        max_rollouts: args.max_rollouts,
         cancel: Some(cancel.clone()),
         cancel_replay: Some(cancel_replay.clone()),
         model_dir: args.model_dir.clone(),

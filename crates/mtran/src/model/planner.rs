@@ -467,6 +467,10 @@ impl<'a> ModelPlanner<'a> {
                 reason = Some(Stop::Iterations);
                 break;
             }
+            if rollouts >= self.settings.max_rollouts {
+                reason = Some(Stop::Rollouts);
+                break;
+            }
             if plan.is_empty() {
                 let stop_search = || stop().is_some();
                 self.refresh_limits();

@@ -1,0 +1,180 @@
+//! Benchmark sweeps: scenarios x planner configurations x seeds ([`BenchSpec`]), each run
+//! with its limits, in parallel across cores, resumable; written as OMPL's benchmark log (one
+//! file per scenario, `ompl.rs`), a tidy CSV and a Markdown summary (`table.rs`).
+//!
+//! A run is one [`System::run`] of one scenario with one planner configuration and one seed;
+//! its outcome is a [`RunRecord`], saved as JSON under `runs/` as soon as it finishes, so an
+//! interrupted sweep picks up where it stopped. Every column of a record but the timings is
+//! the same whatever ran it (threads, processes, machines), since every run is seeded and
+//! independent of the thread count.
+
+mod ompl;
+mod spec;
+mod table;
+
+pub use ompl::{OMPL_RUN_PROPERTIES, ompl_log};
+pub use spec::{BenchSpec, PlannerConfig, RunKey, Seeds};
+pub use table::{csv, summary_markdown};
+
+use crate::{Overrides, ScenarioError, System};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+/// What one run of a sweep measured.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The scenario's name.
+    pub scenario: String,
+    /// The planner configuration's name.
+    pub planner: String,
+    /// The seed.
+    pub seed: u64,
+    /// Solved: an exact solution whose replay reached the goal touching nothing.
+    pub solved: bool,
+    /// The planner's status (`exact`, `approximate`, `timeout`, ...).
+    pub status: String,
+    /// Which limit stopped it (`Solved`, `Time`, `Rollouts`, ...), if any.
+    pub stop: Option<String>,
+    /// Distance from the path's end to the goal, u (0 when solved).
+    pub goal_distance: f64,
+    /// Planning time, s (the replay not included).
+    pub time: f64,
+    /// Wall time of the run (planning and replay), s.
+    pub wall_time: f64,
+    /// Time spent in physics rollouts while planning, s.
+    pub propagation_time: f64,
+    /// Planner iterations.
+    pub iterations: usize,
+    /// Physics rollouts made to plan.
+    pub rollouts: usize,
+    /// States in the planner's graph (tree vertices; for the model planner the executed
+    /// states).
+    pub graph_states: usize,
+    /// Steps of the returned path.
+    pub path_steps: usize,
+    /// Length of Module 1's path over the ground through the path's states, u.
+    pub solution_length: f64,
+    /// Whether the replay of the path reached the goal touching nothing.
+    pub replay_confirmed: bool,
+}
+
+impl RunRecord {
+    /// The record with its timings zeroed: what must agree between executors.
+    pub fn without_timings(&self) -> Self {
+        Self { time: 0.0, wall_time: 0.0, propagation_time: 0.0, ..self.clone() }
+    }
+}
+
+/// Runs one run of `spec` (scenario, planner, seed of `key`) with its limits, single-threaded
+/// unless the spec says otherwise; `cancel` stops it (the run then returns
+/// [`ScenarioError`]-free but marked by its `stop`).
+pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) -> Result<RunRecord, ScenarioError> {
+    let mut scenario = spec.scenario(key.scenario)?;
+    let config = &spec.planners[key.planner];
+    if let Some(p) = config.planner {
+        scenario.planner = p;
+    }
+    let system = System::new(scenario)?;
+    let overrides = Overrides {
+        seed: Some(key.seed),
+        threads: Some(spec.threads_per_run),
+        time_limit: spec.time_limit,
+        max_iterations: spec.max_iterations,
+        max_rollouts: spec.max_rollouts,
+        cancel,
+        ..Default::default()
+    };
+    let settings = system.settings(&overrides)?;
+    let start = system.start_for(&settings)?;
+    let run = system.run(start, &overrides, &mut |_| {})?;
+    let s = &run.solution;
+    let poses: Vec<[f64; 2]> = s
+        .path
+        .iter()
+        .map(|&v| {
+            let p = run.data.vertices[v].state.pose;
+            [p.x, p.y]
+        })
+        .collect();
+    let length = poses.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
+    let end = poses.last().copied().unwrap_or([run.start.pose.x, run.start.pose.y]);
+    let goal = system.goal;
+    Ok(RunRecord {
+        scenario: system.scenario.name.clone(),
+        planner: config.name.clone(),
+        seed: key.seed,
+        solved: run.solved(),
+        status: s.status.name().to_string(),
+        stop: s.stop.map(|x| format!("{x:?}")),
+        goal_distance: if run.solved() { 0.0 } else { (end[0] - goal.position[0]).hypot(end[1] - goal.position[1]) },
+        time: s.elapsed.as_secs_f64(),
+        wall_time: run.wall_seconds,
+        propagation_time: s.propagation_time.as_secs_f64(),
+        iterations: s.iterations,
+        rollouts: s.rollouts,
+        graph_states: run.data.vertices.len(),
+        path_steps: run.path_inputs().len(),
+        solution_length: length,
+        replay_confirmed: run.replay.reached_goal && run.replay.collisions == 0 && !run.replay.cancelled,
+    })
+}
+
+/// Where a finished run's record is kept under the sweep's output folder `out`.
+pub fn record_path(out: &Path, spec: &BenchSpec, key: &RunKey) -> PathBuf {
+    let scenario = spec.scenario_label(key.scenario);
+    out.join("runs").join(format!("{scenario}__{}__seed{}.json", spec.planners[key.planner].name, key.seed))
+}
+
+/// The records already in `out` for the runs of `spec`, in run order (`None`: not run yet, or
+/// unreadable, then run again).
+pub fn finished(out: &Path, spec: &BenchSpec) -> Vec<Option<RunRecord>> {
+    spec.runs()
+        .iter()
+        .map(|k| std::fs::read_to_string(record_path(out, spec, k)).ok().and_then(|t| serde_json::from_str(&t).ok()))
+        .collect()
+}
+
+/// Saves a record (atomically: a half-written file is never read as finished).
+pub fn save_record(out: &Path, spec: &BenchSpec, key: &RunKey, record: &RunRecord) -> std::io::Result<()> {
+    let path = record_path(out, spec, key);
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir)?;
+    }
+    let tmp = path.with_extension("json.tmp");
+    std::fs::write(&tmp, serde_json::to_string_pretty(record).map_err(std::io::Error::other)?)?;
+    std::fs::rename(tmp, path)
+}
+
+/// Writes the sweep's results into `out`: `<scenario>.log` (OMPL's benchmark log) per
+/// scenario, `runs.csv` (one row per run) and `summary.md`. `records` are in run order;
+/// `total_seconds` is the wall time the sweep took. Runs without a record are left out.
+pub fn write_results(
+    out: &Path,
+    spec: &BenchSpec,
+    records: &[Option<RunRecord>],
+    total_seconds: f64,
+) -> std::io::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(out)?;
+    let done: Vec<&RunRecord> = records.iter().flatten().collect();
+    let mut written = Vec::new();
+    for (i, _) in spec.scenarios.iter().enumerate() {
+        let label = spec.scenario_label(i);
+        let (name, limit) = match spec.scenario(i) {
+            Ok(s) => (s.name, s.planner.time_limit),
+            Err(_) => (label.clone(), 0.0),
+        };
+        let rows: Vec<&RunRecord> = done.iter().copied().filter(|r| r.scenario == name).collect();
+        let path = out.join(format!("{label}.log"));
+        std::fs::write(&path, ompl_log(spec, &name, limit, &rows, total_seconds))?;
+        written.push(path);
+    }
+    let path = out.join("runs.csv");
+    std::fs::write(&path, csv(&done))?;
+    written.push(path);
+    let path = out.join("summary.md");
+    std::fs::write(&path, summary_markdown(spec, &done))?;
+    written.push(path);
+    Ok(written)
+}

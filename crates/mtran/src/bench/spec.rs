@@ -1,0 +1,182 @@
+//! The sweep file: which scenarios, planner configurations and seeds, with which limits.
+
+use crate::{Scenario, ScenarioError};
+use mtran_core::source::from_ron_file;
+use mtran_rrt::PlannerSettings;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// A sweep: every scenario x every planner configuration x every seed, each run with the
+/// same limits. Read from RON ([`BenchSpec::load`]), for example
+///
+/// ```ron
+/// (
+///     name: "fig11_fig12",
+///     scenarios: ["../scenarios/fig11_obstacle_front.ron", "../scenarios/fig12_under_obstacle.ron"],
+///     planners: [
+///         (name: "model"),                                     // the scenario's own settings
+///         (name: "rrt", planner: Some((kind: Rrt, candidates: 8, guided: 4))),
+///     ],
+///     seeds: (first: 1, count: 10),
+///     time_limit: Some(300),
+///     max_rollouts: Some(2000),
+/// )
+/// ```
+///
+/// Scenario paths are relative to the sweep file's folder.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BenchSpec {
+    /// The experiment's name (OMPL's `Experiment` line, the output folder's default name).
+    pub name: String,
+    /// Scenario files.
+    pub scenarios: Vec<PathBuf>,
+    /// Planner configurations.
+    pub planners: Vec<PlannerConfig>,
+    /// Seeds of every (scenario, planner) pair.
+    pub seeds: Seeds,
+    /// Wall-time limit per run, s (default: each scenario's own).
+    #[serde(default)]
+    pub time_limit: Option<f64>,
+    /// Iteration limit per run (default: each scenario's own).
+    #[serde(default)]
+    pub max_iterations: Option<usize>,
+    /// Physics rollout budget per run (default: each scenario's own).
+    #[serde(default)]
+    pub max_rollouts: Option<usize>,
+    /// Threads of each run (default 1: runs go in parallel instead).
+    #[serde(default = "one")]
+    pub threads_per_run: usize,
+    /// Runs at once (0, the default: one per core, divided by `threads_per_run`).
+    #[serde(default)]
+    pub jobs: usize,
+    /// The folder the paths are relative to (the sweep file's; not read from the file).
+    #[serde(skip)]
+    pub base: PathBuf,
+}
+
+fn one() -> usize {
+    1
+}
+
+/// One planner configuration of a sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerConfig {
+    /// Its name in the outputs (OMPL's planner name is `control_<name>`).
+    pub name: String,
+    /// Planner settings for every scenario (missing fields take their defaults; seed, threads
+    /// and the limits come from the sweep). `None`: each scenario's own settings.
+    #[serde(default)]
+    pub planner: Option<PlannerSettings>,
+}
+
+/// The seeds of a sweep.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Seeds {
+    /// The first seed.
+    pub first: u64,
+    /// How many: `first..first + count`.
+    pub count: u64,
+}
+
+/// One run of a sweep: indices of the scenario and planner configuration, and the seed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub struct RunKey {
+    /// Index into [`BenchSpec::scenarios`].
+    pub scenario: usize,
+    /// Index into [`BenchSpec::planners`].
+    pub planner: usize,
+    /// The seed.
+    pub seed: u64,
+}
+
+impl BenchSpec {
+    /// Reads a sweep file; errors say `file:line:column`, or which field is out of range.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
+        let path = path.as_ref();
+        let mut spec: Self = from_ron_file(path)?;
+        spec.base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        spec.validate()?;
+        Ok(spec)
+    }
+
+    /// Checks the counts, names and limits (the scenarios are read when they run, and by
+    /// [`BenchSpec::check_scenarios`]).
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let bad = |what: String| Err(ScenarioError::Bench(what));
+        if self.scenarios.is_empty() || self.planners.is_empty() {
+            return bad("a sweep needs at least one scenario and one planner".into());
+        }
+        if !(1..=100_000).contains(&self.seeds.count) {
+            return bad(format!("seeds.count {} must be in 1..=100000", self.seeds.count));
+        }
+        if self.seeds.first.checked_add(self.seeds.count).is_none() {
+            return bad("seeds: first + count overflows".into());
+        }
+        let mut names = std::collections::HashSet::new();
+        for p in &self.planners {
+            if p.name.is_empty() || !p.name.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '-') {
+                return bad(format!("planner name {:?}: use letters, digits, `_` and `-`", p.name));
+            }
+            if !names.insert(&p.name) {
+                return bad(format!("planner name {:?} given twice", p.name));
+            }
+            if let Some(s) = &p.planner {
+                s.validate().map_err(|e| ScenarioError::Bench(format!("planner {:?}: {e}", p.name)))?;
+            }
+        }
+        if !(1..=256).contains(&self.threads_per_run) {
+            return bad(format!("threads_per_run {} must be in 1..=256", self.threads_per_run));
+        }
+        if self.jobs > 256 {
+            return bad(format!("jobs {} must be in 0..=256 (0: one per core)", self.jobs));
+        }
+        Ok(())
+    }
+
+    /// Reads every scenario once, so that a bad one is reported before any run starts.
+    pub fn check_scenarios(&self) -> Result<(), ScenarioError> {
+        for i in 0..self.scenarios.len() {
+            let s = self.scenario(i)?;
+            for p in &self.planners {
+                if let Some(settings) = p.planner {
+                    crate::System::new(Scenario { planner: settings, ..s.clone() })?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Scenario `i`, read from its file.
+    pub fn scenario(&self, i: usize) -> Result<Scenario, ScenarioError> {
+        Scenario::load(self.base.join(&self.scenarios[i]))
+    }
+
+    /// A file-name label of scenario `i`: its file stem.
+    pub fn scenario_label(&self, i: usize) -> String {
+        self.scenarios[i]
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| format!("scenario{i}"))
+    }
+
+    /// Every run, scenario-major, then planner, then seed.
+    pub fn runs(&self) -> Vec<RunKey> {
+        let mut out = Vec::new();
+        for scenario in 0..self.scenarios.len() {
+            for planner in 0..self.planners.len() {
+                for seed in self.seeds.first..self.seeds.first + self.seeds.count {
+                    out.push(RunKey { scenario, planner, seed });
+                }
+            }
+        }
+        out
+    }
+
+    /// Runs at once on a machine with `cores` cores.
+    pub fn parallel_runs(&self, cores: usize) -> usize {
+        if self.jobs > 0 { self.jobs } else { (cores / self.threads_per_run).max(1) }
+    }
+}

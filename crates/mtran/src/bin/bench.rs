@@ -1,0 +1,145 @@
+//! `bench`: run a sweep of scenarios x planner configurations x seeds, in parallel, and write
+//! OMPL's benchmark log per scenario, a tidy CSV and a Markdown summary.
+//!
+//! ```text
+//! cargo run --release --bin bench -- benches/sweeps/fig11_fig12.ron [--out DIR] [--jobs N] [--fresh]
+//! ```
+//!
+//! Each finished run is saved at once under `DIR/runs/`; run the same command again after
+//! Ctrl-C (or a crash) and only the missing runs are run. `--fresh` forgets earlier runs.
+//! Exit code 0 when every run finished, 130 when interrupted (the outputs then hold the runs
+//! finished so far), 2 on bad input.
+
+use clap::Parser;
+use indicatif::{ProgressBar, ProgressStyle};
+use mtran::bench::{BenchSpec, RunRecord, finished, run_one, save_record, write_results};
+use rayon::prelude::*;
+use std::path::PathBuf;
+use std::process::ExitCode;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+/// Run a benchmark sweep and write OMPL benchmark logs, a CSV and a summary.
+#[derive(Parser, Debug)]
+#[command(name = "bench", version)]
+struct Args {
+    /// The sweep file (RON, see `mtran::bench::BenchSpec`).
+    spec: PathBuf,
+    /// Output folder (default `bench-out/<sweep name>/`).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Runs at once (default: the sweep's `jobs`, or one per core).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Forget the runs an earlier invocation finished.
+    #[arg(long)]
+    fresh: bool,
+}
+
+fn fail(e: impl std::fmt::Display) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(2)
+}
+
+fn main() -> ExitCode {
+    let args = Args::parse();
+    let mut spec = match BenchSpec::load(&args.spec) {
+        Ok(s) => s,
+        Err(e) => return fail(e),
+    };
+    if let Some(j) = args.jobs {
+        if !(1..=256).contains(&j) {
+            return fail(format!("--jobs {j} must be in 1..=256"));
+        }
+        spec.jobs = j;
+    }
+    if let Err(e) = spec.check_scenarios() {
+        return fail(e);
+    }
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("bench-out").join(&spec.name));
+    if args.fresh {
+        let _ = std::fs::remove_dir_all(out.join("runs"));
+    }
+    let keys = spec.runs();
+    let records = Mutex::new(finished(&out, &spec));
+    let pending: Vec<usize> = (0..keys.len()).filter(|&i| records.lock().expect("lock")[i].is_none()).collect();
+    let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
+    let jobs = spec.parallel_runs(cores);
+    eprintln!(
+        "sweep {}: {} runs ({} scenarios x {} planners x {} seeds), {} already done; {jobs} at once, {} thread(s) each",
+        spec.name,
+        keys.len(),
+        spec.scenarios.len(),
+        spec.planners.len(),
+        spec.seeds.count,
+        keys.len() - pending.len(),
+        spec.threads_per_run
+    );
+    let cancel = Arc::new(AtomicBool::new(false));
+    {
+        let c = cancel.clone();
+        let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
+    }
+    let bar = ProgressBar::new(keys.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed_precise} (eta {eta})  {msg}")
+            .expect("a valid template"),
+    );
+    bar.set_position((keys.len() - pending.len()) as u64);
+    bar.reset_eta();
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
+        Ok(p) => p,
+        Err(e) => return fail(e),
+    };
+    let t0 = Instant::now();
+    let error: Mutex<Option<String>> = Mutex::new(None);
+    pool.install(|| {
+        pending.par_iter().with_max_len(1).for_each(|&i| {
+            if cancel.load(Ordering::Relaxed) || error.lock().expect("lock").is_some() {
+                return;
+            }
+            let key = keys[i];
+            match run_one(&spec, &key, Some(cancel.clone())) {
+                // A run cut short by Ctrl-C is incomplete: it is run again next time.
+                Ok(_) if cancel.load(Ordering::Relaxed) => {}
+                Ok(r) => {
+                    if let Err(e) = save_record(&out, &spec, &key, &r) {
+                        *error.lock().expect("lock") = Some(format!("cannot save a run in {}: {e}", out.display()));
+                        return;
+                    }
+                    bar.set_message(format!(
+                        "last: {} {} seed {} {}",
+                        r.scenario,
+                        r.planner,
+                        r.seed,
+                        if r.solved { "solved" } else { "not solved" }
+                    ));
+                    records.lock().expect("lock")[i] = Some(r);
+                    bar.inc(1);
+                }
+                Err(e) => *error.lock().expect("lock") = Some(e.to_string()),
+            }
+        });
+    });
+    bar.finish_and_clear();
+    if let Some(e) = error.into_inner().expect("lock") {
+        return fail(e);
+    }
+    let records: Vec<Option<RunRecord>> = records.into_inner().expect("lock");
+    let done = records.iter().flatten().count();
+    match write_results(&out, &spec, &records, t0.elapsed().as_secs_f64()) {
+        Ok(files) => {
+            eprintln!("{done}/{} runs in {:.1} s; wrote:", keys.len(), t0.elapsed().as_secs_f64());
+            for f in files {
+                eprintln!("  {}", f.display());
+            }
+        }
+        Err(e) => return fail(format!("cannot write {}: {e}", out.display())),
+    }
+    if done < keys.len() {
+        eprintln!("interrupted: run the same command again to finish the {} missing runs", keys.len() - done);
+        return ExitCode::from(130);
+    }
+    ExitCode::SUCCESS
+}
