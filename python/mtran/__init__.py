@@ -16,4 +16,6 @@ Everything lives in the native module ``mtran._mtran``; this package re-exports 
 from . import _mtran
 from ._mtran import *  # noqa: F401,F403  (the native module's __all__ lists every class)
 
-__all__ = list(_mtran.__all__)
+from ._bench import bench  # noqa: E402
+
+__all__ = list(_mtran.__all__) + ["bench"]

@@ -6,6 +6,7 @@
 //! promptly. The planner always builds a rayon pool of its own, never the global one, so
 //! planning keeps working in a child process after `os.fork`.
 
+mod bench;
 mod core;
 mod errors;
 mod plan;
@@ -54,5 +55,6 @@ fn _mtran(m: &Bound<'_, PyModule>) -> PyResult<()> {
     core::register(m)?;
     sim::register(m)?;
     plan::register(m)?;
+    bench::register(m)?;
     Ok(())
 }

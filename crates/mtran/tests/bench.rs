@@ -26,8 +26,7 @@ struct Planner {
 fn read_ompl_log(text: &str) -> (BTreeMap<String, String>, Vec<Planner>) {
     let mut lines = text.lines().peekable();
     let mut header = BTreeMap::new();
-    let next =
-        |lines: &mut std::iter::Peekable<std::str::Lines>| lines.next().expect("the log ends early").to_string();
+    let next = |lines: &mut std::iter::Peekable<std::str::Lines>| lines.next().expect("the log ends early").to_string();
     let first = next(&mut lines);
     if first.split_whitespace().nth(1) == Some("version") {
         header.insert("version".into(), first);

@@ -1,0 +1,78 @@
+//! The benchmark sweep's pieces for `mtran.bench` (`python/mtran/_bench.py`): the runs of a
+//! sweep file, one run, the finished runs, and the outputs. Records cross as JSON text so that
+//! any executor (processes, Ray) can carry them.
+
+use crate::errors::scenario_error;
+use crate::interruptible;
+use mtran::bench::{BenchSpec, RunRecord, finished, run_one, save_record, write_results};
+use pyo3::prelude::*;
+use std::path::PathBuf;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
+
+fn load(spec: &PathBuf) -> PyResult<BenchSpec> {
+    BenchSpec::load(spec).map_err(scenario_error)
+}
+
+fn record_of(text: &str) -> PyResult<RunRecord> {
+    serde_json::from_str(text).map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("not a run record: {e}")))
+}
+
+/// The runs of a sweep file as `(scenario file, planner name, seed)`, in run order; checks
+/// the file and every scenario it names first.
+#[pyfunction]
+fn bench_runs(spec: PathBuf) -> PyResult<Vec<(String, String, u64)>> {
+    let s = load(&spec)?;
+    s.check_scenarios().map_err(scenario_error)?;
+    Ok(s.runs()
+        .iter()
+        .map(|k| (s.scenarios[k.scenario].display().to_string(), s.planners[k.planner].name.clone(), k.seed))
+        .collect())
+}
+
+/// Runs run `index` of a sweep file and returns its record as JSON. Releases the GIL;
+/// Ctrl-C stops it with `KeyboardInterrupt`.
+#[pyfunction]
+fn bench_run(py: Python<'_>, spec: PathBuf, index: usize) -> PyResult<String> {
+    let s = load(&spec)?;
+    let key = *s.runs().get(index).ok_or_else(|| pyo3::exceptions::PyIndexError::new_err(format!("no run {index}")))?;
+    let cancel = Arc::new(AtomicBool::new(false));
+    let c = cancel.clone();
+    let r = interruptible(py, &cancel, move || run_one(&s, &key, Some(c)))?.map_err(scenario_error)?;
+    Ok(serde_json::to_string(&r).expect("a record serialises"))
+}
+
+/// The records (JSON, or `None`) of the runs of a sweep already finished in `out`.
+#[pyfunction]
+fn bench_finished(spec: PathBuf, out: PathBuf) -> PyResult<Vec<Option<String>>> {
+    let s = load(&spec)?;
+    Ok(finished(&out, &s).into_iter().map(|r| r.map(|r| serde_json::to_string(&r).expect("json"))).collect())
+}
+
+/// Saves the record (JSON) of run `index` under `out/runs/`, as the `bench` command does.
+#[pyfunction]
+fn bench_save(spec: PathBuf, index: usize, record: &str, out: PathBuf) -> PyResult<()> {
+    let s = load(&spec)?;
+    let key = *s.runs().get(index).ok_or_else(|| pyo3::exceptions::PyIndexError::new_err(format!("no run {index}")))?;
+    save_record(&out, &s, &key, &record_of(record)?).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
+}
+
+/// Writes the OMPL logs, `runs.csv` and `summary.md` of the records (JSON or `None`, in run
+/// order) into `out`; returns the files written.
+#[pyfunction]
+fn bench_write(spec: PathBuf, records: Vec<Option<String>>, out: PathBuf, total_seconds: f64) -> PyResult<Vec<String>> {
+    let s = load(&spec)?;
+    let records = records.iter().map(|r| r.as_deref().map(record_of).transpose()).collect::<PyResult<Vec<_>>>()?;
+    let files = write_results(&out, &s, &records, total_seconds)
+        .map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))?;
+    Ok(files.iter().map(|f| f.display().to_string()).collect())
+}
+
+pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(bench_runs, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_run, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_finished, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_save, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_write, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,106 @@
+"""``mtran.bench``: run a benchmark sweep from Python, on local processes or a Ray cluster."""
+
+from __future__ import annotations
+
+import concurrent.futures
+import json
+import multiprocessing
+import os
+import time
+from typing import Any, Optional, Union
+
+from . import _mtran
+
+_PathLike = Union[str, "os.PathLike[str]"]
+
+
+def _run(spec: str, index: int) -> str:
+    """One run of a sweep, in whatever process or Ray worker the executor picked."""
+    return _mtran.bench_run(spec, index)
+
+
+def bench(
+    spec: _PathLike,
+    out: Optional[_PathLike] = None,
+    executor: Union[None, str, concurrent.futures.Executor] = None,
+    jobs: Optional[int] = None,
+    fresh: bool = False,
+) -> list[dict[str, Any]]:
+    """Runs the sweep file ``spec`` (the ``bench`` command's RON format) and writes the same
+    outputs into ``out`` (default ``bench-out/<sweep name>``): OMPL benchmark logs per scenario,
+    ``runs.csv``, ``summary.md``, and every finished run under ``runs/`` (a second call runs
+    only the missing ones unless ``fresh``). Returns the records, one dict per run, in run order.
+
+    ``executor``: ``None`` or ``"local"`` runs ``jobs`` processes on this machine (default one
+    per core); ``"ray"`` sends each run to Ray (``ray.init()`` is called if Ray is not running,
+    so an ``RAY_ADDRESS`` in the environment selects a cluster); any
+    ``concurrent.futures.Executor`` is used as it is. Each run is seeded and does not depend on
+    the number of threads, so for runs bounded by iterations or rollouts every column but the
+    timings is the same whatever the executor.
+
+    The sweep file's scenario paths are read by the workers: on a cluster they must be
+    reachable there (a shared folder, or the same checkout).
+    """
+    spec = os.path.abspath(os.fspath(spec))
+    runs = _mtran.bench_runs(spec)
+    if out is None:
+        with open(spec) as f:
+            text = f.read()
+        out = os.path.join("bench-out", _sweep_name(text) or "sweep")
+    out = os.fspath(out)
+    if fresh:
+        import shutil
+
+        shutil.rmtree(os.path.join(out, "runs"), ignore_errors=True)
+    records: list[Optional[str]] = _mtran.bench_finished(spec, out)
+    pending = [i for i, r in enumerate(records) if r is None]
+    t0 = time.monotonic()
+    if pending:
+        if executor == "ray":
+            _run_ray(spec, pending, records, out)
+        else:
+            own = executor is None or executor == "local"
+            if not own and not isinstance(executor, concurrent.futures.Executor):
+                raise ValueError(f"executor must be None, 'local', 'ray' or a concurrent.futures.Executor, not {executor!r}")
+            pool = (
+                concurrent.futures.ProcessPoolExecutor(
+                    max_workers=jobs or os.cpu_count() or 1, mp_context=multiprocessing.get_context("spawn")
+                )
+                if own
+                else executor
+            )
+            try:
+                futures = {pool.submit(_run, spec, i): i for i in pending}  # type: ignore[union-attr]
+                for fut in concurrent.futures.as_completed(futures):
+                    i = futures[fut]
+                    records[i] = fut.result()
+                    _mtran.bench_save(spec, i, records[i], out)
+            finally:
+                if own:
+                    pool.shutdown(cancel_futures=True)  # type: ignore[union-attr]
+    _mtran.bench_write(spec, records, out, time.monotonic() - t0)
+    return [json.loads(r) for r in records if r is not None]
+
+
+def _run_ray(spec: str, pending: list[int], records: list[Optional[str]], out: str) -> None:
+    import ray
+
+    if not ray.is_initialized():
+        ray.init()
+    remote = ray.remote(_run)
+    refs = {remote.remote(spec, i): i for i in pending}
+    waiting = list(refs)
+    while waiting:
+        done, waiting = ray.wait(waiting, num_returns=1)
+        for ref in done:
+            i = refs[ref]
+            records[i] = ray.get(ref)
+            _mtran.bench_save(spec, i, records[i], out)
+
+
+def _sweep_name(text: str) -> Optional[str]:
+    """The ``name: "..."`` of a sweep file (for the default output folder)."""
+    import re
+
+    m = re.search(r'\bname\s*:\s*"([^"]*)"', text)
+    return m.group(1) if m else None
