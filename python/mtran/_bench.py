@@ -53,7 +53,8 @@ def bench(
 
         shutil.rmtree(os.path.join(out, "runs"), ignore_errors=True)
     records: list[Optional[str]] = _mtran.bench_finished(spec, out)
-    pending = [i for i, r in enumerate(records) if r is None]
+    # External planners' runs (OMPL's) come from their own program.
+    pending = [i for i, r in enumerate(records) if r is None and not runs[i][3]]
     t0 = time.monotonic()
     if pending:
         if executor == "ray":

@@ -18,15 +18,19 @@ fn record_of(text: &str) -> PyResult<RunRecord> {
     serde_json::from_str(text).map_err(|e| pyo3::exceptions::PyValueError::new_err(format!("not a run record: {e}")))
 }
 
-/// The runs of a sweep file as `(scenario file, planner name, seed)`, in run order; checks
-/// the file and every scenario it names first.
+/// The runs of a sweep file as `(scenario file, planner name, seed, external)`, in run order
+/// (`external`: the planner's runs come from another program); checks the file and every
+/// scenario it names first.
 #[pyfunction]
-fn bench_runs(spec: PathBuf) -> PyResult<Vec<(String, String, u64)>> {
+fn bench_runs(spec: PathBuf) -> PyResult<Vec<(String, String, u64, bool)>> {
     let s = load(&spec)?;
     s.check_scenarios().map_err(scenario_error)?;
     Ok(s.runs()
         .iter()
-        .map(|k| (s.scenarios[k.scenario].display().to_string(), s.planners[k.planner].name.clone(), k.seed))
+        .map(|k| {
+            let p = &s.planners[k.planner];
+            (s.scenarios[k.scenario].display().to_string(), p.name.clone(), k.seed, p.external)
+        })
         .collect())
 }
 

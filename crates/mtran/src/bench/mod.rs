@@ -73,6 +73,12 @@ impl RunRecord {
 pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) -> Result<RunRecord, ScenarioError> {
     let mut scenario = spec.scenario(key.scenario)?;
     let config = &spec.planners[key.planner];
+    if config.external {
+        return Err(ScenarioError::Bench(format!(
+            "planner {:?} is external: its runs come from elsewhere",
+            config.name
+        )));
+    }
     if let Some(p) = config.planner {
         scenario.planner = p;
     }

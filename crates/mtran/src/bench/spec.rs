@@ -69,6 +69,11 @@ pub struct PlannerConfig {
     /// and the limits come from the sweep). `None`: each scenario's own settings.
     #[serde(default)]
     pub planner: Option<PlannerSettings>,
+    /// Runs of this planner come from another program (OMPL's planners:
+    /// `benches/ompl_peers.py`), saved where the sweep keeps its runs; `bench` does not run
+    /// them and writes those it finds.
+    #[serde(default)]
+    pub external: bool,
 }
 
 /// The seeds of a sweep.
@@ -122,6 +127,9 @@ impl BenchSpec {
             }
             if !names.insert(&p.name) {
                 return bad(format!("planner name {:?} given twice", p.name));
+            }
+            if p.external && p.planner.is_some() {
+                return bad(format!("planner {:?}: an external planner takes no settings", p.name));
             }
             if let Some(s) = &p.planner {
                 s.validate().map_err(|e| ScenarioError::Bench(format!("planner {:?}: {e}", p.name)))?;

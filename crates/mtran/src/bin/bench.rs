@@ -63,7 +63,11 @@ fn main() -> ExitCode {
     }
     let keys = spec.runs();
     let records = Mutex::new(finished(&out, &spec));
-    let pending: Vec<usize> = (0..keys.len()).filter(|&i| records.lock().expect("lock")[i].is_none()).collect();
+    let external = |i: usize| spec.planners[keys[i].planner].external;
+    let pending: Vec<usize> =
+        (0..keys.len()).filter(|&i| records.lock().expect("lock")[i].is_none() && !external(i)).collect();
+    let missing_external =
+        (0..keys.len()).filter(|&i| records.lock().expect("lock")[i].is_none() && external(i)).count();
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let jobs = spec.parallel_runs(cores);
     eprintln!(
@@ -137,8 +141,17 @@ fn main() -> ExitCode {
         }
         Err(e) => return fail(format!("cannot write {}: {e}", out.display())),
     }
-    if done < keys.len() {
-        eprintln!("interrupted: run the same command again to finish the {} missing runs", keys.len() - done);
+    if missing_external > 0 {
+        eprintln!(
+            "{missing_external} runs of external planners are missing (for OMPL's: python crates/mtran/benches/ompl_peers.py {})",
+            args.spec.display()
+        );
+    }
+    if done + missing_external < keys.len() {
+        eprintln!(
+            "interrupted: run the same command again to finish the {} missing runs",
+            keys.len() - done - missing_external
+        );
         return ExitCode::from(130);
     }
     ExitCode::SUCCESS
