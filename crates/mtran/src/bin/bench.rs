@@ -13,10 +13,9 @@
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use mtran::bench::{BenchSpec, RunRecord, finished, run_one, save_record, write_results};
-use rayon::prelude::*;
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
@@ -70,14 +69,15 @@ fn main() -> ExitCode {
         (0..keys.len()).filter(|&i| records.lock().expect("lock")[i].is_none() && external(i)).count();
     let cores = std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1);
     let jobs = spec.parallel_runs(cores);
+    let already = records.lock().expect("lock").iter().flatten().count();
     eprintln!(
-        "sweep {}: {} runs ({} scenarios x {} planners x {} seeds), {} already done; {jobs} at once, {} thread(s) each",
+        "sweep {}: {} runs ({} scenarios x {} planners x {} seeds), {already} already done, {} to run here; {jobs} at once, {} thread(s) each",
         spec.name,
         keys.len(),
         spec.scenarios.len(),
         spec.planners.len(),
         spec.seeds.count,
-        keys.len() - pending.len(),
+        pending.len(),
         spec.threads_per_run
     );
     let cancel = Arc::new(AtomicBool::new(false));
@@ -85,46 +85,52 @@ fn main() -> ExitCode {
         let c = cancel.clone();
         let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
     }
-    let bar = ProgressBar::new(keys.len() as u64);
+    let bar = ProgressBar::new((already + pending.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed_precise} (eta {eta})  {msg}")
             .expect("a valid template"),
     );
-    bar.set_position((keys.len() - pending.len()) as u64);
+    bar.set_position(already as u64);
     bar.reset_eta();
-    let pool = match rayon::ThreadPoolBuilder::new().num_threads(jobs).build() {
-        Ok(p) => p,
-        Err(e) => return fail(e),
-    };
     let t0 = Instant::now();
     let error: Mutex<Option<String>> = Mutex::new(None);
-    pool.install(|| {
-        pending.par_iter().with_max_len(1).for_each(|&i| {
-            if cancel.load(Ordering::Relaxed) || error.lock().expect("lock").is_some() {
-                return;
-            }
-            let key = keys[i];
-            match run_one(&spec, &key, Some(cancel.clone())) {
-                // A run cut short by Ctrl-C is incomplete: it is run again next time.
-                Ok(_) if cancel.load(Ordering::Relaxed) => {}
-                Ok(r) => {
-                    if let Err(e) = save_record(&out, &spec, &key, &r) {
-                        *error.lock().expect("lock") = Some(format!("cannot save a run in {}: {e}", out.display()));
-                        return;
+    // `jobs` plain worker threads take the runs in order. (Not a rayon pool: a run's planner
+    // has a pool of its own, and a rayon worker waiting on another pool takes more work of
+    // its own pool meanwhile, which would run more runs at once than asked.)
+    let next = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(pending.len()) {
+            scope.spawn(|| {
+                loop {
+                    let Some(&i) = pending.get(next.fetch_add(1, Ordering::Relaxed)) else { break };
+                    if cancel.load(Ordering::Relaxed) || error.lock().expect("lock").is_some() {
+                        break;
                     }
-                    bar.set_message(format!(
-                        "last: {} {} seed {} {}",
-                        r.scenario,
-                        r.planner,
-                        r.seed,
-                        if r.solved { "solved" } else { "not solved" }
-                    ));
-                    records.lock().expect("lock")[i] = Some(r);
-                    bar.inc(1);
+                    let key = keys[i];
+                    match run_one(&spec, &key, Some(cancel.clone())) {
+                        // A run cut short by Ctrl-C is incomplete: it is run again next time.
+                        Ok(_) if cancel.load(Ordering::Relaxed) => {}
+                        Ok(r) => {
+                            if let Err(e) = save_record(&out, &spec, &key, &r) {
+                                *error.lock().expect("lock") =
+                                    Some(format!("cannot save a run in {}: {e}", out.display()));
+                                break;
+                            }
+                            bar.set_message(format!(
+                                "last: {} {} seed {} {}",
+                                r.scenario,
+                                r.planner,
+                                r.seed,
+                                if r.solved { "solved" } else { "not solved" }
+                            ));
+                            records.lock().expect("lock")[i] = Some(r);
+                            bar.inc(1);
+                        }
+                        Err(e) => *error.lock().expect("lock") = Some(e.to_string()),
+                    }
                 }
-                Err(e) => *error.lock().expect("lock") = Some(e.to_string()),
-            }
-        });
+            });
+        }
     });
     bar.finish_and_clear();
     if let Some(e) = error.into_inner().expect("lock") {
