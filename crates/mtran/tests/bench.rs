@@ -163,7 +163,7 @@ fn a_tiny_sweep_writes_ompl_logs_a_csv_and_resumes() {
         assert_eq!(r[at("scenario")], "open_field");
     }
     let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
-    assert!(summary.contains("| open_field | model | 0/2 |"), "{summary}");
+    assert!(summary.contains("| open_field | model | 0/2 | - | - | - |"), "{summary}");
     assert!(summary.contains("| open_field | rrt | 0/2 |"), "{summary}");
 
     // Again: every run is found done, nothing is re-run, the outputs are the same rows.
@@ -174,13 +174,32 @@ fn a_tiny_sweep_writes_ompl_logs_a_csv_and_resumes() {
 
     // A finished run removed is run again, with the same result but for its timings.
     let one = out.join("runs/open_field__rrt__seed2.json");
-    let before: mtran::bench::RunRecord = serde_json::from_str(&std::fs::read_to_string(&one).unwrap()).unwrap();
+    let record = |f: &Path| -> mtran::bench::RunRecord {
+        let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(f).unwrap()).unwrap();
+        serde_json::from_value(v["record"].clone()).unwrap()
+    };
+    let before = record(&one);
     std::fs::remove_file(&one).unwrap();
     let (code, err) = bench(&[spec, "--out", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("3 already done"), "{err}");
-    let after: mtran::bench::RunRecord = serde_json::from_str(&std::fs::read_to_string(&one).unwrap()).unwrap();
+    let after = record(&one);
     assert_eq!(after.without_timings(), before.without_timings());
+
+    // A sweep with other limits does not take the runs of the first: they are stale.
+    let changed = out.join("changed.ron");
+    let text = std::fs::read_to_string(root().join(spec))
+        .unwrap()
+        .replace("max_iterations: Some(3)", "max_iterations: Some(2)");
+    std::fs::write(
+        &changed,
+        text.replace("../../../../scenarios/", &format!("{}/", root().join("scenarios").display())),
+    )
+    .unwrap();
+    let (code, err) = bench(&[changed.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("0 already done, 4 to run here"), "{err}");
+    assert!(record(&one).iterations == 2);
     let _ = std::fs::remove_dir_all(&out);
 }
 

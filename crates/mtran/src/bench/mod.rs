@@ -133,23 +133,56 @@ pub fn record_path(out: &Path, spec: &BenchSpec, key: &RunKey) -> PathBuf {
     out.join("runs").join(format!("{scenario}__{}__seed{}.json", spec.planners[key.planner].name, key.seed))
 }
 
-/// The records already in `out` for the runs of `spec`, in run order (`None`: not run yet, or
-/// unreadable, then run again).
+/// A saved run: its record and what it was run with.
+#[derive(Serialize, Deserialize)]
+struct Saved {
+    /// [`run_fingerprint`] of the run when it ran.
+    fingerprint: String,
+    record: RunRecord,
+}
+
+/// What a run's outcome depends on besides its seed: the scenario file's text, the planner
+/// configuration, the limits and the threads per run, hashed (FNV-1a). A saved run whose
+/// fingerprint differs from the sweep's now is stale and runs again.
+pub fn run_fingerprint(spec: &BenchSpec, key: &RunKey) -> String {
+    let scenario = std::fs::read(spec.base.join(&spec.scenarios[key.scenario])).unwrap_or_default();
+    let what = serde_json::json!({
+        "planner": spec.planners[key.planner],
+        "time_limit": spec.time_limit,
+        "max_iterations": spec.max_iterations,
+        "max_rollouts": spec.max_rollouts,
+        "threads_per_run": spec.threads_per_run,
+        "version": env!("CARGO_PKG_VERSION"),
+    });
+    let mut h = fnv::FnvHasher::default();
+    std::hash::Hasher::write(&mut h, &scenario);
+    std::hash::Hasher::write(&mut h, what.to_string().as_bytes());
+    format!("{:016x}", std::hash::Hasher::finish(&h))
+}
+
+/// The records already in `out` for the runs of `spec`, in run order (`None`: not run yet,
+/// unreadable, or run with other settings or another scenario file: then it runs again).
 pub fn finished(out: &Path, spec: &BenchSpec) -> Vec<Option<RunRecord>> {
     spec.runs()
         .iter()
-        .map(|k| std::fs::read_to_string(record_path(out, spec, k)).ok().and_then(|t| serde_json::from_str(&t).ok()))
+        .map(|k| {
+            let text = std::fs::read_to_string(record_path(out, spec, k)).ok()?;
+            let saved: Saved = serde_json::from_str(&text).ok()?;
+            (saved.fingerprint == run_fingerprint(spec, k)).then_some(saved.record)
+        })
         .collect()
 }
 
-/// Saves a record (atomically: a half-written file is never read as finished).
+/// Saves a record with the run's fingerprint (atomically: a half-written file is never read
+/// as finished).
 pub fn save_record(out: &Path, spec: &BenchSpec, key: &RunKey, record: &RunRecord) -> std::io::Result<()> {
     let path = record_path(out, spec, key);
     if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)?;
     }
     let tmp = path.with_extension("json.tmp");
-    std::fs::write(&tmp, serde_json::to_string_pretty(record).map_err(std::io::Error::other)?)?;
+    let saved = Saved { fingerprint: run_fingerprint(spec, key), record: record.clone() };
+    std::fs::write(&tmp, serde_json::to_string_pretty(&saved).map_err(std::io::Error::other)?)?;
     std::fs::rename(tmp, path)
 }
 

@@ -64,7 +64,8 @@ pub fn summary_markdown(spec: &BenchSpec, records: &[&RunRecord]) -> String {
     let _ = writeln!(
         o,
         "Seeds {}..{}; per run: time limit {}, iteration limit {}, rollout budget {}, {} thread(s). \
-         Time, rollouts and path steps: median (quartiles) over the solved runs.\n",
+         Time, rollouts and path steps: median (quartiles) over the solved runs; goal distance: \
+         median (quartiles) of where the unsolved runs ended, u.\n",
         spec.seeds.first,
         spec.seeds.first + spec.seeds.count - 1,
         spec.time_limit.map_or("the scenario's".into(), |t| format!("{t} s")),
@@ -72,8 +73,9 @@ pub fn summary_markdown(spec: &BenchSpec, records: &[&RunRecord]) -> String {
         spec.max_rollouts.map_or("the scenario's".into(), |t| t.to_string()),
         spec.threads_per_run
     );
-    let _ = writeln!(o, "| scenario | planner | solved | time (s) | rollouts | path steps |");
-    let _ = writeln!(o, "|---|---|---|---|---|---|");
+    let _ =
+        writeln!(o, "| scenario | planner | solved | time (s) | rollouts | path steps | goal distance, unsolved (u) |");
+    let _ = writeln!(o, "|---|---|---|---|---|---|---|");
     let mut pairs: Vec<(&str, &str)> = Vec::new();
     for r in records {
         if !pairs.contains(&(r.scenario.as_str(), r.planner.as_str())) {
@@ -85,14 +87,16 @@ pub fn summary_markdown(spec: &BenchSpec, records: &[&RunRecord]) -> String {
             records.iter().filter(|r| r.scenario == scenario && r.planner == planner).collect();
         let solved: Vec<&&RunRecord> = runs.iter().copied().filter(|r| r.solved).collect();
         let col = |f: fn(&RunRecord) -> f64| solved.iter().map(|r| f(r)).collect::<Vec<f64>>();
+        let missed: Vec<f64> = runs.iter().filter(|r| !r.solved).map(|r| r.goal_distance).collect();
         let _ = writeln!(
             o,
-            "| {scenario} | {planner} | {}/{} | {} | {} | {} |",
+            "| {scenario} | {planner} | {}/{} | {} | {} | {} | {} |",
             solved.len(),
             runs.len(),
             spread(&col(|r| r.time), 1),
             spread(&col(|r| r.rollouts as f64), 0),
-            spread(&col(|r| r.path_steps as f64), 0)
+            spread(&col(|r| r.path_steps as f64), 0),
+            spread(&missed, 1)
         );
     }
     o
