@@ -101,8 +101,7 @@ fn main() -> ExitCode {
     std::thread::scope(|scope| {
         for _ in 0..jobs.min(pending.len()) {
             scope.spawn(|| {
-                loop {
-                    let Some(&i) = pending.get(next.fetch_add(1, Ordering::Relaxed)) else { break };
+                while let Some(&i) = pending.get(next.fetch_add(1, Ordering::Relaxed)) {
                     if cancel.load(Ordering::Relaxed) || error.lock().expect("lock").is_some() {
                         break;
                     }
