@@ -31,10 +31,11 @@ def bench(
     ``runs.csv``, ``summary.md``, and every finished run under ``runs/`` (a second call runs
     only the missing ones unless ``fresh``). Returns the records, one dict per run, in run order.
 
-    ``executor``: ``None`` or ``"local"`` runs ``jobs`` processes on this machine (default one
-    per core); ``"ray"`` sends each run to Ray (``ray.init()`` is called if Ray is not running,
+    ``executor``: ``None`` or ``"local"`` runs ``jobs`` processes on this machine (default: the
+    sweep's ``jobs``, or one per core divided by its ``threads_per_run``); ``"ray"`` sends each run to Ray (``ray.init()`` is called if Ray is not running,
     so an ``RAY_ADDRESS`` in the environment selects a cluster); any
-    ``concurrent.futures.Executor`` is used as it is. Each run is seeded and does not depend on
+    ``concurrent.futures.Executor`` is used as it is. A Ray task asks for as many CPUs as the
+    sweep's ``threads_per_run``. Each run is seeded and does not depend on
     the number of threads, so for runs bounded by iterations or rollouts every column but the
     timings is the same whatever the executor.
 
@@ -43,10 +44,10 @@ def bench(
     """
     spec = os.path.abspath(os.fspath(spec))
     runs = _mtran.bench_runs(spec)
+    info = _mtran.bench_spec(spec)
+    threads = int(info["threads_per_run"])
     if out is None:
-        with open(spec) as f:
-            text = f.read()
-        out = os.path.join("bench-out", _sweep_name(text) or "sweep")
+        out = os.path.join("bench-out", info["name"])
     out = os.fspath(out)
     if fresh:
         import shutil
@@ -58,14 +59,15 @@ def bench(
     t0 = time.monotonic()
     if pending:
         if executor == "ray":
-            _run_ray(spec, pending, records, out)
+            _run_ray(spec, pending, records, out, threads)
         else:
             own = executor is None or executor == "local"
             if not own and not isinstance(executor, concurrent.futures.Executor):
                 raise ValueError(f"executor must be None, 'local', 'ray' or a concurrent.futures.Executor, not {executor!r}")
             pool = (
                 concurrent.futures.ProcessPoolExecutor(
-                    max_workers=jobs or os.cpu_count() or 1, mp_context=multiprocessing.get_context("spawn")
+                    max_workers=jobs or int(info["jobs"]) or max(1, (os.cpu_count() or 1) // threads),
+                    mp_context=multiprocessing.get_context("spawn"),
                 )
                 if own
                 else executor
@@ -83,12 +85,13 @@ def bench(
     return [json.loads(r) for r in records if r is not None]
 
 
-def _run_ray(spec: str, pending: list[int], records: list[Optional[str]], out: str) -> None:
+def _run_ray(spec: str, pending: list[int], records: list[Optional[str]], out: str, threads: int) -> None:
     import ray
 
     if not ray.is_initialized():
         ray.init()
-    remote = ray.remote(_run)
+    # A run asks Ray for as many CPUs as it has threads.
+    remote = ray.remote(num_cpus=threads)(_run)
     refs = {remote.remote(spec, i): i for i in pending}
     waiting = list(refs)
     while waiting:
@@ -97,11 +100,3 @@ def _run_ray(spec: str, pending: list[int], records: list[Optional[str]], out: s
             i = refs[ref]
             records[i] = ray.get(ref)
             _mtran.bench_save(spec, i, records[i], out)
-
-
-def _sweep_name(text: str) -> Optional[str]:
-    """The ``name: "..."`` of a sweep file (for the default output folder)."""
-    import re
-
-    m = re.search(r'\bname\s*:\s*"([^"]*)"', text)
-    return m.group(1) if m else None

@@ -34,6 +34,14 @@ fn bench_runs(spec: PathBuf) -> PyResult<Vec<(String, String, u64, bool)>> {
         .collect())
 }
 
+/// A sweep file as a dict (its fields: `name`, `scenarios`, `planners`, `seeds`, the limits,
+/// `threads_per_run`, `jobs`), after checking it.
+#[pyfunction]
+fn bench_spec<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, PyAny>> {
+    let s = load(&spec)?;
+    py.import("json")?.call_method1("loads", (serde_json::to_string(&s).expect("a sweep serialises"),))
+}
+
 /// Runs run `index` of a sweep file and returns its record as JSON. Releases the GIL;
 /// Ctrl-C stops it with `KeyboardInterrupt`.
 #[pyfunction]
@@ -74,6 +82,7 @@ fn bench_write(spec: PathBuf, records: Vec<Option<String>>, out: PathBuf, total_
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bench_runs, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_spec, m)?)?;
     m.add_function(wrap_pyfunction!(bench_run, m)?)?;
     m.add_function(wrap_pyfunction!(bench_finished, m)?)?;
     m.add_function(wrap_pyfunction!(bench_save, m)?)?;
