@@ -29,7 +29,9 @@ def bench(
     """Runs the sweep file ``spec`` (the ``bench`` command's RON format) and writes the same
     outputs into ``out`` (default ``bench-out/<sweep name>``): OMPL benchmark logs per scenario,
     ``runs.csv``, ``summary.md``, and every finished run under ``runs/`` (a second call runs
-    only the missing ones unless ``fresh``). Returns the records, one dict per run, in run order.
+    only the missing ones unless ``fresh``; runs of external planners are kept). Returns the
+    records found, one dict per run, in run order (runs of external planners not yet
+    supplied are left out).
 
     ``executor``: ``None`` or ``"local"`` runs ``jobs`` processes on this machine (default: the
     sweep's ``jobs``, or one per core divided by its ``threads_per_run``); ``"ray"`` sends each run to Ray (``ray.init()`` is called if Ray is not running,
@@ -50,9 +52,7 @@ def bench(
         out = os.path.join("bench-out", info["name"])
     out = os.fspath(out)
     if fresh:
-        import shutil
-
-        shutil.rmtree(os.path.join(out, "runs"), ignore_errors=True)
+        _mtran.bench_forget(spec, out)
     records: list[Optional[str]] = _mtran.bench_finished(spec, out)
     # External planners' runs (OMPL's) come from their own program.
     pending = [i for i, r in enumerate(records) if r is None and not runs[i][3]]

@@ -61,6 +61,13 @@ fn bench_finished(spec: PathBuf, out: PathBuf) -> PyResult<Vec<Option<String>>> 
     Ok(finished(&out, &s).into_iter().map(|r| r.map(|r| serde_json::to_string(&r).expect("json"))).collect())
 }
 
+/// Removes the saved runs of a sweep's own planners from `out` (not those of external ones).
+#[pyfunction]
+fn bench_forget(spec: PathBuf, out: PathBuf) -> PyResult<()> {
+    let s = load(&spec)?;
+    mtran::bench::forget(&out, &s).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
+}
+
 /// Saves the record (JSON) of run `index` under `out/runs/`, as the `bench` command does.
 #[pyfunction]
 fn bench_save(spec: PathBuf, index: usize, record: &str, out: PathBuf) -> PyResult<()> {
@@ -86,6 +93,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(bench_run, m)?)?;
     m.add_function(wrap_pyfunction!(bench_finished, m)?)?;
     m.add_function(wrap_pyfunction!(bench_save, m)?)?;
+    m.add_function(wrap_pyfunction!(bench_forget, m)?)?;
     m.add_function(wrap_pyfunction!(bench_write, m)?)?;
     Ok(())
 }

@@ -196,16 +196,12 @@ def main() -> None:
     ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="runs at once (default: one per core)")
     args = ap.parse_args()
     spec = os.path.abspath(args.spec)
-    text = open(spec).read()
-    import re
-
-    name = re.search(r'\bname\s*:\s*"([^"]*)"', text).group(1)
-    out = args.out or os.path.join("bench-out", name)
+    info = mtran.bench_spec(spec)
+    out = args.out or os.path.join("bench-out", info["name"])
     runs = mtran.bench_runs(spec)  # (scenario, planner, seed, external)
     done = mtran.bench_finished(spec, out)
-    # The sweep's limits (the scenario's own time limit when the sweep gives none).
-    budget = re.search(r"max_rollouts\s*:\s*Some\((\d+)\)", text)
-    limit = re.search(r"time_limit\s*:\s*Some\(([\d.]+)\)", text)
+    # The sweep's limits (the scenario's own when the sweep gives none).
+    budget, limit = info["max_rollouts"], info["time_limit"]
     base = os.path.dirname(spec)
     ctx = multiprocessing.get_context("spawn")
     todo = []
@@ -215,8 +211,8 @@ def main() -> None:
         scenario_file = os.path.join(base, scenario)
         own = mtran.Scenario.load(scenario_file).to_dict()["planner"]
         limits = {
-            "max_rollouts": int(budget.group(1)) if budget else int(own["max_rollouts"]),
-            "time_limit": float(limit.group(1)) if limit else float(own["time_limit"]),
+            "max_rollouts": int(budget) if budget is not None else int(own["max_rollouts"]),
+            "time_limit": float(limit) if limit is not None else float(own["time_limit"]),
         }
         todo.append((index, scenario_file, planner, seed, limits))
     print(f"{len(todo)} OMPL runs to do, {args.jobs} at once", flush=True)

@@ -3,7 +3,7 @@
 //!
 //! The file holds one node per rigid body of the physics model (in
 //! [`Robot::bodies`](mtran_core::robot::Robot::bodies) order, named after the body), then the
-//! scene: the ground (a checkerboard of 1 u tiles), one node per obstacle, and the markers
+//! scene: the ground (a checkerboard of 1 u tiles, coarser on a very large field), one node per obstacle, and the markers
 //! (start, goal). A body's mesh has one primitive per block it holds (the half cube and the
 //! half cylinder of the block's collider), coloured by the module the block belongs to, so
 //! the modules can be told apart where bonded blocks of several modules form one body. A
@@ -149,8 +149,8 @@ pub fn write_glb(sim: &Simulator, around: &Surroundings, frames: &[BodyFrame]) -
     b.finish()
 }
 
-/// A module's colour in sRGB: a palette of nine (Tableau 10 without its grey), lighter
-/// beyond the ninth module. `tree.svg` and `snapshots.svg` use the same colours.
+/// A module's colour in sRGB: a palette of nine (Tableau 10 without its grey), then the
+/// same nine lighter for the tenth module on. `tree.svg` and `snapshots.svg` use the same colours.
 pub fn module_srgb(m: usize) -> [u8; 3] {
     const PALETTE: [[u8; 3]; 9] = [
         [31, 119, 180],
@@ -164,7 +164,7 @@ pub fn module_srgb(m: usize) -> [u8; 3] {
         [23, 190, 207],
     ];
     let c = PALETTE[m % PALETTE.len()];
-    if (m / PALETTE.len()) % 2 == 1 { c.map(|v| v / 2 + 128) } else { c }
+    if m >= PALETTE.len() { c.map(|v| v / 2 + 128) } else { c }
 }
 
 /// A module's colour as glTF wants it (linear RGBA), `shade` times its full value.
@@ -234,6 +234,9 @@ impl TriMesh {
         self
     }
 }
+
+/// Most ground tiles of `replay.glb`: on a larger field they grow beyond 1 u.
+const MAX_TILES: f64 = 40_000.0;
 
 /// Segments of a block's half cylinder.
 const ARC_SEGMENTS: usize = 16;
@@ -526,11 +529,14 @@ impl Builder {
         let mut tiles = [TriMesh::default(), TriMesh::default()];
         let (x0, y0) = (g[0].floor() as i64, g[1].floor() as i64);
         let (x1, y1) = (g[2].ceil() as i64, g[3].ceil() as i64);
-        for i in x0..x1.max(x0 + 1) {
-            for j in y0..y1.max(y0 + 1) {
+        // Tiles of 1 u, coarser on a field of more than MAX_TILES u^2 (the file stays small).
+        let area = ((x1 - x0).max(1) as f64) * ((y1 - y0).max(1) as f64);
+        let t = (area / MAX_TILES).sqrt().ceil().max(1.0) as i64;
+        for i in (x0..x1.max(x0 + 1)).step_by(t as usize) {
+            for j in (y0..y1.max(y0 + 1)).step_by(t as usize) {
                 let c = |x: i64, y: i64| Vector3::new(x as f64 * U, y as f64 * U, 0.0);
-                tiles[(i + j).rem_euclid(2) as usize]
-                    .polygon(&[c(i, j), c(i + 1, j), c(i + 1, j + 1), c(i, j + 1)], Vector3::z());
+                tiles[((i - x0) / t + (j - y0) / t).rem_euclid(2) as usize]
+                    .polygon(&[c(i, j), c(i + t, j), c(i + t, j + t), c(i, j + t)], Vector3::z());
             }
         }
         let prims: Vec<_> = tiles

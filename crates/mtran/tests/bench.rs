@@ -217,6 +217,16 @@ fn a_bad_sweep_file_says_where() {
         (good.replacen("(name: \"rrt\"", "(name: \"model\"", 1), "given twice"),
         (good.replacen("candidates: 4", "candidates: 0", 1), "candidates"),
         (good.replacen("open_field.ron", "no_such.ron", 1), "no_such.ron"),
+        (good.replacen("max_iterations: Some(3)", "max_iterations: Some(3), max_rollouts: Some(0)", 1), "max_rollouts 0"),
+        (good.replacen("max_iterations: Some(3)", "time_limit: Some(-5)", 1), "time_limit -5"),
+        (
+            good.replacen(
+                "scenarios: [\"../../../../scenarios/open_field.ron\"]",
+                "scenarios: [\"../../../../scenarios/open_field.ron\", \"../../../../scenarios/robots/../open_field.ron\"]",
+                1,
+            ),
+            "two scenario files are called \"open_field\"",
+        ),
     ];
     for (k, (text, want)) in cases.iter().enumerate() {
         // Keep the scenario path valid from the temporary folder.

@@ -144,6 +144,8 @@ struct Saved {
 /// What a run's outcome depends on besides its seed: the scenario file's text, the planner
 /// configuration, the limits and the threads per run, hashed (FNV-1a). A saved run whose
 /// fingerprint differs from the sweep's now is stale and runs again.
+/// (A robot description or a motion model in a file of its own is not in it: rerun with
+/// `--fresh` after changing one.)
 pub fn run_fingerprint(spec: &BenchSpec, key: &RunKey) -> String {
     let scenario = std::fs::read(spec.base.join(&spec.scenarios[key.scenario])).unwrap_or_default();
     let what = serde_json::json!({
@@ -171,6 +173,20 @@ pub fn finished(out: &Path, spec: &BenchSpec) -> Vec<Option<RunRecord>> {
             (saved.fingerprint == run_fingerprint(spec, k)).then_some(saved.record)
         })
         .collect()
+}
+
+/// Removes the saved runs of `spec` in `out` that its own planners make (`bench --fresh`);
+/// those of external planners stay, since `bench` cannot make them again.
+pub fn forget(out: &Path, spec: &BenchSpec) -> std::io::Result<()> {
+    for k in spec.runs() {
+        if !spec.planners[k.planner].external {
+            match std::fs::remove_file(record_path(out, spec, &k)) {
+                Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(e),
+                _ => {}
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Saves a record with the run's fingerprint (atomically: a half-written file is never read

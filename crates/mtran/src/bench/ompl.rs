@@ -45,21 +45,32 @@ fn status_index(status: &str) -> usize {
     }
 }
 
+/// A real as OMPL's reader wants it: `nan` and `inf` (read as missing) for non-finite values.
+fn real(v: f64) -> String {
+    if v.is_nan() {
+        "nan".into()
+    } else if v.is_infinite() {
+        "inf".into()
+    } else {
+        format!("{v}")
+    }
+}
+
 fn values(r: &RunRecord) -> [String; 12] {
     let b = |v: bool| if v { "1".to_string() } else { "0".to_string() };
     [
-        format!("{}", r.time),
+        real(r.time),
         b(r.solved),
         status_index(&r.status).to_string(),
         b(r.status == "approximate"),
-        format!("{}", r.goal_distance),
-        format!("{}", r.solution_length),
+        real(r.goal_distance),
+        real(r.solution_length),
         r.graph_states.to_string(),
         r.iterations.to_string(),
         r.rollouts.to_string(),
         r.path_steps.to_string(),
         b(r.replay_confirmed),
-        format!("{}", r.propagation_time),
+        real(r.propagation_time),
     ]
 }
 
@@ -79,6 +90,7 @@ pub fn ompl_log(spec: &BenchSpec, name: &str, time_limit: f64, records: &[&RunRe
     // OMPL keeps only the last word of the experiment's name.
     let _ = writeln!(o, "Experiment {}_{}", spec.name.replace(char::is_whitespace, "_"), name);
     let _ = writeln!(o, "Running on {host}");
+    // When the log was written (the sweep may have run over several invocations).
     let _ = writeln!(o, "Starting at {}", humantime::format_rfc3339_seconds(std::time::SystemTime::now()));
     let _ = writeln!(o, "<<<|");
     let _ = writeln!(o, "mtran sweep {} on scenario {name}", spec.name);

@@ -35,13 +35,14 @@ pub struct BenchSpec {
     pub planners: Vec<PlannerConfig>,
     /// Seeds of every (scenario, planner) pair.
     pub seeds: Seeds,
-    /// Wall-time limit per run, s (default: each scenario's own).
+    /// Wall-time limit per run, s (default: that of the run's planner settings, the
+    /// scenario's own or the configuration's).
     #[serde(default)]
     pub time_limit: Option<f64>,
-    /// Iteration limit per run (default: each scenario's own).
+    /// Iteration limit per run (default: that of the run's planner settings).
     #[serde(default)]
     pub max_iterations: Option<usize>,
-    /// Physics rollout budget per run (default: each scenario's own).
+    /// Physics rollout budget per run (default: that of the run's planner settings).
     #[serde(default)]
     pub max_rollouts: Option<usize>,
     /// Threads of each run (default 1: runs go in parallel instead).
@@ -65,8 +66,9 @@ fn one() -> usize {
 pub struct PlannerConfig {
     /// Its name in the outputs (OMPL's planner name is `control_<name>`).
     pub name: String,
-    /// Planner settings for every scenario (missing fields take their defaults; seed, threads
-    /// and the limits come from the sweep). `None`: each scenario's own settings.
+    /// Planner settings for every scenario (missing fields take their defaults; the seed and
+    /// the threads come from the sweep, and so do the limits where the sweep gives them).
+    /// `None`: each scenario's own settings.
     #[serde(default)]
     pub planner: Option<PlannerSettings>,
     /// Runs of this planner come from another program (OMPL's planners:
@@ -133,6 +135,27 @@ impl BenchSpec {
             }
             if let Some(s) = &p.planner {
                 s.validate().map_err(|e| ScenarioError::Bench(format!("planner {:?}: {e}", p.name)))?;
+            }
+        }
+        if let Some(t) = self.time_limit {
+            if !(t.is_finite() && t > 0.0 && t <= 604_800.0) {
+                return bad(format!("time_limit {t} must be in (0, 604800] s"));
+            }
+        }
+        for (name, v) in [("max_iterations", self.max_iterations), ("max_rollouts", self.max_rollouts)] {
+            if let Some(n) = v {
+                if !(1..=100_000_000).contains(&n) {
+                    return bad(format!("{name} {n} must be in 1..=100000000"));
+                }
+            }
+        }
+        let mut labels = std::collections::HashSet::new();
+        for i in 0..self.scenarios.len() {
+            if !labels.insert(self.scenario_label(i)) {
+                return bad(format!(
+                    "two scenario files are called {:?}: the outputs are named after the file, give them distinct names",
+                    self.scenario_label(i)
+                ));
             }
         }
         if !(1..=256).contains(&self.threads_per_run) {

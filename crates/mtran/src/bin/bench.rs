@@ -6,9 +6,10 @@
 //! ```
 //!
 //! Each finished run is saved at once under `DIR/runs/`; run the same command again after
-//! Ctrl-C (or a crash) and only the missing runs are run. `--fresh` forgets earlier runs.
-//! Exit code 0 when every run finished, 130 when interrupted (the outputs then hold the runs
-//! finished so far), 2 on bad input.
+//! Ctrl-C (or a crash) and only the missing runs are run. `--fresh` forgets earlier runs
+//! (not those of external planners). Exit code 0 when every run it can run finished (runs of
+//! external planners not yet supplied are reported and left out of the outputs), 130 when
+//! interrupted (the outputs then hold the runs finished so far), 2 on bad input.
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -31,7 +32,7 @@ struct Args {
     /// Runs at once (default: the sweep's `jobs`, or one per core).
     #[arg(long)]
     jobs: Option<usize>,
-    /// Forget the runs an earlier invocation finished.
+    /// Forget the runs an earlier invocation finished (those of external planners stay).
     #[arg(long)]
     fresh: bool,
 }
@@ -58,7 +59,9 @@ fn main() -> ExitCode {
     }
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("bench-out").join(&spec.name));
     if args.fresh {
-        let _ = std::fs::remove_dir_all(out.join("runs"));
+        if let Err(e) = mtran::bench::forget(&out, &spec) {
+            return fail(format!("cannot remove the earlier runs in {}: {e}", out.display()));
+        }
     }
     let keys = spec.runs();
     let records = Mutex::new(finished(&out, &spec));

@@ -8,8 +8,15 @@ impl PlanRun {
     /// `replay.glb`: the robot moving along the replayed path (the poses recorded by the
     /// replay that confirms the plan, at [`crate::glb::RECORD_RATE_HZ`]), over the ground of
     /// the scenario's bounds, with its obstacles and the start and goal markers.
+    /// With an empty path the robot stands at the start, unanimated.
     pub fn replay_glb(&self, system: &System) -> std::io::Result<Vec<u8>> {
-        write_glb(&system.sim, &surroundings(system), &motion_of(&self.replay.steps))
+        let mut motion = motion_of(&self.replay.steps);
+        if motion.is_empty() {
+            if let Ok(poses) = system.sim.body_poses_of(&self.start.state) {
+                motion.push(mtran_sim::BodyFrame { time: self.start.state.time, poses });
+            }
+        }
+        write_glb(&system.sim, &surroundings(system), &motion)
     }
 }
 

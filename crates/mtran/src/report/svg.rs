@@ -319,7 +319,7 @@ fn frame_panels(o: &mut String, system: &System, frame: &Frame, number: usize, x
     badge(o, x + 9.0, y - 12.0, number);
     let _ = writeln!(
         o,
-        "<text x=\"{:.1}\" y=\"{:.1}\" {FONT} font-size=\"12\" font-weight=\"bold\">t = {:.0} s</text>",
+        "<text x=\"{:.1}\" y=\"{:.1}\" {FONT} font-size=\"12\" font-weight=\"bold\">t = {:.1} s</text>",
         x + 22.0,
         y - 8.0,
         frame.time
