@@ -37,21 +37,28 @@ pub(crate) fn scale_to_m(iso: &Isometry3<f64>) -> Isometry3<f64> {
     i
 }
 
-/// The block's convex shape in its own frame (m): the end half a half-cube, the link half a
-/// half-cylinder of radius 1/2 u about the joint axis (`y`). `end_x` is on the side of the end.
-pub(crate) fn block_points(end_x: f64) -> Vec<Vector> {
+/// The points whose convex hull is a block in its own frame (u): the end half a half-cube
+/// (four corners on each side face), the link half a half-cylinder of radius 1/2 u about the
+/// joint axis (`y`, nine points of its arc on each side). `end_x` is on the side of the end
+/// (negative for block A, positive for B). The collider is their hull; drawings use it too.
+pub fn block_shape(end_x: f64) -> Vec<[f64; 3]> {
     let s = end_x.signum();
     let mut pts = Vec::new();
     for y in [-0.5, 0.5] {
         for z in [-0.5, 0.5] {
-            pts.push(Vector::new((s * 0.5 * U) as f32, (y * U) as f32, (z * U) as f32));
+            pts.push([s * 0.5, y, z]);
         }
         for k in 0..=8 {
             let a = std::f64::consts::PI * (k as f64 / 8.0 - 0.5);
-            pts.push(Vector::new((-s * 0.5 * a.cos() * U) as f32, (y * U) as f32, (0.5 * a.sin() * U) as f32));
+            pts.push([-s * 0.5 * a.cos(), y, 0.5 * a.sin()]);
         }
     }
     pts
+}
+
+/// [`block_shape`] in metres, as the physics' points.
+pub(crate) fn block_points(end_x: f64) -> Vec<Vector> {
+    block_shape(end_x).iter().map(|p| Vector::new((p[0] * U) as f32, (p[1] * U) as f32, (p[2] * U) as f32)).collect()
 }
 
 #[cfg(test)]

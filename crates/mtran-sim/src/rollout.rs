@@ -135,8 +135,7 @@ impl Simulator {
 
     /// Every body's pose (m, Z up) in `state`, in the order of [`Rollout::bodies`]' frames.
     pub fn body_poses_of(&self, state: &SimState) -> Result<Vec<BodyPose>, SimError> {
-        let sets = self.restore(state)?;
-        Ok(self.body_handles.iter().map(|h| pack(sets.bodies[*h].position())).collect())
+        Ok(self.packed_poses(&self.restore(state)?))
     }
 
     /// [`Simulator::rollout`] that gives up with [`SimError::Cancelled`] soon after `cancel`
@@ -282,7 +281,12 @@ impl Simulator {
 
     /// Every body's pose now, packed (m).
     fn body_frame(&self, sets: &Sets, time: f64) -> BodyFrame {
-        BodyFrame { time, poses: self.body_handles.iter().map(|h| pack(sets.bodies[*h].position())).collect() }
+        BodyFrame { time, poses: self.packed_poses(sets) }
+    }
+
+    /// Every body's pose, packed (m), in body order.
+    fn packed_poses(&self, sets: &Sets) -> Vec<BodyPose> {
+        self.body_handles.iter().map(|h| pack(sets.bodies[*h].position())).collect()
     }
 
     /// Records a sample (time, Module 1's pose, joint angles) if `sample`, a frame if `frame`.

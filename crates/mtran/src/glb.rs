@@ -109,13 +109,7 @@ pub fn write_glb(sim: &Simulator, around: &Surroundings, frames: &[BodyFrame]) -
         if let Some(m) = info.link_of {
             prims.push(b.primitive(&link_mesh(), link_mat[m]));
         }
-        let mesh = b.root.push(json::Mesh {
-            extensions: None,
-            extras: Default::default(),
-            name: Some(info.name.clone()),
-            primitives: prims,
-            weights: None,
-        });
+        let mesh = b.mesh(&info.name, prims);
         let (t, r) = match first {
             Some(f) => (yup_t(&f.poses[bi]), yup_q(&f.poses[bi])),
             None => {
@@ -131,7 +125,7 @@ pub fn write_glb(sim: &Simulator, around: &Surroundings, frames: &[BodyFrame]) -
     for (k, o) in around.obstacles.iter().enumerate() {
         let mat = b.material(&format!("obstacle {}", k + 1), [0.45, 0.45, 0.48, 1.0]);
         let size = o.size.map(|v| v * U);
-        let prim = b.primitive(&box_mesh([0.0; 3], size).placed(&Isometry3::identity()), mat);
+        let prim = b.primitive(&box_mesh([0.0; 3], size).in_file_frame(), mat);
         let mesh = b.mesh(&format!("obstacle {}", k + 1), vec![prim]);
         let c = o.center.map(|v| v * U);
         b.node(&format!("obstacle {}", k + 1), mesh, yup([c[0] as f32, c[1] as f32, c[2] as f32]), yaw_q(o.yaw_deg));
@@ -219,6 +213,11 @@ impl TriMesh {
         for k in 1..pts.len() as u32 - 1 {
             self.indices.extend([base, base + k, base + k + 1]);
         }
+    }
+
+    /// The mesh (physics frame) turned into the file's frame.
+    fn in_file_frame(self) -> Self {
+        self.placed(&Isometry3::identity())
     }
 
     /// The mesh moved by `iso` (physics frame), then turned into the file's frame.
@@ -348,7 +347,7 @@ fn link_mesh() -> TriMesh {
         m.normals.extend(plate.normals);
         m.indices.extend(plate.indices.iter().map(|i| i + base));
     }
-    m.placed(&Isometry3::identity())
+    m.in_file_frame()
 }
 
 /// A marker in its frame (m): a flat ring of radius `r` and an arrow along `+x`, just above
@@ -378,7 +377,7 @@ fn marker_mesh(r: f64) -> TriMesh {
         &[Vector3::new(0.7 * len, -2.0 * w, z), Vector3::new(len, 0.0, z), Vector3::new(0.7 * len, 2.0 * w, z)],
         up,
     );
-    m.placed(&Isometry3::identity())
+    m.in_file_frame()
 }
 
 /// Collects the document and its binary buffer.
@@ -544,7 +543,7 @@ impl Builder {
             .zip(mats)
             .filter(|(t, _)| !t.indices.is_empty())
             .map(|(t, m)| {
-                let t = t.placed(&Isometry3::identity());
+                let t = t.in_file_frame();
                 self.primitive(&t, m)
             })
             .collect();

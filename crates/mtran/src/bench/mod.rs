@@ -114,7 +114,7 @@ pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) 
         solved: run.solved(),
         status: s.status.name().to_string(),
         stop: s.stop.map(|x| format!("{x:?}")),
-        goal_distance: if run.solved() { 0.0 } else { (end[0] - goal.position[0]).hypot(end[1] - goal.position[1]) },
+        goal_distance: if run.solved() { 0.0 } else { goal.errors(end[0], end[1], 0.0).0 },
         time: s.elapsed.as_secs_f64(),
         wall_time: run.wall_seconds,
         propagation_time: s.propagation_time.as_secs_f64(),

@@ -231,18 +231,9 @@ impl PlanRun {
         );
         for (n, f) in frames.iter().enumerate() {
             let _ = writeln!(o, "<g class=\"overview\" id=\"overview-{}\">", n + 1);
-            let mut top = (f64::INFINITY, 0.0);
-            for (i, b) in f.blocks.iter().enumerate() {
-                let outline = block_outline(b, i % 2 == 0);
-                let pts: Vec<(f64, f64)> = outline.iter().map(|p| (plot.px(p.x), plot.py(p.y))).collect();
-                for p in &pts {
-                    if p.1 < top.0 {
-                        top = (p.1, p.0);
-                    }
-                }
-                polygon(&mut o, &convex_hull(pts), &module_colour(i / 2), 0.3);
-            }
-            badge(&mut o, top.1, top.0 - 9.0, n + 1);
+            let all: Vec<usize> = (0..f.blocks.len()).collect();
+            let top = draw_blocks(&mut o, f, &all, &|p| (plot.px(p.x), plot.py(p.y)), 0.3);
+            badge(&mut o, top.0, top.1 - 9.0, n + 1);
             o.push_str("</g>\n");
         }
         draw_legend(&mut o, plot.x0 + plot.w + RIGHT + 8.0, plot.y0, &snapshot_legend(system));
@@ -359,26 +350,11 @@ fn frame_panels(o: &mut String, system: &System, frame: &Frame, number: usize, x
         );
     }
     for ob in &system.scenario.obstacles {
-        let (fill, dash) = if ob.is_overhead() { (OVERHEAD, " stroke-dasharray=\"4 2\"") } else { (WALL, "") };
-        let _ = writeln!(
-            o,
-            "<rect x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{fill}\" fill-opacity=\"0.8\" stroke=\"#555\"{dash} transform=\"rotate({:.1} {:.1} {:.1})\"/>",
-            gx(ob.center[0] - ob.size[0] / 2.0),
-            gy(ob.center[1] + ob.size[1] / 2.0),
-            ob.size[0] * s,
-            ob.size[1] * s,
-            -ob.yaw_deg,
-            gx(ob.center[0]),
-            gy(ob.center[1])
-        );
+        obstacle_from_above(o, ob, &|u, v| (gx(u), gy(v)), s);
     }
     let mut order: Vec<usize> = (0..frame.blocks.len()).collect();
     order.sort_by(|&a, &b| frame.blocks[a][2].total_cmp(&frame.blocks[b][2]));
-    for &i in &order {
-        let outline = block_outline(&frame.blocks[i], i % 2 == 0);
-        let pts: Vec<(f64, f64)> = outline.iter().map(|p| (gx(p.x), gy(p.y))).collect();
-        polygon(o, &convex_hull(pts), &module_colour(i / 2), 0.9);
-    }
+    draw_blocks(o, frame, &order, &|p| (gx(p.x), gy(p.y)), 0.9);
     o.push_str("</g>\n");
     // From the side: 1 u height grid, the obstacles near the robot, the blocks (far first).
     let _ = writeln!(o, "<g clip-path=\"url(#clip-side-{number})\">");
@@ -404,11 +380,7 @@ fn frame_panels(o: &mut String, system: &System, frame: &Frame, number: usize, x
         );
     }
     order.sort_by(|&a, &b| frame.blocks[b][1].total_cmp(&frame.blocks[a][1]));
-    for &i in &order {
-        let outline = block_outline(&frame.blocks[i], i % 2 == 0);
-        let pts: Vec<(f64, f64)> = outline.iter().map(|p| (gx(p.x), gz(p.z))).collect();
-        polygon(o, &convex_hull(pts), &module_colour(i / 2), 0.9);
-    }
+    draw_blocks(o, frame, &order, &|p| (gx(p.x), gz(p.z)), 0.9);
     let _ = writeln!(
         o,
         "<line x1=\"{x:.1}\" y1=\"{:.1}\" x2=\"{:.1}\" y2=\"{:.1}\" stroke=\"black\" stroke-width=\"1.5\"/>",
@@ -554,18 +526,7 @@ impl Plot {
     /// The obstacles from above: walls dark, overhead obstacles light with their underside.
     fn obstacles(&self, o: &mut String, obstacles: &[Obstacle]) {
         for ob in obstacles {
-            let (fill, dash) = if ob.is_overhead() { (OVERHEAD, " stroke-dasharray=\"5 3\"") } else { (WALL, "") };
-            let _ = writeln!(
-                o,
-                "<rect class=\"obstacle\" x=\"{:.1}\" y=\"{:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{fill}\" fill-opacity=\"0.9\" stroke=\"#555\"{dash} transform=\"rotate({:.1} {:.1} {:.1})\"/>",
-                self.px(ob.center[0] - ob.size[0] / 2.0),
-                self.py(ob.center[1] + ob.size[1] / 2.0),
-                ob.size[0] * self.s,
-                ob.size[1] * self.s,
-                -ob.yaw_deg,
-                self.px(ob.center[0]),
-                self.py(ob.center[1])
-            );
+            obstacle_from_above(o, ob, &|u, v| (self.px(u), self.py(v)), self.s);
             if ob.is_overhead() {
                 let (x, y) = (self.px(ob.center[0]), self.py(ob.center[1]));
                 let _ = writeln!(
@@ -757,23 +718,50 @@ fn module_colour(m: usize) -> String {
     format!("#{r:02x}{g:02x}{b:02x}")
 }
 
-/// Points (u) on the outline of a block from its frame entry: the end half's cube corners and
-/// the link half's half-cylinder (`block_a`: the end is at the block's `-x`).
+/// The points (u) of a block's shape ([`mtran_sim::block_shape`]) placed by its frame entry
+/// (`block_a`: the end is at the block's `-x`).
 fn block_outline(b: &[f64; 7], block_a: bool) -> Vec<Vector3<f64>> {
     let q = UnitQuaternion::from_quaternion(Quaternion::new(b[6], b[3], b[4], b[5]));
     let c = Vector3::new(b[0], b[1], b[2]);
     let end = if block_a { -1.0 } else { 1.0 };
-    let mut out = Vec::with_capacity(28);
-    for y in [-0.5, 0.5] {
-        for z in [-0.5, 0.5] {
-            out.push(c + q * Vector3::new(end * 0.5, y, z));
+    mtran_sim::block_shape(end).iter().map(|p| c + q * Vector3::new(p[0], p[1], p[2])).collect()
+}
+
+/// Draws the blocks `order` of `frame` as the hulls of their outlines projected by
+/// `project` (u to px), in their modules' colours; returns the topmost projected point.
+fn draw_blocks(
+    o: &mut String,
+    frame: &Frame,
+    order: &[usize],
+    project: &dyn Fn(&Vector3<f64>) -> (f64, f64),
+    opacity: f64,
+) -> (f64, f64) {
+    let mut top = (0.0, f64::INFINITY);
+    for &i in order {
+        let pts: Vec<(f64, f64)> = block_outline(&frame.blocks[i], i % 2 == 0).iter().map(project).collect();
+        for p in &pts {
+            if p.1 < top.1 {
+                top = *p;
+            }
         }
-        for k in 0..=8 {
-            let a = std::f64::consts::PI * (k as f64 / 8.0 - 0.5);
-            out.push(c + q * Vector3::new(-end * 0.5 * a.cos(), y, 0.5 * a.sin()));
-        }
+        polygon(o, &convex_hull(pts), &module_colour(i / 2), opacity);
     }
-    out
+    top
+}
+
+/// An obstacle seen from above, its corner and centre mapped by `map` (u to px) at `s` px
+/// per u: walls dark, overhead obstacles light and dashed.
+fn obstacle_from_above(o: &mut String, ob: &Obstacle, map: &dyn Fn(f64, f64) -> (f64, f64), s: f64) {
+    let (fill, dash) = if ob.is_overhead() { (OVERHEAD, " stroke-dasharray=\"5 3\"") } else { (WALL, "") };
+    let (x, y) = map(ob.center[0] - ob.size[0] / 2.0, ob.center[1] + ob.size[1] / 2.0);
+    let (cx, cy) = map(ob.center[0], ob.center[1]);
+    let _ = writeln!(
+        o,
+        "<rect class=\"obstacle\" x=\"{x:.1}\" y=\"{y:.1}\" width=\"{:.1}\" height=\"{:.1}\" fill=\"{fill}\" fill-opacity=\"0.85\" stroke=\"#555\"{dash} transform=\"rotate({:.1} {cx:.1} {cy:.1})\"/>",
+        ob.size[0] * s,
+        ob.size[1] * s,
+        -ob.yaw_deg
+    );
 }
 
 /// Andrew's monotone chain on a handful of points.
