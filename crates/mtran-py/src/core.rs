@@ -76,6 +76,16 @@ impl PyRobot {
         self.inner.bodies().iter().map(|b| b.name.clone()).collect()
     }
 
+    /// The robot as a MuJoCo model (MJCF XML text): its bodies with the masses and inertias
+    /// mtran's physics uses, the blocks' hulls, hinges with their ranges, actuators that
+    /// follow mtran's motor law, the ground and `obstacles` (`Obstacle`s or dicts), with the
+    /// physics settings `config` (a dict as `Simulator` takes; default mtran's). Loads as it
+    /// is with `mujoco.MjModel.from_xml_string`.
+    #[pyo3(signature = (obstacles = Vec::new(), config = None))]
+    fn to_mjcf(&self, obstacles: Vec<Bound<'_, PyAny>>, config: Option<Bound<'_, PyDict>>) -> PyResult<String> {
+        crate::sim::mjcf_of((*self.inner).clone(), &obstacles, config)
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "Robot(name={:?}, modules={}, actuators={})",

@@ -9,6 +9,7 @@
 mod bench;
 mod core;
 mod errors;
+mod oscillators;
 mod plan;
 mod sim;
 
@@ -54,6 +55,7 @@ fn _mtran(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::register(m)?;
     core::register(m)?;
     sim::register(m)?;
+    oscillators::register(m)?;
     plan::register(m)?;
     bench::register(m)?;
     Ok(())

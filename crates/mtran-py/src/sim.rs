@@ -72,6 +72,24 @@ fn obstacle_of(v: &Bound<'_, PyAny>) -> PyResult<Obstacle> {
     Err(pyo3::exceptions::PyTypeError::new_err("an obstacle is an mtran.Obstacle or a dict with center and size"))
 }
 
+/// Physics settings from an optional dict (the Rust `SimConfig`'s fields; the rest default).
+pub(crate) fn config_of(config: Option<Bound<'_, PyDict>>) -> PyResult<SimConfig> {
+    match config {
+        None => Ok(SimConfig::default()),
+        Some(d) => {
+            let json: String = d.py().import("json")?.call_method1("dumps", (d,))?.extract()?;
+            serde_json::from_str(&json).map_err(|e| SimError::new_err(format!("config: {e}")))
+        }
+    }
+}
+
+/// The MJCF document of `robot` among `obstacles` with the physics settings `config`.
+pub(crate) fn mjcf_of(robot: Robot, obstacles: &[Bound<'_, PyAny>], config: Option<Bound<'_, PyDict>>) -> PyResult<String> {
+    let obstacles = obstacles.iter().map(obstacle_of).collect::<PyResult<Vec<_>>>()?;
+    let sim = Simulator::new(robot, config_of(config)?, obstacles, None).map_err(sim_error)?;
+    Ok(mtran::mjcf::to_mjcf(&sim))
+}
+
 /// The exact state of a simulation: joint coordinates and velocities, the root body's pose,
 /// oscillator phases, the parameters in force and the simulated time. Picklable; restoring
 /// it and rolling out gives bit-identical results.
@@ -112,6 +130,13 @@ impl PyState {
     #[getter]
     fn phases(&self) -> Vec<f64> {
         self.inner.phases.clone()
+    }
+
+    /// The root body's pose: translation (m) and unit quaternion `(x, y, z, w)`; the root is
+    /// the first of `Robot.body_names` (the free body of the exported MJCF).
+    #[getter]
+    fn root_pose(&self) -> Vec<f32> {
+        self.inner.root_pose.to_vec()
     }
 
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> (Bound<'py, PyType>, (String,)) {
@@ -265,13 +290,7 @@ impl PySimulator {
     ) -> PyResult<Self> {
         let robot = robot.map_or_else(Robot::nine_module, |r| (*r.inner).clone());
         let obstacles = obstacles.iter().map(obstacle_of).collect::<PyResult<Vec<_>>>()?;
-        let config = match config {
-            None => SimConfig::default(),
-            Some(d) => {
-                let json: String = d.py().import("json")?.call_method1("dumps", (d,))?.extract()?;
-                serde_json::from_str(&json).map_err(|e| SimError::new_err(format!("config: {e}")))?
-            }
-        };
+        let config = config_of(config)?;
         let bounds = bounds.map(|(min, max)| Bounds { min, max });
         let sim = Simulator::new(robot, config, obstacles, bounds).map_err(sim_error)?;
         Ok(Self { inner: Arc::new(sim) })
@@ -315,6 +334,36 @@ impl PySimulator {
         let flat: Vec<f32> = poses.iter().flatten().copied().collect();
         let a = Array2::from_shape_vec((poses.len(), 7), flat).expect("n x 7");
         Ok(a.into_pyarray(py))
+    }
+
+    /// Module 1's pose `(X, Y, Theta)` from every body's pose, an `(n_bodies, 7)` array as
+    /// `body_poses` gives (m, quaternion `(x, y, z, w)`): the rule of a rollout's samples, for
+    /// poses computed elsewhere (MuJoCo running `to_mjcf`'s model, say).
+    fn pose_from_bodies(&self, poses: Vec<[f32; 7]>) -> PyResult<(f64, f64, f64)> {
+        let p = self.inner.pose_from_bodies(&poses).map_err(sim_error)?;
+        Ok((p.x, p.y, p.theta_deg))
+    }
+
+    /// Every joint's coordinate in `state`, rad, in actuator order (the order of
+    /// `Robot.actuator_names`, of `Oscillators.joint_targets` and of the exported MJCF's
+    /// actuators; 0 in the assembled pose, as the MJCF hinges' `qpos`).
+    fn joint_coords(&self, state: &PyState) -> PyResult<Vec<f64>> {
+        let robot = self.inner.robot();
+        let coords = &state.inner.joint_coords;
+        if coords.len() != robot.joints().len() {
+            return Err(sim_error(mtran_sim::SimError::StateMismatch { expected: robot.joints().len(), got: coords.len() }));
+        }
+        let mut out = vec![0.0; robot.actuator_count()];
+        for (j, info) in robot.joints().iter().enumerate() {
+            out[info.actuator] = coords[j] as f64;
+        }
+        Ok(out)
+    }
+
+    /// This simulator's robot, obstacles and physics settings as a MuJoCo model (MJCF XML
+    /// text); see `Robot.to_mjcf`.
+    fn to_mjcf(&self) -> String {
+        mtran::mjcf::to_mjcf(&self.inner)
     }
 
     /// The rollout primitive: from `state`, under `params`, for `duration` seconds. Stops

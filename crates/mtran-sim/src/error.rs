@@ -43,6 +43,14 @@ pub enum SimError {
         /// The state's.
         got: usize,
     },
+    /// Body poses that are not one finite pose (with a non-zero quaternion) per body.
+    #[error("expected {expected} finite body poses (x, y, z, qx, qy, qz, qw) with non-zero quaternions, got {got}")]
+    BadBodyPoses {
+        /// The robot's body count.
+        expected: usize,
+        /// How many poses were given (finite or not).
+        got: usize,
+    },
     /// A start pose that is not finite.
     #[error("start pose {0:?} is not finite")]
     BadPose(Pose2),

@@ -23,5 +23,5 @@ mod world;
 
 pub use config::{Bounds, MotorConfig, Obstacle, SimConfig};
 pub use geometry::block_shape;
-pub use simulator::{SimError, Simulator};
+pub use simulator::{BodyMass, SimError, Simulator};
 pub use state::{BodyFrame, BodyPose, Frame, Invalid, Pose2, Rollout, SimState};

@@ -2,9 +2,9 @@
 //! of the template, capturing one back, and reading a state's pose and blocks.
 
 use crate::error::SimError;
-use crate::geometry::{pack, to_pose, unpack};
+use crate::geometry::{from_pose, pack, to_pose, unpack};
 use crate::simulator::Simulator;
-use crate::state::{Frame, Pose2, SimState};
+use crate::state::{BodyPose, Frame, Pose2, SimState};
 use crate::world::Sets;
 use mtran_core::oscillator::Oscillators;
 use mtran_core::params::CoherentParams;
@@ -42,6 +42,20 @@ impl Simulator {
     pub fn pose(&self, state: &SimState) -> Result<Pose2, SimError> {
         let sets = self.restore(state)?;
         Ok(self.pose_of(&self.body_poses(&sets)))
+    }
+
+    /// Module 1's planar pose from every body's pose (m, Z up; in the order of
+    /// [`Simulator::body_poses_of`]), by the same rule as a rollout's samples: Module 1's
+    /// position and the mean heading of the robot's heading bodies. For poses computed
+    /// elsewhere (another engine running the exported model, say).
+    pub fn pose_from_bodies(&self, poses: &[BodyPose]) -> Result<Pose2, SimError> {
+        let n = self.robot.bodies().len();
+        let bad = |p: &BodyPose| p.iter().any(|v| !v.is_finite()) || p[3..].iter().map(|v| v * v).sum::<f32>() < 1e-12;
+        if poses.len() != n || poses.iter().any(bad) {
+            return Err(SimError::BadBodyPoses { expected: n, got: poses.len() });
+        }
+        let isos: Vec<Isometry3<f64>> = poses.iter().map(|p| from_pose(&unpack(p))).collect();
+        Ok(self.pose_of(&isos))
     }
 
     /// Where every block is in a state (the same snapshot a rollout from it records first).

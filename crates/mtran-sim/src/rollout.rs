@@ -231,9 +231,7 @@ impl Simulator {
         if let Some(&h0) = self.joint_handles.first() {
             let (mb, _) = sets.multibody_joints.get_mut(h0).expect("joint");
             for (j, info) in self.robot.joints().iter().enumerate() {
-                let i = info.actuator;
-                let target = info.direction * (info.sign * a[i] - info.assembled_angle);
-                let vel = info.direction * info.sign * da[i];
+                let (target, vel) = info.target(a[info.actuator], da[info.actuator]);
                 mb.link_mut(joint_ids[j]).expect("link").joint.data.set_motor(
                     JointAxis::AngX,
                     target as f32,

@@ -7,11 +7,25 @@
 use crate::config::{Bounds, Obstacle, SimConfig};
 use crate::world::Sets;
 use mtran_core::robot::Robot;
-use nalgebra::{Isometry3, Vector3};
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 use std::sync::Arc;
 
 pub use crate::error::SimError;
+
+/// A rigid body's mass properties as the physics uses them (its colliders' and, for a link,
+/// its own), in the body's frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyMass {
+    /// Mass, kg.
+    pub mass: f64,
+    /// Centre of mass in the body's frame, m.
+    pub com: Point3<f64>,
+    /// Principal moments of inertia about the centre of mass, kg m^2.
+    pub principal_inertia: Vector3<f64>,
+    /// The principal axes: the rotation from the principal frame to the body's frame.
+    pub principal_frame: UnitQuaternion<f64>,
+}
 
 /// A simulator of one robot among fixed obstacles.
 ///
@@ -39,6 +53,8 @@ pub struct Simulator {
     pub(crate) integration: IntegrationParameters,
     pub(crate) body_handles: Vec<RigidBodyHandle>,
     pub(crate) joint_handles: Vec<MultibodyJointHandle>,
+    /// Per joint: its frame (anchor, `x` along the axis) in the child body's frame (m).
+    pub(crate) joint_frames: Vec<Isometry3<f64>>,
     pub(crate) obstacle_colliders: Vec<ColliderHandle>,
     pub(crate) robot_colliders: Vec<ColliderHandle>,
     /// Per block (module * 2 + block index): body index and pose in the body frame (m).
@@ -83,5 +99,35 @@ impl Simulator {
     /// origin), m.
     pub fn template_pose(&self, index: usize) -> Isometry3<f64> {
         self.template_poses[index]
+    }
+
+    /// Body `index`'s mass properties in the physics model.
+    ///
+    /// # Panics
+    /// If `index` is not a body of the robot.
+    pub fn body_mass(&self, index: usize) -> BodyMass {
+        // As the first physics step computes them: the colliders' and the body's own.
+        let mut body = self.template.bodies[self.body_handles[index]].clone();
+        body.recompute_mass_properties_from_colliders(&self.template.colliders);
+        let mp = &body.mass_properties().local_mprops;
+        let (c, i, f) = (mp.local_com, mp.principal_inertia(), mp.principal_inertia_local_frame);
+        BodyMass {
+            mass: mp.mass() as f64,
+            com: Point3::new(c.x as f64, c.y as f64, c.z as f64),
+            principal_inertia: Vector3::new(i.x as f64, i.y as f64, i.z as f64),
+            principal_frame: UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                f.w as f64, f.x as f64, f.y as f64, f.z as f64,
+            )),
+        }
+    }
+
+    /// Joint `index`'s frame in its child body's frame (m): the origin on the axis (the
+    /// block's centre), `x` along [`JointInfo::axis`](mtran_core::robot::JointInfo::axis). The
+    /// joint coordinate turns the child about this `x`, right-handed, relative to the parent.
+    ///
+    /// # Panics
+    /// If `index` is not a joint of the robot.
+    pub fn joint_frame(&self, index: usize) -> Isometry3<f64> {
+        self.joint_frames[index]
     }
 }

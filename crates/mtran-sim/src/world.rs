@@ -9,7 +9,7 @@ use crate::config::{Bounds, Obstacle, SimConfig};
 use crate::error::SimError;
 use crate::geometry::{block_points, scale_to_m, to_pose};
 use crate::simulator::Simulator;
-use mtran_core::robot::{Block, BodyInfo, JOINT_LIMIT_DEG, JointInfo, Robot};
+use mtran_core::robot::{Block, BodyInfo, JointInfo, Robot};
 use mtran_core::units::U;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
@@ -66,7 +66,7 @@ impl Simulator {
         let mut multibody_joints = MultibodyJointSet::new();
         let lift = lift_above_ground(&robot);
         let parts = insert_bodies(&robot, &config, lift, &mut bodies, &mut colliders);
-        let joint_handles = insert_joints(&robot, &config, lift, &parts, &mut multibody_joints);
+        let (joint_handles, joint_frames) = insert_joints(&robot, &config, lift, &parts, &mut multibody_joints);
         insert_ground(&config, &mut colliders);
         let obstacle_colliders = insert_obstacles(&config, &obstacles, &mut colliders);
         let integration = integration_parameters(&config);
@@ -85,6 +85,7 @@ impl Simulator {
             integration,
             body_handles,
             joint_handles,
+            joint_frames,
             obstacle_colliders,
             robot_colliders,
             blocks,
@@ -158,7 +159,7 @@ fn insert_bodies(
             let local_m = scale_to_m(&local);
             let collider = block_collider(blk, &local_m, config, robot_groups);
             out.robot_colliders.push(colliders.insert_with_parent(collider, handle, bodies));
-            let idx = m * 2 + if blk == Block::A { 0 } else { 1 };
+            let idx = m * 2 + blk.index();
             out.blocks[idx] = (bi, local_m);
         }
         out.body_handles.push(handle);
@@ -197,27 +198,42 @@ fn block_collider(blk: Block, local: &Isometry3<f64>, config: &SimConfig, groups
 }
 
 /// Joins the bodies with one revolute joint per joint of the robot (one multibody, self
-/// contacts off).
+/// contacts off); returns the joints' handles and their frames in their child bodies.
 fn insert_joints(
     robot: &Robot,
     config: &SimConfig,
     lift: Isometry3<f64>,
     parts: &RobotBodies,
     multibody_joints: &mut MultibodyJointSet,
-) -> Vec<MultibodyJointHandle> {
-    let mut joint_handles = Vec::new();
+) -> (Vec<MultibodyJointHandle>, Vec<Isometry3<f64>>) {
+    let (mut joint_handles, mut joint_frames) = (Vec::new(), Vec::new());
     for j in robot.joints() {
         let joint = revolute_joint(j, config, lift, &parts.template_poses);
         let h = multibody_joints
             .insert(parts.body_handles[j.parent], parts.body_handles[j.child], joint, true)
             .expect("the robot's joints form a tree");
         joint_handles.push(h);
+        joint_frames.push(joint_frame(j, lift, &parts.template_poses[j.child]));
     }
     if let Some(&h) = joint_handles.first() {
         let (mb, _) = multibody_joints.get_mut(h).expect("just inserted");
         mb.set_self_contacts_enabled(false);
     }
-    joint_handles
+    (joint_handles, joint_frames)
+}
+
+/// A frame at the joint's anchor whose `x` is its axis, in the lifted assembled robot (m).
+fn joint_world_frame(j: &JointInfo, lift: Isometry3<f64>) -> Isometry3<f64> {
+    // The joint axis runs through the block's centre (a point: lifted with the robot).
+    let anchor = lift * nalgebra::Point3::from(j.anchor.coords * U);
+    let rot = UnitQuaternion::rotation_between(&Vector3::x(), &j.axis)
+        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));
+    Isometry3::from_parts(anchor.coords.into(), rot)
+}
+
+/// The joint's frame (anchor, `x` along the axis) in its child body's frame (m).
+fn joint_frame(j: &JointInfo, lift: Isometry3<f64>, child_pose: &Isometry3<f64>) -> Isometry3<f64> {
+    child_pose.inverse() * joint_world_frame(j, lift)
 }
 
 /// One joint: free to turn about its axis within the joint limits, with a force-based motor
@@ -228,17 +244,10 @@ fn revolute_joint(
     lift: Isometry3<f64>,
     template_poses: &[Isometry3<f64>],
 ) -> GenericJoint {
-    let limit = JOINT_LIMIT_DEG.to_radians();
-    // The joint axis runs through the block's centre (a point: lifted with the robot).
-    let anchor = lift * nalgebra::Point3::from(j.anchor.coords * U);
-    // A frame at the anchor whose x is the joint axis.
-    let rot = UnitQuaternion::rotation_between(&Vector3::x(), &j.axis)
-        .unwrap_or_else(|| UnitQuaternion::from_axis_angle(&Vector3::z_axis(), std::f64::consts::PI));
-    let frame = Isometry3::from_parts(anchor.coords.into(), rot);
+    let frame = joint_world_frame(j, lift);
     let f1 = template_poses[j.parent].inverse() * frame;
     let f2 = template_poses[j.child].inverse() * frame;
-    let (lo, hi) = ((-limit - j.assembled_angle) * j.direction, (limit - j.assembled_angle) * j.direction);
-    let (lo, hi) = (lo.min(hi), lo.max(hi));
+    let (lo, hi) = j.coordinate_limits();
     GenericJointBuilder::new(JointAxesMask::LOCKED_REVOLUTE_AXES)
         .local_frame1(to_pose(&f1))
         .local_frame2(to_pose(&f2))

@@ -23,6 +23,7 @@ pub mod bench;
 pub mod context;
 pub mod error;
 pub mod glb;
+pub mod mjcf;
 pub mod model;
 pub mod overrides;
 pub mod replay;

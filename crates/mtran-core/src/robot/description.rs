@@ -18,7 +18,7 @@ pub enum Block {
 
 impl Block {
     /// The block's place in a module: `A` is 0, `B` is 1.
-    pub(super) fn index(self) -> usize {
+    pub fn index(self) -> usize {
         match self {
             Block::A => 0,
             Block::B => 1,

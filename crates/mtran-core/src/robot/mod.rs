@@ -76,6 +76,25 @@ pub struct JointInfo {
     pub sign: f64,
 }
 
+impl JointInfo {
+    /// The joint coordinate (rad) and its rate (rad/s) that an actuator output `a` (rad) and
+    /// its rate `da` (rad/s) ask for: the physical angle `q = sign * a` measured from the
+    /// assembled pose in the joint's own direction, `direction * (q - assembled_angle)`. The
+    /// coordinate is 0 in the assembled robot and turns the child right-handed about
+    /// [`JointInfo::axis`] relative to the parent (the convention of a hinge in MJCF as well).
+    pub fn target(&self, a: f64, da: f64) -> (f64, f64) {
+        (self.direction * (self.sign * a - self.assembled_angle), self.direction * self.sign * da)
+    }
+
+    /// The joint's range in its coordinate (rad): the physical limits of +-[`JOINT_LIMIT_DEG`]
+    /// measured from the assembled pose, lower bound first.
+    pub fn coordinate_limits(&self) -> (f64, f64) {
+        let limit = JOINT_LIMIT_DEG.to_radians();
+        let (lo, hi) = (self.direction * (-limit - self.assembled_angle), self.direction * (limit - self.assembled_angle));
+        (lo.min(hi), lo.max(hi))
+    }
+}
+
 /// A validated robot description and what follows from it.
 #[derive(Clone, Debug)]
 pub struct Robot {
