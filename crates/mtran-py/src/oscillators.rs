@@ -132,8 +132,12 @@ impl PyOscillators {
         let n = self.robot.actuator_count();
         let limit = JOINT_LIMIT_DEG.to_radians();
         let mut t = Vec::with_capacity(steps);
-        let (mut a, mut da, mut q, mut dq) =
-            (Vec::with_capacity(steps * n), Vec::with_capacity(steps * n), Vec::with_capacity(steps * n), Vec::with_capacity(steps * n));
+        let (mut a, mut da, mut q, mut dq) = (
+            Vec::with_capacity(steps * n),
+            Vec::with_capacity(steps * n),
+            Vec::with_capacity(steps * n),
+            Vec::with_capacity(steps * n),
+        );
         for _ in 0..steps {
             t.push(self.time);
             let (oa, oda) = self.osc.outputs(-limit, limit);

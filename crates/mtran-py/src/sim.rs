@@ -84,7 +84,11 @@ pub(crate) fn config_of(config: Option<Bound<'_, PyDict>>) -> PyResult<SimConfig
 }
 
 /// The MJCF document of `robot` among `obstacles` with the physics settings `config`.
-pub(crate) fn mjcf_of(robot: Robot, obstacles: &[Bound<'_, PyAny>], config: Option<Bound<'_, PyDict>>) -> PyResult<String> {
+pub(crate) fn mjcf_of(
+    robot: Robot,
+    obstacles: &[Bound<'_, PyAny>],
+    config: Option<Bound<'_, PyDict>>,
+) -> PyResult<String> {
     let obstacles = obstacles.iter().map(obstacle_of).collect::<PyResult<Vec<_>>>()?;
     let sim = Simulator::new(robot, config_of(config)?, obstacles, None).map_err(sim_error)?;
     Ok(mtran::mjcf::to_mjcf(&sim))
@@ -351,7 +355,10 @@ impl PySimulator {
         let robot = self.inner.robot();
         let coords = &state.inner.joint_coords;
         if coords.len() != robot.joints().len() {
-            return Err(sim_error(mtran_sim::SimError::StateMismatch { expected: robot.joints().len(), got: coords.len() }));
+            return Err(sim_error(mtran_sim::SimError::StateMismatch {
+                expected: robot.joints().len(),
+                got: coords.len(),
+            }));
         }
         let mut out = vec![0.0; robot.actuator_count()];
         for (j, info) in robot.joints().iter().enumerate() {

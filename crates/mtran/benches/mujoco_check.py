@@ -1,26 +1,33 @@
-"""The paper's gaits in two engines: mtran's Rapier model and MuJoCo running the same robot
-exported as MJCF (`mtran.Robot.to_mjcf`), driven by the same oscillator network
-(`mtran.Oscillators`), and the speed of both, one core each.
+"""The paper's gaits in two engines, and their speed: mtran's Rapier model against MuJoCo
+running the same robot exported as MJCF (`mtran.Robot.to_mjcf`), both driven by the same
+oscillator network (`mtran.Oscillators`).
 
-    python crates/mtran/benches/mujoco_check.py gaits [--seconds 20]   # the cross-check table
-    python crates/mtran/benches/mujoco_check.py speed [--seconds 20]   # simulated s per wall s
+    python crates/mtran/benches/mujoco_check.py gaits [--seconds 20] [--integrator NAME] [--hz N]
+    python crates/mtran/benches/mujoco_check.py speed [--seconds 20] [--integrator NAME] [--hz N]
 
-Needs the `mtran` wheel and `mujoco` (PyPI). MuJoCo runs with its default solver settings;
-only what the exported model carries from mtran's (masses, geometry, gains, friction, the
-time step) differs from a fresh MJCF.
+`gaits` prints, per gait of Figs. 5-8 and reversed, forward, lateral (u) and turn (deg) in
+both engines, and how closely MuJoCo's servos follow their targets (median and 95th
+percentile of |q - q*| over the gait, and the share of steps at the torque limit); a servo
+that does not follow its target makes that engine's gait meaningless. `speed` prints
+simulated seconds per wall second of fig6 in both engines, one core each, and their ratio.
+
+MuJoCo runs the exported model as it is: its default solver and integrator (Euler), mtran's
+time step (1/300 s), masses, geometry, motor gains and friction. `--integrator` (`euler`,
+`implicitfast`, `implicit`, `rk4`) and `--hz` change only MuJoCo's side, to show what its
+servos need (BENCHMARKS.md says which and why).
 
 Both engines do the same thing: the robot in its assembled pose at the origin, held for 1 s
 by the robot's hold input (mtran's `settle`), then the gait for `--seconds`, the phases
 carrying on. Before each physics step the motors get the oscillators' targets; MuJoCo's
-actuator `i` takes `q*_i + (d / k) dq*_i/dt` (the exported model's `mtran_ctrl_rate_gain`).
-Module 1's planar pose is read by mtran's own rule (`Simulator.pose_from_bodies`) in both.
+actuator `i` takes `q*_i + (d / k) dq*_i/dt` (the model's `mtran_ctrl_rate_gain`). Module 1's
+planar pose is read by mtran's own rule (`Simulator.pose_from_bodies`) in both. Needs the
+`mtran` wheel and `mujoco` from PyPI; set OMP_NUM_THREADS=1 for one core.
 """
 
 from __future__ import annotations
 
 import argparse
 import math
-import os
 import time
 
 import mujoco
@@ -31,6 +38,8 @@ import mtran
 SETTLE_SECONDS = 1.0
 GAITS = [("fig5", False), ("fig5", True), ("fig6", False), ("fig6", True),
          ("fig7", False), ("fig7", True), ("fig8", False), ("fig8", True)]
+INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
+               "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT, "rk4": mujoco.mjtIntegrator.mjINT_RK4}
 
 
 def displacement(a, b):
@@ -41,79 +50,126 @@ def displacement(a, b):
     return dx * math.cos(h) + dy * math.sin(h), -dx * math.sin(h) + dy * math.cos(h), turn
 
 
-class MujocoRun:
-    """The exported model in MuJoCo, with mtran's pose rule."""
+def gait(name: str, reversed_: bool) -> mtran.Params:
+    p = mtran.Params.preset(name)
+    return p.reversed() if reversed_ else p
 
-    def __init__(self, sim: mtran.Simulator):
+
+class MujocoRobot:
+    """The exported model in MuJoCo, read with mtran's pose rule."""
+
+    def __init__(self, sim: mtran.Simulator, integrator: str | None = None, hz: float | None = None):
         self.sim = sim
         self.model = mujoco.MjModel.from_xml_string(sim.to_mjcf())
+        self.mtran_dt = float(self.model.opt.timestep)
+        if integrator is not None:
+            self.model.opt.integrator = INTEGRATORS[integrator]
+        if hz is not None:
+            self.model.opt.timestep = 1.0 / hz
         self.data = mujoco.MjData(self.model)
         self.dt = float(self.model.opt.timestep)
         self.rate_gain = float(self.model.numeric("mtran_ctrl_rate_gain").data[0])
         names = sim.robot.actuator_names
         self.act = np.array([self.model.actuator(n).id for n in names])
+        self.qadr = np.array([self.model.jnt_qposadr[self.model.joint(n).id] for n in names])
         self.bodies = np.array([self.model.body(n).id for n in sim.robot.body_names])
+        self.max_torque = float(self.model.actuator_forcerange[0, 1])
 
     def pose(self):
         d = self.data
         xyzw = np.concatenate([d.xpos[self.bodies], d.xquat[self.bodies][:, [1, 2, 3, 0]]], axis=1)
         return self.sim.pose_from_bodies(xyzw.astype(np.float32).tolist())
 
-    def drive(self, osc: mtran.Oscillators, steps: int) -> float:
-        """`steps` physics steps following `osc`; returns the highest z of the robot's geoms (u)."""
+    def drive(self, osc: mtran.Oscillators, steps: int, track: bool = False):
+        """`steps` physics steps following `osc`. With `track`, returns |q - q*| after each
+        step (rad, against the target the next step starts from) and whether each actuator
+        was at its torque limit."""
         targets = osc.run(steps, self.dt)
         ctrl = targets["q"] + self.rate_gain * targets["dq"]
         m, d = self.model, self.data
-        top = 0.0
+        err, sat = [], []
         for k in range(steps):
             d.ctrl[self.act] = ctrl[k]
             mujoco.mj_step(m, d)
-        return top
+            if track and k + 1 < steps:
+                err.append(np.abs(d.qpos[self.qadr] - targets["q"][k + 1]))
+                sat.append(np.abs(d.actuator_force[self.act]) >= 0.999 * self.max_torque)
+        return (np.array(err), np.array(sat)) if track else None
 
 
-def run_mujoco(sim: mtran.Simulator, params: mtran.Params, seconds: float):
-    mj = MujocoRun(sim)
-    robot = sim.robot
-    osc = mtran.Oscillators(robot, sim_hold(sim))
+def run_mujoco(sim, params, seconds, integrator, hz):
+    mj = MujocoRobot(sim, integrator, hz)
+    osc = mtran.Oscillators(sim.robot, sim.initial_state().params)
     mj.drive(osc, round(SETTLE_SECONDS / mj.dt))
     a = mj.pose()
     osc.set_params(params)
-    mj.drive(osc, round(seconds / mj.dt))
+    err, sat = mj.drive(osc, round(seconds / mj.dt), track=True)
     b = mj.pose()
-    return displacement(a, b)
+    return displacement(a, b), np.degrees(err), sat
 
 
-def sim_hold(sim: mtran.Simulator) -> mtran.Params:
-    return sim.initial_state().params
-
-
-def run_mtran(sim: mtran.Simulator, params: mtran.Params, seconds: float):
+def run_mtran(sim, params, seconds):
     r = sim.rollout(sim.settle(seconds=SETTLE_SECONDS), params, seconds)
     return displacement(tuple(r.pose[0]), tuple(r.pose[-1])), r.invalid
 
 
-def gaits(seconds: float) -> None:
+def gaits(args) -> None:
     sim = mtran.Simulator()
-    print(f"mujoco {mujoco.__version__}, mtran {mtran.__version__}; {seconds:g} s from settled")
-    print("| gait | mtran forward / lateral (u) / turn (deg) | MuJoCo forward / lateral (u) / turn (deg) |")
-    print("|---|---|---|")
+    mj = MujocoRobot(sim, args.integrator, args.hz)
+    integ = str(mujoco.mjtIntegrator(mj.model.opt.integrator)).split(".")[-1]
+    print(f"mujoco {mujoco.__version__}, mtran {mtran.__version__}; {args.seconds:g} s from settled; "
+          f"MuJoCo: {integ}, step 1/{1 / mj.dt:.0f} s; mtran: step 1/{1 / mj.mtran_dt:.0f} s")
+    print("| gait | mtran forward / lateral / turn | MuJoCo forward / lateral / turn | MuJoCo servo error median / 95% (deg), steps at the torque limit |")
+    print("|---|---|---|---|")
     for name, rev in GAITS:
-        p = mtran.Params.preset(name)
-        if rev:
-            p = p.reversed()
-        (f, l, t), invalid = run_mtran(sim, p, seconds)
-        mf, ml, mt = run_mujoco(sim, p, seconds)
+        p = gait(name, rev)
+        (f, l, t), invalid = run_mtran(sim, p, args.seconds)
+        (mf, ml, mt), err, sat = run_mujoco(sim, p, args.seconds, args.integrator, args.hz)
         label = name + (" reversed" if rev else "")
-        print(f"| {label} | {f:+.2f} / {l:+.2f} / {t:+.1f} | {mf:+.2f} / {ml:+.2f} / {mt:+.1f} |", flush=True)
+        note = f" ({invalid})" if invalid else ""
+        print(f"| {label} | {f:+.2f} / {l:+.2f} / {t:+.1f}{note} | {mf:+.2f} / {ml:+.2f} / {mt:+.1f} | "
+              f"{np.median(err):.2f} / {np.percentile(err, 95):.1f}, {100 * sat.mean():.0f}% |", flush=True)
+
+
+def speed(args) -> None:
+    sim = mtran.Simulator()
+    p = gait("fig6", False)
+    start = sim.settle(seconds=SETTLE_SECONDS)
+    walking = sim.rollout(start, p, 2.0).end
+    sim.rollout(walking, p, 1.0)  # warm up
+    t0 = time.perf_counter()
+    sim.rollout(walking, p, args.seconds)
+    rapier = args.seconds / (time.perf_counter() - t0)
+
+    mj = MujocoRobot(sim, args.integrator, args.hz)
+    osc = mtran.Oscillators(sim.robot, sim.initial_state().params)
+    mj.drive(osc, round(SETTLE_SECONDS / mj.dt))
+    osc.set_params(p)
+    steps = round(args.seconds / mj.dt)
+    targets = osc.run(steps, mj.dt)
+    ctrl = targets["q"] + mj.rate_gain * targets["dq"]
+    m, d = mj.model, mj.data
+    t0 = time.perf_counter()
+    for k in range(steps):
+        d.ctrl[mj.act] = ctrl[k]
+        mujoco.mj_step(m, d)
+    mjs = args.seconds / (time.perf_counter() - t0)
+    integ = str(mujoco.mjtIntegrator(m.opt.integrator)).split(".")[-1]
+    print(f"fig6, {args.seconds:g} simulated s, one core each")
+    print(f"mtran (Rapier, step 1/{1 / mj.mtran_dt:.0f} s): {rapier:.1f} simulated s per wall s")
+    print(f"MuJoCo {mujoco.__version__} ({integ}, step 1/{1 / mj.dt:.0f} s): {mjs:.1f} simulated s per wall s")
+    print(f"ratio MuJoCo / mtran: {mjs / rapier:.1f}")
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("what", choices=["gaits", "speed"])
     ap.add_argument("--seconds", type=float, default=20.0)
+    ap.add_argument("--integrator", choices=sorted(INTEGRATORS), default=None,
+                    help="MuJoCo's integrator (default: the model's, MuJoCo's default Euler)")
+    ap.add_argument("--hz", type=float, default=None, help="MuJoCo's steps per second (default: mtran's)")
     args = ap.parse_args()
-    if args.what == "gaits":
-        gaits(args.seconds)
+    {"gaits": gaits, "speed": speed}[args.what](args)
 
 
 if __name__ == "__main__":

@@ -98,7 +98,9 @@ fn write_model(w: &mut Writer<Cursor<Vec<u8>>>, sim: &Simulator) -> io::Result<(
     w.create_element("mujoco").with_attribute(("model", robot.name())).write_inner_content(|w| {
         w.create_element("compiler").with_attributes([("angle", "radian"), ("autolimits", "true")]).write_empty()?;
         let dt = num(cfg.dt);
-        w.create_element("option").with_attributes([("timestep", dt.as_str()), ("gravity", "0 0 -9.81")]).write_empty()?;
+        w.create_element("option")
+            .with_attributes([("timestep", dt.as_str()), ("gravity", "0 0 -9.81")])
+            .write_empty()?;
         w.create_element("custom").write_inner_content(|w| {
             w.create_element("numeric")
                 .with_attributes([("name", "mtran_ctrl_rate_gain"), ("data", ratio.as_str())])
@@ -169,13 +171,22 @@ fn write_assets(w: &mut Writer<Cursor<Vec<u8>>>, sim: &Simulator) -> io::Result<
         let rep = num(1.0 / (2.0 * U));
         let rep = format!("{rep} {rep}");
         w.create_element("material")
-            .with_attributes([("name", "ground"), ("texture", "grid"), ("texrepeat", rep.as_str()), ("texuniform", "true")])
+            .with_attributes([
+                ("name", "ground"),
+                ("texture", "grid"),
+                ("texrepeat", rep.as_str()),
+                ("texuniform", "true"),
+            ])
             .write_empty()?;
-        w.create_element("material").with_attributes([("name", "obstacle"), ("rgba", "0.45 0.45 0.48 1")]).write_empty()?;
+        w.create_element("material")
+            .with_attributes([("name", "obstacle"), ("rgba", "0.45 0.45 0.48 1")])
+            .write_empty()?;
         for m in 0..sim.robot().module_count() {
             let rgba = srgb(m);
             let name = format!("module{}", m + 1);
-            w.create_element("material").with_attributes([("name", name.as_str()), ("rgba", rgba.as_str())]).write_empty()?;
+            w.create_element("material")
+                .with_attributes([("name", name.as_str()), ("rgba", rgba.as_str())])
+                .write_empty()?;
         }
         Ok(())
     })?;
@@ -215,7 +226,12 @@ fn write_world(w: &mut Writer<Cursor<Vec<u8>>>, sim: &Simulator) -> io::Result<(
 
 /// Body `bi` at `placement` in its parent's frame, its joint (if it has a parent), inertial,
 /// geoms and children.
-fn write_body(w: &mut Writer<Cursor<Vec<u8>>>, sim: &Simulator, bi: usize, placement: Isometry3<f64>) -> io::Result<()> {
+fn write_body(
+    w: &mut Writer<Cursor<Vec<u8>>>,
+    sim: &Simulator,
+    bi: usize,
+    placement: Isometry3<f64>,
+) -> io::Result<()> {
     let robot = sim.robot();
     let info = &robot.bodies()[bi];
     let (pos, quat) = (pos_of(&placement), quat_of(&placement.rotation));

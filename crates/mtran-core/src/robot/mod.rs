@@ -90,7 +90,8 @@ impl JointInfo {
     /// measured from the assembled pose, lower bound first.
     pub fn coordinate_limits(&self) -> (f64, f64) {
         let limit = JOINT_LIMIT_DEG.to_radians();
-        let (lo, hi) = (self.direction * (-limit - self.assembled_angle), self.direction * (limit - self.assembled_angle));
+        let (lo, hi) =
+            (self.direction * (-limit - self.assembled_angle), self.direction * (limit - self.assembled_angle));
         (lo.min(hi), lo.max(hi))
     }
 }
