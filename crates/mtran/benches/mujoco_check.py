@@ -13,8 +13,9 @@ simulated seconds per wall second of fig6 in both engines, one core each, and th
 
 MuJoCo runs the exported model as it is: its default solver and integrator (Euler), mtran's
 time step (1/300 s), masses, geometry, motor gains and friction. `--integrator` (`euler`,
-`implicitfast`, `implicit`, `rk4`) and `--hz` change only MuJoCo's side, to show what its
-servos need (BENCHMARKS.md says which and why).
+`implicitfast`, `implicit`, `rk4`), `--hz` and `--cone` (`pyramidal`, `elliptic`) change only
+MuJoCo's side, to show what its servos need and where the engines differ (BENCHMARKS.md says
+which and why).
 
 Both engines do the same thing: the robot in its assembled pose at the origin, held for 1 s
 by the robot's hold input (mtran's `settle`), then the gait for `--seconds`, the phases
@@ -38,6 +39,7 @@ import mtran
 SETTLE_SECONDS = 1.0
 GAITS = [("fig5", False), ("fig5", True), ("fig6", False), ("fig6", True),
          ("fig7", False), ("fig7", True), ("fig8", False), ("fig8", True)]
+CONES = {"pyramidal": mujoco.mjtCone.mjCONE_PYRAMIDAL, "elliptic": mujoco.mjtCone.mjCONE_ELLIPTIC}
 INTEGRATORS = {"euler": mujoco.mjtIntegrator.mjINT_EULER, "implicitfast": mujoco.mjtIntegrator.mjINT_IMPLICITFAST,
                "implicit": mujoco.mjtIntegrator.mjINT_IMPLICIT, "rk4": mujoco.mjtIntegrator.mjINT_RK4}
 
@@ -58,7 +60,8 @@ def gait(name: str, reversed_: bool) -> mtran.Params:
 class MujocoRobot:
     """The exported model in MuJoCo, read with mtran's pose rule."""
 
-    def __init__(self, sim: mtran.Simulator, integrator: str | None = None, hz: float | None = None):
+    def __init__(self, sim: mtran.Simulator, integrator: str | None = None, hz: float | None = None,
+                 cone: str | None = None):
         self.sim = sim
         self.model = mujoco.MjModel.from_xml_string(sim.to_mjcf())
         self.mtran_dt = float(self.model.opt.timestep)
@@ -66,6 +69,8 @@ class MujocoRobot:
             self.model.opt.integrator = INTEGRATORS[integrator]
         if hz is not None:
             self.model.opt.timestep = 1.0 / hz
+        if cone is not None:
+            self.model.opt.cone = CONES[cone]
         self.data = mujoco.MjData(self.model)
         self.dt = float(self.model.opt.timestep)
         self.rate_gain = float(self.model.numeric("mtran_ctrl_rate_gain").data[0])
@@ -97,8 +102,8 @@ class MujocoRobot:
         return (np.array(err), np.array(sat)) if track else None
 
 
-def run_mujoco(sim, params, seconds, integrator, hz):
-    mj = MujocoRobot(sim, integrator, hz)
+def run_mujoco(sim, params, seconds, integrator, hz, cone=None):
+    mj = MujocoRobot(sim, integrator, hz, cone)
     osc = mtran.Oscillators(sim.robot, sim.initial_state().params)
     mj.drive(osc, round(SETTLE_SECONDS / mj.dt))
     a = mj.pose()
@@ -115,20 +120,28 @@ def run_mtran(sim, params, seconds):
 
 def gaits(args) -> None:
     sim = mtran.Simulator()
-    mj = MujocoRobot(sim, args.integrator, args.hz)
+    mj = MujocoRobot(sim, args.integrator, args.hz, args.cone)
     integ = str(mujoco.mjtIntegrator(mj.model.opt.integrator)).split(".")[-1]
+    cone = str(mujoco.mjtCone(mj.model.opt.cone)).split(".")[-1]
+    # mtran at MuJoCo's step too, when that is not mtran's own.
+    fine = None if math.isclose(mj.dt, mj.mtran_dt) else mtran.Simulator(config={"dt": mj.dt})
     print(f"mujoco {mujoco.__version__}, mtran {mtran.__version__}; {args.seconds:g} s from settled; "
-          f"MuJoCo: {integ}, step 1/{1 / mj.dt:.0f} s; mtran: step 1/{1 / mj.mtran_dt:.0f} s")
-    print("| gait | mtran forward / lateral / turn | MuJoCo forward / lateral / turn | MuJoCo servo error median / 95% (deg), steps at the torque limit |")
-    print("|---|---|---|---|")
+          f"MuJoCo: {integ}, {cone}, step 1/{1 / mj.dt:.0f} s; mtran: step 1/{1 / mj.mtran_dt:.0f} s")
+    head = "| gait | mtran forward / lateral / turn |"
+    if fine is not None:
+        head += f" mtran at 1/{1 / mj.dt:.0f} s |"
+    head += " MuJoCo forward / lateral / turn | MuJoCo servo error median / 95% (deg), steps at the torque limit |"
+    print(head)
+    print("|---" * (head.count("|") - 1) + "|")
     for name, rev in GAITS:
         p = gait(name, rev)
-        (f, l, t), invalid = run_mtran(sim, p, args.seconds)
-        (mf, ml, mt), err, sat = run_mujoco(sim, p, args.seconds, args.integrator, args.hz)
-        label = name + (" reversed" if rev else "")
-        note = f" ({invalid})" if invalid else ""
-        print(f"| {label} | {f:+.2f} / {l:+.2f} / {t:+.1f}{note} | {mf:+.2f} / {ml:+.2f} / {mt:+.1f} | "
-              f"{np.median(err):.2f} / {np.percentile(err, 95):.1f}, {100 * sat.mean():.0f}% |", flush=True)
+        row = f"| {name}{' reversed' if rev else ''} |"
+        for s in [sim] + ([fine] if fine is not None else []):
+            (f, l, t), invalid = run_mtran(s, p, args.seconds)
+            row += f" {f:+.2f} / {l:+.2f} / {t:+.1f}{f' ({invalid})' if invalid else ''} |"
+        (mf, ml, mt), err, sat = run_mujoco(sim, p, args.seconds, args.integrator, args.hz, args.cone)
+        row += f" {mf:+.2f} / {ml:+.2f} / {mt:+.1f} | {np.median(err):.2f} / {np.percentile(err, 95):.1f}, {100 * sat.mean():.0f}% |"
+        print(row, flush=True)
 
 
 def speed(args) -> None:
@@ -141,7 +154,7 @@ def speed(args) -> None:
     sim.rollout(walking, p, args.seconds)
     rapier = args.seconds / (time.perf_counter() - t0)
 
-    mj = MujocoRobot(sim, args.integrator, args.hz)
+    mj = MujocoRobot(sim, args.integrator, args.hz, args.cone)
     osc = mtran.Oscillators(sim.robot, sim.initial_state().params)
     mj.drive(osc, round(SETTLE_SECONDS / mj.dt))
     osc.set_params(p)
@@ -168,6 +181,8 @@ def main() -> None:
     ap.add_argument("--integrator", choices=sorted(INTEGRATORS), default=None,
                     help="MuJoCo's integrator (default: the model's, MuJoCo's default Euler)")
     ap.add_argument("--hz", type=float, default=None, help="MuJoCo's steps per second (default: mtran's)")
+    ap.add_argument("--cone", choices=sorted(CONES), default=None,
+                    help="MuJoCo's friction cone (default: the model's, MuJoCo's default pyramidal)")
     args = ap.parse_args()
     {"gaits": gaits, "speed": speed}[args.what](args)
 
