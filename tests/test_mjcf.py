@@ -9,7 +9,7 @@ import pytest
 
 import mtran
 
-FIG12_BAR = mtran.Obstacle(center=(9.0, 0.0, 2.23), size=(2.0, 16.0, 1.0))
+FIG12_BAR = mtran.Obstacle(center=(9.0, 0.0, 2.24), size=(2.0, 16.0, 1.0))
 
 
 def load(xml: str) -> tuple[mujoco.MjModel, mujoco.MjData]:
@@ -33,9 +33,9 @@ def test_the_model_loads_with_every_body_joint_actuator_and_obstacle(sim: mtran.
     assert m.nu == robot.actuator_count
     assert [m.actuator(i).name for i in range(m.nu)] == robot.actuator_names
     assert math.isclose(m.body_mass.sum(), 18 * 0.18 + 9 * 0.04, rel_tol=1e-6)
-    assert m.opt.timestep == pytest.approx(1 / 300)
+    assert m.opt.timestep == pytest.approx(1 / 150)  # SimConfig's default step
     bar = m.geom("obstacle1")
-    assert np.allclose(bar.size, [0.06, 0.48, 0.03]) and np.allclose(bar.pos, [0.54, 0.0, 0.1338])
+    assert np.allclose(bar.size, [0.06, 0.48, 0.03]) and np.allclose(bar.pos, [0.54, 0.0, 0.1344])
     # Settings from the caller's config reach the file.
     m2, _ = load(robot.to_mjcf(config={"dt": 0.002, "motor": {"stiffness": 50.0}}))
     assert m2.opt.timestep == pytest.approx(0.002)
@@ -61,7 +61,7 @@ def test_every_body_is_where_mtran_puts_it(sim: mtran.Simulator, settled: mtran.
 
 def test_the_actuators_follow_mtrans_motor_law(sim: mtran.Simulator) -> None:
     m, d = load(sim.to_mjcf())
-    k, damping, stall = 100.0, 1.0, 2.0  # SimConfig's defaults
+    k, damping, stall = 200.0, 1.0, 2.0  # SimConfig's defaults
     rate_gain = m.numeric("mtran_ctrl_rate_gain").data[0]
     assert rate_gain == pytest.approx(damping / k)
     rng = np.random.default_rng(3)

@@ -1,8 +1,13 @@
-//! Time-step accuracy: the 20 s displacement of fig5 and fig6 at the default step against a
-//! 4x finer one, and the heading change of fig7 and fig8. Prints its figures for BENCHMARKS.md.
+//! Time-step accuracy: the 20 s displacement and heading change of the paper's gaits at the
+//! model's step against the fixed reference. Prints its figures for BENCHMARKS.md.
 //!
-//! `cargo run --release -p mtran-sim --example accuracy [-- STEPS_PER_SECOND [ITERATIONS [PGS_SWEEPS]]]`
-//! (default: the model's 300 steps per second, 1 solver iteration of 4 PGS sweeps)
+//! `cargo run --release -p mtran-sim --example accuracy [-- STEPS_PER_SECOND [ITERATIONS [PGS_SWEEPS [STABILISATION]]]]`
+//! (default: the model, `SimConfig::default()`)
+//!
+//! The reference is fixed: the model as it was validated before the step was made coarser
+//! (1/300 s with one stabilisation sweep, 100 N m/rad motors), run at 1/1200 s. A faster
+//! setting must reproduce that motion, not its own at a finer step (without the
+//! stabilisation sweep the model does not hold at 1/1200 s; see `SimConfig`).
 use mtran_core::prelude::*;
 use mtran_sim::{Pose2, SimConfig, Simulator};
 
@@ -30,19 +35,25 @@ fn main() {
     if let Some(pgs) = args.next() {
         base.pgs_iterations = pgs as usize;
     }
+    if let Some(stab) = args.next() {
+        base.stabilization_iterations = stab as usize;
+    }
     println!(
-        "step 1/{:.0} s, {} solver iterations, {} PGS sweeps each",
+        "step 1/{:.0} s, {} solver iterations, {} PGS sweeps and {} stabilisation sweeps each, motors {} N m/rad; \
+         reference: 1/1200 s, 1 stabilisation sweep, 100 N m/rad",
         1.0 / base.dt,
         base.solver_iterations,
-        base.pgs_iterations
+        base.pgs_iterations,
+        base.stabilization_iterations,
+        base.motor.stiffness
     );
-    let fine = SimConfig { dt: base.dt / 4.0, ..base };
+    let fine = SimConfig::reference();
     for name in ["fig5", "fig6", "fig7", "fig8"] {
         for rev in [false, true] {
             let a = run(base, name, rev);
             let b = run(fine, name, rev);
             println!(
-                "{name}{}: dx {:+.2} dy {:+.2} turn {:+.1} deg max height {:.2} u | 4x finer: dx {:+.2} dy {:+.2} turn {:+.1}",
+                "{name}{}: dx {:+.2} dy {:+.2} turn {:+.1} deg max height {:.2} u | reference: dx {:+.2} dy {:+.2} turn {:+.1} | dx off by {:+.1}%",
                 if rev { " reversed" } else { "" },
                 a.0,
                 a.1,
@@ -50,7 +61,8 @@ fn main() {
                 a.3,
                 b.0,
                 b.1,
-                b.2
+                b.2,
+                100.0 * (a.0 - b.0) / b.0.abs()
             );
         }
     }

@@ -23,7 +23,7 @@ pub struct MotorConfig {
 
 impl Default for MotorConfig {
     fn default() -> Self {
-        Self { max_torque: 2.0, stiffness: 100.0, damping: 1.0 }
+        Self { max_torque: 2.0, stiffness: 200.0, damping: 1.0 }
     }
 }
 
@@ -45,10 +45,20 @@ pub struct SimConfig {
     /// Projected Gauss-Seidel sweeps over the contacts and joints inside each solver
     /// iteration (cheap next to the mass matrix).
     pub pgs_iterations: usize,
+    /// Rapier's stabilisation sweeps after each solver iteration (solved without the
+    /// position bias). With none, friction is solved in the main sweeps
+    /// (`pgs_iterations` of them) instead of in one stabilisation sweep, which keeps a coarse
+    /// step's gaits close to a fine step's (`BENCHMARKS.md`); finer than about 1/600 s, one
+    /// stabilisation sweep is needed for the gaits to hold (the accuracy reference, 1/1200 s,
+    /// has one). Range: `0..=100`.
+    pub stabilization_iterations: usize,
     /// Coulomb friction of every contact (rubber-like).
     pub friction: f64,
-    /// Solve one Coulomb friction constraint per contact point (`true`) rather than Rapier's
-    /// faster simplified model of one per manifold plus a twist constraint.
+    /// Rapier's friction model for contacts between rigid bodies: one Coulomb friction
+    /// constraint per contact point (`true`) or its simplified model of one per manifold plus
+    /// a twist constraint. Rapier solves the contacts of a multibody (the robot is one)
+    /// with Coulomb friction per contact point (a circular cone) either way, so for the robot
+    /// both give the same result, bit for bit.
     pub coulomb_friction: bool,
     /// Mass of one block, kg.
     pub block_mass: f64,
@@ -70,9 +80,10 @@ pub struct SimConfig {
 impl Default for SimConfig {
     fn default() -> Self {
         Self {
-            dt: 1.0 / 300.0,
+            dt: 1.0 / 150.0,
             solver_iterations: 1,
             pgs_iterations: 4,
+            stabilization_iterations: 0,
             friction: 1.0,
             coulomb_friction: true,
             block_mass: 0.18,
@@ -87,6 +98,15 @@ impl Default for SimConfig {
 }
 
 impl SimConfig {
+    /// The fixed accuracy reference: the model as it was validated before its step was made
+    /// coarser (one stabilisation sweep, 100 N m/rad motors, otherwise the defaults), run at
+    /// 1/1200 s. The defaults must reproduce its gaits (`examples/accuracy.rs`,
+    /// `BENCHMARKS.md`); with `dt: 1.0 / 300.0` it is the previous model itself.
+    pub fn reference() -> Self {
+        let d = Self::default();
+        Self { dt: 1.0 / 1200.0, stabilization_iterations: 1, motor: MotorConfig { stiffness: 100.0, ..d.motor }, ..d }
+    }
+
     /// Checks every setting, in the order they are declared, and reports the first one that
     /// cannot work as [`SimError::BadConfig`]: the time step must be in `(0, 0.05]` s, the
     /// iteration counts in `1..=100`, the motor gains non-negative and every other number
@@ -107,6 +127,9 @@ impl SimConfig {
         }
         if self.pgs_iterations == 0 || self.pgs_iterations > 100 {
             return bad("pgs_iterations", self.pgs_iterations as f64, "must be 1..=100");
+        }
+        if self.stabilization_iterations > 100 {
+            return bad("stabilization_iterations", self.stabilization_iterations as f64, "must be 0..=100");
         }
         for (name, v) in [
             ("friction", self.friction),
@@ -145,6 +168,7 @@ mod tests {
     #[test]
     fn the_defaults_are_valid() {
         assert_eq!(SimConfig::default().validate(), Ok(()));
+        assert_eq!(SimConfig::reference().validate(), Ok(()));
         let d = SimConfig::default();
         assert_eq!(
             SimConfig { motor: MotorConfig { stiffness: 0.0, damping: 0.0, ..d.motor }, ..d }.validate(),
@@ -162,6 +186,7 @@ mod tests {
         assert_eq!(rejected(SimConfig { sample_rate: 1e9, ..d }), "sample_rate");
         assert_eq!(rejected(SimConfig { solver_iterations: 0, pgs_iterations: 0, ..d }), "solver_iterations");
         assert_eq!(rejected(SimConfig { pgs_iterations: 101, ..d }), "pgs_iterations");
+        assert_eq!(rejected(SimConfig { stabilization_iterations: 101, ..d }), "stabilization_iterations");
         assert_eq!(rejected(SimConfig { friction: 0.0, gain: -1.0, ..d }), "friction");
         assert_eq!(rejected(SimConfig { sample_rate: f64::NAN, ..d }), "sample_rate");
         let motor = MotorConfig { max_torque: 0.0, stiffness: -1.0, ..d.motor };

@@ -300,6 +300,7 @@ fn integration_parameters(config: &SimConfig) -> IntegrationParameters {
     let mut integration = IntegrationParameters { dt: config.dt as f32, ..Default::default() };
     integration.num_solver_iterations = config.solver_iterations;
     integration.num_internal_pgs_iterations = config.pgs_iterations;
+    integration.num_internal_stabilization_iterations = config.stabilization_iterations;
     if config.coulomb_friction {
         integration.friction_model = FrictionModel::Coulomb;
     }

@@ -91,3 +91,21 @@ fn table1_turns_both_ways_in_each_stance() {
         }
     }
 }
+
+/// The model's step is coarse (`SimConfig::default()`), so its gaits are checked against the
+/// fixed fine reference (`SimConfig::reference()`, 1/1200 s): 20 s of fig5 within 10% of the
+/// reference's forward displacement and fig6 within 25%, the same way.
+#[test]
+fn the_straight_gaits_match_the_fine_reference() {
+    let fine =
+        mtran_sim::Simulator::new(Robot::nine_module(), mtran_sim::SimConfig::reference(), vec![], None).unwrap();
+    let fine_start = fine.settle(mtran_sim::Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    for (name, tolerance) in [("fig5", 0.10), ("fig6", 0.25)] {
+        let p = preset(name);
+        let (model, _, _) = displacement(&sim().rollout(settled(), &p, 20.0).unwrap());
+        let (reference, _, _) = displacement(&fine.rollout(&fine_start, &p, 20.0).unwrap());
+        let off = (model - reference) / reference.abs();
+        println!("{name}: {model:.2} u, reference {reference:.2} u ({:+.1}%)", 100.0 * off);
+        assert!(reference > 0.0 && off.abs() <= tolerance, "{name}: {model:.2} u against {reference:.2} u");
+    }
+}

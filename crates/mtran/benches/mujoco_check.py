@@ -9,7 +9,10 @@ oscillator network (`mtran.Oscillators`).
 both engines, and how closely MuJoCo's servos follow their targets (median and 95th
 percentile of |q - q*| over the gait, and the share of steps at the torque limit); a servo
 that does not follow its target makes that engine's gait meaningless. `speed` prints
-simulated seconds per wall second of fig6 in both engines, one core each, and their ratio.
+simulated seconds per wall second of fig6 walking in both engines, one core each, and their
+ratios: mtran's model, mtran's previous model (1/300 s), and MuJoCo running the exported model
+as it is and with the integrator and steps its servos need (or the one `--integrator`,
+`--hz`, `--cone` give).
 
 MuJoCo runs the exported model as it is: its default solver and integrator (Euler), mtran's
 time step (1/300 s), masses, geometry, motor gains and friction. `--integrator` (`euler`,
@@ -144,40 +147,76 @@ def gaits(args) -> None:
         print(row, flush=True)
 
 
-def speed(args) -> None:
-    sim = mtran.Simulator()
-    p = gait("fig6", False)
-    start = sim.settle(seconds=SETTLE_SECONDS)
-    walking = sim.rollout(start, p, 2.0).end
-    sim.rollout(walking, p, 1.0)  # warm up
-    t0 = time.perf_counter()
-    sim.rollout(walking, p, args.seconds)
-    rapier = args.seconds / (time.perf_counter() - t0)
+# The model before its step was made coarser (BENCHMARKS.md), for the speed-up in the same run.
+PREVIOUS_MODEL = {"dt": 1 / 300, "stabilization_iterations": 1, "motor": {"stiffness": 100.0}}
 
-    mj = MujocoRobot(sim, args.integrator, args.hz, args.cone)
+
+def rapier_speed(config, params, seconds: float, repeats: int) -> float:
+    """Simulated seconds per wall second of `params` in mtran, walking from settled (best of
+    `repeats`)."""
+    sim = mtran.Simulator(config=config)
+    walking = sim.rollout(sim.settle(seconds=SETTLE_SECONDS), params, 2.0).end
+    best = math.inf
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        sim.rollout(walking, params, seconds)
+        best = min(best, time.perf_counter() - t0)
+    return seconds / best
+
+
+def mujoco_speed(sim, params, seconds: float, repeats: int, integrator=None, hz=None, cone=None):
+    """Simulated seconds per wall second of `params` in MuJoCo (the controls computed ahead,
+    so only `mj_step` and setting `ctrl` are timed; best of `repeats`)."""
+    mj = MujocoRobot(sim, integrator, hz, cone)
     osc = mtran.Oscillators(sim.robot, sim.initial_state().params)
     mj.drive(osc, round(SETTLE_SECONDS / mj.dt))
-    osc.set_params(p)
-    steps = round(args.seconds / mj.dt)
+    osc.set_params(params)
+    mj.drive(osc, round(2.0 / mj.dt))
+    steps = round(seconds / mj.dt)
     targets = osc.run(steps, mj.dt)
     ctrl = targets["q"] + mj.rate_gain * targets["dq"]
     m, d = mj.model, mj.data
-    t0 = time.perf_counter()
-    for k in range(steps):
-        d.ctrl[mj.act] = ctrl[k]
-        mujoco.mj_step(m, d)
-    mjs = args.seconds / (time.perf_counter() - t0)
-    integ = str(mujoco.mjtIntegrator(m.opt.integrator)).split(".")[-1]
-    print(f"fig6, {args.seconds:g} simulated s, one core each")
-    print(f"mtran (Rapier, step 1/{1 / mj.mtran_dt:.0f} s): {rapier:.1f} simulated s per wall s")
-    print(f"MuJoCo {mujoco.__version__} ({integ}, step 1/{1 / mj.dt:.0f} s): {mjs:.1f} simulated s per wall s")
-    print(f"ratio MuJoCo / mtran: {mjs / rapier:.1f}")
+    start = mujoco.MjData(m)
+    mujoco.mj_copyData(start, m, d)
+    best = math.inf
+    for _ in range(repeats):
+        mujoco.mj_copyData(d, m, start)
+        t0 = time.perf_counter()
+        for k in range(steps):
+            d.ctrl[mj.act] = ctrl[k]
+            mujoco.mj_step(m, d)
+        best = min(best, time.perf_counter() - t0)
+    integ = str(mujoco.mjtIntegrator(m.opt.integrator)).split(".")[-1].removeprefix("mjINT_").lower()
+    return seconds / best, f"{integ}, step 1/{1 / mj.dt:.0f} s"
+
+
+def speed(args) -> None:
+    p = gait("fig6", False)
+    sim = mtran.Simulator()
+    dt = 1.0 / mujoco.MjModel.from_xml_string(sim.to_mjcf()).opt.timestep
+    print(f"fig6 walking, {args.seconds:g} simulated s per run, best of {args.repeats}, one core each "
+          f"(mujoco {mujoco.__version__}, mtran {mtran.__version__})")
+    rapier = rapier_speed(None, p, args.seconds, args.repeats)
+    before = rapier_speed(PREVIOUS_MODEL, p, args.seconds, args.repeats)
+    print(f"| engine, settings | simulated s per wall s | ratio to mtran |")
+    print(f"|---|---|---|")
+    print(f"| mtran (Rapier), the model: step 1/{dt:.0f} s | {rapier:.1f} | 1.0 |")
+    print(f"| mtran (Rapier), the previous model: step 1/300 s, 1 stabilisation sweep | {before:.1f} | {before / rapier:.2f} |")
+    configs = [(args.integrator, args.hz, args.cone)]
+    if args.integrator is None and args.hz is None and args.cone is None:
+        configs += [("implicitfast", None, None), ("implicitfast", 600.0, None), ("implicitfast", 1200.0, None)]
+    for integrator, hz, cone in configs:
+        mjs, label = mujoco_speed(sim, p, args.seconds, args.repeats, integrator, hz, cone)
+        default = " (the exported model as it is)" if (integrator, hz, cone) == (None, None, None) else ""
+        print(f"| MuJoCo, {label}{', ' + cone + ' cone' if cone else ''}{default} | {mjs:.1f} | {mjs / rapier:.2f} |",
+              flush=True)
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("what", choices=["gaits", "speed"])
     ap.add_argument("--seconds", type=float, default=20.0)
+    ap.add_argument("--repeats", type=int, default=3, help="speed: runs per setting (the best counts)")
     ap.add_argument("--integrator", choices=sorted(INTEGRATORS), default=None,
                     help="MuJoCo's integrator (default: the model's, MuJoCo's default Euler)")
     ap.add_argument("--hz", type=float, default=None, help="MuJoCo's steps per second (default: mtran's)")

@@ -77,11 +77,11 @@ fn every_body_joint_and_actuator_is_in_the_tree_with_mtrans_masses() {
     }
     // The step, and the bar of fig12 at its place (m, half extents).
     let option = doc.descendants().find(|n| n.has_tag_name("option")).unwrap();
-    assert!((numbers(option.attribute("timestep").unwrap())[0] - 1.0 / 300.0).abs() < 1e-9);
+    assert!((numbers(option.attribute("timestep").unwrap())[0] - SimConfig::default().dt).abs() < 1e-9);
     let bar = doc.descendants().find(|n| n.attribute("name") == Some("obstacle1")).unwrap();
     let close = |a: Vec<f64>, b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
     assert!(close(numbers(bar.attribute("size").unwrap()), [0.06, 0.72, 0.03]));
-    assert!(close(numbers(bar.attribute("pos").unwrap()), [0.54, 0.0, 0.1338]));
+    assert!(close(numbers(bar.attribute("pos").unwrap()), [0.54, 0.0, 0.1344]));
 }
 
 #[test]
