@@ -113,7 +113,8 @@ def run_mujoco(sim, params, seconds, integrator, hz, cone=None):
     osc.set_params(params)
     err, sat = mj.drive(osc, round(seconds / mj.dt), track=True)
     b = mj.pose()
-    return displacement(a, b), np.degrees(err), sat
+    resets = int(mj.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
+    return displacement(a, b), np.degrees(err), sat, resets
 
 
 def run_mtran(sim, params, seconds):
@@ -126,29 +127,32 @@ def gaits(args) -> None:
     mj = MujocoRobot(sim, args.integrator, args.hz, args.cone)
     integ = str(mujoco.mjtIntegrator(mj.model.opt.integrator)).split(".")[-1]
     cone = str(mujoco.mjtCone(mj.model.opt.cone)).split(".")[-1]
-    # mtran at MuJoCo's step too, when that is not mtran's own.
-    fine = None if math.isclose(mj.dt, mj.mtran_dt) else mtran.Simulator(config={"dt": mj.dt})
+    # mtran's fixed accuracy reference too (SimConfig::reference: the previous model at 1/1200 s).
+    fine = mtran.Simulator(config=REFERENCE)
     print(f"mujoco {mujoco.__version__}, mtran {mtran.__version__}; {args.seconds:g} s from settled; "
           f"MuJoCo: {integ}, {cone}, step 1/{1 / mj.dt:.0f} s; mtran: step 1/{1 / mj.mtran_dt:.0f} s")
     head = "| gait | mtran forward / lateral / turn |"
-    if fine is not None:
-        head += f" mtran at 1/{1 / mj.dt:.0f} s |"
+    head += " mtran's reference (1/1200 s) |"
     head += " MuJoCo forward / lateral / turn | MuJoCo servo error median / 95% (deg), steps at the torque limit |"
     print(head)
     print("|---" * (head.count("|") - 1) + "|")
     for name, rev in GAITS:
         p = gait(name, rev)
         row = f"| {name}{' reversed' if rev else ''} |"
-        for s in [sim] + ([fine] if fine is not None else []):
+        for s in [sim, fine]:
             (f, l, t), invalid = run_mtran(s, p, args.seconds)
             row += f" {f:+.2f} / {l:+.2f} / {t:+.1f}{f' ({invalid})' if invalid else ''} |"
-        (mf, ml, mt), err, sat = run_mujoco(sim, p, args.seconds, args.integrator, args.hz, args.cone)
-        row += f" {mf:+.2f} / {ml:+.2f} / {mt:+.1f} | {np.median(err):.2f} / {np.percentile(err, 95):.1f}, {100 * sat.mean():.0f}% |"
+        (mf, ml, mt), err, sat, resets = run_mujoco(sim, p, args.seconds, args.integrator, args.hz, args.cone)
+        unstable = f" (unstable: {resets} resets)" if resets else ""
+        row += (f" {mf:+.2f} / {ml:+.2f} / {mt:+.1f}{unstable} | {np.median(err):.2f} / {np.percentile(err, 95):.1f}, "
+                f"{100 * sat.mean():.0f}% |")
         print(row, flush=True)
 
 
-# The model before its step was made coarser (BENCHMARKS.md), for the speed-up in the same run.
-PREVIOUS_MODEL = {"dt": 1 / 300, "stabilization_iterations": 1, "motor": {"stiffness": 100.0}}
+# mtran's fixed accuracy reference (the Rust `SimConfig::reference()`), and the previous model
+# (the same at 1/300 s, BENCHMARKS.md) for the speed-up in the same run.
+REFERENCE = {"dt": 1 / 1200, "stabilization_iterations": 1, "motor": {"stiffness": 100.0}}
+PREVIOUS_MODEL = {**REFERENCE, "dt": 1 / 300}
 
 
 def rapier_speed(config, params, seconds: float, repeats: int) -> float:
@@ -178,16 +182,19 @@ def mujoco_speed(sim, params, seconds: float, repeats: int, integrator=None, hz=
     m, d = mj.model, mj.data
     start = mujoco.MjData(m)
     mujoco.mj_copyData(start, m, d)
-    best = math.inf
+    best, resets = math.inf, 0
     for _ in range(repeats):
         mujoco.mj_copyData(d, m, start)
+        d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number = 0
         t0 = time.perf_counter()
         for k in range(steps):
             d.ctrl[mj.act] = ctrl[k]
             mujoco.mj_step(m, d)
         best = min(best, time.perf_counter() - t0)
+        resets += int(d.warning[mujoco.mjtWarning.mjWARN_BADQACC].number)
     integ = str(mujoco.mjtIntegrator(m.opt.integrator)).split(".")[-1].removeprefix("mjINT_").lower()
-    return seconds / best, f"{integ}, step 1/{1 / mj.dt:.0f} s"
+    note = f"; unstable: MuJoCo reset the state {resets} times in {repeats} runs" if resets else ""
+    return seconds / best, f"{integ}, step 1/{1 / mj.dt:.0f} s{note}"
 
 
 def speed(args) -> None:
