@@ -61,7 +61,8 @@ def test_every_body_is_where_mtran_puts_it(sim: mtran.Simulator, settled: mtran.
 
 def test_the_actuators_follow_mtrans_motor_law(sim: mtran.Simulator) -> None:
     m, d = load(sim.to_mjcf())
-    k, damping, stall = 200.0, 1.0, 2.0  # SimConfig's defaults
+    motor = mtran.default_config()["motor"]
+    k, damping, stall = motor["stiffness"], motor["damping"], motor["max_torque"]
     rate_gain = m.numeric("mtran_ctrl_rate_gain").data[0]
     assert rate_gain == pytest.approx(damping / k)
     rng = np.random.default_rng(3)
@@ -108,6 +109,17 @@ def test_bad_input_is_a_typed_error(sim: mtran.Simulator) -> None:
         mtran.Oscillators(robot, mtran.Params.preset("fig5"), gain=-1.0)
     with pytest.raises(mtran.SimError, match="body poses"):
         sim.pose_from_bodies([[0.0] * 7])
+    poses = sim.body_poses(sim.initial_state()).tolist()
+    poses[3][1] = float("nan")
+    with pytest.raises(mtran.SimError, match="body pose 3 .* not finite"):
+        sim.pose_from_bodies(poses)
+    poses[3] = [0.0] * 7
+    with pytest.raises(mtran.SimError, match="body pose 3 .* quaternion is zero"):
+        sim.pose_from_bodies(poses)
+    with pytest.raises(mtran.ParamError, match=r"phases\[2\] is NaN"):
+        mtran.Oscillators(robot, mtran.Params.preset("fig5"), phases=[0.0, 0.0, float("nan")] + [0.0] * 15)
+    with pytest.raises(mtran.ParamError, match="steps must be at most"):
+        mtran.Oscillators(robot, mtran.Params.preset("fig5")).run(10**9, 0.01)
     with pytest.raises(mtran.SimError, match="obstacle"):
         robot.to_mjcf(obstacles=[mtran.Obstacle(center=(1, 0, 0), size=(-1, 1, 1))])
     with pytest.raises(mtran.SimError, match="dt"):

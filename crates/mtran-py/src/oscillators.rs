@@ -27,6 +27,9 @@ pub struct PyOscillators {
     time: f64,
 }
 
+/// The most values one array of `Oscillators.run` may hold.
+const MAX_VALUES: usize = 50_000_000;
+
 fn check_dt(dt: f64) -> PyResult<()> {
     if dt.is_finite() && dt > 0.0 {
         Ok(())
@@ -86,8 +89,11 @@ impl PyOscillators {
     #[setter]
     fn set_phases(&mut self, phases: Vec<f64>) -> PyResult<()> {
         let n = self.robot.actuator_count();
-        if phases.len() != n || phases.iter().any(|p| !p.is_finite()) {
-            return Err(ParamError::new_err(format!("phases needs {n} finite values, got {}", phases.len())));
+        if phases.len() != n {
+            return Err(ParamError::new_err(format!("phases needs {n} values, got {}", phases.len())));
+        }
+        if let Some(i) = phases.iter().position(|p| !p.is_finite()) {
+            return Err(ParamError::new_err(format!("phases[{i}] is {}, not a finite number", phases[i])));
         }
         self.osc.set_phases(&phases);
         Ok(())
@@ -121,15 +127,20 @@ impl PyOscillators {
         self.targets()
     }
 
-    /// Runs `steps` steps of `dt` seconds and returns what each step starts from, as a dict
+    /// Runs `steps` steps of `dt` seconds (at most 50 million values per array) and returns
+    /// what each step starts from, as a dict
     /// of arrays: `t` (s, shape (steps,)), `a`, `da`, `q`, `dq` (shape (steps, actuators)),
     /// row `k` before the `k`-th step: what the simulator gives its motors for that step.
     fn run<'py>(&mut self, py: Python<'py>, steps: usize, dt: f64) -> PyResult<Bound<'py, PyDict>> {
         check_dt(dt)?;
-        if steps > 100_000_000 {
-            return Err(ParamError::new_err(format!("steps must be at most 100000000, got {steps}")));
-        }
         let n = self.robot.actuator_count();
+        // Four arrays of steps x actuators floats: at most 50 million values each (400 MB).
+        let max_steps = MAX_VALUES / n.max(1);
+        if steps > max_steps {
+            return Err(ParamError::new_err(format!(
+                "steps must be at most {max_steps} ({MAX_VALUES} values per array), got {steps}"
+            )));
+        }
         let limit = JOINT_LIMIT_DEG.to_radians();
         let mut t = Vec::with_capacity(steps);
         let (mut a, mut da, mut q, mut dq) = (

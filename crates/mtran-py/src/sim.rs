@@ -399,7 +399,29 @@ impl PySimulator {
     }
 }
 
+/// A physics configuration as the dict `Simulator(config=...)` takes.
+fn config_dict<'py>(py: Python<'py>, config: &SimConfig) -> PyResult<Bound<'py, PyAny>> {
+    let json = serde_json::to_string(config).expect("a config serialises");
+    py.import("json")?.call_method1("loads", (json,))
+}
+
+/// mtran's physics settings (`SimConfig::default()`) as a dict, the form `Simulator(config=...)`
+/// and `Robot.to_mjcf(config=...)` take.
+#[pyfunction]
+fn default_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    config_dict(py, &SimConfig::default())
+}
+
+/// The fixed accuracy reference (`SimConfig::reference()`: the previous model at 1/1200 s)
+/// as a dict, the form `Simulator(config=...)` takes.
+#[pyfunction]
+fn reference_config(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    config_dict(py, &SimConfig::reference())
+}
+
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(default_config, m)?)?;
+    m.add_function(wrap_pyfunction!(reference_config, m)?)?;
     m.add_class::<PyObstacle>()?;
     m.add_class::<PyState>()?;
     m.add_class::<PyRollout>()?;

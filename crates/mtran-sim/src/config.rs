@@ -27,6 +27,9 @@ impl Default for MotorConfig {
     }
 }
 
+/// Gravity along `z`, m/s^2 (the ground is the plane `z = 0`, `z` up).
+pub const GRAVITY: f64 = -9.81;
+
 /// The shortest physics step, s: below it a rollout of a few seconds would take millions of
 /// steps.
 const MIN_DT: f64 = 1e-4;
@@ -108,8 +111,8 @@ impl SimConfig {
     }
 
     /// Checks every setting, in the order they are declared, and reports the first one that
-    /// cannot work as [`SimError::BadConfig`]: the time step must be in `(0, 0.05]` s, the
-    /// iteration counts in `1..=100`, the motor gains non-negative and every other number
+    /// cannot work as [`SimError::BadConfig`]: the time step must be in `[0.0001, 0.05]` s, the
+    /// solver and PGS iteration counts in `1..=100`, the stabilisation sweeps in `0..=100`, the motor gains non-negative and every other number
     /// positive (all finite).
     pub fn validate(&self) -> Result<(), SimError> {
         let bad = |name, value: f64, why| Err(SimError::BadConfig { name, value, why });

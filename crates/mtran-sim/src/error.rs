@@ -43,13 +43,23 @@ pub enum SimError {
         /// The state's.
         got: usize,
     },
-    /// Body poses that are not one finite pose (with a non-zero quaternion) per body.
-    #[error("expected {expected} finite body poses (x, y, z, qx, qy, qz, qw) with non-zero quaternions, got {got}")]
-    BadBodyPoses {
+    /// Body poses that are not one pose per body of the robot.
+    #[error("expected {expected} body poses (x, y, z, qx, qy, qz, qw), one per body, got {got}")]
+    BodyPoseCount {
         /// The robot's body count.
         expected: usize,
-        /// How many poses were given (finite or not).
+        /// How many poses were given.
         got: usize,
+    },
+    /// A body pose with a non-finite number or a zero quaternion.
+    #[error("body pose {index} {pose:?} is not a pose: {why}")]
+    BadBodyPose {
+        /// Which pose (body order).
+        index: usize,
+        /// The pose given.
+        pose: [f32; 7],
+        /// What is wrong.
+        why: &'static str,
     },
     /// A start pose that is not finite.
     #[error("start pose {0:?} is not finite")]

@@ -21,7 +21,7 @@ pub mod state;
 mod validity;
 mod world;
 
-pub use config::{Bounds, MotorConfig, Obstacle, SimConfig};
+pub use config::{Bounds, GRAVITY, MotorConfig, Obstacle, SimConfig};
 pub use geometry::block_shape;
 pub use simulator::{BodyMass, SimError, Simulator};
 pub use state::{BodyFrame, BodyPose, Frame, Invalid, Pose2, Rollout, SimState};

@@ -50,9 +50,18 @@ impl Simulator {
     /// elsewhere (another engine running the exported model, say).
     pub fn pose_from_bodies(&self, poses: &[BodyPose]) -> Result<Pose2, SimError> {
         let n = self.robot.bodies().len();
-        let bad = |p: &BodyPose| p.iter().any(|v| !v.is_finite()) || p[3..].iter().map(|v| v * v).sum::<f32>() < 1e-12;
-        if poses.len() != n || poses.iter().any(bad) {
-            return Err(SimError::BadBodyPoses { expected: n, got: poses.len() });
+        if poses.len() != n {
+            return Err(SimError::BodyPoseCount { expected: n, got: poses.len() });
+        }
+        for (index, p) in poses.iter().enumerate() {
+            let why = if p.iter().any(|v| !v.is_finite()) {
+                "a number is not finite"
+            } else if p[3..].iter().map(|v| v * v).sum::<f32>() < 1e-12 {
+                "the quaternion is zero"
+            } else {
+                continue;
+            };
+            return Err(SimError::BadBodyPose { index, pose: *p, why });
         }
         let isos: Vec<Isometry3<f64>> = poses.iter().map(|p| from_pose(&unpack(p))).collect();
         Ok(self.pose_of(&isos))

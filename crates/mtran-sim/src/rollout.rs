@@ -246,7 +246,7 @@ impl Simulator {
     /// One physics step under gravity.
     fn step_physics(&self, pipeline: &mut PhysicsPipeline, sets: &mut Sets) {
         pipeline.step(
-            Vector::new(0.0, 0.0, -9.81),
+            Vector::new(0.0, 0.0, crate::config::GRAVITY as f32),
             &self.integration,
             &mut sets.islands,
             &mut sets.broad_phase,

@@ -2,8 +2,8 @@
 running the same robot exported as MJCF (`mtran.Robot.to_mjcf`), both driven by the same
 oscillator network (`mtran.Oscillators`).
 
-    python crates/mtran/benches/mujoco_check.py gaits [--seconds 20] [--integrator NAME] [--hz N]
-    python crates/mtran/benches/mujoco_check.py speed [--seconds 20] [--integrator NAME] [--hz N]
+    python crates/mtran/benches/mujoco_check.py gaits [--seconds 20] [--integrator NAME] [--hz N] [--cone NAME]
+    python crates/mtran/benches/mujoco_check.py speed [--seconds 20] [--repeats 3] [--integrator NAME] [--hz N] [--cone NAME]
 
 `gaits` prints, per gait of Figs. 5-8 and reversed, forward, lateral (u) and turn (deg) in
 both engines, and how closely MuJoCo's servos follow their targets (median and 95th
@@ -15,7 +15,7 @@ as it is and with the integrator and steps its servos need (or the one `--integr
 `--hz`, `--cone` give).
 
 MuJoCo runs the exported model as it is: its default solver and integrator (Euler), mtran's
-time step (1/300 s), masses, geometry, motor gains and friction. `--integrator` (`euler`,
+time step (1/150 s), masses, geometry, motor gains and friction. `--integrator` (`euler`,
 `implicitfast`, `implicit`, `rk4`), `--hz` and `--cone` (`pyramidal`, `elliptic`) change only
 MuJoCo's side, to show what its servos need and where the engines differ (BENCHMARKS.md says
 which and why).
@@ -149,9 +149,9 @@ def gaits(args) -> None:
         print(row, flush=True)
 
 
-# mtran's fixed accuracy reference (the Rust `SimConfig::reference()`), and the previous model
-# (the same at 1/300 s, BENCHMARKS.md) for the speed-up in the same run.
-REFERENCE = {"dt": 1 / 1200, "stabilization_iterations": 1, "motor": {"stiffness": 100.0}}
+# mtran's fixed accuracy reference (`SimConfig::reference()`), and the previous model (the
+# same at 1/300 s, BENCHMARKS.md) for the speed-up in the same run.
+REFERENCE = mtran.reference_config()
 PREVIOUS_MODEL = {**REFERENCE, "dt": 1 / 300}
 
 

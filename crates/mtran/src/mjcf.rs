@@ -3,7 +3,7 @@
 //!
 //! What the file holds, all taken from the physics model mtran runs:
 //! - one `<body>` per rigid body ([`Robot::bodies`](mtran_core::robot::Robot::bodies), named
-//!   after it), nested along the joint tree, the root with a `<freejoint name="root"/>`;
+//!   after it), nested along the joint tree, the root with a `<freejoint name="mtran_root"/>`;
 //!   the robot stands in its assembled pose just above the ground with Module 1 at the
 //!   origin heading `+x` (as [`Simulator::initial_state`] places it at `(0, 0, 0)`);
 //! - each body's `<inertial>`: the mass, centre of mass and principal inertia the physics
@@ -31,6 +31,9 @@ use quick_xml::Writer;
 use quick_xml::events::{BytesText, Event};
 use std::io::{self, Cursor};
 
+/// The name of the root body's free joint (the hinges take their actuators' names).
+pub const ROOT_JOINT: &str = "mtran_root";
+
 /// Collision bits: robot geoms collide with the world's and not with each other.
 const ROBOT_BITS: (&str, &str) = ("1", "2");
 const WORLD_BITS: (&str, &str) = ("2", "1");
@@ -44,6 +47,7 @@ pub fn to_mjcf(sim: &Simulator) -> String {
 
 /// A number for the file: shortest form that round-trips, exponent for the very small.
 fn num(x: f64) -> String {
+    debug_assert!(x.is_finite(), "a non-finite number in the model: {x}");
     if x.abs() < 1e-12 || !x.is_finite() {
         return "0".into();
     }
@@ -92,14 +96,15 @@ fn write_model(w: &mut Writer<Cursor<Vec<u8>>>, sim: &Simulator) -> io::Result<(
     w.write_event(Event::Comment(BytesText::new(&format!(
         " {}: exported by mtran {} from its physics model (m, rad, Z up). The control of each actuator is \
          q* + {ratio} dq*/dt, q* and dq*/dt the joint's target and its rate (mtran.Oscillators.joint_targets). ",
-        robot.name(),
+        // `--` may not appear inside an XML comment.
+        robot.name().replace("--", "- -"),
         env!("CARGO_PKG_VERSION"),
     ))))?;
     w.create_element("mujoco").with_attribute(("model", robot.name())).write_inner_content(|w| {
         w.create_element("compiler").with_attributes([("angle", "radian"), ("autolimits", "true")]).write_empty()?;
-        let dt = num(cfg.dt);
+        let (dt, gravity) = (num(cfg.dt), format!("0 0 {}", num(mtran_sim::GRAVITY)));
         w.create_element("option")
-            .with_attributes([("timestep", dt.as_str()), ("gravity", "0 0 -9.81")])
+            .with_attributes([("timestep", dt.as_str()), ("gravity", gravity.as_str())])
             .write_empty()?;
         w.create_element("custom").write_inner_content(|w| {
             w.create_element("numeric")
@@ -240,7 +245,7 @@ fn write_body(
         .write_inner_content(|w| {
             match robot.joints().iter().position(|j| j.child == bi) {
                 None => {
-                    w.create_element("freejoint").with_attribute(("name", "root")).write_empty()?;
+                    w.create_element("freejoint").with_attribute(("name", ROOT_JOINT)).write_empty()?;
                 }
                 Some(ji) => write_joint(w, sim, ji)?,
             }

@@ -41,7 +41,9 @@ fn every_body_joint_and_actuator_is_in_the_tree_with_mtrans_masses() {
         .filter(|n| n.has_tag_name("body"))
         .collect();
     assert_eq!(top.len(), 1);
-    assert!(top[0].children().any(|c| c.has_tag_name("freejoint")));
+    assert!(
+        top[0].children().any(|c| c.has_tag_name("freejoint") && c.attribute("name") == Some(mtran::mjcf::ROOT_JOINT))
+    );
     for j in robot.joints() {
         let child = bodies.iter().find(|b| b.attribute("name") == Some(&robot.bodies()[j.child].name)).unwrap();
         let parent = child.parent().unwrap();
@@ -59,15 +61,26 @@ fn every_body_joint_and_actuator_is_in_the_tree_with_mtrans_masses() {
         let mass: f64 = inertial.attribute("mass").unwrap().parse().unwrap();
         let expected = if info.blocks.is_empty() { 0.04 } else { 0.18 * info.blocks.len() as f64 };
         assert!((mass - expected).abs() < 1e-6, "{}: {mass}", info.name);
-        assert!((mass - sim.body_mass(bi).mass).abs() < 1e-9);
-        assert!(numbers(inertial.attribute("diaginertia").unwrap()).iter().all(|&i| i > 0.0));
+        // The centre of mass, principal moments and principal axes (w x y z) as the physics has them.
+        let bm = sim.body_mass(bi);
+        assert!((mass - bm.mass).abs() < 1e-9);
+        let near =
+            |a: Vec<f64>, b: &[f64], tol: f64| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < tol);
+        assert!(near(numbers(inertial.attribute("pos").unwrap()), bm.com.coords.as_slice(), 1e-9), "{}", info.name);
+        let moments = numbers(inertial.attribute("diaginertia").unwrap());
+        assert!(near(moments.clone(), bm.principal_inertia.as_slice(), 1e-12) && moments.iter().all(|&i| i > 0.0));
+        let q = numbers(inertial.attribute("quat").unwrap());
+        let f = bm.principal_frame;
+        let expected = [f.w, f.i, f.j, f.k];
+        let dot: f64 = q.iter().zip(expected).map(|(a, b)| a * b).sum();
+        assert!((dot.abs() - 1.0).abs() < 1e-9, "{}: inertial quat {q:?}, principal frame {expected:?}", info.name);
         let geoms = b.children().filter(|c| c.has_tag_name("geom") && c.attribute("type") == Some("mesh")).count();
         assert_eq!(geoms, info.blocks.len());
         total += mass;
     }
     assert!((total - 3.6).abs() < 1e-5);
     // One actuator per joint in actuator order, with mtran's motor law.
-    let c = SimConfig::default().motor;
+    let c = sim.config().motor;
     let acts: Vec<_> = doc.descendants().filter(|n| n.has_tag_name("general")).collect();
     assert_eq!(acts.iter().map(|a| a.attribute("joint").unwrap()).collect::<Vec<_>>(), robot.actuator_names());
     for a in &acts {
@@ -77,7 +90,7 @@ fn every_body_joint_and_actuator_is_in_the_tree_with_mtrans_masses() {
     }
     // The step, and the bar of fig12 at its place (m, half extents).
     let option = doc.descendants().find(|n| n.has_tag_name("option")).unwrap();
-    assert!((numbers(option.attribute("timestep").unwrap())[0] - SimConfig::default().dt).abs() < 1e-9);
+    assert!((numbers(option.attribute("timestep").unwrap())[0] - sim.config().dt).abs() < 1e-9);
     let bar = doc.descendants().find(|n| n.attribute("name") == Some("obstacle1")).unwrap();
     let close = |a: Vec<f64>, b: [f64; 3]| a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-9);
     assert!(close(numbers(bar.attribute("size").unwrap()), [0.06, 0.72, 0.03]));
