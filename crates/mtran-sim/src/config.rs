@@ -76,7 +76,9 @@ pub struct SimConfig {
     pub tip_angle_deg: f64,
     /// Any body faster than this is a numerical blow-up, m/s.
     pub max_speed: f64,
-    /// Module 1's pose is sampled at this rate, Hz.
+    /// Module 1's pose is sampled at this rate, Hz: sample `k` at the first physics step at or
+    /// after `k / sample_rate` s, so the rate holds on average even where it does not divide
+    /// the steps per second (20 Hz at 1/150 s: every 7 or 8 steps).
     pub sample_rate: f64,
 }
 

@@ -184,7 +184,10 @@ impl Simulator {
         let mut pipeline = PhysicsPipeline::new();
         let dt = self.config.dt;
         let steps = ((duration / dt).round() as usize).max(1);
-        let every = ((1.0 / (self.config.sample_rate * dt)).round() as usize).max(1);
+        // Sample `k` (at `k / sample_rate` s) falls on the first step at or after its time, so
+        // the rate holds on average whether or not it divides the steps per second.
+        let rate = self.config.sample_rate;
+        let samples_due = |step: usize| (step as f64 * dt * rate + 1e-9).floor() as u64;
         let limit = JOINT_LIMIT_DEG.to_radians();
         let n_act = self.robot.actuator_count();
         let (mut a, mut da) = (vec![0.0; n_act], vec![0.0; n_act]);
@@ -211,7 +214,8 @@ impl Simulator {
             let invalid = self.check(&sets, tip_cos);
             out.max_height = out.max_height.max(self.height(&sets));
             let last = step == steps || invalid.is_some();
-            self.record(&mut out, &sets, time, step % every == 0 || last, frame_marks.contains(&step) || last);
+            let sample = samples_due(step) > samples_due(step - 1) || last;
+            self.record(&mut out, &sets, time, sample, frame_marks.contains(&step) || last);
             if bodies_every.is_some_and(|k| step % k == 0 || last) {
                 out.bodies.push(self.body_frame(&sets, time));
             }
