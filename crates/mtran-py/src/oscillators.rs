@@ -39,9 +39,14 @@ fn check_dt(dt: f64) -> PyResult<()> {
 }
 
 impl PyOscillators {
-    fn targets(&self) -> (Vec<f64>, Vec<f64>) {
+    /// The outputs now, clamped to the joint limits (rad, rad/s).
+    fn clamped_outputs(&self) -> (Vec<f64>, Vec<f64>) {
         let limit = JOINT_LIMIT_DEG.to_radians();
-        let (a, da) = self.osc.outputs(-limit, limit);
+        self.osc.outputs(-limit, limit)
+    }
+
+    /// The joint targets (rad, rad/s) the outputs `a`, `da` ask for, in actuator order.
+    fn targets_of(&self, a: &[f64], da: &[f64]) -> (Vec<f64>, Vec<f64>) {
         let n = self.robot.actuator_count();
         let (mut q, mut dq) = (vec![0.0; n], vec![0.0; n]);
         for j in self.robot.joints() {
@@ -116,15 +121,15 @@ impl PyOscillators {
     /// The actuator outputs `a` and their rates `da/dt` now (rad, rad/s), clamped to the
     /// joint limits (a clamped output has rate 0).
     fn outputs(&self) -> (Vec<f64>, Vec<f64>) {
-        let limit = JOINT_LIMIT_DEG.to_radians();
-        self.osc.outputs(-limit, limit)
+        self.clamped_outputs()
     }
 
     /// The joint targets `q*` and their rates `dq*/dt` now (rad, rad/s): joint coordinates
     /// from the assembled pose. The exported MJCF's actuator `i` takes
     /// `ctrl = q*_i + mtran_ctrl_rate_gain * dq*_i/dt`.
     fn joint_targets(&self) -> (Vec<f64>, Vec<f64>) {
-        self.targets()
+        let (a, da) = self.clamped_outputs();
+        self.targets_of(&a, &da)
     }
 
     /// Runs `steps` steps of `dt` seconds (at most 50 million values per array) and returns
@@ -141,7 +146,6 @@ impl PyOscillators {
                 "steps must be at most {max_steps} ({MAX_VALUES} values per array), got {steps}"
             )));
         }
-        let limit = JOINT_LIMIT_DEG.to_radians();
         let mut t = Vec::with_capacity(steps);
         let (mut a, mut da, mut q, mut dq) = (
             Vec::with_capacity(steps * n),
@@ -151,8 +155,8 @@ impl PyOscillators {
         );
         for _ in 0..steps {
             t.push(self.time);
-            let (oa, oda) = self.osc.outputs(-limit, limit);
-            let (tq, tdq) = self.targets();
+            let (oa, oda) = self.clamped_outputs();
+            let (tq, tdq) = self.targets_of(&oa, &oda);
             a.extend(oa);
             da.extend(oda);
             q.extend(tq);
