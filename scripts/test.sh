@@ -3,7 +3,7 @@
 # docs (warnings denied), the Rust test suite (physics with optimised dependencies, see
 # Cargo.toml), packaging of each crate, then the Python wheel:
 # built by maturin into a fresh virtual environment (.venv-test, with maturin, numpy, pytest,
-# mypy and hypothesis from PyPI, the `viz` extra's rerun-sdk and pygltflib, ray and mujoco), its stubs
+# mypy and hypothesis from PyPI, the `viz` extra's rerun-sdk and pygltflib, ray, mujoco and cma), its stubs
 # checked against the built module, and its pytest suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -25,7 +25,7 @@ rm -rf .venv-test
 source .venv-test/bin/activate
 python -m pip install --quiet --upgrade pip
 python -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.21" "pytest>=7" "mypy>=1.8" "hypothesis>=6" \
-    "pygltflib>=1.16" "rerun-sdk>=0.46" "ray>=2.9" "mujoco>=3.2"
+    "pygltflib>=1.16" "rerun-sdk>=0.46" "ray>=2.9" "mujoco>=3.2" "cma>=3.3"
 # The dev profile builds the dependencies optimised (Cargo.toml), reusing `cargo test`'s.
 maturin develop --quiet
 python -m mypy.stubtest mtran._mtran

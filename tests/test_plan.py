@@ -161,7 +161,7 @@ SMALL_INPUTS = {
 
 def test_a_scenario_with_its_own_inputs_needs_its_model_built(tmp_path: pathlib.Path) -> None:
     d = mtran.Scenario.load(SCENARIOS / "open_field.ron").to_dict()
-    d["inputs"] = SMALL_INPUTS
+    d["inputs"] = {"InputSet": SMALL_INPUTS}
     d["goal"]["pose"] = [3, 0, 0]
     s = mtran.Scenario.from_dict(d)
     with pytest.raises(mtran.ScenarioError, match="no motion model"):

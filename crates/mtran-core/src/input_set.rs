@@ -131,12 +131,14 @@ enum Node {
 #[derive(Clone, Debug, PartialEq)]
 struct Product {
     axes: Vec<(Node, usize)>, // node and its number of choices
+    names: Vec<String>,       // the axes' names
     len: usize,
 }
 
 impl Product {
     fn build(desc: &InputSetDesc) -> Result<(Product, Vec<ParamName>), InputSetError> {
         let mut axes = Vec::new();
+        let mut names = Vec::new();
         let mut set: Vec<ParamName> = Vec::new();
         let mut len = 1usize;
         for axis in &desc.axes {
@@ -193,8 +195,30 @@ impl Product {
             }
             len = len.saturating_mul(count);
             axes.push((node, count));
+            names.push(axis.name.clone());
         }
-        Ok((Product { axes, len }, set))
+        Ok((Product { axes, names, len }, set))
+    }
+
+    fn names_of(&self, mut index: usize, out: &mut Vec<String>) {
+        let mut picks = vec![0; self.axes.len()];
+        for (a, (_, count)) in self.axes.iter().enumerate().rev() {
+            picks[a] = index % count;
+            index /= count;
+        }
+        for (a, (node, _)) in self.axes.iter().enumerate() {
+            out.push(self.names[a].clone());
+            if let Node::Union(alts) = node {
+                let mut k = picks[a];
+                for alt in alts {
+                    if k < alt.len {
+                        alt.names_of(k, out);
+                        break;
+                    }
+                    k -= alt.len;
+                }
+            }
+        }
     }
 
     fn assign(&self, mut index: usize, out: &mut [f64; ParamName::COUNT]) {
@@ -237,6 +261,15 @@ pub struct InputSet {
 /// `scenarios/inputs/table1.ron`.
 pub const TABLE1_RON: &str = include_str!("../data/table1.ron");
 
+/// The evolved input set of the nine-module robot: the crate's `data/evolved.ron` (also
+/// `scenarios/inputs/evolved.ron`), one input per Table I stance and behaviour (forward,
+/// backward, turns, sideways, and a low crawl in the flat stance), found by CMA-ES over the
+/// oscillator parameters (`python -m mtran.evolve`; BENCHMARKS.md compares it with Table I).
+pub const EVOLVED_RON: &str = include_str!("../data/evolved.ron");
+
+/// The names of the built-in input sets, for [`InputSet::builtin`].
+pub const BUILTIN_INPUT_SETS: [&str; 2] = ["table1", "evolved"];
+
 impl InputSet {
     /// Validates a description: no empty axis, rows of the right length and finite, every
     /// member sets each parameter exactly once, and at most [`MAX_INPUTS`] inputs.
@@ -254,6 +287,20 @@ impl InputSet {
     /// The paper's Table I: 2160 inputs.
     pub fn table1() -> Self {
         InputSet::from_ron(TABLE1_RON, "table1.ron").expect("the shipped Table I is valid")
+    }
+
+    /// The evolved input set of the nine-module robot ([`EVOLVED_RON`]).
+    pub fn evolved() -> Self {
+        InputSet::from_ron(EVOLVED_RON, "evolved.ron").expect("the shipped evolved set is valid")
+    }
+
+    /// A built-in input set by name (one of [`BUILTIN_INPUT_SETS`]), or `None`.
+    pub fn builtin(name: &str) -> Option<Self> {
+        match name {
+            "table1" => Some(Self::table1()),
+            "evolved" => Some(Self::evolved()),
+            _ => None,
+        }
     }
 
     /// Parses and validates RON text; `file` labels errors.
@@ -293,6 +340,24 @@ impl InputSet {
             CoherentParams::new(a(0), a(6), [v[12], v[13], v[14], v[15], v[16]], v[17])
                 .expect("rows were checked finite"),
         )
+    }
+
+    /// The names of the axes that make member `index`, in the description's order, with the
+    /// axes of the alternative it comes from after its union's name; `None` past the end.
+    /// For the evolved set the last name says what the input is for (`"flat forward"`).
+    pub fn names_of(&self, index: usize) -> Option<Vec<String>> {
+        if index >= self.root.len {
+            return None;
+        }
+        let mut out = Vec::new();
+        self.root.names_of(index, &mut out);
+        Some(out)
+    }
+
+    /// The member whose axis names end with `name` (the first one), if any: for example the
+    /// evolved set's `"legged turn_left"`.
+    pub fn find(&self, name: &str) -> Option<usize> {
+        (0..self.len()).find(|&i| self.names_of(i).is_some_and(|n| n.last().is_some_and(|l| l == name)))
     }
 
     /// All members in index order.
@@ -351,6 +416,29 @@ mod tests {
             }
         }
         assert_eq!(set.get(2160), None);
+    }
+
+    #[test]
+    fn the_evolved_set_keeps_table1s_three_stances() {
+        let set = InputSet::evolved();
+        assert!(set.len() >= 4, "{} inputs", set.len());
+        let stances: HashSet<String> = InputSet::table1().iter().map(|p| format!("{:?}", &p.beta()[..4])).collect();
+        for p in set.iter() {
+            assert!(stances.contains(&format!("{:?}", &p.beta()[..4])), "{p}: beta1-4 outside Table I's stances");
+        }
+        assert_eq!(InputSet::builtin("evolved"), Some(set.clone()));
+        assert_eq!(InputSet::builtin("table1"), Some(InputSet::table1()));
+        assert_eq!(InputSet::builtin("tabel1"), None);
+        // Each input is named after its stance and behaviour.
+        let names: Vec<String> = (0..set.len()).map(|i| set.names_of(i).unwrap()[1].clone()).collect();
+        assert!(names.iter().any(|n| n == "flat forward"), "{names:?}");
+        for (i, n) in names.iter().enumerate() {
+            assert_eq!(set.find(n), Some(i));
+        }
+        assert_eq!(set.names_of(set.len()), None);
+        let t = InputSet::table1();
+        assert_eq!(t.names_of(0).unwrap()[..3], ["alpha1-4", "alpha5,6", "beta1-4"]);
+        assert_eq!(t.names_of(2159).unwrap().last().unwrap(), "omega");
     }
 
     #[test]

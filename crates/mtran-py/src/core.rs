@@ -209,6 +209,13 @@ impl PyInputSet {
         Self { inner: Arc::new(InputSet::table1()) }
     }
 
+    /// The evolved input set of the nine-module robot (`scenarios/inputs/evolved.ron`): one
+    /// input per Table I stance and behaviour, found by `python -m mtran.evolve`.
+    #[staticmethod]
+    fn evolved() -> Self {
+        Self { inner: Arc::new(InputSet::evolved()) }
+    }
+
     /// Reads an input set description (RON).
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {

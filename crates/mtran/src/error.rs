@@ -20,6 +20,9 @@ pub enum ScenarioError {
     /// An unknown built-in robot.
     #[error("unknown robot `{0}` (built in: nine_module)")]
     UnknownRobot(String),
+    /// An unknown built-in input set.
+    #[error("unknown input set `{0}` (built in: {set})", set = crate::scenario::builtin_input_sets())]
+    UnknownInputSet(String),
     /// The input set is invalid or empty.
     #[error("input set: {0}")]
     Inputs(#[from] InputSetError),

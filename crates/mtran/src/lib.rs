@@ -36,7 +36,7 @@ pub use error::ScenarioError;
 pub use overrides::Overrides;
 pub use replay::{Replay, UnderStep};
 pub use report::PlanRun;
-pub use scenario::{GoalSpec, RobotSource, Scenario};
+pub use scenario::{GoalSpec, InputSource, RobotSource, Scenario};
 pub use system::{Node, SETTLE_SECONDS, System};
 
 pub use mtran_core;

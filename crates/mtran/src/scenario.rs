@@ -2,7 +2,7 @@
 //! errors that say file, line and column, and checked before anything is built.
 
 use crate::error::ScenarioError;
-use mtran_core::input_set::{InputSet, InputSetDesc};
+use mtran_core::input_set::{Axis, BUILTIN_INPUT_SETS, InputSet, InputSetDesc};
 use mtran_core::robot::Robot;
 use mtran_core::source::{from_ron_file, from_ron_str};
 use mtran_rrt::{PlannerSettings, PoseGoal};
@@ -28,6 +28,57 @@ impl RobotSource {
             RobotSource::File(p) => Ok(Robot::load(p)?),
         }
     }
+}
+
+/// Which input set a scenario plans with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub enum InputSource {
+    /// A set built into the library: `"table1"` (the paper's, the default) or `"evolved"`.
+    Builtin(String),
+    /// An input set file (the format of `scenarios/inputs/table1.ron`), relative to the
+    /// scenario file.
+    File(PathBuf),
+    /// The set written out in the scenario: `InputSet(axes: [...])`, as in an input set file.
+    InputSet {
+        /// The axes (see [`InputSetDesc`]).
+        axes: Vec<Axis>,
+    },
+}
+
+impl InputSource {
+    /// Builds the set: the built-in one, the file read and validated, or the inline set
+    /// validated.
+    pub fn input_set(&self) -> Result<InputSet, ScenarioError> {
+        match self {
+            InputSource::Builtin(n) => InputSet::builtin(n).ok_or_else(|| ScenarioError::UnknownInputSet(n.clone())),
+            InputSource::File(p) => Ok(InputSet::load(p)?),
+            InputSource::InputSet { axes } => Ok(InputSet::new(InputSetDesc { axes: axes.clone() })?),
+        }
+    }
+}
+
+impl InputSource {
+    /// The input set a command-line argument names: a built-in set's name
+    /// ([`BUILTIN_INPUT_SETS`]), else an input set file.
+    pub fn from_arg(arg: &str) -> Self {
+        if BUILTIN_INPUT_SETS.contains(&arg) {
+            InputSource::Builtin(arg.into())
+        } else {
+            InputSource::File(arg.into())
+        }
+    }
+}
+
+impl From<InputSetDesc> for InputSource {
+    fn from(d: InputSetDesc) -> Self {
+        InputSource::InputSet { axes: d.axes }
+    }
+}
+
+/// The names of the built-in input sets, for messages.
+pub fn builtin_input_sets() -> String {
+    BUILTIN_INPUT_SETS.join(", ")
 }
 
 fn nine() -> RobotSource {
@@ -98,9 +149,9 @@ pub struct Scenario {
     /// Static box obstacles.
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
-    /// The input set (Table I when absent).
+    /// The input set (Table I when absent): built in, a file, or written out.
     #[serde(default)]
-    pub inputs: Option<InputSetDesc>,
+    pub inputs: Option<InputSource>,
     /// Planner settings (each checked by [`PlannerSettings::validate`]).
     #[serde(default)]
     pub planner: PlannerSettings,
@@ -127,13 +178,19 @@ impl Scenario {
         }
     }
 
-    /// Reads a scenario file; a robot file is resolved relative to it.
+    /// Reads a scenario file; a robot file and an input set file are resolved relative to it.
     pub fn load(path: impl AsRef<Path>) -> Result<Self, ScenarioError> {
         let path = path.as_ref();
         let mut s: Scenario = from_ron_file(path)?;
+        let dir = path.parent().unwrap_or(Path::new("."));
         if let RobotSource::File(f) = &s.robot {
             if f.is_relative() {
-                s.robot = RobotSource::File(path.parent().unwrap_or(Path::new(".")).join(f));
+                s.robot = RobotSource::File(dir.join(f));
+            }
+        }
+        if let Some(InputSource::File(f)) = &s.inputs {
+            if f.is_relative() {
+                s.inputs = Some(InputSource::File(dir.join(f)));
             }
         }
         Ok(s)
@@ -151,10 +208,10 @@ impl Scenario {
 
     /// The input set.
     pub fn input_set(&self) -> Result<InputSet, ScenarioError> {
-        Ok(match &self.inputs {
-            None => InputSet::table1(),
-            Some(d) => InputSet::new(d.clone())?,
-        })
+        match &self.inputs {
+            None => Ok(InputSet::table1()),
+            Some(src) => src.input_set(),
+        }
     }
 
     /// Checks the planner settings, the bounds and the goal (the physics and the obstacles

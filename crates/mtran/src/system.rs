@@ -243,8 +243,8 @@ impl System {
         Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds, model, explored })
     }
 
-    /// The motion model of this scenario ([`System::model_key`]): the built-in one when the
-    /// key is its key; else `<model_dir>/<key>.mtm` (read, and refused if stale); else, when
+    /// The motion model of this scenario ([`System::model_key`]): a shipped one when the
+    /// key is its key (Table I's or the evolved set's); else `<model_dir>/<key>.mtm` (read, and refused if stale); else, when
     /// `overrides.build_model` allows, built ([`build_model`], on all cores; `progress`
     /// follows it) and saved there; else [`crate::model::ModelError::Missing`].
     pub fn motion_model(
@@ -254,7 +254,7 @@ impl System {
     ) -> Result<MotionModel, ScenarioError> {
         let key = self.model_key();
         let dt = self.scenario.planner.dt;
-        if let Some(m) = MotionModel::builtin()?.filter(|m| m.key == key) {
+        if let Some(m) = MotionModel::builtin_for(key)? {
             m.check_fits(&self.inputs, dt, std::path::Path::new("<built-in model>"))?;
             return Ok(m);
         }

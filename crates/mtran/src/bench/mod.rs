@@ -71,7 +71,7 @@ impl RunRecord {
 /// unless the spec says otherwise; `cancel` stops it (the run then returns
 /// [`ScenarioError`]-free but marked by its `stop`).
 pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) -> Result<RunRecord, ScenarioError> {
-    let mut scenario = spec.scenario(key.scenario)?;
+    let scenario = spec.scenario(key.scenario)?;
     let config = &spec.planners[key.planner];
     if config.external {
         return Err(ScenarioError::Bench(format!(
@@ -79,10 +79,7 @@ pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) 
             config.name
         )));
     }
-    if let Some(p) = config.planner {
-        scenario.planner = p;
-    }
-    let system = System::new(scenario)?;
+    let system = System::new(spec.configured(scenario, config))?;
     let overrides = Overrides {
         seed: Some(key.seed),
         threads: Some(spec.threads_per_run),

@@ -1,5 +1,6 @@
 //! The sweep file: which scenarios, planner configurations and seeds, with which limits.
 
+use crate::scenario::InputSource;
 use crate::{Scenario, ScenarioError};
 use mtran_core::source::from_ron_file;
 use mtran_rrt::PlannerSettings;
@@ -71,6 +72,10 @@ pub struct PlannerConfig {
     /// `None`: each scenario's own settings.
     #[serde(default)]
     pub planner: Option<PlannerSettings>,
+    /// The input set for every scenario, for example `Some(Builtin("evolved"))` (a file is
+    /// relative to the sweep file's folder). `None`: each scenario's own.
+    #[serde(default)]
+    pub inputs: Option<InputSource>,
     /// Runs of this planner come from another program (OMPL's planners:
     /// `benches/ompl_peers.py`), saved where the sweep keeps its runs; `bench` does not run
     /// them and writes those it finds.
@@ -130,7 +135,7 @@ impl BenchSpec {
             if !names.insert(&p.name) {
                 return bad(format!("planner name {:?} given twice", p.name));
             }
-            if p.external && p.planner.is_some() {
+            if p.external && (p.planner.is_some() || p.inputs.is_some()) {
                 return bad(format!("planner {:?}: an external planner takes no settings", p.name));
             }
             if let Some(s) = &p.planner {
@@ -171,13 +176,28 @@ impl BenchSpec {
     pub fn check_scenarios(&self) -> Result<(), ScenarioError> {
         for i in 0..self.scenarios.len() {
             let s = self.scenario(i)?;
-            for p in &self.planners {
-                if let Some(settings) = p.planner {
-                    crate::System::new(Scenario { planner: settings, ..s.clone() })?;
+            for p in self.planners.iter().filter(|p| !p.external) {
+                if p.planner.is_some() || p.inputs.is_some() {
+                    crate::System::new(self.configured(s.clone(), p))?;
                 }
             }
         }
         Ok(())
+    }
+
+    /// `scenario` with the settings and the input set of planner configuration `p`, where it
+    /// gives them.
+    pub fn configured(&self, mut scenario: Scenario, p: &PlannerConfig) -> Scenario {
+        if let Some(settings) = p.planner {
+            scenario.planner = settings;
+        }
+        if let Some(inputs) = &p.inputs {
+            scenario.inputs = Some(match inputs {
+                InputSource::File(f) if f.is_relative() => InputSource::File(self.base.join(f)),
+                other => other.clone(),
+            });
+        }
+        scenario
     }
 
     /// Scenario `i`, read from its file.

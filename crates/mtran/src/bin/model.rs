@@ -1,7 +1,7 @@
 //! `model`: build the motion model of a scenario's robot, input set, physics and `dt`.
 //!
 //! ```text
-//! cargo run --release --bin model -- [SCENARIO] [--out FILE] [--threads N]
+//! cargo run --release --bin model -- [SCENARIO] [--out FILE] [--threads N] [--inputs NAME|FILE]
 //! ```
 //! Without a scenario: the built-in nine-module robot with Table I, the default physics and
 //! `dt = 2 s` (the model shipped as `crates/mtran/data/nine_module_table1.mtm`). The file is
@@ -11,6 +11,7 @@
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use mtran::model::{MotionModel, build_model};
+use mtran::scenario::InputSource;
 use mtran::{Scenario, System};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -30,6 +31,10 @@ struct Args {
     /// Worker threads (0: one per core).
     #[arg(long, default_value_t = 0)]
     threads: usize,
+    /// The input set to use instead of the scenario's: `table1`, `evolved` or an input set
+    /// file.
+    #[arg(long, value_name = "NAME|FILE")]
+    inputs: Option<String>,
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
@@ -39,13 +44,16 @@ fn fail(msg: impl std::fmt::Display) -> ExitCode {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let scenario = match &args.scenario {
+    let mut scenario = match &args.scenario {
         Some(p) => match Scenario::load(p) {
             Ok(s) => s,
             Err(e) => return fail(e),
         },
         None => Scenario::builtin_default(),
     };
+    if let Some(i) = &args.inputs {
+        scenario.inputs = Some(InputSource::from_arg(i));
+    }
     let system = match System::new(scenario) {
         Ok(s) => s,
         Err(e) => return fail(e),

@@ -5,6 +5,7 @@
 //! cargo run --release --bin plan -- SCENARIO [--seed N] [--threads N] [--time-limit S]
 //!                                            [--max-iterations N] [--out DIR]
 //!                                            [--model-dir DIR] [--build-model]
+//!                                            [--inputs table1|evolved|FILE]
 //! ```
 //! Exit code 0: solved and the replay confirmed it; 1: not solved within the limits (the
 //! approximate result is still written); 2: bad input. Ctrl-C stops planning and the path
@@ -14,6 +15,7 @@
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use mtran::mtran_rrt::PlannerKind;
+use mtran::scenario::InputSource;
 use mtran::{Overrides, Scenario, System};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -52,6 +54,10 @@ struct Args {
     /// built-in robot with Table I and default physics needs none).
     #[arg(long)]
     build_model: bool,
+    /// The input set to use instead of the scenario's: `table1`, `evolved` or an input set
+    /// file.
+    #[arg(long, value_name = "NAME|FILE")]
+    inputs: Option<String>,
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
@@ -61,10 +67,13 @@ fn fail(msg: impl std::fmt::Display) -> ExitCode {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let scenario = match Scenario::load(&args.scenario) {
+    let mut scenario = match Scenario::load(&args.scenario) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
+    if let Some(i) = &args.inputs {
+        scenario.inputs = Some(InputSource::from_arg(i));
+    }
     let system = match System::new(scenario) {
         Ok(s) => s,
         Err(e) => return fail(e),

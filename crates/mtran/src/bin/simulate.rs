@@ -5,12 +5,15 @@
 //! cargo run --release --bin simulate -- --params '(alpha: [..6], beta: [..6], phi: [..5], omega: 180)'
 //! cargo run --release --bin simulate -- --params my_params.ron
 //! cargo run --release --bin simulate -- --preset fig7 --seconds 20 --glb fig7.glb
+//! cargo run --release --bin simulate -- --inputs evolved --input 0 --seconds 20
+//! cargo run --release --bin simulate -- --inputs scenarios/inputs/table1.ron --input 1505
 //! ```
 //!
 //! `--glb FILE` also writes the motion as an animated glTF binary (the settled start through
 //! the end, bodies sampled at 30 Hz; see `mtran::glb`), to watch in Blender or any glTF viewer.
 
 use clap::Parser;
+use mtran::InputSource;
 use mtran::glb::{RECORD_RATE_HZ, Surroundings, write_glb};
 use mtran_core::params::{CoherentParams, PRESETS};
 use mtran_core::robot::Robot;
@@ -24,12 +27,18 @@ use std::process::ExitCode;
 #[command(name = "simulate", version)]
 struct Args {
     /// One of the paper's parameter sets: fig5, fig6, fig7, fig8.
-    #[arg(long, conflicts_with = "params")]
+    #[arg(long, conflicts_with_all = ["params", "input"])]
     preset: Option<String>,
     /// Explicit parameters: RON text `(alpha: [..], beta: [..], phi: [..], omega: ..)` (degrees)
     /// or the path of a RON file holding it.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "input")]
     params: Option<String>,
+    /// Run input N (counted from 0) of the input set `--inputs`.
+    #[arg(long, value_name = "N")]
+    input: Option<usize>,
+    /// The input set of `--input`: `table1` (the default), `evolved` or an input set file.
+    #[arg(long, value_name = "NAME|FILE", requires = "input")]
+    inputs: Option<String>,
     /// Simulated seconds to run after settling.
     #[arg(long, default_value_t = 20.0)]
     seconds: f64,
@@ -44,7 +53,20 @@ struct Args {
     glb: Option<std::path::PathBuf>,
 }
 
+/// The input of `--input N` and the names of the axes that make it.
+fn input(args: &Args, n: usize) -> Result<(CoherentParams, Vec<String>), String> {
+    let source = InputSource::from_arg(args.inputs.as_deref().unwrap_or("table1"));
+    let set = source.input_set().map_err(|e| e.to_string())?;
+    match (set.get(n), set.names_of(n)) {
+        (Some(p), Some(names)) => Ok((p, names)),
+        _ => Err(format!("--input {n}: the input set has {} inputs (0 to {})", set.len(), set.len().saturating_sub(1))),
+    }
+}
+
 fn params(args: &Args) -> Result<CoherentParams, String> {
+    if let Some(n) = args.input {
+        return input(args, n).map(|(p, _)| p);
+    }
     match (&args.preset, &args.params) {
         (Some(name), _) => CoherentParams::preset(name)
             .ok_or_else(|| format!("unknown preset `{name}` (choose one of {})", PRESETS.join(", "))),
@@ -53,7 +75,7 @@ fn params(args: &Args) -> Result<CoherentParams, String> {
                 if Path::new(text).is_file() { from_ron_file(Path::new(text)) } else { from_ron_str(text, "--params") };
             r.map_err(|e| e.to_string())
         }
-        (None, None) => Err("give --preset NAME or --params RON".into()),
+        (None, None) => Err("give --preset NAME, --params RON or --input N".into()),
     }
 }
 
@@ -101,8 +123,12 @@ fn main() -> ExitCode {
         }
     }
     let (forward, lateral, turn) = r.displacement();
+    // The input's own name where its set gives one (the evolved set's "flat forward").
+    let name = args.input.and_then(|n| input(&args, n).ok()).and_then(|(_, names)| names.last().cloned());
     let out = serde_json::json!({
         "params": p,
+        "input": args.input,
+        "input_name": name,
         "forward_u": forward,
         "lateral_u": lateral,
         "heading_change_deg": turn,
@@ -115,6 +141,9 @@ fn main() -> ExitCode {
     if args.json {
         println!("{out}");
     } else {
+        if let (Some(n), Some(name)) = (args.input, &name) {
+            println!("input               {n} ({name})");
+        }
         println!("parameters          {p}");
         println!("forward_u           {forward:.3}");
         println!("lateral_u           {lateral:.3}");

@@ -16,6 +16,11 @@ const MAGIC: &[u8; 8] = b"MTRANMM\x01";
 /// `dt = 2 s`, shipped with the library (rebuild it with the `model` command).
 static BUILTIN: &[u8] = include_bytes!("../../data/nine_module_table1.mtm");
 
+/// The model of the built-in nine-module robot with the evolved input set
+/// (`InputSet::evolved`), the default physics and `dt = 2 s` (rebuild it with
+/// `model --inputs evolved --out crates/mtran/data/nine_module_evolved.mtm`).
+static BUILTIN_EVOLVED: &[u8] = include_bytes!("../../data/nine_module_evolved.mtm");
+
 /// Why a motion model cannot be built, read or used.
 #[derive(Debug, Error)]
 #[non_exhaustive]
@@ -148,6 +153,26 @@ impl MotionModel {
             return Ok(None);
         }
         Self::from_bytes(BUILTIN, Path::new("<built-in model>")).map(Some)
+    }
+
+    /// The model shipped for the nine-module robot with the evolved input set (default
+    /// physics, `dt = 2 s`), if this build carries one.
+    pub fn builtin_evolved() -> Result<Option<Self>, ModelError> {
+        if BUILTIN_EVOLVED.is_empty() {
+            return Ok(None);
+        }
+        Self::from_bytes(BUILTIN_EVOLVED, Path::new("<built-in evolved model>")).map(Some)
+    }
+
+    /// The shipped model whose key is `key`, if any ([`MotionModel::builtin`],
+    /// [`MotionModel::builtin_evolved`]).
+    pub fn builtin_for(key: ModelKey) -> Result<Option<Self>, ModelError> {
+        for m in [Self::builtin_evolved()?, Self::builtin()?].into_iter().flatten() {
+            if m.key == key {
+                return Ok(Some(m));
+            }
+        }
+        Ok(None)
     }
 
     /// The file name of the model for `key` in a model folder: `<key>.mtm`.

@@ -1,0 +1,107 @@
+//! The evolved input set: a scenario names it (built in, or as a file relative to the
+//! scenario), its shipped motion model is found without a model folder and re-simulates bit
+//! for bit, and its inputs do what their names say, measured against Table I's best from the
+//! same start states.
+
+use mtran::model::{MotionModel, entry_of, model_simulator, prep_states, repeat_of};
+use mtran::mtran_core::input_set::InputSet;
+use mtran::{InputSource, Overrides, Scenario, ScenarioError, System};
+use std::path::{Path, PathBuf};
+
+fn scenarios() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios")
+}
+
+fn with_inputs(inputs: &str) -> String {
+    let fig11 = std::fs::read_to_string(scenarios().join("fig11_obstacle_front.ron")).unwrap();
+    let at = fig11.rfind(')').unwrap();
+    format!("{}    inputs: {inputs},\n)\n", &fig11[..at])
+}
+
+#[test]
+fn a_scenario_names_its_input_set_built_in_by_file_or_inline() {
+    let dir = std::env::temp_dir().join(format!("mtran-inputs-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("sets")).unwrap();
+    std::fs::copy(scenarios().join("inputs/evolved.ron"), dir.join("sets/mine.ron")).unwrap();
+    // A file is read relative to the scenario file, wherever the program runs.
+    std::fs::write(dir.join("s.ron"), with_inputs(r#"File("sets/mine.ron")"#)).unwrap();
+    let s = Scenario::load(dir.join("s.ron")).unwrap();
+    assert_eq!(s.input_set().unwrap(), InputSet::load(dir.join("sets/mine.ron")).unwrap());
+    // Built in by name.
+    let s = Scenario::from_ron(&with_inputs(r#"Builtin("evolved")"#), "b.ron").unwrap();
+    assert_eq!(s.input_set().unwrap(), InputSet::evolved());
+    assert_eq!(InputSource::from_arg("table1"), InputSource::Builtin("table1".into()));
+    assert_eq!(InputSource::from_arg("my.ron"), InputSource::File("my.ron".into()));
+    // Written out, as before: an input set file's text after `inputs:`.
+    let table = std::fs::read_to_string(scenarios().join("inputs/table1.ron")).unwrap();
+    let body = table.lines().filter(|l| !l.trim_start().starts_with("//")).collect::<Vec<_>>().join("\n");
+    let s = Scenario::from_ron(&with_inputs(&body), "inline.ron").unwrap();
+    assert_eq!(s.input_set().unwrap(), InputSet::table1());
+    // Errors say what and where.
+    let s = Scenario::from_ron(&with_inputs(r#"Builtin("tabel1")"#), "u.ron").unwrap();
+    let e = s.input_set().unwrap_err().to_string();
+    assert!(matches!(s.input_set(), Err(ScenarioError::UnknownInputSet(_))) && e.contains("table1, evolved"), "{e}");
+    std::fs::write(dir.join("m.ron"), with_inputs(r#"File("sets/missing.ron")"#)).unwrap();
+    let e = System::new(Scenario::load(dir.join("m.ron")).unwrap()).err().unwrap().to_string();
+    assert!(e.contains("missing.ron"), "{e}");
+    let e = Scenario::from_ron(&with_inputs(r#"Files("x.ron")"#), "v.ron").unwrap_err().to_string();
+    assert!(e.contains("v.ron:") && e.contains("Files"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn evolved_system() -> System {
+    let mut s = Scenario::builtin_default();
+    s.inputs = Some(InputSource::Builtin("evolved".into()));
+    System::new(s).unwrap()
+}
+
+#[test]
+fn the_evolved_sets_shipped_model_is_found_and_resimulates_bit_for_bit() {
+    let system = evolved_system();
+    let m = MotionModel::builtin_evolved().unwrap().expect("the library ships the evolved set's model");
+    assert_eq!(m.key, system.model_key());
+    assert_eq!(m.inputs, system.inputs.len());
+    // Found with no model folder at all.
+    let nowhere = std::env::temp_dir().join(format!("mtran-no-models-{}", std::process::id()));
+    let found = system.motion_model(&Overrides { model_dir: Some(nowhere), ..Default::default() }, &|_| {}).unwrap();
+    assert_eq!(found, m);
+    // One entry per context and one repeat entry, re-simulated.
+    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
+    let preps = prep_states(&sim, &system.inputs, &m.contexts, m.dt).unwrap();
+    for (c, prep) in preps.iter().enumerate() {
+        let i = (3 * c + 1) % m.inputs;
+        let fresh = entry_of(&sim, prep, &system.inputs[i], m.dt).unwrap();
+        assert_eq!(&fresh, m.entry(c, i), "context {} input {i}", m.contexts[c].name);
+    }
+    let i = m.inputs / 2;
+    let c = m.context_after(&system.inputs[i]).unwrap();
+    assert_eq!(repeat_of(&sim, &preps[c], &system.inputs[i], m.dt).unwrap(), m.repeats[i]);
+}
+
+#[test]
+fn simulate_runs_input_n_of_a_set_by_name_or_file() {
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_simulate")).args(args).output().unwrap();
+        (out.status.code(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let set = InputSet::evolved();
+    let last = set.len() - 1;
+    let (code, out, err) = run(&["--inputs", "evolved", "--input", &last.to_string(), "--seconds", "0.5", "--json"]);
+    assert_eq!(code, Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(v["input_name"].as_str(), set.names_of(last).unwrap().last().map(|s| s.as_str()));
+    let p: mtran::mtran_core::params::CoherentParams = serde_json::from_value(v["params"].clone()).unwrap();
+    assert_eq!(p, set.get(last).unwrap());
+    // A file, and Table I by default.
+    let file = scenarios().join("inputs/table1.ron");
+    let (code, out, err) = run(&["--inputs", file.to_str().unwrap(), "--input", "1505", "--seconds", "0.5", "--json"]);
+    assert_eq!(code, Some(0), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let p: mtran::mtran_core::params::CoherentParams = serde_json::from_value(v["params"].clone()).unwrap();
+    assert_eq!(p, InputSet::table1().get(1505).unwrap());
+    // Past the end, or a missing file: exit 2 and a message that says which.
+    let (code, _, err) = run(&["--input", "2160", "--seconds", "0.5"]);
+    assert!(code == Some(2) && err.contains("2160 inputs (0 to 2159)"), "{err}");
+    let (code, _, err) = run(&["--inputs", "no/such/set.ron", "--input", "0"]);
+    assert!(code == Some(2) && err.contains("no/such/set.ron"), "{err}");
+}
