@@ -16,6 +16,7 @@ TINY = dict(
     starts=1,
     steps=1,
     generations=2,
+    omega=360.0,
     popsize=4,
     survey=3,
     candidates=2,

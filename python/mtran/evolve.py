@@ -12,9 +12,15 @@ What is searched (twelve numbers per input): ``alpha1-4`` each in [0, 30] deg, `
 in [-180, 180] deg and ``omega`` in [90, 270] deg/s; ``beta1-4`` stay at one of Table I's
 three stances, so that the stance contexts of the motion model stay three. The ranges: the
 legged stance's ``beta4 = 40`` plus 30 deg of swing stays inside the joints' +-90 deg; Module
-1's offsets from Table I's -90/90 (on the joint limits) to 30 deg inside them; any phase; and
-``omega`` 50 deg/s either side of Table I's 140-220, which keeps the fastest commanded joint
-speed (30 deg of swing at 270 deg/s: 2.5 rad/s) under the motors' top speed (5 rad/s).
+1's offsets from Table I's -90/90 (on the joint limits) to 30 deg inside them; and any phase.
+``omega`` is by default not searched but fixed at 360 deg/s: two whole oscillations per 2 s
+planner step, so that the oscillator phase at every step boundary is the same and a held
+input repeats its step, which the motion model assumes (its contexts are stances, not
+phases; a first run with ``omega`` searched in [90, 270] ended at 265-270 deg/s for every
+input, 1.5 oscillations per step, whose held steps alternate between two lengths and misled
+the model planner). 30 deg of swing at 360 deg/s commands at most 3.3 rad/s, under the
+motors' top speed (5 rad/s). ``--omega 0`` searches it in [90, 270] (50 deg/s either side of
+Table I's 140-220).
 
 How an input is scored: it is rolled out for two planner steps (4 s) from each of several
 start states of its stance (the robot settled, then walked for 4 s by a different seeded
@@ -105,7 +111,12 @@ class Settings:
     #: Planner steps per scored rollout (2 s each).
     steps: int = 2
     #: CMA-ES generations per behaviour.
-    generations: int = 40
+    generations: int = 30
+    #: The oscillators' speed, deg/s, the same for every input (0: searched in [90, 270]).
+    #: 360 is two whole oscillations per 2 s planner step, so the oscillator phase at every
+    #: step boundary is the same and an input held for a second step repeats its first, as
+    #: the motion model (whose contexts are stances, not phases) assumes.
+    omega: float = 360.0
     #: CMA-ES population (0: CMA-ES's default, 4 + 3 ln n = 11 for 14 genes).
     popsize: int = 0
     #: CMA-ES initial step, as a fraction of each gene's range.
@@ -429,7 +440,16 @@ def evolve_one(ev: Evaluator, s: Settings, stance: str, behaviour: str, index: i
         ok = [i for i in range(len(members)) if max(m.max_height for m in motions[i]) <= s.low_height]
         by_main = max(ok, key=lambda i: sum(m.dx for m in motions[i])) if ok else by_main
     by_fit = max(range(len(members)), key=lambda i: fitness([score(behaviour, m, s.low_height) for m in motions[i]]))
+    fixed = s.omega > 0
+    # With omega fixed, CMA-ES searches the other genes (omega is the last).
     x0 = _normalise(genes_from_params(table[members[by_fit]]))
+    if fixed:
+        x0 = x0[:-1]
+
+    def to_params(x: Sequence[float]) -> "mtran.Params":
+        p = params_from_genes(_denormalise(list(x) + ([0.0] if fixed else [])), stance)
+        return p.with_value("omega", s.omega) if fixed else p
+
     opts = {
         "seed": s.seed * 1000 + index + 1,
         "bounds": [0.0, 1.0],
@@ -444,20 +464,22 @@ def evolve_one(ev: Evaluator, s: Settings, stance: str, behaviour: str, index: i
     evaluations = 0
     while not es.stop():
         xs = es.ask()
-        inputs = [params_from_genes(_denormalise(x), stance) for x in xs]
+        inputs = [to_params(x) for x in xs]
         ms = ev.motions(stance, inputs, seconds)
         fits = [fitness([score(behaviour, m, s.low_height) for m in mm]) for mm in ms]
         evaluations += len(xs)
         es.tell(xs, [-f for f in fits])
         seen.extend(zip(fits, [list(x) for x in xs], ms))
     log(f"  {stance:8} {behaviour:14} {es.countiter:3} generations, best fitness {max(f for f, _, _ in seen):.3f}")
-    # The Table I start itself competes, so the evolved input is never worse than it.
-    seen.append((fitness([score(behaviour, m, s.low_height) for m in motions[by_fit]]), x0, motions[by_fit]))
+    # The Table I start itself competes (when omega is searched, so that it is the Table I
+    # input), so the evolved input is never worse than it.
+    if not fixed:
+        seen.append((fitness([score(behaviour, m, s.low_height) for m in motions[by_fit]]), x0, motions[by_fit]))
     seen.sort(key=lambda t: -t[0])
     tried = 0
     for fit, x, ms in seen[: s.candidates]:
         tried += 1
-        p = params_from_genes(_denormalise(x), stance)
+        p = to_params(x)
         if fit <= INVALID_SCORE / 2:
             break
         ok, why, fine, tip = _check(ev, s, stance, behaviour, p, ms)
@@ -486,6 +508,8 @@ def evolve(settings: Settings = Settings(), log: Callable[[str], None] = lambda 
     ):
         if v < lo:
             raise ValueError(f"{name} = {v}: must be at least {lo}")
+    if settings.omega != 0 and not (0 < settings.omega <= 720):
+        raise ValueError(f"omega = {settings.omega}: must be 0 (searched) or in (0, 720] deg/s")
     for name, x, lo, hi in (
         ("sigma", settings.sigma, 0.0, 1.0),
         ("fine_share", settings.fine_share, 0.0, 1.0),
@@ -536,7 +560,7 @@ def to_ron(inputs: Sequence[Tuple[str, "mtran.Params"]], settings: Settings) -> 
     lines = [
         "// The evolved input set of the nine-module robot: one input per Table I stance and behaviour,",
         "// found by CMA-ES over the oscillator parameters (`python -m mtran.evolve`, seed "
-        f"{settings.seed}, {settings.generations} generations,",
+        f"{settings.seed}, {settings.generations} generations, omega {settings.omega:g},",
         f"// {settings.starts} start states per stance; BENCHMARKS.md compares it with Table I). Degrees and",
         "// degrees per second. Input N of the set is the Nth alternative:",
     ]
@@ -550,11 +574,35 @@ def to_ron(inputs: Sequence[Tuple[str, "mtran.Params"]], settings: Settings) -> 
     return "\n".join(lines)
 
 
+def markdown(report: Dict[str, Any]) -> str:
+    """The report as a Markdown table: per stance and behaviour, the evolved input's motion
+    per 2 s step (mean over the start states) against Table I's best of the same stance from
+    the same start states, the ratio, the fine step's share and the checks."""
+    rows = [
+        "| stance | behaviour | evolved, per 2 s step | Table I best (index), per step | ratio | at 1/1200 s | highest point, u | 20 s without tipping | counts |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for r in report["results"]:
+        unit = " deg" if r["behaviour"].startswith("turn") else " u"
+        ev = r["main_per_step"]
+        t1 = r["table1_main_per_step"]
+        ratio = f"{ev / t1:.2f}x" if ev is not None and t1 and t1 > 0 else "-"
+        fine = f"{r['fine_main_per_step'] / ev:.0%}" if r["fine_main_per_step"] is not None and ev else "-"
+        height = max(m["max_height"] for m in r["motion"]) if r["motion"] else float("nan")
+        tip = {None: "-", True: "yes", False: "no"}[r["tip_valid_20s"]]
+        status = "yes" if r["passed"] else f"no: {r['why']}"
+        rows.append(
+            f"| {r['stance']} | {r['behaviour']} | {ev:+.2f}{unit} | {t1:+.2f}{unit} ({r['table1_best']}) | {ratio} | {fine} | {height:.2f} | {tip} | {status} |"
+        )
+    return "\n".join(rows) + "\n"
+
+
 def _parse(argv: Optional[Sequence[str]]) -> Tuple[argparse.Namespace, Settings]:
     d = Settings()
     ap = argparse.ArgumentParser(prog="python -m mtran.evolve", description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", default="evolved.ron", help="the input set file to write (default evolved.ron)")
     ap.add_argument("--report", default=None, help="a JSON report of every behaviour (default: none)")
+    ap.add_argument("--markdown", default=None, help="the comparison with Table I as a Markdown table (default: none)")
     for name, value in d.__dict__.items():
         if isinstance(value, tuple):
             ap.add_argument(f"--{name.replace('_', '-')}", default=",".join(value), help=f"comma-separated (default {','.join(value)})")
@@ -581,6 +629,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     if args.report:
         with open(args.report, "w") as f:
             json.dump({k: v for k, v in report.items() if k != "input_set"}, f, indent=1)
+    if args.markdown:
+        with open(args.markdown, "w") as f:
+            f.write(markdown(report))
     print(
         f"{len(report['inputs'])} inputs written to {args.out}; {report['rollouts']} rollouts in {report['seconds']:.0f} s",
         file=sys.stderr,

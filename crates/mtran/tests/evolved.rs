@@ -105,3 +105,66 @@ fn simulate_runs_input_n_of_a_set_by_name_or_file() {
     let (code, _, err) = run(&["--inputs", "no/such/set.ron", "--input", "0"]);
     assert!(code == Some(2) && err.contains("no/such/set.ron"), "{err}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// The evolved inputs against Table I, measured in physics
+
+use mtran::mtran_core::params::CoherentParams;
+use mtran::mtran_core::robot::Robot;
+use mtran::mtran_sim::{Pose2, SimConfig, SimState, Simulator};
+
+/// Table I's three stances (beta1-4) by the names the evolved set uses.
+fn stance_beta(stance: &str) -> [f64; 4] {
+    match stance {
+        "flat" => [0.0, 0.0, 0.0, 0.0],
+        "low_arch" => [0.0, -5.0, -5.0, -5.0],
+        "legged" => [0.0, 10.0, 20.0, 40.0],
+        s => panic!("unknown stance {s}"),
+    }
+}
+
+/// The start states of a stance as `python -m mtran.evolve --seed 1` makes them: the robot
+/// settled at the origin, then walked for 4 s by each of the first three Table I inputs of
+/// the stance in the seeded order `sample(2160, 1)`.
+fn starts(sim: &Simulator, stance: &str) -> Vec<SimState> {
+    let table = InputSet::table1();
+    let settled = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let b = stance_beta(stance);
+    table
+        .sample(table.len(), 1)
+        .into_iter()
+        .filter(|&i| table.get(i).unwrap().beta()[..4] == b)
+        .take(3)
+        .map(|h| sim.rollout(&settled, &table.get(h).unwrap(), 4.0).unwrap().end)
+        .collect()
+}
+
+/// Mean (forward, sideways, turn) per 2 s step over the start states, 4 s from each, and
+/// whether every rollout stayed valid.
+fn per_step(sim: &Simulator, starts: &[SimState], p: &CoherentParams) -> ([f64; 3], f64, bool) {
+    let mut sum = [0.0; 3];
+    let (mut high, mut valid) = (0.0f64, true);
+    for s in starts {
+        let r = sim.rollout(s, p, 4.0).unwrap();
+        let (dx, dy, turn) = r.displacement();
+        for (a, v) in sum.iter_mut().zip([dx, dy, turn]) {
+            *a += v / 2.0 / starts.len() as f64;
+        }
+        high = high.max(r.max_height);
+        valid &= r.invalid.is_none();
+    }
+    (sum, high, valid)
+}
+
+/// The behaviour's own motion per step: u forward, back or sideways, degrees of turn.
+fn main_motion(behaviour: &str, m: [f64; 3]) -> f64 {
+    match behaviour {
+        "forward" | "low" => m[0],
+        "backward" => -m[0],
+        "sideways_left" => m[1],
+        "sideways_right" => -m[1],
+        "turn_left" => m[2],
+        "turn_right" => -m[2],
+        b => panic!("unknown behaviour {b}"),
+    }
+}
