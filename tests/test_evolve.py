@@ -8,8 +8,6 @@ import pytest
 import mtran
 from mtran import evolve as ev
 
-pytest.importorskip("cma")
-
 TINY = dict(
     stances=("flat",),
     behaviours=("forward", "turn_left"),
@@ -33,6 +31,7 @@ def _strip(report: dict) -> dict:
 
 
 def test_a_tiny_evolution_writes_a_readable_input_set_and_is_reproducible(tmp_path: pathlib.Path) -> None:
+    pytest.importorskip("cma")
     one = ev.evolve(ev.Settings(workers=1, **TINY), log=lambda m: None)
     two = ev.evolve(ev.Settings(workers=2, **TINY), log=lambda m: None)
     assert _strip(one) == _strip(two)
@@ -74,3 +73,18 @@ def test_genes_round_trip_and_motions_are_in_the_start_frame() -> None:
 def test_bad_settings_are_refused(bad: list, capsys: pytest.CaptureFixture) -> None:
     assert ev.main(bad + ["--workers=1"]) == 2
     assert "error:" in capsys.readouterr().err
+
+
+def test_the_shipped_evolved_set_plans_by_name() -> None:
+    s = mtran.InputSet.evolved()
+    stances = {(0.0, 0.0, 0.0, 0.0), (0.0, -5.0, -5.0, -5.0), (0.0, 10.0, 20.0, 40.0)}
+    assert len(s) >= 4 and all(tuple(s[i].beta[:4]) in stances for i in range(len(s)))
+    d = mtran.Scenario.load(pathlib.Path(__file__).parent.parent / "scenarios" / "open_field.ron").to_dict()
+    d["inputs"] = {"Builtin": "evolved"}
+    d["goal"]["pose"] = [4, 0, 0]
+    # Its motion model is built in: no model folder, no build.
+    r = mtran.plan(mtran.Scenario.from_dict(d), max_iterations=30)
+    assert r.solved and all(step["params"] is None or step["params"] in [s[i] for i in range(len(s))] for step in r.path)
+    d["inputs"] = {"Builtin": "tabel1"}
+    with pytest.raises(mtran.ScenarioError, match="unknown input set `tabel1`"):
+        mtran.plan(mtran.Scenario.from_dict(d), max_iterations=1)

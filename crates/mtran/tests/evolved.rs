@@ -146,7 +146,9 @@ fn per_step(sim: &Simulator, starts: &[SimState], p: &CoherentParams) -> ([f64; 
     let (mut high, mut valid) = (0.0f64, true);
     for s in starts {
         let r = sim.rollout(s, p, 4.0).unwrap();
-        let (dx, dy, turn) = r.displacement();
+        let (dx, dy, _) = r.displacement();
+        // The turn unwrapped sample to sample (a fast turn passes 180 degrees in 4 s).
+        let turn: f64 = r.poses.windows(2).map(|w| (w[1].theta_deg - w[0].theta_deg + 540.0).rem_euclid(360.0) - 180.0).sum();
         for (a, v) in sum.iter_mut().zip([dx, dy, turn]) {
             *a += v / 2.0 / starts.len() as f64;
         }
@@ -167,4 +169,102 @@ fn main_motion(behaviour: &str, m: [f64; 3]) -> f64 {
         "turn_right" => -m[2],
         b => panic!("unknown behaviour {b}"),
     }
+}
+
+/// The simulator of a shipped scenario (its robot, obstacles, bounds and physics).
+fn scenario_sim(name: &str) -> Simulator {
+    let s = Scenario::load(scenarios().join(format!("{name}.ron"))).unwrap();
+    Simulator::new(s.robot().unwrap(), s.physics, s.obstacles, None).unwrap()
+}
+
+#[test]
+fn the_low_crawl_passes_under_fig12s_bar_twice_as_fast_as_table1s_alpha_5_snakes() {
+    let sim = scenario_sim("fig12_under_obstacle");
+    let evolved = InputSet::evolved();
+    let low = evolved.get(evolved.find("flat low").expect("the set has a low crawl")).unwrap();
+    let table = InputSet::table1();
+    // From the flat robot settled 6 u before the bar's near edge (x = 8), 20 s each.
+    let start = sim.settle(Pose2 { x: 2.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let crawl = |p: &CoherentParams| {
+        let r = sim.rollout(&start, p, 20.0).unwrap();
+        (r.displacement().0, r.invalid, r.max_height)
+    };
+    let (ev, invalid, high) = crawl(&low);
+    println!("evolved low: {ev:+.2} u in 20 s, highest point {high:.2} u, {invalid:?}");
+    assert_eq!(invalid, None, "the low crawl touches the bar");
+    // It passes under: Module 1 ends past the bar's far edge (x = 10).
+    assert!(2.0 + ev > 10.0, "ended at x = {:.2}", 2.0 + ev);
+    // Table I's fastest flat alpha = 5 snakes (BENCHMARKS.md: inputs 5 and 65 from the settled
+    // flat robot; input 2 from the evolved set's start states).
+    for i in [2, 5, 65] {
+        let p = table.get(i).unwrap();
+        assert_eq!((p.alpha()[0], &p.beta()[..4]), (5.0, &[0.0; 4][..]), "input {i}");
+        let (t, invalid, _) = crawl(&p);
+        println!("Table I input {i}: {t:+.2} u in 20 s, {invalid:?}");
+        assert!(ev >= 2.0 * t, "the low crawl {ev:.2} u against Table I input {i}'s {t:.2} u");
+    }
+}
+
+/// Per stance and behaviour: the best Table I input of the stance for that behaviour from the
+/// same start states (found by `python -m mtran.evolve`'s survey of all 720 inputs of the
+/// stance; BENCHMARKS.md, "Evolved inputs"), and the factor the evolved input must beat it by
+/// (the targets: 1.5x for the straight and turning behaviours; sideways has none, so at least
+/// as fast).
+const CLAIMS: [(&str, &str, usize, f64); 18] = [
+    ("flat", "forward", 1505, 1.5),
+    ("flat", "backward", 1517, 1.5),
+    ("flat", "turn_left", 1862, 1.5),
+    ("flat", "turn_right", 1910, 1.5),
+    ("flat", "sideways_left", 1874, 1.0),
+    ("flat", "sideways_right", 1448, 1.0),
+    ("low_arch", "forward", 1562, 1.5),
+    ("low_arch", "backward", 1577, 1.5),
+    ("low_arch", "turn_left", 1280, 1.5),
+    ("low_arch", "turn_right", 2033, 1.5),
+    ("low_arch", "sideways_left", 1985, 1.0),
+    ("low_arch", "sideways_right", 1568, 1.0),
+    ("legged", "forward", 1745, 1.5),
+    ("legged", "backward", 1697, 1.5),
+    ("legged", "turn_left", 2102, 1.5),
+    ("legged", "turn_right", 1394, 1.5),
+    ("legged", "sideways_left", 2111, 1.0),
+    ("legged", "sideways_right", 1748, 1.0),
+];
+
+fn check_stance(stance: &str) {
+    let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None).unwrap();
+    let starts = starts(&sim, stance);
+    assert_eq!(starts.len(), 3);
+    let (evolved, table) = (InputSet::evolved(), InputSet::table1());
+    for &(st, behaviour, best, factor) in CLAIMS.iter().filter(|c| c.0 == stance) {
+        let name = format!("{st} {behaviour}");
+        let p = evolved.get(evolved.find(&name).unwrap_or_else(|| panic!("no input `{name}`"))).unwrap();
+        assert_eq!(p.beta()[..4], stance_beta(st), "{name}: its stance");
+        let (e, _, e_valid) = per_step(&sim, &starts, &p);
+        let (t, _, _) = per_step(&sim, &starts, &table.get(best).unwrap());
+        let (e, t) = (main_motion(behaviour, e), main_motion(behaviour, t));
+        println!("{name}: {e:+.2} per 2 s step against Table I input {best}'s {t:+.2} ({:.2}x)", e / t);
+        assert!(e_valid, "{name}: a rollout was invalid");
+        assert!(t > 0.0 && e >= factor * t, "{name}: {e:.2} per step against Table I input {best}'s {t:.2}");
+        if behaviour == "forward" || behaviour == "backward" {
+            // 20 s without tipping over, from a start state of the stance.
+            let r = sim.rollout(&starts[0], &p, 20.0).unwrap();
+            assert_eq!(r.invalid, None, "{name}: 20 s");
+        }
+    }
+}
+
+#[test]
+fn flat_inputs_beat_table1s_best_of_their_stance() {
+    check_stance("flat");
+}
+
+#[test]
+fn low_arch_inputs_beat_table1s_best_of_their_stance() {
+    check_stance("low_arch");
+}
+
+#[test]
+fn legged_inputs_beat_table1s_best_of_their_stance() {
+    check_stance("legged");
 }
