@@ -13,7 +13,13 @@ fn main() {
         match p {
             Some(p) => println!(
                 "{name:28} motion ({:+.2}, {:+.2}, {:+.1}) spread {:.2} u {:.1} deg, heights [{}], valid {:.0}%",
-                p.motion[0], p.motion[1], p.motion[2], p.spread, p.turn_spread, heights.join(", "), 100.0 * p.valid_fraction
+                p.motion[0],
+                p.motion[1],
+                p.motion[2],
+                p.spread,
+                p.turn_spread,
+                heights.join(", "),
+                100.0 * p.valid_fraction
             ),
             None => println!("{name:28} no valid sample, heights [{}]", heights.join(", ")),
         }

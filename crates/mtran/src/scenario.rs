@@ -62,11 +62,7 @@ impl InputSource {
     /// The input set a command-line argument names: a built-in set's name
     /// ([`BUILTIN_INPUT_SETS`]), else an input set file.
     pub fn from_arg(arg: &str) -> Self {
-        if BUILTIN_INPUT_SETS.contains(&arg) {
-            InputSource::Builtin(arg.into())
-        } else {
-            InputSource::File(arg.into())
-        }
+        if BUILTIN_INPUT_SETS.contains(&arg) { InputSource::Builtin(arg.into()) } else { InputSource::File(arg.into()) }
     }
 }
 

@@ -82,7 +82,11 @@ fn the_evolved_sets_shipped_model_is_found_and_resimulates_bit_for_bit() {
 fn simulate_runs_input_n_of_a_set_by_name_or_file() {
     let run = |args: &[&str]| {
         let out = std::process::Command::new(env!("CARGO_BIN_EXE_simulate")).args(args).output().unwrap();
-        (out.status.code(), String::from_utf8_lossy(&out.stdout).into_owned(), String::from_utf8_lossy(&out.stderr).into_owned())
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stdout).into_owned(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
     };
     let set = InputSet::evolved();
     let last = set.len() - 1;
@@ -148,7 +152,8 @@ fn per_step(sim: &Simulator, starts: &[SimState], p: &CoherentParams) -> ([f64; 
         let r = sim.rollout(s, p, 4.0).unwrap();
         let (dx, dy, _) = r.displacement();
         // The turn unwrapped sample to sample (a fast turn passes 180 degrees in 4 s).
-        let turn: f64 = r.poses.windows(2).map(|w| (w[1].theta_deg - w[0].theta_deg + 540.0).rem_euclid(360.0) - 180.0).sum();
+        let turn: f64 =
+            r.poses.windows(2).map(|w| (w[1].theta_deg - w[0].theta_deg + 540.0).rem_euclid(360.0) - 180.0).sum();
         for (a, v) in sum.iter_mut().zip([dx, dy, turn]) {
             *a += v / 2.0 / starts.len() as f64;
         }
