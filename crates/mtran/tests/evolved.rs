@@ -273,3 +273,25 @@ fn low_arch_inputs_beat_table1s_best_of_their_stance() {
 fn legged_inputs_beat_table1s_best_of_their_stance() {
     check_stance("legged");
 }
+
+#[test]
+fn plan_and_model_take_the_input_set_from_the_command_line() {
+    let out_dir = std::env::temp_dir().join(format!("mtran-plan-inputs-{}", std::process::id()));
+    let scenario = scenarios().join("open_field.ron");
+    let plan = |inputs: &str| {
+        std::process::Command::new(env!("CARGO_BIN_EXE_plan"))
+            .args([scenario.to_str().unwrap(), "--inputs", inputs, "--max-iterations", "1", "--out"])
+            .arg(&out_dir)
+            .output()
+            .unwrap()
+    };
+    // The evolved set plans with its built-in model (no model folder, no build).
+    let o = plan("evolved");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains(&format!("{} inputs, model planner", InputSet::evolved().len())), "{err}");
+    assert!(o.status.code() == Some(0) || o.status.code() == Some(1), "{err}");
+    let o = plan("no/such/set.ron");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.code() == Some(2) && err.contains("no/such/set.ron"), "{err}");
+    let _ = std::fs::remove_dir_all(&out_dir);
+}
