@@ -143,7 +143,7 @@ fn bad_input_exits_2_with_one_line_and_keeps_earlier_output() {
         ("huge_dt", good.replacen("dt: 2.0", "dt: 1e9", 1), "dt = 1000000000: must be in (0, 60] s"),
         (
             "empty_inputs",
-            good.replacen("obstacles:", "inputs: Some((axes: [(name: \"all\", choices: Tied(params: [\"omega\"], values: []))])),\n    obstacles:", 1),
+            good.replacen("obstacles:", "inputs: Some(InputSet(axes: [(name: \"all\", choices: Tied(params: [\"omega\"], values: []))])),\n    obstacles:", 1),
             "no choices",
         ),
     ];
