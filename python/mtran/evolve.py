@@ -271,14 +271,7 @@ def _sim(dt: Optional[float]) -> "mtran.Simulator":
 def history_inputs(stance: str, count: int, seed: int) -> List[int]:
     """The Table I inputs (indices) whose 4 s walks make the start states of `stance`."""
     table = mtran.InputSet.table1()
-    members = [i for i in range(len(table)) if stance_of(table[i]) == stance]
-    picks: List[int] = []
-    for j in table.sample(len(table), seed):
-        if j in members and j not in picks:
-            picks.append(j)
-        if len(picks) == count:
-            break
-    return picks
+    return [j for j in table.sample(len(table), seed) if stance_of(table[j]) == stance][:count]
 
 
 def start_states(stance: str, count: int, seed: int, dt: Optional[float] = None) -> List["mtran.State"]:
@@ -298,15 +291,11 @@ def start_states(stance: str, count: int, seed: int, dt: Optional[float] = None)
     return _STARTS[key]
 
 
-def _rollout(task: Tuple[str, int, int, List[float], float, Optional[float]]) -> Motion:
-    """One scored rollout: (stance, starts, seed, the 18 parameters, seconds, dt)."""
-    stance, starts, seed, row, seconds, dt = task
-    # The start index rides in the row's tail.
-    start_index = int(row[-1])
-    values = row[:-1]
-    p = mtran.Params(values[0:6], values[6:12], values[12:17], values[17])
+def _rollout(task: Tuple[str, int, int, "mtran.Params", int, float, Optional[float]]) -> Motion:
+    """One scored rollout: (stance, start states, seed, input, which start state, seconds, dt)."""
+    stance, starts, seed, p, k, seconds, dt = task
     sim = _sim(dt)
-    state = start_states(stance, starts, seed, dt)[start_index]
+    state = start_states(stance, starts, seed, dt)[k]
     r = sim.rollout(state, p, seconds)
     return motion_of(sim.pose(state), r.final_pose, r.max_height, r.valid)
 
@@ -330,7 +319,7 @@ class Evaluator:
         """Per input, its motion from each start state of `stance`."""
         n = self.s.starts
         tasks = [
-            (stance, n, self.s.seed, _row(p) + [float(k)], seconds, dt) for p in inputs for k in range(n)
+            (stance, n, self.s.seed, p, k, seconds, dt) for p in inputs for k in range(n)
         ]
         self.rollouts += len(tasks)
         out = self.pool.map(_rollout, tasks, chunksize=1) if self.pool else [_rollout(t) for t in tasks]

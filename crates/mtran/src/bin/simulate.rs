@@ -63,17 +63,20 @@ fn input(args: &Args, n: usize) -> Result<(CoherentParams, Vec<String>), String>
     }
 }
 
-fn params(args: &Args) -> Result<CoherentParams, String> {
+/// The parameters to run, and the input's name where `--input` picks it from a set that
+/// names its inputs (the evolved set's "flat forward").
+fn params(args: &Args) -> Result<(CoherentParams, Option<String>), String> {
     if let Some(n) = args.input {
-        return input(args, n).map(|(p, _)| p);
+        return input(args, n).map(|(p, names)| (p, names.last().cloned()));
     }
     match (&args.preset, &args.params) {
         (Some(name), _) => CoherentParams::preset(name)
+            .map(|p| (p, None))
             .ok_or_else(|| format!("unknown preset `{name}` (choose one of {})", PRESETS.join(", "))),
         (None, Some(text)) => {
             let r =
                 if Path::new(text).is_file() { from_ron_file(Path::new(text)) } else { from_ron_str(text, "--params") };
-            r.map_err(|e| e.to_string())
+            r.map(|p| (p, None)).map_err(|e| e.to_string())
         }
         (None, None) => Err("give --preset NAME, --params RON or --input N".into()),
     }
@@ -81,14 +84,8 @@ fn params(args: &Args) -> Result<CoherentParams, String> {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let p = match params(&args) {
-        Ok(p) => {
-            if args.reversed {
-                p.reversed()
-            } else {
-                p
-            }
-        }
+    let (p, name) = match params(&args) {
+        Ok((p, name)) => (if args.reversed { p.reversed() } else { p }, name),
         Err(e) => {
             eprintln!("error: {e}");
             return ExitCode::from(2);
@@ -123,8 +120,6 @@ fn main() -> ExitCode {
         }
     }
     let (forward, lateral, turn) = r.displacement();
-    // The input's own name where its set gives one (the evolved set's "flat forward").
-    let name = args.input.and_then(|n| input(&args, n).ok()).and_then(|(_, names)| names.last().cloned());
     let out = serde_json::json!({
         "params": p,
         "input": args.input,

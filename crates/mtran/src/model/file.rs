@@ -149,30 +149,32 @@ impl MotionModel {
     /// The model shipped with the library (the nine-module robot, Table I, default physics,
     /// `dt = 2 s`), if this build carries one.
     pub fn builtin() -> Result<Option<Self>, ModelError> {
-        if BUILTIN.is_empty() {
-            return Ok(None);
-        }
-        Self::from_bytes(BUILTIN, Path::new("<built-in model>")).map(Some)
+        Self::shipped(BUILTIN, "<built-in model>")
     }
 
     /// The model shipped for the nine-module robot with the evolved input set (default
     /// physics, `dt = 2 s`), if this build carries one.
     pub fn builtin_evolved() -> Result<Option<Self>, ModelError> {
-        if BUILTIN_EVOLVED.is_empty() {
-            return Ok(None);
-        }
-        Self::from_bytes(BUILTIN_EVOLVED, Path::new("<built-in evolved model>")).map(Some)
+        Self::shipped(BUILTIN_EVOLVED, "<built-in evolved model>")
     }
 
     /// The shipped model whose key is `key`, if any ([`MotionModel::builtin`],
-    /// [`MotionModel::builtin_evolved`]).
+    /// [`MotionModel::builtin_evolved`]); each is decoded only until one matches.
     pub fn builtin_for(key: ModelKey) -> Result<Option<Self>, ModelError> {
-        for m in [Self::builtin_evolved()?, Self::builtin()?].into_iter().flatten() {
-            if m.key == key {
+        for (bytes, label) in [(BUILTIN_EVOLVED, "<built-in evolved model>"), (BUILTIN, "<built-in model>")] {
+            if let Some(m) = Self::shipped(bytes, label)?.filter(|m| m.key == key) {
                 return Ok(Some(m));
             }
         }
         Ok(None)
+    }
+
+    /// A model compiled into the library, if its file was not empty.
+    fn shipped(bytes: &[u8], label: &str) -> Result<Option<Self>, ModelError> {
+        if bytes.is_empty() {
+            return Ok(None);
+        }
+        Self::from_bytes(bytes, Path::new(label)).map(Some)
     }
 
     /// The file name of the model for `key` in a model folder: `<key>.mtm`.
