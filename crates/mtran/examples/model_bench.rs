@@ -67,6 +67,7 @@ struct Run {
     steps: usize,
     seconds: f64,
     repairs: usize,
+    waypoints: usize,
     discarded: usize,
     goal_distance: f64,
     path: Vec<usize>,
@@ -93,6 +94,7 @@ fn run(path: &Path, seed: u64, limit: f64, threads: Option<usize>) -> Run {
         steps: r.path_inputs().len(),
         seconds,
         repairs: r.model.map_or(0, |m| m.repairs),
+        waypoints: r.model.map_or(0, |m| m.waypoints),
         discarded: r.model.map_or(0, |m| m.discarded),
         goal_distance,
         path: r.path_inputs(),
@@ -110,7 +112,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn print_run(r: &Run) {
     println!(
-        "{:22} {:5} seed {:2}: {:8} {:4} rollouts {:3} steps ({:.2}x) {:6.1} s  repairs {:2} discarded {:2} goal distance {:.2}",
+        "{:22} {:5} seed {:2}: {:8} {:4} rollouts {:3} steps ({:.2}x) {:6.1} s  repairs {:2} waypoints {:2} discarded {:2} goal distance {:.2}",
         r.scenario,
         r.planner,
         r.seed,
@@ -120,6 +122,7 @@ fn print_run(r: &Run) {
         r.rollouts as f64 / r.steps.max(1) as f64,
         r.seconds,
         r.repairs,
+        r.waypoints,
         r.discarded,
         r.goal_distance
     );
@@ -217,11 +220,12 @@ fn main() {
         let _ = std::fs::create_dir_all(dir);
     }
     let mut f = std::fs::File::create(&args.csv).expect("csv");
-    writeln!(f, "scenario,planner,seed,solved,rollouts,steps,seconds,repairs,discarded,goal_distance").unwrap();
+    writeln!(f, "scenario,planner,seed,solved,rollouts,steps,seconds,repairs,waypoints,discarded,goal_distance")
+        .unwrap();
     for r in &runs {
         writeln!(
             f,
-            "{},{},{},{},{},{},{:.3},{},{},{:.3}",
+            "{},{},{},{},{},{},{:.3},{},{},{},{:.3}",
             r.scenario,
             r.planner,
             r.seed,
@@ -230,6 +234,7 @@ fn main() {
             r.steps,
             r.seconds,
             r.repairs,
+            r.waypoints,
             r.discarded,
             r.goal_distance
         )

@@ -169,3 +169,20 @@ fn the_model_planner_walks_round_the_wall_of_fig11_in_physics() {
         run.replay.steps.iter().flat_map(|r| r.poses.iter()).any(|p| (p.x - 9.0).abs() < 1.0 && p.y.abs() > 5.0);
     assert!(passes, "passes the wall at its end");
 }
+
+#[test]
+fn searches_that_run_out_short_of_the_goal_are_followed_by_waypoints_round_the_wall() {
+    // A search budget far too small to find the way round fig11's wall from the start (the
+    // default finds it in about 10,000 expansions): going to the nearest state found leads
+    // nowhere, so the planner heads for waypoints along the grid's way and gets there.
+    let mut s = scenario("fig11_obstacle_front");
+    s.planner.max_expansions = 1500;
+    let system = System::new(s).unwrap();
+    let start = system.start().unwrap();
+    let run = system.run(start, &Overrides::default(), &mut |_| {}).unwrap();
+    let m = run.model.unwrap();
+    println!("{} steps, {m:?}", run.path_inputs().len());
+    assert!(m.waypoints >= 1, "{m:?}");
+    assert!(run.solved(), "the replay reaches the goal touching nothing: {:?}", run.replay);
+    assert!(m.expansions < 1500 * m.searches + 1500, "every search kept to its budget: {m:?}");
+}

@@ -175,8 +175,8 @@ fn main() -> ExitCode {
     );
     if let Some(m) = &run.model {
         eprintln!(
-            "model planner: {} searches ({} repairs), {} expansions, {} model edges, {} steps discarded",
-            m.searches, m.repairs, m.expansions, m.model_edges, m.discarded
+            "model planner: {} searches ({} repairs, {} waypoints), {} expansions, {} model edges, {} steps discarded",
+            m.searches, m.repairs, m.waypoints, m.expansions, m.model_edges, m.discarded
         );
     }
     eprintln!(

@@ -15,10 +15,12 @@
 //! how well this predicts physics, and why the previous input is not part of the context.
 //!
 //! Where things are: `build.rs` (building a model by rollouts, in parallel), `file.rs` (the
-//! versioned file, keyed by [`ModelKey`]), this file (the model and its predictions).
+//! versioned file, keyed by [`ModelKey`]), `planner.rs` (the model planner), `heuristic.rs`
+//! (its estimates of the way still to go), this file (the model and its predictions).
 
 mod build;
 mod file;
+mod heuristic;
 mod planner;
 
 pub use build::{BuildProgress, build_model, entry_of, histories, model_simulator, prep_states, repeat_of, repeats_of};

@@ -6,14 +6,14 @@
 //! it sees. Every step of the returned path was simulated, so the replay re-simulates it bit
 //! for bit.
 
+use super::heuristic::{CostGrid, GRID_CLEARANCE};
 use super::{BLOCK_RADIUS, MotionModel, Prediction, START_CONTEXT};
 use crate::system::{Node, System};
 use mtran_rrt::lattice::{LatticeSettings, LatticeStep, Primitive, apply, search};
 use mtran_rrt::{PlannerData, PlannerSettings, PlannerStatus, PoseGoal, Progress, Solution, Stop, Vertex};
 use mtran_sim::{Invalid, Obstacle, SimError};
 use serde::Serialize;
-use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap, HashSet, VecDeque};
+use std::collections::{HashMap, HashSet, VecDeque};
 use std::time::{Duration, Instant};
 
 /// Height kept between a step's highest measured point and an overhead obstacle's underside,
@@ -42,8 +42,22 @@ pub const GOAL_SHRINK: f64 = 0.6;
 pub const SWITCH_COST: f64 = 1.0;
 
 /// Searches in a row that may end short of the goal (the robot then goes to the nearest
-/// state found and searches again) before the planner gives up.
+/// state found and searches again) before the planner heads for a waypoint instead, and,
+/// where no waypoint can be reached either, gives up.
 pub const MAX_UNREACHED: usize = 4;
+
+/// When more than [`MAX_UNREACHED`] searches in a row have run out short of the goal, the
+/// planner aims at a waypoint this far (u) ahead along the shortest way to the goal on the
+/// heuristic's grid, with any heading, goes there, and searches for the goal again from
+/// there (and from then on heads for a waypoint after every search that runs out).
+pub const WAYPOINT_AHEAD: f64 = 5.0;
+
+/// How close (u) the robot must come to a waypoint.
+pub const WAYPOINT_TOLERANCE: f64 = 1.0;
+
+/// How far from walls (u) the way to the waypoints keeps, where the field leaves room (about
+/// the robot's half length, so that a waypoint is a place the robot fits).
+pub const ROUTE_CLEARANCE: f64 = 2.0;
 
 /// What the model planner did besides its path.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
@@ -60,6 +74,8 @@ pub struct ModelStats {
     pub discarded: usize,
     /// Motion primitives per context searched (after merging near-equal steps), summed.
     pub primitives: usize,
+    /// Waypoints headed for after searches ran out short of the goal ([`WAYPOINT_AHEAD`]).
+    pub waypoints: usize,
 }
 
 /// What one search of the model planner explored: the lattice states it reached (the first
@@ -93,95 +109,21 @@ pub struct ModelPlanner<'a> {
     /// Steps seen to collide: (lattice cell of the pose, lattice context, input).
     banned: HashSet<BanKey>,
     limits: (f64, f64, f64),
+    /// The heuristic's grid toward the goal.
     grid: Option<CostGrid>,
+    /// The heuristic's grid toward the current waypoint, and whether a search is heading
+    /// for it.
+    waypoint_grid: Option<CostGrid>,
+    toward_waypoint: bool,
+    /// The grid the waypoints are picked on: toward the goal, keeping [`ROUTE_CLEARANCE`]
+    /// from walls (built when first needed).
+    route: Option<CostGrid>,
     /// A search start whose edges are not checked against the obstacles: a physics state
     /// that the model's conservative footprints leave no way out of (physics checks the
     /// step instead).
     relaxed: Option<[f64; 3]>,
     /// What each search explored, in order.
     explored: Vec<Explored>,
-}
-
-/// Cell of the heuristic's grid, u.
-pub const GRID_CELL: f64 = 0.25;
-
-/// How close to a wall the heuristic's grid lets Module 1 pass, u (half a block: less than
-/// any real clearance, so the estimate stays low).
-const GRID_CLEARANCE: f64 = 0.5;
-
-/// The heuristic of the model planner: the least time to the goal's position over a grid of
-/// the bounds (Dijkstra from the goal, 8-connected), walls blocked, and under each overhead
-/// obstacle only as fast as the fastest trusted step that fits under it.
-struct CostGrid {
-    min: [f64; 2],
-    n: [usize; 2],
-    cost: Vec<f64>,
-}
-
-impl CostGrid {
-    fn build(system: &System, goal: &PoseGoal, vmax: f64, low_speed: &dyn Fn(f64) -> f64, dt: f64) -> Self {
-        let b = &system.scenario.bounds;
-        let n = [
-            ((b.max[0] - b.min[0]) / GRID_CELL).ceil() as usize + 1,
-            ((b.max[1] - b.min[1]) / GRID_CELL).ceil() as usize + 1,
-        ];
-        let centre = |ix: usize, iy: usize| [b.min[0] + ix as f64 * GRID_CELL, b.min[1] + iy as f64 * GRID_CELL];
-        // Time per unit length through each cell (infinite: blocked).
-        let mut pace = vec![dt / vmax; n[0] * n[1]];
-        for iy in 0..n[1] {
-            for ix in 0..n[0] {
-                let [x, y] = centre(ix, iy);
-                for o in &system.scenario.obstacles {
-                    let d = o.footprint_distance(x, y);
-                    if !o.is_overhead() && d < GRID_CLEARANCE {
-                        pace[iy * n[0] + ix] = f64::INFINITY;
-                    } else if o.is_overhead() && d <= BLOCK_RADIUS {
-                        let v = low_speed(o.underside());
-                        let p = if v > 0.0 { dt / v } else { f64::INFINITY };
-                        pace[iy * n[0] + ix] = pace[iy * n[0] + ix].max(p);
-                    }
-                }
-            }
-        }
-        let mut cost = vec![f64::INFINITY; n[0] * n[1]];
-        let mut open = BinaryHeap::new();
-        for iy in 0..n[1] {
-            for ix in 0..n[0] {
-                let [x, y] = centre(ix, iy);
-                if (x - goal.position[0]).hypot(y - goal.position[1]) <= goal.position_tolerance {
-                    cost[iy * n[0] + ix] = 0.0;
-                    open.push(Reverse((0f64.to_bits(), iy * n[0] + ix)));
-                }
-            }
-        }
-        while let Some(Reverse((c, k))) = open.pop() {
-            let c = f64::from_bits(c);
-            if c > cost[k] {
-                continue;
-            }
-            let (ix, iy) = ((k % n[0]) as i64, (k / n[0]) as i64);
-            for (dx, dy) in [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)] {
-                let (jx, jy) = (ix + dx, iy + dy);
-                if jx < 0 || jy < 0 || jx >= n[0] as i64 || jy >= n[1] as i64 {
-                    continue;
-                }
-                let j = jy as usize * n[0] + jx as usize;
-                let len = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * GRID_CELL;
-                let step = len * 0.5 * (pace[k] + pace[j]);
-                if c + step < cost[j] {
-                    cost[j] = c + step;
-                    open.push(Reverse(((c + step).to_bits(), j)));
-                }
-            }
-        }
-        CostGrid { min: b.min, n, cost }
-    }
-
-    fn at(&self, x: f64, y: f64) -> f64 {
-        let ix = ((x - self.min[0]) / GRID_CELL).round().clamp(0.0, (self.n[0] - 1) as f64) as usize;
-        let iy = ((y - self.min[1]) / GRID_CELL).round().clamp(0.0, (self.n[1] - 1) as f64) as usize;
-        self.cost[iy * self.n[0] + ix]
-    }
 }
 
 /// An oriented rectangle on the ground: centre, half extents, angle (radians).
@@ -249,6 +191,9 @@ impl<'a> ModelPlanner<'a> {
             banned: HashSet::new(),
             limits: (1.0, 1.0, 1.0),
             grid: None,
+            waypoint_grid: None,
+            toward_waypoint: false,
+            route: None,
             relaxed: None,
             explored: Vec::new(),
         };
@@ -420,6 +365,83 @@ impl<'a> ModelPlanner<'a> {
         }
     }
 
+    /// One search from `here` for `target` (the goal, or a waypoint with its own grid);
+    /// where the model's footprints leave no way out of `here`, the search is repeated with
+    /// the first step unchecked (physics decides whether it holds). Counts go to `stats`, what
+    /// was explored to [`ModelPlanner::take_explored`].
+    #[allow(clippy::too_many_arguments)]
+    fn search_to(
+        &mut self,
+        here: [f64; 3],
+        context: usize,
+        target: &PoseGoal,
+        toward_waypoint: bool,
+        lattice: &LatticeSettings,
+        stop: &dyn Fn() -> bool,
+        stats: &mut ModelStats,
+    ) -> mtran_rrt::lattice::LatticeResult {
+        self.toward_waypoint = toward_waypoint;
+        let mut r = search(&*self, here, context, target, lattice, stop);
+        if r.path.is_empty() && !r.stopped {
+            self.relaxed = Some(here);
+            let again = search(&*self, here, context, target, lattice, stop);
+            self.relaxed = None;
+            stats.expansions += r.expansions;
+            stats.model_edges += r.edges;
+            r = again;
+        }
+        self.toward_waypoint = false;
+        stats.searches += 1;
+        stats.expansions += r.expansions;
+        stats.model_edges += r.edges;
+        let mut path = vec![here];
+        path.extend(r.path.iter().map(|s| s.to));
+        self.explored.push(Explored { states: std::mem::take(&mut r.explored), path });
+        r
+    }
+
+    /// The waypoint `ahead` u along the shortest way from `here` to `aim` (on the
+    /// grid that keeps [`ROUTE_CLEARANCE`] from walls where `here` has a way on it, else on
+    /// the heuristic's own), with any heading, its grid made ready; `None` where there is no
+    /// way or the waypoint would be where the robot already is.
+    fn waypoint(&mut self, here: [f64; 3], aim: &PoseGoal, ahead: f64) -> Option<PoseGoal> {
+        let (vmax, dt) = (self.limits.0, self.model.dt);
+        if self.route.is_none() {
+            let route = CostGrid::build(
+                &self.system.scenario.bounds,
+                &self.system.scenario.obstacles,
+                aim,
+                vmax,
+                &|u| self.low_speed(u),
+                dt,
+                ROUTE_CLEARANCE,
+            );
+            self.route = Some(route);
+        }
+        let w = self.route.as_ref().and_then(|g| g.ahead(here[0], here[1], ahead));
+        let w = w.or_else(|| self.grid.as_ref().and_then(|g| g.ahead(here[0], here[1], ahead)))?;
+        if (w[0] - here[0]).hypot(w[1] - here[1]) <= WAYPOINT_TOLERANCE {
+            return None;
+        }
+        let target = PoseGoal {
+            position: w,
+            heading_deg: 0.0,
+            position_tolerance: WAYPOINT_TOLERANCE,
+            heading_tolerance_deg: 180.0,
+        };
+        let grid = CostGrid::build(
+            &self.system.scenario.bounds,
+            &self.system.scenario.obstacles,
+            &target,
+            vmax,
+            &|u| self.low_speed(u),
+            dt,
+            GRID_CLEARANCE,
+        );
+        self.waypoint_grid = Some(grid);
+        Some(target)
+    }
+
     /// Plans from `start` and executes in physics until the goal region is reached or a
     /// limit stops it: `stop()` (deadline or cancel, asked every physics step and every
     /// expansion), `max_iterations` physics steps. `progress` is called after every step.
@@ -444,7 +466,16 @@ impl<'a> ModelPlanner<'a> {
             max_expansions: self.settings.max_expansions,
         };
         let (vmax, _, _) = self.limits;
-        self.grid = Some(CostGrid::build(sys, &aim, vmax, &|u| self.low_speed(u), self.model.dt));
+        self.grid = Some(CostGrid::build(
+            &sys.scenario.bounds,
+            &sys.scenario.obstacles,
+            &aim,
+            vmax,
+            &|u| self.low_speed(u),
+            self.model.dt,
+            GRID_CLEARANCE,
+        ));
+        self.route = None;
         let mut stats = ModelStats { primitives: self.primitives.iter().map(Vec::len).sum(), ..Default::default() };
         let mut data = PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] };
         let (mut at, mut context) = (0usize, START_CONTEXT);
@@ -452,6 +483,9 @@ impl<'a> ModelPlanner<'a> {
         let (mut rollouts, mut propagation) = (0usize, Duration::ZERO);
         let reason;
         let mut unreached = 0;
+        // The waypoint the robot is heading for, and whether it has had to head for one
+        // (from then on, every search that runs out short of the goal is followed by one).
+        let (mut waypoint, mut astray): (Option<PoseGoal>, bool) = (None, false);
         let pose_of = |n: &Node| [n.pose.x, n.pose.y, n.pose.theta_deg];
         loop {
             let here = pose_of(&data.vertices[at].state);
@@ -474,27 +508,41 @@ impl<'a> ModelPlanner<'a> {
             if plan.is_empty() {
                 let stop_search = || stop().is_some();
                 self.refresh_limits();
-                let mut r = search(&*self, here, context, &aim, &lattice, &stop_search);
-                if r.path.is_empty() && !r.stopped {
-                    // Pressed against an obstacle by the model's footprints: let the first step
-                    // go unchecked; physics decides whether it holds.
-                    self.relaxed = Some(here);
-                    let again = search(&*self, here, context, &aim, &lattice, &stop_search);
-                    self.relaxed = None;
-                    stats.expansions += r.expansions;
-                    stats.model_edges += r.edges;
-                    r = again;
+                if waypoint.is_some_and(|w: PoseGoal| w.contains(here[0], here[1], here[2])) {
+                    waypoint = None;
                 }
-                stats.searches += 1;
-                stats.expansions += r.expansions;
-                stats.model_edges += r.edges;
-                let mut path = vec![here];
-                path.extend(r.path.iter().map(|s| s.to));
-                self.explored.push(Explored { states: std::mem::take(&mut r.explored), path });
+                let toward = waypoint.is_some();
+                let mut r =
+                    self.search_to(here, context, &waypoint.unwrap_or(aim), toward, &lattice, &stop_search, &mut stats);
                 if r.stopped {
                     continue;
                 }
                 unreached = if r.reached { 0 } else { unreached + 1 };
+                if !r.reached && toward {
+                    waypoint = None;
+                }
+                if !r.reached && !toward && (astray || unreached > MAX_UNREACHED) {
+                    // Going to the nearest state found has not led to the goal: head for a
+                    // waypoint along the grid's shortest way instead (any heading), and search
+                    // for the goal again from there.
+                    // (Half as far where the first cannot be reached.)
+                    let mut stopped = false;
+                    for ahead in [WAYPOINT_AHEAD, WAYPOINT_AHEAD / 2.0] {
+                        let Some(w) = self.waypoint(here, &aim, ahead) else { break };
+                        let rw = self.search_to(here, context, &w, true, &lattice, &stop_search, &mut stats);
+                        stopped = rw.stopped;
+                        if rw.reached {
+                            (waypoint, r, unreached, astray) = (Some(w), rw, 0, true);
+                            stats.waypoints += 1;
+                        }
+                        if stopped || waypoint.is_some() {
+                            break;
+                        }
+                    }
+                    if stopped {
+                        continue;
+                    }
+                }
                 if r.path.is_empty() || unreached > MAX_UNREACHED {
                     // Nowhere to go from here that the model trusts.
                     reason = Some(Stop::Exhausted);
@@ -600,6 +648,9 @@ impl mtran_rrt::Lattice for ModelPlanner<'_> {
     }
 
     fn position_cost_to_go(&self, pose: [f64; 3]) -> Option<f64> {
+        if self.toward_waypoint {
+            return self.waypoint_grid.as_ref().map(|g| g.at(pose[0], pose[1]));
+        }
         self.grid.as_ref().map(|g| g.at(pose[0], pose[1]))
     }
 }

@@ -43,8 +43,8 @@ impl PlanRun {
 
     /// The `counts` of `plan.json`: iterations, nodes, physics rollouts made to plan (the
     /// replay and a model build not counted), trapped extensions; for the model planner also
-    /// searches, repairs, lattice expansions, model edges tried, discarded steps and
-    /// primitives.
+    /// searches, repairs, lattice expansions, model edges tried, discarded steps, primitives
+    /// and waypoints headed for.
     pub fn counts_json(&self) -> serde_json::Value {
         let s = &self.solution;
         let mut c = serde_json::json!({"iterations": s.iterations, "nodes": self.data.vertices.len(), "rollouts": s.rollouts, "trapped": s.trapped});
@@ -55,6 +55,7 @@ impl PlanRun {
             obj.insert("model_edges".into(), m.model_edges.into());
             obj.insert("discarded".into(), m.discarded.into());
             obj.insert("primitives".into(), m.primitives.into());
+            obj.insert("waypoints".into(), m.waypoints.into());
         }
         c
     }

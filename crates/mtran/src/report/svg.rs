@@ -19,6 +19,10 @@ const RIGHT: f64 = 16.0;
 const BOTTOM: f64 = 44.0;
 /// Width of the legend column.
 const LEGEND_W: f64 = 300.0;
+
+/// Segments per `<path>` of the model edges in `tree.svg`.
+const EDGES_PER_PATH: usize = 2000;
+
 /// Most frames `snapshots.svg` draws.
 pub const MAX_SNAPSHOTS: usize = 8;
 /// A frame's panels: width, height from above and from the side (u), pixels per u, and how
@@ -105,7 +109,7 @@ impl PlanRun {
         // fall in the same 2 px cells.
         let first = &self.explored[0];
         let mut seen = HashSet::new();
-        let mut d = String::new();
+        let mut segments = Vec::new();
         for (pose, parent) in &first.states {
             let Some(p) = parent else { continue };
             let a = first.states[*p].0;
@@ -114,12 +118,22 @@ impl PlanRun {
             if key.0 == key.2 && key.1 == key.3 || !seen.insert(key) {
                 continue;
             }
-            let _ = write!(d, "M{} {}l{} {}", key.0, key.1, key.2 - key.0, key.3 - key.1);
+            segments.push(key);
         }
+        // In paths of at most EDGES_PER_PATH segments: renderers stroke one path of a few
+        // hundred thousand segments very slowly (minutes), the same in pieces in seconds.
         let _ = writeln!(
             o,
-            "<path id=\"model-edges\" d=\"{d}\" fill=\"none\" stroke=\"{EXPLORED}\" stroke-width=\"0.5\" stroke-opacity=\"0.7\"/>"
+            "<g id=\"model-edges\" fill=\"none\" stroke=\"{EXPLORED}\" stroke-width=\"0.5\" stroke-opacity=\"0.7\">"
         );
+        for chunk in segments.chunks(EDGES_PER_PATH) {
+            let mut d = String::new();
+            for k in chunk {
+                let _ = write!(d, "M{} {}l{} {}", k.0, k.1, k.2 - k.0, k.3 - k.1);
+            }
+            let _ = writeln!(o, "<path d=\"{d}\"/>");
+        }
+        o.push_str("</g>\n");
         legend.push((
             Swatch::Line(EXPLORED, 0.8, false),
             format!("model edges of search 1 ({} states)", first.states.len()),

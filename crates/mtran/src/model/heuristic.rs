@@ -1,0 +1,158 @@
+//! The model planner's heuristic: a grid of the field, searched once from the goal, that
+//! tells the lattice search how far a position still is from the goal (walls, and how fast a
+//! robot passes under an overhead obstacle), and which way leads there (the waypoints the
+//! planner heads for when a search runs out short of the goal).
+
+use super::BLOCK_RADIUS;
+use mtran_rrt::PoseGoal;
+use mtran_sim::{Bounds, Obstacle};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// Cell of the heuristic's grid, u.
+pub const GRID_CELL: f64 = 0.25;
+
+/// How close to a wall the heuristic's grid lets Module 1 pass, u (half a block: less than
+/// any real clearance, so the estimate stays low).
+pub(super) const GRID_CLEARANCE: f64 = 0.5;
+
+/// The heuristic of the model planner: the least time to the goal's position over a grid of
+/// the bounds (Dijkstra from the goal, 8-connected), walls blocked, and under each overhead
+/// obstacle only as fast as the fastest trusted step that fits under it.
+pub(super) struct CostGrid {
+    min: [f64; 2],
+    n: [usize; 2],
+    cost: Vec<f64>,
+}
+
+impl CostGrid {
+    pub(super) fn build(
+        bounds: &Bounds,
+        obstacles: &[Obstacle],
+        goal: &PoseGoal,
+        vmax: f64,
+        low_speed: &dyn Fn(f64) -> f64,
+        dt: f64,
+        clearance: f64,
+    ) -> Self {
+        let b = bounds;
+        let n = [
+            ((b.max[0] - b.min[0]) / GRID_CELL).ceil() as usize + 1,
+            ((b.max[1] - b.min[1]) / GRID_CELL).ceil() as usize + 1,
+        ];
+        let centre = |ix: usize, iy: usize| [b.min[0] + ix as f64 * GRID_CELL, b.min[1] + iy as f64 * GRID_CELL];
+        // Time per unit length through each cell (infinite: blocked).
+        let mut pace = vec![dt / vmax; n[0] * n[1]];
+        for iy in 0..n[1] {
+            for ix in 0..n[0] {
+                let [x, y] = centre(ix, iy);
+                for o in obstacles {
+                    let d = o.footprint_distance(x, y);
+                    if !o.is_overhead() && d < clearance {
+                        pace[iy * n[0] + ix] = f64::INFINITY;
+                    } else if o.is_overhead() && d <= BLOCK_RADIUS {
+                        let v = low_speed(o.underside());
+                        let p = if v > 0.0 { dt / v } else { f64::INFINITY };
+                        pace[iy * n[0] + ix] = pace[iy * n[0] + ix].max(p);
+                    }
+                }
+            }
+        }
+        let mut cost = vec![f64::INFINITY; n[0] * n[1]];
+        let mut open = BinaryHeap::new();
+        for iy in 0..n[1] {
+            for ix in 0..n[0] {
+                let [x, y] = centre(ix, iy);
+                if (x - goal.position[0]).hypot(y - goal.position[1]) <= goal.position_tolerance {
+                    cost[iy * n[0] + ix] = 0.0;
+                    open.push(Reverse((0f64.to_bits(), iy * n[0] + ix)));
+                }
+            }
+        }
+        while let Some(Reverse((c, k))) = open.pop() {
+            let c = f64::from_bits(c);
+            if c > cost[k] {
+                continue;
+            }
+            let (ix, iy) = ((k % n[0]) as i64, (k / n[0]) as i64);
+            for (dx, dy) in [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)] {
+                let (jx, jy) = (ix + dx, iy + dy);
+                if jx < 0 || jy < 0 || jx >= n[0] as i64 || jy >= n[1] as i64 {
+                    continue;
+                }
+                let j = jy as usize * n[0] + jx as usize;
+                let len = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * GRID_CELL;
+                let step = len * 0.5 * (pace[k] + pace[j]);
+                if c + step < cost[j] {
+                    cost[j] = c + step;
+                    open.push(Reverse(((c + step).to_bits(), j)));
+                }
+            }
+        }
+        CostGrid { min: b.min, n, cost }
+    }
+
+    fn index(&self, x: f64, y: f64) -> usize {
+        let ix = ((x - self.min[0]) / GRID_CELL).round().clamp(0.0, (self.n[0] - 1) as f64) as usize;
+        let iy = ((y - self.min[1]) / GRID_CELL).round().clamp(0.0, (self.n[1] - 1) as f64) as usize;
+        iy * self.n[0] + ix
+    }
+
+    pub(super) fn at(&self, x: f64, y: f64) -> f64 {
+        self.cost[self.index(x, y)]
+    }
+
+    /// The point `ahead` u along the grid's shortest way from `(x, y)` to the goal (steepest
+    /// descent over the 8 neighbours), or where that way ends sooner; `None` if `(x, y)` has
+    /// no way to the goal.
+    pub(super) fn ahead(&self, x: f64, y: f64, ahead: f64) -> Option<[f64; 2]> {
+        let mut k = self.index(x, y);
+        if !self.cost[k].is_finite() {
+            return None;
+        }
+        let mut walked = 0.0;
+        while walked < ahead && self.cost[k] > 0.0 {
+            let (ix, iy) = ((k % self.n[0]) as i64, (k / self.n[0]) as i64);
+            let mut best = (self.cost[k], k, 0.0);
+            for (dx, dy) in [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)] {
+                let (jx, jy) = (ix + dx, iy + dy);
+                if jx < 0 || jy < 0 || jx >= self.n[0] as i64 || jy >= self.n[1] as i64 {
+                    continue;
+                }
+                let j = jy as usize * self.n[0] + jx as usize;
+                if self.cost[j] < best.0 {
+                    let len = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * GRID_CELL;
+                    best = (self.cost[j], j, len);
+                }
+            }
+            if best.1 == k {
+                break;
+            }
+            (k, walked) = (best.1, walked + best.2);
+        }
+        Some([self.min[0] + (k % self.n[0]) as f64 * GRID_CELL, self.min[1] + (k / self.n[0]) as f64 * GRID_CELL])
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn goal(x: f64, y: f64, heading_tolerance_deg: f64) -> PoseGoal {
+        PoseGoal { position: [x, y], heading_deg: 0.0, position_tolerance: 0.6, heading_tolerance_deg }
+    }
+
+    fn field() -> Bounds {
+        Bounds { min: [-10.0, -10.0], max: [10.0, 10.0] }
+    }
+
+    #[test]
+    fn the_plane_grid_leads_round_a_wall() {
+        let wall = Obstacle { center: [2.5, 0.0, 1.5], size: [1.0, 9.0, 3.0], yaw_deg: 0.0 };
+        let g = CostGrid::build(&field(), &[wall], &goal(5.0, 0.0, 180.0), 1.0, &|_| 1.0, 1.0, 2.0);
+        // Five units along the way from behind the wall: toward its end, not through it.
+        let w = g.ahead(0.0, 0.0, 5.0).unwrap();
+        assert!(w[0] < 2.5 - 2.0 && w[1].abs() > 2.0, "{w:?}");
+        assert!(g.ahead(2.5, 0.0, 5.0).is_none(), "no way from inside the wall");
+    }
+}
