@@ -219,6 +219,9 @@ impl System {
         let t0 = Instant::now();
         let settings = self.settings(overrides)?;
         let mut explored = Vec::new();
+        // The model planner's path grows one step at a time and never loses one, so where a
+        // second thread is allowed the replay re-simulates each step while the next is planned.
+        let mut streamed = None;
         let (solution, data, model) = match settings.kind {
             PlannerKind::Rrt => {
                 let (s, d) = self.plan_with(start.clone(), &settings, overrides, progress);
@@ -232,13 +235,34 @@ impl System {
                 }
                 let stop = || term.interrupted(t0);
                 let mut planner = ModelPlanner::new(self, model, settings);
-                let (s, d, m) = planner.plan(start.clone(), &stop, progress);
+                let (s, d, m) = if settings.threads == 1 {
+                    planner.plan(start.clone(), &stop, progress)
+                } else {
+                    let (tx, rx) = std::sync::mpsc::channel::<usize>();
+                    std::thread::scope(|scope| {
+                        let (start, cancel) = (&start, overrides.cancel_replay.as_deref());
+                        let replayer = scope.spawn(move || {
+                            let mut seen = Vec::new();
+                            let r = self.replay_stream(start, rx.iter().inspect(|&i| seen.push(i)), cancel);
+                            (r, seen)
+                        });
+                        let out = planner.plan_streaming(start.clone(), &stop, progress, &mut |i| {
+                            let _ = tx.send(i);
+                        });
+                        drop(tx);
+                        streamed = replayer.join().ok();
+                        out
+                    })
+                };
                 explored = planner.take_explored();
                 (s, d, Some(m))
             }
         };
         let inputs = PlanRun::inputs_along(&solution, &data);
-        let replay = self.replay_cancellable(&start, &inputs, overrides.cancel_replay.as_deref());
+        let replay = match streamed {
+            Some((replay, seen)) if seen == inputs => replay,
+            _ => self.replay_cancellable(&start, &inputs, overrides.cancel_replay.as_deref()),
+        };
         let wall_seconds = t0.elapsed().as_secs_f64();
         Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds, model, explored })
     }
@@ -290,18 +314,30 @@ impl System {
     /// [`System::replay`] that stops soon after `cancel` is set (within one physics step); the
     /// replay is then marked cancelled and does not confirm the path.
     pub fn replay_cancellable(&self, start: &Node, inputs: &[usize], cancel: Option<&AtomicBool>) -> Replay {
+        self.replay_stream(start, inputs.iter().copied(), cancel)
+    }
+
+    /// [`System::replay_cancellable`] of inputs as they come (for example from a channel,
+    /// while the path is still being planned); after a cancel the rest are taken and
+    /// dropped.
+    pub fn replay_stream(
+        &self,
+        start: &Node,
+        inputs: impl IntoIterator<Item = usize>,
+        cancel: Option<&AtomicBool>,
+    ) -> Replay {
         let mut state = start.state.clone();
         let mut collisions = 0;
         let mut pose = start.pose;
         let mut steps = Vec::new();
         let mut cancelled = false;
         let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
-        for &i in inputs {
+        for i in inputs {
+            if cancelled {
+                continue;
+            }
             match self.sim.rollout_recording(&state, &self.inputs[i], self.scenario.planner.dt, RECORD_RATE_HZ, &stop) {
-                Err(mtran_sim::SimError::Cancelled) => {
-                    cancelled = true;
-                    break;
-                }
+                Err(mtran_sim::SimError::Cancelled) => cancelled = true,
                 Ok(r) => {
                     if !r.is_valid() {
                         collisions += 1;

@@ -70,3 +70,27 @@ fn the_model_planners_time_limit_holds_and_its_path_is_replayed() {
     assert!(!run.solved() && !run.replay.cancelled);
     assert_eq!(run.replay.steps.len(), run.path_inputs().len());
 }
+
+#[test]
+fn the_model_planners_replay_runs_beside_planning_and_is_the_same_as_after_it() {
+    // With a second thread the replay re-simulates each step while the next is planned; with
+    // one it runs after planning. Both confirm the same path bit for bit.
+    let system = System::new(fig11()).unwrap();
+    let start = system.start().unwrap();
+    let run_with = |threads: usize, cancel_replay: Option<Arc<AtomicBool>>| {
+        let overrides =
+            Overrides { threads: Some(threads), max_iterations: Some(8), cancel_replay, ..Default::default() };
+        system.run(start.clone(), &overrides, &mut |_| {}).unwrap()
+    };
+    let (one, two) = (run_with(1, None), run_with(2, None));
+    assert_eq!(one.path_inputs().len(), 8);
+    assert_eq!(one.path_inputs(), two.path_inputs());
+    assert!(!two.replay.cancelled && two.replay.steps.len() == 8);
+    assert_eq!(one.replay.final_pose, two.replay.final_pose);
+    let end = two.data.vertices[*two.solution.path.last().unwrap()].state.pose;
+    assert_eq!(two.replay.final_pose, [end.x, end.y, end.theta_deg]);
+    // A replay cancelled from the start confirms nothing while planning runs to its limit.
+    let cancelled = run_with(2, Some(Arc::new(AtomicBool::new(true))));
+    assert_eq!(cancelled.path_inputs(), one.path_inputs());
+    assert!(cancelled.replay.cancelled && cancelled.replay.steps.is_empty() && !cancelled.solved());
+}

@@ -185,4 +185,13 @@ fn searches_that_run_out_short_of_the_goal_are_followed_by_waypoints_round_the_w
     assert!(m.waypoints >= 1, "{m:?}");
     assert!(run.solved(), "the replay reaches the goal touching nothing: {:?}", run.replay);
     assert!(m.expansions < 1500 * m.searches + 1500, "every search kept to its budget: {m:?}");
+    // The searches that reached a waypoint are recorded (the first for each waypoint, and
+    // the repairs on the way to it), and tree.svg draws each waypoint once.
+    let mut reached: Vec<[f64; 2]> = run.explored.iter().filter(|e| e.reached).filter_map(|e| e.waypoint).collect();
+    reached.dedup();
+    assert_eq!(reached.len(), m.waypoints);
+    let svg = run.tree_svg(&system);
+    let group = svg.split("<g id=\"waypoints\">").nth(1).expect("a waypoints group");
+    let rings = group.split("</g>").next().unwrap().matches("<circle").count();
+    assert_eq!(rings, m.waypoints, "one ring per waypoint");
 }

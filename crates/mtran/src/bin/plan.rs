@@ -161,7 +161,7 @@ fn main() -> ExitCode {
     let steps = run.path_inputs().len();
     eprintln!(
         "{}: {} iterations, {} nodes, {} rollouts, {:.1} s wall = {:.1} s planning ({:.1} s of it in rollouts) \
-         + {:.1} s replay, path {} steps = {:.0} s simulated",
+         + {:.1} s replay after planning, path {} steps = {:.0} s simulated",
         sol.status.name(),
         sol.iterations,
         run.data.vertices.len(),

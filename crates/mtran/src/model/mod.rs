@@ -26,8 +26,8 @@ mod planner;
 pub use build::{BuildProgress, build_model, entry_of, histories, model_simulator, prep_states, repeat_of, repeats_of};
 pub use file::{MODEL_FORMAT, ModelError};
 pub use planner::{
-    CELL, Explored, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats, SWITCH_COST,
-    TRUSTED_SHARE, TRUSTED_SPREAD,
+    CELL, Explored, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats,
+    ROUTE_CLEARANCE, SWITCH_COST, TRUSTED_SHARE, TRUSTED_SPREAD, WAYPOINT_AHEAD, WAYPOINT_TOLERANCE,
 };
 
 use mtran_core::params::CoherentParams;

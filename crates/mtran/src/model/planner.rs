@@ -86,6 +86,10 @@ pub struct Explored {
     pub states: Vec<([f64; 3], Option<usize>)>,
     /// The poses the model predicts along the chosen path, from the start state on.
     pub path: Vec<[f64; 3]>,
+    /// The waypoint the search aimed at ([`WAYPOINT_AHEAD`]), or `None` for the goal.
+    pub waypoint: Option<[f64; 2]>,
+    /// Whether the search reached what it aimed at.
+    pub reached: bool,
 }
 
 /// The model planner of one scenario: the model (it learns as it plans), its primitives and
@@ -396,7 +400,12 @@ impl<'a> ModelPlanner<'a> {
         stats.model_edges += r.edges;
         let mut path = vec![here];
         path.extend(r.path.iter().map(|s| s.to));
-        self.explored.push(Explored { states: std::mem::take(&mut r.explored), path });
+        self.explored.push(Explored {
+            states: std::mem::take(&mut r.explored),
+            path,
+            waypoint: toward_waypoint.then_some(target.position),
+            reached: r.reached,
+        });
         r
     }
 
@@ -450,6 +459,19 @@ impl<'a> ModelPlanner<'a> {
         start: Node,
         stop: &dyn Fn() -> Option<Stop>,
         progress: &mut (dyn FnMut(&Progress) + Send),
+    ) -> (Solution, PlannerData<Node>, ModelStats) {
+        self.plan_streaming(start, stop, progress, &mut |_| {})
+    }
+
+    /// [`ModelPlanner::plan`] that hands each step to `on_step` (its input) as soon as it
+    /// joins the path. Steps never leave the path, so what `on_step` saw, in order, is the
+    /// returned path's inputs: a caller can replay them while planning goes on.
+    pub fn plan_streaming(
+        &mut self,
+        start: Node,
+        stop: &dyn Fn() -> Option<Stop>,
+        progress: &mut (dyn FnMut(&Progress) + Send),
+        on_step: &mut dyn FnMut(usize),
     ) -> (Solution, PlannerData<Node>, ModelStats) {
         let t0 = Instant::now();
         let sys = self.system;
@@ -583,6 +605,7 @@ impl<'a> ModelPlanner<'a> {
                     });
                     at = data.vertices.len() - 1;
                     context = 1 + step.primitive.input;
+                    on_step(step.primitive.input);
                     let (dp, dh) = PoseGoal { position: [step.to[0], step.to[1]], heading_deg: step.to[2], ..goal }
                         .errors(pose.x, pose.y, pose.theta_deg);
                     if !plan.is_empty() && (dp > self.settings.replan_distance || dh > self.settings.replan_heading_deg)

@@ -3,6 +3,7 @@
 //! Figs. 11-12). Both carry a title line, axes in u with a light grid, and a legend.
 
 use super::PlanRun;
+use crate::model::WAYPOINT_TOLERANCE;
 use crate::system::System;
 use mtran_rrt::PlannerKind;
 use mtran_sim::{Frame, Obstacle};
@@ -40,6 +41,8 @@ const PATH_RED: &str = "#c0392b";
 const TREE_BLUE: &str = "#4a90c8";
 const EXPLORED: &str = "#b39ddb";
 const EXPANDED: &str = "#5e35b1";
+/// Colour of the waypoints in `tree.svg`.
+const WAYPOINT: &str = "#00897b";
 const WALL: &str = "#8c8c8c";
 const OVERHEAD: &str = "#d5d5d5";
 const START: &str = "#1e8c3a";
@@ -174,6 +177,28 @@ impl PlanRun {
             );
         }
         legend.push((Swatch::Line("#333", 1.0, true), "paths planned on the model".into()));
+        // The waypoints headed for where searches ran out short of the goal (each once: the
+        // repairs on the way search for it again).
+        let mut waypoints: Vec<[f64; 2]> =
+            self.explored.iter().filter(|e| e.reached).filter_map(|e| e.waypoint).collect();
+        waypoints.dedup();
+        if !waypoints.is_empty() {
+            let _ = writeln!(o, "<g id=\"waypoints\">");
+            for w in &waypoints {
+                let _ = writeln!(
+                    o,
+                    "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"{WAYPOINT}\" stroke-width=\"1.5\" stroke-dasharray=\"3 2\"/>",
+                    plot.px(w[0]),
+                    plot.py(w[1]),
+                    WAYPOINT_TOLERANCE * plot.s
+                );
+            }
+            o.push_str("</g>\n");
+            legend.push((
+                Swatch::Ring(WAYPOINT),
+                format!("waypoints headed for ({}, within {WAYPOINT_TOLERANCE} u)", waypoints.len()),
+            ));
+        }
     }
 
     /// The two title lines: scenario, seed, status; planner, counts, time.
@@ -604,6 +629,8 @@ enum Swatch {
     Block(String),
     /// A frame's numbered disc.
     Badge,
+    /// A dashed ring.
+    Ring(&'static str),
 }
 
 /// Legend entries for what every view shows: obstacles, start, goal.
@@ -693,6 +720,14 @@ fn draw_legend(o: &mut String, x: f64, y: f64, items: &[(Swatch, String)]) {
                 arrow(o, sx + 5.0, sy - 4.0, 0.0, 16.0, c);
             }
             Swatch::Badge => badge(o, sx + 11.0, sy - 4.0, 1),
+            Swatch::Ring(c) => {
+                let _ = writeln!(
+                    o,
+                    "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"6\" fill=\"none\" stroke=\"{c}\" stroke-width=\"1.5\" stroke-dasharray=\"3 2\"/>",
+                    sx + 11.0,
+                    sy - 4.0
+                );
+            }
             Swatch::Block(c) => {
                 let _ = writeln!(
                     o,
