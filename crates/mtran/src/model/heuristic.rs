@@ -74,14 +74,7 @@ impl CostGrid {
             if c > cost[k] {
                 continue;
             }
-            let (ix, iy) = ((k % n[0]) as i64, (k / n[0]) as i64);
-            for (dx, dy) in [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)] {
-                let (jx, jy) = (ix + dx, iy + dy);
-                if jx < 0 || jy < 0 || jx >= n[0] as i64 || jy >= n[1] as i64 {
-                    continue;
-                }
-                let j = jy as usize * n[0] + jx as usize;
-                let len = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * GRID_CELL;
+            for (j, len) in neighbours(n, k) {
                 let step = len * 0.5 * (pace[k] + pace[j]);
                 if c + step < cost[j] {
                     cost[j] = c + step;
@@ -112,16 +105,9 @@ impl CostGrid {
         }
         let mut walked = 0.0;
         while walked < ahead && self.cost[k] > 0.0 {
-            let (ix, iy) = ((k % self.n[0]) as i64, (k / self.n[0]) as i64);
             let mut best = (self.cost[k], k, 0.0);
-            for (dx, dy) in [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)] {
-                let (jx, jy) = (ix + dx, iy + dy);
-                if jx < 0 || jy < 0 || jx >= self.n[0] as i64 || jy >= self.n[1] as i64 {
-                    continue;
-                }
-                let j = jy as usize * self.n[0] + jx as usize;
+            for (j, len) in neighbours(self.n, k) {
                 if self.cost[j] < best.0 {
-                    let len = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * GRID_CELL;
                     best = (self.cost[j], j, len);
                 }
             }
@@ -132,6 +118,20 @@ impl CostGrid {
         }
         Some([self.min[0] + (k % self.n[0]) as f64 * GRID_CELL, self.min[1] + (k / self.n[0]) as f64 * GRID_CELL])
     }
+}
+
+/// The 8 neighbours of cell `k` of a grid of `n` cells inside it, each with the length of the
+/// step to it (u).
+fn neighbours(n: [usize; 2], k: usize) -> impl Iterator<Item = (usize, f64)> {
+    let (ix, iy) = ((k % n[0]) as i64, (k / n[0]) as i64);
+    [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)].into_iter().filter_map(move |(dx, dy)| {
+        let (jx, jy) = (ix + dx, iy + dy);
+        if jx < 0 || jy < 0 || jx >= n[0] as i64 || jy >= n[1] as i64 {
+            return None;
+        }
+        let len = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * GRID_CELL;
+        Some((jy as usize * n[0] + jx as usize, len))
+    })
 }
 
 #[cfg(test)]

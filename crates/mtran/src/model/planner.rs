@@ -409,23 +409,20 @@ impl<'a> ModelPlanner<'a> {
         r
     }
 
+    /// The heuristic's grid of this scenario toward `goal`, keeping `clearance` from walls, at
+    /// the fastest step's pace (under overhead obstacles the fastest that fits).
+    fn grid_to(&self, goal: &PoseGoal, clearance: f64) -> CostGrid {
+        let s = &self.system.scenario;
+        CostGrid::build(&s.bounds, &s.obstacles, goal, self.limits.0, &|u| self.low_speed(u), self.model.dt, clearance)
+    }
+
     /// The waypoint `ahead` u along the shortest way from `here` to `aim` (on the
     /// grid that keeps [`ROUTE_CLEARANCE`] from walls where `here` has a way on it, else on
     /// the heuristic's own), with any heading, its grid made ready; `None` where there is no
     /// way or the waypoint would be where the robot already is.
     fn waypoint(&mut self, here: [f64; 3], aim: &PoseGoal, ahead: f64) -> Option<PoseGoal> {
-        let (vmax, dt) = (self.limits.0, self.model.dt);
         if self.route.is_none() {
-            let route = CostGrid::build(
-                &self.system.scenario.bounds,
-                &self.system.scenario.obstacles,
-                aim,
-                vmax,
-                &|u| self.low_speed(u),
-                dt,
-                ROUTE_CLEARANCE,
-            );
-            self.route = Some(route);
+            self.route = Some(self.grid_to(aim, ROUTE_CLEARANCE));
         }
         let w = self.route.as_ref().and_then(|g| g.ahead(here[0], here[1], ahead));
         let w = w.or_else(|| self.grid.as_ref().and_then(|g| g.ahead(here[0], here[1], ahead)))?;
@@ -438,16 +435,7 @@ impl<'a> ModelPlanner<'a> {
             position_tolerance: WAYPOINT_TOLERANCE,
             heading_tolerance_deg: 180.0,
         };
-        let grid = CostGrid::build(
-            &self.system.scenario.bounds,
-            &self.system.scenario.obstacles,
-            &target,
-            vmax,
-            &|u| self.low_speed(u),
-            dt,
-            GRID_CLEARANCE,
-        );
-        self.waypoint_grid = Some(grid);
+        self.waypoint_grid = Some(self.grid_to(&target, GRID_CLEARANCE));
         Some(target)
     }
 
@@ -487,16 +475,7 @@ impl<'a> ModelPlanner<'a> {
             heading_cell_deg: HEADING_CELL_DEG,
             max_expansions: self.settings.max_expansions,
         };
-        let (vmax, _, _) = self.limits;
-        self.grid = Some(CostGrid::build(
-            &sys.scenario.bounds,
-            &sys.scenario.obstacles,
-            &aim,
-            vmax,
-            &|u| self.low_speed(u),
-            self.model.dt,
-            GRID_CLEARANCE,
-        ));
+        self.grid = Some(self.grid_to(&aim, GRID_CLEARANCE));
         self.route = None;
         let mut stats = ModelStats { primitives: self.primitives.iter().map(Vec::len).sum(), ..Default::default() };
         let mut data = PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] };

@@ -356,7 +356,7 @@ fn frame_panels(o: &mut String, system: &System, frame: &Frame, number: usize, x
     );
     let _ = writeln!(
         o,
-        "<text x=\"{:.1}\" y=\"{:.1}\" {FONT} font-size=\"9\" text-anchor=\"end\" fill=\"#555\">at ({cx:.1}, {cy:.1}) u</text>",
+        "<text x=\"{:.1}\" y=\"{:.1}\" {FONT} font-size=\"8.5\" text-anchor=\"end\" fill=\"#555\">({cx:.1}, {cy:.1}) u</text>",
         x + pw,
         y - 8.0
     );
