@@ -7,6 +7,8 @@
 # checked against the built module, and its pytest suite.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# One build from scratch: incremental compilation would only add its caches to the disk.
+export CARGO_INCREMENTAL="${CARGO_INCREMENTAL:-0}"
 
 cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
