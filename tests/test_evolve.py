@@ -88,3 +88,18 @@ def test_the_shipped_evolved_set_plans_by_name() -> None:
     d["inputs"] = {"Builtin": "tabel1"}
     with pytest.raises(mtran.ScenarioError, match="unknown input set `tabel1`"):
         mtran.plan(mtran.Scenario.from_dict(d), max_iterations=1)
+
+
+def test_the_shipped_scenarios_plan_with_table1_then_the_evolved_set() -> None:
+    t, e, u = mtran.InputSet.table1(), mtran.InputSet.evolved(), mtran.InputSet.table1_evolved()
+    assert len(u) == len(t) + len(e)
+    assert [u[i] for i in (0, len(t) - 1)] == [t[0], t[len(t) - 1]]
+    assert [u[len(t) + j] for j in range(len(e))] == [e[j] for j in range(len(e))]
+    sc = mtran.Scenario.load(pathlib.Path(__file__).parent.parent / "scenarios" / "open_field.ron")
+    assert sc.to_dict()["inputs"] == {"Builtin": "table1_evolved"}
+    d = sc.to_dict()
+    d["goal"]["pose"] = [6, 0, 0]
+    # The union's model is built in too: no model folder, no build.
+    r = mtran.plan(mtran.Scenario.from_dict(d), max_iterations=30)
+    assert r.solved
+    assert all(step["params"] is None or step["params"] in [u[i] for i in range(len(u))] for step in r.path)

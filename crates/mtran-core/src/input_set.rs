@@ -268,7 +268,7 @@ pub const TABLE1_RON: &str = include_str!("../data/table1.ron");
 pub const EVOLVED_RON: &str = include_str!("../data/evolved.ron");
 
 /// The names of the built-in input sets, for [`InputSet::builtin`].
-pub const BUILTIN_INPUT_SETS: [&str; 2] = ["table1", "evolved"];
+pub const BUILTIN_INPUT_SETS: [&str; 3] = ["table1", "evolved", "table1_evolved"];
 
 impl InputSet {
     /// Validates a description: no empty axis, rows of the right length and finite, every
@@ -294,11 +294,27 @@ impl InputSet {
         InputSet::from_ron(EVOLVED_RON, "evolved.ron").expect("the shipped evolved set is valid")
     }
 
+    /// Table I followed by the evolved set ([`InputSet::union`]): input `i < 2160` is Table
+    /// I's input `i`, input `2160 + j` the evolved set's input `j`. The paper's behaviours
+    /// for small, precise moves, the evolved ones for fast walking and turning.
+    pub fn table1_evolved() -> Self {
+        Self::union("table1_evolved", &[Self::table1(), Self::evolved()])
+    }
+
+    /// The members of `sets`, one set after the other, as one set named `name`: each set's
+    /// inputs keep their order, and a set's input `i` is the union's input `i` plus the
+    /// lengths of the sets before it.
+    pub fn union(name: &str, sets: &[InputSet]) -> Self {
+        let axis = Axis { name: name.into(), choices: Choices::Union(sets.iter().map(|s| s.desc.clone()).collect()) };
+        InputSet::new(InputSetDesc { axes: vec![axis] }).expect("a union of valid sets is valid")
+    }
+
     /// A built-in input set by name (one of [`BUILTIN_INPUT_SETS`]), or `None`.
     pub fn builtin(name: &str) -> Option<Self> {
         match name {
             "table1" => Some(Self::table1()),
             "evolved" => Some(Self::evolved()),
+            "table1_evolved" => Some(Self::table1_evolved()),
             _ => None,
         }
     }
@@ -392,6 +408,16 @@ impl<'de> Deserialize<'de> for InputSet {
 mod tests {
     use super::*;
     use std::collections::HashSet;
+
+    #[test]
+    fn table1_evolved_is_table1_then_the_evolved_set() {
+        let (t, e, u) = (InputSet::table1(), InputSet::evolved(), InputSet::table1_evolved());
+        assert_eq!(u.len(), t.len() + e.len());
+        assert!(u.iter().take(t.len()).eq(t.iter()));
+        assert!(u.iter().skip(t.len()).eq(e.iter()));
+        assert_eq!(u.find("legged forward"), Some(t.len() + e.find("legged forward").unwrap()));
+        assert_eq!(InputSet::builtin("table1_evolved"), Some(u));
+    }
 
     #[test]
     fn table1_has_2160_distinct_members_matching_the_paper() {

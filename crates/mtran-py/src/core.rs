@@ -216,6 +216,13 @@ impl PyInputSet {
         Self { inner: Arc::new(InputSet::evolved()) }
     }
 
+    /// Table I followed by the evolved set (input `2160 + j` is the evolved set's input `j`):
+    /// the shipped scenarios' set.
+    #[staticmethod]
+    fn table1_evolved() -> Self {
+        Self { inner: Arc::new(InputSet::table1_evolved()) }
+    }
+
     /// Reads an input set description (RON).
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {

@@ -34,7 +34,8 @@ impl RobotSource {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub enum InputSource {
-    /// A set built into the library: `"table1"` (the paper's, the default) or `"evolved"`.
+    /// A set built into the library: `"table1"` (the paper's, the default), `"evolved"` or
+    /// `"table1_evolved"` (both, Table I first: the shipped scenarios' set).
     Builtin(String),
     /// An input set file (the format of `scenarios/inputs/table1.ron`), relative to the
     /// scenario file.

@@ -14,8 +14,9 @@ fn scenarios() -> PathBuf {
 
 fn with_inputs(inputs: &str) -> String {
     let fig11 = std::fs::read_to_string(scenarios().join("fig11_obstacle_front.ron")).unwrap();
-    let at = fig11.rfind(')').unwrap();
-    format!("{}    inputs: {inputs},\n)\n", &fig11[..at])
+    let shipped = r#"inputs: Builtin("table1_evolved"),"#;
+    assert!(fig11.contains(shipped), "fig11 names its input set");
+    fig11.replace(shipped, &format!("inputs: {inputs},"))
 }
 
 #[test]

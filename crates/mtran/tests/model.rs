@@ -1,10 +1,12 @@
-//! The shipped motion model and the model planner: the model is the one of the built-in robot
-//! with Table I, its entries re-simulate bit for bit, a model of anything else is refused, and
-//! the model planner's paths are physics paths that reach the goal.
+//! The shipped motion models and the model planner: the models are those of the built-in
+//! robot with Table I and with Table I followed by the evolved set (the shipped scenarios'),
+//! their entries re-simulate bit for bit, a model of anything else is refused, and the model
+//! planner's paths are physics paths that reach the goal.
 
 use mtran::model::{
-    MODEL_FORMAT, ModelError, ModelKey, MotionModel, entry_of, model_simulator, prep_states, repeat_of,
+    MODEL_FORMAT, ModelError, ModelKey, MotionModel, entry_of, extend_model, model_simulator, prep_states, repeat_of,
 };
+use mtran::mtran_core::input_set::InputSet;
 use mtran::mtran_rrt::{PlannerKind, PlannerStatus};
 use mtran::{Overrides, Scenario, ScenarioError, System};
 use rand::{RngExt, SeedableRng};
@@ -18,19 +20,66 @@ fn builtin() -> MotionModel {
     MotionModel::builtin().unwrap().expect("the library ships the nine-module robot's model")
 }
 
+fn combined() -> MotionModel {
+    MotionModel::builtin_table1_evolved().unwrap().expect("the library ships the model of Table I and the evolved set")
+}
+
 #[test]
-fn the_shipped_model_is_the_one_of_the_shipped_scenarios() {
+fn the_shipped_models_are_those_of_the_shipped_scenarios() {
     let m = builtin();
     assert_eq!(m.inputs, 2160);
     // The start and Table I's three stances.
     assert_eq!(m.contexts.len(), 4);
     assert_eq!(m.entries.len(), 4 * 2160);
     assert_eq!(m.repeats.len(), 2160);
-    for name in ["fig11_obstacle_front", "fig12_under_obstacle", "open_field", "slalom", "tunnel"] {
-        let system = System::new(scenario(name)).unwrap();
-        assert_eq!(system.model_key(), m.key, "{name}: obstacles and goals do not enter the key");
-    }
     assert_eq!(System::new(Scenario::builtin_default()).unwrap().model_key(), m.key);
+    let u = combined();
+    assert_eq!(u.inputs, InputSet::table1_evolved().len());
+    for name in [
+        "fig11_obstacle_front",
+        "fig12_under_obstacle",
+        "open_field",
+        "wall_offset",
+        "slalom",
+        "gap",
+        "tunnel",
+        "turn_beside",
+    ] {
+        let system = System::new(scenario(name)).unwrap();
+        assert_eq!(system.model_key(), u.key, "{name}: obstacles and goals do not enter the key");
+    }
+}
+
+#[test]
+fn the_model_of_table1_and_the_evolved_set_extends_table1s_and_its_new_entries_resimulate_bit_for_bit() {
+    let (t, u) = (builtin(), combined());
+    let n = t.inputs;
+    // Table I's part is the Table I model's, context by context.
+    assert_eq!(u.contexts, t.contexts);
+    for c in 0..t.contexts.len() {
+        assert!((0..n).all(|i| u.entry(c, i) == t.entry(c, i)), "context {c}");
+    }
+    assert_eq!(&u.repeats[..n], &t.repeats[..]);
+    // The evolved inputs' entries are physics from the same start states.
+    let system = System::new(scenario("open_field")).unwrap();
+    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
+    let preps = prep_states(&sim, &system.inputs, &u.contexts, u.dt).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
+    for (c, prep) in preps.iter().enumerate() {
+        let i = rng.random_range(n..u.inputs);
+        let fresh = entry_of(&sim, prep, &system.inputs[i], u.dt).unwrap();
+        assert_eq!(&fresh, u.entry(c, i), "context {} input {i}", u.contexts[c].name);
+    }
+    let i = rng.random_range(n..u.inputs);
+    let c = u.context_after(&system.inputs[i]).unwrap();
+    assert_eq!(repeat_of(&sim, &preps[c], &system.inputs[i], u.dt).unwrap(), u.repeats[i], "repeat of input {i}");
+    // A base that is not a model of the set's first inputs is refused, and says so.
+    let evolved = MotionModel::builtin_evolved().unwrap().unwrap();
+    let (robot, physics) = (system.sim.robot(), *system.sim.config());
+    let e = extend_model(&evolved, robot, &system.inputs, physics, u.dt, 1, &|_| {}, None).unwrap_err();
+    assert!(matches!(e, ModelError::NotAPrefix { inputs: 19, .. }), "{e}");
+    let e = extend_model(&t, robot, &system.inputs, physics, 1.0, 1, &|_| {}, None).unwrap_err();
+    assert!(e.to_string().contains("is not a model of the first 2160 inputs"), "{e}");
 }
 
 #[test]
@@ -174,8 +223,10 @@ fn the_model_planner_walks_round_the_wall_of_fig11_in_physics() {
 fn searches_that_run_out_short_of_the_goal_are_followed_by_waypoints_round_the_wall() {
     // A search budget far too small to find the way round fig11's wall from the start (the
     // default finds it in about 10,000 expansions): going to the nearest state found leads
-    // nowhere, so the planner heads for waypoints along the grid's way and gets there.
+    // nowhere, so the planner heads for waypoints along the grid's way and gets there. With
+    // Table I only, whose steps are short (the evolved ones get round within this budget).
     let mut s = scenario("fig11_obstacle_front");
+    s.inputs = Some(mtran::scenario::InputSource::Builtin("table1".into()));
     s.planner.max_expansions = 1500;
     let system = System::new(s).unwrap();
     let start = system.start().unwrap();

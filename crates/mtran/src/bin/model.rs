@@ -2,7 +2,12 @@
 //!
 //! ```text
 //! cargo run --release --bin model -- [SCENARIO] [--out FILE] [--threads N] [--inputs NAME|FILE]
+//!     [--extend BASE.mtm]
 //! ```
+//! With `--extend`, the model of a set whose first inputs are the base model's set is made
+//! from the base model by rolling out only the added inputs (seconds instead of minutes):
+//! `--inputs table1_evolved --extend crates/mtran/data/nine_module_table1.mtm` made the shipped
+//! `nine_module_table1_evolved.mtm`.
 //! Without a scenario: the built-in nine-module robot with Table I, the default physics and
 //! `dt = 2 s` (the model shipped as `crates/mtran/data/nine_module_table1.mtm`). The file is
 //! written to `--out`, by default `models/<key>.mtm`, where `plan` looks for it. Exit code 0:
@@ -10,7 +15,7 @@
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use mtran::model::{MotionModel, build_model};
+use mtran::model::{MotionModel, build_model, extend_model};
 use mtran::scenario::InputSource;
 use mtran::{Scenario, System};
 use std::path::PathBuf;
@@ -35,6 +40,10 @@ struct Args {
     /// file.
     #[arg(long, value_name = "NAME|FILE")]
     inputs: Option<String>,
+    /// A model of the first inputs of the set (same robot, physics and dt) to extend: only
+    /// the added inputs are rolled out.
+    #[arg(long, value_name = "BASE.mtm")]
+    extend: Option<PathBuf>,
 }
 
 fn fail(msg: impl std::fmt::Display) -> ExitCode {
@@ -69,18 +78,18 @@ fn main() -> ExitCode {
         ProgressStyle::with_template("{bar:40} {pos}/{len} entries  {elapsed_precise} (eta {eta})")
             .expect("a valid template"),
     );
-    let model = build_model(
-        system.sim.robot(),
-        &system.inputs,
-        *system.sim.config(),
-        system.scenario.planner.dt,
-        args.threads,
-        &|p| {
-            bar.set_length(p.total as u64);
-            bar.set_position(p.done as u64);
+    let show = |p: mtran::model::BuildProgress| {
+        bar.set_length(p.total as u64);
+        bar.set_position(p.done as u64);
+    };
+    let (robot, physics, dt) = (system.sim.robot(), *system.sim.config(), system.scenario.planner.dt);
+    let model = match &args.extend {
+        Some(base) => match MotionModel::read(base) {
+            Ok(base) => extend_model(&base, robot, &system.inputs, physics, dt, args.threads, &show, Some(&cancel)),
+            Err(e) => Err(e),
         },
-        Some(&cancel),
-    );
+        None => build_model(robot, &system.inputs, physics, dt, args.threads, &show, Some(&cancel)),
+    };
     bar.finish_and_clear();
     let model = match model {
         Ok(m) => m,

@@ -149,6 +149,85 @@ pub fn repeats_of(
     })
 }
 
+/// Extends `base`, a model of the first `base.inputs` inputs of `inputs` (same robot,
+/// physics and `dt`), to all of `inputs`: the base's contexts, histories and entries are kept
+/// as they are, and only the added inputs' entries and repeat entries are rolled out, from
+/// the same start states (so every entry re-simulates bit for bit, as in a model built
+/// whole). Every added input's stance must already be a context of `base`. Threads,
+/// `progress` and `cancel` as in [`build_model`]; the result is the same for any thread
+/// count. A model built whole would draw other histories (they are drawn among the set's
+/// inputs), so the two are equally valid models of the set, not the same file.
+#[allow(clippy::too_many_arguments)] // build_model's arguments and the base
+pub fn extend_model(
+    base: &MotionModel,
+    robot: &Robot,
+    inputs: &[CoherentParams],
+    physics: SimConfig,
+    dt: f64,
+    threads: usize,
+    progress: &(dyn Fn(BuildProgress) + Sync),
+    cancel: Option<&AtomicBool>,
+) -> Result<MotionModel, ModelError> {
+    let t0 = Instant::now();
+    let old = base.inputs;
+    let prefix_key = ModelKey::of(robot, &inputs[..old.min(inputs.len())], &physics, dt);
+    if old > inputs.len() || base.key != prefix_key || base.dt != dt {
+        return Err(ModelError::NotAPrefix { base: base.key, inputs: old, expected: prefix_key });
+    }
+    let added = &inputs[old..];
+    for (j, p) in added.iter().enumerate() {
+        if base.context_after(p).is_none() {
+            let b = p.stance().beta;
+            return Err(ModelError::NewStance {
+                input: old + j,
+                stance: format!("{}/{}/{}/{}", b[0], b[1], b[2], b[3]),
+            });
+        }
+    }
+    let sim = model_simulator(robot, physics)?;
+    let preps = prep_states(&sim, inputs, &base.contexts, dt)?;
+    let (nc, na) = (base.contexts.len(), added.len());
+    let total = nc * na + na;
+    let done = AtomicUsize::new(0);
+    let tick = || progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total });
+    let pool =
+        rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
+    let fresh: Result<Vec<Entry>, ModelError> = pool.install(|| {
+        (0..nc * na)
+            .into_par_iter()
+            .map(|e| {
+                if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                    return Err(ModelError::Cancelled);
+                }
+                let entry = entry_of(&sim, &preps[e / na], &added[e % na], dt)?;
+                tick();
+                Ok(entry)
+            })
+            .collect()
+    });
+    let fresh = fresh?;
+    let fresh_repeats = repeats_of(&sim, added, &base.contexts, &preps, dt, &pool, &tick, cancel)?;
+    let n = inputs.len();
+    let mut entries = Vec::with_capacity(nc * n);
+    for c in 0..nc {
+        entries.extend_from_slice(&base.entries[c * old..(c + 1) * old]);
+        entries.extend_from_slice(&fresh[c * na..(c + 1) * na]);
+    }
+    let mut repeats = base.repeats.clone();
+    repeats.extend(fresh_repeats);
+    let history_rollouts: usize = base.contexts.iter().skip(1).map(|c| c.histories.len() * 2).sum();
+    Ok(MotionModel {
+        key: ModelKey::of(robot, inputs, &physics, dt),
+        dt,
+        inputs: n,
+        contexts: base.contexts.clone(),
+        entries,
+        repeats,
+        build_seconds: base.build_seconds + t0.elapsed().as_secs_f64(),
+        build_rollouts: base.build_rollouts + total * SAMPLES + na * SAMPLES + history_rollouts,
+    })
+}
+
 /// The simulator a model is built in: the robot on open ground, no obstacles, no bounds.
 pub fn model_simulator(robot: &Robot, physics: SimConfig) -> Result<Simulator, ModelError> {
     Ok(Simulator::new(robot.clone(), physics, Vec::new(), None)?)

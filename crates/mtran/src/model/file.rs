@@ -21,6 +21,13 @@ static BUILTIN: &[u8] = include_bytes!("../../data/nine_module_table1.mtm");
 /// `model --inputs evolved --out crates/mtran/data/nine_module_evolved.mtm`).
 static BUILTIN_EVOLVED: &[u8] = include_bytes!("../../data/nine_module_evolved.mtm");
 
+/// The model of the built-in nine-module robot with Table I followed by the evolved set
+/// (`InputSet::table1_evolved`, the shipped scenarios' set), the default physics and
+/// `dt = 2 s`: the Table I model extended by the evolved inputs' entries (rebuild it with
+/// `model --inputs table1_evolved --extend crates/mtran/data/nine_module_table1.mtm --out
+/// crates/mtran/data/nine_module_table1_evolved.mtm`).
+static BUILTIN_TABLE1_EVOLVED: &[u8] = include_bytes!("../../data/nine_module_table1_evolved.mtm");
+
 /// Why a motion model cannot be built, read or used.
 #[derive(Debug, Error)]
 #[non_exhaustive]
@@ -70,6 +77,28 @@ pub enum ModelError {
     /// The build was cancelled.
     #[error("model build cancelled")]
     Cancelled,
+    /// A model to extend is not a model of the first inputs of the new set.
+    #[error(
+        "model extension: the base model (key {base}, {inputs} inputs) is not a model of the first {inputs} inputs of this set, robot, physics and dt (key {expected})"
+    )]
+    NotAPrefix {
+        /// The base model's key.
+        base: ModelKey,
+        /// Its number of inputs.
+        inputs: usize,
+        /// The key those first inputs would need.
+        expected: ModelKey,
+    },
+    /// An added input has a stance the base model has no context for.
+    #[error(
+        "model extension: input {input} has a stance ({stance}) the base model has no context for; build the model anew"
+    )]
+    NewStance {
+        /// The input's index in the new set.
+        input: usize,
+        /// Its stance's `beta1..4`.
+        stance: String,
+    },
 }
 
 impl MotionModel {
@@ -158,10 +187,21 @@ impl MotionModel {
         Self::shipped(BUILTIN_EVOLVED, "<built-in evolved model>")
     }
 
+    /// The model shipped for the nine-module robot with Table I followed by the evolved set
+    /// (default physics, `dt = 2 s`), if this build carries one.
+    pub fn builtin_table1_evolved() -> Result<Option<Self>, ModelError> {
+        Self::shipped(BUILTIN_TABLE1_EVOLVED, "<built-in table1_evolved model>")
+    }
+
     /// The shipped model whose key is `key`, if any ([`MotionModel::builtin`],
-    /// [`MotionModel::builtin_evolved`]); each is decoded only until one matches.
+    /// [`MotionModel::builtin_evolved`], [`MotionModel::builtin_table1_evolved`]); each is
+    /// decoded only until one matches.
     pub fn builtin_for(key: ModelKey) -> Result<Option<Self>, ModelError> {
-        for (bytes, label) in [(BUILTIN_EVOLVED, "<built-in evolved model>"), (BUILTIN, "<built-in model>")] {
+        for (bytes, label) in [
+            (BUILTIN_EVOLVED, "<built-in evolved model>"),
+            (BUILTIN_TABLE1_EVOLVED, "<built-in table1_evolved model>"),
+            (BUILTIN, "<built-in model>"),
+        ] {
             if let Some(m) = Self::shipped(bytes, label)?.filter(|m| m.key == key) {
                 return Ok(Some(m));
             }

@@ -23,7 +23,9 @@ mod file;
 mod heuristic;
 mod planner;
 
-pub use build::{BuildProgress, build_model, entry_of, histories, model_simulator, prep_states, repeat_of, repeats_of};
+pub use build::{
+    BuildProgress, build_model, entry_of, extend_model, histories, model_simulator, prep_states, repeat_of, repeats_of,
+};
 pub use file::{MODEL_FORMAT, ModelError};
 pub use planner::{
     CELL, Explored, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_UNREACHED, ModelPlanner, ModelStats,
