@@ -62,7 +62,8 @@ def test_plan_result(result: mtran.PlanResult) -> None:
     v, e = result.tree.vertices, result.tree.edges
     assert v.shape == (len(result.tree), 3) and e.shape == (len(result.tree) - 1, 3)
     assert v.dtype == np.float64 and e.dtype == np.int64
-    assert (e[:, 0] < e[:, 1]).all() and ((0 <= e[:, 2]) & (e[:, 2] < 2160)).all()
+    n = len(mtran.InputSet.table1_evolved())  # the shipped scenarios' set
+    assert (e[:, 0] < e[:, 1]).all() and ((0 <= e[:, 2]) & (e[:, 2] < n)).all()
     doc = json.loads(result.to_json())
     assert doc["status"] == result.status and doc["seed"] == 5
     # The settings written are those the run used: the scenario's with the overrides in place.
