@@ -46,6 +46,12 @@ pub const SWITCH_COST: f64 = 1.0;
 /// where no waypoint can be reached either, gives up.
 pub const MAX_UNREACHED: usize = 4;
 
+/// Steps in a row that may be discarded in physics while searches run out short of the
+/// goal without counting toward [`MAX_UNREACHED`]: in a tight place (a corridor, a wall's
+/// end) where the model sees no way out, each discarded step is banned from that place, so
+/// the next search tries another first step; after this many the planner gives up there.
+pub const MAX_ESCAPES: usize = 16;
+
 /// When more than [`MAX_UNREACHED`] searches in a row have run out short of the goal, the
 /// planner aims at a waypoint this far (u) ahead along the shortest way to the goal on the
 /// heuristic's grid, with any heading, goes there, and searches for the goal again from
@@ -484,6 +490,8 @@ impl<'a> ModelPlanner<'a> {
         let (mut rollouts, mut propagation) = (0usize, Duration::ZERO);
         let reason;
         let mut unreached = 0;
+        // Steps discarded in physics in a row (see MAX_ESCAPES).
+        let mut escaping = 0usize;
         // The waypoint the robot is heading for, and whether it has had to head for one
         // (from then on, every search that runs out short of the goal is followed by one).
         let (mut waypoint, mut astray): (Option<PoseGoal>, bool) = (None, false);
@@ -518,7 +526,14 @@ impl<'a> ModelPlanner<'a> {
                 if r.stopped {
                     continue;
                 }
-                unreached = if r.reached { 0 } else { unreached + 1 };
+                unreached = if r.reached {
+                    0
+                } else if (1..=MAX_ESCAPES).contains(&escaping) {
+                    // The last step was discarded and banned: the search has one way fewer.
+                    unreached
+                } else {
+                    unreached + 1
+                };
                 if !r.reached && toward {
                     waypoint = None;
                 }
@@ -554,15 +569,20 @@ impl<'a> ModelPlanner<'a> {
             let step = plan.pop_front().expect("a plan");
             let node = &data.vertices[at].state;
             let input = &sys.inputs[step.primitive.input];
+            // What the model expects of the step: its samples' spread, before it learns this one.
+            let expected = self.prediction_of(context, step.primitive.input).0;
+            let (spread, turn_spread) = expected.map_or((0.0, 0.0), |p| (p.spread, p.turn_spread));
             let tr = Instant::now();
             let rolled = sys.sim.rollout_until(&node.state, input, self.settings.dt, &|| stop().is_some());
             propagation += tr.elapsed();
             rollouts += 1;
             let ban = ban_key(here, context, step.primitive.input);
+            let joined = data.vertices.len();
             let r = match rolled {
                 Err(SimError::Cancelled) => continue,
                 Err(_) => {
                     self.discard(&mut stats, &mut plan, Some(ban));
+                    escaping += 1;
                     continue;
                 }
                 Ok(r) => r,
@@ -587,13 +607,16 @@ impl<'a> ModelPlanner<'a> {
                     on_step(step.primitive.input);
                     let (dp, dh) = PoseGoal { position: [step.to[0], step.to[1]], heading_deg: step.to[2], ..goal }
                         .errors(pose.x, pose.y, pose.theta_deg);
-                    if !plan.is_empty() && (dp > self.settings.replan_distance || dh > self.settings.replan_heading_deg)
+                    if !plan.is_empty()
+                        && (dp > self.settings.replan_distance + spread
+                            || dh > self.settings.replan_heading_deg + turn_spread)
                     {
                         plan.clear();
                         stats.repairs += 1;
                     }
                 }
             }
+            escaping = if data.vertices.len() > joined { 0 } else { escaping + 1 };
             let p = pose_of(&data.vertices[at].state);
             let (dp, _) = goal.errors(p[0], p[1], p[2]);
             progress(&Progress {
