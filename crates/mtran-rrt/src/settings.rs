@@ -96,13 +96,14 @@ pub struct PlannerSettings {
     /// Model planner: clearance kept from walls on top of each step's own spread, u (the
     /// drift the physics may show before the search is repeated). Range: `[0, 10]`.
     pub margin: f64,
-    /// Model planner: repeat the search when the executed step ends farther from where the
-    /// plan put it than this plus the spread of the step's samples in the model, u (a long,
-    /// loosely predicted step may drift as far as its samples did). Range: `(0, 100]`.
+    /// Model planner: repeat the search when the executed step ends farther than this from
+    /// where the plan put it, u; within the spread of the step's samples in the model beyond
+    /// this, the rest of the plan is moved to where the robot is instead, if it still keeps
+    /// clear of the obstacles from there. Range: `(0, 100]`.
     pub replan_distance: f64,
     /// Model planner: repeat the search when the executed step's heading differs from the
-    /// plan's by more than this plus the heading spread of the step's samples, degrees.
-    /// Range: `(0, 180]`.
+    /// plan's by more than this, degrees (within the step's heading spread beyond this, the
+    /// plan is moved as for `replan_distance`). Range: `(0, 180]`.
     pub replan_heading_deg: f64,
     /// Model planner: the most lattice states one search expands. Range: `1..=100000000`.
     pub max_expansions: usize,

@@ -351,6 +351,25 @@ impl<'a> ModelPlanner<'a> {
         }
     }
 
+    /// Moves the rest of `plan` to start from `pose` (the physics pose the robot drifted to),
+    /// each step the same motion from its new start; `false`, and `plan` untouched, where a
+    /// moved step would no longer keep clear of the obstacles.
+    fn reanchor(&self, plan: &mut VecDeque<LatticeStep>, pose: [f64; 3]) -> bool {
+        let mut from = pose;
+        let mut moved = Vec::with_capacity(plan.len());
+        for s in plan.iter() {
+            if !self.step_valid(from, s.context, &s.primitive) {
+                return false;
+            }
+            let to = apply(from, s.primitive.motion);
+            moved.push(LatticeStep { from, to, ..*s });
+            from = to;
+        }
+        plan.clear();
+        plan.extend(moved);
+        true
+    }
+
     /// What the searches of [`ModelPlanner::plan`] explored, one entry per search, taken
     /// out of the planner.
     pub fn take_explored(&mut self) -> Vec<Explored> {
@@ -607,10 +626,13 @@ impl<'a> ModelPlanner<'a> {
                     on_step(step.primitive.input);
                     let (dp, dh) = PoseGoal { position: [step.to[0], step.to[1]], heading_deg: step.to[2], ..goal }
                         .errors(pose.x, pose.y, pose.theta_deg);
-                    if !plan.is_empty()
-                        && (dp > self.settings.replan_distance + spread
-                            || dh > self.settings.replan_heading_deg + turn_spread)
-                    {
+                    let (rd, rh) = (self.settings.replan_distance, self.settings.replan_heading_deg);
+                    // Within the step's own spread the rest of the plan is kept, moved to where
+                    // the robot is, if it still keeps clear of the obstacles from there.
+                    let drifted = dp > rd || dh > rh;
+                    let astray_far = dp > rd + spread || dh > rh + turn_spread;
+                    let pose = [pose.x, pose.y, pose.theta_deg];
+                    if !plan.is_empty() && drifted && (astray_far || !self.reanchor(&mut plan, pose)) {
                         plan.clear();
                         stats.repairs += 1;
                     }
