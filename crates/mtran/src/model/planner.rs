@@ -715,3 +715,44 @@ fn ban_key(pose: [f64; 3], context: usize, input: usize) -> BanKey {
         input,
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scenario;
+
+    #[test]
+    fn a_drifted_plan_is_moved_to_the_physics_pose_only_where_it_keeps_clear() {
+        let mut scenario = Scenario::builtin_default();
+        scenario.obstacles = vec![Obstacle { center: [6.0, 0.0, 1.5], size: [1.0, 4.0, 3.0], yaw_deg: 0.0 }];
+        let system = System::new(scenario).unwrap();
+        let model = MotionModel::builtin().unwrap().expect("the shipped model of Table I");
+        let settings = system.scenario.planner;
+        let planner = ModelPlanner::new(&system, model, settings);
+        // A step straight ahead from the settled start, at least 0.5 u long.
+        let prim = *planner.primitives[START_CONTEXT]
+            .iter()
+            .find(|p| p.motion[0] > 0.5 && p.motion[1].abs() < 0.2 && p.motion[2].abs() < 5.0)
+            .expect("a forward step");
+        let planned = |from: [f64; 3]| {
+            VecDeque::from([LatticeStep {
+                context: START_CONTEXT,
+                primitive: prim,
+                from,
+                to: apply(from, prim.motion),
+            }])
+        };
+        // Far from the wall the step is moved to the drifted pose and keeps its motion.
+        let mut plan = planned([0.0, 0.0, 0.0]);
+        let drifted = [0.5, 8.0, 20.0];
+        assert!(planner.reanchor(&mut plan, drifted));
+        assert_eq!(plan[0].from, drifted);
+        assert_eq!(plan[0].to, apply(drifted, prim.motion));
+        assert_eq!(plan[0].primitive, prim);
+        // Drifted to where the same step ends inside the wall: refused, the plan untouched.
+        let mut plan = planned([0.0, 0.0, 0.0]);
+        let before = plan.clone();
+        assert!(!planner.reanchor(&mut plan, [6.0 - prim.motion[0], 0.0, 0.0]));
+        assert_eq!(plan, before);
+    }
+}
