@@ -35,16 +35,16 @@ fn the_shipped_models_are_those_of_the_shipped_scenarios() {
     assert_eq!(System::new(Scenario::builtin_default()).unwrap().model_key(), m.key);
     let u = combined();
     assert_eq!(u.inputs, InputSet::table1_evolved().len());
-    for name in [
-        "fig11_obstacle_front",
-        "fig12_under_obstacle",
-        "open_field",
-        "wall_offset",
-        "slalom",
-        "gap",
-        "tunnel",
-        "turn_beside",
-    ] {
+    // Every shipped scenario (each `.ron` file of `scenarios/`).
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios");
+    let mut names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.unwrap().file_name().into_string().ok())
+        .filter_map(|f| f.strip_suffix(".ron").map(str::to_owned))
+        .collect();
+    names.sort();
+    assert!(names.len() >= 8, "the shipped scenarios: {names:?}");
+    for name in &names {
         let system = System::new(scenario(name)).unwrap();
         assert_eq!(system.model_key(), u.key, "{name}: obstacles and goals do not enter the key");
     }

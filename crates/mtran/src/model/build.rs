@@ -119,6 +119,33 @@ pub fn repeat_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt
     Ok(entry)
 }
 
+/// The stance entries of every input ([`entry_of`]) from every context's start states
+/// (`preps`, one list per context), context by context, in input order, on `pool`.
+fn entries_of_all(
+    sim: &Simulator,
+    inputs: &[CoherentParams],
+    preps: &[Vec<SimState>],
+    dt: f64,
+    pool: &rayon::ThreadPool,
+    progress: &(dyn Fn() + Sync),
+    cancel: Option<&AtomicBool>,
+) -> Result<Vec<Entry>, ModelError> {
+    let n = inputs.len();
+    pool.install(|| {
+        (0..preps.len() * n)
+            .into_par_iter()
+            .map(|e| {
+                if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                    return Err(ModelError::Cancelled);
+                }
+                let entry = entry_of(sim, &preps[e / n], &inputs[e % n], dt)?;
+                progress();
+                Ok(entry)
+            })
+            .collect()
+    })
+}
+
 /// The repeat entries of every input ([`repeat_of`]), in input order, on `pool`.
 #[allow(clippy::too_many_arguments)] // the build's own state, passed through
 pub fn repeats_of(
@@ -192,20 +219,7 @@ pub fn extend_model(
     let tick = || progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total });
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
-    let fresh: Result<Vec<Entry>, ModelError> = pool.install(|| {
-        (0..nc * na)
-            .into_par_iter()
-            .map(|e| {
-                if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                    return Err(ModelError::Cancelled);
-                }
-                let entry = entry_of(&sim, &preps[e / na], &added[e % na], dt)?;
-                tick();
-                Ok(entry)
-            })
-            .collect()
-    });
-    let fresh = fresh?;
+    let fresh = entries_of_all(&sim, added, &preps, dt, &pool, &tick, cancel)?;
     let fresh_repeats = repeats_of(&sim, added, &base.contexts, &preps, dt, &pool, &tick, cancel)?;
     let n = inputs.len();
     let mut entries = Vec::with_capacity(nc * n);
@@ -224,7 +238,7 @@ pub fn extend_model(
         entries,
         repeats,
         build_seconds: base.build_seconds + t0.elapsed().as_secs_f64(),
-        build_rollouts: base.build_rollouts + total * SAMPLES + na * SAMPLES + history_rollouts,
+        build_rollouts: base.build_rollouts + nc * na * SAMPLES + na * SAMPLES * 2 + history_rollouts,
     })
 }
 
@@ -256,21 +270,8 @@ pub fn build_model(
     let done = AtomicUsize::new(0);
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
-    let entries: Result<Vec<Entry>, ModelError> = pool.install(|| {
-        (0..total)
-            .into_par_iter()
-            .map(|e| {
-                if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                    return Err(ModelError::Cancelled);
-                }
-                let entry = entry_of(&sim, &preps[e / n], &inputs[e % n], dt)?;
-                progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total: all });
-                Ok(entry)
-            })
-            .collect()
-    });
-    let entries = entries?;
     let tick = || progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total: all });
+    let entries = entries_of_all(&sim, inputs, &preps, dt, &pool, &tick, cancel)?;
     let repeats = repeats_of(&sim, inputs, &contexts, &preps, dt, &pool, &tick, cancel)?;
     let history_rollouts: usize = contexts.iter().skip(1).map(|c| c.histories.len() * 2).sum();
     Ok(MotionModel {
