@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A planning problem: robot, bounds, start, goal, obstacles, inputs, planner and physics
 /// settings. Read from a RON file (`scenarios/*.ron`) or built from a dict.
@@ -410,7 +410,7 @@ fn build_model<'py>(
             system.scenario.planner.dt,
             threads,
             &|_| {},
-            Some(&c),
+            &|| c.load(Ordering::Relaxed),
         )?;
         m.write(&p)?;
         Ok(m)

@@ -57,8 +57,9 @@ pub struct PlannerSettings {
     /// Range: `1..=100000000`.
     pub max_rollouts: usize,
     /// Limit on the vertices of the tree (about 1.8 KB each for the nine-module
-    /// robot, `BENCHMARKS.md`): planning stops cleanly once the tree has this many. Range:
-    /// `1..=100000000`.
+    /// robot, `BENCHMARKS.md`): planning stops cleanly once the tree has this many. The
+    /// model planner's tree is its executed steps (the start and each step kept); its
+    /// searches are bounded by `max_expansions`. Range: `1..=100000000`.
     pub max_nodes: usize,
     /// Wall-time limit, s. Range: `(0, 604800]` (a week). The planner and its propagations
     /// stop within one propagation step of it (see [`Termination::or_deadline`]).

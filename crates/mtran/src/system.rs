@@ -228,7 +228,7 @@ impl System {
                 (s, d, None)
             }
             PlannerKind::Model => {
-                let model = self.motion_model(overrides, &|_| {})?;
+                let model = self.motion_model(overrides, Some(settings.deadline(t0)), &|_| {})?;
                 let mut term = settings.termination(settings.deadline(t0));
                 if let Some(c) = &overrides.cancel {
                     term = term.or_cancel(c.clone());
@@ -270,10 +270,13 @@ impl System {
     /// The motion model of this scenario ([`System::model_key`]): a shipped one when the
     /// key is its key (Table I's or the evolved set's); else `<model_dir>/<key>.mtm` (read, and refused if stale); else, when
     /// `overrides.build_model` allows, built ([`build_model`], on all cores; `progress`
-    /// follows it) and saved there; else [`crate::model::ModelError::Missing`].
+    /// follows it) and saved there; else [`crate::model::ModelError::Missing`]. A build stops
+    /// within one physics step of `overrides.cancel` ([`crate::model::ModelError::Cancelled`])
+    /// or of `deadline` ([`crate::model::ModelError::OutOfTime`]), and then writes nothing.
     pub fn motion_model(
         &self,
         overrides: &Overrides,
+        deadline: Option<Instant>,
         progress: &(dyn Fn(BuildProgress) + Sync),
     ) -> Result<MotionModel, ScenarioError> {
         let key = self.model_key();
@@ -293,15 +296,26 @@ impl System {
             return Err(crate::model::ModelError::Missing(key).into());
         }
         let cancel = overrides.cancel.as_deref();
-        let m = build_model(
-            self.sim.robot(),
-            &self.inputs,
-            *self.sim.config(),
-            self.scenario.planner.dt,
-            0,
-            progress,
-            cancel,
-        )?;
+        let late = || deadline.is_some_and(|d| Instant::now() >= d);
+        let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed)) || late();
+        let seen = std::sync::Mutex::new(BuildProgress { done: 0, total: 0 });
+        let track = |p: BuildProgress| {
+            if let Ok(mut s) = seen.lock() {
+                *s = BuildProgress { done: s.done.max(p.done), total: p.total };
+            }
+            progress(p)
+        };
+        let built = build_model(self.sim.robot(), &self.inputs, *self.sim.config(), dt, 0, &track, &stop);
+        let m = match built {
+            Err(crate::model::ModelError::Cancelled)
+                if late() && !cancel.is_some_and(|c| c.load(Ordering::Relaxed)) =>
+            {
+                let p = seen.into_inner().unwrap_or_else(|e| e.into_inner());
+                let seconds = self.settings(overrides).map_or(self.scenario.planner.time_limit, |s| s.time_limit);
+                return Err(crate::model::ModelError::OutOfTime { seconds, done: p.done, total: p.total }.into());
+            }
+            r => r?,
+        };
         m.write(&path)?;
         Ok(m)
     }

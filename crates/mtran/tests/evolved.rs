@@ -64,7 +64,8 @@ fn the_evolved_sets_shipped_model_is_found_and_resimulates_bit_for_bit() {
     assert_eq!(m.inputs, system.inputs.len());
     // Found with no model folder at all.
     let nowhere = std::env::temp_dir().join(format!("mtran-no-models-{}", std::process::id()));
-    let found = system.motion_model(&Overrides { model_dir: Some(nowhere), ..Default::default() }, &|_| {}).unwrap();
+    let found =
+        system.motion_model(&Overrides { model_dir: Some(nowhere), ..Default::default() }, None, &|_| {}).unwrap();
     assert_eq!(found, m);
     // One entry per context and one repeat entry, re-simulated.
     let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();

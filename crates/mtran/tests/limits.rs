@@ -1,12 +1,15 @@
 //! The time limit and the cancel flag hold wherever the planner is: inside an extension whose
-//! rollouts would take seconds, planning ends within one physics step of the limit; a
-//! cancelled replay says so instead of confirming anything.
+//! rollouts would take seconds, or a motion model's build, planning ends within one physics
+//! step of the limit; a cancelled replay says so instead of confirming anything; the node
+//! limit stops the model planner cleanly.
 
+use mtran::model::{ModelError, MotionModel};
 use mtran::mtran_rrt::{PlannerKind, PlannerStatus, Stop};
-use mtran::{Overrides, Scenario, System};
+use mtran::{Overrides, Scenario, ScenarioError, System};
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
+use std::time::Instant;
 
 fn fig11() -> Scenario {
     Scenario::load(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig11_obstacle_front.ron")).unwrap()
@@ -93,4 +96,40 @@ fn the_model_planners_replay_runs_beside_planning_and_is_the_same_as_after_it() 
     let cancelled = run_with(2, Some(Arc::new(AtomicBool::new(true))));
     assert_eq!(cancelled.path_inputs(), one.path_inputs());
     assert!(cancelled.replay.cancelled && cancelled.replay.steps.is_empty() && !cancelled.solved());
+}
+
+#[test]
+fn a_model_build_stops_at_the_time_limit_or_a_cancel_and_writes_nothing() {
+    // 20 s steps have no shipped model: planning has to build one, far longer than the limit.
+    let mut scenario = fig11();
+    scenario.planner.dt = 20.0;
+    let system = System::new(scenario).unwrap();
+    let start = system.start().unwrap();
+    let dir = std::env::temp_dir().join(format!("mtran-limits-{}", std::process::id()));
+    let overrides =
+        Overrides { time_limit: Some(0.3), model_dir: Some(dir.clone()), build_model: true, ..Default::default() };
+    let t0 = Instant::now();
+    let err = system.run(start.clone(), &overrides, &mut |_| {}).err().expect("the build cannot finish in 0.3 s");
+    let took = t0.elapsed().as_secs_f64();
+    println!("{err} after {took:.3} s");
+    assert!(matches!(err, ScenarioError::Model(ModelError::OutOfTime { seconds, .. }) if seconds == 0.3), "{err}");
+    assert!(took < 1.3, "the build ran {took:.3} s with a 0.3 s limit");
+    assert!(!dir.join(MotionModel::file_name(system.model_key())).exists(), "a cut build writes no model");
+    // A cancel stops it as well, and says so.
+    let cancel = Some(Arc::new(AtomicBool::new(true)));
+    let err = system.run(start, &Overrides { cancel, ..overrides }, &mut |_| {}).err().expect("cancelled");
+    assert!(matches!(err, ScenarioError::Model(ModelError::Cancelled)), "{err}");
+    let _ = std::fs::remove_dir_all(dir);
+}
+
+#[test]
+fn the_model_planner_stops_cleanly_at_max_nodes() {
+    let mut scenario = fig11();
+    scenario.planner.max_nodes = 4;
+    let system = System::new(scenario).unwrap();
+    let run = system.run(system.start().unwrap(), &Overrides::default(), &mut |_| {}).unwrap();
+    assert_eq!(run.solution.stop, Some(Stop::Nodes));
+    assert_eq!(run.data.vertices.len(), 4, "the start and three executed steps");
+    assert_eq!(run.replay.steps.len(), 3);
+    assert!(!run.solved() && !run.replay.cancelled);
 }

@@ -76,9 +76,9 @@ fn the_model_of_table1_and_the_evolved_set_extends_table1s_and_its_new_entries_r
     // A base that is not a model of the set's first inputs is refused, and says so.
     let evolved = MotionModel::builtin_evolved().unwrap().unwrap();
     let (robot, physics) = (system.sim.robot(), *system.sim.config());
-    let e = extend_model(&evolved, robot, &system.inputs, physics, u.dt, 1, &|_| {}, None).unwrap_err();
+    let e = extend_model(&evolved, robot, &system.inputs, physics, u.dt, 1, &|_| {}, &|| false).unwrap_err();
     assert!(matches!(e, ModelError::NotAPrefix { inputs: 19, .. }), "{e}");
-    let e = extend_model(&t, robot, &system.inputs, physics, 1.0, 1, &|_| {}, None).unwrap_err();
+    let e = extend_model(&t, robot, &system.inputs, physics, 1.0, 1, &|_| {}, &|| false).unwrap_err();
     assert!(e.to_string().contains("is not a model of the first 2160 inputs"), "{e}");
 }
 

@@ -83,12 +83,13 @@ fn main() -> ExitCode {
         bar.set_position(p.done as u64);
     };
     let (robot, physics, dt) = (system.sim.robot(), *system.sim.config(), system.scenario.planner.dt);
+    let stop = || cancel.load(Ordering::Relaxed);
     let model = match &args.extend {
         Some(base) => match MotionModel::read(base) {
-            Ok(base) => extend_model(&base, robot, &system.inputs, physics, dt, args.threads, &show, Some(&cancel)),
+            Ok(base) => extend_model(&base, robot, &system.inputs, physics, dt, args.threads, &show, &stop),
             Err(e) => Err(e),
         },
-        None => build_model(robot, &system.inputs, physics, dt, args.threads, &show, Some(&cancel)),
+        None => build_model(robot, &system.inputs, physics, dt, args.threads, &show, &stop),
     };
     bar.finish_and_clear();
     let model = match model {

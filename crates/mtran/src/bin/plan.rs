@@ -8,20 +8,22 @@
 //!                                            [--inputs table1|evolved|FILE]
 //! ```
 //! Exit code 0: solved and the replay confirmed it; 1: not solved within the limits (the
-//! approximate result is still written); 2: bad input. Ctrl-C stops planning and the path
-//! found so far is replayed and written; a second Ctrl-C stops the replay as well (the result
-//! is written, its replay marked `cancelled`).
+//! approximate result is still written); 2: bad input, or a model `--build-model` asked for
+//! could not be built within the time limit; 130: Ctrl-C during a model build (nothing is
+//! written). Ctrl-C while planning stops planning and the path found so far is replayed and
+//! written; a second Ctrl-C stops the replay as well (the result is written, its replay
+//! marked `cancelled`). The time limit counts from the start, a model build included.
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use mtran::mtran_rrt::PlannerKind;
+use mtran::mtran_rrt::{PlannerKind, PlannerSettings};
 use mtran::scenario::InputSource;
 use mtran::{Overrides, Scenario, System};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// Plan how an M-TRAN robot reaches the goal of a scenario.
 #[derive(Parser, Debug)]
@@ -50,8 +52,10 @@ struct Args {
     /// Where motion models other than the built-in one are kept (default `models`).
     #[arg(long)]
     model_dir: Option<PathBuf>,
-    /// Build the scenario's motion model if it is missing (minutes to tens of minutes; the
-    /// built-in robot with Table I and default physics needs none).
+    /// Build the scenario's motion model if it is missing, within the time limit (a build
+    /// takes minutes to tens of minutes: give a long `--time-limit`, or build it once with the
+    /// `model` command; the shipped input sets with the built-in robot and default physics
+    /// need none).
     #[arg(long)]
     build_model: bool,
     /// The input set to use instead of the scenario's: `table1`, `evolved` or an input set
@@ -67,27 +71,29 @@ fn fail(msg: impl std::fmt::Display) -> ExitCode {
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let mut scenario = match Scenario::load(&args.scenario) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
-    if let Some(i) = &args.inputs {
-        scenario.inputs = Some(InputSource::from_arg(i));
-    }
-    let system = match System::new(scenario) {
+    let system = match load(&args) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
     let cancel = Arc::new(AtomicBool::new(false));
     let cancel_replay = Arc::new(AtomicBool::new(false));
-    let overrides = Overrides {
+    // The first Ctrl-C stops planning, or a model build (the path found so far is still
+    // replayed and written); a second one stops the replay too (the result is written,
+    // marked cancelled).
+    let (c, cr) = (cancel.clone(), cancel_replay.clone());
+    let _ = ctrlc::set_handler(move || {
+        if c.swap(true, Ordering::Relaxed) {
+            cr.store(true, Ordering::Relaxed);
+        }
+    });
+    let mut overrides = Overrides {
         seed: args.seed,
         threads: args.threads,
         time_limit: args.time_limit,
         max_iterations: args.max_iterations,
         max_rollouts: args.max_rollouts,
         cancel: Some(cancel.clone()),
-        cancel_replay: Some(cancel_replay.clone()),
+        cancel_replay: Some(cancel_replay),
         model_dir: args.model_dir.clone(),
         build_model: args.build_model,
     };
@@ -97,18 +103,11 @@ fn main() -> ExitCode {
         Err(e) => return fail(e),
     };
     if settings.kind == PlannerKind::Model && args.build_model {
-        // Build a missing model here, with a progress bar (the run then reads it).
-        let bar = ProgressBar::new(0);
-        bar.set_style(
-            ProgressStyle::with_template("building the motion model {bar:40} {pos}/{len} entries (eta {eta})")
-                .expect("a valid template"),
-        );
-        let built = system.motion_model(&overrides, &|p| {
-            bar.set_length(p.total as u64);
-            bar.set_position(p.done as u64);
-        });
-        bar.finish_and_clear();
-        if let Err(e) = built {
+        if let Err(e) = build_missing_model(&system, &settings, &mut overrides) {
+            if cancel.load(Ordering::Relaxed) {
+                eprintln!("error: {e}");
+                return ExitCode::from(130);
+            }
             return fail(e);
         }
     }
@@ -116,14 +115,54 @@ fn main() -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    // The first Ctrl-C stops planning (the path found so far is still replayed and written);
-    // a second one stops the replay too (the result is written, marked cancelled).
-    let _ = ctrlc::set_handler(move || {
-        if cancel.swap(true, Ordering::Relaxed) {
-            cancel_replay.store(true, Ordering::Relaxed);
-        }
+    announce(&system, &settings, &start);
+    let run = match plan_with_status_line(&system, start, &overrides) {
+        Ok(run) => run,
+        Err(e) => return fail(e),
+    };
+    let out = args.out.unwrap_or_else(|| Path::new("out").join(&system.scenario.name));
+    if let Err(e) = run.write(&system, &out) {
+        return fail(format!("cannot write {}: {e}", out.display()));
+    }
+    summarise(&system, &run, &out);
+    if run.solved() { ExitCode::SUCCESS } else { ExitCode::from(1) }
+}
+
+/// The scenario with the command line's input set, as a system.
+fn load(args: &Args) -> Result<System, mtran::ScenarioError> {
+    let mut scenario = Scenario::load(&args.scenario)?;
+    if let Some(i) = &args.inputs {
+        scenario.inputs = Some(InputSource::from_arg(i));
+    }
+    System::new(scenario)
+}
+
+/// Builds the scenario's motion model if it is missing, with a progress bar, within the
+/// run's time limit (the run then reads it, in what is left of the limit).
+fn build_missing_model(
+    system: &System,
+    settings: &PlannerSettings,
+    overrides: &mut Overrides,
+) -> Result<(), mtran::ScenarioError> {
+    let t0 = Instant::now();
+    let bar = ProgressBar::new(0);
+    bar.set_style(
+        ProgressStyle::with_template("building the motion model {bar:40} {pos}/{len} entries (eta {eta})")
+            .expect("a valid template"),
+    );
+    let built = system.motion_model(overrides, Some(settings.deadline(t0)), &|p| {
+        bar.set_length(p.total as u64);
+        bar.set_position(p.done as u64);
     });
-    let name = system.scenario.name.clone();
+    bar.finish_and_clear();
+    built?;
+    overrides.time_limit = Some((settings.time_limit - t0.elapsed().as_secs_f64()).max(1e-3));
+    Ok(())
+}
+
+/// The line that says what is about to be planned.
+fn announce(system: &System, settings: &PlannerSettings, start: &mtran::Node) {
+    let name = &system.scenario.name;
     match settings.kind {
         PlannerKind::Model => eprintln!(
             "planning {name}: {} inputs, model planner, start ({:.2}, {:.2}, {:.1})",
@@ -136,12 +175,19 @@ fn main() -> ExitCode {
             eprintln!("planning {name}: {} inputs, RRT, K = {}", system.inputs.len(), settings.candidates)
         }
     }
-    // A live status line on a terminal (drawn at most a few times a second; nothing when
-    // stderr is not a terminal).
+}
+
+/// Plans and replays with a live status line on a terminal (drawn at most a few times a
+/// second; nothing when stderr is not a terminal).
+fn plan_with_status_line(
+    system: &System,
+    start: mtran::Node,
+    overrides: &Overrides,
+) -> Result<mtran::PlanRun, mtran::ScenarioError> {
     let bar = ProgressBar::new_spinner();
     bar.set_style(ProgressStyle::with_template("{spinner} {elapsed_precise} {msg}").expect("a valid template"));
     bar.enable_steady_tick(Duration::from_millis(250));
-    let run = system.run(start, &overrides, &mut |p| {
+    let run = system.run(start, overrides, &mut |p| {
         let rate = p.rollouts as f64 / p.elapsed.as_secs_f64().max(1e-9);
         bar.set_message(format!(
             "iteration {}  nodes {}  best distance {:.2}  rollouts/s {:.1}",
@@ -149,14 +195,11 @@ fn main() -> ExitCode {
         ));
     });
     bar.finish_and_clear();
-    let run = match run {
-        Ok(run) => run,
-        Err(e) => return fail(e),
-    };
-    let out = args.out.unwrap_or_else(|| Path::new("out").join(&name));
-    if let Err(e) = run.write(&system, &out) {
-        return fail(format!("cannot write {}: {e}", out.display()));
-    }
+    run
+}
+
+/// The summary lines of a finished run: status, counts, timings, the replay, where it went.
+fn summarise(system: &System, run: &mtran::PlanRun, out: &Path) {
     let (sol, replay) = (&run.solution, &run.replay);
     let steps = run.path_inputs().len();
     eprintln!(
@@ -187,5 +230,4 @@ fn main() -> ExitCode {
         replay.final_pose,
         out.display()
     );
-    if run.solved() { ExitCode::SUCCESS } else { ExitCode::from(1) }
 }

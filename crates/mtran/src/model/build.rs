@@ -7,11 +7,11 @@ use super::{Entry, ModelContext, ModelError, ModelKey, MotionModel, PREP_SEED, S
 use crate::system::SETTLE_SECONDS;
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
-use mtran_sim::{Pose2, SimConfig, SimState, Simulator};
+use mtran_sim::{Pose2, Rollout, SimConfig, SimError, SimState, Simulator};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
-use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Instant;
 
 /// Headings (degrees) at which the start context's samples are settled.
@@ -34,6 +34,31 @@ pub struct BuildProgress {
 /// drawn from [`PREP_SEED`] among the inputs whose rollout from the settled start (and then
 /// from the first input's end) is valid.
 pub fn histories(sim: &Simulator, inputs: &[CoherentParams], dt: f64) -> Result<Vec<ModelContext>, ModelError> {
+    histories_until(sim, inputs, dt, &|| false)
+}
+
+/// A rollout of a build: [`Simulator::rollout_until`], its cancellation the build's.
+fn roll(
+    sim: &Simulator,
+    state: &SimState,
+    input: &CoherentParams,
+    dt: f64,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Rollout, ModelError> {
+    sim.rollout_until(state, input, dt, stop).map_err(|e| match e {
+        SimError::Cancelled => ModelError::Cancelled,
+        e => e.into(),
+    })
+}
+
+/// [`histories`] that gives up ([`ModelError::Cancelled`]) at the first physics step at
+/// which `stop()` is true.
+fn histories_until(
+    sim: &Simulator,
+    inputs: &[CoherentParams],
+    dt: f64,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<ModelContext>, ModelError> {
     let mut contexts = vec![ModelContext {
         name: "start".into(),
         stance_key: None,
@@ -51,7 +76,7 @@ pub fn histories(sim: &Simulator, inputs: &[CoherentParams], dt: f64) -> Result<
                 let mut found = None;
                 for _ in 0..HISTORY_TRIES {
                     let i = of_stance[rng.random_range(0..of_stance.len())];
-                    let r = sim.rollout(&state, &inputs[i], dt)?;
+                    let r = roll(sim, &state, &inputs[i], dt, stop)?;
                     if r.is_valid() {
                         found = Some((i, r.end));
                         break;
@@ -75,6 +100,18 @@ pub fn prep_states(
     contexts: &[ModelContext],
     dt: f64,
 ) -> Result<Vec<Vec<SimState>>, ModelError> {
+    prep_states_until(sim, inputs, contexts, dt, &|| false)
+}
+
+/// [`prep_states`] that gives up ([`ModelError::Cancelled`]) at the first physics step at
+/// which `stop()` is true.
+fn prep_states_until(
+    sim: &Simulator,
+    inputs: &[CoherentParams],
+    contexts: &[ModelContext],
+    dt: f64,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Vec<Vec<SimState>>, ModelError> {
     contexts
         .iter()
         .enumerate()
@@ -89,7 +126,7 @@ pub fn prep_states(
                     for &i in h {
                         let i = i as usize;
                         let p = inputs.get(i).ok_or_else(|| ModelError::NoHistory(ctx.name.clone()))?;
-                        state = sim.rollout(&state, p, dt)?.end;
+                        state = roll(sim, &state, p, dt, stop)?.end;
                     }
                     Ok(state)
                 })
@@ -100,9 +137,21 @@ pub fn prep_states(
 
 /// One entry: `input` rolled out for `dt` from each start state in `preps`.
 pub fn entry_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt: f64) -> Result<Entry, ModelError> {
+    entry_until(sim, preps, input, dt, &|| false)
+}
+
+/// [`entry_of`] that gives up ([`ModelError::Cancelled`]) at the first physics step at
+/// which `stop()` is true.
+fn entry_until(
+    sim: &Simulator,
+    preps: &[SimState],
+    input: &CoherentParams,
+    dt: f64,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Entry, ModelError> {
     let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new() };
     for s in preps {
-        entry.add(&sim.rollout(s, input, dt)?);
+        entry.add(&roll(sim, s, input, dt, stop)?);
     }
     Ok(entry)
 }
@@ -111,10 +160,22 @@ pub fn entry_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt:
 /// stance), `input` held for `dt`, then for `dt` again; the second step is the sample (the
 /// gait in its steady state).
 pub fn repeat_of(sim: &Simulator, preps: &[SimState], input: &CoherentParams, dt: f64) -> Result<Entry, ModelError> {
+    repeat_until(sim, preps, input, dt, &|| false)
+}
+
+/// [`repeat_of`] that gives up ([`ModelError::Cancelled`]) at the first physics step at
+/// which `stop()` is true.
+fn repeat_until(
+    sim: &Simulator,
+    preps: &[SimState],
+    input: &CoherentParams,
+    dt: f64,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<Entry, ModelError> {
     let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new() };
     for s in preps {
-        let first = sim.rollout(s, input, dt)?;
-        entry.add(&if first.is_valid() { sim.rollout(&first.end, input, dt)? } else { first });
+        let first = roll(sim, s, input, dt, stop)?;
+        entry.add(&if first.is_valid() { roll(sim, &first.end, input, dt, stop)? } else { first });
     }
     Ok(entry)
 }
@@ -128,17 +189,14 @@ fn entries_of_all(
     dt: f64,
     pool: &rayon::ThreadPool,
     progress: &(dyn Fn() + Sync),
-    cancel: Option<&AtomicBool>,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Vec<Entry>, ModelError> {
     let n = inputs.len();
     pool.install(|| {
         (0..preps.len() * n)
             .into_par_iter()
             .map(|e| {
-                if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                    return Err(ModelError::Cancelled);
-                }
-                let entry = entry_of(sim, &preps[e / n], &inputs[e % n], dt)?;
+                let entry = entry_until(sim, &preps[e / n], &inputs[e % n], dt, stop)?;
                 progress();
                 Ok(entry)
             })
@@ -156,19 +214,16 @@ pub fn repeats_of(
     dt: f64,
     pool: &rayon::ThreadPool,
     progress: &(dyn Fn() + Sync),
-    cancel: Option<&AtomicBool>,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Vec<Entry>, ModelError> {
     let keys: Vec<Option<u64>> = contexts.iter().map(|c| c.stance_key).collect();
     pool.install(|| {
         (0..inputs.len())
             .into_par_iter()
             .map(|i| {
-                if cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
-                    return Err(ModelError::Cancelled);
-                }
                 let key = inputs[i].stance().key();
                 let c = keys.iter().position(|k| *k == Some(key)).expect("every stance has a context");
-                let e = repeat_of(sim, &preps[c], &inputs[i], dt)?;
+                let e = repeat_until(sim, &preps[c], &inputs[i], dt, stop)?;
                 progress();
                 Ok(e)
             })
@@ -181,7 +236,7 @@ pub fn repeats_of(
 /// as they are, and only the added inputs' entries and repeat entries are rolled out, from
 /// the same start states (so every entry re-simulates bit for bit, as in a model built
 /// whole). Every added input's stance must already be a context of `base`. Threads,
-/// `progress` and `cancel` as in [`build_model`]; the result is the same for any thread
+/// `progress` and `stop` as in [`build_model`]; the result is the same for any thread
 /// count. A model built whole would draw other histories (they are drawn among the set's
 /// inputs), so the two are equally valid models of the set, not the same file.
 #[allow(clippy::too_many_arguments)] // build_model's arguments and the base
@@ -193,7 +248,7 @@ pub fn extend_model(
     dt: f64,
     threads: usize,
     progress: &(dyn Fn(BuildProgress) + Sync),
-    cancel: Option<&AtomicBool>,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<MotionModel, ModelError> {
     let t0 = Instant::now();
     let old = base.inputs;
@@ -212,15 +267,15 @@ pub fn extend_model(
         }
     }
     let sim = model_simulator(robot, physics)?;
-    let preps = prep_states(&sim, inputs, &base.contexts, dt)?;
+    let preps = prep_states_until(&sim, inputs, &base.contexts, dt, stop)?;
     let (nc, na) = (base.contexts.len(), added.len());
     let total = nc * na + na;
     let done = AtomicUsize::new(0);
     let tick = || progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total });
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
-    let fresh = entries_of_all(&sim, added, &preps, dt, &pool, &tick, cancel)?;
-    let fresh_repeats = repeats_of(&sim, added, &base.contexts, &preps, dt, &pool, &tick, cancel)?;
+    let fresh = entries_of_all(&sim, added, &preps, dt, &pool, &tick, stop)?;
+    let fresh_repeats = repeats_of(&sim, added, &base.contexts, &preps, dt, &pool, &tick, stop)?;
     let n = inputs.len();
     let mut entries = Vec::with_capacity(nc * n);
     for c in 0..nc {
@@ -249,8 +304,9 @@ pub fn model_simulator(robot: &Robot, physics: SimConfig) -> Result<Simulator, M
 
 /// Builds the motion model of `robot` with `inputs` under `physics`, steps of `dt` s: every
 /// (context, input) entry by [`SAMPLES`] rollouts, on `threads` workers (0: one per core);
-/// `progress` is called as entries finish, `cancel` stops the build
-/// ([`ModelError::Cancelled`]). The result is the same for any thread count.
+/// `progress` is called as entries finish; `stop` (a cancel flag, a deadline, or both) is
+/// asked before every physics step, and the build gives up ([`ModelError::Cancelled`]) at
+/// the first step at which it is true. The result is the same for any thread count.
 pub fn build_model(
     robot: &Robot,
     inputs: &[CoherentParams],
@@ -258,12 +314,12 @@ pub fn build_model(
     dt: f64,
     threads: usize,
     progress: &(dyn Fn(BuildProgress) + Sync),
-    cancel: Option<&AtomicBool>,
+    stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<MotionModel, ModelError> {
     let t0 = Instant::now();
     let sim = model_simulator(robot, physics)?;
-    let contexts = histories(&sim, inputs, dt)?;
-    let preps = prep_states(&sim, inputs, &contexts, dt)?;
+    let contexts = histories_until(&sim, inputs, dt, stop)?;
+    let preps = prep_states_until(&sim, inputs, &contexts, dt, stop)?;
     let n = inputs.len();
     let total = contexts.len() * n;
     let all = total + n;
@@ -271,8 +327,8 @@ pub fn build_model(
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
     let tick = || progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total: all });
-    let entries = entries_of_all(&sim, inputs, &preps, dt, &pool, &tick, cancel)?;
-    let repeats = repeats_of(&sim, inputs, &contexts, &preps, dt, &pool, &tick, cancel)?;
+    let entries = entries_of_all(&sim, inputs, &preps, dt, &pool, &tick, stop)?;
+    let repeats = repeats_of(&sim, inputs, &contexts, &preps, dt, &pool, &tick, stop)?;
     let history_rollouts: usize = contexts.iter().skip(1).map(|c| c.histories.len() * 2).sum();
     Ok(MotionModel {
         key: ModelKey::of(robot, inputs, &physics, dt),

@@ -77,6 +77,19 @@ pub enum ModelError {
     /// The build was cancelled.
     #[error("model build cancelled")]
     Cancelled,
+    /// The planning run's time limit ran out while its missing model was being built.
+    #[error(
+        "the time limit of {seconds} s ran out while building the motion model ({}; nothing was written): build it once with the `model` command, which has no time limit, or give a longer limit",
+        built_so_far(*.done, *.total)
+    )]
+    OutOfTime {
+        /// The time limit, s.
+        seconds: f64,
+        /// Entries built when it ran out.
+        done: usize,
+        /// Entries of the whole model.
+        total: usize,
+    },
     /// A model to extend is not a model of the first inputs of the new set.
     #[error(
         "model extension: the base model (key {base}, {inputs} inputs) is not a model of the first {inputs} inputs of this set, robot, physics and dt (key {expected})"
@@ -221,4 +234,9 @@ impl MotionModel {
     pub fn file_name(key: ModelKey) -> String {
         format!("{key}.mtm")
     }
+}
+
+/// How far a build had come: entries of all, or that it had not reached its entries yet.
+fn built_so_far(done: usize, total: usize) -> String {
+    if total == 0 { "before its entries, in the start states".into() } else { format!("{done} of {total} entries") }
 }

@@ -136,6 +136,48 @@ pub struct ModelPlanner<'a> {
     explored: Vec<Explored>,
 }
 
+/// Where the model planner's walk through the scenario is: the tree of executed steps, the
+/// step it stands at, the plan ahead, and what decides when to give up or head for a
+/// waypoint.
+struct Walk {
+    data: PlannerData<Node>,
+    /// The vertex the robot stands at, and its lattice context.
+    at: usize,
+    context: usize,
+    /// The steps still to execute.
+    plan: VecDeque<LatticeStep>,
+    /// Propagations made (discarded ones included), and the time they took.
+    rollouts: usize,
+    propagation: Duration,
+    /// Searches in a row that ran out short of the goal (see [`MAX_UNREACHED`]).
+    unreached: usize,
+    /// Steps discarded in physics in a row (see [`MAX_ESCAPES`]).
+    escaping: usize,
+    /// The waypoint the robot is heading for, and whether it has had to head for one (from
+    /// then on, every search that runs out short of the goal is followed by one).
+    waypoint: Option<PoseGoal>,
+    astray: bool,
+    stats: ModelStats,
+}
+
+impl Walk {
+    /// The pose the robot stands at.
+    fn here(&self) -> [f64; 3] {
+        let p = self.data.vertices[self.at].state.pose;
+        [p.x, p.y, p.theta_deg]
+    }
+}
+
+/// What [`ModelPlanner::replan`] came to.
+enum Replan {
+    /// The plan holds the path of the search.
+    Planned,
+    /// `stop()` ended the search.
+    Stopped,
+    /// No search leads anywhere the model trusts.
+    Exhausted,
+}
+
 /// An oriented rectangle on the ground: centre, half extents, angle (radians).
 #[derive(Clone, Copy, Debug)]
 struct Obb {
@@ -479,6 +521,10 @@ impl<'a> ModelPlanner<'a> {
     /// [`ModelPlanner::plan`] that hands each step to `on_step` (its input) as soon as it
     /// joins the path. Steps never leave the path, so what `on_step` saw, in order, is the
     /// returned path's inputs: a caller can replay them while planning goes on.
+    ///
+    /// Each turn of the loop checks the goal and the limits, searches when the plan has run
+    /// out ([`ModelPlanner::replan`]), then executes the plan's next step in physics
+    /// ([`ModelPlanner::execute`]).
     pub fn plan_streaming(
         &mut self,
         start: Node,
@@ -487,8 +533,7 @@ impl<'a> ModelPlanner<'a> {
         on_step: &mut dyn FnMut(usize),
     ) -> (Solution, PlannerData<Node>, ModelStats) {
         let t0 = Instant::now();
-        let sys = self.system;
-        let goal = sys.goal;
+        let goal = self.system.goal;
         let aim = PoseGoal {
             position_tolerance: goal.position_tolerance * GOAL_SHRINK,
             heading_tolerance_deg: goal.heading_tolerance_deg * GOAL_SHRINK,
@@ -502,129 +547,186 @@ impl<'a> ModelPlanner<'a> {
         };
         self.grid = Some(self.grid_to(&aim, GRID_CLEARANCE));
         self.route = None;
-        let mut stats = ModelStats { primitives: self.primitives.iter().map(Vec::len).sum(), ..Default::default() };
-        let mut data = PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] };
-        let (mut at, mut context) = (0usize, START_CONTEXT);
-        let mut plan: VecDeque<LatticeStep> = Default::default();
-        let (mut rollouts, mut propagation) = (0usize, Duration::ZERO);
-        let reason;
-        let mut unreached = 0;
-        // Steps discarded in physics in a row (see MAX_ESCAPES).
-        let mut escaping = 0usize;
-        // The waypoint the robot is heading for, and whether it has had to head for one
-        // (from then on, every search that runs out short of the goal is followed by one).
-        let (mut waypoint, mut astray): (Option<PoseGoal>, bool) = (None, false);
-        let pose_of = |n: &Node| [n.pose.x, n.pose.y, n.pose.theta_deg];
-        loop {
-            let here = pose_of(&data.vertices[at].state);
-            if goal.contains(here[0], here[1], here[2]) {
-                reason = Some(Stop::Solved);
-                break;
+        let mut w = Walk {
+            data: PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] },
+            at: 0,
+            context: START_CONTEXT,
+            plan: VecDeque::new(),
+            rollouts: 0,
+            propagation: Duration::ZERO,
+            unreached: 0,
+            escaping: 0,
+            waypoint: None,
+            astray: false,
+            stats: ModelStats { primitives: self.primitives.iter().map(Vec::len).sum(), ..Default::default() },
+        };
+        let reason = loop {
+            let here = w.here();
+            if let Some(reason) = self.limit_reached(&w, here, stop) {
+                break reason;
             }
-            if let Some(s) = stop() {
-                reason = Some(s);
-                break;
-            }
-            if rollouts >= self.settings.max_iterations {
-                reason = Some(Stop::Iterations);
-                break;
-            }
-            if rollouts >= self.settings.max_rollouts {
-                reason = Some(Stop::Rollouts);
-                break;
-            }
-            if plan.is_empty() {
-                let stop_search = || stop().is_some();
-                self.refresh_limits();
-                if waypoint.is_some_and(|w: PoseGoal| w.contains(here[0], here[1], here[2])) {
-                    waypoint = None;
-                }
-                let toward = waypoint.is_some();
-                let mut r =
-                    self.search_to(here, context, &waypoint.unwrap_or(aim), toward, &lattice, &stop_search, &mut stats);
-                if r.stopped {
-                    continue;
-                }
-                unreached = if r.reached {
-                    0
-                } else if (1..=MAX_ESCAPES).contains(&escaping) {
-                    // The last step was discarded and banned: the search has one way fewer.
-                    unreached
-                } else {
-                    unreached + 1
-                };
-                if !r.reached && toward {
-                    waypoint = None;
-                }
-                if !r.reached && !toward && (astray || unreached > MAX_UNREACHED) {
-                    // Going to the nearest state found has not led to the goal: head for a
-                    // waypoint along the grid's shortest way instead (any heading), and search
-                    // for the goal again from there.
-                    // (Half as far where the first cannot be reached.)
-                    let mut stopped = false;
-                    for ahead in [WAYPOINT_AHEAD, WAYPOINT_AHEAD / 2.0] {
-                        let Some(w) = self.waypoint(here, &aim, ahead) else { break };
-                        let rw = self.search_to(here, context, &w, true, &lattice, &stop_search, &mut stats);
-                        stopped = rw.stopped;
-                        if rw.reached {
-                            (waypoint, r, unreached, astray) = (Some(w), rw, 0, true);
-                            stats.waypoints += 1;
-                        }
-                        if stopped || waypoint.is_some() {
-                            break;
-                        }
-                    }
-                    if stopped {
-                        continue;
-                    }
-                }
-                if r.path.is_empty() || unreached > MAX_UNREACHED {
+            if w.plan.is_empty() {
+                match self.replan(&mut w, here, &aim, &lattice, stop) {
+                    Replan::Planned => {}
+                    Replan::Stopped => continue,
                     // Nowhere to go from here that the model trusts.
-                    reason = Some(Stop::Exhausted);
+                    Replan::Exhausted => break Stop::Exhausted,
+                }
+            }
+            self.execute(&mut w, here, stop, on_step);
+            let p = w.here();
+            progress(&Progress {
+                iterations: w.rollouts,
+                nodes: w.data.vertices.len(),
+                rollouts: w.rollouts,
+                best_distance: goal.errors(p[0], p[1], p[2]).0,
+                elapsed: t0.elapsed(),
+            });
+        };
+        let path = w.data.path_to(w.at);
+        let end = w.here();
+        let status = if reason == Stop::Solved {
+            PlannerStatus::Exact
+        } else if w.at == 0 {
+            PlannerStatus::Timeout
+        } else {
+            PlannerStatus::Approximate { distance: goal.errors(end[0], end[1], end[2]).0 }
+        };
+        let solution = Solution {
+            status,
+            stop: Some(reason),
+            path,
+            iterations: w.rollouts,
+            rollouts: w.rollouts,
+            trapped: w.stats.discarded,
+            elapsed: t0.elapsed(),
+            propagation_time: w.propagation,
+        };
+        (solution, w.data, w.stats)
+    }
+
+    /// Why the walk ends at `here`, if it does: the goal reached, `stop()` (deadline or
+    /// cancel), or a limit on propagations, rollouts or nodes.
+    fn limit_reached(&self, w: &Walk, here: [f64; 3], stop: &dyn Fn() -> Option<Stop>) -> Option<Stop> {
+        if self.system.goal.contains(here[0], here[1], here[2]) {
+            return Some(Stop::Solved);
+        }
+        if let Some(s) = stop() {
+            return Some(s);
+        }
+        if w.rollouts >= self.settings.max_iterations {
+            return Some(Stop::Iterations);
+        }
+        if w.rollouts >= self.settings.max_rollouts {
+            return Some(Stop::Rollouts);
+        }
+        (w.data.vertices.len() >= self.settings.max_nodes).then_some(Stop::Nodes)
+    }
+
+    /// Searches from `here` for the goal (or the waypoint the walk is heading for) and puts
+    /// the path found into `w.plan`. After more than [`MAX_UNREACHED`] searches in a row have
+    /// run out short of the goal, the walk heads for a waypoint along the grid's shortest way
+    /// instead ([`WAYPOINT_AHEAD`], or half as far where that cannot be reached).
+    fn replan(
+        &mut self,
+        w: &mut Walk,
+        here: [f64; 3],
+        aim: &PoseGoal,
+        lattice: &LatticeSettings,
+        stop: &dyn Fn() -> Option<Stop>,
+    ) -> Replan {
+        let stop_search = || stop().is_some();
+        self.refresh_limits();
+        if w.waypoint.is_some_and(|p: PoseGoal| p.contains(here[0], here[1], here[2])) {
+            w.waypoint = None;
+        }
+        let toward = w.waypoint.is_some();
+        let mut r =
+            self.search_to(here, w.context, &w.waypoint.unwrap_or(*aim), toward, lattice, &stop_search, &mut w.stats);
+        if r.stopped {
+            return Replan::Stopped;
+        }
+        w.unreached = if r.reached {
+            0
+        } else if (1..=MAX_ESCAPES).contains(&w.escaping) {
+            // The last step was discarded and banned: the search has one way fewer.
+            w.unreached
+        } else {
+            w.unreached + 1
+        };
+        if !r.reached && toward {
+            w.waypoint = None;
+        }
+        if !r.reached && !toward && (w.astray || w.unreached > MAX_UNREACHED) {
+            // Going to the nearest state found has not led to the goal: head for a waypoint
+            // along the grid's shortest way instead (any heading), and search for the goal
+            // again from there.
+            for ahead in [WAYPOINT_AHEAD, WAYPOINT_AHEAD / 2.0] {
+                let Some(target) = self.waypoint(here, aim, ahead) else { break };
+                let rw = self.search_to(here, w.context, &target, true, lattice, &stop_search, &mut w.stats);
+                if rw.stopped {
+                    return Replan::Stopped;
+                }
+                if rw.reached {
+                    (w.waypoint, r, w.unreached, w.astray) = (Some(target), rw, 0, true);
+                    w.stats.waypoints += 1;
                     break;
                 }
-                plan.extend(r.path);
             }
-            let step = plan.pop_front().expect("a plan");
-            let node = &data.vertices[at].state;
-            let input = &sys.inputs[step.primitive.input];
-            // What the model expects of the step: its samples' spread, before it learns this one.
-            let expected = self.prediction_of(context, step.primitive.input).0;
-            let (spread, turn_spread) = expected.map_or((0.0, 0.0), |p| (p.spread, p.turn_spread));
-            let tr = Instant::now();
-            let rolled = sys.sim.rollout_until(&node.state, input, self.settings.dt, &|| stop().is_some());
-            propagation += tr.elapsed();
-            rollouts += 1;
-            let ban = ban_key(here, context, step.primitive.input);
-            let joined = data.vertices.len();
-            let r = match rolled {
-                Err(SimError::Cancelled) => continue,
-                Err(_) => {
-                    self.discard(&mut stats, &mut plan, Some(ban));
-                    escaping += 1;
-                    continue;
-                }
-                Ok(r) => r,
-            };
-            match r.invalid {
-                Some(Invalid::Collision | Invalid::OutOfBounds) => self.discard(&mut stats, &mut plan, Some(ban)),
+        }
+        if r.path.is_empty() || w.unreached > MAX_UNREACHED {
+            return Replan::Exhausted;
+        }
+        w.plan.extend(r.path);
+        Replan::Planned
+    }
+
+    /// Executes the plan's next step from `here` in physics: an invalid step is discarded
+    /// (a collision bans it from that lattice cell), a valid one joins the path, teaches the
+    /// model, and where it drifted past the replan tolerances either moves the rest of the
+    /// plan to the physics pose ([`ModelPlanner::reanchor`]) or clears it (a repair).
+    fn execute(
+        &mut self,
+        w: &mut Walk,
+        here: [f64; 3],
+        stop: &dyn Fn() -> Option<Stop>,
+        on_step: &mut dyn FnMut(usize),
+    ) {
+        let sys = self.system;
+        let step = w.plan.pop_front().expect("a plan");
+        let input = &sys.inputs[step.primitive.input];
+        // What the model expects of the step: its samples' spread, before it learns this one.
+        let expected = self.prediction_of(w.context, step.primitive.input).0;
+        let (spread, turn_spread) = expected.map_or((0.0, 0.0), |p| (p.spread, p.turn_spread));
+        let tr = Instant::now();
+        let rolled =
+            sys.sim.rollout_until(&w.data.vertices[w.at].state.state, input, self.settings.dt, &|| stop().is_some());
+        w.propagation += tr.elapsed();
+        w.rollouts += 1;
+        let ban = ban_key(here, w.context, step.primitive.input);
+        let joined = w.data.vertices.len();
+        match rolled {
+            Err(SimError::Cancelled) => return,
+            Err(_) => self.discard(&mut w.stats, &mut w.plan, Some(ban)),
+            Ok(r) => match r.invalid {
+                Some(Invalid::Collision | Invalid::OutOfBounds) => self.discard(&mut w.stats, &mut w.plan, Some(ban)),
                 Some(_) => {
                     // Tipped or blew up: a property of the input from here, which the model learns.
-                    self.learn(context, step.primitive.input, &r);
-                    self.discard(&mut stats, &mut plan, None);
+                    self.learn(w.context, step.primitive.input, &r);
+                    self.discard(&mut w.stats, &mut w.plan, None);
                 }
                 None => {
-                    self.learn(context, step.primitive.input, &r);
+                    self.learn(w.context, step.primitive.input, &r);
                     let pose = r.final_pose();
-                    data.vertices.push(Vertex {
+                    w.data.vertices.push(Vertex {
                         state: Node { state: r.end, pose },
-                        parent: Some(at),
+                        parent: Some(w.at),
                         input: Some(step.primitive.input),
                     });
-                    at = data.vertices.len() - 1;
-                    context = 1 + step.primitive.input;
+                    w.at = w.data.vertices.len() - 1;
+                    w.context = 1 + step.primitive.input;
                     on_step(step.primitive.input);
-                    let (dp, dh) = PoseGoal { position: [step.to[0], step.to[1]], heading_deg: step.to[2], ..goal }
+                    let (dp, dh) = PoseGoal { position: [step.to[0], step.to[1]], heading_deg: step.to[2], ..sys.goal }
                         .errors(pose.x, pose.y, pose.theta_deg);
                     let (rd, rh) = (self.settings.replan_distance, self.settings.replan_heading_deg);
                     // Within the step's own spread the rest of the plan is kept, moved to where
@@ -632,43 +734,14 @@ impl<'a> ModelPlanner<'a> {
                     let drifted = dp > rd || dh > rh;
                     let astray_far = dp > rd + spread || dh > rh + turn_spread;
                     let pose = [pose.x, pose.y, pose.theta_deg];
-                    if !plan.is_empty() && drifted && (astray_far || !self.reanchor(&mut plan, pose)) {
-                        plan.clear();
-                        stats.repairs += 1;
+                    if !w.plan.is_empty() && drifted && (astray_far || !self.reanchor(&mut w.plan, pose)) {
+                        w.plan.clear();
+                        w.stats.repairs += 1;
                     }
                 }
-            }
-            escaping = if data.vertices.len() > joined { 0 } else { escaping + 1 };
-            let p = pose_of(&data.vertices[at].state);
-            let (dp, _) = goal.errors(p[0], p[1], p[2]);
-            progress(&Progress {
-                iterations: rollouts,
-                nodes: data.vertices.len(),
-                rollouts,
-                best_distance: dp,
-                elapsed: t0.elapsed(),
-            });
+            },
         }
-        let path = data.path_to(at);
-        let end = pose_of(&data.vertices[at].state);
-        let status = if reason == Some(Stop::Solved) {
-            PlannerStatus::Exact
-        } else if at == 0 {
-            PlannerStatus::Timeout
-        } else {
-            PlannerStatus::Approximate { distance: goal.errors(end[0], end[1], end[2]).0 }
-        };
-        let solution = Solution {
-            status,
-            stop: reason,
-            path,
-            iterations: rollouts,
-            rollouts,
-            trapped: stats.discarded,
-            elapsed: t0.elapsed(),
-            propagation_time: propagation,
-        };
-        (solution, data, stats)
+        w.escaping = if w.data.vertices.len() > joined { 0 } else { w.escaping + 1 };
     }
 }
 
