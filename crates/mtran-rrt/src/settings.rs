@@ -92,7 +92,10 @@ pub struct PlannerSettings {
     /// `0..=10000`.
     pub connect: usize,
     /// Model planner: the weight of weighted A* (`f = g + weight * h`); 1 is plain A*
-    /// (shortest paths, slowest search), larger searches greedier. Range: `[1, 100]`.
+    /// (shortest paths, slowest search), larger searches greedier. The heuristic prices the
+    /// way at the fastest step's pace, several times what a path keeps up over a detour, so
+    /// the default (8) is about that ratio for the shipped input set (`BENCHMARKS.md`).
+    /// Range: `[1, 100]`.
     pub weight: f64,
     /// Model planner: clearance kept from walls on top of each step's own spread, u (the
     /// drift the physics may show before the search is repeated). Range: `[0, 10]`.
@@ -106,7 +109,8 @@ pub struct PlannerSettings {
     /// plan's by more than this, degrees (within the step's heading spread beyond this, the
     /// plan is moved as for `replan_distance`). Range: `(0, 180]`.
     pub replan_heading_deg: f64,
-    /// Model planner: the most lattice states one search expands. Range: `1..=100000000`.
+    /// Model planner: the most lattice states one search expands (a search that runs out
+    /// returns the way to the state nearest the goal). Range: `1..=100000000`.
     pub max_expansions: usize,
 }
 
@@ -129,11 +133,11 @@ impl Default for PlannerSettings {
             keep_all: true,
             dynamic_domain: 3.0,
             connect: 5,
-            weight: 4.0,
+            weight: 8.0,
             margin: 0.3,
             replan_distance: 0.3,
             replan_heading_deg: 10.0,
-            max_expansions: 200_000,
+            max_expansions: 50_000,
         }
     }
 }

@@ -221,13 +221,15 @@ fn the_model_planner_walks_round_the_wall_of_fig11_in_physics() {
 
 #[test]
 fn searches_that_run_out_short_of_the_goal_are_followed_by_waypoints_round_the_wall() {
-    // A search budget far too small to find the way round fig11's wall from the start (the
-    // default finds it in about 10,000 expansions): going to the nearest state found leads
+    // A search budget far too small to find the way round fig11's wall from the start (weight
+    // 4 finds it in about 10,000 expansions): going to the nearest state found leads
     // nowhere, so the planner heads for waypoints along the grid's way and gets there. With
-    // Table I only, whose steps are short (the evolved ones get round within this budget).
+    // Table I only, whose steps are short (the evolved ones get round within this budget),
+    // and weight 4 (the default 8 is greedy enough to get round within it as well).
     let mut s = scenario("fig11_obstacle_front");
     s.inputs = Some(mtran::scenario::InputSource::Builtin("table1".into()));
     s.planner.max_expansions = 1500;
+    s.planner.weight = 4.0;
     let system = System::new(s).unwrap();
     let start = system.start().unwrap();
     let run = system.run(start, &Overrides::default(), &mut |_| {}).unwrap();

@@ -13,8 +13,8 @@
 
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
-use mtran::bench::{BenchSpec, RunRecord, finished, run_one, save_record, write_results};
-use std::path::PathBuf;
+use mtran::bench::{BenchSpec, RunKey, RunRecord, finished, run_one, save_record, write_results};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
@@ -96,48 +96,11 @@ fn main() -> ExitCode {
     bar.set_position(already as u64);
     bar.reset_eta();
     let t0 = Instant::now();
-    let error: Mutex<Option<String>> = Mutex::new(None);
-    // `jobs` plain worker threads take the runs in order. (Not a rayon pool: a run's planner
-    // has a pool of its own, and a rayon worker waiting on another pool takes more work of
-    // its own pool meanwhile, which would run more runs at once than asked.)
-    let next = AtomicUsize::new(0);
-    std::thread::scope(|scope| {
-        for _ in 0..jobs.min(pending.len()) {
-            scope.spawn(|| {
-                while let Some(&i) = pending.get(next.fetch_add(1, Ordering::Relaxed)) {
-                    if cancel.load(Ordering::Relaxed) || error.lock().expect("lock").is_some() {
-                        break;
-                    }
-                    let key = keys[i];
-                    match run_one(&spec, &key, Some(cancel.clone())) {
-                        // A run cut short by Ctrl-C is incomplete: it is run again next time.
-                        Ok(_) if cancel.load(Ordering::Relaxed) => {}
-                        Ok(r) => {
-                            if let Err(e) = save_record(&out, &spec, &key, &r) {
-                                *error.lock().expect("lock") =
-                                    Some(format!("cannot save a run in {}: {e}", out.display()));
-                                break;
-                            }
-                            bar.set_message(format!(
-                                "last: {} {} seed {} {}",
-                                r.scenario,
-                                r.planner,
-                                r.seed,
-                                if r.solved { "solved" } else { "not solved" }
-                            ));
-                            records.lock().expect("lock")[i] = Some(r);
-                            bar.inc(1);
-                        }
-                        Err(e) => *error.lock().expect("lock") = Some(e.to_string()),
-                    }
-                }
-            });
-        }
-    });
-    bar.finish_and_clear();
-    if let Some(e) = error.into_inner().expect("lock") {
+    if let Err(e) = run_pending(&spec, &keys, &pending, jobs, &out, &records, &cancel, &bar) {
+        bar.finish_and_clear();
         return fail(e);
     }
+    bar.finish_and_clear();
     let records: Vec<Option<RunRecord>> = records.into_inner().expect("lock");
     let done = records.iter().flatten().count();
     match write_results(&out, &spec, &records, t0.elapsed().as_secs_f64()) {
@@ -163,4 +126,61 @@ fn main() -> ExitCode {
         return ExitCode::from(130);
     }
     ExitCode::SUCCESS
+}
+
+/// Runs the `pending` runs of `keys` on `jobs` worker threads, saving each as it finishes
+/// and putting it in `records`; stops taking runs on Ctrl-C (`cancel`) or the first error.
+#[allow(clippy::too_many_arguments)] // the sweep's own state, passed through
+fn run_pending(
+    spec: &BenchSpec,
+    keys: &[RunKey],
+    pending: &[usize],
+    jobs: usize,
+    out: &Path,
+    records: &Mutex<Vec<Option<RunRecord>>>,
+    cancel: &Arc<AtomicBool>,
+    bar: &ProgressBar,
+) -> Result<(), String> {
+    let error: Mutex<Option<String>> = Mutex::new(None);
+    // `jobs` plain worker threads take the runs in order. (Not a rayon pool: a run's planner
+    // has a pool of its own, and a rayon worker waiting on another pool takes more work of
+    // its own pool meanwhile, which would run more runs at once than asked.)
+    let next = AtomicUsize::new(0);
+    std::thread::scope(|scope| {
+        for _ in 0..jobs.min(pending.len()) {
+            scope.spawn(|| {
+                while let Some(&i) = pending.get(next.fetch_add(1, Ordering::Relaxed)) {
+                    if cancel.load(Ordering::Relaxed) || error.lock().expect("lock").is_some() {
+                        break;
+                    }
+                    let key = keys[i];
+                    match run_one(spec, &key, Some(cancel.clone())) {
+                        // A run cut short by Ctrl-C is incomplete: it is run again next time.
+                        Ok(_) if cancel.load(Ordering::Relaxed) => {}
+                        Ok(r) => {
+                            if let Err(e) = save_record(out, spec, &key, &r) {
+                                *error.lock().expect("lock") =
+                                    Some(format!("cannot save a run in {}: {e}", out.display()));
+                                break;
+                            }
+                            bar.set_message(format!(
+                                "last: {} {} seed {} {}",
+                                r.scenario,
+                                r.planner,
+                                r.seed,
+                                if r.solved { "solved" } else { "not solved" }
+                            ));
+                            records.lock().expect("lock")[i] = Some(r);
+                            bar.inc(1);
+                        }
+                        Err(e) => *error.lock().expect("lock") = Some(e.to_string()),
+                    }
+                }
+            });
+        }
+    });
+    match error.into_inner().expect("lock") {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
 }
