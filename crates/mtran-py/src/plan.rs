@@ -343,7 +343,8 @@ impl PyPlanResult {
 /// the RRT's iteration limit, or the model planner's limit on physics steps; `max_rollouts`
 /// the budget of physics rollouts for either). The model
 /// planner reads motion models other than the built-in one from `model_dir` (default
-/// `models`) and builds a missing one only when `build_model` is true. Releases the GIL;
+/// `models`) and builds a missing one only when `build_model` is true, within the time
+/// limit (a build that does not fit raises `ScenarioError`; `build_model()` has no limit). Releases the GIL;
 /// Ctrl-C stops it with `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (scenario, seed = None, threads = None, time_limit = None, max_iterations = None, max_rollouts = None, model_dir = None, build_model = false))]

@@ -138,13 +138,20 @@ fn load(args: &Args) -> Result<System, mtran::ScenarioError> {
 }
 
 /// Builds the scenario's motion model if it is missing, with a progress bar, within the
-/// run's time limit (the run then reads it, in what is left of the limit).
+/// run's time limit (the run then reads it, in what is left of the limit, which is what
+/// `plan.json` records as its time limit).
 fn build_missing_model(
     system: &System,
     settings: &PlannerSettings,
     overrides: &mut Overrides,
 ) -> Result<(), mtran::ScenarioError> {
     let t0 = Instant::now();
+    let look = Overrides { build_model: false, ..overrides.clone() };
+    match system.motion_model(&look, None, &|_| {}) {
+        Err(mtran::ScenarioError::Model(mtran::model::ModelError::Missing(_))) => {}
+        // There is one (or it cannot be read: the run says so).
+        _ => return Ok(()),
+    }
     let bar = ProgressBar::new(0);
     bar.set_style(
         ProgressStyle::with_template("building the motion model {bar:40} {pos}/{len} entries (eta {eta})")

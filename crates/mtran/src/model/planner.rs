@@ -508,7 +508,8 @@ impl<'a> ModelPlanner<'a> {
 
     /// Plans from `start` and executes in physics until the goal region is reached or a
     /// limit stops it: `stop()` (deadline or cancel, asked every physics step and every
-    /// expansion), `max_iterations` physics steps. `progress` is called after every step.
+    /// expansion), `max_iterations` physics steps, `max_rollouts`, `max_nodes` vertices.
+    /// `progress` is called after every step.
     pub fn plan(
         &mut self,
         start: Node,
@@ -523,8 +524,7 @@ impl<'a> ModelPlanner<'a> {
     /// returned path's inputs: a caller can replay them while planning goes on.
     ///
     /// Each turn of the loop checks the goal and the limits, searches when the plan has run
-    /// out ([`ModelPlanner::replan`]), then executes the plan's next step in physics
-    /// ([`ModelPlanner::execute`]).
+    /// out, then executes the plan's next step in physics.
     pub fn plan_streaming(
         &mut self,
         start: Node,
@@ -573,7 +573,9 @@ impl<'a> ModelPlanner<'a> {
                     Replan::Exhausted => break Stop::Exhausted,
                 }
             }
-            self.execute(&mut w, here, stop, on_step);
+            if !self.execute(&mut w, here, stop, on_step) {
+                continue;
+            }
             let p = w.here();
             progress(&Progress {
                 iterations: w.rollouts,
@@ -685,13 +687,14 @@ impl<'a> ModelPlanner<'a> {
     /// (a collision bans it from that lattice cell), a valid one joins the path, teaches the
     /// model, and where it drifted past the replan tolerances either moves the rest of the
     /// plan to the physics pose ([`ModelPlanner::reanchor`]) or clears it (a repair).
+    /// `false` where the rollout did not finish (stopped, or failed): nothing to report.
     fn execute(
         &mut self,
         w: &mut Walk,
         here: [f64; 3],
         stop: &dyn Fn() -> Option<Stop>,
         on_step: &mut dyn FnMut(usize),
-    ) {
+    ) -> bool {
         let sys = self.system;
         let step = w.plan.pop_front().expect("a plan");
         let input = &sys.inputs[step.primitive.input];
@@ -706,8 +709,12 @@ impl<'a> ModelPlanner<'a> {
         let ban = ban_key(here, w.context, step.primitive.input);
         let joined = w.data.vertices.len();
         match rolled {
-            Err(SimError::Cancelled) => return,
-            Err(_) => self.discard(&mut w.stats, &mut w.plan, Some(ban)),
+            Err(SimError::Cancelled) => return false,
+            Err(_) => {
+                self.discard(&mut w.stats, &mut w.plan, Some(ban));
+                w.escaping += 1;
+                return false;
+            }
             Ok(r) => match r.invalid {
                 Some(Invalid::Collision | Invalid::OutOfBounds) => self.discard(&mut w.stats, &mut w.plan, Some(ban)),
                 Some(_) => {
@@ -742,6 +749,7 @@ impl<'a> ModelPlanner<'a> {
             },
         }
         w.escaping = if w.data.vertices.len() > joined { 0 } else { w.escaping + 1 };
+        true
     }
 }
 
