@@ -146,24 +146,23 @@ fn build_missing_model(
     overrides: &mut Overrides,
 ) -> Result<(), mtran::ScenarioError> {
     let t0 = Instant::now();
-    let look = Overrides { build_model: false, ..overrides.clone() };
-    match system.motion_model(&look, None, &|_| {}) {
-        Err(mtran::ScenarioError::Model(mtran::model::ModelError::Missing(_))) => {}
-        // There is one (or it cannot be read: the run says so).
-        _ => return Ok(()),
-    }
+    // Whether a build ran (a model found is read without reporting progress).
+    let building = AtomicBool::new(false);
     let bar = ProgressBar::new(0);
     bar.set_style(
         ProgressStyle::with_template("building the motion model {bar:40} {pos}/{len} entries (eta {eta})")
             .expect("a valid template"),
     );
     let built = system.motion_model(overrides, Some(settings.deadline(t0)), &|p| {
+        building.store(true, Ordering::Relaxed);
         bar.set_length(p.total as u64);
         bar.set_position(p.done as u64);
     });
     bar.finish_and_clear();
     built?;
-    overrides.time_limit = Some((settings.time_limit - t0.elapsed().as_secs_f64()).max(1e-3));
+    if building.into_inner() {
+        overrides.time_limit = Some((settings.time_limit - t0.elapsed().as_secs_f64()).max(1e-3));
+    }
     Ok(())
 }
 
