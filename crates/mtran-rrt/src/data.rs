@@ -48,15 +48,52 @@ pub struct Vertex<S> {
     pub input: Option<usize>,
 }
 
-/// The explored tree (OMPL's `PlannerData`): vertices; each non-root vertex's edge from its
-/// parent carries the input that made it.
+/// The explored tree (OMPL's `PlannerData`): vertices, each non-root vertex's edge from its
+/// parent carrying the input that made it; what the planner's searches explored, if it runs
+/// searches; and the planner's own counts (OMPL's planner properties), in the order it
+/// reports them. Reports read these, never the kind of planner.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlannerData<S> {
     /// Vertices; 0 is the start.
     pub vertices: Vec<Vertex<S>>,
+    /// What each search explored, in order (the model planner's; empty for the RRT).
+    #[serde(default)]
+    pub searches: Vec<Explored>,
+    /// The planner's counts besides the [`Solution`]'s, by name (for the model planner
+    /// `searches`, `repairs`, `expansions`, ...; empty for the RRT).
+    #[serde(default)]
+    pub counts: Vec<(String, usize)>,
+}
+
+/// What one search of a planner that searches a model explored: the states it reached (the
+/// first is where it started) with their parents, and the path it chose.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Explored {
+    /// Every state reached, `[X, Y, Theta]`, with the index of the state it was reached from.
+    pub states: Vec<([f64; 3], Option<usize>)>,
+    /// The poses the model predicts along the chosen path, from the start state on.
+    pub path: Vec<[f64; 3]>,
+    /// The waypoint the search aimed at, or `None` for the goal.
+    pub waypoint: Option<[f64; 2]>,
+    /// Whether the search reached what it aimed at.
+    pub reached: bool,
 }
 
 impl<S> PlannerData<S> {
+    /// The tree of the start alone.
+    pub fn rooted(start: S) -> Self {
+        Self {
+            vertices: vec![Vertex { state: start, parent: None, input: None }],
+            searches: Vec::new(),
+            counts: Vec::new(),
+        }
+    }
+
+    /// The count named `name`, if the planner reports it.
+    pub fn count(&self, name: &str) -> Option<usize> {
+        self.counts.iter().find(|(n, _)| n == name).map(|&(_, v)| v)
+    }
+
     /// Edges as `(parent, child, input)`.
     pub fn edges(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
         self.vertices.iter().enumerate().filter_map(|(i, v)| Some((v.parent?, i, v.input?)))

@@ -1,9 +1,10 @@
 //! Weighted A* over a lattice of motion primitives: the search of the model planner.
 //!
-//! A state is a planar pose `(x, y, theta)` and a context (for a robot, what it is doing: the
-//! stance it stands in); an edge is a [`Primitive`], a step whose motion in the state's own
-//! frame a motion model predicts, and which leads to a context of its own. Poses stay
-//! continuous; states are merged by lattice cell (`cell` u, `heading_cell_deg`, context), as
+//! A state is a planar pose `(x, y, theta)` and a mode (for a robot, what it arrived by: the
+//! input of the step that led there, which decides which steps follow and how they go); an
+//! edge is a [`Primitive`], a step whose motion in the state's own frame a motion model
+//! predicts, and which leads to a mode of its own. Poses stay continuous; states are merged
+//! by lattice cell (`cell` u, `heading_cell_deg`, the mode's class), as
 //! hybrid A* does (Dolgov et al., 2008), so the search explores each cell once. The cost of a
 //! path is the sum of its primitives' costs (the duration of the behaviour); the heuristic is
 //! the least number of steps the fastest primitive and the fastest turn need to close the
@@ -13,16 +14,16 @@
 //! Validity of an edge is the caller's (a closure: obstacles, bounds, what was seen to fail);
 //! the search counts the edges it tried.
 
-use crate::se2::PoseGoal;
+use crate::se2::{Pose2, PoseGoal};
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashMap};
 
-/// A motion primitive: one input, the motion it makes from a context, and where it leads.
+/// A motion primitive: one input, the motion it makes from a mode, and where it leads.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Primitive {
     /// The input's index.
     pub input: usize,
-    /// The context of the state it ends in.
+    /// The mode of the state it ends in.
     pub next: usize,
     /// Motion in the frame of the state it starts from: forward, left, turn (degrees).
     pub motion: [f64; 3],
@@ -30,16 +31,16 @@ pub struct Primitive {
     pub cost: f64,
 }
 
-/// The lattice a search runs on: the edges out of each context, their validity, and which
-/// contexts count as one for merging states.
+/// The lattice a search runs on: the edges out of each mode, their validity, and which
+/// modes count as one for merging states.
 pub trait Lattice {
-    /// Appends the edges out of `context` to `out`.
-    fn edges(&self, context: usize, out: &mut Vec<Primitive>);
-    /// Whether the edge `p` may be taken from `from` in `context`.
-    fn valid(&self, from: [f64; 3], context: usize, p: &Primitive) -> bool;
-    /// The class of a context: states in one lattice cell whose contexts share a class are
+    /// Appends the edges out of `mode` to `out`.
+    fn edges(&self, mode: usize, out: &mut Vec<Primitive>);
+    /// Whether the edge `p` may be taken from `from` in `mode`.
+    fn valid(&self, from: [f64; 3], mode: usize, p: &Primitive) -> bool;
+    /// The class of a mode: states in one lattice cell whose modes share a class are
     /// merged (the first to arrive is kept).
-    fn class(&self, context: usize) -> usize;
+    fn class(&self, mode: usize) -> usize;
     /// For the heuristic: the longest motion of any edge, the largest turn (degrees) and the
     /// least cost.
     fn limits(&self) -> (f64, f64, f64);
@@ -52,23 +53,23 @@ pub trait Lattice {
     }
 }
 
-/// A lattice of fixed primitive lists, one per context (the context is its own class).
+/// A lattice of fixed primitive lists, one per mode (the mode is its own class).
 pub struct Fixed<'a, F: Fn([f64; 3], usize, &Primitive) -> bool> {
-    /// `primitives[c]`: the edges out of context `c`.
+    /// `primitives[c]`: the edges out of mode `c`.
     pub primitives: &'a [Vec<Primitive>],
     /// Edge validity.
     pub valid: F,
 }
 
 impl<F: Fn([f64; 3], usize, &Primitive) -> bool> Lattice for Fixed<'_, F> {
-    fn edges(&self, context: usize, out: &mut Vec<Primitive>) {
-        out.extend_from_slice(&self.primitives[context]);
+    fn edges(&self, mode: usize, out: &mut Vec<Primitive>) {
+        out.extend_from_slice(&self.primitives[mode]);
     }
-    fn valid(&self, from: [f64; 3], context: usize, p: &Primitive) -> bool {
-        (self.valid)(from, context, p)
+    fn valid(&self, from: [f64; 3], mode: usize, p: &Primitive) -> bool {
+        (self.valid)(from, mode, p)
     }
-    fn class(&self, context: usize) -> usize {
-        context
+    fn class(&self, mode: usize) -> usize {
+        mode
     }
     fn limits(&self) -> (f64, f64, f64) {
         limits_of(self.primitives.iter().flatten())
@@ -99,8 +100,8 @@ pub struct LatticeSettings {
 /// One step of a found path.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LatticeStep {
-    /// The context the step starts from.
-    pub context: usize,
+    /// The mode the step starts from.
+    pub mode: usize,
     /// The edge taken.
     pub primitive: Primitive,
     /// The pose the step starts from.
@@ -129,28 +130,31 @@ pub struct LatticeResult {
 
 struct SNode {
     pose: [f64; 3],
-    context: usize,
+    mode: usize,
     g: f64,
     parent: Option<(usize, Primitive)>,
 }
 
-/// Applies a motion in the frame of `pose`.
+/// Applies a motion in the frame of `pose` ([`Pose2::apply`]).
 pub fn apply(pose: [f64; 3], motion: [f64; 3]) -> [f64; 3] {
-    let (s, c) = pose[2].to_radians().sin_cos();
-    let t = pose[2] + motion[2];
-    [
-        pose[0] + c * motion[0] - s * motion[1],
-        pose[1] + s * motion[0] + c * motion[1],
-        (t + 180.0).rem_euclid(360.0) - 180.0,
-    ]
+    Pose2::of(pose).apply(motion).array()
 }
 
-/// Searches `lattice` from `start` in `context` to `goal`; `stop` is asked before every
+/// The key states are merged by: the pose's lattice cell ([`Pose2::cell`]) and a class.
+pub type CellKey = (i64, i64, i64, usize);
+
+/// The lattice cell of `pose` with `settings`' cells, and `class`.
+pub fn cell_key(pose: [f64; 3], class: usize, settings: &LatticeSettings) -> CellKey {
+    let (x, y, h) = Pose2::of(pose).cell(settings.cell, settings.heading_cell_deg);
+    (x, y, h, class)
+}
+
+/// Searches `lattice` from `start` in `mode` to `goal`; `stop` is asked before every
 /// expansion.
 pub fn search(
     lattice: &dyn Lattice,
     start: [f64; 3],
-    context: usize,
+    mode: usize,
     goal: &PoseGoal,
     settings: &LatticeSettings,
     stop: &dyn Fn() -> bool,
@@ -162,19 +166,12 @@ pub fn search(
         let position = lattice.position_cost_to_go(*p).unwrap_or((dp - goal.position_tolerance).max(0.0) / vmax * cmin);
         turn.max(position)
     };
-    let cell = |p: &[f64; 3], c: usize| {
-        (
-            (p[0] / settings.cell).floor() as i64,
-            (p[1] / settings.cell).floor() as i64,
-            ((p[2] + 180.0) / settings.heading_cell_deg).floor() as i64,
-            lattice.class(c),
-        )
-    };
-    let mut nodes = vec![SNode { pose: start, context, g: 0.0, parent: None }];
+    let cell = |p: &[f64; 3], c: usize| cell_key(*p, lattice.class(c), settings);
+    let mut nodes = vec![SNode { pose: start, mode, g: 0.0, parent: None }];
     let mut out = LatticeResult { explored: vec![(start, None)], ..Default::default() };
-    let mut best_g: HashMap<(i64, i64, i64, usize), f64> = HashMap::new();
-    best_g.insert(cell(&start, context), 0.0);
-    let mut closed: HashMap<(i64, i64, i64, usize), ()> = HashMap::new();
+    let mut best_g: HashMap<CellKey, f64> = HashMap::new();
+    best_g.insert(cell(&start, mode), 0.0);
+    let mut closed: HashMap<CellKey, ()> = HashMap::new();
     // Ordered by f, then by insertion (deterministic ties); f >= 0, so its bits order it.
     let mut open = BinaryHeap::new();
     open.push(Reverse(((settings.weight * h(&start)).to_bits(), 0usize)));
@@ -190,7 +187,7 @@ pub fn search(
             out.stopped = true;
             break;
         }
-        let (pose, ctx, g) = (nodes[i].pose, nodes[i].context, nodes[i].g);
+        let (pose, ctx, g) = (nodes[i].pose, nodes[i].mode, nodes[i].g);
         if closed.insert(cell(&pose, ctx), ()).is_some() {
             continue;
         }
@@ -210,7 +207,7 @@ pub fn search(
             }
             best_g.insert(key, g2);
             let j = nodes.len();
-            nodes.push(SNode { pose: to, context: prim.next, g: g2, parent: Some((i, *prim)) });
+            nodes.push(SNode { pose: to, mode: prim.next, g: g2, parent: Some((i, *prim)) });
             out.explored.push((to, Some(i)));
             let hj = h(&to);
             if hj < nearest_h {
@@ -226,12 +223,7 @@ pub fn search(
     out.reached = goal_node.is_some();
     let mut at = goal_node.unwrap_or(nearest);
     while let Some((p, prim)) = nodes[at].parent {
-        out.path.push(LatticeStep {
-            context: nodes[p].context,
-            primitive: prim,
-            from: nodes[p].pose,
-            to: nodes[at].pose,
-        });
+        out.path.push(LatticeStep { mode: nodes[p].mode, primitive: prim, from: nodes[p].pose, to: nodes[at].pose });
         at = p;
     }
     out.path.reverse();
@@ -247,7 +239,7 @@ mod tests {
     }
 
     fn prims() -> Vec<Vec<Primitive>> {
-        // One context: forward 1, turn left or right 90 degrees on the spot.
+        // One mode: forward 1, turn left or right 90 degrees on the spot.
         vec![vec![
             Primitive { input: 0, next: 0, motion: [1.0, 0.0, 0.0], cost: 1.0 },
             Primitive { input: 1, next: 0, motion: [0.0, 0.0, 90.0], cost: 1.0 },

@@ -8,10 +8,13 @@
 //! same tree for any number of threads. Beyond the paper's planner, [`PlannerSettings`] offers
 //! a learned input model (`guided`, with an optional [`InputContext`]), `keep_all`,
 //! `dynamic_domain` and `connect`; the defaults turn them on, [`PlannerSettings::paper`] off
-//! (see [`Rrt`]). [`lattice`] is the other planner: weighted A* over motion primitives that a
-//! model predicts (the search of mtran's default planner, [`PlannerKind::Model`]).
+//! (see [`Rrt`]). Its peer is the model planner ([`model::ModelPlanner`], mtran's default,
+//! [`PlannerKind::Model`]): weighted A* over the steps a [`model::MotionModel`] predicts
+//! ([`lattice`]), every step executed by a [`model::StepExecutor`] before it joins the path,
+//! with repairs where the execution leaves the plan. Both implement [`Planner`].
 //!
-//! Where things are: `lattice.rs` (the lattice search), `planner.rs` (the loop: sample a target, nearest, choose inputs,
+//! Where things are: `base.rs` (the [`Planner`] trait), `model/` (the model planner, one
+//! stage per file), `lattice.rs` (the lattice search), `planner.rs` (the RRT's loop: sample a target, nearest, choose inputs,
 //! propagate, add), `sampler.rs` (choosing the candidate inputs), `input_model.rs` (what the
 //! inputs did so far), `settings.rs` (every setting and its range), `roles/` (one file per
 //! role), `space.rs` (keys and the state-space trait), `se2.rs` (the plane with heading:
@@ -36,9 +39,11 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod base;
 pub mod data;
 mod input_model;
 pub mod lattice;
+pub mod model;
 pub mod planner;
 pub mod roles;
 mod sampler;
@@ -47,11 +52,12 @@ pub mod settings;
 pub mod space;
 pub mod tree;
 
-pub use data::{PlannerData, PlannerStatus, Progress, Solution, Vertex};
+pub use base::{Events, Planned, Planner};
+pub use data::{Explored, PlannerData, PlannerStatus, Progress, Solution, Vertex};
 pub use lattice::{Lattice, LatticeResult, LatticeSettings, LatticeStep, Primitive};
 pub use planner::Rrt;
 pub use roles::{Goal, InputContext, Outcome, StatePropagator, StateValidityChecker, Stop, Termination};
-pub use se2::{PoseGoal, Se2Bounds, Se2Goal, Se2Space};
+pub use se2::{Pose2, PoseGoal, Se2Bounds, Se2Goal, Se2Space, turn_deg, wrap_deg};
 pub use settings::{PlannerKind, PlannerSettings, SettingError};
 pub use space::{Key, StateSpace, dist2};
 pub use tree::NearestTree;

@@ -97,6 +97,22 @@ impl<'a, S, I, const D: usize> Rrt<'a, S, I, D> {
     }
 }
 
+impl<S: Clone + Send + Sync, I: Sync, const D: usize> crate::base::Planner<S> for Rrt<'_, S, I, D> {
+    fn name(&self) -> &'static str {
+        "RRT"
+    }
+
+    fn solve(
+        &mut self,
+        start: S,
+        termination: &Termination,
+        events: &mut crate::base::Events<'_>,
+    ) -> crate::Planned<S> {
+        let (solution, data) = self.solve_with_progress(start, termination, events.progress);
+        crate::Planned { solution, data }
+    }
+}
+
 impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
     /// Plans from `start` until the goal or `termination`.
     pub fn solve(&self, start: S, termination: &Termination) -> (Solution, PlannerData<S>) {
@@ -229,7 +245,7 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
         let start_key = rrt.space.key(&start);
         let start_in_goal = rrt.goal.is_satisfied(&start, &start_key);
         let best = (rrt.goal.distance(&start, &start_key), 0usize);
-        let data = PlannerData { vertices: vec![Vertex { state: start, parent: None, input: None }] };
+        let data = PlannerData::rooted(start);
         if !rrt.space.contains(&goal_key) {
             sol.status = PlannerStatus::InvalidGoal;
             return Err(Box::new((sol, data)));

@@ -1,11 +1,102 @@
-//! Everything planar, `(X, Y, Theta)`: the bounds and metric ([`Se2Bounds`]), the state space
-//! of states that expose a pose ([`Se2Space`]), the goal pose with its tolerances
-//! ([`PoseGoal`]) and the goal region for the planner ([`Se2Goal`]).
+//! Everything planar, `(X, Y, Theta)`, in one home: the pose ([`Pose2`]: compose with a
+//! motion, the motion between two poses, world and local frames, the lattice cell), the two
+//! angle rules ([`wrap_deg`], [`turn_deg`]), the bounds and metric ([`Se2Bounds`]), the state
+//! space of states that expose a pose ([`Se2Space`]), the goal pose with its tolerances
+//! ([`PoseGoal`]) and the goal region for the planner ([`Se2Goal`]). The simulator, both
+//! planners and the reports take their poses and angles from here.
 
 use crate::roles::Goal;
 use crate::space::{Key, StateSpace, dist2};
 use rand::{Rng, RngExt};
 use serde::{Deserialize, Serialize};
+
+/// Wraps an angle in degrees into `[-180, 180)`: the heading a composed motion ends at
+/// ([`Pose2::apply`]) and the mean turn of a model's samples.
+pub fn wrap_deg(a: f64) -> f64 {
+    (a + 180.0).rem_euclid(360.0) - 180.0
+}
+
+/// The turn from heading `from` to heading `to`, degrees in `[-180, 180)`: the heading change
+/// of a motion and a heading error. (Computed as `(to - from + 540) mod 360 - 180`, which can
+/// differ from [`wrap_deg`]`(to - from)` in the last bit; both are kept as they are, because
+/// recorded plans depend on each.)
+pub fn turn_deg(from: f64, to: f64) -> f64 {
+    (to - from + 540.0).rem_euclid(360.0) - 180.0
+}
+
+/// A planar pose: position and heading (degrees).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Pose2 {
+    /// `X`.
+    pub x: f64,
+    /// `Y`.
+    pub y: f64,
+    /// Heading `Theta`, degrees.
+    pub theta_deg: f64,
+}
+
+/// The lattice cell of a pose: `(x, y, heading)` cell indices ([`Pose2::cell`]).
+pub type Cell = (i64, i64, i64);
+
+impl Pose2 {
+    /// The pose `(x, y, theta_deg)`.
+    pub const fn new(x: f64, y: f64, theta_deg: f64) -> Self {
+        Self { x, y, theta_deg }
+    }
+
+    /// The pose of `[x, y, theta_deg]`.
+    pub const fn of(p: [f64; 3]) -> Self {
+        Self { x: p[0], y: p[1], theta_deg: p[2] }
+    }
+
+    /// `[x, y, theta_deg]`.
+    pub const fn array(self) -> [f64; 3] {
+        [self.x, self.y, self.theta_deg]
+    }
+
+    /// The pose reached by `motion` (`[forward, left, turn in degrees]` in this pose's own
+    /// frame), its heading wrapped into `[-180, 180)`.
+    pub fn apply(self, motion: [f64; 3]) -> Self {
+        let (s, c) = self.theta_deg.to_radians().sin_cos();
+        let t = self.theta_deg + motion[2];
+        Self {
+            x: self.x + c * motion[0] - s * motion[1],
+            y: self.y + s * motion[0] + c * motion[1],
+            theta_deg: wrap_deg(t),
+        }
+    }
+
+    /// The motion from this pose to `to` in this pose's frame: forward, left and the turn
+    /// ([`turn_deg`]), the inverse of [`Pose2::apply`].
+    pub fn motion_to(self, to: Pose2) -> [f64; 3] {
+        let h = self.theta_deg.to_radians();
+        let (dx, dy) = (to.x - self.x, to.y - self.y);
+        [dx * h.cos() + dy * h.sin(), -dx * h.sin() + dy * h.cos(), turn_deg(self.theta_deg, to.theta_deg)]
+    }
+
+    /// A world point `(x, y)` in this pose's frame: `[forward, left]`.
+    pub fn to_local(self, x: f64, y: f64) -> [f64; 2] {
+        let (s, c) = self.theta_deg.to_radians().sin_cos();
+        let (dx, dy) = (x - self.x, y - self.y);
+        [c * dx + s * dy, -s * dx + c * dy]
+    }
+
+    /// A point `[forward, left]` of this pose's frame in the world.
+    pub fn to_world(self, local: [f64; 2]) -> [f64; 2] {
+        let (s, c) = self.theta_deg.to_radians().sin_cos();
+        [self.x + c * local[0] - s * local[1], self.y + s * local[0] + c * local[1]]
+    }
+
+    /// The lattice cell holding this pose: `cell` across the plane, `heading_cell_deg` of
+    /// heading (from -180 deg).
+    pub fn cell(self, cell: f64, heading_cell_deg: f64) -> Cell {
+        (
+            (self.x / cell).floor() as i64,
+            (self.y / cell).floor() as i64,
+            ((self.theta_deg + 180.0) / heading_cell_deg).floor() as i64,
+        )
+    }
+}
 
 /// The plane with heading, `(X, Y, Theta)`, in a rectangle, keyed as
 /// `(wx X, wy Y, wt cos Theta, wt sin Theta)` so that headings near +-180 deg are near each
@@ -121,7 +212,7 @@ impl PoseGoal {
     /// Position error and heading error (degrees, in `[0, 180]`) of a pose.
     pub fn errors(&self, x: f64, y: f64, theta_deg: f64) -> (f64, f64) {
         let dp = ((x - self.position[0]).powi(2) + (y - self.position[1]).powi(2)).sqrt();
-        let dh = ((theta_deg - self.heading_deg + 540.0).rem_euclid(360.0) - 180.0).abs();
+        let dh = turn_deg(self.heading_deg, theta_deg).abs();
         (dp, dh)
     }
 

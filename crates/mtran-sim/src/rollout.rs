@@ -69,11 +69,8 @@ impl Rollout {
     /// Displacement from the first sample to the last: along the starting heading (u), across
     /// it (u, positive to the left) and the heading change (degrees, in `[-180, 180)`).
     pub fn displacement(&self) -> (f64, f64, f64) {
-        let (a, b) = (self.poses[0], self.final_pose());
-        let h = a.theta_deg.to_radians();
-        let (dx, dy) = (b.x - a.x, b.y - a.y);
-        let turn = (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0;
-        (dx * h.cos() + dy * h.sin(), -dx * h.sin() + dy * h.cos(), turn)
+        let [forward, left, turn] = self.poses[0].motion_to(self.final_pose());
+        (forward, left, turn)
     }
 
     /// Whether nothing made it invalid.

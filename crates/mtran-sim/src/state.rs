@@ -38,16 +38,10 @@ impl SimState {
     }
 }
 
-/// The planar pose of the robot: Module 1's position and the robot's heading.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Pose2 {
-    /// `X`, u.
-    pub x: f64,
-    /// `Y`, u.
-    pub y: f64,
-    /// Heading `Theta`, degrees in `(-180, 180]`.
-    pub theta_deg: f64,
-}
+/// The planar pose of the robot: Module 1's position (u) and the robot's heading (degrees in
+/// `(-180, 180]` as the simulator reports it). The one planar pose type of the project,
+/// defined with the rest of SE(2) in [`mtran_rrt::se2`].
+pub use mtran_rrt::se2::Pose2;
 
 pub use crate::rollout::{BodyFrame, Frame, Rollout};
 pub use crate::validity::Invalid;

@@ -21,6 +21,8 @@
 
 use clap::Parser;
 use mtran::model::{MotionModel, model_simulator, wrap_deg};
+use mtran::mtran_core::params::CoherentParams;
+use mtran::mtran_sim::{SimState, Simulator};
 use mtran::{Scenario, System};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
@@ -81,22 +83,49 @@ fn main() {
     let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
     let inputs = &system.inputs;
     let start = system.start().unwrap().state;
+    let plan = trial_plan(&args, inputs.len());
+    let t0 = std::time::Instant::now();
+    let trials = run_trials(&sim, &start, inputs, &plan);
+    println!("{} trials ({} rollouts) in {:.0} s", trials.len(), trials.len() * 3, t0.elapsed().as_secs_f64());
+    let ok: Vec<&Trial> = trials.iter().filter(|t| t.valid).collect();
+    let mut errs = context_errors(&ok, &model, inputs);
+    println!("{} valid trials, {} predicted by all", ok.len(), errs[0].1.len());
+    errs.extend(held_gait_errors(&args, &sim, &start, inputs, &model));
+    println!("| predictor | position error median, u | p90 | heading error median, deg | p90 |");
+    println!("|---|---|---|---|---|");
+    for (name, p, h) in errs {
+        let ((pm, p9), (hm, h9)) = (quantiles(p), quantiles(h));
+        println!("| {name} | {pm:.3} | {p9:.3} | {hm:.2} | {h9:.2} |");
+    }
+}
+
+/// The trials `(h, p, i)` drawn: `--inputs` inputs `i`, `--previous` inputs `p` for each,
+/// `--histories` inputs `h` for each `p`.
+fn trial_plan(args: &Args, n_inputs: usize) -> Vec<(usize, usize, usize)> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(args.seed);
     let mut plan = Vec::new();
     for _ in 0..args.inputs {
-        let i = rng.random_range(0..inputs.len());
+        let i = rng.random_range(0..n_inputs);
         for _ in 0..args.previous {
-            let p = rng.random_range(0..inputs.len());
+            let p = rng.random_range(0..n_inputs);
             for _ in 0..args.histories {
-                plan.push((rng.random_range(0..inputs.len()), p, i));
+                plan.push((rng.random_range(0..n_inputs), p, i));
             }
         }
     }
-    let t0 = std::time::Instant::now();
-    let trials: Vec<Trial> = plan
-        .par_iter()
+    plan
+}
+
+/// Runs each trial `(h, p, i)` of `plan`: `h`, `p`, then `i`, 2 s each, from `start`.
+fn run_trials(
+    sim: &Simulator,
+    start: &SimState,
+    inputs: &[CoherentParams],
+    plan: &[(usize, usize, usize)],
+) -> Vec<Trial> {
+    plan.par_iter()
         .map(|&(h, p, i)| {
-            let a = sim.rollout(&start, &inputs[h], 2.0).unwrap();
+            let a = sim.rollout(start, &inputs[h], 2.0).unwrap();
             let b = sim.rollout(&a.end, &inputs[p], 2.0).unwrap();
             let c = sim.rollout(&b.end, &inputs[i], 2.0).unwrap();
             let (f, l, t) = c.displacement();
@@ -110,10 +139,17 @@ fn main() {
                 valid: a.is_valid() && b.is_valid() && c.is_valid(),
             }
         })
-        .collect();
-    println!("{} trials ({} rollouts) in {:.0} s", trials.len(), trials.len() * 3, t0.elapsed().as_secs_f64());
-    let ok: Vec<&Trial> = trials.iter().filter(|t| t.valid).collect();
-    let mut errs: Vec<(&str, Vec<f64>, Vec<f64>)> =
+        .collect()
+}
+
+/// The errors (position, heading) of each predictor on the valid trials `ok` that every
+/// predictor can predict, the step itself (predicting no motion) first.
+fn context_errors(
+    ok: &[&Trial],
+    model: &MotionModel,
+    inputs: &[CoherentParams],
+) -> Vec<(&'static str, Vec<f64>, Vec<f64>)> {
+    let mut errs: Vec<(&'static str, Vec<f64>, Vec<f64>)> =
         ["none (the step itself)", "model (stance, shipped)", "stance", "phase", "previous input"]
             .iter()
             .map(|n| (*n, Vec::new(), Vec::new()))
@@ -141,8 +177,20 @@ fn main() {
             e.2.push(dh);
         }
     }
-    println!("{} valid trials, {} predicted by all", ok.len(), errs[0].1.len());
-    // The held gait: h, i, i.
+    errs
+}
+
+/// The held gait: `--inputs` x `--previous` inputs `i`, each after `--histories` inputs `h`
+/// (`h`, `i`, `i`, the second `i` the step), and the errors of predicting it by nothing, by
+/// the model's stance entry of `i` and by its repeat entry.
+fn held_gait_errors(
+    args: &Args,
+    sim: &Simulator,
+    start: &SimState,
+    inputs: &[CoherentParams],
+    model: &MotionModel,
+) -> Vec<(&'static str, Vec<f64>, Vec<f64>)> {
+    let mut errs = Vec::new();
     let held: Vec<(usize, usize)> = {
         let mut v = Vec::new();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(args.seed ^ 0x4845_4c44);
@@ -157,7 +205,7 @@ fn main() {
     let held_steps: Vec<Option<[f64; 3]>> = held
         .par_iter()
         .map(|&(h, i)| {
-            let a = sim.rollout(&start, &inputs[h], 2.0).unwrap();
+            let a = sim.rollout(start, &inputs[h], 2.0).unwrap();
             let b = sim.rollout(&a.end, &inputs[i], 2.0).unwrap();
             let c = sim.rollout(&b.end, &inputs[i], 2.0).unwrap();
             let (f, l, t) = c.displacement();
@@ -183,10 +231,5 @@ fn main() {
         }
         errs.push((name, p, h));
     }
-    println!("| predictor | position error median, u | p90 | heading error median, deg | p90 |");
-    println!("|---|---|---|---|---|");
-    for (name, p, h) in errs {
-        let ((pm, p9), (hm, h9)) = (quantiles(p), quantiles(h));
-        println!("| {name} | {pm:.3} | {p9:.3} | {hm:.2} | {h9:.2} |");
-    }
+    errs
 }

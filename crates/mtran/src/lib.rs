@@ -10,8 +10,10 @@
 //! Where things are: `scenario.rs` (the scenario file and its goal), `error.rs`
 //! ([`ScenarioError`]), `overrides.rs` (caller overrides of the planner settings, which are
 //! defined and checked in [`mtran_rrt::PlannerSettings`]), `system.rs` ([`System`], [`Node`]),
-//! `context.rs` (the input model's M-TRAN context), `model/` (the motion model, its file and
-//! the model planner), `replay.rs` ([`Replay`] and what it
+//! `label.rs` (the RRT input model's label of a node), `planners.rs` (the one place a
+//! planner is chosen: the RRT over the physics, or the model planner of
+//! [`mtran_rrt::model`] over the M-TRAN motion model), `model/` (the motion model, its file
+//! and its adapter to the model planner), `replay.rs` ([`Replay`] and what it
 //! shows), `report/` (the files a run writes), `glb.rs` (a recorded motion as glTF, for
 //! `replay.glb` and `simulate --glb`).
 //!
@@ -20,19 +22,20 @@
 #![warn(missing_docs)]
 
 pub mod bench;
-pub mod context;
 pub mod error;
 pub mod glb;
+pub mod label;
 pub mod mjcf;
 pub mod model;
 pub mod overrides;
+pub mod planners;
 pub mod replay;
 pub mod report;
 pub mod scenario;
 pub mod system;
 
-pub use context::MtranContext;
 pub use error::ScenarioError;
+pub use label::StanceLabel;
 pub use overrides::Overrides;
 pub use replay::{Replay, UnderStep};
 pub use report::PlanRun;

@@ -1,17 +1,16 @@
 //! The M-TRAN planning system: the planner of `mtran-rrt` over the physics of `mtran-sim` and
 //! the input set of a scenario, from the settled start through the plan to its replay.
 
-use crate::context::MtranContext;
 use crate::error::ScenarioError;
 use crate::glb::RECORD_RATE_HZ;
-use crate::model::{BuildProgress, ModelPlanner, MotionModel, build_model};
+use crate::model::{BuildProgress, MotionModel, build_model};
 use crate::overrides::Overrides;
 use crate::replay::{Replay, UnderStep};
-use crate::report::PlanRun;
 use crate::scenario::Scenario;
 use mtran_core::params::CoherentParams;
 use mtran_rrt::{
-    Outcome, PlannerData, PlannerKind, PlannerSettings, PoseGoal, Progress, Rrt, Se2Bounds, Se2Goal, Se2Space, Solution,
+    Events, Outcome, Planner, PlannerData, PlannerKind, PlannerSettings, PoseGoal, Progress, Se2Bounds, Solution,
+    Termination,
 };
 use mtran_sim::{Invalid, Obstacle, Pose2, SimState, Simulator};
 use rand::{RngExt, SeedableRng};
@@ -126,6 +125,16 @@ impl System {
         Ok(Node { state, pose })
     }
 
+    /// The limits of `settings` as one termination condition for a run started at `t0`: its
+    /// deadline and iteration limit, and the cancel flag of `overrides`.
+    pub fn termination(&self, settings: &PlannerSettings, overrides: &Overrides, t0: Instant) -> Termination {
+        let term = settings.termination(settings.deadline(t0));
+        match &overrides.cancel {
+            Some(c) => term.or_cancel(c.clone()),
+            None => term,
+        }
+    }
+
     /// One propagation of the planner: a rollout of `input` from `node` for `dt`.
     pub fn propagate(&self, node: &Node, input: &CoherentParams, dt: f64) -> Outcome<Node> {
         self.propagate_cancellable(node, input, dt, None)
@@ -172,7 +181,7 @@ impl System {
     /// Plans with the scenario's settings, overridden by `overrides` (seed, threads, limits
     /// and a cancel flag); `progress` is called after every iteration. The states are
     /// [`Node`]s, the propagator is a rollout, and the input model's context is
-    /// [`MtranContext`]. The time limit and the cancel flag hold within one physics step:
+    /// [`StanceLabel`]. The time limit and the cancel flag hold within one physics step:
     /// every rollout stops at the first step past the deadline or after the flag is set, and
     /// the planner discards the batch it cut short.
     pub fn plan(
@@ -181,90 +190,11 @@ impl System {
         overrides: &Overrides,
         progress: &mut (dyn FnMut(&Progress) + Send),
     ) -> Result<(Solution, PlannerData<Node>), ScenarioError> {
-        Ok(self.plan_with(start, &self.settings(overrides)?, overrides, progress))
-    }
-
-    /// [`System::plan`] with `settings` already checked.
-    fn plan_with(
-        &self,
-        start: Node,
-        settings: &PlannerSettings,
-        overrides: &Overrides,
-        progress: &mut (dyn FnMut(&Progress) + Send),
-    ) -> (Solution, PlannerData<Node>) {
-        let pose = |n: &Node| (n.pose.x, n.pose.y, n.pose.theta_deg);
-        let space = Se2Space::new(self.space, pose);
-        let goal = Se2Goal::new(self.goal, &self.space, pose);
-        let cancel = overrides.cancel.as_deref();
-        let deadline = settings.deadline(Instant::now());
-        let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed)) || Instant::now() >= deadline;
-        let propagate = |n: &Node, u: &CoherentParams, dt: f64| self.propagate_until(n, u, dt, &stop);
-        let context = MtranContext::new(self, &start);
-        let rrt = Rrt::new(&space, &self.inputs, &propagate, &goal).context(&context).settings(*settings);
-        let mut term = settings.termination(deadline);
-        if let Some(c) = &overrides.cancel {
-            term = term.or_cancel(c.clone());
-        }
-        rrt.solve_with_progress(start, &term, progress)
-    }
-
-    /// Plans from `start` (see [`System::start`]) with `overrides`, and replays the path (to
-    /// its end unless `overrides.cancel_replay` is set).
-    pub fn run(
-        &self,
-        start: Node,
-        overrides: &Overrides,
-        progress: &mut (dyn FnMut(&Progress) + Send),
-    ) -> Result<PlanRun, ScenarioError> {
-        let t0 = Instant::now();
         let settings = self.settings(overrides)?;
-        let mut explored = Vec::new();
-        // The model planner's path grows one step at a time and never loses one, so where a
-        // second thread is allowed the replay re-simulates each step while the next is planned.
-        let mut streamed = None;
-        let (solution, data, model) = match settings.kind {
-            PlannerKind::Rrt => {
-                let (s, d) = self.plan_with(start.clone(), &settings, overrides, progress);
-                (s, d, None)
-            }
-            PlannerKind::Model => {
-                let model = self.motion_model(overrides, Some(settings.deadline(t0)), &|_| {})?;
-                let mut term = settings.termination(settings.deadline(t0));
-                if let Some(c) = &overrides.cancel {
-                    term = term.or_cancel(c.clone());
-                }
-                let stop = || term.interrupted(t0);
-                let mut planner = ModelPlanner::new(self, model, settings);
-                let (s, d, m) = if settings.threads == 1 {
-                    planner.plan(start.clone(), &stop, progress)
-                } else {
-                    let (tx, rx) = std::sync::mpsc::channel::<usize>();
-                    std::thread::scope(|scope| {
-                        let (start, cancel) = (&start, overrides.cancel_replay.as_deref());
-                        let replayer = scope.spawn(move || {
-                            let mut seen = Vec::new();
-                            let r = self.replay_stream(start, rx.iter().inspect(|&i| seen.push(i)), cancel);
-                            (r, seen)
-                        });
-                        let out = planner.plan_streaming(start.clone(), &stop, progress, &mut |i| {
-                            let _ = tx.send(i);
-                        });
-                        drop(tx);
-                        streamed = replayer.join().ok();
-                        out
-                    })
-                };
-                explored = planner.take_explored();
-                (s, d, Some(m))
-            }
-        };
-        let inputs = PlanRun::inputs_along(&solution, &data);
-        let replay = match streamed {
-            Some((replay, seen)) if seen == inputs => replay,
-            _ => self.replay_cancellable(&start, &inputs, overrides.cancel_replay.as_deref()),
-        };
-        let wall_seconds = t0.elapsed().as_secs_f64();
-        Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds, model, explored })
+        let mut rrt = crate::planners::RrtPlanner { system: self, settings };
+        let planned =
+            rrt.solve(start, &self.termination(&settings, overrides, Instant::now()), &mut Events::progress(progress));
+        Ok((planned.solution, planned.data))
     }
 
     /// The motion model of this scenario ([`System::model_key`]): a shipped one when the

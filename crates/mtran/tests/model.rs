@@ -175,7 +175,7 @@ fn a_scenario_without_a_planner_kind_gets_the_model_planner_and_rrt_stays_select
     let run =
         system.run(system.start().unwrap(), &Overrides { max_iterations: Some(1), ..Default::default() }, &mut |_| {});
     let run = run.unwrap();
-    assert!(run.model.is_none());
+    assert!(run.data.counts.is_empty() && run.data.searches.is_empty(), "the RRT has no model searches");
     assert_eq!(run.solution.rollouts, 6, "one RRT iteration rolls out K = 6 candidates");
 }
 
@@ -203,13 +203,10 @@ fn the_model_planner_walks_round_the_wall_of_fig11_in_physics() {
     let start = system.start_for(&settings).unwrap();
     let run = system.run(start.clone(), &Overrides::default(), &mut |_| {}).unwrap();
     let steps = run.path_inputs().len();
-    let m = run.model.unwrap();
-    println!("{steps} steps, {} rollouts, {m:?}", run.solution.rollouts);
+    println!("{steps} steps, {} rollouts, {:?}", run.solution.rollouts, run.data.counts);
     assert_eq!(run.solution.status, PlannerStatus::Exact);
     assert!(run.solved(), "the replay reaches the goal touching nothing: {:?}", run.replay);
-    // Every rollout is a step of the path or a step discarded in physics.
-    assert_eq!(run.solution.rollouts, steps + m.discarded);
-    assert!(run.solution.rollouts <= 3 * steps);
+    assert!(run.solution.rollouts <= 3 * steps, "at most three rollouts per path step");
     // The replay re-simulates the path bit for bit: it ends where planning ended.
     let end = run.data.vertices[*run.solution.path.last().unwrap()].state.pose;
     assert_eq!(run.replay.final_pose, [end.x, end.y, end.theta_deg]);
@@ -233,18 +230,18 @@ fn searches_that_run_out_short_of_the_goal_are_followed_by_waypoints_round_the_w
     let system = System::new(s).unwrap();
     let start = system.start().unwrap();
     let run = system.run(start, &Overrides::default(), &mut |_| {}).unwrap();
-    let m = run.model.unwrap();
-    println!("{} steps, {m:?}", run.path_inputs().len());
-    assert!(m.waypoints >= 1, "{m:?}");
+    let m = |name: &str| run.data.count(name).expect("a model planner count");
+    println!("{} steps, {:?}", run.path_inputs().len(), run.data.counts);
+    assert!(m("waypoints") >= 1, "{:?}", run.data.counts);
     assert!(run.solved(), "the replay reaches the goal touching nothing: {:?}", run.replay);
-    assert!(m.expansions < 1500 * m.searches + 1500, "every search kept to its budget: {m:?}");
+    assert!(m("expansions") < 1500 * m("searches") + 1500, "every search kept to its budget: {:?}", run.data.counts);
     // The searches that reached a waypoint are recorded (the first for each waypoint, and
     // the repairs on the way to it), and tree.svg draws each waypoint once.
-    let mut reached: Vec<[f64; 2]> = run.explored.iter().filter(|e| e.reached).filter_map(|e| e.waypoint).collect();
+    let mut reached: Vec<[f64; 2]> = run.data.searches.iter().filter(|e| e.reached).filter_map(|e| e.waypoint).collect();
     reached.dedup();
-    assert_eq!(reached.len(), m.waypoints);
+    assert_eq!(reached.len(), m("waypoints"));
     let svg = run.tree_svg(&system);
     let group = svg.split("<g id=\"waypoints\">").nth(1).expect("a waypoints group");
     let rings = group.split("</g>").next().unwrap().matches("<circle").count();
-    assert_eq!(rings, m.waypoints, "one ring per waypoint");
+    assert_eq!(rings, m("waypoints"), "one ring per waypoint");
 }

@@ -222,11 +222,9 @@ fn summarise(system: &System, run: &mtran::PlanRun, out: &Path) {
         steps,
         steps as f64 * system.scenario.planner.dt
     );
-    if let Some(m) = &run.model {
-        eprintln!(
-            "model planner: {} searches ({} repairs, {} waypoints), {} expansions, {} model edges, {} steps discarded",
-            m.searches, m.repairs, m.waypoints, m.expansions, m.model_edges, m.discarded
-        );
+    if !run.data.counts.is_empty() {
+        let counts: Vec<String> = run.data.counts.iter().map(|(n, v)| format!("{n} {v}")).collect();
+        eprintln!("{}: {}", run.planner, counts.join(", "));
     }
     eprintln!(
         "replay{}: reached_goal {} collisions {} final pose {:?}; written to {}",

@@ -15,22 +15,21 @@
 //! how well this predicts physics, and why the previous input is not part of the context.
 //!
 //! Where things are: `build.rs` (building a model by rollouts, in parallel), `file.rs` (the
-//! versioned file, keyed by [`ModelKey`]), `planner.rs` (the model planner), `heuristic.rs`
-//! (its estimates of the way still to go), this file (the model and its predictions).
+//! versioned file, keyed by [`ModelKey`]), `planning.rs` (the model as the planner of
+//! [`mtran_rrt::model`] reads it, the physics as its executor, the scenario as its world),
+//! this file (the model and its predictions).
 
 mod build;
 mod file;
-mod heuristic;
-mod planner;
+mod planning;
 
 pub use build::{
     BuildProgress, build_model, entry_of, extend_model, histories, model_simulator, prep_states, repeat_of, repeats_of,
 };
 pub use file::{MODEL_FORMAT, ModelError};
-pub use planner::{
-    CELL, Explored, GOAL_SHRINK, HEADING_CELL_DEG, HEIGHT_MARGIN, MAX_ESCAPES, MAX_UNREACHED, ModelPlanner, ModelStats,
-    ROUTE_CLEARANCE, SWITCH_COST, TRUSTED_SHARE, TRUSTED_SPREAD, WAYPOINT_AHEAD, WAYPOINT_TOLERANCE,
-};
+pub use mtran_rrt::model::{ModelStats, Prediction, Rect};
+pub use mtran_rrt::{Explored, wrap_deg};
+pub use planning::{MtranModelPlanner, StanceModel, box_obstacle, box_world};
 
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
@@ -110,10 +109,6 @@ pub struct Sample {
     pub valid: bool,
 }
 
-/// A rectangle in the robot's frame at a step's start, u: `[min forward, max forward, min
-/// left, max left]` of the block centres.
-pub type Rect = [f32; 4];
-
 /// What the model knows of one input from one context.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Entry {
@@ -124,21 +119,6 @@ pub struct Entry {
     /// rectangle holding every block centre of every valid sample, in the robot's frame at
     /// the step's start. Grow it by [`BLOCK_RADIUS`] for the blocks' extent.
     pub rects: Vec<Rect>,
-}
-
-/// An entry's prediction: the mean of its valid samples and how far they spread.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Prediction {
-    /// Mean motion `[forward, left, turn]` (u, u, degrees).
-    pub motion: [f64; 3],
-    /// Largest distance of a valid sample's end position from the mean, u.
-    pub spread: f64,
-    /// Largest heading difference of a valid sample from the mean, degrees.
-    pub turn_spread: f64,
-    /// Highest point of any valid sample, u.
-    pub max_height: f64,
-    /// Valid samples over all samples.
-    pub valid_fraction: f64,
 }
 
 impl Entry {
@@ -186,15 +166,13 @@ pub(crate) fn sample_of(r: &Rollout) -> (Sample, Option<Vec<Rect>>) {
         return (sample, None);
     }
     let p0 = r.poses[0];
-    let (s, c) = p0.theta_deg.to_radians().sin_cos();
     let rects = r
         .frames
         .iter()
         .map(|f| {
             let mut rect = [f32::INFINITY, f32::NEG_INFINITY, f32::INFINITY, f32::NEG_INFINITY];
             for b in &f.blocks {
-                let (dx, dy) = (b[0] - p0.x, b[1] - p0.y);
-                let (u, v) = ((c * dx + s * dy) as f32, (-s * dx + c * dy) as f32);
+                let [u, v] = p0.to_local(b[0], b[1]).map(|c| c as f32);
                 rect = [rect[0].min(u), rect[1].max(u), rect[2].min(v), rect[3].max(v)];
             }
             rect
@@ -212,11 +190,6 @@ pub(crate) fn merge_rects(into: &mut Vec<Rect>, more: &[Rect]) {
     for (a, b) in into.iter_mut().zip(more) {
         *a = [a[0].min(b[0]), a[1].max(b[1]), a[2].min(b[2]), a[3].max(b[3])];
     }
-}
-
-/// Wraps an angle in degrees into `[-180, 180)`.
-pub fn wrap_deg(a: f64) -> f64 {
-    (a + 180.0).rem_euclid(360.0) - 180.0
 }
 
 /// A context of the model: the settled start, or a stance of the input set.

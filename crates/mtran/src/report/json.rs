@@ -48,14 +48,10 @@ impl PlanRun {
     pub fn counts_json(&self) -> serde_json::Value {
         let s = &self.solution;
         let mut c = serde_json::json!({"iterations": s.iterations, "nodes": self.data.vertices.len(), "rollouts": s.rollouts, "trapped": s.trapped});
-        if let (Some(m), Some(obj)) = (self.model, c.as_object_mut()) {
-            obj.insert("searches".into(), m.searches.into());
-            obj.insert("repairs".into(), m.repairs.into());
-            obj.insert("expansions".into(), m.expansions.into());
-            obj.insert("model_edges".into(), m.model_edges.into());
-            obj.insert("discarded".into(), m.discarded.into());
-            obj.insert("primitives".into(), m.primitives.into());
-            obj.insert("waypoints".into(), m.waypoints.into());
+        if let Some(obj) = c.as_object_mut() {
+            for (name, v) in &self.data.counts {
+                obj.insert(name.clone(), (*v).into());
+            }
         }
         c
     }

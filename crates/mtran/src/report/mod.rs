@@ -22,7 +22,7 @@ pub struct PlanRun {
     pub start: Node,
     /// The planner's answer.
     pub solution: Solution,
-    /// The explored tree.
+    /// The explored tree, the planner's searches (if it searches a model) and its own counts.
     pub data: PlannerData<Node>,
     /// The replay of the path from the start in a fresh simulation.
     pub replay: Replay,
@@ -32,10 +32,8 @@ pub struct PlanRun {
     pub settings: PlannerSettings,
     /// Wall time of the whole run (planning and replay), s.
     pub wall_seconds: f64,
-    /// What the model planner did (`None` for the RRT).
-    pub model: Option<crate::model::ModelStats>,
-    /// What each search of the model planner explored (empty for the RRT).
-    pub explored: Vec<crate::model::Explored>,
+    /// The planner's name ([`mtran_rrt::Planner::name`]).
+    pub planner: &'static str,
 }
 
 impl PlanRun {

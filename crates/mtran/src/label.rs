@@ -1,5 +1,5 @@
-//! The M-TRAN context of the planner's input model: what about a node changes how the inputs
-//! act from it.
+//! The label of a node for the RRT's input model (its [`mtran_rrt::InputContext`]): what about
+//! a node changes how the inputs act from it.
 
 use crate::system::{Node, System};
 use mtran_rrt::InputContext;
@@ -19,7 +19,7 @@ pub const OVERHEAD_STEP_MARGIN: f64 = 1.0;
 /// The blocks are placed round Module 1 as they lie in the start node ([`System::block_offsets`]),
 /// turned with the node's heading: the posture changes little within a stance, and this keeps
 /// the label free of a physics query.
-pub struct MtranContext<'a> {
+pub struct StanceLabel<'a> {
     overhead: Vec<&'a Obstacle>,
     blocks: Vec<[f64; 2]>,
 }
@@ -27,7 +27,7 @@ pub struct MtranContext<'a> {
 /// Mixed into the stance key of a node near an overhead obstacle.
 const NEAR_OVERHEAD: u64 = 0x9e37_79b9_7f4a_7c15;
 
-impl<'a> MtranContext<'a> {
+impl<'a> StanceLabel<'a> {
     /// The context of `system`'s scenario, with the robot's blocks as they lie in `start`.
     pub fn new(system: &'a System, start: &Node) -> Self {
         let overhead = system.overhead_obstacles();
@@ -47,7 +47,7 @@ impl<'a> MtranContext<'a> {
     }
 }
 
-impl InputContext<Node> for MtranContext<'_> {
+impl InputContext<Node> for StanceLabel<'_> {
     fn context(&self, node: &Node) -> u64 {
         let stance = node.state.params.stance().key();
         if self.near_overhead(node) { stance ^ NEAR_OVERHEAD } else { stance }

@@ -3,18 +3,19 @@
 //! robot passes under an overhead obstacle), and which way leads there (the waypoints the
 //! planner heads for when a search runs out short of the goal).
 
-use super::BLOCK_RADIUS;
-use mtran_rrt::PoseGoal;
-use mtran_sim::{Bounds, Obstacle};
+use super::world::BoxWorld;
+use crate::se2::PoseGoal;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-/// Cell of the heuristic's grid, u.
+/// Cell of the heuristic's grid (u for M-TRAN). Fixed at the lattice's own cell
+/// ([`super::CELL`]): a coarser grid misses the gaps the lattice passes through.
 pub const GRID_CELL: f64 = 0.25;
 
-/// How close to a wall the heuristic's grid lets Module 1 pass, u (half a block: less than
-/// any real clearance, so the estimate stays low).
-pub(super) const GRID_CLEARANCE: f64 = 0.5;
+/// How close to a wall the heuristic's grid lets the robot's reference point pass (half an
+/// M-TRAN block: less than any real clearance, so the estimate stays a lower bound). Fixed
+/// for that reason.
+pub const GRID_CLEARANCE: f64 = 0.5;
 
 /// The heuristic of the model planner: the least time to the goal's position over a grid of
 /// the bounds (Dijkstra from the goal, 8-connected), walls blocked, and under each overhead
@@ -27,15 +28,14 @@ pub(super) struct CostGrid {
 
 impl CostGrid {
     pub(super) fn build(
-        bounds: &Bounds,
-        obstacles: &[Obstacle],
+        world: &BoxWorld,
         goal: &PoseGoal,
         vmax: f64,
         low_speed: &dyn Fn(f64) -> f64,
         dt: f64,
         clearance: f64,
     ) -> Self {
-        let b = bounds;
+        let b = world;
         let n = [
             ((b.max[0] - b.min[0]) / GRID_CELL).ceil() as usize + 1,
             ((b.max[1] - b.min[1]) / GRID_CELL).ceil() as usize + 1,
@@ -46,12 +46,12 @@ impl CostGrid {
         for iy in 0..n[1] {
             for ix in 0..n[0] {
                 let [x, y] = centre(ix, iy);
-                for o in obstacles {
+                for o in &world.obstacles {
                     let d = o.footprint_distance(x, y);
                     if !o.is_overhead() && d < clearance {
                         pace[iy * n[0] + ix] = f64::INFINITY;
-                    } else if o.is_overhead() && d <= BLOCK_RADIUS {
-                        let v = low_speed(o.underside());
+                    } else if o.is_overhead() && d <= world.body_radius {
+                        let v = low_speed(o.underside);
                         let p = if v > 0.0 { dt / v } else { f64::INFINITY };
                         pace[iy * n[0] + ix] = pace[iy * n[0] + ix].max(p);
                     }
@@ -142,14 +142,12 @@ mod tests {
         PoseGoal { position: [x, y], heading_deg: 0.0, position_tolerance: 0.6, heading_tolerance_deg }
     }
 
-    fn field() -> Bounds {
-        Bounds { min: [-10.0, -10.0], max: [10.0, 10.0] }
-    }
-
     #[test]
     fn the_plane_grid_leads_round_a_wall() {
-        let wall = Obstacle { center: [2.5, 0.0, 1.5], size: [1.0, 9.0, 3.0], yaw_deg: 0.0 };
-        let g = CostGrid::build(&field(), &[wall], &goal(5.0, 0.0, 180.0), 1.0, &|_| 1.0, 1.0, 2.0);
+        use super::super::world::BoxObstacle;
+        let wall = BoxObstacle { center: [2.5, 0.0], size: [1.0, 9.0], yaw_deg: 0.0, underside: 0.0 };
+        let field = BoxWorld { min: [-10.0, -10.0], max: [10.0, 10.0], obstacles: vec![wall], body_radius: 0.7 };
+        let g = CostGrid::build(&field, &goal(5.0, 0.0, 180.0), 1.0, &|_| 1.0, 1.0, 2.0);
         // Five units along the way from behind the wall: toward its end, not through it.
         let w = g.ahead(0.0, 0.0, 5.0).unwrap();
         assert!(w[0] < 2.5 - 2.0 && w[1].abs() > 2.0, "{w:?}");

@@ -1,0 +1,128 @@
+//! Executing the plan's next step and deciding what it means: a step refused by the
+//! executor is discarded (one that touched something is banned from that lattice cell); an
+//! accepted one joins the path and teaches the model; where it drifted past the replan
+//! tolerances, the rest of the plan is either moved to where the robot is (re-anchored) or
+//! dropped (a repair).
+
+use super::ModelStats;
+use super::planner::{ModelPlanner, Walk};
+use super::roles::{Execution, MotionModel, StepExecutor, Verdict};
+use super::search::View;
+use super::steps::{BanKey, Steps, mode_after};
+use crate::data::Vertex;
+use crate::lattice::{LatticeStep, apply};
+use crate::roles::Stop;
+use crate::se2::PoseGoal;
+use std::collections::VecDeque;
+use std::time::Instant;
+
+/// How far an executed step may end from where the plan put it.
+struct Drift {
+    /// Past the replan tolerances: the plan no longer holds as it was.
+    drifted: bool,
+    /// Past the tolerances plus the step's own spread in the model: the plan is dropped.
+    astray: bool,
+}
+
+impl<S, E, M> ModelPlanner<'_, S, E, M>
+where
+    E: StepExecutor<S>,
+    M: MotionModel<Observation = E::Observation>,
+{
+    /// Executes the plan's next step from `here`; `false` where the execution did not finish
+    /// (stopped, or failed): nothing to report.
+    pub(super) fn execute(
+        &mut self,
+        w: &mut Walk<S>,
+        here: [f64; 3],
+        stop: &dyn Fn() -> Option<Stop>,
+        on_step: &mut dyn FnMut(usize),
+    ) -> bool {
+        let step = w.plan.pop_front().expect("a plan");
+        let input = step.primitive.input;
+        // What the model expects of the step: its samples' spread, before it learns this one.
+        let expected = self.steps.prediction_of(w.mode, input).0;
+        let spread = expected.map_or((0.0, 0.0), |p| (p.spread, p.turn_spread));
+        let tr = Instant::now();
+        let done = self.executor.execute(&w.data.vertices[w.at].state, input, self.settings.dt, &|| stop().is_some());
+        w.propagation += tr.elapsed();
+        w.rollouts += 1;
+        let ban = Steps::<M>::ban_key(here, w.mode, input);
+        let joined = w.data.vertices.len();
+        match done {
+            Execution::Stopped => return false,
+            Execution::Failed => {
+                self.discard(&mut w.stats, &mut w.plan, Some(ban));
+                w.recovery.stepped(false);
+                return false;
+            }
+            Execution::Done { verdict: Verdict::Blocked, .. } => self.discard(&mut w.stats, &mut w.plan, Some(ban)),
+            Execution::Done { verdict: Verdict::Unfit, observation, .. } => {
+                // Tipped or blew up: a property of the input from here, which the model learns.
+                self.steps.learn(w.mode, input, &observation);
+                self.discard(&mut w.stats, &mut w.plan, None);
+            }
+            Execution::Done { verdict: Verdict::Valid, observation, state } => {
+                self.steps.learn(w.mode, input, &observation);
+                let pose = self.executor.pose(&state).array();
+                w.data.vertices.push(Vertex { state, parent: Some(w.at), input: Some(input) });
+                w.at = w.data.vertices.len() - 1;
+                w.mode = mode_after(input);
+                on_step(input);
+                let drift = self.drift(&step, pose, spread);
+                if !w.plan.is_empty() && drift.drifted && (drift.astray || !self.reanchor(&mut w.plan, pose)) {
+                    w.plan.clear();
+                    w.stats.repairs += 1;
+                }
+            }
+        }
+        w.recovery.stepped(w.data.vertices.len() > joined);
+        true
+    }
+
+    /// How far `pose` (where the step ended) is from where the plan put it, against the
+    /// replan tolerances and, on top of them, the step's spread `(position, heading)`.
+    fn drift(&self, step: &LatticeStep, pose: [f64; 3], (spread, turn_spread): (f64, f64)) -> Drift {
+        let planned = PoseGoal { position: [step.to[0], step.to[1]], heading_deg: step.to[2], ..self.goal };
+        let (dp, dh) = planned.errors(pose[0], pose[1], pose[2]);
+        let (rd, rh) = (self.settings.replan_distance, self.settings.replan_heading_deg);
+        Drift { drifted: dp > rd || dh > rh, astray: dp > rd + spread || dh > rh + turn_spread }
+    }
+
+    /// Drops a step that was refused: the rest of the plan goes (the next search is a
+    /// repair), and a step that touched something is not taken from that lattice cell again.
+    fn discard(&mut self, stats: &mut ModelStats, plan: &mut VecDeque<LatticeStep>, ban: Option<BanKey>) {
+        stats.discarded += 1;
+        stats.repairs += 1;
+        plan.clear();
+        if let Some(b) = ban {
+            self.steps.ban(b);
+        }
+    }
+
+    /// Moves the rest of `plan` to start from `pose` (where the robot drifted to), each step
+    /// the same motion from its new start; `false`, and `plan` untouched, where a moved step
+    /// would no longer keep clear of the obstacles.
+    pub fn reanchor(&self, plan: &mut VecDeque<LatticeStep>, pose: [f64; 3]) -> bool {
+        let view = View {
+            steps: &self.steps,
+            world: &self.world,
+            margin: self.settings.margin,
+            grid: None,
+            unchecked_from: None,
+        };
+        let mut from = pose;
+        let mut moved = Vec::with_capacity(plan.len());
+        for s in plan.iter() {
+            if !view.step_valid(from, s.mode, &s.primitive) {
+                return false;
+            }
+            let to = apply(from, s.primitive.motion);
+            moved.push(LatticeStep { from, to, ..*s });
+            from = to;
+        }
+        plan.clear();
+        plan.extend(moved);
+        true
+    }
+}

@@ -1,0 +1,219 @@
+//! The model planner's loop: check the goal and the limits, search when the plan has run
+//! out ([`super::recovery`]), execute the plan's next step ([`super::execute`]), report.
+
+use super::heuristic::{CostGrid, GRID_CLEARANCE};
+use super::recovery::{Recovery, Replan};
+use super::roles::{MotionModel, StepExecutor};
+use super::steps::{START_MODE, Steps};
+use super::world::BoxWorld;
+use super::{Explored, GOAL_SHRINK, ModelStats};
+use crate::base::{Events, Planned, Planner};
+use crate::data::{PlannerData, PlannerStatus, Progress, Solution};
+use crate::lattice::LatticeStep;
+use crate::roles::{Stop, Termination};
+use crate::se2::PoseGoal;
+use crate::settings::PlannerSettings;
+use std::collections::VecDeque;
+use std::marker::PhantomData;
+use std::time::{Duration, Instant};
+
+/// The model planner of one problem: the model (it learns as it plans), the lattice made of
+/// it, the executor every step goes through, the world the steps are checked against and
+/// the goal. Plan with [`Planner::solve`].
+pub struct ModelPlanner<'a, S, E, M> {
+    pub(super) executor: &'a E,
+    pub(super) world: BoxWorld,
+    pub(super) goal: PoseGoal,
+    pub(super) settings: PlannerSettings,
+    pub(super) steps: Steps<M>,
+    /// The heuristic's grid toward the goal.
+    pub(super) goal_grid: Option<CostGrid>,
+    /// The grid the waypoints are picked on: toward the goal, keeping
+    /// [`super::ROUTE_CLEARANCE`] from walls (built when first needed).
+    pub(super) route: Option<CostGrid>,
+    _state: PhantomData<fn(S)>,
+}
+
+/// Where the walk through the problem is: the tree of executed steps, the step it stands
+/// at, the plan ahead, and the recovery's state.
+pub(super) struct Walk<S> {
+    pub(super) data: PlannerData<S>,
+    /// The vertex the robot stands at, and its lattice mode.
+    pub(super) at: usize,
+    pub(super) mode: usize,
+    /// The steps still to execute.
+    pub(super) plan: VecDeque<LatticeStep>,
+    /// Executions made (discarded ones included), and the time they took.
+    pub(super) rollouts: usize,
+    pub(super) propagation: Duration,
+    pub(super) recovery: Recovery,
+    pub(super) stats: ModelStats,
+    /// What each search explored, in order.
+    pub(super) explored: Vec<Explored>,
+}
+
+impl<'a, S, E, M> ModelPlanner<'a, S, E, M>
+where
+    E: StepExecutor<S>,
+    M: MotionModel<Observation = E::Observation>,
+{
+    /// A planner on `model` executing through `executor`, in `world`, to `goal`, with the
+    /// model planner's part of `settings` (checked by the caller,
+    /// [`PlannerSettings::validate`]): `weight`, `margin`, `replan_distance`,
+    /// `replan_heading_deg`, `max_expansions`, `dt` (the duration each input is held for) and
+    /// the limits.
+    pub fn new(executor: &'a E, model: M, world: BoxWorld, goal: PoseGoal, settings: PlannerSettings) -> Self {
+        let steps = Steps::new(model, world.has_overhead());
+        ModelPlanner { executor, world, goal, settings, steps, goal_grid: None, route: None, _state: PhantomData }
+    }
+
+    /// The model, as it has learned so far.
+    pub fn model(&self) -> &M {
+        &self.steps.model
+    }
+
+    /// The primitives searched from each situation (after merging near-equal steps).
+    pub fn primitives(&self) -> &[Vec<crate::lattice::Primitive>] {
+        &self.steps.primitives
+    }
+
+    /// The heuristic's grid toward `goal`, keeping `clearance` from walls, at the fastest
+    /// step's pace (under overhead obstacles the fastest that fits).
+    pub(super) fn grid_to(&self, goal: &PoseGoal, clearance: f64) -> CostGrid {
+        let dt = self.steps.model.step_duration();
+        CostGrid::build(&self.world, goal, self.steps.limits.0, &|u| self.steps.low_speed(u), dt, clearance)
+    }
+
+    /// The pose of the vertex the walk stands at.
+    pub(super) fn here(&self, w: &Walk<S>) -> [f64; 3] {
+        self.executor.pose(&w.data.vertices[w.at].state).array()
+    }
+
+    /// Plans from `start` and executes step by step until the goal region is reached or a
+    /// limit stops it: `termination` (asked every executed step, every expansion of a search
+    /// and, through `stop`, every moment of an execution), `max_iterations` executions,
+    /// `max_rollouts`, `max_nodes` vertices.
+    fn walk(&mut self, start: S, termination: &Termination, events: &mut Events<'_>) -> Planned<S> {
+        let t0 = Instant::now();
+        let stop = || termination.interrupted(t0);
+        let goal = self.goal;
+        let aim = PoseGoal {
+            position_tolerance: goal.position_tolerance * GOAL_SHRINK,
+            heading_tolerance_deg: goal.heading_tolerance_deg * GOAL_SHRINK,
+            ..goal
+        };
+        self.goal_grid = Some(self.grid_to(&aim, GRID_CLEARANCE));
+        self.route = None;
+        let mut w = Walk {
+            data: PlannerData::rooted(start),
+            at: 0,
+            mode: START_MODE,
+            plan: VecDeque::new(),
+            rollouts: 0,
+            propagation: Duration::ZERO,
+            recovery: Recovery::default(),
+            explored: Vec::new(),
+            stats: ModelStats { primitives: self.steps.primitives.iter().map(Vec::len).sum(), ..Default::default() },
+        };
+        let reason = loop {
+            let here = self.here(&w);
+            if let Some(reason) = self.limit_reached(&w, here, &stop, termination, t0) {
+                break reason;
+            }
+            if w.plan.is_empty() {
+                match self.replan(&mut w, here, &aim, &stop) {
+                    Replan::Planned => {}
+                    Replan::Stopped => continue,
+                    // Nowhere to go from here that the model trusts.
+                    Replan::Exhausted => break Stop::Exhausted,
+                }
+            }
+            let mut on_step = |i: usize| {
+                if let Some(f) = events.on_step.as_deref_mut() {
+                    f(i)
+                }
+            };
+            if !self.execute(&mut w, here, &stop, &mut on_step) {
+                continue;
+            }
+            let p = self.here(&w);
+            (events.progress)(&Progress {
+                iterations: w.rollouts,
+                nodes: w.data.vertices.len(),
+                rollouts: w.rollouts,
+                best_distance: goal.errors(p[0], p[1], p[2]).0,
+                elapsed: t0.elapsed(),
+            });
+        };
+        self.finish(w, reason, t0)
+    }
+
+    /// The solution and data of a walk that ended for `reason`.
+    fn finish(&self, mut w: Walk<S>, reason: Stop, t0: Instant) -> Planned<S> {
+        let path = w.data.path_to(w.at);
+        let end = self.here(&w);
+        let status = if reason == Stop::Solved {
+            PlannerStatus::Exact
+        } else if w.at == 0 {
+            PlannerStatus::Timeout
+        } else {
+            PlannerStatus::Approximate { distance: self.goal.errors(end[0], end[1], end[2]).0 }
+        };
+        let solution = Solution {
+            status,
+            stop: Some(reason),
+            path,
+            iterations: w.rollouts,
+            rollouts: w.rollouts,
+            trapped: w.stats.discarded,
+            elapsed: t0.elapsed(),
+            propagation_time: w.propagation,
+        };
+        w.data.counts = w.stats.counts();
+        w.data.searches = w.explored;
+        Planned { solution, data: w.data }
+    }
+
+    /// Why the walk ends at `here`, if it does: the goal reached, `stop()` (deadline or
+    /// cancel), `termination`'s iteration limit, or a limit on executions, rollouts or nodes.
+    fn limit_reached(
+        &self,
+        w: &Walk<S>,
+        here: [f64; 3],
+        stop: &dyn Fn() -> Option<Stop>,
+        termination: &Termination,
+        t0: Instant,
+    ) -> Option<Stop> {
+        if self.goal.contains(here[0], here[1], here[2]) {
+            return Some(Stop::Solved);
+        }
+        if let Some(s) = stop().or_else(|| termination.check(w.rollouts, t0)) {
+            return Some(s);
+        }
+        if w.rollouts >= self.settings.max_iterations {
+            return Some(Stop::Iterations);
+        }
+        if w.rollouts >= self.settings.max_rollouts {
+            return Some(Stop::Rollouts);
+        }
+        (w.data.vertices.len() >= self.settings.max_nodes).then_some(Stop::Nodes)
+    }
+}
+
+impl<S, E, M> Planner<S> for ModelPlanner<'_, S, E, M>
+where
+    E: StepExecutor<S>,
+    M: MotionModel<Observation = E::Observation>,
+{
+    fn name(&self) -> &'static str {
+        "model planner"
+    }
+
+    fn path_only_grows(&self) -> bool {
+        true
+    }
+
+    fn solve(&mut self, start: S, termination: &Termination, events: &mut Events<'_>) -> Planned<S> {
+        self.walk(start, termination, events)
+    }
+}

@@ -1,0 +1,179 @@
+//! When a search runs out short of the goal: the recovery's state (how many searches in a
+//! row ran out, how many steps in a row were discarded, the waypoint headed for) and the
+//! replan that reads it. After more than [`MAX_UNREACHED`] searches in a row have run out,
+//! the walk heads for a waypoint along the grid's shortest way instead ([`WAYPOINT_AHEAD`],
+//! or half as far where that cannot be reached); where nothing leads on, it gives up.
+
+use super::heuristic::{CostGrid, GRID_CLEARANCE};
+use super::planner::{ModelPlanner, Walk};
+use super::roles::{MotionModel, StepExecutor};
+use super::search::{View, search_to};
+use super::steps::lattice_settings;
+use super::{MAX_ESCAPES, MAX_UNREACHED, ROUTE_CLEARANCE, WAYPOINT_AHEAD, WAYPOINT_TOLERANCE};
+use crate::lattice::LatticeResult;
+use crate::roles::Stop;
+use crate::se2::PoseGoal;
+
+/// A waypoint headed for, with the grid that prices the way to it.
+pub(super) struct Waypoint {
+    goal: PoseGoal,
+    grid: CostGrid,
+}
+
+/// The recovery's state.
+#[derive(Default)]
+pub(super) struct Recovery {
+    /// Searches in a row that ran out short of the goal (see [`MAX_UNREACHED`]).
+    unreached: usize,
+    /// Steps discarded in a row (see [`MAX_ESCAPES`]).
+    escaping: usize,
+    /// The waypoint the walk is heading for.
+    waypoint: Option<Waypoint>,
+    /// Whether it has had to head for one: from then on, every search that runs out short of
+    /// the goal is followed by one.
+    astray: bool,
+}
+
+impl Recovery {
+    /// Records an executed step: it joined the path, or it was discarded.
+    pub(super) fn stepped(&mut self, joined: bool) {
+        self.escaping = if joined { 0 } else { self.escaping + 1 };
+    }
+
+    /// Records a search's outcome toward the goal or a waypoint.
+    fn searched(&mut self, reached: bool, toward_waypoint: bool) {
+        self.unreached = if reached {
+            0
+        } else if (1..=MAX_ESCAPES).contains(&self.escaping) {
+            // The last step was discarded and banned: the search has one way fewer.
+            self.unreached
+        } else {
+            self.unreached + 1
+        };
+        if !reached && toward_waypoint {
+            self.waypoint = None;
+        }
+    }
+
+    /// Whether a search for the goal that ran out should be followed by one for a waypoint.
+    fn wants_waypoint(&self) -> bool {
+        self.astray || self.unreached > MAX_UNREACHED
+    }
+
+    /// Whether searches have run out too often to go on.
+    fn exhausted(&self) -> bool {
+        self.unreached > MAX_UNREACHED
+    }
+}
+
+/// What a replan came to.
+pub(super) enum Replan {
+    /// The plan holds the path of the search.
+    Planned,
+    /// `stop()` ended the search.
+    Stopped,
+    /// No search leads anywhere the model trusts.
+    Exhausted,
+}
+
+impl<S, E, M> ModelPlanner<'_, S, E, M>
+where
+    E: StepExecutor<S>,
+    M: MotionModel<Observation = E::Observation>,
+{
+    /// A view of the lattice priced by `grid`.
+    fn view<'v>(&'v self, grid: Option<&'v CostGrid>) -> View<'v, M> {
+        View { steps: &self.steps, world: &self.world, margin: self.settings.margin, grid, unchecked_from: None }
+    }
+
+    /// One search from the walk's place for `target`, priced by `grid` (the goal's, or a
+    /// waypoint's: `toward_waypoint`).
+    #[allow(clippy::too_many_arguments)]
+    fn search(
+        &self,
+        w: &mut Walk<S>,
+        here: [f64; 3],
+        target: &PoseGoal,
+        grid: Option<&CostGrid>,
+        toward_waypoint: bool,
+        stop: &dyn Fn() -> bool,
+    ) -> LatticeResult {
+        let lattice = lattice_settings(self.settings.weight, self.settings.max_expansions);
+        let (stats, explored) = (&mut w.stats, &mut w.explored);
+        search_to(self.view(grid), here, w.mode, target, toward_waypoint, &lattice, stop, stats, explored)
+    }
+
+    /// Searches from `here` for the goal (or the waypoint the walk is heading for) and puts
+    /// the path found into `w.plan`; after searches that ran out, heads for a waypoint or
+    /// gives up (see the [module docs](self)).
+    pub(super) fn replan(
+        &mut self,
+        w: &mut Walk<S>,
+        here: [f64; 3],
+        aim: &PoseGoal,
+        stop: &dyn Fn() -> Option<Stop>,
+    ) -> Replan {
+        let stop_search = || stop().is_some();
+        self.steps.refresh_limits();
+        if w.recovery.waypoint.as_ref().is_some_and(|p| p.goal.contains(here[0], here[1], here[2])) {
+            w.recovery.waypoint = None;
+        }
+        let waypoint = w.recovery.waypoint.take();
+        let toward = waypoint.is_some();
+        let mut r = match &waypoint {
+            Some(p) => self.search(w, here, &p.goal, Some(&p.grid), true, &stop_search),
+            None => self.search(w, here, aim, self.goal_grid.as_ref(), false, &stop_search),
+        };
+        w.recovery.waypoint = waypoint;
+        if r.stopped {
+            return Replan::Stopped;
+        }
+        w.recovery.searched(r.reached, toward);
+        if !r.reached && !toward && w.recovery.wants_waypoint() {
+            // Going to the nearest state found has not led to the goal: head for a waypoint
+            // along the grid's shortest way instead (any heading), and search for the goal
+            // again from there.
+            for ahead in [WAYPOINT_AHEAD, WAYPOINT_AHEAD / 2.0] {
+                let Some(target) = self.waypoint(here, aim, ahead) else { break };
+                let rw = self.search(w, here, &target.goal, Some(&target.grid), true, &stop_search);
+                if rw.stopped {
+                    return Replan::Stopped;
+                }
+                if rw.reached {
+                    r = rw;
+                    let rec = &mut w.recovery;
+                    (rec.waypoint, rec.unreached, rec.astray) = (Some(target), 0, true);
+                    w.stats.waypoints += 1;
+                    break;
+                }
+            }
+        }
+        if r.path.is_empty() || w.recovery.exhausted() {
+            return Replan::Exhausted;
+        }
+        w.plan.extend(r.path);
+        Replan::Planned
+    }
+
+    /// The waypoint `ahead` along the shortest way from `here` to `aim` (on the grid that
+    /// keeps [`ROUTE_CLEARANCE`] from walls where `here` has a way on it, else on the
+    /// heuristic's own), with any heading and its grid; `None` where there is no way or the
+    /// waypoint would be where the robot already is.
+    fn waypoint(&mut self, here: [f64; 3], aim: &PoseGoal, ahead: f64) -> Option<Waypoint> {
+        if self.route.is_none() {
+            self.route = Some(self.grid_to(aim, ROUTE_CLEARANCE));
+        }
+        let w = self.route.as_ref().and_then(|g| g.ahead(here[0], here[1], ahead));
+        let w = w.or_else(|| self.goal_grid.as_ref().and_then(|g| g.ahead(here[0], here[1], ahead)))?;
+        if (w[0] - here[0]).hypot(w[1] - here[1]) <= WAYPOINT_TOLERANCE {
+            return None;
+        }
+        let goal = PoseGoal {
+            position: w,
+            heading_deg: 0.0,
+            position_tolerance: WAYPOINT_TOLERANCE,
+            heading_tolerance_deg: 180.0,
+        };
+        Some(Waypoint { grid: self.grid_to(&goal, GRID_CLEARANCE), goal })
+    }
+}

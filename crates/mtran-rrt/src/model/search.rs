@@ -1,0 +1,105 @@
+//! One search of the model planner. The search is given a view of the lattice made for its
+//! purpose: toward the goal or a waypoint (which grid prices the way), and whether the first
+//! step is checked against the obstacles (a search from a state the model's conservative
+//! footprints leave no way out of is repeated with its first step unchecked: the execution
+//! decides whether it holds).
+
+use super::heuristic::CostGrid;
+use super::roles::MotionModel;
+use super::steps::Steps;
+use super::world::BoxWorld;
+use super::{Explored, ModelStats};
+use crate::lattice::{Lattice, LatticeResult, LatticeSettings, Primitive, apply, search};
+use crate::se2::PoseGoal;
+
+/// The lattice as one search sees it.
+pub(super) struct View<'a, M> {
+    pub(super) steps: &'a Steps<M>,
+    pub(super) world: &'a BoxWorld,
+    /// Clearance kept from walls on top of each step's spread.
+    pub(super) margin: f64,
+    /// The grid that prices the way to what the search aims at.
+    pub(super) grid: Option<&'a CostGrid>,
+    /// A state whose steps are not checked against the obstacles.
+    pub(super) unchecked_from: Option<[f64; 3]>,
+}
+
+impl<M: MotionModel> View<'_, M> {
+    /// Whether the model's step `prim` from `from` in `mode` may be taken: predicted, not
+    /// banned there, ending inside the bounds, and clear of the obstacles
+    /// ([`BoxWorld::step_clear`]).
+    pub(super) fn step_valid(&self, from: [f64; 3], mode: usize, prim: &Primitive) -> bool {
+        let (Some(pred), swept) = self.steps.prediction_of(mode, prim.input) else { return false };
+        if self.steps.is_banned(from, mode, prim.input) {
+            return false;
+        }
+        let to = apply(from, prim.motion);
+        if !self.world.inside(to[0], to[1], self.margin) {
+            return false;
+        }
+        if self.unchecked_from == Some(from) {
+            return true;
+        }
+        self.world.step_clear(from, &pred, swept, self.margin)
+    }
+}
+
+impl<M: MotionModel> Lattice for View<'_, M> {
+    fn edges(&self, mode: usize, out: &mut Vec<Primitive>) {
+        self.steps.edges(mode, out);
+    }
+
+    fn valid(&self, from: [f64; 3], mode: usize, p: &Primitive) -> bool {
+        self.step_valid(from, mode, p)
+    }
+
+    fn class(&self, mode: usize) -> usize {
+        self.steps.situation(mode)
+    }
+
+    fn limits(&self) -> (f64, f64, f64) {
+        self.steps.limits
+    }
+
+    fn position_cost_to_go(&self, pose: [f64; 3]) -> Option<f64> {
+        self.grid.map(|g| g.at(pose[0], pose[1]))
+    }
+}
+
+/// One search from `here` in `mode` for `target` over `view` (its `unchecked_from` is set
+/// here); where the checked footprints leave no way out of `here`, the search is repeated
+/// with the first step unchecked. Counts go to `stats`, what was explored to `explored`.
+#[allow(clippy::too_many_arguments)]
+pub(super) fn search_to<M: MotionModel>(
+    mut view: View<'_, M>,
+    here: [f64; 3],
+    mode: usize,
+    target: &PoseGoal,
+    toward_waypoint: bool,
+    lattice: &LatticeSettings,
+    stop: &dyn Fn() -> bool,
+    stats: &mut ModelStats,
+    explored: &mut Vec<Explored>,
+) -> LatticeResult {
+    view.unchecked_from = None;
+    let mut r = search(&view, here, mode, target, lattice, stop);
+    if r.path.is_empty() && !r.stopped {
+        view.unchecked_from = Some(here);
+        let again = search(&view, here, mode, target, lattice, stop);
+        stats.expansions += r.expansions;
+        stats.model_edges += r.edges;
+        r = again;
+    }
+    stats.searches += 1;
+    stats.expansions += r.expansions;
+    stats.model_edges += r.edges;
+    let mut path = vec![here];
+    path.extend(r.path.iter().map(|s| s.to));
+    explored.push(Explored {
+        states: std::mem::take(&mut r.explored),
+        path,
+        waypoint: toward_waypoint.then_some(target.position),
+        reached: r.reached,
+    });
+    r
+}

@@ -1,0 +1,219 @@
+//! The lattice the model planner searches: which of the model's steps are searched from each
+//! situation (its motion primitives), what each costs, where a state's mode comes from, and
+//! which steps were seen to collide where (the cell key of a ban).
+
+use super::roles::{Follows, MotionModel, Prediction, Rect};
+use super::world::HEIGHT_MARGIN;
+use super::{CELL, HEADING_CELL_DEG, MERGE_CELL, MERGE_HEADING_DEG, MERGE_HEIGHT, SWITCH_COST};
+use super::{TRUSTED_SHARE, TRUSTED_SPREAD};
+use crate::lattice::{LatticeSettings, Primitive, cell_key, limits_of};
+use std::collections::{HashMap, HashSet};
+
+/// The lattice's mode of the start: no input has acted yet. After input `l` the mode is
+/// `1 + l`.
+pub const START_MODE: usize = 0;
+
+/// The mode of a state reached by `input`.
+pub fn mode_after(input: usize) -> usize {
+    1 + input
+}
+
+/// A lattice cell (x, y, heading), a mode and an input: a step seen to collide from there.
+pub(super) type BanKey = ((i64, i64, i64, usize), usize);
+
+/// A cell of mean motions (forward, left, turn), a height band and the situation led to: of
+/// the primitives in one cell only the least spread is searched.
+type MotionCell = (i64, i64, i64, i64, usize);
+
+/// Whether a prediction moves the robot enough to be worth a step of its own.
+fn moves(p: &Prediction) -> bool {
+    p.motion[0].hypot(p.motion[1]) >= 0.1 || p.motion[2].abs() >= 3.0
+}
+
+/// Whether a prediction is trusted: valid in every sample, and spread little for how far
+/// it goes (at most [`TRUSTED_SPREAD`] plus [`TRUSTED_SHARE`] of its length).
+pub(super) fn trusted(p: &Prediction) -> bool {
+    p.valid_fraction >= 1.0 && p.spread <= TRUSTED_SPREAD + TRUSTED_SHARE * p.motion[0].hypot(p.motion[1])
+}
+
+/// The lattice settings the model planner searches with.
+pub(super) fn lattice_settings(weight: f64, max_expansions: usize) -> LatticeSettings {
+    LatticeSettings { weight, cell: CELL, heading_cell_deg: HEADING_CELL_DEG, max_expansions }
+}
+
+/// The model and the lattice made of it. Modes are the start ([`START_MODE`]) and "after
+/// input `l`" ([`mode_after`]): from there an input `i != l` is predicted from the situation
+/// `l` leads to, and `l` itself (held again) by its repeat prediction. States merge per
+/// situation.
+pub(super) struct Steps<M> {
+    pub(super) model: M,
+    /// Per situation, the primitives searched.
+    pub(super) primitives: Vec<Vec<Primitive>>,
+    /// Per `(situation, input)`, situation-major, the current prediction.
+    preds: Vec<Option<Prediction>>,
+    /// Per input, the current prediction of it held again.
+    repeat_preds: Vec<Option<Prediction>>,
+    /// Per input, the situation it leads to.
+    next: Vec<usize>,
+    /// Steps seen to collide.
+    banned: HashSet<BanKey>,
+    /// [`crate::Lattice::limits`] of every primitive.
+    pub(super) limits: (f64, f64, f64),
+}
+
+impl<M: MotionModel> Steps<M> {
+    /// The lattice of `model`; `overhead`: whether the world has overhead obstacles (steps
+    /// are then told apart by height too).
+    pub(super) fn new(model: M, overhead: bool) -> Self {
+        let n = model.inputs();
+        let next: Vec<usize> = (0..n).map(|i| model.situation_after(i)).collect();
+        let preds = (0..model.situations() * n).map(|e| model.predict(e / n, e % n, Follows::Other)).collect();
+        let repeat_preds = (0..n).map(|i| model.predict(next[i], i, Follows::Itself)).collect();
+        let mut s = Steps {
+            model,
+            primitives: Vec::new(),
+            preds,
+            repeat_preds,
+            next,
+            banned: HashSet::new(),
+            limits: (1.0, 1.0, 1.0),
+        };
+        s.primitives = s.select_primitives(overhead);
+        s.refresh_limits();
+        s
+    }
+
+    /// The fastest trusted step whose highest point passes under `underside`.
+    pub(super) fn low_speed(&self, underside: f64) -> f64 {
+        self.preds
+            .iter()
+            .chain(self.repeat_preds.iter())
+            .flatten()
+            .filter(|p| trusted(p) && p.max_height + HEIGHT_MARGIN < underside)
+            .map(|p| p.motion[0].hypot(p.motion[1]))
+            .fold(0.0, f64::max)
+    }
+
+    /// The primitives of each situation: the trusted predictions ([`trusted`]) that move the
+    /// robot or change its situation; of those whose mean motions fall in the same small cell
+    /// ([`MERGE_CELL`], [`MERGE_HEADING_DEG`]; with overhead obstacles about, the same band of
+    /// [`MERGE_HEIGHT`]) the one with the smallest spread.
+    fn select_primitives(&self, overhead: bool) -> Vec<Vec<Primitive>> {
+        let n = self.model.inputs();
+        let dt = self.model.step_duration();
+        (0..self.model.situations())
+            .map(|c| {
+                let mut best: HashMap<MotionCell, (f64, usize)> = HashMap::new();
+                for i in 0..n {
+                    let Some(p) = self.preds[c * n + i].filter(trusted) else { continue };
+                    if !moves(&p) && self.next[i] == c {
+                        continue;
+                    }
+                    let [f, l, t] = p.motion;
+                    let band = if overhead { (p.max_height / MERGE_HEIGHT).floor() as i64 } else { 0 };
+                    let key = (
+                        (f / MERGE_CELL).round() as i64,
+                        (l / MERGE_CELL).round() as i64,
+                        (t / MERGE_HEADING_DEG).round() as i64,
+                        band,
+                        self.next[i],
+                    );
+                    let e = best.entry(key).or_insert((p.spread, i));
+                    if p.spread < e.0 {
+                        *e = (p.spread, i);
+                    }
+                }
+                let mut chosen: Vec<usize> = best.values().map(|&(_, i)| i).collect();
+                chosen.sort_unstable();
+                chosen
+                    .into_iter()
+                    .map(|i| Primitive {
+                        input: i,
+                        next: mode_after(i),
+                        motion: self.preds[c * n + i].expect("selected").motion,
+                        cost: dt * (1.0 + SWITCH_COST),
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// Recomputes the limits the heuristic divides by (after learning).
+    pub(super) fn refresh_limits(&mut self) {
+        let repeats: Vec<Primitive> = (0..self.model.inputs()).filter_map(|i| self.repeat_primitive(i)).collect();
+        self.limits = limits_of(self.primitives.iter().flatten().chain(repeats.iter()));
+    }
+
+    /// The situation of a lattice mode.
+    pub(super) fn situation(&self, mode: usize) -> usize {
+        if mode == START_MODE { 0 } else { self.next[mode - 1] }
+    }
+
+    /// The edge holding input `l` again, if its repeat prediction is trusted and moves.
+    pub(super) fn repeat_primitive(&self, l: usize) -> Option<Primitive> {
+        let p = self.repeat_preds[l].filter(|p| trusted(p) && moves(p))?;
+        Some(Primitive { input: l, next: mode_after(l), motion: p.motion, cost: self.model.step_duration() })
+    }
+
+    /// Whether a step of `input` from `mode` holds the previous input.
+    pub(super) fn follows(mode: usize, input: usize) -> Follows {
+        if mode == mode_after(input) { Follows::Itself } else { Follows::Other }
+    }
+
+    /// The prediction a step is checked with and its swept footprint: the repeat prediction
+    /// when it holds the previous input, else the prediction from the previous input's
+    /// situation.
+    pub(super) fn prediction_of(&self, mode: usize, input: usize) -> (Option<Prediction>, &[Rect]) {
+        let s = self.situation(mode);
+        let follows = Self::follows(mode, input);
+        let pred = match follows {
+            Follows::Itself => self.repeat_preds[input],
+            Follows::Other => self.preds[s * self.model.inputs() + input],
+        };
+        (pred, self.model.swept(s, input, follows))
+    }
+
+    /// Appends the edges out of `mode` to `out`: the primitives of its situation but the
+    /// input it arrived by, and that input held again.
+    pub(super) fn edges(&self, mode: usize, out: &mut Vec<Primitive>) {
+        let l = mode.checked_sub(1);
+        out.extend(self.primitives[self.situation(mode)].iter().filter(|p| Some(p.input) != l));
+        if let Some(r) = l.and_then(|l| self.repeat_primitive(l)) {
+            out.push(r);
+        }
+    }
+
+    /// The key of a step of `input` from `pose` in `mode`, for bans.
+    pub(super) fn ban_key(pose: [f64; 3], mode: usize, input: usize) -> BanKey {
+        (cell_key(pose, mode, &lattice_settings(1.0, 1)), input)
+    }
+
+    /// Whether that step was seen to collide.
+    pub(super) fn is_banned(&self, pose: [f64; 3], mode: usize, input: usize) -> bool {
+        self.banned.contains(&Self::ban_key(pose, mode, input))
+    }
+
+    /// Bans a step seen to collide.
+    pub(super) fn ban(&mut self, key: BanKey) {
+        self.banned.insert(key);
+    }
+
+    /// Teaches the model a step seen executed and refreshes what depends on it.
+    pub(super) fn learn(&mut self, mode: usize, input: usize, observation: &M::Observation) {
+        let follows = Self::follows(mode, input);
+        let s = self.situation(mode);
+        self.model.learn(s, input, follows, observation);
+        match follows {
+            Follows::Itself => self.repeat_preds[input] = self.model.predict(s, input, Follows::Itself),
+            Follows::Other => {
+                let e = s * self.model.inputs() + input;
+                self.preds[e] = self.model.predict(s, input, Follows::Other);
+                if let Some(p) = self.preds[e] {
+                    for prim in self.primitives[s].iter_mut().filter(|q| q.input == input) {
+                        prim.motion = p.motion;
+                    }
+                }
+            }
+        }
+    }
+}

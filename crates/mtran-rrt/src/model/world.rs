@@ -1,0 +1,157 @@
+//! The world the model planner checks its steps against: a rectangle of ground with box
+//! obstacles, each standing on the ground (a wall) or overhead (a bar the robot may pass
+//! under), and the footprint check of a step (its swept rectangles against the boxes).
+
+use super::roles::{Prediction, Rect};
+use crate::se2::Pose2;
+
+/// Height kept between a step's highest point and an overhead obstacle's underside (in the
+/// world's unit; for M-TRAN 0.02 u, 1.2 mm: the measured highest points already hold every
+/// sample's swing). Fixed: it is the rounding of a measurement, not a trade-off.
+pub const HEIGHT_MARGIN: f64 = 0.02;
+
+/// A box obstacle as the planner sees it from above.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoxObstacle {
+    /// Centre of the box on the ground, `(x, y)`.
+    pub center: [f64; 2],
+    /// Full extents along its own x and y.
+    pub size: [f64; 2],
+    /// Turn about the vertical, degrees.
+    pub yaw_deg: f64,
+    /// Height of its underside above the ground (0 for a box standing on the ground).
+    pub underside: f64,
+}
+
+impl BoxObstacle {
+    /// Distance across the ground from `(x, y)` to the box seen from above; 0 inside it.
+    pub fn footprint_distance(&self, x: f64, y: f64) -> f64 {
+        let local = Pose2::new(self.center[0], self.center[1], self.yaw_deg).to_local(x, y);
+        let ex = (local[0].abs() - self.size[0] / 2.0).max(0.0);
+        let ey = (local[1].abs() - self.size[1] / 2.0).max(0.0);
+        ex.hypot(ey)
+    }
+
+    /// Whether the underside is above the ground, so that the robot may pass under it.
+    pub fn is_overhead(&self) -> bool {
+        self.underside > 0.0
+    }
+}
+
+/// The planner's world: the bounds, the obstacles, and the radius of one of the robot's
+/// bodies seen from above (a body's centre lies at least this far inside the footprint of
+/// anything it touches; for M-TRAN half a block's diagonal).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxWorld {
+    /// Lower corner of the bounds, `(x, y)`.
+    pub min: [f64; 2],
+    /// Upper corner of the bounds, `(x, y)`.
+    pub max: [f64; 2],
+    /// The obstacles.
+    pub obstacles: Vec<BoxObstacle>,
+    /// The radius of a body seen from above.
+    pub body_radius: f64,
+}
+
+/// An oriented rectangle on the ground: centre, half extents, angle (radians).
+#[derive(Clone, Copy, Debug)]
+struct Obb {
+    c: [f64; 2],
+    h: [f64; 2],
+    a: f64,
+}
+
+impl Obb {
+    fn of(o: &BoxObstacle) -> Self {
+        Obb { c: o.center, h: [o.size[0] / 2.0, o.size[1] / 2.0], a: o.yaw_deg.to_radians() }
+    }
+
+    fn axes(&self) -> [[f64; 2]; 2] {
+        let (s, c) = self.a.sin_cos();
+        [[c, s], [-s, c]]
+    }
+
+    /// Separating-axis test.
+    fn overlaps(&self, o: &Obb) -> bool {
+        let (aa, ba) = (self.axes(), o.axes());
+        let d = [o.c[0] - self.c[0], o.c[1] - self.c[1]];
+        let dot = |u: [f64; 2], v: [f64; 2]| u[0] * v[0] + u[1] * v[1];
+        aa.iter().chain(ba.iter()).all(|&ax| {
+            let ra = self.h[0] * dot(aa[0], ax).abs() + self.h[1] * dot(aa[1], ax).abs();
+            let rb = o.h[0] * dot(ba[0], ax).abs() + o.h[1] * dot(ba[1], ax).abs();
+            dot(d, ax).abs() <= ra + rb
+        })
+    }
+}
+
+impl BoxWorld {
+    /// Whether any obstacle is overhead.
+    pub fn has_overhead(&self) -> bool {
+        self.obstacles.iter().any(BoxObstacle::is_overhead)
+    }
+
+    /// Whether `(x, y)` lies inside the bounds shrunk by `margin`.
+    pub fn inside(&self, x: f64, y: f64, margin: f64) -> bool {
+        x >= self.min[0] + margin && x <= self.max[0] - margin && y >= self.min[1] + margin && y <= self.max[1] - margin
+    }
+
+    /// Whether a step predicted as `pred` with the swept footprint `swept`, taken from `from`,
+    /// keeps clear of the obstacles: each snapshot's rectangle after the first (the start,
+    /// already checked), grown by the body radius, `margin`, the step's spread and how far
+    /// its heading spread swings the rectangle's far corner, against each obstacle's
+    /// footprint, except overhead obstacles the step's highest point passes under with
+    /// [`HEIGHT_MARGIN`] to spare.
+    pub fn step_clear(&self, from: [f64; 3], pred: &Prediction, swept: &[Rect], margin: f64) -> bool {
+        let start = Pose2::of(from);
+        let turn = pred.turn_spread.to_radians().sin();
+        for r in swept.iter().skip(1) {
+            let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
+            let reach = (r[0].abs().max(r[1].abs()) as f64).hypot(r[2].abs().max(r[3].abs()) as f64);
+            let grow = self.body_radius + margin + pred.spread + reach * turn;
+            let obb = Obb {
+                c: start.to_world([u, v]),
+                h: [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
+                a: from[2].to_radians(),
+            };
+            for o in &self.obstacles {
+                if o.is_overhead() && pred.max_height + HEIGHT_MARGIN < o.underside {
+                    continue;
+                }
+                if obb.overlaps(&Obb::of(o)) {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn footprint_distance_is_zero_inside_and_euclidean_outside() {
+        let o = BoxObstacle { center: [9.0, 0.0], size: [2.0, 4.0], yaw_deg: 0.0, underside: 0.0 };
+        assert_eq!(o.footprint_distance(9.5, 1.9), 0.0);
+        assert!((o.footprint_distance(12.0, 0.0) - 2.0).abs() < 1e-12);
+        assert!((o.footprint_distance(13.0, 6.0) - 5.0).abs() < 1e-12, "corner: 3-4-5");
+    }
+
+    #[test]
+    fn a_step_is_clear_beside_a_wall_and_not_through_it_and_passes_under_a_bar_it_fits_under() {
+        let wall = BoxObstacle { center: [3.0, 0.0], size: [1.0, 4.0], yaw_deg: 0.0, underside: 0.0 };
+        let mut world = BoxWorld { min: [-10.0, -10.0], max: [10.0, 10.0], obstacles: vec![wall], body_radius: 0.5 };
+        let pred =
+            Prediction { motion: [2.0, 0.0, 0.0], spread: 0.0, turn_spread: 0.0, max_height: 0.5, valid_fraction: 1.0 };
+        // The body centre moves from 0 to 2 u ahead: its end reaches 2.5 u, the wall starts at 2.5.
+        let swept: [Rect; 2] = [[0.0, 0.0, 0.0, 0.0], [0.0, 2.0, 0.0, 0.0]];
+        assert!(!world.step_clear([0.0, 0.0, 0.0], &pred, &swept, 0.1));
+        assert!(world.step_clear([0.0, 5.0, 0.0], &pred, &swept, 0.1), "beside the wall");
+        assert!(world.step_clear([0.0, 0.0, 180.0], &pred, &swept, 0.1), "away from it");
+        world.obstacles[0].underside = 1.0;
+        assert!(world.step_clear([0.0, 0.0, 0.0], &pred, &swept, 0.1), "under a bar 1 u up");
+        world.obstacles[0].underside = 0.51;
+        assert!(!world.step_clear([0.0, 0.0, 0.0], &pred, &swept, 0.1), "not with less than the margin to spare");
+    }
+}

@@ -1,0 +1,161 @@
+//! The M-TRAN side of the model planner of [`mtran_rrt::model`]: the motion model of a robot
+//! and its input set as the planner's [`mtran_rrt::model::MotionModel`] ([`StanceModel`]:
+//! its situations are the settled start and the stances), the physics as its
+//! [`StepExecutor`] (a rollout of the input, refused when it touches an obstacle or leaves
+//! the bounds, unfit when the robot tips over or the physics blows up), and the scenario's
+//! bounds and box obstacles as its [`BoxWorld`].
+
+use super::{BLOCK_RADIUS, MotionModel};
+use crate::system::{Node, System};
+use mtran_core::params::CoherentParams;
+use mtran_rrt::Pose2;
+use mtran_rrt::model::{BoxObstacle, BoxWorld, Execution, Follows, Prediction, Rect, StepExecutor, Verdict};
+use mtran_sim::{Bounds, Invalid, Obstacle, Rollout, SimError};
+
+/// A [`MotionModel`] as the model planner reads it: situation [`START_CONTEXT`] is the
+/// settled start, each other one a stance of the input set, and each input leads to its
+/// stance's situation.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StanceModel {
+    /// The model (it learns as the planner executes steps).
+    pub model: MotionModel,
+    /// Per input, the situation (model context) of its stance.
+    next: Vec<usize>,
+}
+
+impl StanceModel {
+    /// The planner's view of `model` for `inputs` (the set it was built for); `None` if a
+    /// stance of `inputs` has no context in the model.
+    pub fn new(model: MotionModel, inputs: &[CoherentParams]) -> Option<Self> {
+        let next = model.contexts_after(inputs)?;
+        Some(Self { model, next })
+    }
+}
+
+impl mtran_rrt::model::MotionModel for StanceModel {
+    type Observation = Rollout;
+
+    fn inputs(&self) -> usize {
+        self.model.inputs
+    }
+
+    fn situations(&self) -> usize {
+        self.model.contexts.len()
+    }
+
+    fn situation_after(&self, input: usize) -> usize {
+        self.next[input]
+    }
+
+    fn step_duration(&self) -> f64 {
+        self.model.dt
+    }
+
+    fn predict(&self, situation: usize, input: usize, follows: Follows) -> Option<Prediction> {
+        match follows {
+            Follows::Itself => self.model.repeats[input].prediction(),
+            Follows::Other => self.model.entry(situation, input).prediction(),
+        }
+    }
+
+    fn swept(&self, situation: usize, input: usize, follows: Follows) -> &[Rect] {
+        match follows {
+            Follows::Itself => &self.model.repeats[input].rects,
+            Follows::Other => &self.model.entry(situation, input).rects,
+        }
+    }
+
+    fn learn(&mut self, situation: usize, input: usize, follows: Follows, rollout: &Rollout) {
+        self.model.learn(situation, input, follows == Follows::Itself, rollout);
+    }
+}
+
+impl StepExecutor<Node> for System {
+    type Observation = Rollout;
+
+    fn execute(&self, from: &Node, input: usize, duration: f64, stop: &dyn Fn() -> bool) -> Execution<Node, Rollout> {
+        match self.sim.rollout_until(&from.state, &self.inputs[input], duration, stop) {
+            Err(SimError::Cancelled) => Execution::Stopped,
+            Err(_) => Execution::Failed,
+            Ok(r) => {
+                let verdict = match r.invalid {
+                    None => Verdict::Valid,
+                    Some(Invalid::Collision | Invalid::OutOfBounds) => Verdict::Blocked,
+                    Some(_) => Verdict::Unfit,
+                };
+                let state = Node { state: r.end.clone(), pose: r.final_pose() };
+                Execution::Done { state, observation: r, verdict }
+            }
+        }
+    }
+
+    fn pose(&self, node: &Node) -> Pose2 {
+        node.pose
+    }
+}
+
+/// An obstacle seen from above, with its underside.
+pub fn box_obstacle(o: &Obstacle) -> BoxObstacle {
+    BoxObstacle {
+        center: [o.center[0], o.center[1]],
+        size: [o.size[0], o.size[1]],
+        yaw_deg: o.yaw_deg,
+        underside: o.underside(),
+    }
+}
+
+/// The planner's world of a scenario: its bounds, its obstacles, and a block's radius.
+pub fn box_world(bounds: &Bounds, obstacles: &[Obstacle]) -> BoxWorld {
+    BoxWorld {
+        min: bounds.min,
+        max: bounds.max,
+        obstacles: obstacles.iter().map(box_obstacle).collect(),
+        body_radius: BLOCK_RADIUS,
+    }
+}
+
+/// The model planner of `system` on `model` with `settings` (checked).
+pub type MtranModelPlanner<'a> = mtran_rrt::model::ModelPlanner<'a, Node, System, StanceModel>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Scenario;
+    use crate::model::START_CONTEXT;
+    use mtran_rrt::lattice::{LatticeStep, apply};
+    use std::collections::VecDeque;
+
+    #[test]
+    fn a_drifted_plan_is_moved_to_the_physics_pose_only_where_it_keeps_clear() {
+        let mut scenario = Scenario::builtin_default();
+        scenario.obstacles = vec![Obstacle { center: [6.0, 0.0, 1.5], size: [1.0, 4.0, 3.0], yaw_deg: 0.0 }];
+        let system = System::new(scenario).unwrap();
+        let model = MotionModel::builtin().unwrap().expect("the shipped model of Table I");
+        let planner = system.model_planner(model, system.scenario.planner).unwrap();
+        // A step straight ahead from the settled start, at least 0.5 u long.
+        let prim = *planner.primitives()[START_CONTEXT]
+            .iter()
+            .find(|p| p.motion[0] > 0.5 && p.motion[1].abs() < 0.2 && p.motion[2].abs() < 5.0)
+            .expect("a forward step");
+        let planned = |from: [f64; 3]| {
+            VecDeque::from([LatticeStep {
+                mode: mtran_rrt::model::START_MODE,
+                primitive: prim,
+                from,
+                to: apply(from, prim.motion),
+            }])
+        };
+        // Far from the wall the step is moved to the drifted pose and keeps its motion.
+        let mut plan = planned([0.0, 0.0, 0.0]);
+        let drifted = [0.5, 8.0, 20.0];
+        assert!(planner.reanchor(&mut plan, drifted));
+        assert_eq!(plan[0].from, drifted);
+        assert_eq!(plan[0].to, apply(drifted, prim.motion));
+        assert_eq!(plan[0].primitive, prim);
+        // Drifted to where the same step ends inside the wall: refused, the plan untouched.
+        let mut plan = planned([0.0, 0.0, 0.0]);
+        let before = plan.clone();
+        assert!(!planner.reanchor(&mut plan, [6.0 - prim.motion[0], 0.0, 0.0]));
+        assert_eq!(plan, before);
+    }
+}

@@ -1,0 +1,126 @@
+//! The one place a planner is chosen ([`System::planner`]): the paper's RRT over the physics
+//! ([`RrtPlanner`]) or the model planner of [`mtran_rrt::model`] over the M-TRAN motion model
+//! ([`System::model_planner`]); and [`System::run`], which plans with it and replays the path.
+//! Everything after the choice reads the planner's [`Planner`] answers, not its kind.
+
+use crate::error::ScenarioError;
+use crate::label::StanceLabel;
+use crate::model::{MotionModel, MtranModelPlanner, StanceModel, box_world};
+use crate::overrides::Overrides;
+use crate::report::PlanRun;
+use crate::system::{Node, System};
+use mtran_core::params::CoherentParams;
+use mtran_rrt::model::ModelPlanner;
+use mtran_rrt::{
+    Events, Planned, Planner, PlannerKind, PlannerSettings, Progress, Rrt, Se2Goal, Se2Space, Termination,
+};
+use std::time::Instant;
+
+/// The paper's kinodynamic RRT ([`Rrt`]) over `system`'s physics: states are [`Node`]s, a
+/// propagation is a rollout that stops within one physics step of the termination's deadline
+/// or cancel flag, and the input model's label is [`StanceLabel`].
+pub struct RrtPlanner<'a> {
+    /// The system planned in.
+    pub system: &'a System,
+    /// The settings (checked).
+    pub settings: PlannerSettings,
+}
+
+impl Planner<Node> for RrtPlanner<'_> {
+    fn name(&self) -> &'static str {
+        "RRT"
+    }
+
+    fn solve(&mut self, start: Node, termination: &Termination, events: &mut Events<'_>) -> Planned<Node> {
+        let sys = self.system;
+        let pose = |n: &Node| (n.pose.x, n.pose.y, n.pose.theta_deg);
+        let space = Se2Space::new(sys.space, pose);
+        let goal = Se2Goal::new(sys.goal, &sys.space, pose);
+        let t0 = Instant::now();
+        let stop = || termination.interrupted(t0).is_some();
+        let propagate = |n: &Node, u: &CoherentParams, dt: f64| sys.propagate_until(n, u, dt, &stop);
+        let label = StanceLabel::new(sys, &start);
+        let mut rrt = Rrt::new(&space, &sys.inputs, &propagate, &goal).context(&label).settings(self.settings);
+        Planner::solve(&mut rrt, start, termination, events)
+    }
+}
+
+impl System {
+    /// The model planner of this system on `model` with `settings` (checked): the model as
+    /// [`StanceModel`], the physics as its executor, the scenario's bounds and obstacles as
+    /// its world. An error if the model has no context for a stance of the input set.
+    pub fn model_planner(
+        &self,
+        model: MotionModel,
+        settings: PlannerSettings,
+    ) -> Result<MtranModelPlanner<'_>, ScenarioError> {
+        let key = model.key;
+        let model = StanceModel::new(model, &self.inputs).ok_or(crate::model::ModelError::Missing(key))?;
+        let world = box_world(&self.scenario.bounds, &self.scenario.obstacles);
+        Ok(ModelPlanner::new(self, model, world, self.goal, settings))
+    }
+
+    /// The planner `settings.kind` names: the one place the choice is made. The model
+    /// planner's motion model is found (or built, within the deadline of a run started at
+    /// `t0`) by [`System::motion_model`].
+    pub fn planner(
+        &self,
+        settings: &PlannerSettings,
+        overrides: &Overrides,
+        t0: Instant,
+    ) -> Result<Box<dyn Planner<Node> + '_>, ScenarioError> {
+        Ok(match settings.kind {
+            PlannerKind::Rrt => Box::new(RrtPlanner { system: self, settings: *settings }),
+            PlannerKind::Model => {
+                let model = self.motion_model(overrides, Some(settings.deadline(t0)), &|_| {})?;
+                Box::new(self.model_planner(model, *settings)?)
+            }
+        })
+    }
+
+    /// Plans from `start` (see [`System::start`]) with `overrides` and the planner the
+    /// settings name, and replays the path (to its end unless `overrides.cancel_replay` is
+    /// set). Where the planner's path only grows ([`Planner::path_only_grows`]) and a second
+    /// thread is allowed, the replay re-simulates each step while the next is planned.
+    pub fn run(
+        &self,
+        start: Node,
+        overrides: &Overrides,
+        progress: &mut (dyn FnMut(&Progress) + Send),
+    ) -> Result<PlanRun, ScenarioError> {
+        let t0 = Instant::now();
+        let settings = self.settings(overrides)?;
+        let mut planner = self.planner(&settings, overrides, t0)?;
+        let term = self.termination(&settings, overrides, t0);
+        let mut streamed = None;
+        let planned = if planner.path_only_grows() && settings.threads != 1 {
+            let (tx, rx) = std::sync::mpsc::channel::<usize>();
+            std::thread::scope(|scope| {
+                let (start, cancel) = (&start, overrides.cancel_replay.as_deref());
+                let replayer = scope.spawn(move || {
+                    let mut seen = Vec::new();
+                    let r = self.replay_stream(start, rx.iter().inspect(|&i| seen.push(i)), cancel);
+                    (r, seen)
+                });
+                let mut send = |i| {
+                    let _ = tx.send(i);
+                };
+                let out = planner.solve(start.clone(), &term, &mut Events { progress, on_step: Some(&mut send) });
+                drop(tx);
+                streamed = replayer.join().ok();
+                out
+            })
+        } else {
+            planner.solve(start.clone(), &term, &mut Events::progress(progress))
+        };
+        let Planned { solution, data } = planned;
+        let inputs = PlanRun::inputs_along(&solution, &data);
+        let replay = match streamed {
+            Some((replay, seen)) if seen == inputs => replay,
+            _ => self.replay_cancellable(&start, &inputs, overrides.cancel_replay.as_deref()),
+        };
+        let wall_seconds = t0.elapsed().as_secs_f64();
+        let planner = planner.name();
+        Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds, planner })
+    }
+}
