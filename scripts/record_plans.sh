@@ -42,7 +42,7 @@ for k, v in sorted(plan.get("counts", {}).items()):
 PY
     done
 done
-"$plan" crates/mtran/benches/baseline/fig11_obstacle_front_rrt.ron --seed 1 --max-iterations 3 \
+"$plan" benches/baseline/fig11_obstacle_front_rrt.ron --seed 1 --max-iterations 3 \
     --out "$work/rrt" >/dev/null 2>&1 || true
 cp "$work/rrt/tree.json" "$dest/fig11_rrt_tree.json"
 echo "recorded into $dest"

@@ -14,10 +14,11 @@ cargo fmt --all -- --check
 cargo clippy --workspace --all-targets -- -D warnings
 RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --quiet
 cargo test
-# Each published crate packs on its own (no file reached outside it). The two without
-# workspace dependencies are also built from their packages; the other two would build
-# against copies of those that cargo keeps from an earlier run of this line.
-cargo package --workspace --exclude mtran-py --allow-dirty --quiet --no-verify
+# Each published crate packs on its own (no file reached outside it; mtran-py and
+# mtran-benches are not published). The two without workspace dependencies are also built
+# from their packages; the other two would build against copies of those that cargo keeps
+# from an earlier run of this line.
+cargo package --workspace --exclude mtran-py --exclude mtran-benches --allow-dirty --quiet --no-verify
 cargo package -p mtran-core -p mtran-rrt --allow-dirty --quiet
 
 PYTHON="${PYTHON:-python3}"

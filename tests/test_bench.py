@@ -9,7 +9,7 @@ import pytest
 import mtran
 from conftest import ROOT
 
-TINY = ROOT / "crates" / "mtran" / "benches" / "sweeps" / "tiny.ron"
+TINY = ROOT / "benches" / "sweeps" / "tiny.ron"
 TIMINGS = {"time", "wall_time", "propagation_time"}
 
 

@@ -10,7 +10,7 @@ use std::path::Path;
 use std::time::Instant;
 
 fn system() -> System {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/baseline/fig11_obstacle_front_rrt.ron");
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../benches/baseline/fig11_obstacle_front_rrt.ron");
     System::new(Scenario::load(path).expect("shipped scenario")).expect("valid scenario")
 }
 

@@ -113,7 +113,7 @@ fn bench(args: &[&str]) -> (i32, String) {
 fn a_tiny_sweep_writes_ompl_logs_a_csv_and_resumes() {
     let out = std::env::temp_dir().join(format!("mtran-bench-test-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let spec = "crates/mtran/benches/sweeps/tiny.ron";
+    let spec = "benches/sweeps/tiny.ron";
     let (code, err) = bench(&[spec, "--out", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
 
@@ -191,11 +191,8 @@ fn a_tiny_sweep_writes_ompl_logs_a_csv_and_resumes() {
     let text = std::fs::read_to_string(root().join(spec))
         .unwrap()
         .replace("max_iterations: Some(3)", "max_iterations: Some(2)");
-    std::fs::write(
-        &changed,
-        text.replace("../../../../scenarios/", &format!("{}/", root().join("scenarios").display())),
-    )
-    .unwrap();
+    std::fs::write(&changed, text.replace("../../scenarios/", &format!("{}/", root().join("scenarios").display())))
+        .unwrap();
     let (code, err) = bench(&[changed.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("0 already done, 4 to run here"), "{err}");
@@ -207,7 +204,7 @@ fn a_tiny_sweep_writes_ompl_logs_a_csv_and_resumes() {
 fn a_bad_sweep_file_says_where() {
     let dir = std::env::temp_dir().join(format!("mtran-bench-bad-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let good = std::fs::read_to_string(root().join("crates/mtran/benches/sweeps/tiny.ron")).unwrap();
+    let good = std::fs::read_to_string(root().join("benches/sweeps/tiny.ron")).unwrap();
     let cases = [
         (
             good.replacen("seeds: (first: 1, count: 2),", "seeds: (first: 1, count: 2), colour: 3,", 1),
@@ -217,12 +214,15 @@ fn a_bad_sweep_file_says_where() {
         (good.replacen("(name: \"rrt\"", "(name: \"model\"", 1), "given twice"),
         (good.replacen("candidates: 4", "candidates: 0", 1), "candidates"),
         (good.replacen("open_field.ron", "no_such.ron", 1), "no_such.ron"),
-        (good.replacen("max_iterations: Some(3)", "max_iterations: Some(3), max_rollouts: Some(0)", 1), "max_rollouts 0"),
+        (
+            good.replacen("max_iterations: Some(3)", "max_iterations: Some(3), max_rollouts: Some(0)", 1),
+            "max_rollouts 0",
+        ),
         (good.replacen("max_iterations: Some(3)", "time_limit: Some(-5)", 1), "time_limit -5"),
         (
             good.replacen(
-                "scenarios: [\"../../../../scenarios/open_field.ron\"]",
-                "scenarios: [\"../../../../scenarios/open_field.ron\", \"../../../../scenarios/robots/../open_field.ron\"]",
+                "scenarios: [\"../../scenarios/open_field.ron\"]",
+                "scenarios: [\"../../scenarios/open_field.ron\", \"../../scenarios/robots/../open_field.ron\"]",
                 1,
             ),
             "two scenario files are called \"open_field\"",
@@ -230,7 +230,7 @@ fn a_bad_sweep_file_says_where() {
     ];
     for (k, (text, want)) in cases.iter().enumerate() {
         // Keep the scenario path valid from the temporary folder.
-        let text = text.replace("../../../../scenarios/", &format!("{}/", root().join("scenarios").display()));
+        let text = text.replace("../../scenarios/", &format!("{}/", root().join("scenarios").display()));
         let f = dir.join(format!("bad{k}.ron"));
         std::fs::write(&f, text).unwrap();
         let (code, err) = bench(&[f.to_str().unwrap(), "--out", dir.join("out").to_str().unwrap()]);

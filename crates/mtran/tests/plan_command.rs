@@ -123,8 +123,7 @@ fn bad_input_exits_2_with_one_line_and_keeps_earlier_output() {
     std::fs::create_dir_all(&earlier).unwrap();
     std::fs::write(earlier.join("plan.json"), "earlier").unwrap();
     // The RRT form of fig11, which spells out every planner setting.
-    let good =
-        std::fs::read_to_string(root().join("crates/mtran/benches/baseline/fig11_obstacle_front_rrt.ron")).unwrap();
+    let good = std::fs::read_to_string(root().join("benches/baseline/fig11_obstacle_front_rrt.ron")).unwrap();
     let cases: Vec<(&str, String, &str)> = vec![
         ("syntax", good.replacen("start: (0, 0, 0),", "start: (0, 0, 0)", 1), ".ron:"),
         ("start_in_obstacle", good.replacen("start: (0, 0, 0)", "start: (9, 0, 0)", 1), "obstacle"),

@@ -114,7 +114,7 @@ fn main() -> ExitCode {
     }
     if missing_external > 0 {
         eprintln!(
-            "{missing_external} runs of external planners are missing (for OMPL's: python crates/mtran/benches/ompl_peers.py {})",
+            "{missing_external} runs of external planners are missing (for OMPL's: python benches/ompl_peers.py {})",
             args.spec.display()
         );
     }

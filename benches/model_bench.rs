@@ -3,7 +3,7 @@
 //! fig11 and fig12, on the same machine in the same run.
 //!
 //! ```text
-//! cargo run --release -p mtran --example model_bench -- [--seeds 10] [--baseline-seeds 5]
+//! cargo run --release -p mtran-benches --bin model_bench -- [--seeds 10] [--baseline-seeds 5]
 //!     [--baseline-limit 120] [--time-limit 120] [--only NAME,NAME] [--csv FILE]
 //! ```
 //! Prints one line per run, then per scenario: runs solved (exact and confirmed by the
@@ -15,7 +15,7 @@
 
 use clap::Parser;
 use mtran::mtran_rrt::PlannerKind;
-use mtran::{Overrides, Scenario, System};
+use mtran::{Overrides, PlanRun, Scenario, System};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -45,6 +45,7 @@ struct Args {
     no_thread_check: bool,
 }
 
+/// The shipped scenarios it runs (file stems under `scenarios/`).
 const SCENARIOS: [&str; 8] = [
     "fig11_obstacle_front",
     "fig12_under_obstacle",
@@ -59,20 +60,33 @@ const SCENARIOS: [&str; 8] = [
 /// One run's figures.
 #[derive(Clone, Debug)]
 struct Run {
+    /// The scenario's name (`_rrt` appended for a baseline file).
     scenario: String,
+    /// `model` or `rrt`.
     planner: &'static str,
+    /// The planner's seed.
     seed: u64,
+    /// Solved exactly and confirmed by the replay.
     solved: bool,
+    /// Physics rollouts while planning.
     rollouts: usize,
+    /// Steps of the path.
     steps: usize,
+    /// Wall time, s: the model load, the planning and the replay.
     seconds: f64,
+    /// The model planner's searches repeated from a state that left the plan (0 for the RRT).
     repairs: usize,
+    /// The model planner's waypoints headed for after searches ran out (0 for the RRT).
     waypoints: usize,
+    /// The model planner's executed steps discarded as invalid in physics (0 for the RRT).
     discarded: usize,
+    /// The replay's distance from the goal.
     goal_distance: f64,
+    /// The path's inputs, for the check that thread counts agree.
     path: Vec<usize>,
 }
 
+/// Plans the scenario file at `path` once with this seed, wall-time limit and thread count.
 fn run(path: &Path, seed: u64, limit: f64, threads: Option<usize>) -> Run {
     let scenario = Scenario::load(path).expect("a shipped scenario");
     let name = scenario.name.clone();
@@ -93,14 +107,21 @@ fn run(path: &Path, seed: u64, limit: f64, threads: Option<usize>) -> Run {
         rollouts: r.solution.rollouts,
         steps: r.path_inputs().len(),
         seconds,
-        repairs: r.model.map_or(0, |m| m.repairs),
-        waypoints: r.model.map_or(0, |m| m.waypoints),
-        discarded: r.model.map_or(0, |m| m.discarded),
+        repairs: count(&r, "repairs"),
+        waypoints: count(&r, "waypoints"),
+        discarded: count(&r, "discarded"),
         goal_distance,
         path: r.path_inputs(),
     }
 }
 
+/// The planner's own count `name` of the run (`PlannerData::counts`; 0 if it reports none,
+/// as the RRT).
+fn count(r: &PlanRun, name: &str) -> usize {
+    r.data.counts.iter().find(|(n, _)| n == name).map_or(0, |&(_, v)| v)
+}
+
+/// The median of `v` (NaN when empty).
 fn median(mut v: Vec<f64>) -> f64 {
     if v.is_empty() {
         return f64::NAN;
@@ -110,6 +131,7 @@ fn median(mut v: Vec<f64>) -> f64 {
     if n % 2 == 1 { v[n / 2] } else { (v[n / 2 - 1] + v[n / 2]) / 2.0 }
 }
 
+/// Prints one run's line.
 fn print_run(r: &Run) {
     println!(
         "{:22} {:5} seed {:2}: {:8} {:4} rollouts {:3} steps ({:.2}x) {:6.1} s  repairs {:2} waypoints {:2} discarded {:2} goal distance {:.2}",
@@ -128,6 +150,8 @@ fn print_run(r: &Run) {
     );
 }
 
+/// Prints a scenario's table row for these runs of one planner; returns the medians of
+/// wall time (an unsolved run counting as `limit`) and of path steps.
 fn summary(name: &str, runs: &[&Run], limit: f64) -> (f64, f64) {
     let solved: Vec<&&Run> = runs.iter().filter(|r| r.solved).collect();
     let ratio = median(solved.iter().map(|r| r.rollouts as f64 / r.steps.max(1) as f64).collect());
@@ -143,9 +167,10 @@ fn summary(name: &str, runs: &[&Run], limit: f64) -> (f64, f64) {
     (time, steps)
 }
 
+/// Runs the benchmark (see the crate's doc).
 fn main() {
     let args = Args::parse();
-    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("..");
     let only: Option<Vec<String>> = args.only.as_ref().map(|s| s.split(',').map(str::to_string).collect());
     let chosen: Vec<&str> =
         SCENARIOS.iter().copied().filter(|s| only.as_ref().is_none_or(|o| o.iter().any(|x| x == s))).collect();
@@ -162,7 +187,7 @@ fn main() {
     let model_seconds = t0.elapsed().as_secs_f64();
     let t1 = std::time::Instant::now();
     for name in chosen.iter().filter(|n| n.starts_with("fig1")) {
-        let path = root.join("crates/mtran/benches/baseline").join(format!("{name}_rrt.ron"));
+        let path = root.join("benches/baseline").join(format!("{name}_rrt.ron"));
         for seed in 1..=args.baseline_seeds {
             let r = run(&path, seed, args.baseline_limit, None);
             print_run(&r);

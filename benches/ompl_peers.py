@@ -1,6 +1,6 @@
 """OMPL's control planners as peers, on mtran's physics, in the same benchmark sweep.
 
-    python crates/mtran/benches/ompl_peers.py SWEEP.ron [--out DIR] [--jobs N]
+    python benches/ompl_peers.py SWEEP.ron [--out DIR] [--jobs N]
 
 For every planner of the sweep file marked ``external: true`` whose name is ``ompl_<Planner>``
 (``ompl_RRT``, ``ompl_SST``), every scenario and every seed, plans with OMPL 1.7 (PyPI

@@ -2,8 +2,8 @@
 running the same robot exported as MJCF (`mtran.Robot.to_mjcf`), both driven by the same
 oscillator network (`mtran.Oscillators`).
 
-    python crates/mtran/benches/mujoco_check.py gaits [--seconds 20] [--integrator NAME] [--hz N] [--cone NAME]
-    python crates/mtran/benches/mujoco_check.py speed [--seconds 20] [--repeats 3] [--integrator NAME] [--hz N] [--cone NAME]
+    python benches/mujoco_check.py gaits [--seconds 20] [--integrator NAME] [--hz N] [--cone NAME]
+    python benches/mujoco_check.py speed [--seconds 20] [--repeats 3] [--integrator NAME] [--hz N] [--cone NAME]
 
 `gaits` prints, per gait of Figs. 5-8 and reversed, forward, lateral (u) and turn (deg) in
 both engines, and how closely MuJoCo's servos follow their targets (median and 95th
