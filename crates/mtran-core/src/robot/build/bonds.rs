@@ -1,0 +1,79 @@
+//! The bonds phase of [`Robot::new`](crate::robot::Robot::new): each connector used once,
+//! bonds between different modules and face to face, no kinematic loop, one piece.
+
+use super::frames::Frames;
+use super::{ModuleNames, node_block};
+use crate::robot::description::{Block, Bond, Connector, Face, RobotDescription};
+use crate::robot::error::RobotError;
+use crate::robot::geometry::face_local;
+use crate::robot::union_find::UnionFind;
+use std::collections::HashMap;
+
+/// Bonds: connectors used once, different modules, faces meeting; loops and pieces. Returns the
+/// rigid union-find, in which bonded blocks are one set.
+pub(super) fn bonds(desc: &RobotDescription, names: &ModuleNames, frames: &Frames) -> Result<UnionFind, RobotError> {
+    let n = desc.modules.len();
+    // Blocks and links joined by bonds and joints.
+    let mut full = UnionFind::new(3 * n);
+    for m in 0..n {
+        full.union(node_block(m, Block::A), 3 * m + 2);
+        full.union(node_block(m, Block::B), 3 * m + 2);
+    }
+    // Blocks joined by bonds only.
+    let mut rigid = UnionFind::new(3 * n);
+    let mut used: HashMap<(usize, Block, Face), usize> = HashMap::new();
+    for (k, Bond(a, b)) in desc.bonds.iter().enumerate() {
+        let ma = names.find(format!("bond {k}"), &a.module)?;
+        let mb = names.find(format!("bond {k}"), &b.module)?;
+        for (c, m) in [(a, ma), (b, mb)] {
+            if let Some(&first) = used.get(&(m, c.block, c.face)) {
+                return Err(RobotError::ConnectorUsedTwice { connector: c.to_string(), first, second: k });
+            }
+            used.insert((m, c.block, c.face), k);
+        }
+        if ma == mb {
+            return Err(RobotError::BondInsideModule { bond: k, module: a.module.clone() });
+        }
+        faces_meet(k, (a, ma), (b, mb), frames)?;
+        let (xa, xb) = (node_block(ma, a.block), node_block(mb, b.block));
+        if rigid.find(xa) == rigid.find(xb) {
+            continue; // a redundant rigid bond: harmless
+        }
+        if !full.union(xa, xb) {
+            return Err(RobotError::KinematicLoop { bond: k, a: a.to_string(), b: b.to_string() });
+        }
+        rigid.union(xa, xb);
+    }
+    for m in 1..n {
+        if full.find(3 * m) != full.find(0) {
+            return Err(RobotError::TwoPieces {
+                first: desc.modules[0].name.clone(),
+                module: desc.modules[m].name.clone(),
+            });
+        }
+    }
+    Ok(rigid)
+}
+
+/// Bond `k`'s two faces (connector and module index each) are face to face in the assembled
+/// robot.
+fn faces_meet(k: usize, a: (&Connector, usize), b: (&Connector, usize), frames: &Frames) -> Result<(), RobotError> {
+    let face = |c: &Connector, m: usize| {
+        let pose = frames.blocks[m][c.block.index()];
+        let (p, nrm) = face_local(c.block, c.face);
+        (pose * p, pose * nrm)
+    };
+    let ((pa, na), (pb, nb)) = (face(a.0, a.1), face(b.0, b.1));
+    let distance = (pa - pb).norm();
+    let angle_deg = na.angle(&(-nb)).to_degrees();
+    if distance > 1e-3 || angle_deg > 0.1 {
+        return Err(RobotError::FacesDoNotMeet {
+            bond: k,
+            a: a.0.to_string(),
+            b: b.0.to_string(),
+            distance,
+            angle_deg,
+        });
+    }
+    Ok(())
+}

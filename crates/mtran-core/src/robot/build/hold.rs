@@ -1,0 +1,43 @@
+//! The last phase of [`Robot::new`](crate::robot::Robot::new): the input that holds the
+//! robot still in its assembled pose ([`Robot::hold_params`](crate::robot::Robot::hold_params)).
+
+use super::ModuleNames;
+use crate::params::{CoherentParams, ParamName};
+use crate::robot::description::RobotDescription;
+use crate::robot::error::RobotError;
+
+/// The input that holds the robot still in its assembled pose: every amplitude and phase
+/// difference 0, `omega` 180 deg/s, and each shared offset at `sign * q` of the actuators that
+/// take it (`q` the assembled physical angle); an offset no actuator takes stays 0. Actuators
+/// that share an offset must agree on it.
+pub(super) fn hold_params(desc: &RobotDescription, names: &ModuleNames) -> Result<CoherentParams, RobotError> {
+    let mut beta = [0.0; 6];
+    // The first actuator to set each offset, and its assembled angle.
+    let mut set_by: [Option<(usize, f64)>; 6] = [None; 6];
+    for (i, a) in desc.actuators.iter().enumerate() {
+        let ParamName::Beta(n) = a.beta else { continue };
+        let Some(k) = (n as usize).checked_sub(1).filter(|&k| k < beta.len()) else { continue };
+        let m = names.find(format!("actuator `{}`", a.name), &a.module)?;
+        let angle = desc.modules[m].angles[a.block.index()];
+        let offset = a.sign * angle;
+        // No negative zero: an angle of 0 holds at +0.
+        let offset = if offset == 0.0 { 0.0 } else { offset };
+        match set_by[k] {
+            None => {
+                beta[k] = offset;
+                set_by[k] = Some((i, angle));
+            }
+            Some((first, first_angle)) if beta[k] != offset => {
+                return Err(RobotError::AssembledAnglesDisagree {
+                    param: a.beta,
+                    first: desc.actuators[first].name.clone(),
+                    first_angle_deg: first_angle,
+                    second: a.name.clone(),
+                    second_angle_deg: angle,
+                });
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(CoherentParams::new([0.0; 6], beta, [0.0; 5], 180.0).expect("assembled angles were checked finite"))
+}
