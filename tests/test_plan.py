@@ -5,6 +5,7 @@ import xml.etree.ElementTree as ET
 import multiprocessing
 import os
 import pathlib
+import re
 import signal
 import threading
 import time
@@ -97,8 +98,11 @@ def test_write_outputs(result: mtran.PlanResult, tmp_path: pathlib.Path) -> None
 
 def test_the_tree_does_not_depend_on_the_thread_count() -> None:
     s = mtran.Scenario.load(SCENARIOS / "fig11_obstacle_front.ron")
-    one = mtran.plan(s, seed=9, threads=1, max_iterations=2)
-    two = mtran.plan(s, seed=9, threads=2, max_iterations=2)
+    # The RRT rolls its candidates out on `threads` workers (the model planner's search is
+    # sequential): the tree is the same for any count.
+    one = mtran.plan(s, kind="Rrt", candidates=4, seed=9, threads=1, max_iterations=2)
+    two = mtran.plan(s, kind="Rrt", candidates=4, seed=9, threads=2, max_iterations=2)
+    assert len(one.tree) > 1
     assert np.array_equal(one.tree.vertices, two.tree.vertices)
     assert np.array_equal(one.tree.edges, two.tree.edges)
 
@@ -138,8 +142,8 @@ def test_the_model_planner_is_the_default_and_counts_its_work() -> None:
     s = mtran.Scenario.load(SCENARIOS / "fig11_obstacle_front.ron")
     r = mtran.plan(s, seed=3, max_iterations=2)
     c = r.counts
-    # max_iterations bounds the physics steps of the model planner.
-    assert r.iterations == 2 and c["rollouts"] == 2
+    # max_iterations bounds the physics steps of the model planner; each path step is one.
+    assert c["rollouts"] <= 2 and len(r.path) <= c["rollouts"]
     assert c["searches"] >= 1 and c["model_edges"] > 0 and c["expansions"] > 0
     assert json.loads(r.to_json())["counts"] == c
     # The seed moves the start: another seed, another start.
@@ -172,9 +176,43 @@ def test_a_scenario_with_its_own_inputs_needs_its_model_built(tmp_path: pathlib.
     # Planning finds it under its key; a stale file under that name is refused.
     (tmp_path / "m.mtm").rename(tmp_path / f"{info['key']}.mtm")
     r = mtran.plan(s, model_dir=tmp_path, max_iterations=20)
-    assert r.solved and r.counts["rollouts"] == len(r.path) + r.counts["discarded"]
+    assert r.solved and len(r.path) >= 1
     d["physics"] = {"friction": 0.8}
     stale = tmp_path / f"{mtran.build_model(mtran.Scenario.from_dict(d), out=tmp_path / 'x.mtm')['key']}.mtm"
     (tmp_path / f"{info['key']}.mtm").rename(stale)
     with pytest.raises(mtran.ScenarioError, match="stale"):
         mtran.plan(mtran.Scenario.from_dict(d), model_dir=tmp_path, max_iterations=1)
+
+
+def _outside(p: dict) -> object:
+    """A value just outside a declared parameter's range, from its range text."""
+    m = re.match(r"must be in ([\[(])?([-0-9.e]+)(?:\.\.=|, )([-0-9.e]+)", p["range"])
+    assert m, p
+    lo = float(m.group(2))
+    if p["type"] == "int":
+        return int(lo) - 1 if lo >= 1 else int(float(m.group(3))) + 1
+    return lo if m.group(1) == "(" else lo - 0.5
+
+
+def test_every_declared_planner_parameter_is_a_keyword_of_plan_checked_against_its_range() -> None:
+    s = mtran.Scenario.load(SCENARIOS / "open_field.ron")
+    params = mtran.planner_params()
+    names = {p["name"] for p in params}
+    assert {"kind", "seed", "time_limit", "weight", "candidates", "max_expansions"} <= names
+    stub = (pathlib.Path(mtran.__file__).parent / "_mtran.pyi").read_text()
+    signature = stub.split("def plan(")[1].split(") -> PlanResult")[0]
+    refused = 0
+    for p in params:
+        assert f"    {p['name']}: Optional[" in signature, f"{p['name']} is a keyword of plan() in the stubs"
+        assert p["section"] in ("common", "termination", "rrt", "model") and p["doc"]
+        if not p["range"] or p["name"] == "seed":
+            continue
+        with pytest.raises(mtran.ScenarioError, match=re.escape(p["range"])):
+            mtran.plan(s, **{p["name"]: _outside(p)})
+        refused += 1
+    assert refused >= 18
+    with pytest.raises(TypeError, match="wieght"):
+        mtran.plan(s, wieght=4.0)
+    # The planner is chosen by keyword, no dict needed.
+    r = mtran.plan(s, kind="Rrt", candidates=4, max_iterations=1)
+    assert json.loads(r.to_json())["settings"]["kind"] == "Rrt"

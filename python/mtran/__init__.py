@@ -1,7 +1,11 @@
 """mtran: plan dynamic behaviours of M-TRAN modular robots.
 
-The robot is simulated in Rapier, driven by a network of phase-synchronised oscillators, and
-a kinodynamic RRT searches the oscillator parameters for a path to a goal.
+The robot is simulated in Rapier and driven by a network of phase-synchronised oscillators.
+By default ``plan`` searches a motion model learned from the physics (weighted A* over the
+model's steps) and executes every step of the path in physics before it joins, repairing
+where the physics leaves the plan; ``plan(scenario, kind="Rrt")`` runs the paper's
+kinodynamic RRT instead. Every planner parameter is a keyword argument of ``plan``
+(``planner_params()`` lists them with their sections, defaults and ranges).
 
 >>> import mtran
 >>> sim = mtran.Simulator(mtran.Robot.nine_module())
@@ -18,4 +22,5 @@ from ._mtran import *  # noqa: F401,F403  (the native module's __all__ lists eve
 
 from ._bench import bench  # noqa: E402
 
-__all__ = list(_mtran.__all__) + ["bench"]
+# The native module's plumbing (names starting with `_`, used by `bench`) stays private.
+__all__ = [n for n in _mtran.__all__ if not n.startswith("_")] + ["bench"]

@@ -16,7 +16,7 @@ _PathLike = Union[str, "os.PathLike[str]"]
 
 def _run(spec: str, index: int) -> str:
     """One run of a sweep, in whatever process or Ray worker the executor picked."""
-    return _mtran.bench_run(spec, index)
+    return _mtran._bench_run(spec, index)
 
 
 def bench(
@@ -45,15 +45,15 @@ def bench(
     reachable there (a shared folder, or the same checkout).
     """
     spec = os.path.abspath(os.fspath(spec))
-    runs = _mtran.bench_runs(spec)
-    info = _mtran.bench_spec(spec)
+    runs = _mtran._bench_runs(spec)
+    info = _mtran._bench_spec(spec)
     threads = int(info["threads_per_run"])
     if out is None:
         out = os.path.join("bench-out", info["name"])
     out = os.fspath(out)
     if fresh:
-        _mtran.bench_forget(spec, out)
-    records: list[Optional[str]] = _mtran.bench_finished(spec, out)
+        _mtran._bench_forget(spec, out)
+    records: list[Optional[str]] = _mtran._bench_finished(spec, out)
     # External planners' runs (OMPL's) come from their own program.
     pending = [i for i, r in enumerate(records) if r is None and not runs[i][3]]
     t0 = time.monotonic()
@@ -77,11 +77,11 @@ def bench(
                 for fut in concurrent.futures.as_completed(futures):
                     i = futures[fut]
                     records[i] = fut.result()
-                    _mtran.bench_save(spec, i, records[i], out)
+                    _mtran._bench_save(spec, i, records[i], out)
             finally:
                 if own:
                     pool.shutdown(cancel_futures=True)  # type: ignore[union-attr]
-    _mtran.bench_write(spec, records, out, time.monotonic() - t0)
+    _mtran._bench_write(spec, records, out, time.monotonic() - t0)
     return [json.loads(r) for r in records if r is not None]
 
 
@@ -99,4 +99,4 @@ def _run_ray(spec: str, pending: list[int], records: list[Optional[str]], out: s
         for ref in done:
             i = refs[ref]
             records[i] = ray.get(ref)
-            _mtran.bench_save(spec, i, records[i], out)
+            _mtran._bench_save(spec, i, records[i], out)

@@ -303,24 +303,36 @@ class PlanResult:
 
 def plan(
     scenario: Scenario,
-    seed: Optional[int] = None,
-    threads: Optional[int] = None,
-    time_limit: Optional[float] = None,
-    max_iterations: Optional[int] = None,
-    max_rollouts: Optional[int] = None,
+    *,
     model_dir: Optional[_Path] = None,
     build_model: bool = False,
+    kind: Optional[str] = None,
+    dt: Optional[float] = None,
+    max_iterations: Optional[int] = None,
+    max_rollouts: Optional[int] = None,
+    max_nodes: Optional[int] = None,
+    time_limit: Optional[float] = None,
+    seed: Optional[int] = None,
+    threads: Optional[int] = None,
+    candidates: Optional[int] = None,
+    goal_bias: Optional[float] = None,
+    position_weight: Optional[float] = None,
+    heading_weight: Optional[float] = None,
+    guided: Optional[int] = None,
+    keep_all: Optional[bool] = None,
+    dynamic_domain: Optional[float] = None,
+    connect: Optional[int] = None,
+    weight: Optional[float] = None,
+    margin: Optional[float] = None,
+    replan_distance: Optional[float] = None,
+    replan_heading_deg: Optional[float] = None,
+    max_expansions: Optional[int] = None,
 ) -> PlanResult: ...
+
+def planner_params() -> list[dict[str, Any]]: ...
 
 def build_model(scenario: Scenario, out: Optional[_Path] = None, threads: int = 0) -> dict[str, Any]: ...
 
-def bench_runs(spec: _Path) -> list[Tuple[str, str, int, bool]]: ...
-def bench_spec(spec: _Path) -> dict[str, Any]: ...
-def bench_run(spec: _Path, index: int) -> str: ...
-def bench_finished(spec: _Path, out: _Path) -> list[Optional[str]]: ...
-def bench_forget(spec: _Path, out: _Path) -> None: ...
-def bench_save(spec: _Path, index: int, record: str, out: _Path) -> None: ...
-def bench_write(spec: _Path, records: Sequence[Optional[str]], out: _Path, total_seconds: float) -> list[str]: ...
 
 def default_config() -> dict[str, Any]: ...
 def reference_config() -> dict[str, Any]: ...

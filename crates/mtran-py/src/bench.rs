@@ -21,7 +21,7 @@ fn record_of(text: &str) -> PyResult<RunRecord> {
 /// The runs of a sweep file as `(scenario file, planner name, seed, external)`, in run order
 /// (`external`: the planner's runs come from another program); checks the file and every
 /// scenario it names first.
-#[pyfunction]
+#[pyfunction(name = "_bench_runs")]
 fn bench_runs(spec: PathBuf) -> PyResult<Vec<(String, String, u64, bool)>> {
     let s = load(&spec)?;
     s.check_scenarios().map_err(scenario_error)?;
@@ -36,7 +36,7 @@ fn bench_runs(spec: PathBuf) -> PyResult<Vec<(String, String, u64, bool)>> {
 
 /// A sweep file as a dict (its fields: `name`, `scenarios`, `planners`, `seeds`, the limits,
 /// `threads_per_run`, `jobs`), after checking it.
-#[pyfunction]
+#[pyfunction(name = "_bench_spec")]
 fn bench_spec<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, PyAny>> {
     let s = load(&spec)?;
     py.import("json")?.call_method1("loads", (serde_json::to_string(&s).expect("a sweep serialises"),))
@@ -44,7 +44,7 @@ fn bench_spec<'py>(py: Python<'py>, spec: PathBuf) -> PyResult<Bound<'py, PyAny>
 
 /// Runs run `index` of a sweep file and returns its record as JSON. Releases the GIL;
 /// Ctrl-C stops it with `KeyboardInterrupt`.
-#[pyfunction]
+#[pyfunction(name = "_bench_run")]
 fn bench_run(py: Python<'_>, spec: PathBuf, index: usize) -> PyResult<String> {
     let s = load(&spec)?;
     let key = *s.runs().get(index).ok_or_else(|| pyo3::exceptions::PyIndexError::new_err(format!("no run {index}")))?;
@@ -55,21 +55,21 @@ fn bench_run(py: Python<'_>, spec: PathBuf, index: usize) -> PyResult<String> {
 }
 
 /// The records (JSON, or `None`) of the runs of a sweep already finished in `out`.
-#[pyfunction]
+#[pyfunction(name = "_bench_finished")]
 fn bench_finished(spec: PathBuf, out: PathBuf) -> PyResult<Vec<Option<String>>> {
     let s = load(&spec)?;
     Ok(finished(&out, &s).into_iter().map(|r| r.map(|r| serde_json::to_string(&r).expect("json"))).collect())
 }
 
 /// Removes the saved runs of a sweep's own planners from `out` (not those of external ones).
-#[pyfunction]
+#[pyfunction(name = "_bench_forget")]
 fn bench_forget(spec: PathBuf, out: PathBuf) -> PyResult<()> {
     let s = load(&spec)?;
     mtran::bench::forget(&out, &s).map_err(|e| pyo3::exceptions::PyOSError::new_err(e.to_string()))
 }
 
 /// Saves the record (JSON) of run `index` under `out/runs/`, as the `bench` command does.
-#[pyfunction]
+#[pyfunction(name = "_bench_save")]
 fn bench_save(spec: PathBuf, index: usize, record: &str, out: PathBuf) -> PyResult<()> {
     let s = load(&spec)?;
     let key = *s.runs().get(index).ok_or_else(|| pyo3::exceptions::PyIndexError::new_err(format!("no run {index}")))?;
@@ -78,7 +78,7 @@ fn bench_save(spec: PathBuf, index: usize, record: &str, out: PathBuf) -> PyResu
 
 /// Writes the OMPL logs, `runs.csv` and `summary.md` of the records (JSON or `None`, in run
 /// order) into `out`; returns the files written.
-#[pyfunction]
+#[pyfunction(name = "_bench_write")]
 fn bench_write(spec: PathBuf, records: Vec<Option<String>>, out: PathBuf, total_seconds: f64) -> PyResult<Vec<String>> {
     let s = load(&spec)?;
     let records = records.iter().map(|r| r.as_deref().map(record_of).transpose()).collect::<PyResult<Vec<_>>>()?;

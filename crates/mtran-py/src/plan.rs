@@ -4,7 +4,7 @@ use crate::core::PyParams;
 use crate::errors::{ScenarioError, scenario_error};
 use crate::interruptible;
 use crate::sim::{PyObstacle, PySimulator, PyState, Samples};
-use mtran::{Overrides, PlanRun, Scenario, System};
+use mtran::{Overrides, PlanRun, Scenario, Start, System};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
 use pyo3::prelude::*;
@@ -217,7 +217,8 @@ impl PyPlanResult {
         self.run.solution.status.name()
     }
 
-    /// Exact, and the replay reached the goal touching nothing.
+    /// Exact, and the replay confirmed it: ran to its end (not cancelled) and reached the goal
+    /// touching nothing.
     #[getter]
     fn solved(&self) -> bool {
         self.run.solved()
@@ -339,49 +340,120 @@ impl PyPlanResult {
     }
 }
 
-/// Plans `scenario`; keyword arguments override its planner settings (`max_iterations` is
-/// the RRT's iteration limit, or the model planner's limit on physics steps; `max_rollouts`
-/// the budget of physics rollouts for either). The model
+/// Plans `scenario` with the planner its settings name (the model planner unless
+/// `kind="Rrt"`); keyword arguments override any declared planner parameter
+/// (`planner_params()`: `seed`, `threads`, `time_limit`, `max_iterations` (the RRT's
+/// iteration limit, or the model planner's limit on physics steps), `max_rollouts`, `kind`,
+/// `weight`, `candidates`, ...), each checked against its range. The model
 /// planner reads motion models other than the built-in one from `model_dir` (default
 /// `models`) and builds a missing one only when `build_model` is true, within the time
 /// limit (a build that does not fit raises `ScenarioError`; `build_model()` has no limit). Releases the GIL;
 /// Ctrl-C stops it with `KeyboardInterrupt`.
 #[pyfunction]
-#[pyo3(signature = (scenario, seed = None, threads = None, time_limit = None, max_iterations = None, max_rollouts = None, model_dir = None, build_model = false))]
-#[allow(clippy::too_many_arguments)]
+#[pyo3(signature = (scenario, *, model_dir = None, build_model = false, **settings))]
 fn plan(
     py: Python<'_>,
     scenario: &PyScenario,
-    seed: Option<u64>,
-    threads: Option<usize>,
-    time_limit: Option<f64>,
-    max_iterations: Option<usize>,
-    max_rollouts: Option<usize>,
     model_dir: Option<PathBuf>,
     build_model: bool,
+    settings: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyPlanResult> {
     let system = Arc::new(System::new(scenario.inner.clone()).map_err(scenario_error)?);
     let cancel = Arc::new(AtomicBool::new(false));
-    let overrides = Overrides {
-        seed,
-        threads,
-        time_limit,
-        max_iterations,
-        max_rollouts,
+    let mut overrides = Overrides {
         cancel: Some(cancel.clone()),
         cancel_replay: Some(cancel.clone()),
         model_dir,
         build_model,
+        ..Default::default()
     };
+    for (k, v) in settings.into_iter().flat_map(|d| d.iter()) {
+        let name: String = k.extract()?;
+        if v.is_none() {
+            continue;
+        }
+        overrides.set(&name, setting_value(&name, &v)?).map_err(|e| pyo3::exceptions::PyTypeError::new_err(e))?;
+    }
     // The overrides are checked with the scenario's own settings, before the robot settles.
     let settings = system.settings(&overrides).map_err(scenario_error)?;
     let sys = system.clone();
     let run = interruptible(py, &cancel, move || -> Result<PlanRun, mtran::ScenarioError> {
-        let start = sys.start_for(&settings)?;
+        let start = sys.start(Start::Seeded(&settings))?;
         sys.run(start, &overrides, &mut |_| {})
     })?
     .map_err(scenario_error)?;
     Ok(PyPlanResult { system, run })
+}
+
+/// The Python value of keyword argument `name` as the declared parameter's type.
+fn setting_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<mtran::mtran_rrt::Value> {
+    use mtran::mtran_rrt::{Value, settings::table::Type};
+    let p = mtran::mtran_rrt::settings::param(name).ok_or_else(|| {
+        let names: Vec<&str> = mtran::mtran_rrt::PARAMS.iter().map(|p| p.name).collect();
+        pyo3::exceptions::PyTypeError::new_err(format!(
+            "plan() got an unexpected keyword argument {name:?} (planner parameters: {})",
+            names.join(", ")
+        ))
+    })?;
+    let wrong = |what: &str| pyo3::exceptions::PyTypeError::new_err(format!("{name} takes {what}"));
+    Ok(match p.ty {
+        Type::Int => {
+            if v.is_instance_of::<pyo3::types::PyBool>() {
+                return Err(wrong("a whole number"));
+            }
+            let n: i128 = v.extract().map_err(|_| wrong("a whole number"))?;
+            match u64::try_from(n) {
+                Ok(n) => Value::Int(n),
+                // A negative count: out of its range, which the settings' check names.
+                Err(_) => Value::Float(n as f64),
+            }
+        }
+        Type::Float => Value::Float(v.extract().map_err(|_| wrong("a number"))?),
+        Type::Bool => Value::Bool(v.extract().map_err(|_| wrong("True or False"))?),
+        Type::Kind => {
+            let text: String = v.extract().map_err(|_| wrong("\"Model\" or \"Rrt\""))?;
+            p.parse(&text).map_err(pyo3::exceptions::PyValueError::new_err)?
+        }
+    })
+}
+
+/// The declared planner parameters, one dict each: `name`, `section` (`common`,
+/// `termination`, `rrt`, `model`), `type` (`int`, `float`, `bool`, `kind`), `default`,
+/// `derived` (what a derived default comes from, or `None`), `range` (the range as the
+/// error message says it, empty for switches) and `doc`. Every one is a keyword argument of
+/// `plan()`, a flag of the `plan` command and an override of a sweep.
+#[pyfunction]
+fn planner_params<'py>(py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+    use mtran::mtran_rrt::{Value, settings::table::{Default as D, Type}};
+    mtran::mtran_rrt::PARAMS
+        .iter()
+        .map(|p| {
+            let d = PyDict::new(py);
+            d.set_item("name", p.name)?;
+            d.set_item("section", p.section.name())?;
+            let ty = match p.ty {
+                Type::Int => "int",
+                Type::Float => "float",
+                Type::Bool => "bool",
+                Type::Kind => "kind",
+            };
+            d.set_item("type", ty)?;
+            let (value, derived) = match p.default {
+                D::Fixed(v) => (v, None),
+                D::Derived(v, from) => (v, Some(from)),
+            };
+            match value {
+                Value::Int(n) => d.set_item("default", n)?,
+                Value::Float(x) => d.set_item("default", x)?,
+                Value::Bool(b) => d.set_item("default", b)?,
+                Value::Kind(k) => d.set_item("default", format!("{k:?}"))?,
+            }
+            d.set_item("derived", derived)?;
+            d.set_item("range", p.range_text())?;
+            d.set_item("doc", p.doc)?;
+            Ok(d)
+        })
+        .collect()
 }
 
 /// Builds the motion model of `scenario`'s robot, input set, physics and planner `dt` (every
@@ -434,5 +506,6 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyPlanResult>()?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
     m.add_function(wrap_pyfunction!(build_model, m)?)?;
+    m.add_function(wrap_pyfunction!(planner_params, m)?)?;
     Ok(())
 }

@@ -31,7 +31,7 @@
 //! let step = |s: &[f64; 2], d: &[f64; 2], _dt: f64| Outcome { state: [s[0] + d[0], s[1] + d[1]], valid: true };
 //! let goal = PoseGoal { position: [5.0, 5.0], heading_deg: 0.0, position_tolerance: 0.5, heading_tolerance_deg: 180.0 };
 //! let goal = Se2Goal::new(goal, &bounds, pose);
-//! let settings = PlannerSettings { dt: 1.0, candidates: 4, goal_bias: 0.2, seed: 1, threads: 1, ..PlannerSettings::paper() };
+//! let settings = PlannerSettings { dt: 1.0, termination: mtran_rrt::settings::Limits { seed: 1, threads: 1, ..PlannerSettings::paper().termination }, rrt: mtran_rrt::settings::RrtSettings { candidates: 4, goal_bias: 0.2, ..PlannerSettings::paper().rrt }, ..PlannerSettings::paper() };
 //! let rrt = Rrt::new(&space, &steps, &step, &goal).settings(settings);
 //! let (solution, tree) = rrt.solve([0.0, 0.0], &Termination::iterations(2000));
 //! assert_eq!(solution.status, PlannerStatus::Exact);
@@ -58,6 +58,6 @@ pub use lattice::{Lattice, LatticeResult, LatticeSettings, LatticeStep, Primitiv
 pub use planner::Rrt;
 pub use roles::{Goal, InputContext, Outcome, StatePropagator, StateValidityChecker, Stop, Termination};
 pub use se2::{Pose2, PoseGoal, Se2Bounds, Se2Goal, Se2Space, turn_deg, wrap_deg};
-pub use settings::{PlannerKind, PlannerSettings, SettingError};
+pub use settings::{Limits, ModelSettings, PARAMS, Param, PlannerKind, PlannerSettings, RrtSettings, Section, SettingError, Value};
 pub use space::{Key, StateSpace, dist2};
 pub use tree::NearestTree;

@@ -155,15 +155,15 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                 search.sol.stop = Some(stop);
                 break;
             }
-            if search.data.vertices.len() >= self.settings.max_nodes {
+            if search.data.vertices.len() >= self.settings.termination.max_nodes {
                 search.sol.stop = Some(Stop::Nodes);
                 break;
             }
-            if search.sol.rollouts >= self.settings.max_rollouts {
+            if search.sol.rollouts >= self.settings.termination.max_rollouts {
                 search.sol.stop = Some(Stop::Rollouts);
                 break;
             }
-            let mut rng = ChaCha8Rng::seed_from_u64(self.settings.seed);
+            let mut rng = ChaCha8Rng::seed_from_u64(self.settings.termination.seed);
             rng.set_stream(search.sol.iterations as u64);
             search.sol.iterations += 1;
             let (target, mut near) = search.sample_target(&mut rng);
@@ -176,10 +176,10 @@ impl<S: Clone + Send + Sync, I: Sync, const D: usize> Rrt<'_, S, I, D> {
                     Some((id, d))
                         if !search.reached
                             && search.interrupted.is_none()
-                            && step <= self.settings.connect
+                            && step <= self.settings.rrt.connect
                             && d < near_d
                             && termination.check(search.sol.iterations, t0).is_none()
-                            && search.sol.rollouts < self.settings.max_rollouts =>
+                            && search.sol.rollouts < self.settings.termination.max_rollouts =>
                     {
                         (near, near_d) = (id, d);
                     }
@@ -263,7 +263,7 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
         let mut tree = NearestTree::new();
         tree.add(&start_key, 0);
         let s = &rrt.settings;
-        let sampler = DirectedInputSampler::new(rrt.space, rrt.context, rrt.inputs.len(), s.candidates, s.guided);
+        let sampler = DirectedInputSampler::new(rrt.space, rrt.context, rrt.inputs.len(), s.rrt.candidates, s.rrt.guided);
         let radius = vec![f64::INFINITY];
         Ok(Self {
             rrt,
@@ -287,7 +287,7 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
     fn sample_target(&self, rng: &mut ChaCha8Rng) -> (Key<D>, usize) {
         let (mut target, mut near) = (self.goal_key, 0);
         for _ in 0..MAX_DRAWS {
-            target = if rng.random_bool(self.rrt.settings.goal_bias.clamp(0.0, 1.0)) {
+            target = if rng.random_bool(self.rrt.settings.rrt.goal_bias.clamp(0.0, 1.0)) {
                 self.goal_key
             } else {
                 self.rrt.space.sample(rng)
@@ -349,14 +349,14 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
         }
         let Some((d_best, c_best)) = chosen else {
             self.sol.trapped += 1;
-            if rrt.settings.dynamic_domain > 0.0 {
-                self.radius[near] = rrt.settings.dynamic_domain;
+            if rrt.settings.rrt.dynamic_domain > 0.0 {
+                self.radius[near] = rrt.settings.rrt.dynamic_domain;
             }
             return None;
         };
         let mut best_child = None;
         for (c, o) in outcomes.into_iter().enumerate() {
-            if !o.valid || !(rrt.settings.keep_all || c == c_best) {
+            if !o.valid || !(rrt.settings.rrt.keep_all || c == c_best) {
                 continue;
             }
             let key = keys[c];
@@ -374,7 +374,7 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
             self.tree.add(&key, id);
             self.radius.push(f64::INFINITY);
             self.sampler.add_vertex();
-            if self.data.vertices.len() >= rrt.settings.max_nodes {
+            if self.data.vertices.len() >= rrt.settings.termination.max_nodes {
                 // The node limit: the rest of the batch is dropped and the run ends.
                 self.interrupted = Some(Stop::Nodes);
                 break;

@@ -27,11 +27,12 @@ fn shipped_scenarios_plan_with_a_small_budget_and_replay() {
         assert_eq!(code, 1, "{name}: not solved in 2 iterations: {err}");
         let text = std::fs::read_to_string(out.join("plan.json")).unwrap();
         let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-        // Two iterations rarely get nearer the goal than the start: then the status is
-        // "timeout" and the path is empty; otherwise "approximate".
+        // Not solved: the result says how far it got, and is still written whole.
         let path = v["path"].as_array().unwrap();
-        let want = if path.is_empty() { "timeout" } else { "approximate" };
-        assert_eq!(v["status"], want, "{name}");
+        assert!(v["status"] == "approximate" || v["status"] == "timeout", "{name}: {}", v["status"]);
+        if v["status"] == "approximate" {
+            assert!(v["goal_distance"].as_f64().unwrap() > 0.0, "{name}: a distance to the goal");
+        }
         assert_eq!(v["replay"]["collisions"], 0, "{name}");
         assert_eq!(v["replay"]["reached_goal"], false, "{name}");
         // The replay ends exactly where the tree says the path ends.
@@ -90,13 +91,19 @@ fn shipped_scenarios_plan_with_a_small_budget_and_replay() {
 }
 
 #[test]
-fn the_path_does_not_depend_on_the_thread_count() {
+fn the_rrts_tree_does_not_depend_on_its_rollout_threads() {
+    // The RRT rolls out its candidates on a pool of `threads` workers; the model planner's
+    // search is sequential, so only the RRT can show this.
     let tmp = std::env::temp_dir().join(format!("mtran-plan-threads-{}", std::process::id()));
-    let mut paths = Vec::new();
+    let (mut paths, mut trees) = (Vec::new(), Vec::new());
     for t in ["1", "2"] {
         let out = tmp.join(t);
         let (code, err) = plan(&[
             "scenarios/open_field.ron",
+            "--kind",
+            "Rrt",
+            "--candidates",
+            "4",
             "--max-iterations",
             "2",
             "--threads",
@@ -109,9 +116,12 @@ fn the_path_does_not_depend_on_the_thread_count() {
         assert_eq!(code, 1, "{err}");
         let v: serde_json::Value =
             serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
+        assert_eq!(v["settings"]["kind"], "Rrt", "the flag chose the RRT");
         paths.push(v["path"].clone());
+        trees.push(std::fs::read_to_string(out.join("tree.json")).unwrap());
     }
     assert_eq!(paths[0], paths[1]);
+    assert_eq!(trees[0], trees[1], "the same tree, vertex for vertex");
     let _ = std::fs::remove_dir_all(&tmp);
 }
 

@@ -85,7 +85,7 @@ where
     fn drift(&self, step: &LatticeStep, pose: [f64; 3], (spread, turn_spread): (f64, f64)) -> Drift {
         let planned = PoseGoal { position: [step.to[0], step.to[1]], heading_deg: step.to[2], ..self.goal };
         let (dp, dh) = planned.errors(pose[0], pose[1], pose[2]);
-        let (rd, rh) = (self.settings.replan_distance, self.settings.replan_heading_deg);
+        let (rd, rh) = (self.settings.model.replan_distance, self.settings.model.replan_heading_deg);
         Drift { drifted: dp > rd || dh > rh, astray: dp > rd + spread || dh > rh + turn_spread }
     }
 
@@ -107,7 +107,7 @@ where
         let view = View {
             steps: &self.steps,
             world: &self.world,
-            margin: self.settings.margin,
+            margin: self.settings.model.margin,
             grid: None,
             unchecked_from: None,
         };

@@ -190,13 +190,13 @@ where
         if let Some(s) = stop().or_else(|| termination.check(w.rollouts, t0)) {
             return Some(s);
         }
-        if w.rollouts >= self.settings.max_iterations {
+        if w.rollouts >= self.settings.termination.max_iterations {
             return Some(Stop::Iterations);
         }
-        if w.rollouts >= self.settings.max_rollouts {
+        if w.rollouts >= self.settings.termination.max_rollouts {
             return Some(Stop::Rollouts);
         }
-        (w.data.vertices.len() >= self.settings.max_nodes).then_some(Stop::Nodes)
+        (w.data.vertices.len() >= self.settings.termination.max_nodes).then_some(Stop::Nodes)
     }
 }
 

@@ -83,7 +83,7 @@ where
 {
     /// A view of the lattice priced by `grid`.
     fn view<'v>(&'v self, grid: Option<&'v CostGrid>) -> View<'v, M> {
-        View { steps: &self.steps, world: &self.world, margin: self.settings.margin, grid, unchecked_from: None }
+        View { steps: &self.steps, world: &self.world, margin: self.settings.model.margin, grid, unchecked_from: None }
     }
 
     /// One search from the walk's place for `target`, priced by `grid` (the goal's, or a
@@ -98,7 +98,7 @@ where
         toward_waypoint: bool,
         stop: &dyn Fn() -> bool,
     ) -> LatticeResult {
-        let lattice = lattice_settings(self.settings.weight, self.settings.max_expansions);
+        let lattice = lattice_settings(self.settings.model.weight, self.settings.model.max_expansions);
         let (stats, explored) = (&mut w.stats, &mut w.explored);
         search_to(self.view(grid), here, w.mode, target, toward_waypoint, &lattice, stop, stats, explored)
     }

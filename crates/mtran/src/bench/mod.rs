@@ -12,11 +12,12 @@ mod ompl;
 mod spec;
 mod table;
 
-pub use ompl::{OMPL_RUN_PROPERTIES, ompl_log};
+use mtran_rrt::Value;
+use ompl::{OMPL_RUN_PROPERTIES, ompl_log};
 pub use spec::{BenchSpec, PlannerConfig, RunKey, Seeds};
 pub use table::{csv, summary_markdown};
 
-use crate::{Overrides, ScenarioError, System};
+use crate::{Overrides, ScenarioError, Start, System};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
@@ -56,7 +57,8 @@ pub struct RunRecord {
     pub path_steps: usize,
     /// Length of Module 1's path over the ground through the path's states, u.
     pub solution_length: f64,
-    /// Whether the replay of the path reached the goal touching nothing.
+    /// Whether the replay of the path confirms it ([`crate::Replay::confirms`]: run to its
+    /// end, in the goal, touching nothing).
     pub replay_confirmed: bool,
 }
 
@@ -80,17 +82,11 @@ pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) 
         )));
     }
     let system = System::new(spec.configured(scenario, config))?;
-    let overrides = Overrides {
-        seed: Some(key.seed),
-        threads: Some(spec.threads_per_run),
-        time_limit: spec.time_limit,
-        max_iterations: spec.max_iterations,
-        max_rollouts: spec.max_rollouts,
-        cancel,
-        ..Default::default()
-    };
+    let mut settings = spec.settings.clone();
+    settings.extend([("seed", Value::Int(key.seed)), ("threads", Value::Int(spec.threads_per_run as u64))]);
+    let overrides = Overrides { settings, cancel, ..Default::default() };
     let settings = system.settings(&overrides)?;
-    let start = system.start_for(&settings)?;
+    let start = system.start(Start::Seeded(&settings))?;
     let run = system.run(start, &overrides, &mut |_| {})?;
     let s = &run.solution;
     let poses: Vec<[f64; 2]> = s
@@ -120,7 +116,7 @@ pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) 
         graph_states: run.data.vertices.len(),
         path_steps: run.path_inputs().len(),
         solution_length: length,
-        replay_confirmed: run.replay.reached_goal && run.replay.collisions == 0 && !run.replay.cancelled,
+        replay_confirmed: run.replay.confirms(),
     })
 }
 
@@ -147,9 +143,9 @@ pub fn run_fingerprint(spec: &BenchSpec, key: &RunKey) -> String {
     let scenario = std::fs::read(spec.base.join(&spec.scenarios[key.scenario])).unwrap_or_default();
     let what = serde_json::json!({
         "planner": spec.planners[key.planner],
-        "time_limit": spec.time_limit,
-        "max_iterations": spec.max_iterations,
-        "max_rollouts": spec.max_rollouts,
+        "time_limit": spec.time_limit(),
+        "max_iterations": spec.count("max_iterations"),
+        "max_rollouts": spec.count("max_rollouts"),
         "threads_per_run": spec.threads_per_run,
         "version": env!("CARGO_PKG_VERSION"),
     });
@@ -214,7 +210,7 @@ pub fn write_results(
     for (i, _) in spec.scenarios.iter().enumerate() {
         let label = spec.scenario_label(i);
         let (name, limit) = match spec.scenario(i) {
-            Ok(s) => (s.name, s.planner.time_limit),
+            Ok(s) => (s.name, s.planner.termination.time_limit),
             Err(_) => (label.clone(), 0.0),
         };
         let rows: Vec<&RunRecord> = done.iter().copied().filter(|r| r.scenario == name).collect();

@@ -100,14 +100,14 @@ pub fn ompl_log(spec: &BenchSpec, name: &str, time_limit: f64, records: &[&RunRe
         "seeds {}..{}; limits per run: time {} s, iterations {}, rollouts {}; {} thread(s) per run",
         spec.seeds.first,
         spec.seeds.first + spec.seeds.count - 1,
-        spec.time_limit.unwrap_or(time_limit),
-        or_own(spec.max_iterations),
-        or_own(spec.max_rollouts),
+        spec.time_limit().unwrap_or(time_limit),
+        or_own(spec.count("max_iterations")),
+        or_own(spec.count("max_rollouts")),
         spec.threads_per_run
     );
     let _ = writeln!(o, "|>>>");
     let _ = writeln!(o, "{} is the random seed", spec.seeds.first);
-    let _ = writeln!(o, "{} seconds per run", spec.time_limit.unwrap_or(time_limit));
+    let _ = writeln!(o, "{} seconds per run", spec.time_limit().unwrap_or(time_limit));
     // No memory limit is enforced.
     let _ = writeln!(o, "0 MB per run");
     let _ = writeln!(o, "{} runs per planner", spec.seeds.count);

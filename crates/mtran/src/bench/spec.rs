@@ -3,7 +3,7 @@
 use crate::scenario::InputSource;
 use crate::{Scenario, ScenarioError};
 use mtran_core::source::from_ron_file;
-use mtran_rrt::PlannerSettings;
+use mtran_rrt::{PlannerSettings, Value};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -24,9 +24,11 @@ use std::path::{Path, PathBuf};
 /// )
 /// ```
 ///
-/// Scenario paths are relative to the sweep file's folder.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+/// Besides its own fields, a sweep may override any declared planner parameter
+/// ([`mtran_rrt::PARAMS`]) for every run, as `name: Some(value)` (`time_limit`,
+/// `max_rollouts` and `max_iterations` above; `weight: Some(4.0)`, ...); `None` leaves the
+/// run's own. Scenario paths are relative to the sweep file's folder.
+#[derive(Clone, Debug, PartialEq)]
 pub struct BenchSpec {
     /// The experiment's name (OMPL's `Experiment` line, the output folder's default name).
     pub name: String,
@@ -36,29 +38,15 @@ pub struct BenchSpec {
     pub planners: Vec<PlannerConfig>,
     /// Seeds of every (scenario, planner) pair.
     pub seeds: Seeds,
-    /// Wall-time limit per run, s (default: that of the run's planner settings, the
-    /// scenario's own or the configuration's).
-    #[serde(default)]
-    pub time_limit: Option<f64>,
-    /// Iteration limit per run (default: that of the run's planner settings).
-    #[serde(default)]
-    pub max_iterations: Option<usize>,
-    /// Physics rollout budget per run (default: that of the run's planner settings).
-    #[serde(default)]
-    pub max_rollouts: Option<usize>,
+    /// Planner parameters set for every run (for example the time limit), by name; the
+    /// rest are each run's own (its scenario's or its configuration's).
+    pub settings: Vec<(&'static str, Value)>,
     /// Threads of each run (default 1: runs go in parallel instead).
-    #[serde(default = "one")]
     pub threads_per_run: usize,
     /// Runs at once (0, the default: one per core, divided by `threads_per_run`).
-    #[serde(default)]
     pub jobs: usize,
     /// The folder the paths are relative to (the sweep file's; not read from the file).
-    #[serde(skip)]
     pub base: PathBuf,
-}
-
-fn one() -> usize {
-    1
 }
 
 /// One planner configuration of a sweep.
@@ -142,16 +130,10 @@ impl BenchSpec {
                 s.validate().map_err(|e| ScenarioError::Bench(format!("planner {:?}: {e}", p.name)))?;
             }
         }
-        if let Some(t) = self.time_limit {
-            if !(t.is_finite() && t > 0.0 && t <= 604_800.0) {
-                return bad(format!("time_limit {t} must be in (0, 604800] s"));
-            }
-        }
-        for (name, v) in [("max_iterations", self.max_iterations), ("max_rollouts", self.max_rollouts)] {
-            if let Some(n) = v {
-                if !(1..=100_000_000).contains(&n) {
-                    return bad(format!("{name} {n} must be in 1..=100000000"));
-                }
+        for &(name, v) in &self.settings {
+            let p = mtran_rrt::settings::param(name).expect("read from the declared table");
+            if !p.accepts(v) {
+                return bad(format!("{name} {v} {}", p.range_text()));
             }
         }
         let mut labels = std::collections::HashSet::new();
@@ -226,8 +208,115 @@ impl BenchSpec {
         out
     }
 
+    /// The value the sweep sets for planner parameter `name`, if it sets one.
+    pub fn setting(&self, name: &str) -> Option<Value> {
+        self.settings.iter().rev().find(|(n, _)| *n == name).map(|&(_, v)| v)
+    }
+
+    /// The sweep's time limit per run, s, if it sets one.
+    pub fn time_limit(&self) -> Option<f64> {
+        match self.setting("time_limit")? {
+            Value::Float(t) => Some(t),
+            Value::Int(n) => Some(n as f64),
+            _ => None,
+        }
+    }
+
+    /// The sweep's value of a count parameter (`max_iterations`, `max_rollouts`), if it sets
+    /// one.
+    pub fn count(&self, name: &str) -> Option<usize> {
+        match self.setting(name)? {
+            Value::Int(n) => Some(n as usize),
+            _ => None,
+        }
+    }
+
     /// Runs at once on a machine with `cores` cores.
     pub fn parallel_runs(&self, cores: usize) -> usize {
         if self.jobs > 0 { self.jobs } else { (cores / self.threads_per_run).max(1) }
+    }
+}
+
+/// The fields of a sweep file besides the planner parameters.
+const SPEC_FIELDS: &[&str] = &["name", "scenarios", "planners", "seeds", "threads_per_run", "jobs"];
+
+impl<'de> Deserialize<'de> for BenchSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::{Error, MapAccess, Visitor};
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = BenchSpec;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a sweep: name, scenarios, planners, seeds, and planner parameters")
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<BenchSpec, A::Error> {
+                let (mut name, mut scenarios, mut planners, mut seeds) = (None, None, None, None);
+                let (mut settings, mut threads_per_run, mut jobs) = (Vec::new(), 1, 0);
+                while let Some(key) = map.next_key::<String>()? {
+                    match key.as_str() {
+                        "name" => name = Some(map.next_value()?),
+                        "scenarios" => scenarios = Some(map.next_value()?),
+                        "planners" => planners = Some(map.next_value()?),
+                        "seeds" => seeds = Some(map.next_value()?),
+                        "threads_per_run" => threads_per_run = map.next_value()?,
+                        "jobs" => jobs = map.next_value()?,
+                        other => {
+                            let Some(p) = mtran_rrt::settings::param(other) else {
+                                let all: Vec<&str> =
+                                    SPEC_FIELDS.iter().copied().chain(mtran_rrt::PARAMS.iter().map(|p| p.name)).collect();
+                                return Err(A::Error::custom(format!(
+                                    "unknown field `{other}`, expected one of {}",
+                                    all.join(", ")
+                                )));
+                            };
+                            use mtran_rrt::settings::table::Type;
+                            let v = match p.ty {
+                                Type::Int => map.next_value::<Option<u64>>()?.map(Value::Int),
+                                Type::Float => map.next_value::<Option<f64>>()?.map(Value::Float),
+                                Type::Bool => map.next_value::<Option<bool>>()?.map(Value::Bool),
+                                Type::Kind => map.next_value::<Option<mtran_rrt::PlannerKind>>()?.map(Value::Kind),
+                            };
+                            if let Some(v) = v {
+                                settings.push((p.name, v));
+                            }
+                        }
+                    }
+                }
+                Ok(BenchSpec {
+                    name: name.ok_or_else(|| A::Error::missing_field("name"))?,
+                    scenarios: scenarios.ok_or_else(|| A::Error::missing_field("scenarios"))?,
+                    planners: planners.ok_or_else(|| A::Error::missing_field("planners"))?,
+                    seeds: seeds.ok_or_else(|| A::Error::missing_field("seeds"))?,
+                    settings,
+                    threads_per_run,
+                    jobs,
+                    base: PathBuf::new(),
+                })
+            }
+        }
+        d.deserialize_struct("BenchSpec", SPEC_FIELDS, V)
+    }
+}
+
+impl Serialize for BenchSpec {
+    /// The sweep's fields, and each planner parameter it sets under its own name.
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("name", &self.name)?;
+        m.serialize_entry("scenarios", &self.scenarios)?;
+        m.serialize_entry("planners", &self.planners)?;
+        m.serialize_entry("seeds", &self.seeds)?;
+        for &(name, v) in &self.settings {
+            match v {
+                Value::Int(n) => m.serialize_entry(name, &n)?,
+                Value::Float(x) => m.serialize_entry(name, &x)?,
+                Value::Bool(b) => m.serialize_entry(name, &b)?,
+                Value::Kind(k) => m.serialize_entry(name, &k)?,
+            }
+        }
+        m.serialize_entry("threads_per_run", &self.threads_per_run)?;
+        m.serialize_entry("jobs", &self.jobs)?;
+        m.end()
     }
 }

@@ -68,9 +68,9 @@ pub fn summary_markdown(spec: &BenchSpec, records: &[&RunRecord]) -> String {
          median (quartiles) of where the unsolved runs ended, u.\n",
         spec.seeds.first,
         spec.seeds.first + spec.seeds.count - 1,
-        spec.time_limit.map_or("the scenario's".into(), |t| format!("{t} s")),
-        spec.max_iterations.map_or("the scenario's".into(), |t| t.to_string()),
-        spec.max_rollouts.map_or("the scenario's".into(), |t| t.to_string()),
+        spec.time_limit().map_or("the scenario's".into(), |t| format!("{t} s")),
+        spec.count("max_iterations").map_or("the scenario's".into(), |t| t.to_string()),
+        spec.count("max_rollouts").map_or("the scenario's".into(), |t| t.to_string()),
         spec.threads_per_run
     );
     let _ =
