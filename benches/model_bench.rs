@@ -15,7 +15,7 @@
 
 use clap::Parser;
 use mtran::mtran_rrt::PlannerKind;
-use mtran::{Overrides, PlanRun, Scenario, System};
+use mtran::{Overrides, PlanRun, Scenario, Start, System};
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
@@ -91,10 +91,13 @@ fn run(path: &Path, seed: u64, limit: f64, threads: Option<usize>) -> Run {
     let scenario = Scenario::load(path).expect("a shipped scenario");
     let name = scenario.name.clone();
     let system = System::new(scenario).expect("a valid scenario");
-    let overrides = Overrides { seed: Some(seed), time_limit: Some(limit), threads, ..Default::default() };
+    let mut overrides = Overrides::default().with("seed", seed).unwrap().with("time_limit", limit).unwrap();
+    if let Some(t) = threads {
+        overrides.set("threads", t).unwrap();
+    }
     let t0 = std::time::Instant::now();
     let settings = system.settings(&overrides).expect("valid settings");
-    let start = system.start_for(&settings).expect("a valid start");
+    let start = system.start(Start::Seeded(&settings)).expect("a valid start");
     let r = system.run(start, &overrides, &mut |_| {}).expect("plans");
     let seconds = t0.elapsed().as_secs_f64();
     let fp = r.replay.final_pose;

@@ -4,13 +4,13 @@ use crate::core::{PyParams, PyRobot};
 use crate::errors::{SimError, sim_error};
 use crate::interruptible;
 use mtran_core::prelude::*;
-use mtran_sim::{Bounds, Invalid, Obstacle, Pose2, Rollout, SimConfig, SimState, Simulator};
+use mtran_sim::{Bounds, Invalid, Obstacle, Pose2, Rollout, RolloutOptions, SimConfig, SimState, Simulator};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyType};
 use std::sync::Arc;
-use std::sync::atomic::AtomicBool;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A static box: centre and full size in u (`z` of the centre is its height above the
 /// ground), turned by `yaw_deg` about the vertical.
@@ -320,7 +320,9 @@ impl PySimulator {
         let sim = self.inner.clone();
         let cancel = Arc::new(AtomicBool::new(false));
         let c = cancel.clone();
-        let r = interruptible(py, &cancel, move || sim.settle_cancellable(Pose2 { x, y, theta_deg }, seconds, &c))?;
+        let r = interruptible(py, &cancel, move || {
+            sim.settle(Pose2 { x, y, theta_deg }, seconds, Some(&|| c.load(Ordering::Relaxed)))
+        })?;
         Ok(PyState { inner: r.map_err(sim_error)? })
     }
 
@@ -379,7 +381,9 @@ impl PySimulator {
         let (sim, s, p) = (self.inner.clone(), state.inner.clone(), params.inner);
         let cancel = Arc::new(AtomicBool::new(false));
         let c = cancel.clone();
-        let r = interruptible(py, &cancel, move || sim.rollout_cancellable(&s, &p, duration, &c))?;
+        let r = interruptible(py, &cancel, move || {
+            sim.rollout(&s, &p, duration, &RolloutOptions::until(&|| c.load(Ordering::Relaxed)))
+        })?;
         Ok(PyRollout::from_rollout(r.map_err(sim_error)?, self.inner.robot().actuator_count()))
     }
 

@@ -5,7 +5,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mtran_core::prelude::*;
-use mtran_sim::{Pose2, SimConfig, Simulator};
+use mtran_sim::{Pose2, RolloutOptions, SimConfig, Simulator};
 
 /// The model before its step was made coarser: the accuracy reference's settings at
 /// 1/300 s (BENCHMARKS.md), measured in the same run for the speed-up.
@@ -16,19 +16,19 @@ fn previous_model() -> SimConfig {
 /// A simulator of `config` and the robot walking fig6 after 2 s from settled.
 fn walking(config: SimConfig) -> (Simulator, mtran_sim::SimState, CoherentParams) {
     let sim = Simulator::new(Robot::nine_module(), config, vec![], None).unwrap();
-    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
     let fig6 = CoherentParams::preset("fig6").unwrap();
-    let walking = sim.rollout(&start, &fig6, 2.0).unwrap().end;
+    let walking = sim.rollout(&start, &fig6, 2.0, &RolloutOptions::default()).unwrap().end;
     (sim, walking, fig6)
 }
 
 /// Wall seconds of one 2 s rollout (best of 5 after one warm-up).
 fn per_rollout(sim: &Simulator, state: &mtran_sim::SimState, params: &CoherentParams) -> f64 {
-    std::hint::black_box(sim.rollout(state, params, 2.0).unwrap());
+    std::hint::black_box(sim.rollout(state, params, 2.0, &RolloutOptions::default()).unwrap());
     (0..5)
         .map(|_| {
             let t = std::time::Instant::now();
-            std::hint::black_box(sim.rollout(state, params, 2.0).unwrap());
+            std::hint::black_box(sim.rollout(state, params, 2.0, &RolloutOptions::default()).unwrap());
             t.elapsed().as_secs_f64()
         })
         .fold(f64::INFINITY, f64::min)
@@ -38,7 +38,9 @@ fn bench(c: &mut Criterion) {
     let (sim, walking_state, fig6) = walking(SimConfig::default());
     let mut g = c.benchmark_group("nine_module");
     g.sample_size(10);
-    g.bench_function("rollout_2s_fig6_with_restore", |b| b.iter(|| sim.rollout(&walking_state, &fig6, 2.0).unwrap()));
+    g.bench_function("rollout_2s_fig6_with_restore", |b| {
+        b.iter(|| sim.rollout(&walking_state, &fig6, 2.0, &RolloutOptions::default()).unwrap())
+    });
     g.finish();
     // The same figure as simulated seconds per wall second, and against the previous model in
     // the same run, printed for BENCHMARKS.md.

@@ -9,16 +9,16 @@
 //! setting must reproduce that motion, not its own at a finer step (without the
 //! stabilisation sweep the model does not hold at 1/1200 s; see `SimConfig`).
 use mtran_core::prelude::*;
-use mtran_sim::{Pose2, SimConfig, Simulator};
+use mtran_sim::{Pose2, RolloutOptions, SimConfig, Simulator};
 
 fn run(cfg: SimConfig, name: &str, reversed: bool) -> (f64, f64, f64, f64) {
     let sim = Simulator::new(Robot::nine_module(), cfg, vec![], None).unwrap();
-    let s = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let s = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
     let mut p = CoherentParams::preset(name).unwrap();
     if reversed {
         p = p.reversed();
     }
-    let r = sim.rollout(&s, &p, 20.0).unwrap();
+    let r = sim.rollout(&s, &p, 20.0, &RolloutOptions::default()).unwrap();
     let (a, b) = (r.poses[0], r.final_pose());
     (b.x - a.x, b.y - a.y, (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0, r.max_height)
 }

@@ -19,7 +19,7 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 
 /// How one case ended: `valid`, an invalid kind, or `panic`.
 fn outcome(sim: &Simulator, state: &SimState, p: &CoherentParams, seconds: f64) -> (String, Option<SimState>) {
-    match catch_unwind(AssertUnwindSafe(|| sim.rollout(state, p, seconds))) {
+    match catch_unwind(AssertUnwindSafe(|| sim.rollout(state, p, seconds, &RolloutOptions::default()))) {
         Ok(Ok(r)) => (r.invalid.map_or("valid".to_string(), |i| format!("{i:?}")), Some(r.end)),
         Ok(Err(e)) => (format!("error: {e}"), None),
         Err(_) => ("panic".to_string(), None),
@@ -49,7 +49,7 @@ fn main() {
     let seed: u64 = args.next().map_or(1, |s| s.parse().expect("SEED is a number"));
     let t0 = std::time::Instant::now();
     let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None).expect("default model");
-    let settled = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).expect("settles");
+    let settled = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).expect("settles");
     let set = InputSet::table1();
     // One start per stance of Table I: the settled robot after 2 s of the stance's first input.
     let mut stances: Vec<(u64, CoherentParams)> = Vec::new();
@@ -58,8 +58,10 @@ fn main() {
             stances.push((p.stance().key(), p));
         }
     }
-    let starts: Vec<SimState> =
-        stances.iter().map(|(_, p)| sim.rollout(&settled, p, 2.0).expect("a stance start").end).collect();
+    let starts: Vec<SimState> = stances
+        .iter()
+        .map(|(_, p)| sim.rollout(&settled, p, 2.0, &RolloutOptions::default()).expect("a stance start").end)
+        .collect();
     let mut tally = BTreeMap::new();
     for start in &starts {
         let o: Vec<String> =

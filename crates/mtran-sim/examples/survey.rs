@@ -14,13 +14,13 @@ use rayon::prelude::*;
 fn main() {
     let seconds: f64 = std::env::args().nth(1).map(|s| s.parse().expect("SECONDS must be a number")).unwrap_or(4.0);
     let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None).expect("default model");
-    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).expect("settles");
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).expect("settles");
     let set = InputSet::table1();
     let rows: Vec<String> = (0..set.len())
         .into_par_iter()
         .map(|i| {
             let p = set.get(i).expect("index in range");
-            let r = sim.rollout(&start, &p, seconds).expect("valid rollout arguments");
+            let r = sim.rollout(&start, &p, seconds, &RolloutOptions::default()).expect("valid rollout arguments");
             let (f, l, h) = r.displacement();
             let a = p.alpha();
             let b = p.beta();

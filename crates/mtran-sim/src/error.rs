@@ -64,8 +64,8 @@ pub enum SimError {
     /// A start pose that is not finite.
     #[error("start pose {0:?} is not finite")]
     BadPose(Pose2),
-    /// The caller's cancel flag was set during
-    /// [`Simulator::rollout_cancellable`](crate::Simulator::rollout_cancellable).
+    /// The caller's stop condition ([`RolloutOptions::stop`](crate::RolloutOptions::stop))
+    /// became true during a rollout or a settle.
     #[error("cancelled")]
     Cancelled,
 }

@@ -24,4 +24,4 @@ mod world;
 pub use config::{Bounds, GRAVITY, MotorConfig, Obstacle, SimConfig};
 pub use geometry::block_shape;
 pub use simulator::{BodyMass, SimError, Simulator};
-pub use state::{BodyFrame, BodyPose, Frame, Invalid, Pose2, Rollout, SimState};
+pub use state::{BodyFrame, BodyPose, Frame, Invalid, Pose2, Rollout, RolloutOptions, SimState};

@@ -1,6 +1,7 @@
 //! Rollouts: stepping the oscillators and the physics together from a [`SimState`], settling,
 //! sampling what a rollout records (Module 1's pose, the joint angles, the height, frames),
-//! and what it returns ([`Rollout`], with its [`Frame`]s).
+//! how a rollout may also record or stop ([`RolloutOptions`]) and what it returns ([`Rollout`],
+//! with its [`Frame`]s).
 
 use crate::error::SimError;
 use crate::geometry::{from_pose, pack};
@@ -14,7 +15,6 @@ use mtran_core::units::{U, wrap_pi};
 use nalgebra::Isometry3;
 use rapier3d::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// A snapshot of the robot for drawing: every block's centre and orientation.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -45,7 +45,7 @@ pub struct Rollout {
     /// What made the motion invalid, if anything (the rollout stops there).
     pub invalid: Option<Invalid>,
     /// Every body's pose at a steady rate, for animation: empty unless asked for
-    /// ([`Simulator::rollout_recording`]).
+    /// ([`RolloutOptions::record_hz`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub bodies: Vec<BodyFrame>,
 }
@@ -79,86 +79,82 @@ impl Rollout {
     }
 }
 
+/// How [`Simulator::rollout`] runs beyond the plain rollout: what else it records and when it
+/// gives up. [`RolloutOptions::default()`] is the plain rollout. Neither option changes the
+/// motion: until a stop, the rollout is bit-identical to the plain one.
+#[derive(Clone, Copy, Default)]
+pub struct RolloutOptions<'a> {
+    /// Also record every body's pose ([`Rollout::bodies`]) at this rate, Hz (rounded to a
+    /// whole number of physics steps, at least one), from the start state through the last
+    /// step. Not finite or not positive: [`SimError::BadRate`].
+    pub record_hz: Option<f64>,
+    /// Asked before every physics step; the rollout gives up with [`SimError::Cancelled`] at
+    /// the first step at which it is true (a cancel flag, a deadline, or both).
+    pub stop: Option<&'a dyn Fn() -> bool>,
+}
+
+impl<'a> RolloutOptions<'a> {
+    /// The plain rollout that gives up when `stop()` is true ([`RolloutOptions::stop`]).
+    pub fn until(stop: &'a dyn Fn() -> bool) -> Self {
+        Self { stop: Some(stop), record_hz: None }
+    }
+
+    /// These options, also recording every body's pose at `hz` ([`RolloutOptions::record_hz`]).
+    pub fn recording(self, hz: f64) -> Self {
+        Self { record_hz: Some(hz), ..self }
+    }
+}
+
+impl std::fmt::Debug for RolloutOptions<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("RolloutOptions")
+            .field("record_hz", &self.record_hz)
+            .field("stop", &self.stop.map(|_| "Fn() -> bool"))
+            .finish()
+    }
+}
+
 impl Simulator {
     /// Places the robot as [`Simulator::initial_state`] does and lets it come to rest for
     /// `seconds` under the robot's hold input
     /// ([`Robot::hold_params`](mtran_core::robot::Robot::hold_params)); returns the settled
-    /// state (time reset to 0).
-    pub fn settle(&self, start: Pose2, seconds: f64) -> Result<SimState, SimError> {
-        self.settle_inner(start, seconds, None)
-    }
-
-    /// [`Simulator::settle`] that gives up with [`SimError::Cancelled`] soon after `cancel` is
-    /// set.
-    pub fn settle_cancellable(&self, start: Pose2, seconds: f64, cancel: &AtomicBool) -> Result<SimState, SimError> {
-        self.settle_inner(start, seconds, Some(&|| cancel.load(Ordering::Relaxed)))
-    }
-
-    fn settle_inner(&self, start: Pose2, seconds: f64, stop: Option<&dyn Fn() -> bool>) -> Result<SimState, SimError> {
+    /// state (time reset to 0). With `stop`, gives up with [`SimError::Cancelled`] at the
+    /// first physics step at which `stop()` is true.
+    pub fn settle(&self, start: Pose2, seconds: f64, stop: Option<&dyn Fn() -> bool>) -> Result<SimState, SimError> {
         let s = self.initial_state(start)?;
         let mut end = self.rollout_inner(&s, &self.robot.hold_params(), seconds, stop, None)?.end;
         end.time = 0.0;
         Ok(end)
     }
 
-    /// Rolls the robot out from `state` under `params` for `duration` seconds.
+    /// Rolls the robot out from `state` under `params` for `duration` seconds, recording and
+    /// stopping as `options` say ([`RolloutOptions::default()`]: the plain rollout).
     ///
     /// Every physics step the oscillators advance and each motor is set from `a_i` and
     /// `da_i/dt`. The rollout stops early at the first step that makes the motion invalid
     /// (obstacle contact, out of bounds, tipped, blow-up) and reports it in
-    /// [`Rollout::invalid`]; a blow-up is never a panic.
-    pub fn rollout(&self, state: &SimState, params: &CoherentParams, duration: f64) -> Result<Rollout, SimError> {
-        self.rollout_inner(state, params, duration, None, None)
-    }
-
-    /// [`Simulator::rollout_until`] that also records every body's pose
-    /// ([`Rollout::bodies`]) at `rate` Hz (rounded to a whole number of physics steps, at
-    /// least one), from the start state through the last step. The rollout itself is
-    /// bit-identical to [`Simulator::rollout`]'s.
-    pub fn rollout_recording(
+    /// [`Rollout::invalid`]; a blow-up is never a panic. With [`RolloutOptions::stop`] it gives
+    /// up with [`SimError::Cancelled`] at the first step at which `stop()` is true; with
+    /// [`RolloutOptions::record_hz`] it also fills [`Rollout::bodies`]. Neither changes the
+    /// rest of the result: it is bit-identical to the plain rollout's.
+    pub fn rollout(
         &self,
         state: &SimState,
         params: &CoherentParams,
         duration: f64,
-        rate: f64,
-        stop: &dyn Fn() -> bool,
+        options: &RolloutOptions<'_>,
     ) -> Result<Rollout, SimError> {
-        if !(rate.is_finite() && rate > 0.0) {
-            return Err(SimError::BadRate(rate));
-        }
-        let every = ((1.0 / (rate * self.config.dt)).round() as usize).max(1);
-        self.rollout_inner(state, params, duration, Some(stop), Some(every))
+        let every = match options.record_hz {
+            None => None,
+            Some(rate) if !(rate.is_finite() && rate > 0.0) => return Err(SimError::BadRate(rate)),
+            Some(rate) => Some(((1.0 / (rate * self.config.dt)).round() as usize).max(1)),
+        };
+        self.rollout_inner(state, params, duration, options.stop, every)
     }
 
     /// Every body's pose (m, Z up) in `state`, in the order of [`Rollout::bodies`]' frames.
     pub fn body_poses_of(&self, state: &SimState) -> Result<Vec<BodyPose>, SimError> {
         Ok(self.packed_poses(&self.restore(state)?))
-    }
-
-    /// [`Simulator::rollout`] that gives up with [`SimError::Cancelled`] soon after `cancel`
-    /// is set (it is read every physics step). Until then the result is bit-identical to
-    /// [`Simulator::rollout`]'s.
-    pub fn rollout_cancellable(
-        &self,
-        state: &SimState,
-        params: &CoherentParams,
-        duration: f64,
-        cancel: &AtomicBool,
-    ) -> Result<Rollout, SimError> {
-        self.rollout_inner(state, params, duration, Some(&|| cancel.load(Ordering::Relaxed)), None)
-    }
-
-    /// [`Simulator::rollout`] that gives up with [`SimError::Cancelled`] at the first physics
-    /// step at which `stop()` is true (it is asked before every step: a cancel flag, a
-    /// deadline, or both). Until then the result is bit-identical to [`Simulator::rollout`]'s.
-    pub fn rollout_until(
-        &self,
-        state: &SimState,
-        params: &CoherentParams,
-        duration: f64,
-        stop: &dyn Fn() -> bool,
-    ) -> Result<Rollout, SimError> {
-        self.rollout_inner(state, params, duration, Some(stop), None)
     }
 
     /// The rollout: restore, then per step drive the motors, step the physics and the

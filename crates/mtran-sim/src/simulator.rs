@@ -38,10 +38,10 @@ pub struct BodyMass {
 /// # Example
 /// ```no_run
 /// use mtran_core::prelude::*;
-/// use mtran_sim::{Pose2, SimConfig, Simulator};
+/// use mtran_sim::{Pose2, RolloutOptions, SimConfig, Simulator};
 /// let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None).unwrap();
-/// let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
-/// let r = sim.rollout(&start, &CoherentParams::preset("fig5").unwrap(), 2.0).unwrap();
+/// let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+/// let r = sim.rollout(&start, &CoherentParams::preset("fig5").unwrap(), 2.0, &RolloutOptions::default()).unwrap();
 /// println!("moved to {:?}", r.final_pose());
 /// ```
 pub struct Simulator {

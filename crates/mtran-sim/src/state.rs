@@ -43,5 +43,5 @@ impl SimState {
 /// defined with the rest of SE(2) in [`mtran_rrt::se2`].
 pub use mtran_rrt::se2::Pose2;
 
-pub use crate::rollout::{BodyFrame, Frame, Rollout};
+pub use crate::rollout::{BodyFrame, Frame, Rollout, RolloutOptions};
 pub use crate::validity::Invalid;

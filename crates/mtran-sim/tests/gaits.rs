@@ -3,13 +3,14 @@
 mod common;
 use common::*;
 use mtran_core::prelude::*;
+use mtran_sim::RolloutOptions;
 
 fn run(name: &str, reversed: bool) -> (f64, f64, f64, bool) {
     let mut p = preset(name);
     if reversed {
         p = p.reversed();
     }
-    let r = sim().rollout(settled(), &p, 20.0).unwrap();
+    let r = sim().rollout(settled(), &p, 20.0, &RolloutOptions::default()).unwrap();
     let (f, l, t) = displacement(&r);
     println!(
         "{name} reversed={reversed}: forward {f:.2} u, lateral {l:.2} u, heading {t:.1} deg, invalid {:?}",
@@ -80,7 +81,7 @@ fn table1_turns_both_ways_in_each_stance() {
         let p = set.get(index).unwrap();
         let legged = p.stance().is_legged();
         assert_eq!(legged, stance == "legged", "input {index} is not in the {stance} stance: {p:?}");
-        let r = sim().rollout(settled(), &p, 4.0).unwrap();
+        let r = sim().rollout(settled(), &p, 4.0, &RolloutOptions::default()).unwrap();
         let (_, _, turn) = displacement(&r);
         println!("{stance} input {index}: heading change {turn:.1} deg, {p:?}");
         assert!(r.invalid.is_none(), "{stance} input {index}: {:?}", r.invalid);
@@ -99,11 +100,11 @@ fn table1_turns_both_ways_in_each_stance() {
 fn the_straight_gaits_match_the_fine_reference() {
     let fine =
         mtran_sim::Simulator::new(Robot::nine_module(), mtran_sim::SimConfig::reference(), vec![], None).unwrap();
-    let fine_start = fine.settle(mtran_sim::Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let fine_start = fine.settle(mtran_sim::Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
     for (name, tolerance) in [("fig5", 0.10), ("fig6", 0.25)] {
         let p = preset(name);
-        let (model, _, _) = displacement(&sim().rollout(settled(), &p, 20.0).unwrap());
-        let (reference, _, _) = displacement(&fine.rollout(&fine_start, &p, 20.0).unwrap());
+        let (model, _, _) = displacement(&sim().rollout(settled(), &p, 20.0, &RolloutOptions::default()).unwrap());
+        let (reference, _, _) = displacement(&fine.rollout(&fine_start, &p, 20.0, &RolloutOptions::default()).unwrap());
         let off = (model - reference) / reference.abs();
         println!("{name}: {model:.2} u, reference {reference:.2} u ({:+.1}%)", 100.0 * off);
         assert!(reference > 0.0 && off.abs() <= tolerance, "{name}: {model:.2} u against {reference:.2} u");

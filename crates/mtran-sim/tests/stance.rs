@@ -3,14 +3,15 @@
 mod common;
 use common::*;
 use mtran_core::prelude::*;
+use mtran_sim::RolloutOptions;
 
 #[test]
 fn legged_offsets_lift_the_body_core_onto_four_leg_tips() {
-    let flat = sim().rollout(settled(), &sim().robot().hold_params(), 1.0).unwrap();
+    let flat = sim().rollout(settled(), &sim().robot().hold_params(), 1.0, &RolloutOptions::default()).unwrap();
     let flat_h = flat.max_height;
     assert!((flat_h - 1.0).abs() < 0.05, "flat pose is one block high, measured {flat_h}");
     let stance = CoherentParams::new([0.0; 6], [0.0, 10.0, 20.0, 40.0, -90.0, 90.0], [0.0; 5], 180.0).unwrap();
-    let r = sim().rollout(settled(), &stance, 3.0).unwrap();
+    let r = sim().rollout(settled(), &stance, 3.0, &RolloutOptions::default()).unwrap();
     assert!(r.is_valid());
     let f = r.frames.last().unwrap();
     // Blocks are numbered module * 2 + block; module order of nine_module.ron:

@@ -11,12 +11,12 @@ fn touching_an_obstacle_is_reported() {
     let wall = Obstacle { center: [4.3, 0.0, 1.0], size: [0.4, 6.0, 2.0], yaw_deg: 0.0 };
     let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![wall], None).unwrap();
     let s = sim.initial_state(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }).unwrap();
-    let r = sim.rollout(&s, &preset("fig5"), 2.0).unwrap();
+    let r = sim.rollout(&s, &preset("fig5"), 2.0, &RolloutOptions::default()).unwrap();
     assert_eq!(r.invalid, Some(Invalid::Collision));
     // Far away, the same motion is valid.
     let far = Obstacle { center: [12.0, 0.0, 1.0], size: [0.4, 6.0, 2.0], yaw_deg: 30.0 };
     let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![far], None).unwrap();
-    let r = sim.rollout(&s, &preset("fig5"), 2.0).unwrap();
+    let r = sim.rollout(&s, &preset("fig5"), 2.0, &RolloutOptions::default()).unwrap();
     assert_eq!(r.invalid, None);
 }
 
@@ -24,11 +24,11 @@ fn touching_an_obstacle_is_reported() {
 fn leaving_the_bounds_is_reported() {
     let b = Bounds { min: [-6.0, -0.001], max: [24.0, 0.001] };
     let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], Some(b)).unwrap();
-    let s = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 0.5);
+    let s = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 0.5, None);
     // Settling itself may wander by a fraction of a millimetre: either it is flagged there, or
     // the gait leaves the thin strip.
     let s = s.unwrap();
-    let r = sim.rollout(&s, &preset("fig7"), 4.0).unwrap();
+    let r = sim.rollout(&s, &preset("fig7"), 4.0, &RolloutOptions::default()).unwrap();
     assert_eq!(r.invalid, Some(Invalid::OutOfBounds));
 }
 
@@ -46,7 +46,7 @@ fn tipping_over_is_reported() {
         ));
     tilted.root_pose[3..7].copy_from_slice(&[q.i as f32, q.j as f32, q.k as f32, q.w as f32]);
     tilted.root_pose[2] += 0.2;
-    let r = sim().rollout(&tilted, &preset("fig5"), 0.5).unwrap();
+    let r = sim().rollout(&tilted, &preset("fig5"), 0.5, &RolloutOptions::default()).unwrap();
     assert_eq!(r.invalid, Some(Invalid::Tipped));
 }
 
@@ -54,7 +54,10 @@ fn tipping_over_is_reported() {
 fn bad_input_is_a_typed_error() {
     let s = settled();
     for d in [0.0, -1.0, f64::NAN, f64::INFINITY] {
-        assert!(matches!(sim().rollout(s, &preset("fig5"), d), Err(SimError::BadDuration(_))));
+        assert!(matches!(
+            sim().rollout(s, &preset("fig5"), d, &RolloutOptions::default()),
+            Err(SimError::BadDuration(_))
+        ));
     }
     for size in [[0.0, 1.0, 1.0], [1.0, -1.0, 1.0], [1.0, 1.0, f64::NAN]] {
         let o = Obstacle { center: [5.0, 0.0, 0.5], size, yaw_deg: 0.0 };
@@ -70,7 +73,10 @@ fn bad_input_is_a_typed_error() {
     assert!(matches!(Simulator::new(Robot::nine_module(), cfg, vec![], None), Err(SimError::BadConfig { .. })));
     let mut short = s.clone();
     short.joint_coords.pop();
-    assert!(matches!(sim().rollout(&short, &preset("fig5"), 1.0), Err(SimError::StateMismatch { .. })));
+    assert!(matches!(
+        sim().rollout(&short, &preset("fig5"), 1.0, &RolloutOptions::default()),
+        Err(SimError::StateMismatch { .. })
+    ));
     assert!(sim().initial_state(Pose2 { x: f64::NAN, y: 0.0, theta_deg: 0.0 }).is_err());
     // Non-finite parameters cannot even be built.
     assert!(CoherentParams::new([f64::NAN; 6], [0.0; 6], [0.0; 5], 1.0).is_err());

@@ -5,7 +5,7 @@
 //! second for each thread count and the efficiency of 2 threads against 1.
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use mtran::{Overrides, Scenario, System};
+use mtran::{Overrides, Scenario, Start, System};
 use std::path::Path;
 use std::time::Instant;
 
@@ -15,18 +15,17 @@ fn system() -> System {
 }
 
 fn overrides(threads: usize, iterations: usize) -> Overrides {
-    Overrides {
-        seed: Some(1),
-        threads: Some(threads),
-        time_limit: Some(3600.0),
-        max_iterations: Some(iterations),
-        ..Default::default()
-    }
+    Overrides::default()
+        .with("seed", 1)
+        .and_then(|o| o.with("threads", threads))
+        .and_then(|o| o.with("time_limit", 3600.0))
+        .and_then(|o| o.with("max_iterations", iterations))
+        .expect("declared parameters")
 }
 
 fn plan(c: &mut Criterion) {
     let system = system();
-    let start = system.start().expect("start");
+    let start = system.start(Start::Scenario).expect("start");
     let mut g = c.benchmark_group("plan");
     g.sample_size(10);
     // 2 iterations at the scenario's settings (K = 8 candidates per extension, up to 1 + connect

@@ -13,7 +13,7 @@
 mod mutate;
 
 use clap::Parser;
-use mtran::{Scenario, System};
+use mtran::{Scenario, Start, System};
 use mtran_core::input_set::{InputSet, TABLE1_RON};
 use mtran_core::robot::{NINE_MODULE_RON, Robot, RobotDescription};
 use mutate::{Edit, TOKENS, mutate};
@@ -70,7 +70,7 @@ fn main() -> ExitCode {
                 let Ok(system) = Scenario::from_ron(&text, "fuzz.ron").and_then(System::new) else {
                     return (false, false);
                 };
-                (true, system.start().is_ok())
+                (true, system.start(Start::Scenario).is_ok())
             }
             1 => (RobotDescription::from_ron(&text, "fuzz.ron").and_then(Robot::new).is_ok(), false),
             _ => (InputSet::from_ron(&text, "fuzz.ron").is_ok(), false),

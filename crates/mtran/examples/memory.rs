@@ -7,7 +7,7 @@
 //! (Linux: reads `/proc/self/statm`.)
 
 use clap::Parser;
-use mtran::{Overrides, Scenario, System};
+use mtran::{Overrides, Scenario, Start, System};
 use std::path::PathBuf;
 
 /// Measure the memory a planning tree takes per node.
@@ -35,15 +35,14 @@ fn main() {
     let args = Args::parse();
     let system =
         System::new(Scenario::load(&args.scenario).unwrap_or_else(|e| panic!("{e}"))).unwrap_or_else(|e| panic!("{e}"));
-    let start = system.start().unwrap_or_else(|e| panic!("{e}"));
-    let overrides = Overrides {
-        seed: Some(args.seed),
-        max_iterations: Some(args.iterations),
-        threads: Some(2),
-        ..Default::default()
-    };
+    let start = system.start(Start::Scenario).unwrap_or_else(|e| panic!("{e}"));
+    let overrides = Overrides::default()
+        .with("seed", args.seed)
+        .and_then(|o| o.with("max_iterations", args.iterations))
+        .and_then(|o| o.with("threads", 2))
+        .unwrap_or_else(|e| panic!("{e}"));
     // Warm up: the thread pool, the allocator's arenas, one rollout per thread.
-    let _ = system.plan(start.clone(), &Overrides { max_iterations: Some(1), ..overrides.clone() }, &mut |_| {});
+    let _ = system.plan(start.clone(), &overrides.clone().with("max_iterations", 1).unwrap(), &mut |_| {});
     let before = rss();
     let (solution, data) = system.plan(start, &overrides, &mut |_| {}).unwrap_or_else(|e| panic!("{e}"));
     let after = rss();

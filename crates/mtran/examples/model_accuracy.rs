@@ -22,8 +22,8 @@
 use clap::Parser;
 use mtran::model::{MotionModel, model_simulator, wrap_deg};
 use mtran::mtran_core::params::CoherentParams;
-use mtran::mtran_sim::{SimState, Simulator};
-use mtran::{Scenario, System};
+use mtran::mtran_sim::{RolloutOptions, SimState, Simulator};
+use mtran::{Scenario, Start, System};
 use rand::{RngExt, SeedableRng};
 use rayon::prelude::*;
 
@@ -82,7 +82,7 @@ fn main() {
     let model = MotionModel::builtin().unwrap().expect("a shipped model");
     let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
     let inputs = &system.inputs;
-    let start = system.start().unwrap().state;
+    let start = system.start(Start::Scenario).unwrap().state;
     let plan = trial_plan(&args, inputs.len());
     let t0 = std::time::Instant::now();
     let trials = run_trials(&sim, &start, inputs, &plan);
@@ -125,9 +125,9 @@ fn run_trials(
 ) -> Vec<Trial> {
     plan.par_iter()
         .map(|&(h, p, i)| {
-            let a = sim.rollout(start, &inputs[h], 2.0).unwrap();
-            let b = sim.rollout(&a.end, &inputs[p], 2.0).unwrap();
-            let c = sim.rollout(&b.end, &inputs[i], 2.0).unwrap();
+            let a = sim.rollout(start, &inputs[h], 2.0, &RolloutOptions::default()).unwrap();
+            let b = sim.rollout(&a.end, &inputs[p], 2.0, &RolloutOptions::default()).unwrap();
+            let c = sim.rollout(&b.end, &inputs[i], 2.0, &RolloutOptions::default()).unwrap();
             let (f, l, t) = c.displacement();
             let phase = b.end.phases[0].rem_euclid(std::f64::consts::TAU);
             Trial {
@@ -205,9 +205,9 @@ fn held_gait_errors(
     let held_steps: Vec<Option<[f64; 3]>> = held
         .par_iter()
         .map(|&(h, i)| {
-            let a = sim.rollout(start, &inputs[h], 2.0).unwrap();
-            let b = sim.rollout(&a.end, &inputs[i], 2.0).unwrap();
-            let c = sim.rollout(&b.end, &inputs[i], 2.0).unwrap();
+            let a = sim.rollout(start, &inputs[h], 2.0, &RolloutOptions::default()).unwrap();
+            let b = sim.rollout(&a.end, &inputs[i], 2.0, &RolloutOptions::default()).unwrap();
+            let c = sim.rollout(&b.end, &inputs[i], 2.0, &RolloutOptions::default()).unwrap();
             let (f, l, t) = c.displacement();
             (a.is_valid() && b.is_valid() && c.is_valid()).then_some([f, l, t])
         })

@@ -11,7 +11,7 @@
 //! taking longer than the limit), and how the time splits between rollouts and the rest.
 
 use clap::Parser;
-use mtran::{Overrides, Scenario, System};
+use mtran::{Overrides, Scenario, Start, System};
 
 /// Command-line arguments.
 #[derive(Parser)]
@@ -66,39 +66,39 @@ fn main() {
     let p = &mut scenario.planner;
     // This measures the RRT (the model planner has its own benchmark, `model_bench`).
     p.kind = mtran::mtran_rrt::PlannerKind::Rrt;
-    set(&mut p.candidates, args.candidates);
-    set(&mut p.guided, args.guided);
-    set(&mut p.keep_all, args.keep_all);
-    set(&mut p.dynamic_domain, args.dynamic_domain);
-    set(&mut p.connect, args.connect);
-    set(&mut p.goal_bias, args.goal_bias);
-    set(&mut p.heading_weight, args.heading_weight);
+    set(&mut p.rrt.candidates, args.candidates);
+    set(&mut p.rrt.guided, args.guided);
+    set(&mut p.rrt.keep_all, args.keep_all);
+    set(&mut p.rrt.dynamic_domain, args.dynamic_domain);
+    set(&mut p.rrt.connect, args.connect);
+    set(&mut p.rrt.goal_bias, args.goal_bias);
+    set(&mut p.rrt.heading_weight, args.heading_weight);
     let p = scenario.planner;
     println!(
         "{}: K = {}, guided {}, keep all {}, dynamic domain {}, connect {}, goal bias {}, weights {} / {}, limit {} s, {} threads",
         scenario.name,
-        p.candidates,
-        p.guided,
-        p.keep_all,
-        p.dynamic_domain,
-        p.connect,
-        p.goal_bias,
-        p.position_weight,
-        p.heading_weight,
+        p.rrt.candidates,
+        p.rrt.guided,
+        p.rrt.keep_all,
+        p.rrt.dynamic_domain,
+        p.rrt.connect,
+        p.rrt.goal_bias,
+        p.rrt.position_weight,
+        p.rrt.heading_weight,
         args.time_limit,
         args.threads
     );
     let system = System::new(scenario).unwrap_or_else(|e| panic!("{e}"));
-    let start = system.start().unwrap_or_else(|e| panic!("{e}"));
+    let start = system.start(Start::Scenario).unwrap_or_else(|e| panic!("{e}"));
     let (mut solved, mut times, mut physics, mut total) = (0, Vec::new(), 0.0, 0.0);
     for seed in args.first_seed..args.first_seed + args.seeds {
-        let overrides = Overrides {
-            seed: Some(seed),
-            threads: Some(args.threads),
-            time_limit: Some(args.time_limit),
-            max_iterations: Some(usize::MAX),
-            ..Default::default()
-        };
+        // No iteration limit but the highest allowed: the time limit ends a run.
+        let overrides = Overrides::default()
+            .with("seed", seed)
+            .and_then(|o| o.with("threads", args.threads))
+            .and_then(|o| o.with("time_limit", args.time_limit))
+            .and_then(|o| o.with("max_iterations", 100_000_000))
+            .unwrap_or_else(|e| panic!("{e}"));
         let mut best = f64::INFINITY;
         let run =
             system.run(start.clone(), &overrides, &mut |pr| best = pr.best_distance).unwrap_or_else(|e| panic!("{e}"));

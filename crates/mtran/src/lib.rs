@@ -15,13 +15,15 @@
 //! [`mtran_rrt::model`] over the M-TRAN motion model), `model/` (the motion model, its file
 //! and its adapter to the model planner), `replay.rs` ([`Replay`] and what it
 //! shows), `report/` (the files a run writes), `glb.rs` (a recorded motion as glTF, for
-//! `replay.glb` and `simulate --glb`).
+//! `replay.glb` and `simulate --glb`), `cli.rs` (what the commands share: failing on bad
+//! input, Ctrl-C, a model build's progress bar).
 //!
 //! The three crates underneath are re-exported ([`mtran_core`], [`mtran_sim`], [`mtran_rrt`]),
 //! since [`System`]'s fields expose their types.
 #![warn(missing_docs)]
 
 pub mod bench;
+pub mod cli;
 pub mod error;
 pub mod glb;
 pub mod label;
@@ -40,7 +42,7 @@ pub use overrides::Overrides;
 pub use replay::{Replay, UnderStep};
 pub use report::PlanRun;
 pub use scenario::{GoalSpec, InputSource, RobotSource, Scenario};
-pub use system::{Node, SETTLE_SECONDS, System};
+pub use system::{Node, SETTLE_SECONDS, Start, System};
 
 pub use mtran_core;
 pub use mtran_rrt;

@@ -38,7 +38,7 @@ impl Planner<Node> for RrtPlanner<'_> {
         let goal = Se2Goal::new(sys.goal, &sys.space, pose);
         let t0 = Instant::now();
         let stop = || termination.interrupted(t0).is_some();
-        let propagate = |n: &Node, u: &CoherentParams, dt: f64| sys.propagate_until(n, u, dt, &stop);
+        let propagate = |n: &Node, u: &CoherentParams, dt: f64| sys.propagate(n, u, dt, Some(&stop));
         let label = StanceLabel::new(sys, &start);
         let mut rrt = Rrt::new(&space, &sys.inputs, &propagate, &goal).context(&label).settings(self.settings);
         Planner::solve(&mut rrt, start, termination, events)
@@ -93,13 +93,13 @@ impl System {
         let mut planner = self.planner(&settings, overrides, t0)?;
         let term = self.termination(&settings, overrides, t0);
         let mut streamed = None;
-        let planned = if planner.path_only_grows() && settings.threads != 1 {
+        let planned = if planner.path_only_grows() && settings.termination.threads != 1 {
             let (tx, rx) = std::sync::mpsc::channel::<usize>();
             std::thread::scope(|scope| {
                 let (start, cancel) = (&start, overrides.cancel_replay.as_deref());
                 let replayer = scope.spawn(move || {
                     let mut seen = Vec::new();
-                    let r = self.replay_stream(start, rx.iter().inspect(|&i| seen.push(i)), cancel);
+                    let r = self.replay(start, rx.iter().inspect(|&i| seen.push(i)), cancel);
                     (r, seen)
                 });
                 let mut send = |i| {
@@ -117,10 +117,10 @@ impl System {
         let inputs = PlanRun::inputs_along(&solution, &data);
         let replay = match streamed {
             Some((replay, seen)) if seen == inputs => replay,
-            _ => self.replay_cancellable(&start, &inputs, overrides.cancel_replay.as_deref()),
+            _ => self.replay(&start, inputs.iter().copied(), overrides.cancel_replay.as_deref()),
         };
         let wall_seconds = t0.elapsed().as_secs_f64();
         let planner = planner.name();
-        Ok(PlanRun { start, solution, data, replay, seed: settings.seed, settings, wall_seconds, planner })
+        Ok(PlanRun { start, solution, data, replay, seed: settings.termination.seed, settings, wall_seconds, planner })
     }
 }

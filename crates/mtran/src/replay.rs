@@ -34,6 +34,13 @@ pub struct UnderStep {
 }
 
 impl Replay {
+    /// Whether the replay confirms the path: it ran to its end (not cancelled), reached the
+    /// goal and touched nothing. The one rule of a confirmed path, for
+    /// [`PlanRun::solved`](crate::PlanRun::solved) and the benchmarks' `replay_confirmed`.
+    pub fn confirms(&self) -> bool {
+        self.reached_goal && self.collisions == 0 && !self.cancelled
+    }
+
     /// The steps that have a block of the robot over the footprint of an overhead obstacle
     /// ([`Obstacle::is_overhead`]) at any of the step's snapshots, with whether the step's
     /// input keeps the flat stance. `path` holds the steps' input indices into `inputs`. In
@@ -57,5 +64,19 @@ impl Replay {
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Replay;
+
+    #[test]
+    fn only_a_replay_run_to_its_end_in_the_goal_touching_nothing_confirms() {
+        let done = Replay { reached_goal: true, collisions: 0, final_pose: [0.0; 3], cancelled: false, steps: vec![] };
+        assert!(done.confirms());
+        assert!(!Replay { cancelled: true, ..done.clone() }.confirms());
+        assert!(!Replay { collisions: 1, ..done.clone() }.confirms());
+        assert!(!Replay { reached_goal: false, ..done }.confirms());
     }
 }

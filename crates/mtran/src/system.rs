@@ -12,7 +12,7 @@ use mtran_rrt::{
     Events, Outcome, Planner, PlannerData, PlannerKind, PlannerSettings, PoseGoal, Progress, Se2Bounds, Solution,
     Termination,
 };
-use mtran_sim::{Invalid, Obstacle, Pose2, SimState, Simulator};
+use mtran_sim::{Invalid, Obstacle, Pose2, RolloutOptions, SimState, Simulator};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -43,6 +43,18 @@ pub struct System {
     pub goal: PoseGoal,
 }
 
+/// Where [`System::start`] settles the robot.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Start<'a> {
+    /// At the scenario's start pose.
+    Scenario,
+    /// Where a run with these settings plans from ([`System::start_pose`]): the scenario's
+    /// start, moved by the seed for the model planner.
+    Seeded(&'a PlannerSettings),
+    /// At `(x, y, theta)`: u, u, degrees.
+    At(f64, f64, f64),
+}
+
 /// How far the seed moves the model planner's start, u ([`System::start_pose`]).
 pub const START_JITTER: f64 = 0.5;
 
@@ -60,7 +72,7 @@ impl System {
         let set = scenario.input_set()?;
         let sim = Simulator::new(robot, scenario.physics, scenario.obstacles.clone(), Some(scenario.bounds))?;
         let p = &scenario.planner;
-        let space = Se2Bounds::new(scenario.bounds.min, scenario.bounds.max, p.position_weight, p.heading_weight);
+        let space = Se2Bounds::new(scenario.bounds.min, scenario.bounds.max, p.rrt.position_weight, p.rrt.heading_weight);
         let goal = scenario.goal.region();
         Ok(Self { inputs: set.iter().collect(), scenario, sim, space, goal })
     }
@@ -78,41 +90,21 @@ impl System {
         Ok(settings)
     }
 
-    /// The settled start node; an error if the start touches an obstacle or leaves the bounds.
-    pub fn start(&self) -> Result<Node, ScenarioError> {
-        self.start_at(self.scenario.start)
-    }
-
-    /// The start pose a run with `settings` plans from: the scenario's, or for the model
-    /// planner (whose search is deterministic) the scenario's moved by the seed, uniformly
-    /// within [`START_JITTER`] u and [`START_JITTER_DEG`] degrees, so that each seed is a
-    /// problem of its own.
-    pub fn start_pose(&self, settings: &PlannerSettings) -> (f64, f64, f64) {
-        let (x, y, theta) = self.scenario.start;
-        if settings.kind != PlannerKind::Model {
-            return (x, y, theta);
-        }
-        let mut rng = ChaCha8Rng::seed_from_u64(settings.seed ^ 0x5354_4152_5421);
-        let (u, a, t): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
-        let r = START_JITTER * u.sqrt();
-        let a = a * std::f64::consts::TAU;
-        (x + r * a.cos(), y + r * a.sin(), theta + START_JITTER_DEG * (2.0 * t - 1.0))
-    }
-
-    /// The settled start node of a run with `settings` (at [`System::start_pose`]).
-    pub fn start_for(&self, settings: &PlannerSettings) -> Result<Node, ScenarioError> {
-        self.start_at(self.start_pose(settings))
-    }
-
-    /// The node settled at `(x, y, theta)`; an error if it touches an obstacle or leaves the
-    /// bounds.
-    pub fn start_at(&self, (x, y, theta): (f64, f64, f64)) -> Result<Node, ScenarioError> {
+    /// The settled start node at `at` ([`Start`]): the robot placed there and left to come to
+    /// rest for [`SETTLE_SECONDS`] under its hold input; an error if the pose is outside the
+    /// bounds or the robot touches an obstacle, leaves the bounds or does not come to rest.
+    pub fn start(&self, at: Start<'_>) -> Result<Node, ScenarioError> {
+        let (x, y, theta) = match at {
+            Start::Scenario => self.scenario.start,
+            Start::Seeded(settings) => self.start_pose(settings),
+            Start::At(x, y, theta) => (x, y, theta),
+        };
         let bad = |why| ScenarioError::BadStart { x, y, theta, why };
         if !self.scenario.bounds.contains(x, y) {
             return Err(bad("outside the bounds"));
         }
         let s0 = self.sim.initial_state(Pose2 { x, y, theta_deg: theta })?;
-        let r = self.sim.rollout(&s0, &self.sim.robot().hold_params(), SETTLE_SECONDS)?;
+        let r = self.sim.rollout(&s0, &self.sim.robot().hold_params(), SETTLE_SECONDS, &RolloutOptions::default())?;
         match r.invalid {
             Some(Invalid::Collision) => return Err(bad("the robot touches an obstacle there")),
             Some(Invalid::OutOfBounds) => return Err(bad("the robot leaves the bounds while settling")),
@@ -125,6 +117,22 @@ impl System {
         Ok(Node { state, pose })
     }
 
+    /// The start pose a run with `settings` plans from: the scenario's, or for the model
+    /// planner (whose search is deterministic) the scenario's moved by the seed, uniformly
+    /// within [`START_JITTER`] u and [`START_JITTER_DEG`] degrees, so that each seed is a
+    /// problem of its own.
+    pub fn start_pose(&self, settings: &PlannerSettings) -> (f64, f64, f64) {
+        let (x, y, theta) = self.scenario.start;
+        if settings.kind != PlannerKind::Model {
+            return (x, y, theta);
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(settings.termination.seed ^ 0x5354_4152_5421);
+        let (u, a, t): (f64, f64, f64) = (rng.random(), rng.random(), rng.random());
+        let r = START_JITTER * u.sqrt();
+        let a = a * std::f64::consts::TAU;
+        (x + r * a.cos(), y + r * a.sin(), theta + START_JITTER_DEG * (2.0 * t - 1.0))
+    }
+
     /// The limits of `settings` as one termination condition for a run started at `t0`: its
     /// deadline and iteration limit, and the cancel flag of `overrides`.
     pub fn termination(&self, settings: &PlannerSettings, overrides: &Overrides, t0: Instant) -> Termination {
@@ -135,40 +143,18 @@ impl System {
         }
     }
 
-    /// One propagation of the planner: a rollout of `input` from `node` for `dt`.
-    pub fn propagate(&self, node: &Node, input: &CoherentParams, dt: f64) -> Outcome<Node> {
-        self.propagate_cancellable(node, input, dt, None)
-    }
-
-    /// [`System::propagate`] that stops as soon as `cancel` is set (the outcome is then
-    /// invalid, so the planner drops it).
-    pub fn propagate_cancellable(
+    /// One propagation of the planner: a rollout of `input` from `node` for `dt`. With
+    /// `stop`, it stops at the first physics step at which `stop()` is true (a cancel flag, a
+    /// deadline or both); the outcome is then invalid, so the planner drops it.
+    pub fn propagate(
         &self,
         node: &Node,
         input: &CoherentParams,
         dt: f64,
-        cancel: Option<&AtomicBool>,
+        stop: Option<&dyn Fn() -> bool>,
     ) -> Outcome<Node> {
-        match cancel {
-            Some(c) => self.propagate_until(node, input, dt, &|| c.load(Ordering::Relaxed)),
-            None => Self::outcome(node, self.sim.rollout(&node.state, input, dt)),
-        }
-    }
-
-    /// [`System::propagate`] that stops at the first physics step at which `stop()` is true
-    /// (the outcome is then invalid, so the planner drops it).
-    pub fn propagate_until(
-        &self,
-        node: &Node,
-        input: &CoherentParams,
-        dt: f64,
-        stop: &dyn Fn() -> bool,
-    ) -> Outcome<Node> {
-        Self::outcome(node, self.sim.rollout_until(&node.state, input, dt, stop))
-    }
-
-    fn outcome(node: &Node, r: Result<mtran_sim::Rollout, mtran_sim::SimError>) -> Outcome<Node> {
-        match r {
+        let options = RolloutOptions { stop, ..Default::default() };
+        match self.sim.rollout(&node.state, input, dt, &options) {
             Ok(r) => {
                 let valid = r.is_valid();
                 let pose = r.final_pose();
@@ -241,7 +227,7 @@ impl System {
                 if late() && !cancel.is_some_and(|c| c.load(Ordering::Relaxed)) =>
             {
                 let p = seen.into_inner().unwrap_or_else(|e| e.into_inner());
-                let seconds = self.settings(overrides).map_or(self.scenario.planner.time_limit, |s| s.time_limit);
+                let seconds = self.settings(overrides).map_or(self.scenario.planner.termination.time_limit, |s| s.termination.time_limit);
                 return Err(crate::model::ModelError::OutOfTime { seconds, done: p.done, total: p.total }.into());
             }
             r => r?,
@@ -250,26 +236,13 @@ impl System {
         Ok(m)
     }
 
-    /// Replays a path's inputs from the start node, chaining rollouts as the planner did.
-    pub fn replay(&self, start: &Node, inputs: &[usize]) -> Replay {
-        self.replay_cancellable(start, inputs, None)
-    }
-
-    /// [`System::replay`] that stops soon after `cancel` is set (within one physics step); the
-    /// replay is then marked cancelled and does not confirm the path.
-    pub fn replay_cancellable(&self, start: &Node, inputs: &[usize], cancel: Option<&AtomicBool>) -> Replay {
-        self.replay_stream(start, inputs.iter().copied(), cancel)
-    }
-
-    /// [`System::replay_cancellable`] of inputs as they come (for example from a channel,
-    /// while the path is still being planned); after a cancel the rest are taken and
-    /// dropped.
-    pub fn replay_stream(
-        &self,
-        start: &Node,
-        inputs: impl IntoIterator<Item = usize>,
-        cancel: Option<&AtomicBool>,
-    ) -> Replay {
+    /// Replays a path's inputs from the start node, chaining rollouts as the planner did and
+    /// recording every body's pose at [`RECORD_RATE_HZ`]. `inputs` may come as they are found
+    /// (for example from a channel, while the path is still being planned). With `cancel`, it
+    /// stops soon after the flag is set (within one physics step): the rest of the inputs are
+    /// taken and dropped, and the replay is marked cancelled and does not confirm the path
+    /// ([`Replay::confirms`]).
+    pub fn replay(&self, start: &Node, inputs: impl IntoIterator<Item = usize>, cancel: Option<&AtomicBool>) -> Replay {
         let mut state = start.state.clone();
         let mut collisions = 0;
         let mut pose = start.pose;
@@ -280,7 +253,8 @@ impl System {
             if cancelled {
                 continue;
             }
-            match self.sim.rollout_recording(&state, &self.inputs[i], self.scenario.planner.dt, RECORD_RATE_HZ, &stop) {
+            let options = RolloutOptions::until(&stop).recording(RECORD_RATE_HZ);
+            match self.sim.rollout(&state, &self.inputs[i], self.scenario.planner.dt, &options) {
                 Err(mtran_sim::SimError::Cancelled) => cancelled = true,
                 Ok(r) => {
                     if !r.is_valid() {

@@ -117,7 +117,7 @@ fn simulate_runs_input_n_of_a_set_by_name_or_file() {
 
 use mtran::mtran_core::params::CoherentParams;
 use mtran::mtran_core::robot::Robot;
-use mtran::mtran_sim::{Pose2, SimConfig, SimState, Simulator};
+use mtran::mtran_sim::{Pose2, RolloutOptions, SimConfig, SimState, Simulator};
 
 /// Table I's three stances (beta1-4) by the names the evolved set uses.
 fn stance_beta(stance: &str) -> [f64; 4] {
@@ -134,14 +134,14 @@ fn stance_beta(stance: &str) -> [f64; 4] {
 /// the stance in the seeded order `sample(2160, 1)`.
 fn starts(sim: &Simulator, stance: &str) -> Vec<SimState> {
     let table = InputSet::table1();
-    let settled = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let settled = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
     let b = stance_beta(stance);
     table
         .sample(table.len(), 1)
         .into_iter()
         .filter(|&i| table.get(i).unwrap().beta()[..4] == b)
         .take(3)
-        .map(|h| sim.rollout(&settled, &table.get(h).unwrap(), 4.0).unwrap().end)
+        .map(|h| sim.rollout(&settled, &table.get(h).unwrap(), 4.0, &RolloutOptions::default()).unwrap().end)
         .collect()
 }
 
@@ -151,7 +151,7 @@ fn per_step(sim: &Simulator, starts: &[SimState], p: &CoherentParams) -> ([f64; 
     let mut sum = [0.0; 3];
     let (mut high, mut valid) = (0.0f64, true);
     for s in starts {
-        let r = sim.rollout(s, p, 4.0).unwrap();
+        let r = sim.rollout(s, p, 4.0, &RolloutOptions::default()).unwrap();
         let (dx, dy, _) = r.displacement();
         // The turn unwrapped sample to sample (a fast turn passes 180 degrees in 4 s).
         let turn: f64 =
@@ -191,9 +191,9 @@ fn the_low_crawl_passes_under_fig12s_bar_twice_as_fast_as_table1s_alpha_5_snakes
     let low = evolved.get(evolved.find("flat low").expect("the set has a low crawl")).unwrap();
     let table = InputSet::table1();
     // From the flat robot settled 6 u before the bar's near edge (x = 8), 20 s each.
-    let start = sim.settle(Pose2 { x: 2.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let start = sim.settle(Pose2 { x: 2.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
     let crawl = |p: &CoherentParams| {
-        let r = sim.rollout(&start, p, 20.0).unwrap();
+        let r = sim.rollout(&start, p, 20.0, &RolloutOptions::default()).unwrap();
         (r.displacement().0, r.invalid, r.max_height)
     };
     let (ev, invalid, high) = crawl(&low);
@@ -255,7 +255,7 @@ fn check_stance(stance: &str) {
         assert!(t > 0.0 && e >= factor * t, "{name}: {e:.2} per step against Table I input {best}'s {t:.2}");
         if behaviour == "forward" || behaviour == "backward" {
             // 20 s without tipping over, from a start state of the stance.
-            let r = sim.rollout(&starts[0], &p, 20.0).unwrap();
+            let r = sim.rollout(&starts[0], &p, 20.0, &RolloutOptions::default()).unwrap();
             assert_eq!(r.invalid, None, "{name}: 20 s");
         }
     }

@@ -5,7 +5,7 @@
 use mtran::{Scenario, System};
 use mtran_core::input_set::InputSet;
 use mtran_core::params::CoherentParams;
-use mtran_sim::{Invalid, Pose2};
+use mtran_sim::{Invalid, Pose2, RolloutOptions};
 use std::path::Path;
 
 fn system() -> System {
@@ -21,16 +21,16 @@ fn the_flat_snake_crawls_under_the_bar_and_the_legged_stance_does_not_fit() {
     let system = system();
     let sim = &system.sim;
     // Module 1 right under the middle of the bar, flat.
-    let under = sim.settle(Pose2 { x: 9.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let under = sim.settle(Pose2 { x: 9.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
     let snake = InputSet::table1().get(LOW_SNAKE).unwrap();
     assert!(snake.alpha()[0] == 5.0 && snake.stance().is_flat(), "{snake:?}");
-    let r = sim.rollout(&under, &snake, 4.0).unwrap();
+    let r = sim.rollout(&under, &snake, 4.0, &RolloutOptions::default()).unwrap();
     assert_eq!(r.invalid, None, "the alpha = 5 snake touches the bar (max height {:.2} u)", r.max_height);
     let (forward, _, _) = r.displacement();
     assert!(forward > 0.3, "the snake crawls under the bar: {forward:.2} u in 4 s");
     // The legged stance, raised from flat under the bar, hits it.
     let stance = CoherentParams::new([0.0; 6], [0.0, 10.0, 20.0, 40.0, -90.0, 90.0], [0.0; 5], 180.0).unwrap();
-    let r = sim.rollout(&under, &stance, 3.0).unwrap();
+    let r = sim.rollout(&under, &stance, 3.0, &RolloutOptions::default()).unwrap();
     assert_eq!(
         r.invalid,
         Some(Invalid::Collision),
@@ -45,22 +45,22 @@ fn path_steps_under_the_bar_are_classified_by_stance() {
     // the second rises into the legged stance (which collides).
     let system = system();
     let start = {
-        let s = system.sim.settle(Pose2 { x: 5.5, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+        let s = system.sim.settle(Pose2 { x: 5.5, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
         let pose = system.sim.pose(&s).unwrap();
         mtran::Node { state: s, pose }
     };
     let snake = LOW_SNAKE;
     let legged = system.inputs.iter().position(|p| p.stance().is_legged() && p.alpha()[0] == 5.0).unwrap();
-    let replay = system.replay(&start, &[snake, legged]);
+    let replay = system.replay(&start, [snake, legged], None);
     assert_eq!(replay.steps.len(), 2);
     let under = system.steps_under_overhead(&replay, &[snake, legged]);
     // The flat robot's front (x from 8) reaches under the bar during the first step.
     assert_eq!(under.first().map(|u| (u.step, u.flat)), Some((0, true)), "{under:?}");
     assert!(under.iter().all(|u| u.flat == (u.input == snake)), "{under:?}");
     // A path with no step under the bar reports none.
-    let away = system.sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap();
+    let away = system.sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
     let pose = system.sim.pose(&away).unwrap();
-    let replay = system.replay(&mtran::Node { state: away, pose }, &[snake]);
+    let replay = system.replay(&mtran::Node { state: away, pose }, [snake], None);
     assert!(system.steps_under_overhead(&replay, &[snake]).is_empty());
 }
 
@@ -77,7 +77,7 @@ fn the_bar_is_overhead_and_the_wall_is_not() {
     assert!(fig11.overhead_obstacles().is_empty());
     // Turned by 90 deg, the blocks keep their places relative to Module 1.
     let at = |theta_deg: f64| {
-        let s = fig12.sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg }, 1.0).unwrap();
+        let s = fig12.sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg }, 1.0, None).unwrap();
         let pose = fig12.sim.pose(&s).unwrap();
         fig12.block_offsets(&mtran::Node { state: s, pose })
     };

@@ -8,7 +8,7 @@ mod mutate;
 use mtran::model::MotionModel;
 use mtran::mtran_core::input_set::{InputSet, MAX_INPUTS, TABLE1_RON};
 use mtran::mtran_core::robot::{NINE_MODULE_RON, Robot, RobotDescription};
-use mtran::{Scenario, System};
+use mtran::{Scenario, Start, System};
 use mutate::{EXTREMES, Edit, TOKENS, mutate, numbers, replace};
 use proptest::prelude::*;
 use std::path::Path;
@@ -34,7 +34,7 @@ fn table1() -> Vec<mtran::mtran_core::params::CoherentParams> {
 fn scenario(text: &str) {
     let Ok(s) = Scenario::from_ron(text, "fuzz.ron") else { return };
     let Ok(system) = System::new(s) else { return };
-    let _ = system.start();
+    let _ = system.start(Start::Scenario);
 }
 
 fn robot(text: &str) {

@@ -5,7 +5,7 @@
 
 use mtran::model::{ModelError, MotionModel};
 use mtran::mtran_rrt::{PlannerKind, PlannerStatus, Stop};
-use mtran::{Overrides, Scenario, ScenarioError, System};
+use mtran::{Overrides, Scenario, ScenarioError, Start, System};
 use std::path::Path;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
@@ -21,15 +21,15 @@ fn slow_system() -> System {
     let mut scenario = fig11();
     scenario.planner.kind = PlannerKind::Rrt;
     scenario.planner.dt = 20.0;
-    scenario.planner.threads = 1;
+    scenario.planner.termination.threads = 1;
     System::new(scenario).unwrap()
 }
 
 #[test]
 fn a_time_limit_far_shorter_than_one_extension_holds() {
     let system = slow_system();
-    let start = system.start().unwrap();
-    let overrides = Overrides { time_limit: Some(0.05), ..Default::default() };
+    let start = system.start(Start::Scenario).unwrap();
+    let overrides = Overrides::default().with("time_limit", 0.05).unwrap();
     let run = system.run(start, &overrides, &mut |_| {}).unwrap();
     let sol = &run.solution;
     println!("stopped after {:?} ({} rollouts started)", sol.elapsed, sol.rollouts);
@@ -44,7 +44,7 @@ fn a_time_limit_far_shorter_than_one_extension_holds() {
 #[test]
 fn a_cancel_flag_stops_planning_and_marks_the_replay() {
     let system = slow_system();
-    let start = system.start().unwrap();
+    let start = system.start(Start::Scenario).unwrap();
     let cancel = Arc::new(AtomicBool::new(true));
     let overrides = Overrides { cancel: Some(cancel.clone()), ..Default::default() };
     let run = system.run(start.clone(), &overrides, &mut |_| {}).unwrap();
@@ -53,9 +53,9 @@ fn a_cancel_flag_stops_planning_and_marks_the_replay() {
     // Cancelling the search leaves the replay to run unless it is cancelled too.
     assert!(!run.replay.cancelled);
     // A replay cancelled before its end confirms nothing, and says so.
-    let replay = system.replay_cancellable(&start, &[0, 1, 2], Some(&cancel));
-    assert!(replay.cancelled && !replay.reached_goal && replay.steps.is_empty(), "{replay:?}");
-    let plain = system.replay(&start, &[]);
+    let replay = system.replay(&start, [0, 1, 2], Some(&cancel));
+    assert!(replay.cancelled && !replay.reached_goal && !replay.confirms() && replay.steps.is_empty(), "{replay:?}");
+    let plain = system.replay(&start, [], None);
     assert!(!plain.cancelled);
 }
 
@@ -63,8 +63,8 @@ fn a_cancel_flag_stops_planning_and_marks_the_replay() {
 fn the_model_planners_time_limit_holds_and_its_path_is_replayed() {
     // The model load and the first search alone take longer than 0.05 s.
     let system = System::new(fig11()).unwrap();
-    let start = system.start().unwrap();
-    let overrides = Overrides { time_limit: Some(0.05), ..Default::default() };
+    let start = system.start(Start::Scenario).unwrap();
+    let overrides = Overrides::default().with("time_limit", 0.05).unwrap();
     let run = system.run(start, &overrides, &mut |_| {}).unwrap();
     let sol = &run.solution;
     println!("stopped after {:?} ({} rollouts)", sol.elapsed, sol.rollouts);
@@ -79,10 +79,10 @@ fn the_model_planners_replay_runs_beside_planning_and_is_the_same_as_after_it() 
     // With a second thread the replay re-simulates each step while the next is planned; with
     // one it runs after planning. Both confirm the same path bit for bit.
     let system = System::new(fig11()).unwrap();
-    let start = system.start().unwrap();
+    let start = system.start(Start::Scenario).unwrap();
     let run_with = |threads: usize, cancel_replay: Option<Arc<AtomicBool>>| {
         let overrides =
-            Overrides { threads: Some(threads), max_iterations: Some(8), cancel_replay, ..Default::default() };
+            Overrides { cancel_replay, ..Default::default() }.with("threads", threads).unwrap().with("max_iterations", 8).unwrap();
         system.run(start.clone(), &overrides, &mut |_| {}).unwrap()
     };
     let (one, two) = (run_with(1, None), run_with(2, None));
@@ -104,10 +104,10 @@ fn a_model_build_stops_at_the_time_limit_or_a_cancel_and_writes_nothing() {
     let mut scenario = fig11();
     scenario.planner.dt = 20.0;
     let system = System::new(scenario).unwrap();
-    let start = system.start().unwrap();
+    let start = system.start(Start::Scenario).unwrap();
     let dir = std::env::temp_dir().join(format!("mtran-limits-{}", std::process::id()));
     let overrides =
-        Overrides { time_limit: Some(0.3), model_dir: Some(dir.clone()), build_model: true, ..Default::default() };
+        Overrides { model_dir: Some(dir.clone()), build_model: true, ..Default::default() }.with("time_limit", 0.3).unwrap();
     let t0 = Instant::now();
     let err = system.run(start.clone(), &overrides, &mut |_| {}).err().expect("the build cannot finish in 0.3 s");
     let took = t0.elapsed().as_secs_f64();
@@ -125,9 +125,9 @@ fn a_model_build_stops_at_the_time_limit_or_a_cancel_and_writes_nothing() {
 #[test]
 fn the_model_planner_stops_cleanly_at_max_nodes() {
     let mut scenario = fig11();
-    scenario.planner.max_nodes = 4;
+    scenario.planner.termination.max_nodes = 4;
     let system = System::new(scenario).unwrap();
-    let run = system.run(system.start().unwrap(), &Overrides::default(), &mut |_| {}).unwrap();
+    let run = system.run(system.start(Start::Scenario).unwrap(), &Overrides::default(), &mut |_| {}).unwrap();
     assert_eq!(run.solution.stop, Some(Stop::Nodes));
     assert_eq!(run.data.vertices.len(), 4, "the start and three executed steps");
     assert_eq!(run.replay.steps.len(), 3);

@@ -8,7 +8,7 @@ use mtran::model::{
 };
 use mtran::mtran_core::input_set::InputSet;
 use mtran::mtran_rrt::{PlannerKind, PlannerStatus};
-use mtran::{Overrides, Scenario, ScenarioError, System};
+use mtran::{Overrides, Scenario, ScenarioError, Start, System};
 use rand::{RngExt, SeedableRng};
 use std::path::Path;
 
@@ -152,7 +152,7 @@ fn another_physics_or_dt_needs_another_model_and_says_so() {
     assert_ne!(system.model_key(), builtin().key);
     let dir = std::env::temp_dir().join(format!("mtran-no-models-{}", std::process::id()));
     let overrides = Overrides { model_dir: Some(dir), ..Default::default() };
-    let start = system.start().unwrap();
+    let start = system.start(Start::Scenario).unwrap();
     match system.run(start, &overrides, &mut |_| {}) {
         Err(ScenarioError::Model(ModelError::Missing(k))) => assert_eq!(k, system.model_key()),
         Err(e) => panic!("{e}"),
@@ -172,8 +172,11 @@ fn a_scenario_without_a_planner_kind_gets_the_model_planner_and_rrt_stays_select
     let s = Scenario::from_ron(&text, "rrt.ron").unwrap();
     assert_eq!(s.planner.kind, PlannerKind::Rrt);
     let system = System::new(s).unwrap();
-    let run =
-        system.run(system.start().unwrap(), &Overrides { max_iterations: Some(1), ..Default::default() }, &mut |_| {});
+    let run = system.run(
+        system.start(Start::Scenario).unwrap(),
+        &Overrides::default().with("max_iterations", 1).unwrap(),
+        &mut |_| {},
+    );
     let run = run.unwrap();
     assert!(run.data.counts.is_empty() && run.data.searches.is_empty(), "the RRT has no model searches");
     assert_eq!(run.solution.rollouts, 6, "one RRT iteration rolls out K = 6 candidates");
@@ -184,7 +187,7 @@ fn the_seed_moves_the_model_planners_start_within_half_a_unit_and_ten_degrees() 
     let system = System::new(scenario("open_field")).unwrap();
     let mut poses = Vec::new();
     for seed in 1..=10 {
-        let settings = mtran::mtran_rrt::PlannerSettings { seed, ..system.scenario.planner };
+        let settings = mtran::mtran_rrt::PlannerSettings { termination: mtran_rrt::settings::Limits { seed, ..system.scenario.planner.termination }, ..system.scenario.planner };
         let (x, y, t) = system.start_pose(&settings);
         assert!(x.hypot(y) <= 0.5 && t.abs() <= 10.0, "seed {seed}: {x} {y} {t}");
         assert_eq!(system.start_pose(&settings), (x, y, t), "seeded");
@@ -200,7 +203,7 @@ fn the_seed_moves_the_model_planners_start_within_half_a_unit_and_ten_degrees() 
 fn the_model_planner_walks_round_the_wall_of_fig11_in_physics() {
     let system = System::new(scenario("fig11_obstacle_front")).unwrap();
     let settings = system.settings(&Overrides::default()).unwrap();
-    let start = system.start_for(&settings).unwrap();
+    let start = system.start(Start::Seeded(&settings)).unwrap();
     let run = system.run(start.clone(), &Overrides::default(), &mut |_| {}).unwrap();
     let steps = run.path_inputs().len();
     println!("{steps} steps, {} rollouts, {:?}", run.solution.rollouts, run.data.counts);
@@ -225,10 +228,10 @@ fn searches_that_run_out_short_of_the_goal_are_followed_by_waypoints_round_the_w
     // and weight 4 (the default 8 is greedy enough to get round within it as well).
     let mut s = scenario("fig11_obstacle_front");
     s.inputs = Some(mtran::scenario::InputSource::Builtin("table1".into()));
-    s.planner.max_expansions = 1500;
-    s.planner.weight = 4.0;
+    s.planner.model.max_expansions = 1500;
+    s.planner.model.weight = 4.0;
     let system = System::new(s).unwrap();
-    let start = system.start().unwrap();
+    let start = system.start(Start::Scenario).unwrap();
     let run = system.run(start, &Overrides::default(), &mut |_| {}).unwrap();
     let m = |name: &str| run.data.count(name).expect("a model planner count");
     println!("{} steps, {:?}", run.path_inputs().len(), run.data.counts);

@@ -3,8 +3,8 @@
 //! sampled times the bodies where the simulator puts them.
 
 use mtran::glb::RECORD_RATE_HZ;
-use mtran::mtran_sim::BodyPose;
-use mtran::{Overrides, Scenario, System};
+use mtran::mtran_sim::{BodyPose, RolloutOptions};
+use mtran::{Overrides, Scenario, Start, System};
 use std::path::Path;
 
 /// A body's animation: translations and rotations at the sample times.
@@ -32,8 +32,8 @@ fn replay_glb_holds_the_bodies_the_scene_and_the_replayed_motion() {
     // fig12: the model planner, three physics steps, so the path is a few steps long.
     let system = System::new(scenario("fig12_under_obstacle")).unwrap();
     let settings = system.settings(&Overrides::default()).unwrap();
-    let start = system.start_for(&settings).unwrap();
-    let overrides = Overrides { max_iterations: Some(3), ..Default::default() };
+    let start = system.start(Start::Seeded(&settings)).unwrap();
+    let overrides = Overrides::default().with("max_iterations", 3).unwrap();
     let run = system.run(start.clone(), &overrides, &mut |_| {}).unwrap();
     let inputs = run.path_inputs();
     assert!(!inputs.is_empty(), "three steps of the model planner make a path");
@@ -141,7 +141,7 @@ fn replay_glb_holds_the_bodies_the_scene_and_the_replayed_motion() {
             let poses = if frac == 0.0 {
                 sim.body_poses_of(&state).unwrap()
             } else {
-                let r = sim.rollout(&state, &system.inputs[i], frac * dt).unwrap();
+                let r = sim.rollout(&state, &system.inputs[i], frac * dt, &RolloutOptions::default()).unwrap();
                 sim.body_poses_of(&r.end).unwrap()
             };
             for (b, pose) in poses.iter().enumerate() {
@@ -149,7 +149,7 @@ fn replay_glb_holds_the_bodies_the_scene_and_the_replayed_motion() {
                 assert_close(&got, pose, &format!("body {b} at {t} s"));
             }
         }
-        state = sim.rollout(&state, &system.inputs[i], dt).unwrap().end;
+        state = sim.rollout(&state, &system.inputs[i], dt, &RolloutOptions::default()).unwrap().end;
     }
     let last = sim.body_poses_of(&state).unwrap();
     for (b, pose) in last.iter().enumerate() {

@@ -14,7 +14,7 @@ pub fn sim() -> &'static Simulator {
 /// The robot settled flat at the origin facing +x.
 pub fn settled() -> &'static SimState {
     static S: OnceLock<SimState> = OnceLock::new();
-    S.get_or_init(|| sim().settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).unwrap())
+    S.get_or_init(|| sim().settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap())
 }
 
 /// Forward and lateral displacement (u) relative to the start heading, heading change (deg).

@@ -14,6 +14,7 @@
 use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use mtran::bench::{BenchSpec, RunKey, RunRecord, finished, run_one, save_record, write_results};
+use mtran::cli::{CtrlC, INTERRUPTED, fail};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -35,11 +36,6 @@ struct Args {
     /// Forget the runs an earlier invocation finished (those of external planners stay).
     #[arg(long)]
     fresh: bool,
-}
-
-fn fail(e: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(2)
 }
 
 fn main() -> ExitCode {
@@ -83,11 +79,7 @@ fn main() -> ExitCode {
         pending.len(),
         spec.threads_per_run
     );
-    let cancel = Arc::new(AtomicBool::new(false));
-    {
-        let c = cancel.clone();
-        let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
-    }
+    let cancel = CtrlC::install().cancel;
     let bar = ProgressBar::new((already + pending.len()) as u64);
     bar.set_style(
         ProgressStyle::with_template("{bar:40} {pos}/{len} runs  {elapsed_precise} (eta {eta})  {msg}")
@@ -123,7 +115,7 @@ fn main() -> ExitCode {
             "interrupted: run the same command again to finish the {} missing runs",
             keys.len() - done - missing_external
         );
-        return ExitCode::from(130);
+        return ExitCode::from(INTERRUPTED);
     }
     ExitCode::SUCCESS
 }

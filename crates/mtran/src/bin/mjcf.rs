@@ -13,6 +13,7 @@
 
 use clap::Parser;
 use mtran::Scenario;
+use mtran::cli::fail_as;
 use mtran::mjcf::to_mjcf;
 use mtran_core::robot::Robot;
 use mtran_sim::{SimConfig, Simulator};
@@ -53,17 +54,13 @@ fn main() -> ExitCode {
     let args = Args::parse();
     let xml = match build(&args) {
         Ok(x) => x,
-        Err(e) => {
-            eprintln!("mjcf: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return fail_as("mjcf", e),
     };
     match &args.output {
         None => print!("{xml}"),
         Some(path) => {
             if let Err(e) = std::fs::write(path, xml) {
-                eprintln!("mjcf: cannot write {}: {e}", path.display());
-                return ExitCode::from(2);
+                return fail_as("mjcf", format!("cannot write {}: {e}", path.display()));
             }
             eprintln!("mjcf: wrote {}", path.display());
         }

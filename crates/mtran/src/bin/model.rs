@@ -14,14 +14,12 @@
 //! built; 2: bad input or the build failed.
 
 use clap::Parser;
-use indicatif::{ProgressBar, ProgressStyle};
+use mtran::cli::{BuildBar, CtrlC, fail};
 use mtran::model::{MotionModel, build_model, extend_model};
 use mtran::scenario::InputSource;
 use mtran::{Scenario, System};
 use std::path::PathBuf;
 use std::process::ExitCode;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Build the motion model the model planner searches on.
 #[derive(Parser, Debug)]
@@ -46,11 +44,6 @@ struct Args {
     extend: Option<PathBuf>,
 }
 
-fn fail(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {msg}");
-    ExitCode::from(2)
-}
-
 fn main() -> ExitCode {
     let args = Args::parse();
     let mut scenario = match &args.scenario {
@@ -69,21 +62,12 @@ fn main() -> ExitCode {
     };
     let key = system.model_key();
     let out = args.out.unwrap_or_else(|| PathBuf::from("models").join(MotionModel::file_name(key)));
-    let cancel = Arc::new(AtomicBool::new(false));
-    let c = cancel.clone();
-    let _ = ctrlc::set_handler(move || c.store(true, Ordering::Relaxed));
+    let ctrl_c = CtrlC::install();
     eprintln!("building the motion model {key}: {} inputs", system.inputs.len());
-    let bar = ProgressBar::new(0);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} entries  {elapsed_precise} (eta {eta})")
-            .expect("a valid template"),
-    );
-    let show = |p: mtran::model::BuildProgress| {
-        bar.set_length(p.total as u64);
-        bar.set_position(p.done as u64);
-    };
+    let bar = BuildBar::new("{bar:40} {pos}/{len} entries  {elapsed_precise} (eta {eta})");
+    let show = |p: mtran::model::BuildProgress| bar.show(p);
     let (robot, physics, dt) = (system.sim.robot(), *system.sim.config(), system.scenario.planner.dt);
-    let stop = || cancel.load(Ordering::Relaxed);
+    let stop = || ctrl_c.cancelled();
     let model = match &args.extend {
         Some(base) => match MotionModel::read(base) {
             Ok(base) => extend_model(&base, robot, &system.inputs, physics, dt, args.threads, &show, &stop),
@@ -91,7 +75,7 @@ fn main() -> ExitCode {
         },
         None => build_model(robot, &system.inputs, physics, dt, args.threads, &show, &stop),
     };
-    bar.finish_and_clear();
+    bar.finish();
     let model = match model {
         Ok(m) => m,
         Err(e) => return fail(e),

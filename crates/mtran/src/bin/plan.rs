@@ -14,14 +14,14 @@
 //! written; a second Ctrl-C stops the replay as well (the result is written, its replay
 //! marked `cancelled`). The time limit counts from the start, a model build included.
 
-use clap::Parser;
+use clap::{CommandFactory, FromArgMatches, Parser};
 use indicatif::{ProgressBar, ProgressStyle};
+use mtran::cli::{BuildBar, CtrlC, fail, interrupted};
 use mtran::mtran_rrt::{PlannerKind, PlannerSettings};
 use mtran::scenario::InputSource;
-use mtran::{Overrides, Scenario, System};
+use mtran::{Overrides, Scenario, Start, System};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
@@ -31,21 +31,10 @@ use std::time::{Duration, Instant};
 struct Args {
     /// The scenario file (RON).
     scenario: PathBuf,
-    /// Seed (overrides the scenario's).
-    #[arg(long)]
-    seed: Option<u64>,
-    /// Threads for the candidate rollouts (overrides the scenario's; 0 = all cores).
-    #[arg(long)]
-    threads: Option<usize>,
-    /// Wall-time limit in seconds.
-    #[arg(long)]
-    time_limit: Option<f64>,
-    /// Iteration limit.
-    #[arg(long)]
-    max_iterations: Option<usize>,
-    /// Physics rollout budget.
-    #[arg(long)]
-    max_rollouts: Option<usize>,
+    /// Planner parameters given as flags (one per declared parameter, `--seed N`,
+    /// `--time-limit S`, `--weight W`, ...: `mtran::overrides::planner_args`).
+    #[arg(skip)]
+    settings: Overrides,
     /// Output folder (default `out/<scenario name>/`).
     #[arg(long)]
     out: Option<PathBuf>,
@@ -64,38 +53,30 @@ struct Args {
     inputs: Option<String>,
 }
 
-fn fail(msg: impl std::fmt::Display) -> ExitCode {
-    eprintln!("error: {msg}");
-    ExitCode::from(2)
-}
-
 fn main() -> ExitCode {
-    let args = Args::parse();
+    let matches = Args::command().args(mtran::overrides::planner_args()).get_matches();
+    let mut args = match Args::from_arg_matches(&matches) {
+        Ok(a) => a,
+        Err(e) => e.exit(),
+    };
+    args.settings = match Overrides::from_matches(&matches) {
+        Ok(o) => o,
+        Err(e) => return fail(e),
+    };
     let system = match load(&args) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    let cancel = Arc::new(AtomicBool::new(false));
-    let cancel_replay = Arc::new(AtomicBool::new(false));
     // The first Ctrl-C stops planning, or a model build (the path found so far is still
     // replayed and written); a second one stops the replay too (the result is written,
     // marked cancelled).
-    let (c, cr) = (cancel.clone(), cancel_replay.clone());
-    let _ = ctrlc::set_handler(move || {
-        if c.swap(true, Ordering::Relaxed) {
-            cr.store(true, Ordering::Relaxed);
-        }
-    });
+    let ctrl_c = CtrlC::install();
     let mut overrides = Overrides {
-        seed: args.seed,
-        threads: args.threads,
-        time_limit: args.time_limit,
-        max_iterations: args.max_iterations,
-        max_rollouts: args.max_rollouts,
-        cancel: Some(cancel.clone()),
-        cancel_replay: Some(cancel_replay),
+        cancel: Some(ctrl_c.cancel.clone()),
+        cancel_replay: Some(ctrl_c.again.clone()),
         model_dir: args.model_dir.clone(),
         build_model: args.build_model,
+        ..args.settings.clone()
     };
     // The overrides are checked with the scenario's own settings, before the robot settles.
     let settings = match system.settings(&overrides) {
@@ -104,14 +85,13 @@ fn main() -> ExitCode {
     };
     if settings.kind == PlannerKind::Model && args.build_model {
         if let Err(e) = build_missing_model(&system, &settings, &mut overrides) {
-            if cancel.load(Ordering::Relaxed) {
-                eprintln!("error: {e}");
-                return ExitCode::from(130);
+            if ctrl_c.cancelled() {
+                return interrupted(e);
             }
             return fail(e);
         }
     }
-    let start = match system.start_for(&settings) {
+    let start = match system.start(Start::Seeded(&settings)) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
@@ -148,20 +128,16 @@ fn build_missing_model(
     let t0 = Instant::now();
     // Whether a build ran (a model found is read without reporting progress).
     let building = AtomicBool::new(false);
-    let bar = ProgressBar::new(0);
-    bar.set_style(
-        ProgressStyle::with_template("building the motion model {bar:40} {pos}/{len} entries (eta {eta})")
-            .expect("a valid template"),
-    );
+    let bar = BuildBar::new("building the motion model {bar:40} {pos}/{len} entries (eta {eta})");
     let built = system.motion_model(overrides, Some(settings.deadline(t0)), &|p| {
         building.store(true, Ordering::Relaxed);
-        bar.set_length(p.total as u64);
-        bar.set_position(p.done as u64);
+        bar.show(p);
     });
-    bar.finish_and_clear();
+    bar.finish();
     built?;
     if building.into_inner() {
-        overrides.time_limit = Some((settings.time_limit - t0.elapsed().as_secs_f64()).max(1e-3));
+        let left = (settings.termination.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
+        overrides.set("time_limit", left).expect("time_limit is a declared parameter");
     }
     Ok(())
 }
@@ -178,7 +154,7 @@ fn announce(system: &System, settings: &PlannerSettings, start: &mtran::Node) {
             start.pose.theta_deg
         ),
         PlannerKind::Rrt => {
-            eprintln!("planning {name}: {} inputs, RRT, K = {}", system.inputs.len(), settings.candidates)
+            eprintln!("planning {name}: {} inputs, RRT, K = {}", system.inputs.len(), settings.rrt.candidates)
         }
     }
 }

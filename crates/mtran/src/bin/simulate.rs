@@ -14,11 +14,12 @@
 
 use clap::Parser;
 use mtran::InputSource;
+use mtran::cli::fail;
 use mtran::glb::{RECORD_RATE_HZ, Surroundings, write_glb};
 use mtran_core::params::{CoherentParams, PRESETS};
 use mtran_core::robot::Robot;
 use mtran_core::source::{from_ron_file, from_ron_str};
-use mtran_sim::{Invalid, Pose2, SimConfig, Simulator};
+use mtran_sim::{Invalid, Pose2, RolloutOptions, SimConfig, Simulator};
 use std::path::Path;
 use std::process::ExitCode;
 
@@ -86,37 +87,30 @@ fn main() -> ExitCode {
     let args = Args::parse();
     let (p, name) = match params(&args) {
         Ok((p, name)) => (if args.reversed { p.reversed() } else { p }, name),
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return fail(e),
     };
     let sim = match Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None) {
         Ok(s) => s,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return fail(e),
     };
     let wall = std::time::Instant::now();
-    let result = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0).and_then(|s| match args.glb {
-        Some(_) => sim.rollout_recording(&s, &p, args.seconds, RECORD_RATE_HZ, &|| false),
-        None => sim.rollout(&s, &p, args.seconds),
-    });
+    let options = match args.glb {
+        Some(_) => RolloutOptions::default().recording(RECORD_RATE_HZ),
+        None => RolloutOptions::default(),
+    };
+    let result = sim
+        .settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)
+        .and_then(|s| sim.rollout(&s, &p, args.seconds, &options));
     let r = match result {
         Ok(r) => r,
-        Err(e) => {
-            eprintln!("error: {e}");
-            return ExitCode::from(2);
-        }
+        Err(e) => return fail(e),
     };
     let wall_seconds = wall.elapsed().as_secs_f64();
     if let Some(path) = &args.glb {
         let written = write_glb(&sim, &Surroundings::around(&r.bodies, 3.0), &r.bodies)
             .and_then(|bytes| std::fs::write(path, bytes));
         if let Err(e) = written {
-            eprintln!("error: cannot write {}: {e}", path.display());
-            return ExitCode::from(2);
+            return fail(format!("cannot write {}: {e}", path.display()));
         }
     }
     let (forward, lateral, turn) = r.displacement();

@@ -7,7 +7,7 @@ use super::{Entry, ModelContext, ModelError, ModelKey, MotionModel, PREP_SEED, S
 use crate::system::SETTLE_SECONDS;
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
-use mtran_sim::{Pose2, Rollout, SimConfig, SimError, SimState, Simulator};
+use mtran_sim::{Pose2, Rollout, RolloutOptions, SimConfig, SimError, SimState, Simulator};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -37,7 +37,7 @@ pub fn histories(sim: &Simulator, inputs: &[CoherentParams], dt: f64) -> Result<
     histories_until(sim, inputs, dt, &|| false)
 }
 
-/// A rollout of a build: [`Simulator::rollout_until`], its cancellation the build's.
+/// A rollout of a build: [`Simulator::rollout`] until `stop()`, its cancellation the build's.
 fn roll(
     sim: &Simulator,
     state: &SimState,
@@ -45,7 +45,7 @@ fn roll(
     dt: f64,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Rollout, ModelError> {
-    sim.rollout_until(state, input, dt, stop).map_err(|e| match e {
+    sim.rollout(state, input, dt, &RolloutOptions::until(stop)).map_err(|e| match e {
         SimError::Cancelled => ModelError::Cancelled,
         e => e.into(),
     })
@@ -64,7 +64,7 @@ fn histories_until(
         stance_key: None,
         histories: START_HEADINGS.iter().map(|&h| vec![h]).collect(),
     }];
-    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, SETTLE_SECONDS)?;
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, SETTLE_SECONDS, None)?;
     let mut rng = ChaCha8Rng::seed_from_u64(PREP_SEED);
     for (name, key) in MotionModel::stances_of(inputs) {
         let of_stance: Vec<usize> = (0..inputs.len()).filter(|&i| inputs[i].stance().key() == key).collect();
@@ -120,9 +120,9 @@ fn prep_states_until(
                 .iter()
                 .map(|h| {
                     if c == START_CONTEXT {
-                        return Ok(sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: h[0] }, SETTLE_SECONDS)?);
+                        return Ok(sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: h[0] }, SETTLE_SECONDS, None)?);
                     }
-                    let mut state = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, SETTLE_SECONDS)?;
+                    let mut state = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, SETTLE_SECONDS, None)?;
                     for &i in h {
                         let i = i as usize;
                         let p = inputs.get(i).ok_or_else(|| ModelError::NoHistory(ctx.name.clone()))?;

@@ -10,7 +10,7 @@ use crate::system::{Node, System};
 use mtran_core::params::CoherentParams;
 use mtran_rrt::Pose2;
 use mtran_rrt::model::{BoxObstacle, BoxWorld, Execution, Follows, Prediction, Rect, StepExecutor, Verdict};
-use mtran_sim::{Bounds, Invalid, Obstacle, Rollout, SimError};
+use mtran_sim::{Bounds, Invalid, Obstacle, Rollout, RolloutOptions, SimError};
 
 /// A [`MotionModel`] as the model planner reads it: situation [`START_CONTEXT`] is the
 /// settled start, each other one a stance of the input set, and each input leads to its
@@ -74,7 +74,7 @@ impl StepExecutor<Node> for System {
     type Observation = Rollout;
 
     fn execute(&self, from: &Node, input: usize, duration: f64, stop: &dyn Fn() -> bool) -> Execution<Node, Rollout> {
-        match self.sim.rollout_until(&from.state, &self.inputs[input], duration, stop) {
+        match self.sim.rollout(&from.state, &self.inputs[input], duration, &RolloutOptions::until(stop)) {
             Err(SimError::Cancelled) => Execution::Stopped,
             Err(_) => Execution::Failed,
             Ok(r) => {

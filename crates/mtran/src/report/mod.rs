@@ -47,9 +47,10 @@ impl PlanRun {
         Self::inputs_along(&self.solution, &self.data)
     }
 
-    /// Solved: an exact solution whose replay reaches the goal without touching anything.
+    /// Solved: an exact solution whose replay confirms it ([`Replay::confirms`]: run to its
+    /// end, in the goal, touching nothing; a cancelled replay never confirms).
     pub fn solved(&self) -> bool {
-        self.solution.status == PlannerStatus::Exact && self.replay.reached_goal && self.replay.collisions == 0
+        self.solution.status == PlannerStatus::Exact && self.replay.confirms()
     }
 
     /// The path's steps that have the robot under an overhead obstacle, with their stance:
