@@ -172,7 +172,7 @@ def test_a_scenario_with_its_own_inputs_needs_its_model_built(tmp_path: pathlib.
     with pytest.raises(mtran.ScenarioError, match="no motion model"):
         mtran.plan(s, model_dir=tmp_path, max_iterations=1)
     info = mtran.build_model(s, out=tmp_path / "m.mtm")
-    assert info["inputs"] == 2 and info["contexts"] == ["start", "stance 0/0/0/0"]
+    assert info["inputs"] == 2 and info["situations"] == ["start", "stance 0/0/0/0"]
     # Planning finds it under its key; a stale file under that name is refused.
     (tmp_path / "m.mtm").rename(tmp_path / f"{info['key']}.mtm")
     r = mtran.plan(s, model_dir=tmp_path, max_iterations=20)

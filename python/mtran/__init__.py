@@ -22,5 +22,4 @@ from ._mtran import *  # noqa: F401,F403  (the native module's __all__ lists eve
 
 from ._bench import bench  # noqa: E402
 
-# The native module's plumbing (names starting with `_`, used by `bench`) stays private.
-__all__ = [n for n in _mtran.__all__ if not n.startswith("_")] + ["bench"]
+__all__ = list(_mtran.__all__) + ["bench"]

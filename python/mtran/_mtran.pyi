@@ -30,17 +30,11 @@ __all__ = [
     "State",
     "Tree",
     "__version__",
-    "bench_finished",
-    "bench_forget",
-    "bench_run",
-    "bench_runs",
-    "bench_save",
-    "bench_spec",
-    "bench_write",
     "build_model",
     "default_config",
     "plan",
     "reference_config",
+    "planner_params",
 ]
 
 _Pose: TypeAlias = Tuple[float, float, float]

@@ -58,5 +58,9 @@ fn _mtran(m: &Bound<'_, PyModule>) -> PyResult<()> {
     oscillators::register(m)?;
     plan::register(m)?;
     bench::register(m)?;
+    // The plumbing `mtran.bench` calls (names starting with `_`) is not exported.
+    let all: Vec<String> = m.index()?.extract()?;
+    let public: Vec<String> = all.into_iter().filter(|n| !n.starts_with('_') || n.starts_with("__")).collect();
+    m.setattr("__all__", public)?;
     Ok(())
 }

@@ -459,7 +459,7 @@ fn planner_params<'py>(py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
 /// Builds the motion model of `scenario`'s robot, input set, physics and planner `dt` (every
 /// input from every context, by physics rollouts on `threads` workers, 0: one per core) and
 /// writes it to `out`, or by default to `models/<key>.mtm`, where `plan` looks for it.
-/// Returns a dict: `key`, `path`, `contexts`, `inputs`, `rollouts`, `seconds`. Releases the
+/// Returns a dict: `key`, `path`, `situations` (the start and the stances), `inputs`, `rollouts`, `seconds`. Releases the
 /// GIL; Ctrl-C stops it with `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (scenario, out = None, threads = 0))]
@@ -492,7 +492,7 @@ fn build_model<'py>(
     let d = PyDict::new(py);
     d.set_item("key", key.to_string())?;
     d.set_item("path", path)?;
-    d.set_item("contexts", model.contexts.iter().map(|c| c.name.clone()).collect::<Vec<_>>())?;
+    d.set_item("situations", model.situations.iter().map(|c| c.name.clone()).collect::<Vec<_>>())?;
     d.set_item("inputs", model.inputs)?;
     d.set_item("rollouts", model.build_rollouts)?;
     d.set_item("seconds", model.build_seconds)?;

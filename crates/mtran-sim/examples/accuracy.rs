@@ -20,7 +20,7 @@ fn run(cfg: SimConfig, name: &str, reversed: bool) -> (f64, f64, f64, f64) {
     }
     let r = sim.rollout(&s, &p, 20.0, &RolloutOptions::default()).unwrap();
     let (a, b) = (r.poses[0], r.final_pose());
-    (b.x - a.x, b.y - a.y, (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0, r.max_height)
+    (b.x - a.x, b.y - a.y, mtran_rrt::turn_deg(a.theta_deg, b.theta_deg), r.max_height)
 }
 
 fn main() {

@@ -29,15 +29,21 @@ impl Obstacle {
         Ok(())
     }
 
+    /// The box seen from above, with its underside: what the planners check footprints
+    /// against ([`mtran_rrt::model::BoxObstacle`], the one home of that geometry).
+    pub fn footprint(&self) -> mtran_rrt::model::BoxObstacle {
+        mtran_rrt::model::BoxObstacle {
+            center: [self.center[0], self.center[1]],
+            size: [self.size[0], self.size[1]],
+            yaw_deg: self.yaw_deg,
+            underside: self.underside(),
+        }
+    }
+
     /// Distance across the ground from `(x, y)` to the obstacle's footprint (the box seen from
     /// above, turned by its yaw), u; 0 inside it.
     pub fn footprint_distance(&self, x: f64, y: f64) -> f64 {
-        let (s, c) = self.yaw_deg.to_radians().sin_cos();
-        let (dx, dy) = (x - self.center[0], y - self.center[1]);
-        let (lx, ly) = (c * dx + s * dy, -s * dx + c * dy);
-        let ex = (lx.abs() - self.size[0] / 2.0).max(0.0);
-        let ey = (ly.abs() - self.size[1] / 2.0).max(0.0);
-        ex.hypot(ey)
+        self.footprint().footprint_distance(x, y)
     }
 
     /// Height of the box's underside above the ground, u.

@@ -158,7 +158,7 @@ fn context_errors(
         let others = |f: &dyn Fn(&Trial) -> bool| -> Vec<[f64; 3]> {
             ok.iter().enumerate().filter(|(j, o)| *j != k && o.i == t.i && f(o)).map(|(_, o)| o.motion).collect()
         };
-        let ctx = model.context_after(&inputs[t.p]).unwrap();
+        let ctx = model.situation_after(&inputs[t.p]).unwrap();
         let preds = [
             Some([0.0, 0.0, 0.0]),
             model.entry(ctx, t.i).prediction().map(|p| p.motion),
@@ -212,7 +212,7 @@ fn held_gait_errors(
             (a.is_valid() && b.is_valid() && c.is_valid()).then_some([f, l, t])
         })
         .collect();
-    let ctx_of = |i: usize| model.context_after(&inputs[i]).unwrap();
+    let ctx_of = |i: usize| model.situation_after(&inputs[i]).unwrap();
     for (name, pred) in [
         (
             "held gait: none (the step itself)",

@@ -24,7 +24,7 @@ fn main() {
             None => println!("{name:28} no valid sample, heights [{}]", heights.join(", ")),
         }
     };
-    for (c, ctx) in m.contexts.iter().enumerate() {
+    for (c, ctx) in m.situations.iter().enumerate() {
         for i in 0..m.inputs {
             show(&format!("{} / {i}", ctx.name), m.entry(c, i));
         }

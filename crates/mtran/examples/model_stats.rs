@@ -27,12 +27,12 @@ fn main() {
     println!(
         "model {:016x}: {} contexts x {} inputs, {} rollouts, built in {:.0} s",
         model.key.0,
-        model.contexts.len(),
+        model.situations.len(),
         model.inputs,
         model.build_rollouts,
         model.build_seconds
     );
-    for (c, ctx) in model.contexts.iter().enumerate() {
+    for (c, ctx) in model.situations.iter().enumerate() {
         let (mut lengths, mut turns, mut samples, mut valid) = (Vec::new(), Vec::new(), 0, 0);
         for i in 0..model.inputs {
             let e = model.entry(c, i);

@@ -39,9 +39,8 @@ impl<'a> StanceLabel<'a> {
     /// obstacle's footprint.
     pub fn near_overhead(&self, node: &Node) -> bool {
         let margin = OVERHEAD_STEP_MARGIN + std::f64::consts::FRAC_1_SQRT_2;
-        let (s, c) = node.pose.theta_deg.to_radians().sin_cos();
-        self.blocks.iter().any(|&[bx, by]| {
-            let (x, y) = (node.pose.x + c * bx - s * by, node.pose.y + s * bx + c * by);
+        self.blocks.iter().any(|&b| {
+            let [x, y] = node.pose.to_world(b);
             self.overhead.iter().any(|o| o.footprint_distance(x, y) <= margin)
         })
     }

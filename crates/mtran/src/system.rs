@@ -294,13 +294,6 @@ impl System {
         let Ok(f) = self.sim.frame_of(&node.state) else {
             return Vec::new();
         };
-        let (s, c) = node.pose.theta_deg.to_radians().sin_cos();
-        f.blocks
-            .iter()
-            .map(|b| {
-                let (dx, dy) = (b[0] - node.pose.x, b[1] - node.pose.y);
-                [c * dx + s * dy, -s * dx + c * dy]
-            })
-            .collect()
+        f.blocks.iter().map(|b| node.pose.to_local(b[0], b[1])).collect()
     }
 }

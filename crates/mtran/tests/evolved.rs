@@ -69,14 +69,14 @@ fn the_evolved_sets_shipped_model_is_found_and_resimulates_bit_for_bit() {
     assert_eq!(found, m);
     // One entry per context and one repeat entry, re-simulated.
     let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
-    let preps = prep_states(&sim, &system.inputs, &m.contexts, m.dt).unwrap();
+    let preps = prep_states(&sim, &system.inputs, &m.situations, m.dt).unwrap();
     for (c, prep) in preps.iter().enumerate() {
         let i = (3 * c + 1) % m.inputs;
         let fresh = entry_of(&sim, prep, &system.inputs[i], m.dt).unwrap();
-        assert_eq!(&fresh, m.entry(c, i), "context {} input {i}", m.contexts[c].name);
+        assert_eq!(&fresh, m.entry(c, i), "context {} input {i}", m.situations[c].name);
     }
     let i = m.inputs / 2;
-    let c = m.context_after(&system.inputs[i]).unwrap();
+    let c = m.situation_after(&system.inputs[i]).unwrap();
     assert_eq!(repeat_of(&sim, &preps[c], &system.inputs[i], m.dt).unwrap(), m.repeats[i]);
 }
 
@@ -155,7 +155,7 @@ fn per_step(sim: &Simulator, starts: &[SimState], p: &CoherentParams) -> ([f64; 
         let (dx, dy, _) = r.displacement();
         // The turn unwrapped sample to sample (a fast turn passes 180 degrees in 4 s).
         let turn: f64 =
-            r.poses.windows(2).map(|w| (w[1].theta_deg - w[0].theta_deg + 540.0).rem_euclid(360.0) - 180.0).sum();
+            r.poses.windows(2).map(|w| mtran::mtran_rrt::turn_deg(w[0].theta_deg, w[1].theta_deg)).sum();
         for (a, v) in sum.iter_mut().zip([dx, dy, turn]) {
             *a += v / 2.0 / starts.len() as f64;
         }

@@ -29,7 +29,7 @@ fn the_shipped_models_are_those_of_the_shipped_scenarios() {
     let m = builtin();
     assert_eq!(m.inputs, 2160);
     // The start and Table I's three stances.
-    assert_eq!(m.contexts.len(), 4);
+    assert_eq!(m.situations.len(), 4);
     assert_eq!(m.entries.len(), 4 * 2160);
     assert_eq!(m.repeats.len(), 2160);
     assert_eq!(System::new(Scenario::builtin_default()).unwrap().model_key(), m.key);
@@ -55,23 +55,23 @@ fn the_model_of_table1_and_the_evolved_set_extends_table1s_and_its_new_entries_r
     let (t, u) = (builtin(), combined());
     let n = t.inputs;
     // Table I's part is the Table I model's, context by context.
-    assert_eq!(u.contexts, t.contexts);
-    for c in 0..t.contexts.len() {
+    assert_eq!(u.situations, t.situations);
+    for c in 0..t.situations.len() {
         assert!((0..n).all(|i| u.entry(c, i) == t.entry(c, i)), "context {c}");
     }
     assert_eq!(&u.repeats[..n], &t.repeats[..]);
     // The evolved inputs' entries are physics from the same start states.
     let system = System::new(scenario("open_field")).unwrap();
     let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
-    let preps = prep_states(&sim, &system.inputs, &u.contexts, u.dt).unwrap();
+    let preps = prep_states(&sim, &system.inputs, &u.situations, u.dt).unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
     for (c, prep) in preps.iter().enumerate() {
         let i = rng.random_range(n..u.inputs);
         let fresh = entry_of(&sim, prep, &system.inputs[i], u.dt).unwrap();
-        assert_eq!(&fresh, u.entry(c, i), "context {} input {i}", u.contexts[c].name);
+        assert_eq!(&fresh, u.entry(c, i), "context {} input {i}", u.situations[c].name);
     }
     let i = rng.random_range(n..u.inputs);
-    let c = u.context_after(&system.inputs[i]).unwrap();
+    let c = u.situation_after(&system.inputs[i]).unwrap();
     assert_eq!(repeat_of(&sim, &preps[c], &system.inputs[i], u.dt).unwrap(), u.repeats[i], "repeat of input {i}");
     // A base that is not a model of the set's first inputs is refused, and says so.
     let evolved = MotionModel::builtin_evolved().unwrap().unwrap();
@@ -87,20 +87,20 @@ fn entries_of_the_shipped_model_resimulate_bit_for_bit() {
     let m = builtin();
     let system = System::new(Scenario::builtin_default()).unwrap();
     let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
-    let preps = prep_states(&sim, &system.inputs, &m.contexts, m.dt).unwrap();
+    let preps = prep_states(&sim, &system.inputs, &m.situations, m.dt).unwrap();
     // Two entries from every context, chosen by a fixed seed.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
     for (c, prep) in preps.iter().enumerate() {
         for _ in 0..2 {
             let i = rng.random_range(0..m.inputs);
             let fresh = entry_of(&sim, prep, &system.inputs[i], m.dt).unwrap();
-            assert_eq!(&fresh, m.entry(c, i), "context {} input {i}", m.contexts[c].name);
+            assert_eq!(&fresh, m.entry(c, i), "context {} input {i}", m.situations[c].name);
         }
     }
     // And two repeat entries (an input held for a second step, from its own stance).
     for _ in 0..2 {
         let i = rng.random_range(0..m.inputs);
-        let c = m.context_after(&system.inputs[i]).unwrap();
+        let c = m.situation_after(&system.inputs[i]).unwrap();
         let fresh = repeat_of(&sim, &preps[c], &system.inputs[i], m.dt).unwrap();
         assert_eq!(fresh, m.repeats[i], "repeat of input {i}");
     }

@@ -13,7 +13,7 @@ mod spec;
 mod table;
 
 use mtran_rrt::Value;
-use ompl::{OMPL_RUN_PROPERTIES, ompl_log};
+pub use ompl::{OMPL_RUN_PROPERTIES, ompl_log};
 pub use spec::{BenchSpec, PlannerConfig, RunKey, Seeds};
 pub use table::{csv, summary_markdown};
 

@@ -86,7 +86,7 @@ fn main() -> ExitCode {
     let size = std::fs::metadata(&out).map(|m| m.len()).unwrap_or(0);
     eprintln!(
         "model {key}: {} contexts x {} inputs, {} rollouts in {:.0} s; {} bytes written to {}",
-        model.contexts.len(),
+        model.situations.len(),
         model.inputs,
         model.build_rollouts,
         model.build_seconds,

@@ -3,7 +3,7 @@
 //! parallel on a pool of its own, in a fixed order, so the model does not depend on the
 //! thread count.
 
-use super::{Entry, ModelContext, ModelError, ModelKey, MotionModel, PREP_SEED, SAMPLES, START_CONTEXT};
+use super::{Entry, Situation, ModelError, ModelKey, MotionModel, PREP_SEED, SAMPLES, START_SITUATION};
 use crate::system::SETTLE_SECONDS;
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
@@ -33,7 +33,7 @@ pub struct BuildProgress {
 /// [`SAMPLES`] headings, and per stance [`SAMPLES`] histories of two inputs of that stance,
 /// drawn from [`PREP_SEED`] among the inputs whose rollout from the settled start (and then
 /// from the first input's end) is valid.
-pub fn histories(sim: &Simulator, inputs: &[CoherentParams], dt: f64) -> Result<Vec<ModelContext>, ModelError> {
+pub fn histories(sim: &Simulator, inputs: &[CoherentParams], dt: f64) -> Result<Vec<Situation>, ModelError> {
     histories_until(sim, inputs, dt, &|| false)
 }
 
@@ -58,8 +58,8 @@ fn histories_until(
     inputs: &[CoherentParams],
     dt: f64,
     stop: &(dyn Fn() -> bool + Sync),
-) -> Result<Vec<ModelContext>, ModelError> {
-    let mut contexts = vec![ModelContext {
+) -> Result<Vec<Situation>, ModelError> {
+    let mut contexts = vec![Situation {
         name: "start".into(),
         stance_key: None,
         histories: START_HEADINGS.iter().map(|&h| vec![h]).collect(),
@@ -88,7 +88,7 @@ fn histories_until(
             }
             hist.push(h);
         }
-        contexts.push(ModelContext { name, stance_key: Some(key), histories: hist });
+        contexts.push(Situation { name, stance_key: Some(key), histories: hist });
     }
     Ok(contexts)
 }
@@ -97,7 +97,7 @@ fn histories_until(
 pub fn prep_states(
     sim: &Simulator,
     inputs: &[CoherentParams],
-    contexts: &[ModelContext],
+    contexts: &[Situation],
     dt: f64,
 ) -> Result<Vec<Vec<SimState>>, ModelError> {
     prep_states_until(sim, inputs, contexts, dt, &|| false)
@@ -108,7 +108,7 @@ pub fn prep_states(
 fn prep_states_until(
     sim: &Simulator,
     inputs: &[CoherentParams],
-    contexts: &[ModelContext],
+    contexts: &[Situation],
     dt: f64,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Vec<Vec<SimState>>, ModelError> {
@@ -119,7 +119,7 @@ fn prep_states_until(
             ctx.histories
                 .iter()
                 .map(|h| {
-                    if c == START_CONTEXT {
+                    if c == START_SITUATION {
                         return Ok(sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: h[0] }, SETTLE_SECONDS, None)?);
                     }
                     let mut state = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, SETTLE_SECONDS, None)?;
@@ -209,7 +209,7 @@ fn entries_of_all(
 pub fn repeats_of(
     sim: &Simulator,
     inputs: &[CoherentParams],
-    contexts: &[ModelContext],
+    contexts: &[Situation],
     preps: &[Vec<SimState>],
     dt: f64,
     pool: &rayon::ThreadPool,
@@ -258,7 +258,7 @@ pub fn extend_model(
     }
     let added = &inputs[old..];
     for (j, p) in added.iter().enumerate() {
-        if base.context_after(p).is_none() {
+        if base.situation_after(p).is_none() {
             let b = p.stance().beta;
             return Err(ModelError::NewStance {
                 input: old + j,
@@ -267,15 +267,15 @@ pub fn extend_model(
         }
     }
     let sim = model_simulator(robot, physics)?;
-    let preps = prep_states_until(&sim, inputs, &base.contexts, dt, stop)?;
-    let (nc, na) = (base.contexts.len(), added.len());
+    let preps = prep_states_until(&sim, inputs, &base.situations, dt, stop)?;
+    let (nc, na) = (base.situations.len(), added.len());
     let total = nc * na + na;
     let done = AtomicUsize::new(0);
     let tick = || progress(BuildProgress { done: done.fetch_add(1, Ordering::Relaxed) + 1, total });
     let pool =
         rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| ModelError::Pool(e.to_string()))?;
     let fresh = entries_of_all(&sim, added, &preps, dt, &pool, &tick, stop)?;
-    let fresh_repeats = repeats_of(&sim, added, &base.contexts, &preps, dt, &pool, &tick, stop)?;
+    let fresh_repeats = repeats_of(&sim, added, &base.situations, &preps, dt, &pool, &tick, stop)?;
     let n = inputs.len();
     let mut entries = Vec::with_capacity(nc * n);
     for c in 0..nc {
@@ -284,12 +284,12 @@ pub fn extend_model(
     }
     let mut repeats = base.repeats.clone();
     repeats.extend(fresh_repeats);
-    let history_rollouts: usize = base.contexts.iter().skip(1).map(|c| c.histories.len() * 2).sum();
+    let history_rollouts: usize = base.situations.iter().skip(1).map(|c| c.histories.len() * 2).sum();
     Ok(MotionModel {
         key: ModelKey::of(robot, inputs, &physics, dt),
         dt,
         inputs: n,
-        contexts: base.contexts.clone(),
+        situations: base.situations.clone(),
         entries,
         repeats,
         build_seconds: base.build_seconds + t0.elapsed().as_secs_f64(),
@@ -334,7 +334,7 @@ pub fn build_model(
         key: ModelKey::of(robot, inputs, &physics, dt),
         dt,
         inputs: n,
-        contexts,
+        situations: contexts,
         entries,
         repeats,
         build_seconds: t0.elapsed().as_secs_f64(),

@@ -136,7 +136,7 @@ impl MotionModel {
         if format != MODEL_FORMAT {
             return Err(bad(format!("format version {format}, this mtran reads {MODEL_FORMAT}")));
         }
-        if model.entries.len() != model.contexts.len() * model.inputs || model.repeats.len() != model.inputs {
+        if model.entries.len() != model.situations.len() * model.inputs || model.repeats.len() != model.inputs {
             return Err(bad("entry count does not match contexts x inputs".into()));
         }
         Ok(model)
@@ -170,7 +170,7 @@ impl MotionModel {
         if self.inputs != inputs.len() || self.dt != dt {
             return bad("built for another input set or dt than its key says");
         }
-        if self.contexts.first().is_none_or(|c| c.stance_key.is_some()) || self.contexts_after(inputs).is_none() {
+        if self.situations.first().is_none_or(|c| c.stance_key.is_some()) || self.situations_after(inputs).is_none() {
             return bad("its contexts do not match the stances of the input set");
         }
         Ok(())

@@ -1,18 +1,20 @@
 //! The motion model of a robot and its input set: what one planning step (an input held for
-//! `dt`) does, learned from physics rollouts, for each input and each start context.
+//! `dt`) does, learned from physics rollouts, for each input and each *situation* the step
+//! starts in.
 //!
 //! A step holds one input for `dt` (2 s) while the oscillator network re-synchronises within
 //! a fraction of a second, so what the step does depends mostly on the input and on the stance
 //! the robot starts from (the first seconds of a change of stance go into the change). The
-//! model's contexts are therefore the settled start ([`START_CONTEXT`]) and one per stance of
-//! the input set ([`mtran_core::stance::Stance::key`]): the stance of the input that led to
-//! the state. Each entry (context, input) holds [`SAMPLES`] physics samples, each rolled out
-//! from a different start state of that context (a different earlier history), so the entry
+//! model's situations are therefore the settled start ([`START_SITUATION`]) and one per
+//! stance of the input set ([`mtran_core::stance::Stance::key`]): the stance of the input
+//! that led to the state (the model planner's [`mtran_rrt::model::MotionModel`] situations).
+//! Each entry (situation, input) holds [`SAMPLES`] physics samples, each rolled out from a
+//! different start state of that situation (a different earlier history), so the entry
 //! carries the step's motion in the robot's frame *with its spread*, the swept footprint of
 //! all blocks, the highest point and how often the step was valid. Besides, each input has a
 //! *repeat* entry ([`MotionModel::repeats`]): its step when the previous step held the same
 //! input, which the stance alone predicts poorly and the previous input well. `BENCHMARKS.md` reports
-//! how well this predicts physics, and why the previous input is not part of the context.
+//! how well this predicts physics, and why the previous input is not part of the situation.
 //!
 //! Where things are: `build.rs` (building a model by rollouts, in parallel), `file.rs` (the
 //! versioned file, keyed by [`ModelKey`]), `planning.rs` (the model as the planner of
@@ -29,7 +31,7 @@ pub use build::{
 pub use file::{MODEL_FORMAT, ModelError};
 pub use mtran_rrt::model::{ModelStats, Prediction, Rect};
 pub use mtran_rrt::{Explored, wrap_deg};
-pub use planning::{MtranModelPlanner, StanceModel, box_obstacle, box_world};
+pub use planning::{MtranModelPlanner, StanceModel, box_world};
 
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
@@ -42,7 +44,7 @@ use std::collections::HashSet;
 pub const SAMPLES: usize = 3;
 
 /// The context index of the settled start (before any input of the set has acted).
-pub const START_CONTEXT: usize = 0;
+pub const START_SITUATION: usize = 0;
 
 /// The fixed seed of the random histories a model is built from (recorded in every file).
 pub const PREP_SEED: u64 = 0x6d74_7261_6e30;
@@ -194,7 +196,7 @@ pub(crate) fn merge_rects(into: &mut Vec<Rect>, more: &[Rect]) {
 
 /// A context of the model: the settled start, or a stance of the input set.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ModelContext {
+pub struct Situation {
     /// `start`, or the stance's `beta1..4` (for example `stance 0/10/20/40`).
     pub name: String,
     /// The stance's [`mtran_core::stance::Stance::key`] (`None` for the start).
@@ -215,9 +217,9 @@ pub struct MotionModel {
     pub dt: f64,
     /// The number of inputs in the set.
     pub inputs: usize,
-    /// The contexts: [`START_CONTEXT`] first, then the stances in the order the set first
+    /// The situations: [`START_SITUATION`] first, then the stances in the order the set first
     /// uses them.
-    pub contexts: Vec<ModelContext>,
+    pub situations: Vec<Situation>,
     /// The entries, context-major: entry `(c, i)` is at `c * inputs + i`.
     pub entries: Vec<Entry>,
     /// Per input, its repeat entry: the input's second step when it is held for two steps
@@ -238,14 +240,14 @@ impl MotionModel {
     }
 
     /// The context a state is in after `input` acted: its stance's context.
-    pub fn context_after(&self, input: &CoherentParams) -> Option<usize> {
+    pub fn situation_after(&self, input: &CoherentParams) -> Option<usize> {
         let key = input.stance().key();
-        self.contexts.iter().position(|c| c.stance_key == Some(key))
+        self.situations.iter().position(|c| c.stance_key == Some(key))
     }
 
     /// For each input of `inputs`, the context it leads to.
-    pub fn contexts_after(&self, inputs: &[CoherentParams]) -> Option<Vec<usize>> {
-        inputs.iter().map(|p| self.context_after(p)).collect()
+    pub fn situations_after(&self, inputs: &[CoherentParams]) -> Option<Vec<usize>> {
+        inputs.iter().map(|p| self.situation_after(p)).collect()
     }
 
     /// Teaches the model a step seen in physics: `rollout` of input `input` from a state of
@@ -260,7 +262,7 @@ impl MotionModel {
         }
     }
 
-    /// The stances of `inputs` as model contexts (after [`START_CONTEXT`]), in the order of
+    /// The stances of `inputs` as model contexts (after [`START_SITUATION`]), in the order of
     /// first use: `(name, key, one input of that stance)`.
     pub fn stances_of(inputs: &[CoherentParams]) -> Vec<(String, u64)> {
         let mut seen = HashSet::new();

@@ -9,10 +9,10 @@ use super::{BLOCK_RADIUS, MotionModel};
 use crate::system::{Node, System};
 use mtran_core::params::CoherentParams;
 use mtran_rrt::Pose2;
-use mtran_rrt::model::{BoxObstacle, BoxWorld, Execution, Follows, Prediction, Rect, StepExecutor, Verdict};
+use mtran_rrt::model::{BoxWorld, Execution, Follows, Prediction, Rect, StepExecutor, Verdict};
 use mtran_sim::{Bounds, Invalid, Obstacle, Rollout, RolloutOptions, SimError};
 
-/// A [`MotionModel`] as the model planner reads it: situation [`START_CONTEXT`] is the
+/// A [`MotionModel`] as the model planner reads it: situation [`START_SITUATION`] is the
 /// settled start, each other one a stance of the input set, and each input leads to its
 /// stance's situation.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,7 +27,7 @@ impl StanceModel {
     /// The planner's view of `model` for `inputs` (the set it was built for); `None` if a
     /// stance of `inputs` has no context in the model.
     pub fn new(model: MotionModel, inputs: &[CoherentParams]) -> Option<Self> {
-        let next = model.contexts_after(inputs)?;
+        let next = model.situations_after(inputs)?;
         Some(Self { model, next })
     }
 }
@@ -40,7 +40,7 @@ impl mtran_rrt::model::MotionModel for StanceModel {
     }
 
     fn situations(&self) -> usize {
-        self.model.contexts.len()
+        self.model.situations.len()
     }
 
     fn situation_after(&self, input: usize) -> usize {
@@ -94,22 +94,13 @@ impl StepExecutor<Node> for System {
     }
 }
 
-/// An obstacle seen from above, with its underside.
-pub fn box_obstacle(o: &Obstacle) -> BoxObstacle {
-    BoxObstacle {
-        center: [o.center[0], o.center[1]],
-        size: [o.size[0], o.size[1]],
-        yaw_deg: o.yaw_deg,
-        underside: o.underside(),
-    }
-}
-
-/// The planner's world of a scenario: its bounds, its obstacles, and a block's radius.
+/// The planner's world of a scenario: its bounds, its obstacles seen from above
+/// ([`Obstacle::footprint`]), and a block's radius.
 pub fn box_world(bounds: &Bounds, obstacles: &[Obstacle]) -> BoxWorld {
     BoxWorld {
         min: bounds.min,
         max: bounds.max,
-        obstacles: obstacles.iter().map(box_obstacle).collect(),
+        obstacles: obstacles.iter().map(Obstacle::footprint).collect(),
         body_radius: BLOCK_RADIUS,
     }
 }
@@ -121,7 +112,7 @@ pub type MtranModelPlanner<'a> = mtran_rrt::model::ModelPlanner<'a, Node, System
 mod tests {
     use super::*;
     use crate::Scenario;
-    use crate::model::START_CONTEXT;
+    use crate::model::START_SITUATION;
     use mtran_rrt::lattice::{LatticeStep, apply};
     use std::collections::VecDeque;
 
@@ -133,7 +124,7 @@ mod tests {
         let model = MotionModel::builtin().unwrap().expect("the shipped model of Table I");
         let planner = system.model_planner(model, system.scenario.planner).unwrap();
         // A step straight ahead from the settled start, at least 0.5 u long.
-        let prim = *planner.primitives()[START_CONTEXT]
+        let prim = *planner.primitives()[START_SITUATION]
             .iter()
             .find(|p| p.motion[0] > 0.5 && p.motion[1].abs() < 0.2 && p.motion[2].abs() < 5.0)
             .expect("a forward step");
