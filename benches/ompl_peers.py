@@ -201,7 +201,7 @@ def main() -> None:
     runs = mtran.bench_runs(spec)  # (scenario, planner, seed, external)
     done = mtran.bench_finished(spec, out)
     # The sweep's limits (the scenario's own when the sweep gives none).
-    budget, limit = info["max_rollouts"], info["time_limit"]
+    budget, limit = info.get("max_rollouts"), info.get("time_limit")
     base = os.path.dirname(spec)
     ctx = multiprocessing.get_context("spawn")
     todo = []
@@ -211,8 +211,8 @@ def main() -> None:
         scenario_file = os.path.join(base, scenario)
         own = mtran.Scenario.load(scenario_file).to_dict()["planner"]
         limits = {
-            "max_rollouts": int(budget) if budget is not None else int(own["max_rollouts"]),
-            "time_limit": float(limit) if limit is not None else float(own["time_limit"]),
+            "max_rollouts": int(budget) if budget is not None else int(own["termination"]["max_rollouts"]),
+            "time_limit": float(limit) if limit is not None else float(own["termination"]["time_limit"]),
         }
         todo.append((index, scenario_file, planner, seed, limits))
     print(f"{len(todo)} OMPL runs to do, {args.jobs} at once", flush=True)

@@ -68,7 +68,10 @@ def test_plan_result(result: mtran.PlanResult) -> None:
     doc = json.loads(result.to_json())
     assert doc["status"] == result.status and doc["seed"] == 5
     # The settings written are those the run used: the scenario's with the overrides in place.
-    assert (doc["settings"]["seed"], doc["settings"]["threads"], doc["settings"]["max_iterations"]) == (5, 2, 3)
+    # They are shown in their sections.
+    t = doc["settings"]["termination"]
+    assert (t["seed"], t["threads"], t["max_iterations"]) == (5, 2, 3)
+    assert set(doc["settings"]) == {"kind", "dt", "termination", "rrt", "model"}
     assert [s["input_index"] for s in doc["path"]] == [s["input_index"] for s in result.path]
     replay = result.replay()
     assert replay.collisions == 0 and not replay.reached_goal
@@ -100,8 +103,8 @@ def test_the_tree_does_not_depend_on_the_thread_count() -> None:
     s = mtran.Scenario.load(SCENARIOS / "fig11_obstacle_front.ron")
     # The RRT rolls its candidates out on `threads` workers (the model planner's search is
     # sequential): the tree is the same for any count.
-    one = mtran.plan(s, kind="Rrt", candidates=4, seed=9, threads=1, max_iterations=2)
-    two = mtran.plan(s, kind="Rrt", candidates=4, seed=9, threads=2, max_iterations=2)
+    one = mtran.plan(s, kind="Rrt", candidates=6, seed=9, threads=1, max_iterations=2)
+    two = mtran.plan(s, kind="Rrt", candidates=6, seed=9, threads=2, max_iterations=2)
     assert len(one.tree) > 1
     assert np.array_equal(one.tree.vertices, two.tree.vertices)
     assert np.array_equal(one.tree.edges, two.tree.edges)
@@ -214,5 +217,5 @@ def test_every_declared_planner_parameter_is_a_keyword_of_plan_checked_against_i
     with pytest.raises(TypeError, match="wieght"):
         mtran.plan(s, wieght=4.0)
     # The planner is chosen by keyword, no dict needed.
-    r = mtran.plan(s, kind="Rrt", candidates=4, max_iterations=1)
+    r = mtran.plan(s, kind="Rrt", candidates=6, max_iterations=1)
     assert json.loads(r.to_json())["settings"]["kind"] == "Rrt"

@@ -372,7 +372,7 @@ fn plan(
         if v.is_none() {
             continue;
         }
-        overrides.set(&name, setting_value(&name, &v)?).map_err(|e| pyo3::exceptions::PyTypeError::new_err(e))?;
+        overrides.set(&name, setting_value(&name, &v)?).map_err(pyo3::exceptions::PyTypeError::new_err)?;
     }
     // The overrides are checked with the scenario's own settings, before the robot settles.
     let settings = system.settings(&overrides).map_err(scenario_error)?;
@@ -424,7 +424,10 @@ fn setting_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<mtran::mtran_rrt:
 /// `plan()`, a flag of the `plan` command and an override of a sweep.
 #[pyfunction]
 fn planner_params<'py>(py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
-    use mtran::mtran_rrt::{Value, settings::table::{Default as D, Type}};
+    use mtran::mtran_rrt::{
+        Value,
+        settings::table::{Default as D, Type},
+    };
     mtran::mtran_rrt::PARAMS
         .iter()
         .map(|p| {

@@ -61,8 +61,12 @@ fn planner_overhead(c: &mut Criterion) {
         |s: &[f64; 3], u: &[f64; 3], _dt: f64| Outcome { state: [s[0] + u[0], s[1] + u[1], s[2] + u[2]], valid: true };
     // Steered toward (18, 0, 0) and never reached, so every run lasts its iteration limit.
     let goal = Unreachable(bounds.key_of(18.0, 0.0, 0.0));
-    let paper =
-        PlannerSettings { dt: 2.0, termination: mtran_rrt::settings::Limits { seed: 3, threads: 1, ..PlannerSettings::paper().termination }, rrt: mtran_rrt::settings::RrtSettings { candidates: 8, goal_bias: 0.05, ..PlannerSettings::paper().rrt }, ..PlannerSettings::paper() };
+    let paper = PlannerSettings {
+        dt: 2.0,
+        termination: mtran_rrt::settings::Limits { seed: 3, threads: 1, ..PlannerSettings::paper().termination },
+        rrt: mtran_rrt::settings::RrtSettings { candidates: 8, goal_bias: 0.05, ..PlannerSettings::paper().rrt },
+        ..PlannerSettings::paper()
+    };
     let rrt = Rrt::new(&space, &inputs, &free, &goal).settings(paper);
     let mut g = c.benchmark_group("planner");
     g.sample_size(10);
@@ -71,7 +75,16 @@ fn planner_overhead(c: &mut Criterion) {
     });
     // The shipped M-TRAN settings: guided 4 (ranking every tried input), keep_all, dynamic
     // domain, connect 5; 1000 iterations (up to 6 extensions each).
-    let shipped = Rrt::new(&space, &inputs, &free, &goal).settings(PlannerSettings { rrt: mtran_rrt::settings::RrtSettings { guided: 4, keep_all: true, dynamic_domain: 3.0, connect: 5, ..paper.rrt }, ..paper });
+    let shipped = Rrt::new(&space, &inputs, &free, &goal).settings(PlannerSettings {
+        rrt: mtran_rrt::settings::RrtSettings {
+            guided: 4,
+            keep_all: true,
+            dynamic_domain: 3.0,
+            connect: 5,
+            ..paper.rrt
+        },
+        ..paper
+    });
     g.bench_function("1k_iterations_free_propagator_shipped_settings", |b| {
         b.iter(|| {
             let (sol, data) = shipped.solve([0.0, 0.0, 0.0], &Termination::iterations(1_000));

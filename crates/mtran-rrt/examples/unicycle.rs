@@ -25,8 +25,12 @@ fn main() {
     let goal = Se2Goal::new(region, &bounds, pose);
     // The paper's planner: a goal bias, K random candidates, the nearest one kept. Threads 0
     // is one per core; the tree is the same for any count.
-    let settings =
-        PlannerSettings { dt: 1.0, termination: mtran_rrt::settings::Limits { seed: 42, threads: 0, ..PlannerSettings::paper().termination }, rrt: mtran_rrt::settings::RrtSettings { candidates: 4, goal_bias: 0.1, ..PlannerSettings::paper().rrt }, ..PlannerSettings::paper() };
+    let settings = PlannerSettings {
+        dt: 1.0,
+        termination: mtran_rrt::settings::Limits { seed: 42, threads: 0, ..PlannerSettings::paper().termination },
+        rrt: mtran_rrt::settings::RrtSettings { candidates: 4, goal_bias: 0.1, ..PlannerSettings::paper().rrt },
+        ..PlannerSettings::paper()
+    };
     let rrt = Rrt::new(&space, &inputs, &propagate, &goal).settings(settings);
     let (solution, tree) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(5000));
     println!("{} after {} iterations, {} vertices", solution.status.name(), solution.iterations, tree.vertices.len());

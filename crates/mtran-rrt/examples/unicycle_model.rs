@@ -179,7 +179,12 @@ pub fn plan(seed: u64) -> (Unicycle, Planned<State>) {
     let model = Learned::from_rollouts(&unicycle, 3, 2.0);
     let goal =
         PoseGoal { position: [12.0, 0.0], heading_deg: 0.0, position_tolerance: 1.0, heading_tolerance_deg: 30.0 };
-    let settings = PlannerSettings { dt: 2.0, termination: mtran_rrt::settings::Limits { max_iterations: 200, ..PlannerSettings::default().termination }, model: mtran_rrt::settings::ModelSettings { margin: 0.2, ..PlannerSettings::default().model }, ..PlannerSettings::default() };
+    let settings = PlannerSettings {
+        dt: 2.0,
+        termination: mtran_rrt::settings::Limits { max_iterations: 200, ..PlannerSettings::default().termination },
+        model: mtran_rrt::settings::ModelSettings { margin: 0.2, ..PlannerSettings::default().model },
+        ..PlannerSettings::default()
+    };
     let mut planner = ModelPlanner::new(&unicycle, model, unicycle.world.clone(), goal, settings);
     let planned =
         planner.solve(Pose2::new(0.0, 0.0, 0.0), &Termination::iterations(200), &mut Events::progress(&mut |_| {}));

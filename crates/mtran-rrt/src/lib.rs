@@ -58,6 +58,8 @@ pub use lattice::{Lattice, LatticeResult, LatticeSettings, LatticeStep, Primitiv
 pub use planner::Rrt;
 pub use roles::{Goal, InputContext, Outcome, StatePropagator, StateValidityChecker, Stop, Termination};
 pub use se2::{Pose2, PoseGoal, Se2Bounds, Se2Goal, Se2Space, turn_deg, wrap_deg};
-pub use settings::{Limits, ModelSettings, PARAMS, Param, PlannerKind, PlannerSettings, RrtSettings, Section, SettingError, Value};
+pub use settings::{
+    Limits, ModelSettings, PARAMS, Param, PlannerKind, PlannerSettings, RrtSettings, Section, SettingError, Value,
+};
 pub use space::{Key, StateSpace, dist2};
 pub use tree::NearestTree;

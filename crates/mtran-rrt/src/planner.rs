@@ -263,7 +263,8 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
         let mut tree = NearestTree::new();
         tree.add(&start_key, 0);
         let s = &rrt.settings;
-        let sampler = DirectedInputSampler::new(rrt.space, rrt.context, rrt.inputs.len(), s.rrt.candidates, s.rrt.guided);
+        let sampler =
+            DirectedInputSampler::new(rrt.space, rrt.context, rrt.inputs.len(), s.rrt.candidates, s.rrt.guided);
         let radius = vec![f64::INFINITY];
         Ok(Self {
             rrt,

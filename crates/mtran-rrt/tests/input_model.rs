@@ -31,7 +31,15 @@ fn settings(seed: u64, guided: usize, keep_all: bool) -> PlannerSettings {
     PlannerSettings {
         dt: 1.0,
         termination: Limits { seed, threads: 1, ..paper.termination },
-        rrt: RrtSettings { candidates: 8, goal_bias: 0.1, guided, keep_all, dynamic_domain: 0.0, connect: 0, ..paper.rrt },
+        rrt: RrtSettings {
+            candidates: 8,
+            goal_bias: 0.1,
+            guided,
+            keep_all,
+            dynamic_domain: 0.0,
+            connect: 0,
+            ..paper.rrt
+        },
         ..paper
     }
 }
@@ -66,7 +74,12 @@ fn walk_to_30(inputs: &[Input], settings: PlannerSettings, iterations: usize) ->
     let goal = Se2Goal::new(g, &bounds, pose);
     let walk =
         |s: &State, u: &Input, dt: f64| Outcome { state: [s[0] + u[0] * dt, s[1], s[2] + u[1] * dt], valid: true };
-    let settings = PlannerSettings { dt: 1.0, termination: mtran_rrt::settings::Limits { threads: 1, ..settings.termination }, rrt: mtran_rrt::settings::RrtSettings { goal_bias: 1.0, ..settings.rrt }, ..settings };
+    let settings = PlannerSettings {
+        dt: 1.0,
+        termination: mtran_rrt::settings::Limits { threads: 1, ..settings.termination },
+        rrt: mtran_rrt::settings::RrtSettings { goal_bias: 1.0, ..settings.rrt },
+        ..settings
+    };
     let rrt = Rrt::new(&space, inputs, &walk, &goal).settings(settings);
     rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(iterations))
 }
@@ -79,7 +92,11 @@ fn guided_candidates_learn_the_fast_input() {
     let inputs: Vec<Input> =
         (0..100).map(|i| if i == 37 { [1.0, 0.0] } else { [0.1 * ((i % 7) as f64 - 3.0) / 3.0, 0.0] }).collect();
     let iterations = |guided: usize| {
-        let settings = PlannerSettings { termination: mtran_rrt::settings::Limits { seed: 9, ..PlannerSettings::paper().termination }, rrt: mtran_rrt::settings::RrtSettings { candidates: 4, guided, ..PlannerSettings::paper().rrt }, ..PlannerSettings::paper() };
+        let settings = PlannerSettings {
+            termination: mtran_rrt::settings::Limits { seed: 9, ..PlannerSettings::paper().termination },
+            rrt: mtran_rrt::settings::RrtSettings { candidates: 4, guided, ..PlannerSettings::paper().rrt },
+            ..PlannerSettings::paper()
+        };
         let (sol, data) = walk_to_30(&inputs, settings, 5000);
         assert_eq!(sol.status, PlannerStatus::Exact, "guided {guided}");
         let fast = sol.path[1..].iter().filter(|&&v| data.vertices[v].input == Some(37)).count();
@@ -102,7 +119,14 @@ fn guided_and_keep_all_trees_do_not_depend_on_threads() {
     let inputs = many_inputs();
     for (g, all) in [(4, false), (0, true), (3, true)] {
         let (s1, d1) = plan_with(&inputs, settings(5, g, all), 300);
-        let (s2, d2) = plan_with(&inputs, PlannerSettings { termination: mtran_rrt::settings::Limits { threads: 3, ..(settings(5, g, all)).termination }, ..settings(5, g, all) }, 300);
+        let (s2, d2) = plan_with(
+            &inputs,
+            PlannerSettings {
+                termination: mtran_rrt::settings::Limits { threads: 3, ..(settings(5, g, all)).termination },
+                ..settings(5, g, all)
+            },
+            300,
+        );
         assert_eq!(d1, d2, "guided {g}, keep_all {all}");
         assert_eq!(s1.path, s2.path);
     }
@@ -149,7 +173,11 @@ fn keep_all_adds_every_valid_candidate() {
 fn connect_extends_toward_one_target_many_times() {
     let inputs: Vec<Input> = vec![[1.0, 0.0], [0.5, 0.0], [-0.5, 0.0], [0.0, 90.0]];
     let run = |connect: usize| {
-        let settings = PlannerSettings { termination: mtran_rrt::settings::Limits { seed: 3, ..PlannerSettings::paper().termination }, rrt: mtran_rrt::settings::RrtSettings { candidates: 4, connect, ..PlannerSettings::paper().rrt }, ..PlannerSettings::paper() };
+        let settings = PlannerSettings {
+            termination: mtran_rrt::settings::Limits { seed: 3, ..PlannerSettings::paper().termination },
+            rrt: mtran_rrt::settings::RrtSettings { candidates: 4, connect, ..PlannerSettings::paper().rrt },
+            ..PlannerSettings::paper()
+        };
         walk_to_30(&inputs, settings, 1000)
     };
     let (once, _) = run(0);
@@ -192,7 +220,17 @@ fn guided_candidates_stop_proposing_an_input_that_fails_in_a_context() {
         Outcome { state: [x, s[1], s[2]], valid: !(fast && (10.0..=20.0).contains(&x)) }
     };
     let context = |s: &State| u64::from(near(s));
-    let settings = PlannerSettings { dt: 1.0, termination: mtran_rrt::settings::Limits { seed: 4, threads: 1, ..PlannerSettings::paper().termination }, rrt: mtran_rrt::settings::RrtSettings { candidates: 4, goal_bias: 1.0, guided: 1, ..PlannerSettings::paper().rrt }, ..PlannerSettings::paper() };
+    let settings = PlannerSettings {
+        dt: 1.0,
+        termination: mtran_rrt::settings::Limits { seed: 4, threads: 1, ..PlannerSettings::paper().termination },
+        rrt: mtran_rrt::settings::RrtSettings {
+            candidates: 4,
+            goal_bias: 1.0,
+            guided: 1,
+            ..PlannerSettings::paper().rrt
+        },
+        ..PlannerSettings::paper()
+    };
     let rrt = Rrt::new(&space, &inputs, &walk, &goal).context(&context).settings(settings);
     let (sol, data) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(5000));
     assert_eq!(sol.status, PlannerStatus::Exact);

@@ -79,8 +79,12 @@ fn time_limit_stops() {
     let space = Se2Space::new(BOUNDS, pose);
     let goal = Se2Goal::new(goal(), &BOUNDS, pose);
     let inputs = inputs();
-    let settings =
-        PlannerSettings { dt: 1.0, termination: mtran_rrt::settings::Limits { seed: 1, threads: 1, ..PlannerSettings::paper().termination }, rrt: mtran_rrt::settings::RrtSettings { candidates: 2, goal_bias: 0.0, ..PlannerSettings::paper().rrt }, ..PlannerSettings::paper() };
+    let settings = PlannerSettings {
+        dt: 1.0,
+        termination: mtran_rrt::settings::Limits { seed: 1, threads: 1, ..PlannerSettings::paper().termination },
+        rrt: mtran_rrt::settings::RrtSettings { candidates: 2, goal_bias: 0.0, ..PlannerSettings::paper().rrt },
+        ..PlannerSettings::paper()
+    };
     let rrt = Rrt::new(&space, &inputs, &slow, &goal).settings(settings);
     let (sol, data) =
         rrt.solve([0.0, 0.0, 0.0], &Termination::time(Duration::from_millis(100)).or_iterations(1_000_000));
@@ -102,7 +106,10 @@ fn cancel_flag_stops() {
     let space = Se2Space::new(BOUNDS, pose);
     let goal = Se2Goal::new(goal(), &BOUNDS, pose);
     let inputs = inputs();
-    let settings = PlannerSettings { termination: mtran_rrt::settings::Limits { seed: 2, threads: 1, ..PlannerSettings::paper().termination }, ..PlannerSettings::paper() };
+    let settings = PlannerSettings {
+        termination: mtran_rrt::settings::Limits { seed: 2, threads: 1, ..PlannerSettings::paper().termination },
+        ..PlannerSettings::paper()
+    };
     let rrt = Rrt::new(&space, &inputs, &cancelling, &goal).settings(settings);
     let (sol, _) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(1000).or_cancel(flag));
     assert_eq!(sol.stop, Some(Stop::Cancelled));
@@ -134,7 +141,17 @@ fn the_node_limit_stops_planning_with_that_many_vertices() {
     let goal = Se2Goal::new(goal(), &BOUNDS, pose);
     let inputs = inputs();
     for max_nodes in [1, 7, 50] {
-        let settings = PlannerSettings { dt: 1.0, termination: mtran_rrt::settings::Limits { seed: 5, threads: 1, max_nodes, ..PlannerSettings::default().termination }, rrt: mtran_rrt::settings::RrtSettings { candidates: 4, ..PlannerSettings::default().rrt }, ..Default::default() };
+        let settings = PlannerSettings {
+            dt: 1.0,
+            termination: mtran_rrt::settings::Limits {
+                seed: 5,
+                threads: 1,
+                max_nodes,
+                ..PlannerSettings::default().termination
+            },
+            rrt: mtran_rrt::settings::RrtSettings { candidates: 4, ..PlannerSettings::default().rrt },
+            ..Default::default()
+        };
         let rrt = Rrt::new(&space, &inputs, &propagate, &goal).settings(settings);
         let (sol, data) = rrt.solve([0.0, 0.0, 0.0], &Termination::iterations(100_000));
         assert_eq!(sol.stop, Some(Stop::Nodes), "max_nodes {max_nodes}");

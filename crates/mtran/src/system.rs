@@ -72,7 +72,8 @@ impl System {
         let set = scenario.input_set()?;
         let sim = Simulator::new(robot, scenario.physics, scenario.obstacles.clone(), Some(scenario.bounds))?;
         let p = &scenario.planner;
-        let space = Se2Bounds::new(scenario.bounds.min, scenario.bounds.max, p.rrt.position_weight, p.rrt.heading_weight);
+        let space =
+            Se2Bounds::new(scenario.bounds.min, scenario.bounds.max, p.rrt.position_weight, p.rrt.heading_weight);
         let goal = scenario.goal.region();
         Ok(Self { inputs: set.iter().collect(), scenario, sim, space, goal })
     }
@@ -167,7 +168,7 @@ impl System {
     /// Plans with the scenario's settings, overridden by `overrides` (seed, threads, limits
     /// and a cancel flag); `progress` is called after every iteration. The states are
     /// [`Node`]s, the propagator is a rollout, and the input model's context is
-    /// [`StanceLabel`]. The time limit and the cancel flag hold within one physics step:
+    /// [`crate::StanceLabel`]. The time limit and the cancel flag hold within one physics step:
     /// every rollout stops at the first step past the deadline or after the flag is set, and
     /// the planner discards the batch it cut short.
     pub fn plan(
@@ -227,7 +228,9 @@ impl System {
                 if late() && !cancel.is_some_and(|c| c.load(Ordering::Relaxed)) =>
             {
                 let p = seen.into_inner().unwrap_or_else(|e| e.into_inner());
-                let seconds = self.settings(overrides).map_or(self.scenario.planner.termination.time_limit, |s| s.termination.time_limit);
+                let seconds = self
+                    .settings(overrides)
+                    .map_or(self.scenario.planner.termination.time_limit, |s| s.termination.time_limit);
                 return Err(crate::model::ModelError::OutOfTime { seconds, done: p.done, total: p.total }.into());
             }
             r => r?,

@@ -154,8 +154,7 @@ fn per_step(sim: &Simulator, starts: &[SimState], p: &CoherentParams) -> ([f64; 
         let r = sim.rollout(s, p, 4.0, &RolloutOptions::default()).unwrap();
         let (dx, dy, _) = r.displacement();
         // The turn unwrapped sample to sample (a fast turn passes 180 degrees in 4 s).
-        let turn: f64 =
-            r.poses.windows(2).map(|w| mtran::mtran_rrt::turn_deg(w[0].theta_deg, w[1].theta_deg)).sum();
+        let turn: f64 = r.poses.windows(2).map(|w| mtran::mtran_rrt::turn_deg(w[0].theta_deg, w[1].theta_deg)).sum();
         for (a, v) in sum.iter_mut().zip([dx, dy, turn]) {
             *a += v / 2.0 / starts.len() as f64;
         }

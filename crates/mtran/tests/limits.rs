@@ -81,8 +81,11 @@ fn the_model_planners_replay_runs_beside_planning_and_is_the_same_as_after_it() 
     let system = System::new(fig11()).unwrap();
     let start = system.start(Start::Scenario).unwrap();
     let run_with = |threads: usize, cancel_replay: Option<Arc<AtomicBool>>| {
-        let overrides =
-            Overrides { cancel_replay, ..Default::default() }.with("threads", threads).unwrap().with("max_iterations", 8).unwrap();
+        let overrides = Overrides { cancel_replay, ..Default::default() }
+            .with("threads", threads)
+            .unwrap()
+            .with("max_iterations", 8)
+            .unwrap();
         system.run(start.clone(), &overrides, &mut |_| {}).unwrap()
     };
     let (one, two) = (run_with(1, None), run_with(2, None));
@@ -106,8 +109,9 @@ fn a_model_build_stops_at_the_time_limit_or_a_cancel_and_writes_nothing() {
     let system = System::new(scenario).unwrap();
     let start = system.start(Start::Scenario).unwrap();
     let dir = std::env::temp_dir().join(format!("mtran-limits-{}", std::process::id()));
-    let overrides =
-        Overrides { model_dir: Some(dir.clone()), build_model: true, ..Default::default() }.with("time_limit", 0.3).unwrap();
+    let overrides = Overrides { model_dir: Some(dir.clone()), build_model: true, ..Default::default() }
+        .with("time_limit", 0.3)
+        .unwrap();
     let t0 = Instant::now();
     let err = system.run(start.clone(), &overrides, &mut |_| {}).err().expect("the build cannot finish in 0.3 s");
     let took = t0.elapsed().as_secs_f64();

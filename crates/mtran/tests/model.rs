@@ -187,7 +187,10 @@ fn the_seed_moves_the_model_planners_start_within_half_a_unit_and_ten_degrees() 
     let system = System::new(scenario("open_field")).unwrap();
     let mut poses = Vec::new();
     for seed in 1..=10 {
-        let settings = mtran::mtran_rrt::PlannerSettings { termination: mtran_rrt::settings::Limits { seed, ..system.scenario.planner.termination }, ..system.scenario.planner };
+        let settings = mtran::mtran_rrt::PlannerSettings {
+            termination: mtran_rrt::settings::Limits { seed, ..system.scenario.planner.termination },
+            ..system.scenario.planner
+        };
         let (x, y, t) = system.start_pose(&settings);
         assert!(x.hypot(y) <= 0.5 && t.abs() <= 10.0, "seed {seed}: {x} {y} {t}");
         assert_eq!(system.start_pose(&settings), (x, y, t), "seeded");
@@ -240,7 +243,8 @@ fn searches_that_run_out_short_of_the_goal_are_followed_by_waypoints_round_the_w
     assert!(m("expansions") < 1500 * m("searches") + 1500, "every search kept to its budget: {:?}", run.data.counts);
     // The searches that reached a waypoint are recorded (the first for each waypoint, and
     // the repairs on the way to it), and tree.svg draws each waypoint once.
-    let mut reached: Vec<[f64; 2]> = run.data.searches.iter().filter(|e| e.reached).filter_map(|e| e.waypoint).collect();
+    let mut reached: Vec<[f64; 2]> =
+        run.data.searches.iter().filter(|e| e.reached).filter_map(|e| e.waypoint).collect();
     reached.dedup();
     assert_eq!(reached.len(), m("waypoints"));
     let svg = run.tree_svg(&system);

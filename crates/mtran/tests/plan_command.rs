@@ -103,7 +103,7 @@ fn the_rrts_tree_does_not_depend_on_its_rollout_threads() {
             "--kind",
             "Rrt",
             "--candidates",
-            "4",
+            "6",
             "--max-iterations",
             "2",
             "--threads",

@@ -33,7 +33,8 @@ fn outside(p: &Param) -> Option<String> {
 
 #[test]
 fn every_shipped_scenario_and_baseline_file_still_parses_and_flat_and_sectioned_agree() {
-    let mut files: Vec<PathBuf> = std::fs::read_dir(root().join("scenarios")).unwrap().map(|e| e.unwrap().path()).collect();
+    let mut files: Vec<PathBuf> =
+        std::fs::read_dir(root().join("scenarios")).unwrap().map(|e| e.unwrap().path()).collect();
     files.extend(std::fs::read_dir(root().join("benches/baseline")).unwrap().map(|e| e.unwrap().path()));
     let mut parsed = 0;
     for f in files.iter().filter(|f| f.extension().is_some_and(|e| e == "ron")) {
@@ -41,7 +42,8 @@ fn every_shipped_scenario_and_baseline_file_still_parses_and_flat_and_sectioned_
         parsed += 1;
     }
     assert!(parsed >= 10, "{parsed} files");
-    let flat = Scenario::from_ron(&with_planner("(kind: Rrt, seed: 4, candidates: 6, weight: 2.5)"), "flat.ron").unwrap();
+    let flat =
+        Scenario::from_ron(&with_planner("(kind: Rrt, seed: 4, candidates: 6, weight: 2.5)"), "flat.ron").unwrap();
     let nested = Scenario::from_ron(
         &with_planner("(kind: Rrt, termination: (seed: 4), rrt: (candidates: 6), model: (weight: 2.5))"),
         "nested.ron",

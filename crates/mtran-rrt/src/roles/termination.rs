@@ -26,12 +26,12 @@ pub enum Stop {
     Time,
     /// The cancel flag.
     Cancelled,
-    /// The tree reached its node limit ([`crate::PlannerSettings::max_nodes`]).
+    /// The tree reached its node limit ([`crate::Limits::max_nodes`]).
     Nodes,
     /// The model planner's search found no way on from where the robot is (or only ways
     /// that end short of the goal, [`crate::lattice`], several times in a row).
     Exhausted,
-    /// The physics rollout budget ([`crate::PlannerSettings::max_rollouts`]).
+    /// The physics rollout budget ([`crate::Limits::max_rollouts`]).
     Rollouts,
 }
 

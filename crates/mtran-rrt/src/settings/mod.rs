@@ -116,7 +116,14 @@ impl Default for PlannerSettings {
         let mut s = PlannerSettings {
             kind: PlannerKind::Model,
             dt: 0.0,
-            termination: Limits { max_iterations: 0, max_rollouts: 0, max_nodes: 0, time_limit: 0.0, seed: 0, threads: 0 },
+            termination: Limits {
+                max_iterations: 0,
+                max_rollouts: 0,
+                max_nodes: 0,
+                time_limit: 0.0,
+                seed: 0,
+                threads: 0,
+            },
             rrt: RrtSettings {
                 candidates: 0,
                 goal_bias: 0.0,
@@ -245,7 +252,8 @@ mod tests {
     fn outside(p: &Param, r: Range) -> Vec<Value> {
         let mut out = Vec::new();
         let below = if r.min_open { r.min } else { r.min - if p.ty == Type::Int { 1.0 } else { 1e-9 } };
-        let above = if r.max_open { r.max } else { r.max + if p.ty == Type::Int { 1.0 } else { 1e-6 * r.max.max(1.0) } };
+        let above =
+            if r.max_open { r.max } else { r.max + if p.ty == Type::Int { 1.0 } else { 1e-6 * r.max.max(1.0) } };
         for x in [below, above] {
             match p.ty {
                 Type::Int if x >= 0.0 && x < u64::MAX as f64 => out.push(Value::Int(x as u64)),
@@ -278,7 +286,8 @@ mod tests {
         }
         // The edges of each range are allowed: more threads than cores, the longest step.
         let mut edge = PlannerSettings::default();
-        for (name, v) in [("threads", Value::Int(256)), ("dt", Value::Float(60.0)), ("candidates", Value::Int(65_536))] {
+        for (name, v) in [("threads", Value::Int(256)), ("dt", Value::Float(60.0)), ("candidates", Value::Int(65_536))]
+        {
             edge.set(name, v).unwrap();
         }
         edge.validate().unwrap();

@@ -13,9 +13,30 @@ use std::fmt;
 
 /// Every name a `planner` section may hold: the parameters and the three sections.
 const FIELDS: &[&str] = &[
-    "kind", "dt", "termination", "rrt", "model", "max_iterations", "max_rollouts", "max_nodes", "time_limit", "seed",
-    "threads", "candidates", "goal_bias", "position_weight", "heading_weight", "guided", "keep_all",
-    "dynamic_domain", "connect", "weight", "margin", "replan_distance", "replan_heading_deg", "max_expansions",
+    "kind",
+    "dt",
+    "termination",
+    "rrt",
+    "model",
+    "max_iterations",
+    "max_rollouts",
+    "max_nodes",
+    "time_limit",
+    "seed",
+    "threads",
+    "candidates",
+    "goal_bias",
+    "position_weight",
+    "heading_weight",
+    "guided",
+    "keep_all",
+    "dynamic_domain",
+    "connect",
+    "weight",
+    "margin",
+    "replan_distance",
+    "replan_heading_deg",
+    "max_expansions",
 ];
 
 /// Reads fields into `settings`: at the top when `section` is `None` (any parameter, or a

@@ -211,9 +211,13 @@ impl Param {
     pub fn parse(&self, text: &str) -> Result<Value, String> {
         let t = text.trim();
         match self.ty {
-            Type::Int => t.parse().map(Value::Int).map_err(|_| format!("{} takes a whole number, not {t:?}", self.name)),
+            Type::Int => {
+                t.parse().map(Value::Int).map_err(|_| format!("{} takes a whole number, not {t:?}", self.name))
+            }
             Type::Float => t.parse().map(Value::Float).map_err(|_| format!("{} takes a number, not {t:?}", self.name)),
-            Type::Bool => t.parse().map(Value::Bool).map_err(|_| format!("{} takes true or false, not {t:?}", self.name)),
+            Type::Bool => {
+                t.parse().map(Value::Bool).map_err(|_| format!("{} takes true or false, not {t:?}", self.name))
+            }
             Type::Kind => match t {
                 "Model" | "model" => Ok(Value::Kind(PlannerKind::Model)),
                 "Rrt" | "rrt" | "RRT" => Ok(Value::Kind(PlannerKind::Rrt)),
@@ -320,54 +324,223 @@ pub const PARAMS: &[Param] = &[
             }
         },
     },
-    p!(dt, Common, Float, 2.0, Range::open_closed(0.0, MAX_DT), "s", "",
-       "Duration each input is held for (one planning step).", dt),
-    p!(max_iterations, Termination, Int, 2000, Range::closed(1.0, MAX_COUNT), "", "",
-       "Iteration limit (the RRT's extensions; the model planner's executed steps, discarded ones included).",
-       termination.max_iterations),
-    p!(max_rollouts, Termination, Int, 100_000_000, Range::closed(1.0, MAX_COUNT), "", "",
-       "Physics rollout budget: planning stops once this many propagations were made (checked before each RRT \
+    p!(
+        dt,
+        Common,
+        Float,
+        2.0,
+        Range::open_closed(0.0, MAX_DT),
+        "s",
+        "",
+        "Duration each input is held for (one planning step).",
+        dt
+    ),
+    p!(
+        max_iterations,
+        Termination,
+        Int,
+        2000,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "Iteration limit (the RRT's extensions; the model planner's executed steps, discarded ones included).",
+        termination.max_iterations
+    ),
+    p!(
+        max_rollouts,
+        Termination,
+        Int,
+        100_000_000,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "Physics rollout budget: planning stops once this many propagations were made (checked before each RRT \
         iteration and connect step, so a batch may end past it by less than one batch).",
-       termination.max_rollouts),
-    p!(max_nodes, Termination, Int, 1_000_000, Range::closed(1.0, MAX_COUNT), "", "",
-       "Limit on the vertices of the tree (about 1.8 KB each for the nine-module robot); the model planner's tree \
+        termination.max_rollouts
+    ),
+    p!(
+        max_nodes,
+        Termination,
+        Int,
+        1_000_000,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "Limit on the vertices of the tree (about 1.8 KB each for the nine-module robot); the model planner's tree \
         is its executed steps.",
-       termination.max_nodes),
-    p!(time_limit, Termination, Float, 300.0, Range::open_closed(0.0, MAX_TIME_LIMIT), "s", "a week",
-       "Wall-time limit; the planner and its propagations stop within one propagation step of it.",
-       termination.time_limit),
-    p!(seed, Termination, Int, 0, Range::closed(0.0, u64::MAX as f64), "", "",
-       "The seed every random choice derives from (for the model planner, the start's jitter).", termination.seed),
-    p!(threads, Termination, Int, 0, Range::closed(0.0, 256.0), "", "0: one per core",
-       "Worker threads (0: one per core); the result does not depend on the count.", termination.threads),
-    p!(candidates, Rrt, Int, 8, Range::closed(1.0, 65_536.0), "", "",
-       "Candidate inputs tried per extension (K); all of them when the set has K or fewer.", rrt.candidates),
-    p!(goal_bias, Rrt, Float, 0.3, Range::closed(0.0, 1.0), "", "",
-       "Probability of steering toward the goal instead of a uniform sample (the paper: 0.05).", rrt.goal_bias),
-    p!(position_weight, Rrt, Float, 1.0, Range::open_closed(0.0, 1000.0), "", "",
-       "Weight of one unit of position in the RRT's metric.", rrt.position_weight),
-    p!(heading_weight, Rrt, Float, 3.0, Range::closed(0.0, 1000.0), "", "",
-       "Weight of the heading embedding (w cos Theta, w sin Theta) in the RRT's metric.", rrt.heading_weight),
-    p!(guided, Rrt, Int, 4, Range::closed(0.0, 65_535.0), "", "0, or less than candidates",
-       "Candidates chosen by the learned input model instead of at random (0: all random, as the paper).",
-       rrt.guided),
-    p!(keep_all, Rrt, Bool, true,
-       "Add every valid candidate to the tree, not only the one ending nearest the target.", rrt.keep_all),
-    p!(dynamic_domain, Rrt, Float, 3.0, Range::closed(0.0, 1_000_000.0), "", "0: off",
-       "Dynamic-domain radius in key units (Yershova et al., 2005).", rrt.dynamic_domain),
-    p!(connect, Rrt, Int, 5, Range::closed(0.0, 10_000.0), "", "0: off",
-       "Greedy extensions of a new vertex toward the same target while each ends nearer (RRT-Connect's).",
-       rrt.connect),
-    p!(weight, Model, Float, 8.0, Range::closed(1.0, 100.0), "", "",
-       "Weight of weighted A* (f = g + weight h); 1 is plain A*.", model.weight),
-    p!(margin, Model, Float, 0.3, Range::closed(0.0, 10.0), "u", "",
-       "Clearance kept from walls on top of each step's own spread.", model.margin),
-    p!(replan_distance, Model, Float, 0.3, Range::open_closed(0.0, 100.0), "u", "",
-       "Repair when an executed step ends farther than this (plus its spread) from the plan.",
-       model.replan_distance),
-    p!(replan_heading_deg, Model, Float, 10.0, Range::open_closed(0.0, 180.0), "deg", "",
-       "Repair when an executed step's heading differs by more than this (plus its spread) from the plan.",
-       model.replan_heading_deg),
-    p!(max_expansions, Model, Int, 50_000, Range::closed(1.0, MAX_COUNT), "", "",
-       "The most lattice states one search expands.", model.max_expansions),
+        termination.max_nodes
+    ),
+    p!(
+        time_limit,
+        Termination,
+        Float,
+        300.0,
+        Range::open_closed(0.0, MAX_TIME_LIMIT),
+        "s",
+        "a week",
+        "Wall-time limit; the planner and its propagations stop within one propagation step of it.",
+        termination.time_limit
+    ),
+    p!(
+        seed,
+        Termination,
+        Int,
+        0,
+        Range::closed(0.0, u64::MAX as f64),
+        "",
+        "",
+        "The seed every random choice derives from (for the model planner, the start's jitter).",
+        termination.seed
+    ),
+    p!(
+        threads,
+        Termination,
+        Int,
+        0,
+        Range::closed(0.0, 256.0),
+        "",
+        "0: one per core",
+        "Worker threads (0: one per core); the result does not depend on the count.",
+        termination.threads
+    ),
+    p!(
+        candidates,
+        Rrt,
+        Int,
+        8,
+        Range::closed(1.0, 65_536.0),
+        "",
+        "",
+        "Candidate inputs tried per extension (K); all of them when the set has K or fewer.",
+        rrt.candidates
+    ),
+    p!(
+        goal_bias,
+        Rrt,
+        Float,
+        0.3,
+        Range::closed(0.0, 1.0),
+        "",
+        "",
+        "Probability of steering toward the goal instead of a uniform sample (the paper: 0.05).",
+        rrt.goal_bias
+    ),
+    p!(
+        position_weight,
+        Rrt,
+        Float,
+        1.0,
+        Range::open_closed(0.0, 1000.0),
+        "",
+        "",
+        "Weight of one unit of position in the RRT's metric.",
+        rrt.position_weight
+    ),
+    p!(
+        heading_weight,
+        Rrt,
+        Float,
+        3.0,
+        Range::closed(0.0, 1000.0),
+        "",
+        "",
+        "Weight of the heading embedding (w cos Theta, w sin Theta) in the RRT's metric.",
+        rrt.heading_weight
+    ),
+    p!(
+        guided,
+        Rrt,
+        Int,
+        4,
+        Range::closed(0.0, 65_535.0),
+        "",
+        "0, or less than candidates",
+        "Candidates chosen by the learned input model instead of at random (0: all random, as the paper).",
+        rrt.guided
+    ),
+    p!(
+        keep_all,
+        Rrt,
+        Bool,
+        true,
+        "Add every valid candidate to the tree, not only the one ending nearest the target.",
+        rrt.keep_all
+    ),
+    p!(
+        dynamic_domain,
+        Rrt,
+        Float,
+        3.0,
+        Range::closed(0.0, 1_000_000.0),
+        "",
+        "0: off",
+        "Dynamic-domain radius in key units (Yershova et al., 2005).",
+        rrt.dynamic_domain
+    ),
+    p!(
+        connect,
+        Rrt,
+        Int,
+        5,
+        Range::closed(0.0, 10_000.0),
+        "",
+        "0: off",
+        "Greedy extensions of a new vertex toward the same target while each ends nearer (RRT-Connect's).",
+        rrt.connect
+    ),
+    p!(
+        weight,
+        Model,
+        Float,
+        8.0,
+        Range::closed(1.0, 100.0),
+        "",
+        "",
+        "Weight of weighted A* (f = g + weight h); 1 is plain A*.",
+        model.weight
+    ),
+    p!(
+        margin,
+        Model,
+        Float,
+        0.3,
+        Range::closed(0.0, 10.0),
+        "u",
+        "",
+        "Clearance kept from walls on top of each step's own spread.",
+        model.margin
+    ),
+    p!(
+        replan_distance,
+        Model,
+        Float,
+        0.3,
+        Range::open_closed(0.0, 100.0),
+        "u",
+        "",
+        "Repair when an executed step ends farther than this (plus its spread) from the plan.",
+        model.replan_distance
+    ),
+    p!(
+        replan_heading_deg,
+        Model,
+        Float,
+        10.0,
+        Range::open_closed(0.0, 180.0),
+        "deg",
+        "",
+        "Repair when an executed step's heading differs by more than this (plus its spread) from the plan.",
+        model.replan_heading_deg
+    ),
+    p!(
+        max_expansions,
+        Model,
+        Int,
+        50_000,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "The most lattice states one search expands.",
+        model.max_expansions
+    ),
 ];

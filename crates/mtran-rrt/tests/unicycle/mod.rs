@@ -65,8 +65,12 @@ pub fn plan(seed: u64, threads: usize, term: &Termination) -> (Solution, Planner
     let goal = Se2Goal::new(g, &BOUNDS, pose);
     let inputs = inputs();
     let validity = |s: &State| !hits(s);
-    let settings =
-        PlannerSettings { dt: 1.0, termination: mtran_rrt::settings::Limits { seed, threads, ..PlannerSettings::paper().termination }, rrt: mtran_rrt::settings::RrtSettings { candidates: 4, goal_bias: 0.1, ..PlannerSettings::paper().rrt }, ..PlannerSettings::paper() };
+    let settings = PlannerSettings {
+        dt: 1.0,
+        termination: mtran_rrt::settings::Limits { seed, threads, ..PlannerSettings::paper().termination },
+        rrt: mtran_rrt::settings::RrtSettings { candidates: 4, goal_bias: 0.1, ..PlannerSettings::paper().rrt },
+        ..PlannerSettings::paper()
+    };
     let rrt = Rrt::new(&space, &inputs, &propagate, &goal).validity(&validity).settings(settings);
     rrt.solve([0.0, 0.0, 0.0], term)
 }

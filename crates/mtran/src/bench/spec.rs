@@ -262,8 +262,11 @@ impl<'de> Deserialize<'de> for BenchSpec {
                         "jobs" => jobs = map.next_value()?,
                         other => {
                             let Some(p) = mtran_rrt::settings::param(other) else {
-                                let all: Vec<&str> =
-                                    SPEC_FIELDS.iter().copied().chain(mtran_rrt::PARAMS.iter().map(|p| p.name)).collect();
+                                let all: Vec<&str> = SPEC_FIELDS
+                                    .iter()
+                                    .copied()
+                                    .chain(mtran_rrt::PARAMS.iter().map(|p| p.name))
+                                    .collect();
                                 return Err(A::Error::custom(format!(
                                     "unknown field `{other}`, expected one of {}",
                                     all.join(", ")

@@ -3,7 +3,7 @@
 //! parallel on a pool of its own, in a fixed order, so the model does not depend on the
 //! thread count.
 
-use super::{Entry, Situation, ModelError, ModelKey, MotionModel, PREP_SEED, SAMPLES, START_SITUATION};
+use super::{Entry, ModelError, ModelKey, MotionModel, PREP_SEED, SAMPLES, START_SITUATION, Situation};
 use crate::system::SETTLE_SECONDS;
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;

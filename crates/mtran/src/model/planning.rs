@@ -12,7 +12,7 @@ use mtran_rrt::Pose2;
 use mtran_rrt::model::{BoxWorld, Execution, Follows, Prediction, Rect, StepExecutor, Verdict};
 use mtran_sim::{Bounds, Invalid, Obstacle, Rollout, RolloutOptions, SimError};
 
-/// A [`MotionModel`] as the model planner reads it: situation [`START_SITUATION`] is the
+/// A [`MotionModel`] as the model planner reads it: situation [`super::START_SITUATION`] is the
 /// settled start, each other one a stance of the input set, and each input leads to its
 /// stance's situation.
 #[derive(Clone, Debug, PartialEq)]
