@@ -119,12 +119,22 @@ pub fn ompl_log(spec: &BenchSpec, name: &str, time_limit: f64, records: &[&RunRe
         let _ = writeln!(o, "control_{}", p.name);
         match &p.planner {
             Some(s) => {
-                let v = serde_json::to_value(s).unwrap_or_default();
-                let map = v.as_object().cloned().unwrap_or_default();
-                let common: Vec<_> = map.iter().filter(|(k, _)| !matches!(k.as_str(), "seed" | "threads")).collect();
+                // Every declared parameter but the run's own (seed, threads), by name.
+                let mut common: Vec<(&str, String)> = mtran_rrt::PARAMS
+                    .iter()
+                    .filter(|p| !matches!(p.name, "seed" | "threads"))
+                    .map(|p| {
+                        let text = match (p.get)(s) {
+                            mtran_rrt::Value::Float(x) => serde_json::Value::from(x).to_string(),
+                            v => v.to_string(),
+                        };
+                        (p.name, text)
+                    })
+                    .collect();
+                common.sort();
                 let _ = writeln!(o, "{} common properties", common.len());
                 for (k, v) in common {
-                    let _ = writeln!(o, "{k} = {}", v.to_string().trim_matches('"'));
+                    let _ = writeln!(o, "{k} = {v}");
                 }
             }
             None => {

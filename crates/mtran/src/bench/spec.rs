@@ -240,6 +240,17 @@ impl BenchSpec {
 /// The fields of a sweep file besides the planner parameters.
 const SPEC_FIELDS: &[&str] = &["name", "scenarios", "planners", "seeds", "threads_per_run", "jobs"];
 
+/// Every field a sweep file may have: its own and the declared planner parameters.
+const ALL_FIELDS: [&str; SPEC_FIELDS.len() + mtran_rrt::PARAMS.len()] = {
+    let mut all = [""; SPEC_FIELDS.len() + mtran_rrt::PARAMS.len()];
+    let mut i = 0;
+    while i < all.len() {
+        all[i] = if i < SPEC_FIELDS.len() { SPEC_FIELDS[i] } else { mtran_rrt::PARAMS[i - SPEC_FIELDS.len()].name };
+        i += 1;
+    }
+    all
+};
+
 impl<'de> Deserialize<'de> for BenchSpec {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         use serde::de::{Error, MapAccess, Visitor};
@@ -262,15 +273,7 @@ impl<'de> Deserialize<'de> for BenchSpec {
                         "jobs" => jobs = map.next_value()?,
                         other => {
                             let Some(p) = mtran_rrt::settings::param(other) else {
-                                let all: Vec<&str> = SPEC_FIELDS
-                                    .iter()
-                                    .copied()
-                                    .chain(mtran_rrt::PARAMS.iter().map(|p| p.name))
-                                    .collect();
-                                return Err(A::Error::custom(format!(
-                                    "unknown field `{other}`, expected one of {}",
-                                    all.join(", ")
-                                )));
+                                return Err(A::Error::unknown_field(other, &ALL_FIELDS));
                             };
                             use mtran_rrt::settings::table::Type;
                             let v = match p.ty {
