@@ -321,6 +321,15 @@ def plan(
     replan_distance: Optional[float] = None,
     replan_heading_deg: Optional[float] = None,
     max_expansions: Optional[int] = None,
+    cell: Optional[float] = None,
+    heading_cell_deg: Optional[float] = None,
+    goal_shrink: Optional[float] = None,
+    switch_cost: Optional[float] = None,
+    max_unreached: Optional[int] = None,
+    max_escapes: Optional[int] = None,
+    waypoint_ahead: Optional[float] = None,
+    waypoint_tolerance: Optional[float] = None,
+    route_clearance: Optional[float] = None,
 ) -> PlanResult: ...
 
 def planner_params() -> list[dict[str, Any]]: ...

@@ -5,7 +5,7 @@
 
 use crate::error::ScenarioError;
 use crate::label::StanceLabel;
-use crate::model::{MotionModel, MtranModelPlanner, StanceModel, box_world};
+use crate::model::{BuildProgress, MotionModel, MtranModelPlanner, StanceModel, box_world};
 use crate::overrides::Overrides;
 use crate::report::PlanRun;
 use crate::system::{Node, System};
@@ -62,17 +62,18 @@ impl System {
 
     /// The planner `settings.kind` names: the one place the choice is made. The model
     /// planner's motion model is found (or built, within the deadline of a run started at
-    /// `t0`) by [`System::motion_model`].
+    /// `t0`, `build` following the build) by [`System::motion_model`].
     pub fn planner(
         &self,
         settings: &PlannerSettings,
         overrides: &Overrides,
         t0: Instant,
+        build: &(dyn Fn(BuildProgress) + Sync),
     ) -> Result<Box<dyn Planner<Node> + '_>, ScenarioError> {
         Ok(match settings.kind {
             PlannerKind::Rrt => Box::new(RrtPlanner { system: self, settings: *settings }),
             PlannerKind::Model => {
-                let model = self.motion_model(overrides, Some(settings.deadline(t0)), &|_| {})?;
+                let model = self.motion_model(overrides, Some(settings.deadline(t0)), build)?;
                 Box::new(self.model_planner(model, *settings)?)
             }
         })
@@ -90,7 +91,22 @@ impl System {
     ) -> Result<PlanRun, ScenarioError> {
         let t0 = Instant::now();
         let settings = self.settings(overrides)?;
-        let mut planner = self.planner(&settings, overrides, t0)?;
+        let planner = self.planner(&settings, overrides, t0, &|_| {})?;
+        Ok(self.run_with(planner, start, settings, overrides, t0, progress))
+    }
+
+    /// [`System::run`] with a planner made by [`System::planner`] from `settings` (checked:
+    /// [`System::settings`]) for a run that started at `t0` (its time limit counts from
+    /// then, a model build included).
+    pub fn run_with(
+        &self,
+        mut planner: Box<dyn Planner<Node> + '_>,
+        start: Node,
+        settings: PlannerSettings,
+        overrides: &Overrides,
+        t0: Instant,
+        progress: &mut (dyn FnMut(&Progress) + Send),
+    ) -> PlanRun {
         let term = self.termination(&settings, overrides, t0);
         let mut streamed = None;
         let planned = if planner.path_only_grows() && settings.termination.threads != 1 {
@@ -121,6 +137,6 @@ impl System {
         };
         let wall_seconds = t0.elapsed().as_secs_f64();
         let planner = planner.name();
-        Ok(PlanRun { start, solution, data, replay, seed: settings.termination.seed, settings, wall_seconds, planner })
+        PlanRun { start, solution, data, replay, seed: settings.termination.seed, settings, wall_seconds, planner }
     }
 }

@@ -8,7 +8,7 @@ use super::ModelStats;
 use super::planner::{ModelPlanner, Walk};
 use super::roles::{Execution, MotionModel, StepExecutor, Verdict};
 use super::search::View;
-use super::steps::{BanKey, Steps, mode_after};
+use super::steps::{BanKey, mode_after};
 use crate::data::Vertex;
 use crate::lattice::{LatticeStep, apply};
 use crate::roles::Stop;
@@ -47,7 +47,7 @@ where
         let done = self.executor.execute(&w.data.vertices[w.at].state, input, self.settings.dt, &|| stop().is_some());
         w.propagation += tr.elapsed();
         w.rollouts += 1;
-        let ban = Steps::<M>::ban_key(here, w.mode, input);
+        let ban = self.steps.ban_key(here, w.mode, input);
         let joined = w.data.vertices.len();
         match done {
             Execution::Stopped => return false,

@@ -8,10 +8,6 @@ use crate::se2::PoseGoal;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-/// Cell of the heuristic's grid (u for M-TRAN). Fixed at the lattice's own cell
-/// ([`super::CELL`]): a coarser grid misses the gaps the lattice passes through.
-pub const GRID_CELL: f64 = 0.25;
-
 /// How close to a wall the heuristic's grid lets the robot's reference point pass (half an
 /// M-TRAN block: less than any real clearance, so the estimate stays a lower bound). Fixed
 /// for that reason.
@@ -23,6 +19,9 @@ pub const GRID_CLEARANCE: f64 = 0.5;
 pub(super) struct CostGrid {
     min: [f64; 2],
     n: [usize; 2],
+    /// The grid's cell: the lattice's own (a coarser grid misses the gaps the lattice passes
+    /// through).
+    cell: f64,
     cost: Vec<f64>,
 }
 
@@ -34,13 +33,12 @@ impl CostGrid {
         low_speed: &dyn Fn(f64) -> f64,
         dt: f64,
         clearance: f64,
+        cell: f64,
     ) -> Self {
         let b = world;
-        let n = [
-            ((b.max[0] - b.min[0]) / GRID_CELL).ceil() as usize + 1,
-            ((b.max[1] - b.min[1]) / GRID_CELL).ceil() as usize + 1,
-        ];
-        let centre = |ix: usize, iy: usize| [b.min[0] + ix as f64 * GRID_CELL, b.min[1] + iy as f64 * GRID_CELL];
+        let n =
+            [((b.max[0] - b.min[0]) / cell).ceil() as usize + 1, ((b.max[1] - b.min[1]) / cell).ceil() as usize + 1];
+        let centre = |ix: usize, iy: usize| [b.min[0] + ix as f64 * cell, b.min[1] + iy as f64 * cell];
         // Time per unit length through each cell (infinite: blocked).
         let mut pace = vec![dt / vmax; n[0] * n[1]];
         for iy in 0..n[1] {
@@ -74,7 +72,7 @@ impl CostGrid {
             if c > cost[k] {
                 continue;
             }
-            for (j, len) in neighbours(n, k) {
+            for (j, len) in neighbours(n, k, cell) {
                 let step = len * 0.5 * (pace[k] + pace[j]);
                 if c + step < cost[j] {
                     cost[j] = c + step;
@@ -82,12 +80,12 @@ impl CostGrid {
                 }
             }
         }
-        CostGrid { min: b.min, n, cost }
+        CostGrid { min: b.min, n, cell, cost }
     }
 
     fn index(&self, x: f64, y: f64) -> usize {
-        let ix = ((x - self.min[0]) / GRID_CELL).round().clamp(0.0, (self.n[0] - 1) as f64) as usize;
-        let iy = ((y - self.min[1]) / GRID_CELL).round().clamp(0.0, (self.n[1] - 1) as f64) as usize;
+        let ix = ((x - self.min[0]) / self.cell).round().clamp(0.0, (self.n[0] - 1) as f64) as usize;
+        let iy = ((y - self.min[1]) / self.cell).round().clamp(0.0, (self.n[1] - 1) as f64) as usize;
         iy * self.n[0] + ix
     }
 
@@ -106,7 +104,7 @@ impl CostGrid {
         let mut walked = 0.0;
         while walked < ahead && self.cost[k] > 0.0 {
             let mut best = (self.cost[k], k, 0.0);
-            for (j, len) in neighbours(self.n, k) {
+            for (j, len) in neighbours(self.n, k, self.cell) {
                 if self.cost[j] < best.0 {
                     best = (self.cost[j], j, len);
                 }
@@ -116,20 +114,20 @@ impl CostGrid {
             }
             (k, walked) = (best.1, walked + best.2);
         }
-        Some([self.min[0] + (k % self.n[0]) as f64 * GRID_CELL, self.min[1] + (k / self.n[0]) as f64 * GRID_CELL])
+        Some([self.min[0] + (k % self.n[0]) as f64 * self.cell, self.min[1] + (k / self.n[0]) as f64 * self.cell])
     }
 }
 
 /// The 8 neighbours of cell `k` of a grid of `n` cells inside it, each with the length of the
 /// step to it (u).
-fn neighbours(n: [usize; 2], k: usize) -> impl Iterator<Item = (usize, f64)> {
+fn neighbours(n: [usize; 2], k: usize, cell: f64) -> impl Iterator<Item = (usize, f64)> {
     let (ix, iy) = ((k % n[0]) as i64, (k / n[0]) as i64);
     [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)].into_iter().filter_map(move |(dx, dy)| {
         let (jx, jy) = (ix + dx, iy + dy);
         if jx < 0 || jy < 0 || jx >= n[0] as i64 || jy >= n[1] as i64 {
             return None;
         }
-        let len = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * GRID_CELL;
+        let len = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 } * cell;
         Some((jy as usize * n[0] + jx as usize, len))
     })
 }
@@ -147,7 +145,7 @@ mod tests {
         use super::super::world::BoxObstacle;
         let wall = BoxObstacle { center: [2.5, 0.0], size: [1.0, 9.0], yaw_deg: 0.0, underside: 0.0 };
         let field = BoxWorld { min: [-10.0, -10.0], max: [10.0, 10.0], obstacles: vec![wall], body_radius: 0.7 };
-        let g = CostGrid::build(&field, &goal(5.0, 0.0, 180.0), 1.0, &|_| 1.0, 1.0, 2.0);
+        let g = CostGrid::build(&field, &goal(5.0, 0.0, 180.0), 1.0, &|_| 1.0, 1.0, 2.0, 0.25);
         // Five units along the way from behind the wall: toward its end, not through it.
         let w = g.ahead(0.0, 0.0, 5.0).unwrap();
         assert!(w[0] < 2.5 - 2.0 && w[1].abs() > 2.0, "{w:?}");

@@ -6,7 +6,7 @@ use super::recovery::{Recovery, Replan};
 use super::roles::{MotionModel, StepExecutor};
 use super::steps::{START_MODE, Steps};
 use super::world::BoxWorld;
-use super::{Explored, GOAL_SHRINK, ModelStats};
+use super::{Explored, ModelStats};
 use crate::base::{Events, Planned, Planner};
 use crate::data::{PlannerData, PlannerStatus, Progress, Solution};
 use crate::lattice::LatticeStep;
@@ -29,7 +29,7 @@ pub struct ModelPlanner<'a, S, E, M> {
     /// The heuristic's grid toward the goal.
     pub(super) goal_grid: Option<CostGrid>,
     /// The grid the waypoints are picked on: toward the goal, keeping
-    /// [`super::ROUTE_CLEARANCE`] from walls (built when first needed).
+    /// `route_clearance` from walls (built when first needed).
     pub(super) route: Option<CostGrid>,
     _state: PhantomData<fn(S)>,
 }
@@ -63,7 +63,7 @@ where
     /// `replan_heading_deg`, `max_expansions`, `dt` (the duration each input is held for) and
     /// the limits.
     pub fn new(executor: &'a E, model: M, world: BoxWorld, goal: PoseGoal, settings: PlannerSettings) -> Self {
-        let steps = Steps::new(model, world.has_overhead());
+        let steps = Steps::new(model, world.has_overhead(), &settings.model);
         ModelPlanner { executor, world, goal, settings, steps, goal_grid: None, route: None, _state: PhantomData }
     }
 
@@ -81,7 +81,8 @@ where
     /// step's pace (under overhead obstacles the fastest that fits).
     pub(super) fn grid_to(&self, goal: &PoseGoal, clearance: f64) -> CostGrid {
         let dt = self.steps.model.step_duration();
-        CostGrid::build(&self.world, goal, self.steps.limits.0, &|u| self.steps.low_speed(u), dt, clearance)
+        let cell = self.settings.model.cell;
+        CostGrid::build(&self.world, goal, self.steps.limits.0, &|u| self.steps.low_speed(u), dt, clearance, cell)
     }
 
     /// The pose of the vertex the walk stands at.
@@ -98,8 +99,8 @@ where
         let stop = || termination.interrupted(t0);
         let goal = self.goal;
         let aim = PoseGoal {
-            position_tolerance: goal.position_tolerance * GOAL_SHRINK,
-            heading_tolerance_deg: goal.heading_tolerance_deg * GOAL_SHRINK,
+            position_tolerance: goal.position_tolerance * self.settings.model.goal_shrink,
+            heading_tolerance_deg: goal.heading_tolerance_deg * self.settings.model.goal_shrink,
             ..goal
         };
         self.goal_grid = Some(self.grid_to(&aim, GRID_CLEARANCE));
@@ -111,7 +112,7 @@ where
             plan: VecDeque::new(),
             rollouts: 0,
             propagation: Duration::ZERO,
-            recovery: Recovery::default(),
+            recovery: Recovery::new(&self.settings.model),
             explored: Vec::new(),
             stats: ModelStats { primitives: self.steps.primitives.iter().map(Vec::len).sum(), ..Default::default() },
         };

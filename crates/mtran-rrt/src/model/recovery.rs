@@ -1,18 +1,19 @@
 //! When a search runs out short of the goal: the recovery's state (how many searches in a
 //! row ran out, how many steps in a row were discarded, the waypoint headed for) and the
-//! replan that reads it. After more than [`MAX_UNREACHED`] searches in a row have run out,
-//! the walk heads for a waypoint along the grid's shortest way instead ([`WAYPOINT_AHEAD`],
-//! or half as far where that cannot be reached); where nothing leads on, it gives up.
+//! replan that reads it. After more than `max_unreached` searches in a row have run out, the
+//! walk heads for a waypoint along the grid's shortest way instead (`waypoint_ahead`, or half
+//! as far where that cannot be reached); where nothing leads on, it gives up (the parameters
+//! of [`crate::settings::ModelSettings`]).
 
 use super::heuristic::{CostGrid, GRID_CLEARANCE};
 use super::planner::{ModelPlanner, Walk};
 use super::roles::{MotionModel, StepExecutor};
 use super::search::{View, search_to};
 use super::steps::lattice_settings;
-use super::{MAX_ESCAPES, MAX_UNREACHED, ROUTE_CLEARANCE, WAYPOINT_AHEAD, WAYPOINT_TOLERANCE};
 use crate::lattice::LatticeResult;
 use crate::roles::Stop;
 use crate::se2::PoseGoal;
+use crate::settings::ModelSettings;
 
 /// A waypoint headed for, with the grid that prices the way to it.
 pub(super) struct Waypoint {
@@ -21,12 +22,13 @@ pub(super) struct Waypoint {
 }
 
 /// The recovery's state.
-#[derive(Default)]
 pub(super) struct Recovery {
-    /// Searches in a row that ran out short of the goal (see [`MAX_UNREACHED`]).
+    /// Searches in a row that ran out short of the goal, and how many may.
     unreached: usize,
-    /// Steps discarded in a row (see [`MAX_ESCAPES`]).
+    max_unreached: usize,
+    /// Steps discarded in a row, and how many do not count toward `max_unreached`.
     escaping: usize,
+    max_escapes: usize,
     /// The waypoint the walk is heading for.
     waypoint: Option<Waypoint>,
     /// Whether it has had to head for one: from then on, every search that runs out short of
@@ -35,6 +37,18 @@ pub(super) struct Recovery {
 }
 
 impl Recovery {
+    /// A recovery with nothing to recover from yet, with the limits of `settings`.
+    pub(super) fn new(settings: &ModelSettings) -> Self {
+        Recovery {
+            unreached: 0,
+            max_unreached: settings.max_unreached,
+            escaping: 0,
+            max_escapes: settings.max_escapes,
+            waypoint: None,
+            astray: false,
+        }
+    }
+
     /// Records an executed step: it joined the path, or it was discarded.
     pub(super) fn stepped(&mut self, joined: bool) {
         self.escaping = if joined { 0 } else { self.escaping + 1 };
@@ -44,7 +58,7 @@ impl Recovery {
     fn searched(&mut self, reached: bool, toward_waypoint: bool) {
         self.unreached = if reached {
             0
-        } else if (1..=MAX_ESCAPES).contains(&self.escaping) {
+        } else if (1..=self.max_escapes).contains(&self.escaping) {
             // The last step was discarded and banned: the search has one way fewer.
             self.unreached
         } else {
@@ -57,12 +71,12 @@ impl Recovery {
 
     /// Whether a search for the goal that ran out should be followed by one for a waypoint.
     fn wants_waypoint(&self) -> bool {
-        self.astray || self.unreached > MAX_UNREACHED
+        self.astray || self.unreached > self.max_unreached
     }
 
     /// Whether searches have run out too often to go on.
     fn exhausted(&self) -> bool {
-        self.unreached > MAX_UNREACHED
+        self.unreached > self.max_unreached
     }
 }
 
@@ -98,7 +112,7 @@ where
         toward_waypoint: bool,
         stop: &dyn Fn() -> bool,
     ) -> LatticeResult {
-        let lattice = lattice_settings(self.settings.model.weight, self.settings.model.max_expansions);
+        let lattice = lattice_settings(&self.settings.model);
         let (stats, explored) = (&mut w.stats, &mut w.explored);
         search_to(self.view(grid), here, w.mode, target, toward_waypoint, &lattice, stop, stats, explored)
     }
@@ -133,7 +147,8 @@ where
             // Going to the nearest state found has not led to the goal: head for a waypoint
             // along the grid's shortest way instead (any heading), and search for the goal
             // again from there.
-            for ahead in [WAYPOINT_AHEAD, WAYPOINT_AHEAD / 2.0] {
+            let ahead0 = self.settings.model.waypoint_ahead;
+            for ahead in [ahead0, ahead0 / 2.0] {
                 let Some(target) = self.waypoint(here, aim, ahead) else { break };
                 let rw = self.search(w, here, &target.goal, Some(&target.grid), true, &stop_search);
                 if rw.stopped {
@@ -156,24 +171,21 @@ where
     }
 
     /// The waypoint `ahead` along the shortest way from `here` to `aim` (on the grid that
-    /// keeps [`ROUTE_CLEARANCE`] from walls where `here` has a way on it, else on the
+    /// keeps `route_clearance` from walls where `here` has a way on it, else on the
     /// heuristic's own), with any heading and its grid; `None` where there is no way or the
     /// waypoint would be where the robot already is.
     fn waypoint(&mut self, here: [f64; 3], aim: &PoseGoal, ahead: f64) -> Option<Waypoint> {
         if self.route.is_none() {
-            self.route = Some(self.grid_to(aim, ROUTE_CLEARANCE));
+            self.route = Some(self.grid_to(aim, self.settings.model.route_clearance));
         }
         let w = self.route.as_ref().and_then(|g| g.ahead(here[0], here[1], ahead));
         let w = w.or_else(|| self.goal_grid.as_ref().and_then(|g| g.ahead(here[0], here[1], ahead)))?;
-        if (w[0] - here[0]).hypot(w[1] - here[1]) <= WAYPOINT_TOLERANCE {
+        let tolerance = self.settings.model.waypoint_tolerance;
+        if (w[0] - here[0]).hypot(w[1] - here[1]) <= tolerance {
             return None;
         }
-        let goal = PoseGoal {
-            position: w,
-            heading_deg: 0.0,
-            position_tolerance: WAYPOINT_TOLERANCE,
-            heading_tolerance_deg: 180.0,
-        };
+        let goal =
+            PoseGoal { position: w, heading_deg: 0.0, position_tolerance: tolerance, heading_tolerance_deg: 180.0 };
         Some(Waypoint { grid: self.grid_to(&goal, GRID_CLEARANCE), goal })
     }
 }

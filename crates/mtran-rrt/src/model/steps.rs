@@ -4,9 +4,10 @@
 
 use super::roles::{Follows, MotionModel, Prediction, Rect};
 use super::world::HEIGHT_MARGIN;
-use super::{CELL, HEADING_CELL_DEG, MERGE_CELL, MERGE_HEADING_DEG, MERGE_HEIGHT, SWITCH_COST};
+use super::{MERGE_CELL, MERGE_HEADING_DEG, MERGE_HEIGHT};
 use super::{TRUSTED_SHARE, TRUSTED_SPREAD};
 use crate::lattice::{LatticeSettings, Primitive, cell_key, limits_of};
+use crate::settings::ModelSettings;
 use std::collections::{HashMap, HashSet};
 
 /// The lattice's mode of the start: no input has acted yet. After input `l` the mode is
@@ -37,8 +38,13 @@ pub(super) fn trusted(p: &Prediction) -> bool {
 }
 
 /// The lattice settings the model planner searches with.
-pub(super) fn lattice_settings(weight: f64, max_expansions: usize) -> LatticeSettings {
-    LatticeSettings { weight, cell: CELL, heading_cell_deg: HEADING_CELL_DEG, max_expansions }
+pub(super) fn lattice_settings(s: &ModelSettings) -> LatticeSettings {
+    LatticeSettings {
+        weight: s.weight,
+        cell: s.cell,
+        heading_cell_deg: s.heading_cell_deg,
+        max_expansions: s.max_expansions,
+    }
 }
 
 /// The model and the lattice made of it. Modes are the start ([`START_MODE`]) and "after
@@ -59,12 +65,16 @@ pub(super) struct Steps<M> {
     banned: HashSet<BanKey>,
     /// [`crate::Lattice::limits`] of every primitive.
     pub(super) limits: (f64, f64, f64),
+    /// The lattice's cells (and weight, budget) and the switching cost.
+    lattice: LatticeSettings,
+    switch_cost: f64,
 }
 
 impl<M: MotionModel> Steps<M> {
-    /// The lattice of `model`; `overhead`: whether the world has overhead obstacles (steps
-    /// are then told apart by height too).
-    pub(super) fn new(model: M, overhead: bool) -> Self {
+    /// The lattice of `model` with the model planner's `settings` (cells, switching cost);
+    /// `overhead`: whether the world has overhead obstacles (steps are then told apart by
+    /// height too).
+    pub(super) fn new(model: M, overhead: bool, settings: &ModelSettings) -> Self {
         let n = model.inputs();
         let next: Vec<usize> = (0..n).map(|i| model.situation_after(i)).collect();
         let preds = (0..model.situations() * n).map(|e| model.predict(e / n, e % n, Follows::Other)).collect();
@@ -77,6 +87,8 @@ impl<M: MotionModel> Steps<M> {
             next,
             banned: HashSet::new(),
             limits: (1.0, 1.0, 1.0),
+            lattice: lattice_settings(settings),
+            switch_cost: settings.switch_cost,
         };
         s.primitives = s.select_primitives(overhead);
         s.refresh_limits();
@@ -131,7 +143,7 @@ impl<M: MotionModel> Steps<M> {
                         input: i,
                         next: mode_after(i),
                         motion: self.preds[c * n + i].expect("selected").motion,
-                        cost: dt * (1.0 + SWITCH_COST),
+                        cost: dt * (1.0 + self.switch_cost),
                     })
                     .collect()
             })
@@ -183,14 +195,15 @@ impl<M: MotionModel> Steps<M> {
         }
     }
 
-    /// The key of a step of `input` from `pose` in `mode`, for bans.
-    pub(super) fn ban_key(pose: [f64; 3], mode: usize, input: usize) -> BanKey {
-        (cell_key(pose, mode, &lattice_settings(1.0, 1)), input)
+    /// The key of a step of `input` from `pose` in `mode`, for bans: the pose's lattice
+    /// cell (the same cell key the search merges states by), the mode and the input.
+    pub(super) fn ban_key(&self, pose: [f64; 3], mode: usize, input: usize) -> BanKey {
+        (cell_key(pose, mode, &self.lattice), input)
     }
 
     /// Whether that step was seen to collide.
     pub(super) fn is_banned(&self, pose: [f64; 3], mode: usize, input: usize) -> bool {
-        self.banned.contains(&Self::ban_key(pose, mode, input))
+        self.banned.contains(&self.ban_key(pose, mode, input))
     }
 
     /// Bans a step seen to collide.

@@ -108,6 +108,24 @@ pub struct ModelSettings {
     pub replan_heading_deg: f64,
     /// The most lattice states one search expands.
     pub max_expansions: usize,
+    /// Lattice cell across the plane (also the heuristic grid's cell).
+    pub cell: f64,
+    /// Lattice cell of heading, degrees.
+    pub heading_cell_deg: f64,
+    /// The share of the goal's tolerances the search aims at.
+    pub goal_shrink: f64,
+    /// What switching input costs on top of the step, in steps.
+    pub switch_cost: f64,
+    /// Searches in a row that may end short of the goal before heading for a waypoint.
+    pub max_unreached: usize,
+    /// Discarded steps in a row that do not count toward `max_unreached`.
+    pub max_escapes: usize,
+    /// How far ahead along the grid's way a waypoint is put.
+    pub waypoint_ahead: f64,
+    /// How close the robot must come to a waypoint.
+    pub waypoint_tolerance: f64,
+    /// How far from walls the way to the waypoints keeps.
+    pub route_clearance: f64,
 }
 
 impl Default for PlannerSettings {
@@ -140,6 +158,15 @@ impl Default for PlannerSettings {
                 replan_distance: 0.0,
                 replan_heading_deg: 0.0,
                 max_expansions: 0,
+                cell: 0.0,
+                heading_cell_deg: 0.0,
+                goal_shrink: 0.0,
+                switch_cost: 0.0,
+                max_unreached: 0,
+                max_escapes: 0,
+                waypoint_ahead: 0.0,
+                waypoint_tolerance: 0.0,
+                route_clearance: 0.0,
             },
         };
         for p in PARAMS {

@@ -11,33 +11,19 @@ use serde::de::{self, Deserializer, MapAccess, Visitor};
 use serde::{Deserialize, de::DeserializeSeed};
 use std::fmt;
 
-/// Every name a `planner` section may hold: the parameters and the three sections.
-const FIELDS: &[&str] = &[
-    "kind",
-    "dt",
-    "termination",
-    "rrt",
-    "model",
-    "max_iterations",
-    "max_rollouts",
-    "max_nodes",
-    "time_limit",
-    "seed",
-    "threads",
-    "candidates",
-    "goal_bias",
-    "position_weight",
-    "heading_weight",
-    "guided",
-    "keep_all",
-    "dynamic_domain",
-    "connect",
-    "weight",
-    "margin",
-    "replan_distance",
-    "replan_heading_deg",
-    "max_expansions",
-];
+/// The three sections' names.
+const SECTIONS: [&str; 3] = ["termination", "rrt", "model"];
+
+/// Every name a `planner` section may hold: the three sections and the declared parameters.
+const FIELDS: [&str; SECTIONS.len() + PARAMS.len()] = {
+    let mut all = [""; SECTIONS.len() + PARAMS.len()];
+    let mut i = 0;
+    while i < all.len() {
+        all[i] = if i < SECTIONS.len() { SECTIONS[i] } else { PARAMS[i - SECTIONS.len()].name };
+        i += 1;
+    }
+    all
+};
 
 /// Reads fields into `settings`: at the top when `section` is `None` (any parameter, or a
 /// section), else only the parameters of that section.
@@ -66,7 +52,7 @@ impl<'de> Visitor<'de> for Fields<'_> {
                 continue;
             }
             let Some(p) = param(&key).filter(|p| self.section.is_none_or(|s| s == p.section)) else {
-                return Err(de::Error::unknown_field(&key, FIELDS));
+                return Err(de::Error::unknown_field(&key, &FIELDS));
             };
             let v = match p.ty {
                 Type::Int => Value::Int(map.next_value::<u64>()?),
@@ -90,13 +76,12 @@ impl<'de> DeserializeSeed<'de> for Seed<'_> {
     type Value = ();
 
     fn deserialize<D: Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
-        d.deserialize_struct("PlannerSettings", FIELDS, Fields { settings: self.settings, section: self.section })
+        d.deserialize_struct("PlannerSettings", &FIELDS, Fields { settings: self.settings, section: self.section })
     }
 }
 
 impl<'de> Deserialize<'de> for PlannerSettings {
     fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        debug_assert_eq!(FIELDS.len(), PARAMS.len() + 3, "every declared parameter is a field");
         let mut settings = PlannerSettings::default();
         Seed { settings: &mut settings, section: None }.deserialize(d)?;
         Ok(settings)

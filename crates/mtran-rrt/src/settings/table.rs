@@ -543,4 +543,110 @@ pub const PARAMS: &[Param] = &[
         "The most lattice states one search expands.",
         model.max_expansions
     ),
+    p!(
+        cell,
+        Model,
+        Float,
+        0.25,
+        Range::open_closed(0.0, 100.0),
+        "u",
+        "",
+        "Lattice cell across the plane, in which states merge (also the heuristic grid's cell); scale it with \
+         the robot. Coarser cells lost the gaps of the shipped problems (fig12, the tunnel).",
+        model.cell
+    ),
+    p!(
+        heading_cell_deg,
+        Model,
+        Float,
+        10.0,
+        Range::open_closed(0.0, 180.0),
+        "deg",
+        "",
+        "Lattice cell of heading.",
+        model.heading_cell_deg
+    ),
+    p!(
+        goal_shrink,
+        Model,
+        Float,
+        0.6,
+        Range::open_closed(0.0, 1.0),
+        "",
+        "",
+        "The share of the goal's tolerances the search aims at, so that the execution, which drifts from the \
+         model, still ends inside them.",
+        model.goal_shrink
+    ),
+    p!(
+        switch_cost,
+        Model,
+        Float,
+        1.0,
+        Range::closed(0.0, 100.0),
+        "",
+        "",
+        "What a step that switches input costs on top of itself, in steps (holding a gait is what a model \
+         predicts well, so the search switches only where it pays).",
+        model.switch_cost
+    ),
+    p!(
+        max_unreached,
+        Model,
+        Int,
+        4,
+        Range::closed(0.0, 1000.0),
+        "",
+        "",
+        "Searches in a row that may end short of the goal before the planner heads for a waypoint (and, where \
+         none can be reached, gives up).",
+        model.max_unreached
+    ),
+    p!(
+        max_escapes,
+        Model,
+        Int,
+        16,
+        Range::closed(0.0, 100_000.0),
+        "",
+        "",
+        "Steps discarded in a row whose following searches do not count toward max_unreached (a discarded step \
+         is banned where it started, so the next search has one way fewer).",
+        model.max_escapes
+    ),
+    p!(
+        waypoint_ahead,
+        Model,
+        Float,
+        5.0,
+        Range::open_closed(0.0, 1000.0),
+        "u",
+        "",
+        "How far ahead along the heuristic grid's way to the goal a waypoint is put (half as far where that \
+         cannot be reached).",
+        model.waypoint_ahead
+    ),
+    p!(
+        waypoint_tolerance,
+        Model,
+        Float,
+        1.0,
+        Range::open_closed(0.0, 100.0),
+        "u",
+        "",
+        "How close the robot must come to a waypoint.",
+        model.waypoint_tolerance
+    ),
+    p!(
+        route_clearance,
+        Model,
+        Float,
+        2.0,
+        Range::closed(0.0, 100.0),
+        "u",
+        "",
+        "How far from walls the way to the waypoints keeps where the field leaves room (about the robot's half \
+         length, so that a waypoint is a place the robot fits).",
+        model.route_clearance
+    ),
 ];

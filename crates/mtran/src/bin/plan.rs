@@ -2,11 +2,13 @@
 //! with `planner: (kind: Rrt)` by the paper's kinodynamic RRT over the physics.
 //!
 //! ```text
-//! cargo run --release --bin plan -- SCENARIO [--seed N] [--threads N] [--time-limit S]
-//!                                            [--max-iterations N] [--out DIR]
-//!                                            [--model-dir DIR] [--build-model]
+//! cargo run --release --bin plan -- SCENARIO [--out DIR] [--model-dir DIR] [--build-model]
 //!                                            [--inputs table1|evolved|FILE]
+//!                                            [--PARAMETER VALUE ...]
 //! ```
+//! Every declared planner parameter is a flag (`--seed N`, `--threads N`, `--time-limit S`,
+//! `--max-iterations N`, `--kind Rrt`, `--weight W`, ...; `plan --help` lists them with their
+//! sections, defaults and ranges), overriding the scenario's `planner` section.
 //! Exit code 0: solved and the replay confirmed it; 1: not solved within the limits (the
 //! approximate result is still written); 2: bad input, or a model `--build-model` asked for
 //! could not be built within the time limit; 130: Ctrl-C during a model build (nothing is
@@ -17,12 +19,11 @@
 use clap::{CommandFactory, FromArgMatches, Parser};
 use indicatif::{ProgressBar, ProgressStyle};
 use mtran::cli::{BuildBar, CtrlC, fail, interrupted};
-use mtran::mtran_rrt::{PlannerKind, PlannerSettings};
+use mtran::mtran_rrt::PlannerSettings;
 use mtran::scenario::InputSource;
 use mtran::{Overrides, Scenario, Start, System};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 /// Plan how an M-TRAN robot reaches the goal of a scenario.
@@ -71,7 +72,7 @@ fn main() -> ExitCode {
     // replayed and written); a second one stops the replay too (the result is written,
     // marked cancelled).
     let ctrl_c = CtrlC::install();
-    let mut overrides = Overrides {
+    let overrides = Overrides {
         cancel: Some(ctrl_c.cancel.clone()),
         cancel_replay: Some(ctrl_c.again.clone()),
         model_dir: args.model_dir.clone(),
@@ -83,23 +84,23 @@ fn main() -> ExitCode {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    if settings.kind == PlannerKind::Model && args.build_model {
-        if let Err(e) = build_missing_model(&system, &settings, &mut overrides) {
-            if ctrl_c.cancelled() {
-                return interrupted(e);
-            }
-            return fail(e);
-        }
-    }
+    // The planner (for the model planner, its motion model, built here if it is missing and
+    // `--build-model` allows: the time limit counts from now, the build included).
+    let t0 = Instant::now();
+    let bar = BuildBar::new("building the motion model {bar:40} {pos}/{len} entries (eta {eta})");
+    let planner = system.planner(&settings, &overrides, t0, &|p| bar.show(p));
+    bar.finish();
+    let planner = match planner {
+        Ok(p) => p,
+        Err(e) if ctrl_c.cancelled() => return interrupted(e),
+        Err(e) => return fail(e),
+    };
     let start = match system.start(Start::Seeded(&settings)) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
-    announce(&system, &settings, &start);
-    let run = match plan_with_status_line(&system, start, &overrides) {
-        Ok(run) => run,
-        Err(e) => return fail(e),
-    };
+    announce(&system, planner.name(), &start);
+    let run = plan_with_status_line(&system, planner, start, settings, &overrides, t0);
     let out = args.out.unwrap_or_else(|| Path::new("out").join(&system.scenario.name));
     if let Err(e) = run.write(&system, &out) {
         return fail(format!("cannot write {}: {e}", out.display()));
@@ -117,59 +118,27 @@ fn load(args: &Args) -> Result<System, mtran::ScenarioError> {
     System::new(scenario)
 }
 
-/// Builds the scenario's motion model if it is missing, with a progress bar, within the
-/// run's time limit (the run then reads it, in what is left of the limit, which is what
-/// `plan.json` records as its time limit).
-fn build_missing_model(
-    system: &System,
-    settings: &PlannerSettings,
-    overrides: &mut Overrides,
-) -> Result<(), mtran::ScenarioError> {
-    let t0 = Instant::now();
-    // Whether a build ran (a model found is read without reporting progress).
-    let building = AtomicBool::new(false);
-    let bar = BuildBar::new("building the motion model {bar:40} {pos}/{len} entries (eta {eta})");
-    let built = system.motion_model(overrides, Some(settings.deadline(t0)), &|p| {
-        building.store(true, Ordering::Relaxed);
-        bar.show(p);
-    });
-    bar.finish();
-    built?;
-    if building.into_inner() {
-        let left = (settings.termination.time_limit - t0.elapsed().as_secs_f64()).max(1e-3);
-        overrides.set("time_limit", left).expect("time_limit is a declared parameter");
-    }
-    Ok(())
-}
-
 /// The line that says what is about to be planned.
-fn announce(system: &System, settings: &PlannerSettings, start: &mtran::Node) {
+fn announce(system: &System, planner: &str, start: &mtran::Node) {
     let name = &system.scenario.name;
-    match settings.kind {
-        PlannerKind::Model => eprintln!(
-            "planning {name}: {} inputs, model planner, start ({:.2}, {:.2}, {:.1})",
-            system.inputs.len(),
-            start.pose.x,
-            start.pose.y,
-            start.pose.theta_deg
-        ),
-        PlannerKind::Rrt => {
-            eprintln!("planning {name}: {} inputs, RRT, K = {}", system.inputs.len(), settings.rrt.candidates)
-        }
-    }
+    let (x, y, t) = (start.pose.x, start.pose.y, start.pose.theta_deg);
+    eprintln!("planning {name}: {} inputs, {planner}, start ({x:.2}, {y:.2}, {t:.1})", system.inputs.len());
 }
 
 /// Plans and replays with a live status line on a terminal (drawn at most a few times a
 /// second; nothing when stderr is not a terminal).
 fn plan_with_status_line(
     system: &System,
+    planner: Box<dyn mtran::mtran_rrt::Planner<mtran::Node> + '_>,
     start: mtran::Node,
+    settings: PlannerSettings,
     overrides: &Overrides,
-) -> Result<mtran::PlanRun, mtran::ScenarioError> {
+    t0: Instant,
+) -> mtran::PlanRun {
     let bar = ProgressBar::new_spinner();
     bar.set_style(ProgressStyle::with_template("{spinner} {elapsed_precise} {msg}").expect("a valid template"));
     bar.enable_steady_tick(Duration::from_millis(250));
-    let run = system.run(start, overrides, &mut |p| {
+    let run = system.run_with(planner, start, settings, overrides, t0, &mut |p| {
         let rate = p.rollouts as f64 / p.elapsed.as_secs_f64().max(1e-9);
         bar.set_message(format!(
             "iteration {}  nodes {}  best distance {:.2}  rollouts/s {:.1}",

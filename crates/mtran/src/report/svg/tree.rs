@@ -4,7 +4,6 @@ use super::plot::{Plot, Swatch, draw_legend, scene_legend, svg_header};
 use super::{BOTTOM, EXPANDED, EXPLORED, LEFT, LEGEND_W, PATH_RED, RIGHT, SCALE, TOP, TREE_BLUE, WAYPOINT};
 use crate::report::PlanRun;
 use crate::system::System;
-use mtran_rrt::model::WAYPOINT_TOLERANCE;
 use std::collections::HashSet;
 use std::fmt::Write as _;
 
@@ -157,13 +156,17 @@ impl PlanRun {
                     "<circle cx=\"{:.1}\" cy=\"{:.1}\" r=\"{:.1}\" fill=\"none\" stroke=\"{WAYPOINT}\" stroke-width=\"1.5\" stroke-dasharray=\"3 2\"/>",
                     plot.px(w[0]),
                     plot.py(w[1]),
-                    WAYPOINT_TOLERANCE * plot.s
+                    self.settings.model.waypoint_tolerance * plot.s
                 );
             }
             o.push_str("</g>\n");
             legend.push((
                 Swatch::Ring(WAYPOINT),
-                format!("waypoints headed for ({}, within {WAYPOINT_TOLERANCE} u)", waypoints.len()),
+                format!(
+                    "waypoints headed for ({}, within {} u)",
+                    waypoints.len(),
+                    self.settings.model.waypoint_tolerance
+                ),
             ));
         }
     }
