@@ -68,6 +68,8 @@ struct Run {
     seed: u64,
     /// Solved exactly and confirmed by the replay.
     solved: bool,
+    /// The planner's status (`exact`, `approximate`, `stuck`, ...).
+    status: &'static str,
     /// Physics rollouts while planning.
     rollouts: usize,
     /// Steps of the path.
@@ -107,6 +109,7 @@ fn run(path: &Path, seed: u64, limit: f64, threads: Option<usize>) -> Run {
         planner: if settings.kind == PlannerKind::Model { "model" } else { "rrt" },
         seed,
         solved: r.solved(),
+        status: r.solution.status.name(),
         rollouts: r.solution.rollouts,
         steps: r.path_inputs().len(),
         seconds,
@@ -141,7 +144,7 @@ fn print_run(r: &Run) {
         r.scenario,
         r.planner,
         r.seed,
-        if r.solved { "solved" } else { "UNSOLVED" },
+        if r.solved { "solved" } else { r.status },
         r.rollouts,
         r.steps,
         r.rollouts as f64 / r.steps.max(1) as f64,
@@ -248,16 +251,17 @@ fn main() {
         let _ = std::fs::create_dir_all(dir);
     }
     let mut f = std::fs::File::create(&args.csv).expect("csv");
-    writeln!(f, "scenario,planner,seed,solved,rollouts,steps,seconds,repairs,waypoints,discarded,goal_distance")
+    writeln!(f, "scenario,planner,seed,solved,status,rollouts,steps,seconds,repairs,waypoints,discarded,goal_distance")
         .unwrap();
     for r in &runs {
         writeln!(
             f,
-            "{},{},{},{},{},{},{:.3},{},{},{},{:.3}",
+            "{},{},{},{},{},{},{},{:.3},{},{},{},{:.3}",
             r.scenario,
             r.planner,
             r.seed,
             r.solved,
+            r.status,
             r.rollouts,
             r.steps,
             r.seconds,

@@ -55,8 +55,13 @@ def test_obstacles_and_bounds_make_a_rollout_invalid() -> None:
     p = mtran.InputSet.table1()[FORWARD]
     wall = mtran.Simulator(obstacles=[mtran.Obstacle((5.5, 0, 1.5), (1, 10, 3))])
     r = wall.rollout(wall.settle(), p, 4.0)
-    assert r.invalid == "collision" and not r.valid
+    assert r.invalid == "collision" and not r.valid and r.obstacle == 0
     assert r.t[-1] < 4.0  # it stops at the contact
+    # The obstacle touched is named by its index: the wall behind a box far to the side.
+    two = mtran.Simulator(obstacles=[mtran.Obstacle((0, 30, 1.5), (1, 1, 3)), mtran.Obstacle((5.5, 0, 1.5), (1, 10, 3))])
+    r = two.rollout(two.settle(), p, 4.0)
+    assert r.invalid == "collision" and r.obstacle == 1
+    assert wall.rollout(wall.settle(), p, 0.5).obstacle is None
     as_dict = mtran.Simulator(obstacles=[{"center": [5.5, 0, 1.5], "size": [1, 10, 3]}])
     assert as_dict.rollout(as_dict.settle(), p, 4.0).invalid == "collision"
     fenced = mtran.Simulator(bounds=((-3, -3), (0.5, 3)))

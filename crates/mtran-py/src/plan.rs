@@ -211,7 +211,9 @@ pub struct PyPlanResult {
 
 #[pymethods]
 impl PyPlanResult {
-    /// `"exact"`, `"approximate"`, `"timeout"`, `"invalid_start"` or `"invalid_goal"`.
+    /// `"exact"`, `"approximate"`, `"timeout"`, `"stuck"` (no progress toward the goal for
+    /// `stuck_steps` executed steps or `stuck_seconds`; `reason` says more), `"invalid_start"` or
+    /// `"invalid_goal"`.
     #[getter]
     fn status(&self) -> &'static str {
         self.run.solution.status.name()
@@ -222,6 +224,22 @@ impl PyPlanResult {
     #[getter]
     fn solved(&self) -> bool {
         self.run.solved()
+    }
+
+    /// Why the planner stopped short of the goal, in words, where it can say more than the
+    /// status (a stuck run: since when and how far from the goal); else `None`.
+    #[getter]
+    fn reason(&self) -> Option<String> {
+        self.run.solution.reason.clone()
+    }
+
+    /// The steps executed and refused (the model planner's), one dict each: `from` (the
+    /// pose it started from), `input_index` and `reason` (`touched obstacle 2`, `left the
+    /// bounds`, `tipped over`, `the physics blew up`).
+    #[getter]
+    fn discarded<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let json = py.import("json")?;
+        json.call_method1("loads", (self.run.discarded_json().to_string(),))
     }
 
     /// The path: one dict per step with `input_index`, `params` (a `Params`), `pose`

@@ -157,12 +157,7 @@ impl PyState {
 }
 
 fn invalid_name(i: Option<Invalid>) -> Option<&'static str> {
-    i.map(|v| match v {
-        Invalid::Collision => "collision",
-        Invalid::OutOfBounds => "out_of_bounds",
-        Invalid::Tipped => "tipped",
-        Invalid::BlowUp => "blow_up",
-    })
+    i.map(|v| v.name())
 }
 
 /// Sampled motion: times, Module 1's poses and joint angles, over one or more rollouts.
@@ -244,6 +239,13 @@ impl PyRollout {
     #[getter]
     fn invalid(&self) -> Option<&'static str> {
         invalid_name(self.invalid)
+    }
+
+    /// For a collision, the index of the obstacle touched (in the simulator's obstacles, as
+    /// the scenario lists them); else `None`.
+    #[getter]
+    fn obstacle(&self) -> Option<usize> {
+        self.invalid.and_then(|i| i.obstacle())
     }
 
     /// Highest point of the robot during the rollout, u.

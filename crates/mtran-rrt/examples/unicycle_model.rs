@@ -27,6 +27,8 @@ pub struct Unicycle {
     pub rough: Option<BoxObstacle>,
     /// The seed of the slip.
     pub seed: u64,
+    /// Whether the wheels spin without moving it (nothing the model was learned from).
+    pub stalled: bool,
 }
 
 /// One execution as the model learns it: the pose at the start, at the quarter points and
@@ -40,7 +42,7 @@ impl Unicycle {
         let wall = BoxObstacle { center: [5.0, 0.0], size: [1.0, 6.0], yaw_deg: 0.0, underside: 0.0 };
         let world = BoxWorld { min: [-2.0, -8.0], max: [14.0, 8.0], obstacles: vec![wall], body_radius: 0.3 };
         let rough = Some(BoxObstacle { center: [3.0, -2.8], size: [1.0, 1.0], yaw_deg: 0.0, underside: 0.0 });
-        Self { inputs, world, rough, seed }
+        Self { inputs, world, rough, seed, stalled: false }
     }
 
     /// The slip of a step from `from` with `input`: a factor on the speed and a turn rate
@@ -64,6 +66,7 @@ impl StepExecutor<State> for Unicycle {
     fn execute(&self, from: &State, input: usize, duration: f64, stop: &dyn Fn() -> bool) -> Execution<State, Trace> {
         let [v, w] = self.inputs[input];
         let (factor, drift) = self.slip(from, input);
+        let factor = if self.stalled { 0.0 } else { factor };
         let (mut p, mut trace, mut verdict) = (*from, vec![*from], Verdict::Valid);
         for k in 1..=20 {
             if stop() {
@@ -71,9 +74,12 @@ impl StepExecutor<State> for Unicycle {
             }
             let h = duration / 20.0;
             p = p.apply([v * factor * h, 0.0, (w + drift) * h]);
-            let blocked = self.world.obstacles.iter().chain(self.rough.iter()).any(|o| self.touches(o, &p));
-            if blocked || !self.world.inside(p.x, p.y, 0.0) {
-                verdict = Verdict::Blocked;
+            if self.world.obstacles.iter().any(|o| self.touches(o, &p)) {
+                verdict = Verdict::Blocked("touched the wall".into());
+            } else if self.rough.iter().any(|o| self.touches(o, &p)) {
+                verdict = Verdict::Blocked("stuck in rough ground".into());
+            } else if !self.world.inside(p.x, p.y, 0.0) {
+                verdict = Verdict::Blocked("left the bounds".into());
             }
             if k % 5 == 0 {
                 trace.push(p);
@@ -104,6 +110,7 @@ impl Learned {
             world: BoxWorld { obstacles: Vec::new(), ..unicycle.world.clone() },
             rough: None,
             seed: unicycle.seed,
+            stalled: false,
         };
         let n = unicycle.inputs.len();
         let mut model = Learned { dt, motions: vec![Vec::new(); n], swept: vec![Vec::new(); n] };
@@ -175,15 +182,21 @@ impl MotionModel for Learned {
 /// Plans the example with `seed`: the unicycle from `(0, 0)` heading east to `(12, 0)`
 /// heading east, round the wall at `x = 5`.
 pub fn plan(seed: u64) -> (Unicycle, Planned<State>) {
-    let unicycle = Unicycle::new(seed);
-    let model = Learned::from_rollouts(&unicycle, 3, 2.0);
+    plan_with(Unicycle::new(seed), PlannerSettings::default())
+}
+
+/// Plans `unicycle` as [`plan`] does, its motion model learned from a unicycle of the same
+/// seed moving freely in open ground, with `settings` (their `dt`, `margin` and
+/// `max_iterations` set here).
+pub fn plan_with(unicycle: Unicycle, settings: PlannerSettings) -> (Unicycle, Planned<State>) {
+    let model = Learned::from_rollouts(&Unicycle::new(unicycle.seed), 3, 2.0);
     let goal =
         PoseGoal { position: [12.0, 0.0], heading_deg: 0.0, position_tolerance: 1.0, heading_tolerance_deg: 30.0 };
     let settings = PlannerSettings {
         dt: 2.0,
-        termination: mtran_rrt::settings::Limits { max_iterations: 200, ..PlannerSettings::default().termination },
-        model: mtran_rrt::settings::ModelSettings { margin: 0.2, ..PlannerSettings::default().model },
-        ..PlannerSettings::default()
+        termination: mtran_rrt::settings::Limits { max_iterations: 200, ..settings.termination },
+        model: mtran_rrt::settings::ModelSettings { margin: 0.2, ..settings.model },
+        ..settings
     };
     let mut planner = ModelPlanner::new(&unicycle, model, unicycle.world.clone(), goal, settings);
     let planned =

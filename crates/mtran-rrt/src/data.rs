@@ -18,6 +18,13 @@ pub enum PlannerStatus {
     },
     /// Stopped before the tree grew beyond its start.
     Timeout,
+    /// Stopped because it made no progress toward the goal for too long (the model
+    /// planner's `stuck_steps` / `stuck_seconds`); the path ends at the vertex nearest the
+    /// goal, this far from it, and [`Solution::reason`] says why.
+    Stuck {
+        /// Goal distance of the path's last node.
+        distance: f64,
+    },
     /// The start state is not valid.
     InvalidStart,
     /// The goal lies outside the state space's bounds.
@@ -25,12 +32,13 @@ pub enum PlannerStatus {
 }
 
 impl PlannerStatus {
-    /// A short name: `exact`, `approximate`, `timeout`, `invalid_start`, `invalid_goal`.
+    /// A short name: `exact`, `approximate`, `timeout`, `stuck`, `invalid_start`, `invalid_goal`.
     pub fn name(&self) -> &'static str {
         match self {
             PlannerStatus::Exact => "exact",
             PlannerStatus::Approximate { .. } => "approximate",
             PlannerStatus::Timeout => "timeout",
+            PlannerStatus::Stuck { .. } => "stuck",
             PlannerStatus::InvalidStart => "invalid_start",
             PlannerStatus::InvalidGoal => "invalid_goal",
         }
@@ -63,6 +71,21 @@ pub struct PlannerData<S> {
     /// `searches`, `repairs`, `expansions`, ...; empty for the RRT).
     #[serde(default)]
     pub counts: Vec<(String, usize)>,
+    /// The steps executed and refused, in order, each with why (the model planner's; empty
+    /// for the RRT, whose invalid candidates are only counted).
+    #[serde(default)]
+    pub discarded: Vec<Discarded>,
+}
+
+/// A step that was executed and refused: it never joined the path.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct Discarded {
+    /// The vertex it started from.
+    pub from: usize,
+    /// Its input.
+    pub input: usize,
+    /// Why it was refused, in words (`touched obstacle 2`, `tipped over`, ...).
+    pub reason: String,
 }
 
 /// What one search of a planner that searches a model explored: the states it reached (the
@@ -86,6 +109,7 @@ impl<S> PlannerData<S> {
             vertices: vec![Vertex { state: start, parent: None, input: None }],
             searches: Vec::new(),
             counts: Vec::new(),
+            discarded: Vec::new(),
         }
     }
 
@@ -131,6 +155,10 @@ pub struct Solution {
     pub elapsed: Duration,
     /// Wall time spent in propagations (summed over the parallel batches' wall time).
     pub propagation_time: Duration,
+    /// Why the planner stopped short of the goal, in words, where it can say more than
+    /// [`Solution::stop`] (a stuck run: since when and how far from the goal).
+    #[serde(default)]
+    pub reason: Option<String>,
 }
 
 /// A snapshot handed to a progress callback after every iteration.

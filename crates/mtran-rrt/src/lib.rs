@@ -53,7 +53,7 @@ pub mod space;
 pub mod tree;
 
 pub use base::{Events, Planned, Planner};
-pub use data::{Explored, PlannerData, PlannerStatus, Progress, Solution, Vertex};
+pub use data::{Discarded, Explored, PlannerData, PlannerStatus, Progress, Solution, Vertex};
 pub use lattice::{Lattice, LatticeResult, LatticeSettings, LatticeStep, Primitive};
 pub use planner::Rrt;
 pub use roles::{Goal, InputContext, Outcome, StatePropagator, StateValidityChecker, Stop, Termination};

@@ -240,6 +240,7 @@ impl<'r, 'a, S: Clone + Send + Sync, I: Sync, const D: usize> Search<'r, 'a, S, 
             trapped: 0,
             elapsed: Duration::ZERO,
             propagation_time: Duration::ZERO,
+            reason: None,
         };
         let goal_key = rrt.goal.target();
         let start_key = rrt.space.key(&start);

@@ -25,3 +25,8 @@ pub use config::{Bounds, GRAVITY, MotorConfig, Obstacle, SimConfig};
 pub use geometry::block_shape;
 pub use simulator::{BodyMass, SimError, Simulator};
 pub use state::{BodyFrame, BodyPose, Frame, Invalid, Pose2, Rollout, RolloutOptions, SimState};
+
+/// The physics engine this simulator runs, by crate and version (rapier3d and its collision
+/// library parry3d, as `Cargo.lock` pins them): results depend on it, so it is part of every
+/// motion model's key. A test checks it against `Cargo.lock`.
+pub const PHYSICS_ENGINE: &str = "rapier3d 0.36.1, parry3d 0.31.1";

@@ -12,8 +12,12 @@ use serde::{Deserialize, Serialize};
 /// Why a rollout's motion is not acceptable to a planner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Invalid {
-    /// A part of the robot touched an obstacle.
-    Collision,
+    /// A part of the robot touched an obstacle: the first one touched, by its index in the
+    /// scenario's (the simulator's) obstacles.
+    Collision {
+        /// The obstacle's index.
+        obstacle: usize,
+    },
     /// Module 1 left the bounds.
     OutOfBounds,
     /// Module 1's up axis turned further from vertical than the configured angle.
@@ -25,6 +29,37 @@ pub enum Invalid {
 /// Touching: a contact point closer than this (m), or one the solver pushed on. (Rapier also
 /// reports predictive contacts up to 2 cm apart; those are near misses, not touches.)
 const TOUCH_M: f32 = 1e-3;
+
+impl Invalid {
+    /// A short name: `collision`, `out_of_bounds`, `tipped`, `blow_up`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Invalid::Collision { .. } => "collision",
+            Invalid::OutOfBounds => "out_of_bounds",
+            Invalid::Tipped => "tipped",
+            Invalid::BlowUp => "blow_up",
+        }
+    }
+
+    /// The obstacle touched, for a collision.
+    pub fn obstacle(&self) -> Option<usize> {
+        match self {
+            Invalid::Collision { obstacle } => Some(*obstacle),
+            _ => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Invalid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Invalid::Collision { obstacle } => write!(f, "touched obstacle {obstacle}"),
+            Invalid::OutOfBounds => f.write_str("left the bounds"),
+            Invalid::Tipped => f.write_str("tipped over"),
+            Invalid::BlowUp => f.write_str("the physics blew up"),
+        }
+    }
+}
 
 /// Any body turning faster than this is a numerical blow-up, rad/s.
 const MAX_ANGULAR_SPEED: f32 = 200.0;
@@ -41,8 +76,8 @@ impl Simulator {
         if self.blown_up(sets) {
             return Some(Invalid::BlowUp);
         }
-        if self.touches_obstacle(sets) {
-            return Some(Invalid::Collision);
+        if let Some(obstacle) = self.touched_obstacle(sets) {
+            return Some(Invalid::Collision { obstacle });
         }
         let r = from_pose(sets.bodies[self.body_handles[self.robot.reference_body()]].position());
         if (r.rotation * self.reference_up).z < tip_cos {
@@ -66,9 +101,9 @@ impl Simulator {
         })
     }
 
-    /// Whether any obstacle is touched.
-    fn touches_obstacle(&self, sets: &Sets) -> bool {
-        self.obstacle_colliders.iter().any(|h| {
+    /// The first obstacle touched, if any.
+    fn touched_obstacle(&self, sets: &Sets) -> Option<usize> {
+        self.obstacle_colliders.iter().position(|h| {
             sets.narrow_phase.contact_pairs_with(*h).any(|p| {
                 p.solver_manifolds()
                     .iter()

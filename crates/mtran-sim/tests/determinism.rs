@@ -94,3 +94,19 @@ fn the_rollout_options_change_nothing_but_what_they_add() {
         assert!(matches!(r, Err(SimError::BadRate(_))), "{hz}: {r:?}");
     }
 }
+
+#[test]
+fn the_physics_engine_named_in_model_keys_is_the_one_cargo_lock_pins() {
+    // A motion model's key names the engine (mtran_sim::PHYSICS_ENGINE); when Cargo.lock moves
+    // rapier3d or parry3d, this fails until the name (and with it every model's key) follows.
+    let lock = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../Cargo.lock")).unwrap();
+    let version = |name: &str| {
+        let at =
+            lock.find(&format!("name = \"{name}\"\nversion = \"")).unwrap_or_else(|| panic!("{name} in Cargo.lock"));
+        let rest = &lock[at..];
+        let v = rest.split("version = \"").nth(1).unwrap();
+        v[..v.find('"').unwrap()].to_string()
+    };
+    let pinned = format!("rapier3d {}, parry3d {}", version("rapier3d"), version("parry3d"));
+    assert_eq!(mtran_sim::PHYSICS_ENGINE, pinned);
+}

@@ -12,7 +12,13 @@ fn touching_an_obstacle_is_reported() {
     let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![wall], None).unwrap();
     let s = sim.initial_state(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }).unwrap();
     let r = sim.rollout(&s, &preset("fig5"), 2.0, &RolloutOptions::default()).unwrap();
-    assert_eq!(r.invalid, Some(Invalid::Collision));
+    assert_eq!(r.invalid, Some(Invalid::Collision { obstacle: 0 }));
+    assert_eq!(r.invalid.unwrap().to_string(), "touched obstacle 0");
+    // The obstacle touched is named by its index in the simulator's obstacles.
+    let aside = Obstacle { center: [0.0, 20.0, 1.0], size: [1.0, 1.0, 2.0], yaw_deg: 0.0 };
+    let sim2 = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![aside, wall], None).unwrap();
+    let r = sim2.rollout(&s, &preset("fig5"), 2.0, &RolloutOptions::default()).unwrap();
+    assert_eq!(r.invalid.and_then(|i| i.obstacle()), Some(1));
     // Far away, the same motion is valid.
     let far = Obstacle { center: [12.0, 0.0, 1.0], size: [0.4, 6.0, 2.0], yaw_deg: 30.0 };
     let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![far], None).unwrap();

@@ -45,6 +45,36 @@ pub enum ScenarioError {
     /// The goal lies outside the bounds.
     #[error("goal ({0:?}, {1:?}) lies outside the bounds")]
     GoalOutOfBounds(f64, f64),
+    /// No pose of the goal region holds the robot in any of its stances.
+    #[error(
+        "the goal region ({x}, {y}) within {tolerance} u and {heading_tolerance} deg cannot hold the robot in any of \
+         its {stances} stances ({poses} poses tried): obstacle {obstacle} (centre ({cx}, {cy}), {sx} x {sy} u) is in \
+         the way; move the goal or widen its tolerances"
+    )]
+    UnreachableGoal {
+        /// The goal position.
+        x: f64,
+        /// The goal position.
+        y: f64,
+        /// Its position tolerance, u.
+        tolerance: f64,
+        /// Its heading tolerance, degrees.
+        heading_tolerance: f64,
+        /// The stances tried (the motion model's situations).
+        stances: usize,
+        /// The poses tried.
+        poses: usize,
+        /// The obstacle in the way of the most poses, by index in the scenario.
+        obstacle: usize,
+        /// Its centre.
+        cx: f64,
+        /// Its centre.
+        cy: f64,
+        /// Its size along its own x.
+        sx: f64,
+        /// Its size along its own y.
+        sy: f64,
+    },
     /// The motion model cannot be built, read or used.
     #[error("{0}")]
     Model(#[from] crate::model::ModelError),

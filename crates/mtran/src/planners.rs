@@ -57,6 +57,23 @@ impl System {
         let key = model.key;
         let model = StanceModel::new(model, &self.inputs).ok_or(crate::model::ModelError::Missing(key))?;
         let world = box_world(&self.scenario.bounds, &self.scenario.obstacles);
+        let footprints = model.footprints();
+        if let Err(b) = world.goal_fits(&self.goal, &footprints) {
+            let (g, o) = (&self.goal, &self.scenario.obstacles[b.obstacle]);
+            return Err(ScenarioError::UnreachableGoal {
+                x: g.position[0],
+                y: g.position[1],
+                tolerance: g.position_tolerance,
+                heading_tolerance: g.heading_tolerance_deg,
+                stances: footprints.len(),
+                poses: b.poses,
+                obstacle: b.obstacle,
+                cx: o.center[0],
+                cy: o.center[1],
+                sx: o.size[0],
+                sy: o.size[1],
+            });
+        }
         Ok(ModelPlanner::new(self, model, world, self.goal, settings))
     }
 

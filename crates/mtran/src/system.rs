@@ -107,7 +107,7 @@ impl System {
         let s0 = self.sim.initial_state(Pose2 { x, y, theta_deg: theta })?;
         let r = self.sim.rollout(&s0, &self.sim.robot().hold_params(), SETTLE_SECONDS, &RolloutOptions::default())?;
         match r.invalid {
-            Some(Invalid::Collision) => return Err(bad("the robot touches an obstacle there")),
+            Some(Invalid::Collision { .. }) => return Err(bad("the robot touches an obstacle there")),
             Some(Invalid::OutOfBounds) => return Err(bad("the robot leaves the bounds while settling")),
             Some(_) => return Err(bad("the robot does not come to rest there")),
             None => {}

@@ -33,7 +33,7 @@ fn the_flat_snake_crawls_under_the_bar_and_the_legged_stance_does_not_fit() {
     let r = sim.rollout(&under, &stance, 3.0, &RolloutOptions::default()).unwrap();
     assert_eq!(
         r.invalid,
-        Some(Invalid::Collision),
+        Some(Invalid::Collision { obstacle: 0 }),
         "the legged stance fits under the bar (max height {:.2} u)",
         r.max_height
     );

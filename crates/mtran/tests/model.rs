@@ -129,19 +129,74 @@ fn a_stale_corrupt_or_foreign_model_file_is_refused_with_its_reason() {
         assert!(matches!(MotionModel::read(&path), Err(ModelError::Format { .. })), "{what}");
     }
     // A file of another format version says which.
-    let mut newer = bytes[..8].to_vec();
-    newer.extend(postcard_u32(MODEL_FORMAT + 1));
-    newer.extend(&bytes[9..]);
+    let mut newer = bytes.clone();
+    newer[8..12].copy_from_slice(&(MODEL_FORMAT + 1).to_le_bytes());
     std::fs::write(&path, &newer).unwrap();
     let e = MotionModel::read(&path).unwrap_err().to_string();
     assert!(e.contains(&format!("format version {}", MODEL_FORMAT + 1)), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-/// A small `u32` in postcard's varint form (one byte below 128).
-fn postcard_u32(v: u32) -> Vec<u8> {
-    assert!(v < 128 && MODEL_FORMAT < 128);
-    vec![v as u8]
+#[test]
+fn a_changed_byte_anywhere_in_a_model_file_is_refused_not_decoded() {
+    // The evolved set's model is small enough to change every byte of it, one at a time.
+    let m = MotionModel::builtin_evolved().unwrap().expect("the shipped evolved model");
+    let bytes = m.to_bytes();
+    assert_eq!(MotionModel::from_bytes(&bytes, Path::new("m")).unwrap(), m);
+    let step = (bytes.len() / 4000).max(1);
+    let mut tried = 0;
+    for i in (0..bytes.len()).step_by(step).chain(0..32) {
+        let mut b = bytes.clone();
+        b[i] ^= 0x10;
+        match MotionModel::from_bytes(&b, Path::new("m")) {
+            Err(ModelError::Format { why, .. }) => {
+                assert!(!why.is_empty());
+                tried += 1;
+            }
+            r => panic!("byte {i} changed: {:?}", r.map(|m| m.key)),
+        }
+    }
+    assert!(tried >= 4000, "{tried} bytes changed");
+    let e = MotionModel::from_bytes(
+        &{
+            let mut b = bytes.clone();
+            b[40] ^= 1;
+            b
+        },
+        Path::new("m"),
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("checksum"), "{e}");
+}
+
+#[test]
+fn the_key_names_the_physics_engine_and_the_build_and_the_shipped_models_were_rekeyed_unchanged() {
+    // The key covers what changes the physics beyond SimConfig: another engine version or
+    // build version is another key.
+    let system = System::new(scenario("fig11_obstacle_front")).unwrap();
+    let (robot, physics, dt) = (system.sim.robot(), system.sim.config(), system.scenario.planner.dt);
+    assert_ne!(
+        ModelKey::of(robot, &system.inputs, physics, dt),
+        ModelKey::of_format_2(robot, &system.inputs, physics, dt)
+    );
+    // The shipped models are the format-2 files they were (CRC-32 of each as committed
+    // before), their key the only change: put the old key and format back and the bytes are
+    // those files, bit for bit.
+    let table1 = InputSet::table1().iter().collect::<Vec<_>>();
+    let evolved = InputSet::evolved().iter().collect::<Vec<_>>();
+    let both = InputSet::table1_evolved().iter().collect::<Vec<_>>();
+    for (model, inputs, crc, len) in [
+        (MotionModel::builtin(), &table1, 0x5564194fu32, 1_955_108usize),
+        (MotionModel::builtin_evolved(), &evolved, 0xeef3956a, 17_499),
+        (MotionModel::builtin_table1_evolved(), &both, 0x4a7c804c, 1_972_303),
+    ] {
+        let mut m = model.unwrap().expect("a shipped model");
+        assert_eq!(m.key, ModelKey::of(robot, inputs, physics, dt), "re-keyed with the current key");
+        m.key = ModelKey::of_format_2(robot, inputs, physics, dt);
+        let mut v2 = b"MTRANMM\x01".to_vec();
+        v2.extend(postcard::to_allocvec(&(2u32, &m)).unwrap());
+        assert_eq!((v2.len(), crc32fast::hash(&v2)), (len, crc), "the entries are those of the format-2 file");
+    }
 }
 
 #[test]

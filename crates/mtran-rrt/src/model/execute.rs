@@ -9,7 +9,7 @@ use super::planner::{ModelPlanner, Walk};
 use super::roles::{Execution, MotionModel, StepExecutor, Verdict};
 use super::search::View;
 use super::steps::{BanKey, mode_after};
-use crate::data::Vertex;
+use crate::data::{Discarded, Vertex};
 use crate::lattice::{LatticeStep, apply};
 use crate::roles::Stop;
 use crate::se2::PoseGoal;
@@ -49,16 +49,24 @@ where
         w.rollouts += 1;
         let ban = self.steps.ban_key(here, w.mode, input);
         let joined = w.data.vertices.len();
+        let discarded = |w: &mut Walk<S>, reason: String| {
+            w.data.discarded.push(Discarded { from: w.at, input, reason });
+        };
         match done {
             Execution::Stopped => return false,
-            Execution::Failed => {
+            Execution::Failed(reason) => {
+                discarded(w, reason);
                 self.discard(&mut w.stats, &mut w.plan, Some(ban));
                 w.recovery.stepped(false);
                 return false;
             }
-            Execution::Done { verdict: Verdict::Blocked, .. } => self.discard(&mut w.stats, &mut w.plan, Some(ban)),
-            Execution::Done { verdict: Verdict::Unfit, observation, .. } => {
+            Execution::Done { verdict: Verdict::Blocked(reason), .. } => {
+                discarded(w, reason);
+                self.discard(&mut w.stats, &mut w.plan, Some(ban));
+            }
+            Execution::Done { verdict: Verdict::Unfit(reason), observation, .. } => {
                 // Tipped or blew up: a property of the input from here, which the model learns.
+                discarded(w, reason);
                 self.steps.learn(w.mode, input, &observation);
                 self.discard(&mut w.stats, &mut w.plan, None);
             }

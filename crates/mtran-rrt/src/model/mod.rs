@@ -18,6 +18,7 @@
 //! [`crate::Planner`] implementation).
 
 mod execute;
+mod headway;
 mod heuristic;
 mod planner;
 mod recovery;
@@ -26,11 +27,12 @@ mod search;
 mod steps;
 mod world;
 
+pub use headway::{MIN_GAIN, MIN_TURN_GAIN_DEG};
 pub use heuristic::GRID_CLEARANCE;
 pub use planner::ModelPlanner;
 pub use roles::{Execution, Follows, MotionModel, Prediction, Rect, StepExecutor, Verdict};
 pub use steps::{START_MODE, mode_after};
-pub use world::{BoxObstacle, BoxWorld, HEIGHT_MARGIN};
+pub use world::{BoxObstacle, BoxWorld, Footprint, GoalBlocked, HEIGHT_MARGIN};
 
 pub use crate::data::Explored;
 

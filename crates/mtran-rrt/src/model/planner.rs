@@ -1,6 +1,8 @@
 //! The model planner's loop: check the goal and the limits, search when the plan has run
 //! out ([`super::recovery`]), execute the plan's next step ([`super::execute`]), report.
 
+use super::MIN_GAIN;
+use super::headway::Headway;
 use super::heuristic::{CostGrid, GRID_CLEARANCE};
 use super::recovery::{Recovery, Replan};
 use super::roles::{MotionModel, StepExecutor};
@@ -47,6 +49,8 @@ pub(super) struct Walk<S> {
     pub(super) rollouts: usize,
     pub(super) propagation: Duration,
     pub(super) recovery: Recovery,
+    /// Whether it is still getting anywhere.
+    pub(super) headway: Headway,
     pub(super) stats: ModelStats,
     /// What each search explored, in order.
     pub(super) explored: Vec<Explored>,
@@ -103,9 +107,13 @@ where
             heading_tolerance_deg: goal.heading_tolerance_deg * self.settings.model.goal_shrink,
             ..goal
         };
-        self.goal_grid = Some(self.grid_to(&aim, GRID_CLEARANCE));
+        let grid = self.grid_to(&aim, GRID_CLEARANCE);
+        let gain = MIN_GAIN * self.steps.model.step_duration() / self.steps.limits.0;
+        let headway = Headway::new(&grid, &goal, self.executor.pose(&start).array(), gain);
+        self.goal_grid = Some(grid);
         self.route = None;
         let mut w = Walk {
+            headway,
             data: PlannerData::rooted(start),
             at: 0,
             mode: START_MODE,
@@ -138,6 +146,9 @@ where
                 continue;
             }
             let p = self.here(&w);
+            if let Some(grid) = &self.goal_grid {
+                w.headway.saw(grid, &goal, p, w.at, w.rollouts);
+            }
             (events.progress)(&Progress {
                 iterations: w.rollouts,
                 nodes: w.data.vertices.len(),
@@ -151,14 +162,21 @@ where
 
     /// The solution and data of a walk that ended for `reason`.
     fn finish(&self, mut w: Walk<S>, reason: Stop, t0: Instant) -> Planned<S> {
-        let path = w.data.path_to(w.at);
-        let end = self.here(&w);
+        let m = &self.settings.model;
+        let stuck = (reason == Stop::Stuck).then(|| w.headway.stuck(w.rollouts, m.stuck_steps, m.stuck_seconds));
+        // A stuck walk answers with its best path: to the vertex nearest the goal.
+        let end_vertex = if stuck.is_some() { w.headway.best_vertex() } else { w.at };
+        let path = w.data.path_to(end_vertex);
+        let end = self.executor.pose(&w.data.vertices[end_vertex].state).array();
+        let distance = self.goal.errors(end[0], end[1], end[2]).0;
         let status = if reason == Stop::Solved {
             PlannerStatus::Exact
+        } else if stuck.is_some() {
+            PlannerStatus::Stuck { distance }
         } else if w.at == 0 {
             PlannerStatus::Timeout
         } else {
-            PlannerStatus::Approximate { distance: self.goal.errors(end[0], end[1], end[2]).0 }
+            PlannerStatus::Approximate { distance }
         };
         let solution = Solution {
             status,
@@ -169,6 +187,7 @@ where
             trapped: w.stats.discarded,
             elapsed: t0.elapsed(),
             propagation_time: w.propagation,
+            reason: stuck.flatten(),
         };
         w.data.counts = w.stats.counts();
         w.data.searches = w.explored;
@@ -197,7 +216,11 @@ where
         if w.rollouts >= self.settings.termination.max_rollouts {
             return Some(Stop::Rollouts);
         }
-        (w.data.vertices.len() >= self.settings.termination.max_nodes).then_some(Stop::Nodes)
+        if w.data.vertices.len() >= self.settings.termination.max_nodes {
+            return Some(Stop::Nodes);
+        }
+        let m = &self.settings.model;
+        w.headway.stuck(w.rollouts, m.stuck_steps, m.stuck_seconds).map(|_| Stop::Stuck)
     }
 }
 

@@ -61,17 +61,17 @@ pub trait MotionModel {
     fn learn(&mut self, situation: usize, input: usize, follows: Follows, observation: &Self::Observation);
 }
 
-/// How an executed step ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How an executed step ended; a refusal says why, in words (`touched obstacle 2`).
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Verdict {
     /// The step is acceptable: it joins the path.
     Valid,
     /// It touched an obstacle or left the bounds: where it started from, that input is not
     /// tried again.
-    Blocked,
+    Blocked(String),
     /// It failed by itself (the robot tipped over, the physics blew up): a property of the
     /// input from there, which the model learns.
-    Unfit,
+    Unfit(String),
 }
 
 /// What executing a step gave.
@@ -86,9 +86,9 @@ pub enum Execution<S, O> {
         /// Whether it is acceptable.
         verdict: Verdict,
     },
-    /// It could not be carried out (the propagator failed): treated as [`Verdict::Blocked`],
-    /// with nothing to learn.
-    Failed,
+    /// It could not be carried out (the propagator failed, for the reason given): treated as
+    /// [`Verdict::Blocked`], with nothing to learn.
+    Failed(String),
     /// The stop condition ended it (time limit, cancel): nothing happened.
     Stopped,
 }

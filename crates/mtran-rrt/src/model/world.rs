@@ -126,6 +126,84 @@ impl BoxWorld {
     }
 }
 
+/// A robot's resting footprint in one of its situations (a stance): the rectangle of its
+/// body centres in the frame of its pose, and its height.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Footprint {
+    /// `[min forward, max forward, min left, max left]` of the body centres.
+    pub rect: Rect,
+    /// The robot's height in it (it passes under an overhead box higher than this).
+    pub height: f64,
+}
+
+/// Why no pose of the goal region fits the robot: the obstacle in the way of the most poses
+/// tried, and how many poses were tried.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GoalBlocked {
+    /// The obstacle's index in the world.
+    pub obstacle: usize,
+    /// The poses tried (positions within the tolerance times headings within it, for every
+    /// footprint).
+    pub poses: usize,
+}
+
+impl BoxWorld {
+    /// The first obstacle a robot of `footprint` standing at `pose` overlaps (its body
+    /// centres' rectangle grown by the body radius), or `None` where it fits; overhead
+    /// obstacles count only where they are lower than the footprint's height.
+    pub fn footprint_blocked(&self, pose: [f64; 3], footprint: &Footprint) -> Option<usize> {
+        let r = footprint.rect;
+        let p = Pose2::of(pose);
+        let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
+        let grow = self.body_radius;
+        let obb = Obb {
+            c: p.to_world([u, v]),
+            h: [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
+            a: pose[2].to_radians(),
+        };
+        self.obstacles
+            .iter()
+            .position(|o| !(o.is_overhead() && o.underside > footprint.height) && obb.overlaps(&Obb::of(o)))
+    }
+
+    /// Whether some pose of `goal` (positions every 0.1 of the position tolerance across it,
+    /// headings every 5 degrees within the heading tolerance) fits the robot in one of
+    /// `footprints`, inside the bounds; if none does, the obstacle in the way of the most
+    /// poses. A goal that cannot hold the robot is refused before planning with it.
+    pub fn goal_fits(&self, goal: &crate::se2::PoseGoal, footprints: &[Footprint]) -> Result<(), GoalBlocked> {
+        let steps = 10i32;
+        let turn = goal.heading_tolerance_deg.min(180.0);
+        let headings = ((turn / 5.0).floor() as i32).max(0);
+        let mut blocked = vec![0usize; self.obstacles.len()];
+        let mut poses = 0;
+        for ix in -steps..=steps {
+            for iy in -steps..=steps {
+                let (dx, dy) = (ix as f64 / steps as f64, iy as f64 / steps as f64);
+                if dx.hypot(dy) > 1.0 {
+                    continue;
+                }
+                let (x, y) =
+                    (goal.position[0] + dx * goal.position_tolerance, goal.position[1] + dy * goal.position_tolerance);
+                if !self.inside(x, y, 0.0) {
+                    continue;
+                }
+                for ih in -headings..=headings {
+                    let pose = [x, y, goal.heading_deg + ih as f64 * 5.0];
+                    for f in footprints {
+                        poses += 1;
+                        match self.footprint_blocked(pose, f) {
+                            None => return Ok(()),
+                            Some(o) => blocked[o] += 1,
+                        }
+                    }
+                }
+            }
+        }
+        let obstacle = (0..blocked.len()).max_by_key(|&o| (blocked[o], std::cmp::Reverse(o))).unwrap_or(0);
+        Err(GoalBlocked { obstacle, poses })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -153,5 +231,37 @@ mod tests {
         assert!(world.step_clear([0.0, 0.0, 0.0], &pred, &swept, 0.1), "under a bar 1 u up");
         world.obstacles[0].underside = 0.51;
         assert!(!world.step_clear([0.0, 0.0, 0.0], &pred, &swept, 0.1), "not with less than the margin to spare");
+    }
+
+    #[test]
+    fn a_goal_region_that_cannot_hold_the_robot_names_the_obstacle_in_the_way() {
+        // A robot 3 u long and 1 u wide (body centres), bodies 0.5 u across.
+        let long = Footprint { rect: [-1.5, 1.5, -0.5, 0.5], height: 1.0 };
+        let aside = BoxObstacle { center: [0.0, 8.0], size: [1.0, 1.0], yaw_deg: 0.0, underside: 0.0 };
+        let slot = |width: f64| {
+            // Two walls along x, `width` apart, round the goal at the origin.
+            let wall = |y: f64| BoxObstacle { center: [0.0, y], size: [20.0, 1.0], yaw_deg: 0.0, underside: 0.0 };
+            vec![aside, wall(width / 2.0 + 0.5), wall(-width / 2.0 - 0.5)]
+        };
+        let goal = |heading_tolerance_deg| crate::se2::PoseGoal {
+            position: [0.0, 0.0],
+            heading_deg: 90.0,
+            position_tolerance: 0.5,
+            heading_tolerance_deg,
+        };
+        let world = |obstacles| BoxWorld { min: [-10.0, -10.0], max: [10.0, 10.0], obstacles, body_radius: 0.25 };
+        // A slot 2 u wide holds the robot lying along it, not across.
+        let w = world(slot(2.0));
+        assert!(w.goal_fits(&goal(180.0), &[long]).is_ok(), "any heading: along the slot");
+        let e = w.goal_fits(&goal(30.0), &[long]).unwrap_err();
+        assert!(e.obstacle == 1 || e.obstacle == 2, "a wall of the slot, not the box aside: {e:?}");
+        assert!(e.poses > 100);
+        // Another footprint that fits across (a curled-up stance) makes it reachable.
+        let curled = Footprint { rect: [-0.4, 0.4, -0.4, 0.4], height: 1.5 };
+        assert!(w.goal_fits(&goal(30.0), &[long, curled]).is_ok());
+        // Under a bar higher than the robot it fits; lower, it does not.
+        let bar = |underside| vec![BoxObstacle { center: [0.0, 0.0], size: [6.0, 6.0], yaw_deg: 0.0, underside }];
+        assert!(world(bar(1.2)).goal_fits(&goal(30.0), &[long]).is_ok());
+        assert_eq!(world(bar(0.8)).goal_fits(&goal(30.0), &[long]).unwrap_err().obstacle, 0);
     }
 }

@@ -33,6 +33,9 @@ pub enum Stop {
     Exhausted,
     /// The physics rollout budget ([`crate::Limits::max_rollouts`]).
     Rollouts,
+    /// No progress toward the goal for too long (the model planner's `stuck_steps`,
+    /// `stuck_seconds`).
+    Stuck,
 }
 
 impl Termination {

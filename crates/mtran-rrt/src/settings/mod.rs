@@ -126,6 +126,10 @@ pub struct ModelSettings {
     pub waypoint_tolerance: f64,
     /// How far from walls the way to the waypoints keeps.
     pub route_clearance: f64,
+    /// Executed steps without progress toward the goal after which a run stops as stuck.
+    pub stuck_steps: usize,
+    /// Seconds without progress toward the goal after which a run stops as stuck.
+    pub stuck_seconds: f64,
 }
 
 impl Default for PlannerSettings {
@@ -167,6 +171,8 @@ impl Default for PlannerSettings {
                 waypoint_ahead: 0.0,
                 waypoint_tolerance: 0.0,
                 route_clearance: 0.0,
+                stuck_steps: 0,
+                stuck_seconds: 0.0,
             },
         };
         for p in PARAMS {

@@ -649,4 +649,27 @@ pub const PARAMS: &[Param] = &[
          length, so that a waypoint is a place the robot fits).",
         model.route_clearance
     ),
+    p!(
+        stuck_steps,
+        Model,
+        Int,
+        80,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "Stop as stuck after this many executed steps without progress toward the goal (the best distance along \
+         the way improved by 0.5 u, or the heading by 10 deg within the position tolerance).",
+        model.stuck_steps
+    ),
+    p!(
+        stuck_seconds,
+        Model,
+        Float,
+        30.0,
+        Range::open_closed(0.0, MAX_TIME_LIMIT),
+        "s",
+        "",
+        "Stop as stuck after this long without progress toward the goal (as for stuck_steps).",
+        model.stuck_seconds
+    ),
 ];

@@ -23,7 +23,7 @@ pub const OMPL_RUN_PROPERTIES: [&str; 12] = [
 ];
 
 /// OMPL's status enum, in its order: the index is what a run's `status` holds.
-const STATUS: [&str; 8] = [
+const STATUS: [&str; 9] = [
     "unknown status",
     "invalid start",
     "invalid goal",
@@ -32,6 +32,8 @@ const STATUS: [&str; 8] = [
     "approximate solution",
     "exact solution",
     "crash",
+    // mtran's own, after OMPL's: no progress toward the goal for too long.
+    "stuck",
 ];
 
 fn status_index(status: &str) -> usize {
@@ -41,6 +43,7 @@ fn status_index(status: &str) -> usize {
         "timeout" => 4,
         "approximate" => 5,
         "exact" => 6,
+        "stuck" => 8,
         _ => 0,
     }
 }

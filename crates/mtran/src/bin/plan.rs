@@ -10,7 +10,9 @@
 //! `--max-iterations N`, `--kind Rrt`, `--weight W`, ...; `plan --help` lists them with their
 //! sections, defaults and ranges), overriding the scenario's `planner` section.
 //! Exit code 0: solved and the replay confirmed it; 1: not solved within the limits (the
-//! approximate result is still written); 2: bad input, or a model `--build-model` asked for
+//! approximate result is still written); 3: stuck, no progress toward the goal for
+//! `stuck_steps` executed steps or `stuck_seconds` (the path to the vertex nearest the goal
+//! is written, and `plan.json`'s `reason` says why); 2: bad input, or a model `--build-model` asked for
 //! could not be built within the time limit; 130: Ctrl-C during a model build (nothing is
 //! written). Ctrl-C while planning stops planning and the path found so far is replayed and
 //! written; a second Ctrl-C stops the replay as well (the result is written, its replay
@@ -25,6 +27,9 @@ use mtran::{Overrides, Scenario, Start, System};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
+
+/// Exit code of a run that stopped as stuck.
+const STUCK: u8 = 3;
 
 /// Plan how an M-TRAN robot reaches the goal of a scenario.
 #[derive(Parser, Debug)]
@@ -106,7 +111,11 @@ fn main() -> ExitCode {
         return fail(format!("cannot write {}: {e}", out.display()));
     }
     summarise(&system, &run, &out);
-    if run.solved() { ExitCode::SUCCESS } else { ExitCode::from(1) }
+    match run.solution.status {
+        _ if run.solved() => ExitCode::SUCCESS,
+        mtran::mtran_rrt::PlannerStatus::Stuck { .. } => ExitCode::from(STUCK),
+        _ => ExitCode::from(1),
+    }
 }
 
 /// The scenario with the command line's input set, as a system.
@@ -167,6 +176,9 @@ fn summarise(system: &System, run: &mtran::PlanRun, out: &Path) {
         steps,
         steps as f64 * system.scenario.planner.dt
     );
+    if let Some(reason) = &sol.reason {
+        eprintln!("{}: {reason}", sol.status.name());
+    }
     if !run.data.counts.is_empty() {
         let counts: Vec<String> = run.data.counts.iter().map(|(n, v)| format!("{n} {v}")).collect();
         eprintln!("{}: {}", run.planner, counts.join(", "));

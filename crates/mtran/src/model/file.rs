@@ -1,14 +1,24 @@
-//! The model file: a magic number, then the [`MotionModel`] in `postcard`'s compact binary
-//! form, which carries its format version and its [`ModelKey`]. Reading checks all three, and
-//! [`MotionModel::read_for`] refuses a model built for another robot, input set, physics or
-//! `dt` (a stale model is never used silently).
+//! The model file: a magic number, the format version, the [`ModelKey`], a CRC-32 of the
+//! body, then the body: the [`MotionModel`] in `postcard`'s compact binary form (which holds
+//! the key again). Reading checks every part, so a changed byte anywhere is refused rather
+//! than decoded into other numbers, and [`MotionModel::read_for`] refuses a model built for
+//! another robot, input set, physics, physics engine, `dt` or build (a stale model is never
+//! used silently). A file of the previous format (2, without the checksum and the engine in
+//! its key) is refused with how to re-key it (`model --rekey`).
 
 use super::{ModelKey, MotionModel};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// The version of the model file format (part of every [`ModelKey`]).
-pub const MODEL_FORMAT: u32 = 2;
+pub const MODEL_FORMAT: u32 = 3;
+
+/// The previous format: the magic number, then `postcard` of `(2, model)`; its key did not
+/// cover the physics engine or the build version.
+const FORMAT_2: u32 = 2;
+
+/// Bytes before the body: magic, format, key, checksum.
+const HEADER: usize = 8 + 4 + 8 + 4;
 
 const MAGIC: &[u8; 8] = b"MTRANMM\x01";
 
@@ -117,28 +127,76 @@ pub enum ModelError {
 impl MotionModel {
     /// The model in file form.
     pub fn to_bytes(&self) -> Vec<u8> {
+        let body = postcard::to_allocvec(self).expect("plain data serialises");
         let mut out = MAGIC.to_vec();
-        out.extend(postcard::to_allocvec(&(MODEL_FORMAT, self)).expect("plain data serialises"));
+        out.extend(MODEL_FORMAT.to_le_bytes());
+        out.extend(self.key.0.to_le_bytes());
+        out.extend(crc32fast::hash(&body).to_le_bytes());
+        out.extend(body);
         out
+    }
+
+    /// The key in a model file's header, read without decoding the model (`None` for a file
+    /// too short or of another format).
+    pub fn key_of_bytes(bytes: &[u8]) -> Option<ModelKey> {
+        let body = bytes.strip_prefix(MAGIC.as_slice())?;
+        let format = u32::from_le_bytes(body.get(..4)?.try_into().ok()?);
+        (format == MODEL_FORMAT).then(|| ModelKey(u64::from_le_bytes(body[4..12].try_into().expect("8 bytes"))))
     }
 
     /// A model from file bytes; `path` labels errors.
     pub fn from_bytes(bytes: &[u8], path: &Path) -> Result<Self, ModelError> {
         let bad = |why: String| ModelError::Format { path: path.to_path_buf(), why };
-        let body = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(|| bad("not an mtran motion model file".into()))?;
-        let (format, model): (u32, MotionModel) = postcard::from_bytes(body).map_err(|e| {
-            let version = postcard::from_bytes::<u32>(body).ok();
-            match version {
-                Some(v) if v != MODEL_FORMAT => bad(format!("format version {v}, this mtran reads {MODEL_FORMAT}")),
-                _ => bad(format!("corrupt: {e}")),
+        let rest = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(|| bad("not an mtran motion model file".into()))?;
+        let word = |r: std::ops::Range<usize>| rest.get(r).map(|b| b.to_vec());
+        let format = word(0..4).map(|b| u32::from_le_bytes(b.try_into().expect("4 bytes")));
+        match format {
+            Some(MODEL_FORMAT) => {}
+            Some(FORMAT_2) => {
+                return Err(bad(format!(
+                    "format version {FORMAT_2}, this mtran reads {MODEL_FORMAT} (its key does not name the physics \
+                     engine): rebuild it with the `model` command, or re-key it with `model --rekey` if it was built \
+                     with {}",
+                    mtran_sim::PHYSICS_ENGINE
+                )));
             }
-        })?;
-        if format != MODEL_FORMAT {
-            return Err(bad(format!("format version {format}, this mtran reads {MODEL_FORMAT}")));
+            Some(v) => return Err(bad(format!("format version {v}, this mtran reads {MODEL_FORMAT}"))),
+            None => return Err(bad("truncated".into())),
+        }
+        let (Some(key), Some(sum)) = (word(4..12), word(12..16)) else { return Err(bad("truncated".into())) };
+        let key = ModelKey(u64::from_le_bytes(key.try_into().expect("8 bytes")));
+        let sum = u32::from_le_bytes(sum.try_into().expect("4 bytes"));
+        let body = &bytes[HEADER..];
+        if crc32fast::hash(body) != sum {
+            return Err(bad("damaged: its checksum does not match its content (a changed byte); rebuild it".into()));
+        }
+        let model: MotionModel = postcard::from_bytes(body).map_err(|e| bad(format!("corrupt: {e}")))?;
+        if model.key != key {
+            return Err(bad(format!("damaged: its header says key {key}, its body {}", model.key)));
         }
         if model.entries.len() != model.situations.len() * model.inputs || model.repeats.len() != model.inputs {
-            return Err(bad("entry count does not match contexts x inputs".into()));
+            return Err(bad("entry count does not match situations x inputs".into()));
         }
+        Ok(model)
+    }
+
+    /// A model from a file of the previous format (2) whose key is `old` (the format-2 key of
+    /// the scenario, [`ModelKey::of_format_2`]; a model of anything else is
+    /// [`ModelError::Stale`]), kept as it is but for its key, which becomes `key`: for a model
+    /// built by this physics engine before the key named it (`model --rekey`). Nothing but
+    /// the format and the key changes.
+    pub fn rekey_format_2(bytes: &[u8], old: ModelKey, key: ModelKey, path: &Path) -> Result<Self, ModelError> {
+        let bad = |why: String| ModelError::Format { path: path.to_path_buf(), why };
+        let body = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(|| bad("not an mtran motion model file".into()))?;
+        let (format, mut model): (u32, MotionModel) =
+            postcard::from_bytes(body).map_err(|e| bad(format!("not a format {FORMAT_2} model: {e}")))?;
+        if format != FORMAT_2 {
+            return Err(bad(format!("format version {format}, not {FORMAT_2}")));
+        }
+        if model.key != old {
+            return Err(ModelError::Stale { path: path.to_path_buf(), found: model.key, expected: old });
+        }
+        model.key = key;
         Ok(model)
     }
 
@@ -215,8 +273,8 @@ impl MotionModel {
             (BUILTIN_TABLE1_EVOLVED, "<built-in table1_evolved model>"),
             (BUILTIN, "<built-in model>"),
         ] {
-            if let Some(m) = Self::shipped(bytes, label)?.filter(|m| m.key == key) {
-                return Ok(Some(m));
+            if Self::key_of_bytes(bytes) == Some(key) {
+                return Self::shipped(bytes, label);
             }
         }
         Ok(None)

@@ -54,8 +54,9 @@ pub const PREP_SEED: u64 = 0x6d74_7261_6e30;
 pub const BLOCK_RADIUS: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
 /// What a model is a model of: the hash of the robot description, the input set (each input
-/// as enumerated), the physics settings, `dt` and the way models are built (format, samples,
-/// seed). A model is only ever used for the key it was built for.
+/// as enumerated), the physics settings, `dt`, the physics engine and its version
+/// ([`mtran_sim::PHYSICS_ENGINE`]) and the way models are built (file format,
+/// [`BUILD_VERSION`], samples, seed). A model is only ever used for the key it was built for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 pub struct ModelKey(pub u64);
 
@@ -65,9 +66,15 @@ impl std::fmt::Display for ModelKey {
     }
 }
 
+/// The version of the way models are built (the histories, the samples, what a sample
+/// records): part of every [`ModelKey`], raised whenever the build changes what it measures.
+pub const BUILD_VERSION: u32 = 1;
+
 #[derive(Serialize)]
 struct KeyMaterial<'a> {
     format: u32,
+    build: u32,
+    engine: &'a str,
     robot: &'a mtran_core::robot::RobotDescription,
     inputs: &'a [CoherentParams],
     physics: &'a SimConfig,
@@ -80,9 +87,10 @@ struct KeyMaterial<'a> {
 impl ModelKey {
     /// The key of a model of `robot` with `inputs` under `physics`, steps of `dt` seconds.
     pub fn of(robot: &Robot, inputs: &[CoherentParams], physics: &SimConfig, dt: f64) -> Self {
-        use std::hash::Hasher;
         let material = KeyMaterial {
             format: MODEL_FORMAT,
+            build: BUILD_VERSION,
+            engine: mtran_sim::PHYSICS_ENGINE,
             robot: robot.description(),
             inputs,
             physics,
@@ -91,7 +99,40 @@ impl ModelKey {
             samples: SAMPLES,
             seed: PREP_SEED,
         };
-        let bytes = postcard::to_allocvec(&material).expect("plain data serialises");
+        Self::hash(&material)
+    }
+
+    /// The key the same model had in file format 2, before the key named the physics engine
+    /// and the build version (for re-keying a model built by this engine:
+    /// [`MotionModel::rekey_format_2`]).
+    pub fn of_format_2(robot: &Robot, inputs: &[CoherentParams], physics: &SimConfig, dt: f64) -> Self {
+        #[derive(Serialize)]
+        struct KeyMaterial2<'a> {
+            format: u32,
+            robot: &'a mtran_core::robot::RobotDescription,
+            inputs: &'a [CoherentParams],
+            physics: &'a SimConfig,
+            dt: f64,
+            settle: f64,
+            samples: usize,
+            seed: u64,
+        }
+        let material = KeyMaterial2 {
+            format: 2,
+            robot: robot.description(),
+            inputs,
+            physics,
+            dt,
+            settle: crate::system::SETTLE_SECONDS,
+            samples: SAMPLES,
+            seed: PREP_SEED,
+        };
+        Self::hash(&material)
+    }
+
+    fn hash(material: &impl Serialize) -> Self {
+        use std::hash::Hasher;
+        let bytes = postcard::to_allocvec(material).expect("plain data serialises");
         let mut h = fnv::FnvHasher::default();
         h.write(&bytes);
         ModelKey(h.finish())

@@ -9,7 +9,7 @@ use super::{BLOCK_RADIUS, MotionModel};
 use crate::system::{Node, System};
 use mtran_core::params::CoherentParams;
 use mtran_rrt::Pose2;
-use mtran_rrt::model::{BoxWorld, Execution, Follows, Prediction, Rect, StepExecutor, Verdict};
+use mtran_rrt::model::{BoxWorld, Execution, Follows, Footprint, Prediction, Rect, StepExecutor, Verdict};
 use mtran_sim::{Bounds, Invalid, Obstacle, Rollout, RolloutOptions, SimError};
 
 /// A [`MotionModel`] as the model planner reads it: situation [`super::START_SITUATION`] is the
@@ -29,6 +29,30 @@ impl StanceModel {
     pub fn new(model: MotionModel, inputs: &[CoherentParams]) -> Option<Self> {
         let next = model.situations_after(inputs)?;
         Some(Self { model, next })
+    }
+}
+
+impl StanceModel {
+    /// The robot at rest in each situation (the start, each stance): the rectangle of its
+    /// block centres where its steps start, and its height, the least highest point of any
+    /// step from there (a lower bound on what it needs overhead). A situation with no valid
+    /// step has none.
+    pub fn footprints(&self) -> Vec<Footprint> {
+        let n = self.model.inputs;
+        (0..self.model.situations.len())
+            .filter_map(|s| {
+                let entries = (0..n).map(|i| self.model.entry(s, i)).filter(|e| !e.rects.is_empty());
+                let mut rect = None;
+                let mut height = f64::INFINITY;
+                for e in entries {
+                    rect.get_or_insert(e.rects[0]);
+                    let lowest =
+                        e.samples.iter().filter(|x| x.valid).map(|x| x.max_height).fold(f64::INFINITY, f64::min);
+                    height = height.min(lowest);
+                }
+                Some(Footprint { rect: rect?, height })
+            })
+            .collect()
     }
 }
 
@@ -76,12 +100,12 @@ impl StepExecutor<Node> for System {
     fn execute(&self, from: &Node, input: usize, duration: f64, stop: &dyn Fn() -> bool) -> Execution<Node, Rollout> {
         match self.sim.rollout(&from.state, &self.inputs[input], duration, &RolloutOptions::until(stop)) {
             Err(SimError::Cancelled) => Execution::Stopped,
-            Err(_) => Execution::Failed,
+            Err(e) => Execution::Failed(e.to_string()),
             Ok(r) => {
                 let verdict = match r.invalid {
                     None => Verdict::Valid,
-                    Some(Invalid::Collision | Invalid::OutOfBounds) => Verdict::Blocked,
-                    Some(_) => Verdict::Unfit,
+                    Some(i @ (Invalid::Collision { .. } | Invalid::OutOfBounds)) => Verdict::Blocked(i.to_string()),
+                    Some(i) => Verdict::Unfit(i.to_string()),
                 };
                 let state = Node { state: r.end.clone(), pose: r.final_pose() };
                 Execution::Done { state, observation: r, verdict }

@@ -27,12 +27,17 @@ impl PlanRun {
         serde_json::json!({
             "scenario": system.scenario.name,
             "status": s.status.name(),
-            "goal_distance": match s.status { PlannerStatus::Approximate { distance } => Some(distance), _ => None },
+            "goal_distance": match s.status {
+                PlannerStatus::Approximate { distance } | PlannerStatus::Stuck { distance } => Some(distance),
+                _ => None,
+            },
+            "reason": s.reason,
             "seed": self.seed,
             "settings": self.settings,
             "start": [self.start.pose.x, self.start.pose.y, self.start.pose.theta_deg],
             "path": steps,
             "counts": self.counts_json(),
+            "discarded": self.discarded_json(),
             "timings": {"wall_seconds": self.wall_seconds, "planning_seconds": s.elapsed.as_secs_f64(),
                         "propagation_seconds": s.propagation_time.as_secs_f64(),
                         "path_sim_seconds": n_steps as f64 * system.scenario.planner.dt},
@@ -54,6 +59,22 @@ impl PlanRun {
             }
         }
         c
+    }
+
+    /// The steps executed and refused (the model planner's), each with where it started,
+    /// its input and why physics refused it (`touched obstacle 2`, `left the bounds`,
+    /// `tipped over`, `the physics blew up`).
+    pub fn discarded_json(&self) -> serde_json::Value {
+        let d = &self.data;
+        serde_json::Value::Array(
+            d.discarded
+                .iter()
+                .map(|x| {
+                    let p = d.vertices[x.from].state.pose;
+                    serde_json::json!({"from": [p.x, p.y, p.theta_deg], "input_index": x.input, "reason": x.reason})
+                })
+                .collect(),
+        )
     }
 
     /// The content of `tree.json`: vertex poses `[X, Y, Theta]` and edges with their inputs.

@@ -1,0 +1,90 @@
+//! Whether the walk is still getting anywhere: the best distance to the goal seen so far
+//! (along the heuristic grid's way, so that a detour round a wall counts as progress) and,
+//! within the goal's position tolerance, the best heading error; a run that has improved
+//! neither by [`MIN_GAIN`] (or [`MIN_TURN_GAIN_DEG`]) within the last `stuck_steps`
+//! executions or `stuck_seconds` stops as stuck, with the path to its best vertex.
+
+use super::heuristic::CostGrid;
+use crate::se2::PoseGoal;
+use std::time::{Duration, Instant};
+
+/// The least gain in distance to the goal (along the grid's way) that counts as progress, u.
+pub const MIN_GAIN: f64 = 0.5;
+
+/// The least gain in heading error that counts as progress within the position tolerance,
+/// degrees.
+pub const MIN_TURN_GAIN_DEG: f64 = 10.0;
+
+/// The walk's best so far and when it last improved.
+pub(super) struct Headway {
+    /// Grid cost of [`MIN_GAIN`] at the fastest step's pace.
+    gain: f64,
+    /// The least grid cost-to-go seen, and the vertex it was seen at.
+    best_cost: f64,
+    best_vertex: usize,
+    /// The least heading error seen within the position tolerance.
+    best_turn: f64,
+    /// Executions made, and the moment, at the last progress.
+    at_rollouts: usize,
+    at_time: Instant,
+}
+
+impl Headway {
+    /// The headway of a walk starting at vertex 0, `pose`; `gain` is the grid cost of
+    /// [`MIN_GAIN`].
+    pub(super) fn new(grid: &CostGrid, goal: &PoseGoal, pose: [f64; 3], gain: f64) -> Self {
+        let mut h = Headway {
+            gain,
+            best_cost: f64::INFINITY,
+            best_vertex: 0,
+            best_turn: f64::INFINITY,
+            at_rollouts: 0,
+            at_time: Instant::now(),
+        };
+        h.saw(grid, goal, pose, 0, 0);
+        h
+    }
+
+    /// Records vertex `vertex` at `pose`, reached after `rollouts` executions.
+    pub(super) fn saw(&mut self, grid: &CostGrid, goal: &PoseGoal, pose: [f64; 3], vertex: usize, rollouts: usize) {
+        let cost = grid.at(pose[0], pose[1]);
+        let (dp, dh) = goal.errors(pose[0], pose[1], pose[2]);
+        let mut progress = false;
+        if cost.is_finite() && cost < self.best_cost {
+            progress = cost <= self.best_cost - self.gain || !self.best_cost.is_finite();
+            (self.best_cost, self.best_vertex) = (cost, vertex);
+        }
+        if dp <= goal.position_tolerance && dh < self.best_turn {
+            progress |= dh <= self.best_turn - MIN_TURN_GAIN_DEG || !self.best_turn.is_finite();
+            self.best_turn = dh;
+        }
+        if progress {
+            (self.at_rollouts, self.at_time) = (rollouts, Instant::now());
+        }
+    }
+
+    /// Why the walk is stuck after `rollouts` executions, if it is: no progress within
+    /// `steps` executions or `seconds`.
+    pub(super) fn stuck(&self, rollouts: usize, steps: usize, seconds: f64) -> Option<String> {
+        let (n, t) = (rollouts - self.at_rollouts, self.at_time.elapsed());
+        if n < steps && t < Duration::from_secs_f64(seconds) {
+            return None;
+        }
+        let (what, limit) = if n >= steps {
+            (format!("{n} executed steps"), "stuck_steps")
+        } else {
+            (format!("{:.1} s", t.as_secs_f64()), "stuck_seconds")
+        };
+        Some(format!(
+            "no progress toward the goal in the last {what} ({limit}): the best was {:.2} u along the way from it, \
+             after {} steps",
+            self.best_cost / self.gain * MIN_GAIN,
+            self.at_rollouts
+        ))
+    }
+
+    /// The vertex nearest the goal along the way.
+    pub(super) fn best_vertex(&self) -> usize {
+        self.best_vertex
+    }
+}

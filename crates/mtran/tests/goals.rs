@@ -1,0 +1,107 @@
+//! Goals a run cannot reach are said at once; a run that gets nowhere stops as stuck; each
+//! step physics refused is on record with why.
+
+use mtran::{Overrides, Scenario, ScenarioError, Start, System};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Instant;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn open_field_with(obstacles: &str, goal: &str) -> Scenario {
+    let text = std::fs::read_to_string(root().join("scenarios/open_field.ron")).unwrap();
+    let text = text
+        .replace(
+            "goal: (pose: (18, 0, 0), position_tolerance: 1.5, heading_tolerance_deg: 30),",
+            &format!("goal: {goal},\n    obstacles: [{obstacles}],"),
+        )
+        .replace("planner: (seed: 1)", "planner: (seed: 1, max_iterations: 3)");
+    Scenario::from_ron(&text, "goal.ron").unwrap()
+}
+
+#[test]
+fn a_goal_region_no_stance_fits_is_refused_before_planning_naming_the_obstacle() {
+    // A box 4 x 4 u over the whole goal region (the robot is about 3 u wide in every stance),
+    // and an unrelated one elsewhere: the error names the box in the way, index 1.
+    let s = open_field_with(
+        "(center: (0, 9, 1.5), size: (1, 1, 3), yaw_deg: 0), (center: (18, 0, 1.5), size: (4, 4, 3), yaw_deg: 20)",
+        "(pose: (18, 0, 0), position_tolerance: 1.5, heading_tolerance_deg: 30)",
+    );
+    let system = System::new(s).unwrap();
+    let start = system.start(Start::Scenario).unwrap();
+    let t0 = Instant::now();
+    let e = system.run(start, &Overrides::default(), &mut |_| {}).err().expect("refused");
+    let took = t0.elapsed();
+    match &e {
+        ScenarioError::UnreachableGoal { obstacle, stances, .. } => assert_eq!((*obstacle, *stances), (1, 4), "{e}"),
+        other => panic!("{other}"),
+    }
+    let msg = e.to_string();
+    assert!(msg.contains("obstacle 1") && msg.contains("cannot hold the robot"), "{msg}");
+    assert!(took.as_secs_f64() < 5.0, "refused at once, not after planning: {took:?}");
+    // The same region beside the box holds it.
+    let s = open_field_with(
+        "(center: (18, 6, 1.5), size: (4, 4, 3), yaw_deg: 20)",
+        "(pose: (18, 0, 0), position_tolerance: 1.5, heading_tolerance_deg: 30)",
+    );
+    let system = System::new(s).unwrap();
+    let start = system.start(Start::Scenario).unwrap();
+    system.run(start, &Overrides::default(), &mut |_| {}).expect("plans");
+}
+
+#[test]
+fn the_plan_command_exits_2_for_an_unreachable_goal_and_3_for_a_stuck_run() {
+    let dir = std::env::temp_dir().join(format!("mtran-goals-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/open_field.ron")).unwrap().replace(
+        "goal: (pose: (18, 0, 0), position_tolerance: 1.5, heading_tolerance_deg: 30),",
+        "goal: (pose: (18, 0, 0), position_tolerance: 1.5, heading_tolerance_deg: 30),\n    obstacles: [(center: (18, 0, 1.5), size: (5, 5, 3), yaw_deg: 0)],",
+    );
+    let f = dir.join("boxed.ron");
+    std::fs::write(&f, text).unwrap();
+    let plan = |args: &[&str]| {
+        let o = Command::new(env!("CARGO_BIN_EXE_plan")).args(args).current_dir(root()).output().unwrap();
+        (o.status.code(), String::from_utf8_lossy(&o.stderr).into_owned())
+    };
+    let (code, err) = plan(&[f.to_str().unwrap(), "--out", dir.join("a").to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(err.starts_with("error: ") && err.contains("obstacle 0") && err.lines().count() == 1, "{err}");
+    // No progress is allowed to take any time at all: the run stops as stuck after its first
+    // step, with its best path written and the reason in plan.json.
+    let out = dir.join("b");
+    let (code, err) = plan(&["scenarios/open_field.ron", "--stuck-seconds", "1e-9", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, Some(3), "{err}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
+    assert_eq!(v["status"], "stuck");
+    assert!(v["reason"].as_str().unwrap().contains("stuck_seconds"), "{}", v["reason"]);
+    assert!(v["goal_distance"].as_f64().unwrap() > 1.5);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_step_physics_refuses_says_which_obstacle_it_touched_and_plan_json_lists_refused_steps() {
+    use mtran::mtran_rrt::model::{Execution, StepExecutor, Verdict};
+    // A wall right in front of the settled robot, behind an unrelated box: walking into it
+    // is refused as touching obstacle 1.
+    let s = open_field_with(
+        "(center: (18, 9, 1.5), size: (1, 1, 3), yaw_deg: 0), (center: (4.6, 0, 1.5), size: (0.4, 6, 3), yaw_deg: 0)",
+        "(pose: (18, 0, 0), position_tolerance: 1.5, heading_tolerance_deg: 30)",
+    );
+    let system = System::new(s).unwrap();
+    let start = system.start(Start::Scenario).unwrap();
+    let forward = mtran::mtran_core::input_set::InputSet::table1_evolved()
+        .iter()
+        .position(|p| p == mtran::mtran_core::params::CoherentParams::preset("fig5").unwrap())
+        .expect("Table I's forward walk");
+    match system.execute(&start, forward, 6.0, &|| false) {
+        Execution::Done { verdict: Verdict::Blocked(why), .. } => assert_eq!(why, "touched obstacle 1"),
+        Execution::Done { verdict, .. } => panic!("{verdict:?}"),
+        _ => panic!("the step did not run"),
+    }
+    // plan.json lists every refused step with its reason (here there may be none).
+    let run = system.run(start, &Overrides::default(), &mut |_| {}).unwrap();
+    let v = run.plan_json(&system);
+    assert_eq!(v["discarded"].as_array().unwrap().len(), run.data.count("discarded").unwrap());
+}
