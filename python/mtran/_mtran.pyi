@@ -35,6 +35,7 @@ __all__ = [
     "plan",
     "reference_config",
     "planner_params",
+    "generate",
 ]
 
 _Pose: TypeAlias = Tuple[float, float, float]
@@ -341,6 +342,7 @@ def plan(
 ) -> PlanResult: ...
 
 def planner_params() -> list[dict[str, Any]]: ...
+def generate(family: str, count: int, seed: int, out: _Path) -> dict[str, Any]: ...
 
 def build_model(scenario: Scenario, out: Optional[_Path] = None, threads: int = 0) -> dict[str, Any]: ...
 

@@ -9,6 +9,7 @@
 mod bench;
 mod core;
 mod errors;
+mod generate;
 mod oscillators;
 mod plan;
 mod sim;
@@ -58,6 +59,7 @@ fn _mtran(m: &Bound<'_, PyModule>) -> PyResult<()> {
     oscillators::register(m)?;
     plan::register(m)?;
     bench::register(m)?;
+    generate::register(m)?;
     // The plumbing `mtran.bench` calls (names starting with `_`) is not exported.
     let all: Vec<String> = m.index()?.extract()?;
     let public: Vec<String> = all.into_iter().filter(|n| !n.starts_with('_') || n.starts_with("__")).collect();

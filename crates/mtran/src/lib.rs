@@ -25,6 +25,7 @@
 pub mod bench;
 pub mod cli;
 pub mod error;
+pub mod generate;
 pub mod glb;
 pub mod label;
 pub mod mjcf;

@@ -114,7 +114,9 @@ where
     ) -> LatticeResult {
         let lattice = lattice_settings(&self.settings.model);
         let (stats, explored) = (&mut w.stats, &mut w.explored);
-        search_to(self.view(grid), here, w.mode, target, toward_waypoint, &lattice, stop, stats, explored)
+        let after_refusal = w.recovery.escaping > 0;
+        let view = self.view(grid);
+        search_to(view, here, w.mode, target, toward_waypoint, after_refusal, &lattice, stop, stats, explored)
     }
 
     /// Searches from `here` for the goal (or the waypoint the walk is heading for) and puts

@@ -20,8 +20,20 @@ pub(super) struct View<'a, M> {
     pub(super) margin: f64,
     /// The grid that prices the way to what the search aims at.
     pub(super) grid: Option<&'a CostGrid>,
-    /// A state whose steps are not checked against the obstacles.
-    pub(super) unchecked_from: Option<[f64; 3]>,
+    /// A state whose steps are checked less strictly, and how.
+    pub(super) unchecked_from: Option<([f64; 3], FirstStep)>,
+}
+
+/// How the first step of a search from a state the model's footprints leave no way out of
+/// is checked.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(super) enum FirstStep {
+    /// Its swept footprint grown by the body radius only (no margin, no spread): a step
+    /// that would swing a body into a wall is still refused, one that only comes near is
+    /// left to the execution.
+    Tight,
+    /// Not checked: the execution decides.
+    Unchecked,
 }
 
 impl<M: MotionModel> View<'_, M> {
@@ -37,10 +49,11 @@ impl<M: MotionModel> View<'_, M> {
         if !self.world.inside(to[0], to[1], self.margin) {
             return false;
         }
-        if self.unchecked_from == Some(from) {
-            return true;
+        match self.unchecked_from {
+            Some((f, FirstStep::Unchecked)) if f == from => true,
+            Some((f, FirstStep::Tight)) if f == from => self.world.step_clear_tight(from, &pred, swept),
+            _ => self.world.step_clear(from, &pred, swept, self.margin),
         }
-        self.world.step_clear(from, &pred, swept, self.margin)
     }
 }
 
@@ -68,7 +81,11 @@ impl<M: MotionModel> Lattice for View<'_, M> {
 
 /// One search from `here` in `mode` for `target` over `view` (its `unchecked_from` is set
 /// here); where the checked footprints leave no way out of `here`, the search is repeated
-/// with the first step unchecked. Counts go to `stats`, what was explored to `explored`.
+/// with the first step unchecked (the execution decides), or, right after the execution
+/// refused a step from here (`after_refusal`), first with it checked tight
+/// ([`FirstStep::Tight`]): a place where every step physics tried touched something is one
+/// where steps that swing a body into a wall must not be tried again. Counts go to `stats`,
+/// what was explored to `explored`.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn search_to<M: MotionModel>(
     mut view: View<'_, M>,
@@ -76,6 +93,7 @@ pub(super) fn search_to<M: MotionModel>(
     mode: usize,
     target: &PoseGoal,
     toward_waypoint: bool,
+    after_refusal: bool,
     lattice: &LatticeSettings,
     stop: &dyn Fn() -> bool,
     stats: &mut ModelStats,
@@ -83,8 +101,13 @@ pub(super) fn search_to<M: MotionModel>(
 ) -> LatticeResult {
     view.unchecked_from = None;
     let mut r = search(&view, here, mode, target, lattice, stop);
-    if r.path.is_empty() && !r.stopped {
-        view.unchecked_from = Some(here);
+    let tries: &[FirstStep] =
+        if after_refusal { &[FirstStep::Tight, FirstStep::Unchecked] } else { &[FirstStep::Unchecked] };
+    for &first in tries {
+        if !r.path.is_empty() || r.stopped {
+            break;
+        }
+        view.unchecked_from = Some((here, first));
         let again = search(&view, here, mode, target, lattice, stop);
         stats.expansions += r.expansions;
         stats.model_edges += r.edges;

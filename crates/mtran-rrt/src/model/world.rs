@@ -204,6 +204,15 @@ impl BoxWorld {
     }
 }
 
+impl BoxWorld {
+    /// [`BoxWorld::step_clear`] with the footprint grown by the body radius only: no margin,
+    /// no spread (for a first step out of a place the full check leaves no way out of).
+    pub fn step_clear_tight(&self, from: [f64; 3], pred: &Prediction, swept: &[Rect]) -> bool {
+        let tight = Prediction { spread: 0.0, turn_spread: 0.0, ..*pred };
+        self.step_clear(from, &tight, swept, 0.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -32,7 +32,7 @@ use std::path::{Path, PathBuf};
 pub struct BenchSpec {
     /// The experiment's name (OMPL's `Experiment` line, the output folder's default name).
     pub name: String,
-    /// Scenario files.
+    /// Scenario files, or folders of them (every `.ron` file in it, by name).
     pub scenarios: Vec<PathBuf>,
     /// Planner configurations.
     pub planners: Vec<PlannerConfig>,
@@ -98,8 +98,36 @@ impl BenchSpec {
         let path = path.as_ref();
         let mut spec: Self = from_ron_file(path)?;
         spec.base = path.parent().map(Path::to_path_buf).unwrap_or_default();
+        spec.expand_folders()?;
         spec.validate()?;
         Ok(spec)
+    }
+
+    /// Replaces each scenario entry that is a folder by the `.ron` files in it, sorted by
+    /// name (a generated set is swept by naming its folder).
+    fn expand_folders(&mut self) -> Result<(), ScenarioError> {
+        let mut out = Vec::new();
+        for s in &self.scenarios {
+            let dir = self.base.join(s);
+            if !dir.is_dir() {
+                out.push(s.clone());
+                continue;
+            }
+            let read = std::fs::read_dir(&dir)
+                .map_err(|e| ScenarioError::Bench(format!("scenario folder {}: {e}", dir.display())))?;
+            let mut files: Vec<PathBuf> = read
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+                .filter_map(|p| p.file_name().map(|n| s.join(n)))
+                .collect();
+            files.sort();
+            if files.is_empty() {
+                return Err(ScenarioError::Bench(format!("scenario folder {} holds no .ron file", dir.display())));
+            }
+            out.extend(files);
+        }
+        self.scenarios = out;
+        Ok(())
     }
 
     /// Checks the counts, names and limits (the scenarios are read when they run, and by
