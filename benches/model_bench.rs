@@ -40,6 +40,11 @@ struct Args {
     /// Where the runs are written as CSV.
     #[arg(long, default_value = "out/model_bench.csv")]
     csv: PathBuf,
+    /// The input set the model planner plans with instead of each scenario's (`table1`,
+    /// `evolved`, `table1_evolved` or a file), for a comparison with the baseline on the
+    /// same set (the baseline files name Table I).
+    #[arg(long, value_name = "NAME|FILE")]
+    inputs: Option<String>,
     /// Skip the check that 1, 2 and 8 threads give the same paths.
     #[arg(long)]
     no_thread_check: bool,
@@ -89,8 +94,11 @@ struct Run {
 }
 
 /// Plans the scenario file at `path` once with this seed, wall-time limit and thread count.
-fn run(path: &Path, seed: u64, limit: f64, threads: Option<usize>) -> Run {
-    let scenario = Scenario::load(path).expect("a shipped scenario");
+fn run(path: &Path, seed: u64, limit: f64, threads: Option<usize>, inputs: Option<&str>) -> Run {
+    let mut scenario = Scenario::load(path).expect("a shipped scenario");
+    if let Some(i) = inputs {
+        scenario.inputs = Some(mtran::scenario::InputSource::from_arg(i));
+    }
     let name = scenario.name.clone();
     let system = System::new(scenario).expect("a valid scenario");
     let mut overrides = Overrides::default().with("seed", seed).unwrap().with("time_limit", limit).unwrap();
@@ -185,7 +193,7 @@ fn main() {
     for name in &chosen {
         let path = root.join("scenarios").join(format!("{name}.ron"));
         for seed in 1..=args.seeds {
-            let r = run(&path, seed, args.time_limit, None);
+            let r = run(&path, seed, args.time_limit, None, args.inputs.as_deref());
             print_run(&r);
             runs.push(r);
         }
@@ -195,7 +203,7 @@ fn main() {
     for name in chosen.iter().filter(|n| n.starts_with("fig1")) {
         let path = root.join("benches/baseline").join(format!("{name}_rrt.ron"));
         for seed in 1..=args.baseline_seeds {
-            let r = run(&path, seed, args.baseline_limit, None);
+            let r = run(&path, seed, args.baseline_limit, None, None);
             print_run(&r);
             runs.push(r);
         }
@@ -241,7 +249,8 @@ fn main() {
     println!("model planner runs: {model_seconds:.0} s; baseline runs: {baseline_seconds:.0} s");
     if !args.no_thread_check {
         let path = root.join("scenarios/fig11_obstacle_front.ron");
-        let paths: Vec<Vec<usize>> = [1, 2, 8].iter().map(|&t| run(&path, 3, args.time_limit, Some(t)).path).collect();
+        let paths: Vec<Vec<usize>> =
+            [1, 2, 8].iter().map(|&t| run(&path, 3, args.time_limit, Some(t), args.inputs.as_deref()).path).collect();
         println!(
             "fig11 seed 3 with 1, 2 and 8 threads: {}",
             if paths.windows(2).all(|w| w[0] == w[1]) { "identical paths" } else { "PATHS DIFFER" }

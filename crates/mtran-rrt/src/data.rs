@@ -19,8 +19,9 @@ pub enum PlannerStatus {
     /// Stopped before the tree grew beyond its start.
     Timeout,
     /// Stopped because it made no progress toward the goal for too long (the model
-    /// planner's `stuck_steps` / `stuck_seconds`); the path ends at the vertex nearest the
-    /// goal, this far from it, and [`Solution::reason`] says why.
+    /// planner's `stuck_steps` / `stuck_seconds`), or found no way on that its model trusts;
+    /// the path ends at the vertex nearest the goal, this far from it, and
+    /// [`Solution::reason`] says why.
     Stuck {
         /// Goal distance of the path's last node.
         distance: f64,

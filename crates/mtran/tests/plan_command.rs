@@ -147,12 +147,20 @@ fn bad_input_exits_2_with_one_line_and_keeps_earlier_output() {
         ("bad_limit", good.replacen("max_iterations: 2000", "max_iterations: 0", 1), "max_iterations"),
         ("guided_not_below_k", good.replacen("guided: 4", "guided: 8", 1), "guided = 8"),
         ("negative_domain", good.replacen("dynamic_domain: 3.0", "dynamic_domain: -1.0", 1), "dynamic_domain = -1"),
-        ("huge_candidates", good.replacen("candidates: 8", "candidates: 100000000", 1), "candidates = 100000000: must be in 1..=65536"),
+        (
+            "huge_candidates",
+            good.replacen("candidates: 8", "candidates: 100000000", 1),
+            "candidates = 100000000: must be in 1..=65536",
+        ),
         ("huge_threads", good.replacen("threads: 0", "threads: 100000", 1), "threads = 100000: must be in 0..=256"),
         ("huge_dt", good.replacen("dt: 2.0", "dt: 1e9", 1), "dt = 1000000000: must be in (0, 60] s"),
         (
             "empty_inputs",
-            good.replacen("obstacles:", "inputs: Some(InputSet(axes: [(name: \"all\", choices: Tied(params: [\"omega\"], values: []))])),\n    obstacles:", 1),
+            good.replacen(
+                "inputs: Builtin(\"table1\"),",
+                "inputs: Some(InputSet(axes: [(name: \"all\", choices: Tied(params: [\"omega\"], values: []))])),",
+                1,
+            ),
             "no choices",
         ),
     ];

@@ -163,7 +163,17 @@ where
     /// The solution and data of a walk that ended for `reason`.
     fn finish(&self, mut w: Walk<S>, reason: Stop, t0: Instant) -> Planned<S> {
         let m = &self.settings.model;
-        let stuck = (reason == Stop::Stuck).then(|| w.headway.stuck(w.rollouts, m.stuck_steps, m.stuck_seconds));
+        let stuck = match reason {
+            Stop::Stuck => Some(w.headway.stuck(w.rollouts, m.stuck_steps, m.stuck_seconds)),
+            Stop::Exhausted => Some(Some(format!(
+                "no step the model trusts leads on from where the robot is (after {} executed steps, {} of them \
+                 refused; the last refusal: {})",
+                w.rollouts,
+                w.stats.discarded,
+                w.data.discarded.last().map_or("none", |d| d.reason.as_str())
+            ))),
+            _ => None,
+        };
         // A stuck walk answers with its best path: to the vertex nearest the goal.
         let end_vertex = if stuck.is_some() { w.headway.best_vertex() } else { w.at };
         let path = w.data.path_to(end_vertex);

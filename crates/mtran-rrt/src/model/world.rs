@@ -199,7 +199,12 @@ impl BoxWorld {
                 }
             }
         }
-        let obstacle = (0..blocked.len()).max_by_key(|&o| (blocked[o], std::cmp::Reverse(o))).unwrap_or(0);
+        // No pose tried at all (a region outside the bounds, no footprint): nothing to say.
+        let Some(obstacle) =
+            (0..blocked.len()).filter(|&o| blocked[o] > 0).max_by_key(|&o| (blocked[o], std::cmp::Reverse(o)))
+        else {
+            return Ok(());
+        };
         Err(GoalBlocked { obstacle, poses })
     }
 }

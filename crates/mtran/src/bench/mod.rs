@@ -63,6 +63,30 @@ pub struct RunRecord {
 }
 
 impl RunRecord {
+    /// The record of a run whose start (moved by its seed) touches an obstacle or leaves the
+    /// bounds: status `invalid_start`, nothing planned, `goal_distance` from the scenario's
+    /// start.
+    pub fn unstarted(scenario: String, planner: String, seed: u64, goal_distance: f64) -> Self {
+        RunRecord {
+            scenario,
+            planner,
+            seed,
+            solved: false,
+            status: "invalid_start".into(),
+            stop: None,
+            goal_distance,
+            time: 0.0,
+            wall_time: 0.0,
+            propagation_time: 0.0,
+            iterations: 0,
+            rollouts: 0,
+            graph_states: 0,
+            path_steps: 0,
+            solution_length: 0.0,
+            replay_confirmed: false,
+        }
+    }
+
     /// The record with its timings zeroed: what must agree between executors.
     pub fn without_timings(&self) -> Self {
         Self { time: 0.0, wall_time: 0.0, propagation_time: 0.0, ..self.clone() }
@@ -86,7 +110,17 @@ pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) 
     settings.extend([("seed", Value::Int(key.seed)), ("threads", Value::Int(spec.threads_per_run as u64))]);
     let overrides = Overrides { settings, cancel, ..Default::default() };
     let settings = system.settings(&overrides)?;
-    let start = system.start(Start::Seeded(&settings))?;
+    let start = match system.start(Start::Seeded(&settings)) {
+        Ok(s) => s,
+        // The seed's start touches an obstacle (or leaves the bounds): a run that cannot
+        // start is a run not solved, not the end of the sweep.
+        Err(ScenarioError::BadStart { .. }) => {
+            let (x, y, _) = system.scenario.start;
+            let distance = system.goal.errors(x, y, 0.0).0;
+            return Ok(RunRecord::unstarted(system.scenario.name.clone(), config.name.clone(), key.seed, distance));
+        }
+        Err(e) => return Err(e),
+    };
     let run = system.run(start, &overrides, &mut |_| {})?;
     let s = &run.solution;
     let poses: Vec<[f64; 2]> = s
