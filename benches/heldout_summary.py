@@ -28,7 +28,7 @@ def main() -> None:
     lines = []
     for planner in sorted({r["planner"] for r in rows}):
         rs = [r for r in rows if r["planner"] == planner]
-        solved = [r for r in rs if r["solved"] == "1"]
+        solved = [r for r in rs if r["solved"] in ("1", "true")]
         walls = [float(r["wall_time"]) for r in rs]
         lines.append(
             f"{planner}: {len(solved)}/{len(rs)} solved ({100 * len(solved) / len(rs):.1f}%), "
@@ -38,7 +38,7 @@ def main() -> None:
         )
         for fam in sorted({r["scenario"].split("_")[0] for r in rs}):
             f = [r for r in rs if r["scenario"].startswith(fam + "_")]
-            fs = [r for r in f if r["solved"] == "1"]
+            fs = [r for r in f if r["solved"] in ("1", "true")]
             lines.append(
                 f"  {fam}: {len(fs)}/{len(f)}, median wall {median([float(r['wall_time']) for r in f]):.2f} s, "
                 f"median steps {median([int(r['path_steps']) for r in fs]):.0f}"

@@ -181,6 +181,40 @@ fn summary(name: &str, runs: &[&Run], limit: f64) -> (f64, f64) {
     (time, steps)
 }
 
+/// Prints, for fig11 and fig12, the wall-time ratio of the baseline to the model planner on
+/// the same seeds and the ratio of their path steps (`medians`: per scenario and planner, the
+/// medians of wall time and path steps).
+fn print_ratios(
+    chosen: &[&str],
+    runs: &[Run],
+    medians: &std::collections::HashMap<(String, &'static str), (f64, f64)>,
+    args: &Args,
+) {
+    println!();
+    for name in chosen.iter().filter(|n| n.starts_with("fig1")) {
+        let (Some(m), Some(b)) = (medians.get(&(name.to_string(), "model")), medians.get(&(name.to_string(), "rrt")))
+        else {
+            continue;
+        };
+        // Same seeds for both: the model planner's first `baseline_seeds` runs.
+        let same: Vec<&Run> = runs
+            .iter()
+            .filter(|r| r.planner == "model" && r.scenario == *name && r.seed <= args.baseline_seeds)
+            .collect();
+        let (mt, _) = summary(&format!("{name} (seeds 1-{})", args.baseline_seeds), &same, args.time_limit);
+        println!(
+            "{name}: wall time ratio baseline / model {:.1}x (medians {:.1} s / {:.1} s, seeds 1-{}); path steps model / baseline {:.2} ({:.0} / {:.0})",
+            b.0 / mt,
+            b.0,
+            mt,
+            args.baseline_seeds,
+            m.1 / b.1,
+            m.1,
+            b.1
+        );
+    }
+}
+
 /// Runs the benchmark (see the crate's doc).
 fn main() {
     let args = Args::parse();
@@ -223,29 +257,7 @@ fn main() {
             }
         }
     }
-    println!();
-    for name in chosen.iter().filter(|n| n.starts_with("fig1")) {
-        let (Some(m), Some(b)) = (medians.get(&(name.to_string(), "model")), medians.get(&(name.to_string(), "rrt")))
-        else {
-            continue;
-        };
-        // Same seeds for both: the model planner's first `baseline_seeds` runs.
-        let same: Vec<&Run> = runs
-            .iter()
-            .filter(|r| r.planner == "model" && r.scenario == *name && r.seed <= args.baseline_seeds)
-            .collect();
-        let (mt, _) = summary(&format!("{name} (seeds 1-{})", args.baseline_seeds), &same, args.time_limit);
-        println!(
-            "{name}: wall time ratio baseline / model {:.1}x (medians {:.1} s / {:.1} s, seeds 1-{}); path steps model / baseline {:.2} ({:.0} / {:.0})",
-            b.0 / mt,
-            b.0,
-            mt,
-            args.baseline_seeds,
-            m.1 / b.1,
-            m.1,
-            b.1
-        );
-    }
+    print_ratios(&chosen, &runs, &medians, &args);
     println!("model planner runs: {model_seconds:.0} s; baseline runs: {baseline_seconds:.0} s");
     if !args.no_thread_check {
         let path = root.join("scenarios/fig11_obstacle_front.ron");

@@ -20,6 +20,7 @@ pub enum PlannerKind {
     Rrt,
 }
 
+mod params;
 mod serde_flat;
 pub mod table;
 

@@ -1,0 +1,425 @@
+//! The list of every planner setting (the declared table's entries; their types are in
+//! [`super::table`]).
+
+use super::PlannerKind;
+use super::table::{Default, Param, Range, Section, Type, Value, flag, float, int};
+
+/// The longest `dt`, s: a minute holds one input for dozens of oscillator periods.
+const MAX_DT: f64 = 60.0;
+/// The highest iteration, rollout, node and expansion limit.
+const MAX_COUNT: f64 = 100_000_000.0;
+/// The longest time limit, s (a week).
+const MAX_TIME_LIMIT: f64 = 604_800.0;
+
+macro_rules! p {
+    ($name:ident, $section:ident, Int, $default:expr, $range:expr, $unit:expr, $note:expr, $doc:expr, $($path:ident).+) => {
+        Param {
+            name: stringify!($name),
+            section: Section::$section,
+            ty: Type::Int,
+            default: Default::Fixed(Value::Int($default)),
+            range: Some($range),
+            unit: $unit,
+            note: $note,
+            doc: $doc,
+            get: |s| Value::Int(s.$($path).+ as u64),
+            set: |s, v| s.$($path).+ = int(v) as _,
+        }
+    };
+    ($name:ident, $section:ident, Float, $default:expr, $range:expr, $unit:expr, $note:expr, $doc:expr, $($path:ident).+) => {
+        Param {
+            name: stringify!($name),
+            section: Section::$section,
+            ty: Type::Float,
+            default: Default::Fixed(Value::Float($default)),
+            range: Some($range),
+            unit: $unit,
+            note: $note,
+            doc: $doc,
+            get: |s| Value::Float(s.$($path).+),
+            set: |s, v| s.$($path).+ = float(v),
+        }
+    };
+    ($name:ident, $section:ident, Bool, $default:expr, $doc:expr, $($path:ident).+) => {
+        Param {
+            name: stringify!($name),
+            section: Section::$section,
+            ty: Type::Bool,
+            default: Default::Fixed(Value::Bool($default)),
+            range: None,
+            unit: "",
+            note: "",
+            doc: $doc,
+            get: |s| Value::Bool(s.$($path).+),
+            set: |s, v| s.$($path).+ = flag(v),
+        }
+    };
+}
+
+/// Every planner setting, once.
+pub const PARAMS: &[Param] = &[
+    Param {
+        name: "kind",
+        section: Section::Common,
+        ty: Type::Kind,
+        default: Default::Fixed(Value::Kind(PlannerKind::Model)),
+        range: None,
+        unit: "",
+        note: "",
+        doc: "Which planner runs: Model (the model planner, the default) or Rrt (the paper's kinodynamic RRT).",
+        get: |s| Value::Kind(s.kind),
+        set: |s, v| {
+            if let Value::Kind(k) = v {
+                s.kind = k
+            }
+        },
+    },
+    p!(
+        dt,
+        Common,
+        Float,
+        2.0,
+        Range::open_closed(0.0, MAX_DT),
+        "s",
+        "",
+        "Duration each input is held for (one planning step).",
+        dt
+    ),
+    p!(
+        max_iterations,
+        Termination,
+        Int,
+        2000,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "Iteration limit (the RRT's extensions; the model planner's executed steps, discarded ones included).",
+        termination.max_iterations
+    ),
+    p!(
+        max_rollouts,
+        Termination,
+        Int,
+        100_000_000,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "Physics rollout budget: planning stops once this many propagations were made (checked before each RRT \
+        iteration and connect step, so a batch may end past it by less than one batch).",
+        termination.max_rollouts
+    ),
+    p!(
+        max_nodes,
+        Termination,
+        Int,
+        1_000_000,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "Limit on the vertices of the tree (about 1.8 KB each for the nine-module robot); the model planner's tree \
+        is its executed steps.",
+        termination.max_nodes
+    ),
+    p!(
+        time_limit,
+        Termination,
+        Float,
+        300.0,
+        Range::open_closed(0.0, MAX_TIME_LIMIT),
+        "s",
+        "a week",
+        "Wall-time limit; the planner and its propagations stop within one propagation step of it.",
+        termination.time_limit
+    ),
+    p!(
+        seed,
+        Termination,
+        Int,
+        0,
+        Range::closed(0.0, u64::MAX as f64),
+        "",
+        "",
+        "The seed every random choice derives from (for the model planner, the start's jitter).",
+        termination.seed
+    ),
+    p!(
+        threads,
+        Termination,
+        Int,
+        0,
+        Range::closed(0.0, 256.0),
+        "",
+        "0: one per core",
+        "Worker threads (0: one per core); the result does not depend on the count.",
+        termination.threads
+    ),
+    p!(
+        candidates,
+        Rrt,
+        Int,
+        8,
+        Range::closed(1.0, 65_536.0),
+        "",
+        "",
+        "Candidate inputs tried per extension (K); all of them when the set has K or fewer.",
+        rrt.candidates
+    ),
+    p!(
+        goal_bias,
+        Rrt,
+        Float,
+        0.3,
+        Range::closed(0.0, 1.0),
+        "",
+        "",
+        "Probability of steering toward the goal instead of a uniform sample (the paper: 0.05).",
+        rrt.goal_bias
+    ),
+    p!(
+        position_weight,
+        Rrt,
+        Float,
+        1.0,
+        Range::open_closed(0.0, 1000.0),
+        "",
+        "",
+        "Weight of one unit of position in the RRT's metric.",
+        rrt.position_weight
+    ),
+    p!(
+        heading_weight,
+        Rrt,
+        Float,
+        3.0,
+        Range::closed(0.0, 1000.0),
+        "",
+        "",
+        "Weight of the heading embedding (w cos Theta, w sin Theta) in the RRT's metric.",
+        rrt.heading_weight
+    ),
+    p!(
+        guided,
+        Rrt,
+        Int,
+        4,
+        Range::closed(0.0, 65_535.0),
+        "",
+        "0, or less than candidates",
+        "Candidates chosen by the learned input model instead of at random (0: all random, as the paper).",
+        rrt.guided
+    ),
+    p!(
+        keep_all,
+        Rrt,
+        Bool,
+        true,
+        "Add every valid candidate to the tree, not only the one ending nearest the target.",
+        rrt.keep_all
+    ),
+    p!(
+        dynamic_domain,
+        Rrt,
+        Float,
+        3.0,
+        Range::closed(0.0, 1_000_000.0),
+        "",
+        "0: off",
+        "Dynamic-domain radius in key units (Yershova et al., 2005).",
+        rrt.dynamic_domain
+    ),
+    p!(
+        connect,
+        Rrt,
+        Int,
+        5,
+        Range::closed(0.0, 10_000.0),
+        "",
+        "0: off",
+        "Greedy extensions of a new vertex toward the same target while each ends nearer (RRT-Connect's).",
+        rrt.connect
+    ),
+    p!(
+        weight,
+        Model,
+        Float,
+        8.0,
+        Range::closed(1.0, 100.0),
+        "",
+        "",
+        "Weight of weighted A* (f = g + weight h); 1 is plain A*.",
+        model.weight
+    ),
+    p!(
+        margin,
+        Model,
+        Float,
+        0.3,
+        Range::closed(0.0, 10.0),
+        "u",
+        "",
+        "Clearance kept from walls on top of each step's own spread.",
+        model.margin
+    ),
+    p!(
+        replan_distance,
+        Model,
+        Float,
+        0.3,
+        Range::open_closed(0.0, 100.0),
+        "u",
+        "",
+        "Repair when an executed step ends farther than this (plus its spread) from the plan.",
+        model.replan_distance
+    ),
+    p!(
+        replan_heading_deg,
+        Model,
+        Float,
+        10.0,
+        Range::open_closed(0.0, 180.0),
+        "deg",
+        "",
+        "Repair when an executed step's heading differs by more than this (plus its spread) from the plan.",
+        model.replan_heading_deg
+    ),
+    p!(
+        max_expansions,
+        Model,
+        Int,
+        50_000,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "The most lattice states one search expands.",
+        model.max_expansions
+    ),
+    p!(
+        cell,
+        Model,
+        Float,
+        0.25,
+        Range::open_closed(0.0, 100.0),
+        "u",
+        "",
+        "Lattice cell across the plane, in which states merge (also the heuristic grid's cell); scale it with \
+         the robot. Coarser cells lost the gaps of the shipped problems (fig12, the tunnel).",
+        model.cell
+    ),
+    p!(
+        heading_cell_deg,
+        Model,
+        Float,
+        10.0,
+        Range::open_closed(0.0, 180.0),
+        "deg",
+        "",
+        "Lattice cell of heading.",
+        model.heading_cell_deg
+    ),
+    p!(
+        goal_shrink,
+        Model,
+        Float,
+        0.6,
+        Range::open_closed(0.0, 1.0),
+        "",
+        "",
+        "The share of the goal's tolerances the search aims at, so that the execution, which drifts from the \
+         model, still ends inside them.",
+        model.goal_shrink
+    ),
+    p!(
+        switch_cost,
+        Model,
+        Float,
+        1.0,
+        Range::closed(0.0, 100.0),
+        "",
+        "",
+        "What a step that switches input costs on top of itself, in steps (holding a gait is what a model \
+         predicts well, so the search switches only where it pays).",
+        model.switch_cost
+    ),
+    p!(
+        max_unreached,
+        Model,
+        Int,
+        4,
+        Range::closed(0.0, 1000.0),
+        "",
+        "",
+        "Searches in a row that may end short of the goal before the planner heads for a waypoint (and, where \
+         none can be reached, gives up).",
+        model.max_unreached
+    ),
+    p!(
+        max_escapes,
+        Model,
+        Int,
+        16,
+        Range::closed(0.0, 100_000.0),
+        "",
+        "",
+        "Steps discarded in a row whose following searches do not count toward max_unreached (a discarded step \
+         is banned where it started, so the next search has one way fewer).",
+        model.max_escapes
+    ),
+    p!(
+        waypoint_ahead,
+        Model,
+        Float,
+        5.0,
+        Range::open_closed(0.0, 1000.0),
+        "u",
+        "",
+        "How far ahead along the heuristic grid's way to the goal a waypoint is put (half as far where that \
+         cannot be reached).",
+        model.waypoint_ahead
+    ),
+    p!(
+        waypoint_tolerance,
+        Model,
+        Float,
+        1.0,
+        Range::open_closed(0.0, 100.0),
+        "u",
+        "",
+        "How close the robot must come to a waypoint.",
+        model.waypoint_tolerance
+    ),
+    p!(
+        route_clearance,
+        Model,
+        Float,
+        2.0,
+        Range::closed(0.0, 100.0),
+        "u",
+        "",
+        "How far from walls the way to the waypoints keeps where the field leaves room (about the robot's half \
+         length, so that a waypoint is a place the robot fits).",
+        model.route_clearance
+    ),
+    p!(
+        stuck_steps,
+        Model,
+        Int,
+        80,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "Stop as stuck after this many executed steps without progress toward the goal (the best distance along \
+         the way improved by 0.5 u, or the heading by 10 deg within the position tolerance).",
+        model.stuck_steps
+    ),
+    p!(
+        stuck_seconds,
+        Model,
+        Float,
+        30.0,
+        Range::open_closed(0.0, MAX_TIME_LIMIT),
+        "s",
+        "",
+        "Stop as stuck after this long without progress toward the goal (as for stuck_steps).",
+        model.stuck_seconds
+    ),
+];
