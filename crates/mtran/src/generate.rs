@@ -112,7 +112,7 @@ const MAX_DRAWS: usize = 1000;
 /// Draws `count` checked problems of `family` from `seed`: problem `i` from
 /// `ChaCha8(seed, stream i)`, redrawn from the same stream until it passes the checks.
 pub fn generate(family: Family, count: usize, seed: u64) -> Result<Generated, ScenarioError> {
-    let model = MotionModel::builtin_table1_evolved()?.expect("the shipped table1_evolved model");
+    let footprints = shipped_footprints()?;
     let mut out = Generated { scenarios: Vec::new(), rejected: Vec::new() };
     for i in 0..count {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -123,7 +123,7 @@ pub fn generate(family: Family, count: usize, seed: u64) -> Result<Generated, Sc
             let drawn = draw(family, &mut rng, &format!("{}_{seed}_{i:03}", family.name()));
             // Checked as it will be read back: the file's rounded numbers.
             let s = Scenario::from_ron(&to_ron(&drawn, family, seed), &format!("{}.ron", drawn.name))?;
-            match check(&s, &model)? {
+            match check(&s, &footprints)? {
                 None => {
                     out.scenarios.push(s);
                     break;
@@ -146,23 +146,28 @@ pub fn generate(family: Family, count: usize, seed: u64) -> Result<Generated, Sc
 /// region that holds the robot in one of the stances of the shipped `table1_evolved` model,
 /// a way for the narrowest of them from start to goal.
 pub fn check_problem(s: &Scenario) -> Result<Option<Rejection>, ScenarioError> {
-    let model = MotionModel::builtin_table1_evolved()?.expect("the shipped table1_evolved model");
-    check(s, &model)
+    check(s, &shipped_footprints()?)
 }
 
-/// [`check_problem`] with the model loaded.
-fn check(s: &Scenario, model: &MotionModel) -> Result<Option<Rejection>, ScenarioError> {
+/// The resting footprints of the stances of the shipped `table1_evolved` model (every
+/// generated problem plans with that set): read once per set, not once per draw.
+fn shipped_footprints() -> Result<Vec<Footprint>, ScenarioError> {
+    let model = MotionModel::builtin_table1_evolved()?.expect("the shipped table1_evolved model");
+    let inputs: Vec<_> = mtran_core::input_set::InputSet::table1_evolved().iter().collect();
+    Ok(StanceModel::new(model, &inputs).expect("the shipped set's model").footprints())
+}
+
+/// [`check_problem`] with the stances' `footprints` at hand.
+fn check(s: &Scenario, footprints: &[Footprint]) -> Result<Option<Rejection>, ScenarioError> {
     let system = System::new(s.clone())?;
     if system.start(Start::Scenario).is_err() {
         return Ok(Some(Rejection::StartBlocked));
     }
-    let stance = StanceModel::new(model.clone(), &system.inputs).expect("the shipped set's model");
-    let footprints = stance.footprints();
     let world = box_world(&s.bounds, &s.obstacles);
-    if world.goal_fits(&system.goal, &footprints).is_err() {
+    if world.goal_fits(&system.goal, footprints).is_err() {
         return Ok(Some(Rejection::GoalBlocked));
     }
-    if !route(&world, &footprints, [s.start.0, s.start.1], system.goal.position) {
+    if !route(&world, footprints, [s.start.0, s.start.1], system.goal.position) {
         return Ok(Some(Rejection::NoRoute));
     }
     Ok(None)

@@ -7,7 +7,6 @@
 use super::ModelStats;
 use super::planner::{ModelPlanner, Walk};
 use super::roles::{Execution, MotionModel, StepExecutor, Verdict};
-use super::search::View;
 use super::steps::{BanKey, mode_after};
 use crate::data::{Discarded, Vertex};
 use crate::lattice::{LatticeStep, apply};
@@ -112,13 +111,7 @@ where
     /// the same motion from its new start; `false`, and `plan` untouched, where a moved step
     /// would no longer keep clear of the obstacles.
     pub fn reanchor(&self, plan: &mut VecDeque<LatticeStep>, pose: [f64; 3]) -> bool {
-        let view = View {
-            steps: &self.steps,
-            world: &self.world,
-            margin: self.settings.model.margin,
-            grid: None,
-            unchecked_from: None,
-        };
+        let view = self.view(None);
         let mut from = pose;
         let mut moved = Vec::with_capacity(plan.len());
         for s in plan.iter() {

@@ -6,6 +6,7 @@ use super::headway::Headway;
 use super::heuristic::{CostGrid, GRID_CLEARANCE};
 use super::recovery::{Recovery, Replan};
 use super::roles::{MotionModel, StepExecutor};
+use super::search::View;
 use super::steps::{START_MODE, Steps};
 use super::world::BoxWorld;
 use super::{Explored, ModelStats};
@@ -87,6 +88,11 @@ where
         let dt = self.steps.model.step_duration();
         let cell = self.settings.model.cell;
         CostGrid::build(&self.world, goal, self.steps.limits.0, &|u| self.steps.low_speed(u), dt, clearance, cell)
+    }
+
+    /// A view of the lattice priced by `grid`.
+    pub(super) fn view<'v>(&'v self, grid: Option<&'v CostGrid>) -> View<'v, M> {
+        View { steps: &self.steps, world: &self.world, margin: self.settings.model.margin, grid, loose_first: None }
     }
 
     /// The pose of the vertex the walk stands at.

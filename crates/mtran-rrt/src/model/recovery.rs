@@ -8,7 +8,7 @@
 use super::heuristic::{CostGrid, GRID_CLEARANCE};
 use super::planner::{ModelPlanner, Walk};
 use super::roles::{MotionModel, StepExecutor};
-use super::search::{View, search_to};
+use super::search::search_to;
 use super::steps::lattice_settings;
 use crate::lattice::LatticeResult;
 use crate::roles::Stop;
@@ -95,11 +95,6 @@ where
     E: StepExecutor<S>,
     M: MotionModel<Observation = E::Observation>,
 {
-    /// A view of the lattice priced by `grid`.
-    fn view<'v>(&'v self, grid: Option<&'v CostGrid>) -> View<'v, M> {
-        View { steps: &self.steps, world: &self.world, margin: self.settings.model.margin, grid, unchecked_from: None }
-    }
-
     /// One search from the walk's place for `target`, priced by `grid` (the goal's, or a
     /// waypoint's: `toward_waypoint`).
     #[allow(clippy::too_many_arguments)]

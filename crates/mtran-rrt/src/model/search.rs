@@ -21,7 +21,7 @@ pub(super) struct View<'a, M> {
     /// The grid that prices the way to what the search aims at.
     pub(super) grid: Option<&'a CostGrid>,
     /// A state whose steps are checked less strictly, and how.
-    pub(super) unchecked_from: Option<([f64; 3], FirstStep)>,
+    pub(super) loose_first: Option<([f64; 3], FirstStep)>,
 }
 
 /// How the first step of a search from a state the model's footprints leave no way out of
@@ -49,7 +49,7 @@ impl<M: MotionModel> View<'_, M> {
         if !self.world.inside(to[0], to[1], self.margin) {
             return false;
         }
-        match self.unchecked_from {
+        match self.loose_first {
             Some((f, FirstStep::Unchecked)) if f == from => true,
             Some((f, FirstStep::Tight)) if f == from => self.world.step_clear_tight(from, &pred, swept),
             _ => self.world.step_clear(from, &pred, swept, self.margin),
@@ -79,7 +79,7 @@ impl<M: MotionModel> Lattice for View<'_, M> {
     }
 }
 
-/// One search from `here` in `mode` for `target` over `view` (its `unchecked_from` is set
+/// One search from `here` in `mode` for `target` over `view` (its `loose_first` is set
 /// here); where the checked footprints leave no way out of `here`, the search is repeated
 /// with the first step unchecked (the execution decides), or, right after the execution
 /// refused a step from here (`after_refusal`), first with it checked tight
@@ -99,7 +99,7 @@ pub(super) fn search_to<M: MotionModel>(
     stats: &mut ModelStats,
     explored: &mut Vec<Explored>,
 ) -> LatticeResult {
-    view.unchecked_from = None;
+    view.loose_first = None;
     let mut r = search(&view, here, mode, target, lattice, stop);
     let tries: &[FirstStep] =
         if after_refusal { &[FirstStep::Tight, FirstStep::Unchecked] } else { &[FirstStep::Unchecked] };
@@ -107,7 +107,7 @@ pub(super) fn search_to<M: MotionModel>(
         if !r.path.is_empty() || r.stopped {
             break;
         }
-        view.unchecked_from = Some((here, first));
+        view.loose_first = Some((here, first));
         let again = search(&view, here, mode, target, lattice, stop);
         stats.expansions += r.expansions;
         stats.model_edges += r.edges;
