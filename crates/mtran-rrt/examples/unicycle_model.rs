@@ -185,10 +185,10 @@ pub fn plan(seed: u64) -> (Unicycle, Planned<State>) {
     plan_with(Unicycle::new(seed), PlannerSettings::default())
 }
 
-/// Plans `unicycle` as [`plan`] does, its motion model learned from a unicycle of the same
-/// seed moving freely in open ground, with `settings` (their `dt`, `margin` and
-/// `max_iterations` set here).
-pub fn plan_with(unicycle: Unicycle, settings: PlannerSettings) -> (Unicycle, Planned<State>) {
+/// The model planner of the example for `unicycle`, its motion model learned from a
+/// unicycle of the same seed moving freely in open ground, with `settings` (their `dt`,
+/// `margin` and `max_iterations` set here).
+pub fn planner(unicycle: &Unicycle, settings: PlannerSettings) -> ModelPlanner<'_, State, Unicycle, Learned> {
     let model = Learned::from_rollouts(&Unicycle::new(unicycle.seed), 3, 2.0);
     let goal =
         PoseGoal { position: [12.0, 0.0], heading_deg: 0.0, position_tolerance: 1.0, heading_tolerance_deg: 30.0 };
@@ -198,9 +198,16 @@ pub fn plan_with(unicycle: Unicycle, settings: PlannerSettings) -> (Unicycle, Pl
         model: mtran_rrt::settings::ModelSettings { margin: 0.2, ..settings.model },
         ..settings
     };
-    let mut planner = ModelPlanner::new(&unicycle, model, unicycle.world.clone(), goal, settings);
-    let planned =
-        planner.solve(Pose2::new(0.0, 0.0, 0.0), &Termination::iterations(200), &mut Events::progress(&mut |_| {}));
+    ModelPlanner::new(unicycle, model, unicycle.world.clone(), goal, settings)
+}
+
+/// Plans `unicycle` as [`plan`] does, with the [`planner`] of `settings`.
+pub fn plan_with(unicycle: Unicycle, settings: PlannerSettings) -> (Unicycle, Planned<State>) {
+    let planned = planner(&unicycle, settings).solve(
+        Pose2::new(0.0, 0.0, 0.0),
+        &Termination::iterations(200),
+        &mut Events::progress(&mut |_| {}),
+    );
     (unicycle, planned)
 }
 

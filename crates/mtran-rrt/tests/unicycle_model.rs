@@ -4,7 +4,7 @@
 #[path = "../examples/unicycle_model.rs"]
 mod example;
 
-use example::{Unicycle, plan, plan_with};
+use example::{Unicycle, plan, plan_with, planner};
 use mtran_rrt::model::{Execution, StepExecutor, Verdict};
 use mtran_rrt::{PlannerSettings, PlannerStatus};
 
@@ -58,14 +58,23 @@ fn the_unicycles_plan_is_reproducible() {
 #[test]
 fn a_unicycle_whose_wheels_spin_stops_as_stuck_with_the_reason_and_its_best_path() {
     // Its model was learned moving; executed, it turns on the spot and gets nowhere.
-    let settings = PlannerSettings::default();
+    // Searched greedily (its derived weight is 1: all its steps are about as fast), so that
+    // each search is quick and the rule on executed steps, not the one on seconds, is what
+    // stops it.
+    let mut settings = PlannerSettings::default();
+    settings.model.weight = 8.0;
     let stalled = Unicycle { stalled: true, ..Unicycle::new(7) };
     let (_, planned) = plan_with(stalled, settings);
     let s = &planned.solution;
     let steps = settings.model.stuck_steps;
     assert!(matches!(s.status, PlannerStatus::Stuck { .. }), "{:?} after {} executions", s.status, s.rollouts);
     assert_eq!(s.stop, Some(mtran_rrt::Stop::Stuck));
-    assert!(s.rollouts >= steps && s.rollouts < 200, "stopped at {} executions, the limit is 200", s.rollouts);
+    assert!(
+        s.rollouts >= steps && s.rollouts < 200,
+        "stopped at {} executions, the limit is 200: {:?}",
+        s.rollouts,
+        s.reason
+    );
     let why = s.reason.as_deref().expect("a reason");
     assert!(why.contains("no progress") && why.contains("stuck_steps"), "{why}");
     // Its path ends at the vertex nearest the goal (here the start: it never moved).
@@ -73,4 +82,43 @@ fn a_unicycle_whose_wheels_spin_stops_as_stuck_with_the_reason_and_its_best_path
     // The moving unicycle is never stuck on the same problem.
     let (_, moving) = plan(7);
     assert_eq!(moving.solution.status, PlannerStatus::Exact);
+}
+
+#[test]
+fn the_default_weight_is_derived_from_the_models_steps_and_a_set_one_is_kept() {
+    use mtran_rrt::lattice::Primitive;
+    use mtran_rrt::model::derived_weight;
+    // Lengths 1, 1, 2, 2 and 8: the pace is the 75th percentile, 2; the fastest step 8.
+    let p = |len: f64| Primitive { input: 0, next: 1, motion: [len, 0.0, 0.0], cost: 2.0 };
+    let ps: Vec<Primitive> = [1.0, 1.0, 2.0, 2.0, 8.0].into_iter().map(p).collect();
+    assert_eq!(derived_weight(ps.iter(), 8.0), 4.0);
+    // Never below plain A*, and a model with no steps searches plainly.
+    assert_eq!(derived_weight(ps.iter().take(2), 0.5), 1.0);
+    assert_eq!(derived_weight(std::iter::empty(), 8.0), 1.0);
+    let unicycle = Unicycle::new(7);
+    let derived = planner(&unicycle, PlannerSettings::default());
+    assert_eq!(PlannerSettings::default().model.weight, 0.0, "derived unless set");
+    let w = derived.weight();
+    assert!((1.0..=100.0).contains(&w), "{w}");
+    let mut settings = PlannerSettings::default();
+    settings.model.weight = 3.0;
+    assert_eq!(planner(&unicycle, settings).weight(), 3.0);
+}
+
+#[test]
+fn plain_a_star_on_the_model_finds_a_path_no_longer_than_a_greedier_search() {
+    let unicycle = Unicycle::new(7);
+    let p = planner(&unicycle, PlannerSettings::default());
+    let plain = p.model_path([0.0, 0.0, 0.0], 1.0, 2_000_000, &|| false);
+    let greedy = p.model_path([0.0, 0.0, 0.0], 8.0, 2_000_000, &|| false);
+    println!("plain {plain:?}, greedy {greedy:?}");
+    assert!(plain.reached && greedy.reached && !plain.stopped);
+    // 11.4 u to the region aimed at (the goal shrunk to 0.6 u), at most 3 u per step.
+    assert!(plain.steps >= 4, "{plain:?}");
+    assert!(plain.duration <= greedy.duration, "{plain:?} against {greedy:?}");
+    assert!(plain.expansions >= greedy.expansions, "plain A* expands more: {plain:?} against {greedy:?}");
+    assert_eq!(plain.duration, plain.steps as f64 * 2.0);
+    // Stopped at once, it says so and has not reached.
+    let stopped = p.model_path([0.0, 0.0, 0.0], 1.0, 2_000_000, &|| true);
+    assert!(stopped.stopped && !stopped.reached, "{stopped:?}");
 }

@@ -1,7 +1,7 @@
 //! Problems nobody tuned for: scenario files drawn from seeded distributions of obstacle
-//! layouts and goals ([`Family`]), each checked before it is written (a free start, a goal
-//! region that holds the robot in one of its stances, a way for its narrowest stance from
-//! start to goal), with the draws rejected and why ([`Generated::rejected`]). Every problem
+//! layouts and goals ([`Family`]), each checked before it is written (a free start, also
+//! where a planning seed moves it, a goal region that holds the robot in one of its stances,
+//! a way for its narrowest stance from start to goal), with the draws rejected and why ([`Generated::rejected`]). Every problem
 //! `i` of a set comes from `ChaCha8(seed, stream i)` alone, so a set is the same whatever is
 //! drawn or rejected before it, and a held-out set is just other seeds.
 //!
@@ -24,7 +24,7 @@
 use crate::error::ScenarioError;
 use crate::model::{MotionModel, StanceModel, box_world};
 use crate::scenario::{GoalSpec, InputSource, Scenario};
-use crate::system::{Start, System};
+use crate::system::{START_JITTER, START_JITTER_DEG, Start, System};
 use mtran_rrt::model::{BoxWorld, Footprint};
 use mtran_sim::Obstacle;
 use rand::{RngExt, SeedableRng};
@@ -79,6 +79,9 @@ impl Family {
 pub enum Rejection {
     /// The robot touches an obstacle (or leaves the bounds) where it starts.
     StartBlocked,
+    /// The robot, at rest where it starts, would touch an obstacle at a start moved by a
+    /// planning seed (anywhere within [`START_JITTER`] u and [`START_JITTER_DEG`] degrees).
+    SeededStartBlocked,
     /// No pose of the goal region holds the robot in any of its stances.
     GoalBlocked,
     /// No way for the robot's narrowest stance from the start to the goal.
@@ -90,6 +93,7 @@ impl Rejection {
     pub fn text(self) -> &'static str {
         match self {
             Rejection::StartBlocked => "the start touches an obstacle",
+            Rejection::SeededStartBlocked => "the start moved by a seed touches an obstacle",
             Rejection::GoalBlocked => "no pose of the goal region holds the robot",
             Rejection::NoRoute => "no way for the narrowest stance from start to goal",
         }
@@ -112,7 +116,7 @@ const MAX_DRAWS: usize = 1000;
 /// Draws `count` checked problems of `family` from `seed`: problem `i` from
 /// `ChaCha8(seed, stream i)`, redrawn from the same stream until it passes the checks.
 pub fn generate(family: Family, count: usize, seed: u64) -> Result<Generated, ScenarioError> {
-    let footprints = shipped_footprints()?;
+    let shapes = shipped_footprints()?;
     let mut out = Generated { scenarios: Vec::new(), rejected: Vec::new() };
     for i in 0..count {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -123,7 +127,7 @@ pub fn generate(family: Family, count: usize, seed: u64) -> Result<Generated, Sc
             let drawn = draw(family, &mut rng, &format!("{}_{seed}_{i:03}", family.name()));
             // Checked as it will be read back: the file's rounded numbers.
             let s = Scenario::from_ron(&to_ron(&drawn, family, seed), &format!("{}.ron", drawn.name))?;
-            match check(&s, &footprints)? {
+            match check(&s, &shapes)? {
                 None => {
                     out.scenarios.push(s);
                     break;
@@ -142,28 +146,57 @@ pub fn generate(family: Family, count: usize, seed: u64) -> Result<Generated, Sc
     Ok(out)
 }
 
-/// Why `s` fails the checks a generated problem must pass, if it does: a free start, a goal
-/// region that holds the robot in one of the stances of the shipped `table1_evolved` model,
-/// a way for the narrowest of them from start to goal.
+/// Why `s` fails the checks a generated problem must pass, if it does: a free start (also
+/// wherever a planning seed moves it), a goal region that holds the robot in one of the
+/// stances of the shipped `table1_evolved` model, a way for the narrowest of them from
+/// start to goal.
 pub fn check_problem(s: &Scenario) -> Result<Option<Rejection>, ScenarioError> {
     check(s, &shipped_footprints()?)
 }
 
-/// The resting footprints of the stances of the shipped `table1_evolved` model (every
-/// generated problem plans with that set): read once per set, not once per draw.
-fn shipped_footprints() -> Result<Vec<Footprint>, ScenarioError> {
-    let model = MotionModel::builtin_table1_evolved()?.expect("the shipped table1_evolved model");
-    let inputs: Vec<_> = mtran_core::input_set::InputSet::table1_evolved().iter().collect();
-    Ok(StanceModel::new(model, &inputs).expect("the shipped set's model").footprints())
+/// The resting footprints of the shipped `table1_evolved` model (every generated problem
+/// plans with that set): read once per set, not once per draw.
+struct Shapes {
+    /// Of each stance.
+    stances: Vec<Footprint>,
+    /// Of the robot as it settles at the start.
+    start: Footprint,
 }
 
-/// [`check_problem`] with the stances' `footprints` at hand.
-fn check(s: &Scenario, footprints: &[Footprint]) -> Result<Option<Rejection>, ScenarioError> {
+/// The shipped model's [`Shapes`].
+fn shipped_footprints() -> Result<Shapes, ScenarioError> {
+    let model = MotionModel::builtin_table1_evolved()?.expect("the shipped table1_evolved model");
+    let inputs: Vec<_> = mtran_core::input_set::InputSet::table1_evolved().iter().collect();
+    let model = StanceModel::new(model, &inputs).expect("the shipped set's model");
+    Ok(Shapes { stances: model.footprints(), start: model.footprint(0).expect("the start has valid steps") })
+}
+
+/// Whether the robot at rest at `start`, moved as far as a planning seed moves it (the
+/// jitter disc's centre and 16 points of its rim, each turned by 0 and both extremes of the
+/// jitter's turn), stays clear of the obstacles.
+fn seeded_start_clear(world: &BoxWorld, start: (f64, f64, f64), footprint: &Footprint) -> bool {
+    let rim = (0..16).map(|k| {
+        let a = k as f64 * std::f64::consts::TAU / 16.0;
+        (START_JITTER * a.cos(), START_JITTER * a.sin())
+    });
+    std::iter::once((0.0, 0.0)).chain(rim).all(|(dx, dy)| {
+        [-START_JITTER_DEG, 0.0, START_JITTER_DEG]
+            .iter()
+            .all(|dt| world.footprint_blocked([start.0 + dx, start.1 + dy, start.2 + dt], footprint).is_none())
+    })
+}
+
+/// [`check_problem`] with the robot's `shapes` at hand.
+fn check(s: &Scenario, shapes: &Shapes) -> Result<Option<Rejection>, ScenarioError> {
+    let footprints = &shapes.stances;
     let system = System::new(s.clone())?;
     if system.start(Start::Scenario).is_err() {
         return Ok(Some(Rejection::StartBlocked));
     }
     let world = box_world(&s.bounds, &s.obstacles);
+    if !seeded_start_clear(&world, s.start, &shapes.start) {
+        return Ok(Some(Rejection::SeededStartBlocked));
+    }
     if world.goal_fits(&system.goal, footprints).is_err() {
         return Ok(Some(Rejection::GoalBlocked));
     }

@@ -1,7 +1,8 @@
 //! The evolved input set: a scenario names it (built in, or as a file relative to the
 //! scenario), its shipped motion model is found without a model folder and re-simulates bit
-//! for bit, and its inputs do what their names say, measured against Table I's best from the
-//! same start states.
+//! for bit, and its inputs do what their names say, measured against Table I's best of the
+//! same stance (recomputed from the shipped Table I model) from start states the optimiser
+//! never saw.
 
 use mtran::model::{MotionModel, entry_of, model_simulator, prep_states, repeat_of};
 use mtran::mtran_core::input_set::InputSet;
@@ -129,17 +130,30 @@ fn stance_beta(stance: &str) -> [f64; 4] {
     }
 }
 
-/// The start states of a stance as `python -m mtran.evolve --seed 1` makes them: the robot
-/// settled at the origin, then walked for 4 s by each of the first three Table I inputs of
-/// the stance in the seeded order `sample(2160, 1)`.
-fn starts(sim: &Simulator, stance: &str) -> Vec<SimState> {
+/// The Table I inputs that make a stance's start states by walking the settled robot for 4 s:
+/// the first `count` of the stance in the seeded order `sample(2160, seed)`.
+fn walkers(stance: &str, seed: u64, count: usize) -> Vec<usize> {
     let table = InputSet::table1();
-    let settled = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
     let b = stance_beta(stance);
     table
-        .sample(table.len(), 1)
+        .sample(table.len(), seed)
         .into_iter()
         .filter(|&i| table.get(i).unwrap().beta()[..4] == b)
+        .take(count)
+        .collect()
+}
+
+/// Start states of a stance that the optimiser never saw: `python -m mtran.evolve --seed 1`
+/// walks the settled robot by the first three inputs of [`walkers`] with seed 1; these are
+/// walked by the first three of seed 7's order that are none of those, from the robot settled
+/// at another place and heading.
+fn unseen_starts(sim: &Simulator, stance: &str) -> Vec<SimState> {
+    let table = InputSet::table1();
+    let trained = walkers(stance, 1, 3);
+    let settled = sim.settle(Pose2 { x: 1.5, y: -2.0, theta_deg: 35.0 }, 1.0, None).unwrap();
+    walkers(stance, 7, 6)
+        .into_iter()
+        .filter(|i| !trained.contains(i))
         .take(3)
         .map(|h| sim.rollout(&settled, &table.get(h).unwrap(), 4.0, &RolloutOptions::default()).unwrap().end)
         .collect()
@@ -211,41 +225,50 @@ fn the_low_crawl_passes_under_fig12s_bar_twice_as_fast_as_table1s_alpha_5_snakes
     }
 }
 
-/// Per stance and behaviour: the best Table I input of the stance for that behaviour from the
-/// same start states (found by `python -m mtran.evolve`'s survey of all 720 inputs of the
-/// stance; BENCHMARKS.md, "Evolved inputs"), and the factor the evolved input must beat it by
-/// (the targets: 1.5x for the straight and turning behaviours; sideways has none, so at least
-/// as fast).
-const CLAIMS: [(&str, &str, usize, f64); 18] = [
-    ("flat", "forward", 1505, 1.5),
-    ("flat", "backward", 1517, 1.5),
-    ("flat", "turn_left", 1862, 1.5),
-    ("flat", "turn_right", 1910, 1.5),
-    ("flat", "sideways_left", 1874, 1.0),
-    ("flat", "sideways_right", 1448, 1.0),
-    ("low_arch", "forward", 1562, 1.5),
-    ("low_arch", "backward", 1577, 1.5),
-    ("low_arch", "turn_left", 1280, 1.5),
-    ("low_arch", "turn_right", 2033, 1.5),
-    ("low_arch", "sideways_left", 1985, 1.0),
-    ("low_arch", "sideways_right", 1568, 1.0),
-    ("legged", "forward", 1745, 1.5),
-    ("legged", "backward", 1697, 1.5),
-    ("legged", "turn_left", 2102, 1.5),
-    ("legged", "turn_right", 1394, 1.5),
-    ("legged", "sideways_left", 2111, 1.0),
-    ("legged", "sideways_right", 1748, 1.0),
+/// The behaviours of each stance and the factor the evolved input must beat Table I's best of
+/// the stance by (the targets: 1.5x for the straight and turning behaviours; sideways has
+/// none, so at least as fast).
+const BEHAVIOURS: [(&str, f64); 6] = [
+    ("forward", 1.5),
+    ("backward", 1.5),
+    ("turn_left", 1.5),
+    ("turn_right", 1.5),
+    ("sideways_left", 1.0),
+    ("sideways_right", 1.0),
 ];
+
+/// Table I's best input of `stance` for `behaviour`, recomputed here: of the 720 Table I
+/// inputs of the stance, the one whose step from the stance moves the robot furthest in the
+/// behaviour's direction, every sample valid, by the shipped Table I model's entries (three
+/// physics rollouts of a 2 s step each, from start states of the model's own making).
+fn table1_best(model: &MotionModel, stance: &str, behaviour: &str) -> usize {
+    let b = stance_beta(stance);
+    let name = format!("stance {}", b.iter().map(|x| x.to_string()).collect::<Vec<_>>().join("/"));
+    let c = model.situations.iter().position(|s| s.name == name).unwrap_or_else(|| panic!("no situation {name}"));
+    let table = InputSet::table1();
+    (0..table.len())
+        .filter(|&i| table.get(i).unwrap().beta()[..4] == b)
+        .filter_map(|i| {
+            let e = model.entry(c, i);
+            let p = e.prediction().filter(|_| e.samples.iter().all(|s| s.valid))?;
+            Some((main_motion(behaviour, p.motion), i))
+        })
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("the stance has valid steps")
+        .1
+}
 
 fn check_stance(stance: &str) {
     let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None).unwrap();
-    let starts = starts(&sim, stance);
+    let starts = unseen_starts(&sim, stance);
     assert_eq!(starts.len(), 3);
+    let model = MotionModel::builtin().unwrap().expect("the shipped Table I model");
     let (evolved, table) = (InputSet::evolved(), InputSet::table1());
-    for &(st, behaviour, best, factor) in CLAIMS.iter().filter(|c| c.0 == stance) {
-        let name = format!("{st} {behaviour}");
+    for &(behaviour, factor) in &BEHAVIOURS {
+        let name = format!("{stance} {behaviour}");
+        let best = table1_best(&model, stance, behaviour);
         let p = evolved.get(evolved.find(&name).unwrap_or_else(|| panic!("no input `{name}`"))).unwrap();
-        assert_eq!(p.beta()[..4], stance_beta(st), "{name}: its stance");
+        assert_eq!(p.beta()[..4], stance_beta(stance), "{name}: its stance");
         let (e, _, e_valid) = per_step(&sim, &starts, &p);
         let (t, _, _) = per_step(&sim, &starts, &table.get(best).unwrap());
         let (e, t) = (main_motion(behaviour, e), main_motion(behaviour, t));

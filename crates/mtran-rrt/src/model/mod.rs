@@ -29,9 +29,9 @@ mod world;
 
 pub use headway::{MIN_GAIN, MIN_TURN_GAIN_DEG};
 pub use heuristic::GRID_CLEARANCE;
-pub use planner::ModelPlanner;
+pub use planner::{ModelPath, ModelPlanner};
 pub use roles::{Execution, Follows, MotionModel, Prediction, Rect, StepExecutor, Verdict};
-pub use steps::{START_MODE, mode_after};
+pub use steps::{START_MODE, derived_weight, mode_after};
 pub use world::{BoxObstacle, BoxWorld, Footprint, GoalBlocked, HEIGHT_MARGIN};
 
 pub use crate::data::Explored;
@@ -80,6 +80,8 @@ pub struct ModelStats {
     pub primitives: usize,
     /// Waypoints headed for after searches ran out short of the goal (`waypoint_ahead`).
     pub waypoints: usize,
+    /// Steps back from dead ends (`max_backtracks`).
+    pub backtracks: usize,
 }
 
 impl ModelStats {
@@ -93,6 +95,7 @@ impl ModelStats {
             ("discarded", self.discarded),
             ("primitives", self.primitives),
             ("waypoints", self.waypoints),
+            ("backtracks", self.backtracks),
         ]
         .into_iter()
         .map(|(n, v)| (n.to_string(), v))

@@ -7,7 +7,7 @@ use super::heuristic::{CostGrid, GRID_CLEARANCE};
 use super::recovery::{Recovery, Replan};
 use super::roles::{MotionModel, StepExecutor};
 use super::search::View;
-use super::steps::{START_MODE, Steps};
+use super::steps::{START_MODE, Steps, mode_after};
 use super::world::BoxWorld;
 use super::{Explored, ModelStats};
 use crate::base::{Events, Planned, Planner};
@@ -35,6 +35,21 @@ pub struct ModelPlanner<'a, S, E, M> {
     /// `route_clearance` from walls (built when first needed).
     pub(super) route: Option<CostGrid>,
     _state: PhantomData<fn(S)>,
+}
+
+/// What [`ModelPlanner::model_path`] found.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelPath {
+    /// Whether the path ends in the region aimed at (else the search ran out or was stopped).
+    pub reached: bool,
+    /// Its steps.
+    pub steps: usize,
+    /// Its duration (steps times the step's duration).
+    pub duration: f64,
+    /// States expanded.
+    pub expansions: usize,
+    /// Whether `stop` ended the search.
+    pub stopped: bool,
 }
 
 /// Where the walk through the problem is: the tree of executed steps, the step it stands
@@ -92,7 +107,45 @@ where
 
     /// A view of the lattice priced by `grid`.
     pub(super) fn view<'v>(&'v self, grid: Option<&'v CostGrid>) -> View<'v, M> {
-        View { steps: &self.steps, world: &self.world, margin: self.settings.model.margin, grid, loose_first: None }
+        View {
+            steps: &self.steps,
+            world: &self.world,
+            margin: self.settings.model.margin,
+            grid,
+            loose_first: None,
+            durations: false,
+        }
+    }
+
+    /// The shortest path in duration that the model alone (no physics) finds from `from`
+    /// (in the start's mode) to the region the planner's searches aim at (the goal shrunk by
+    /// `goal_shrink`): one weighted A* search with `weight` (1: plain A*, so the path is the
+    /// shortest on the lattice when the search finishes) and at most `max_expansions`,
+    /// stopping when `stop()` says so. Each step costs its duration alone, so the result is
+    /// what the planner's executed paths can be measured against.
+    pub fn model_path(&self, from: [f64; 3], weight: f64, max_expansions: usize, stop: &dyn Fn() -> bool) -> ModelPath {
+        let aim = PoseGoal {
+            position_tolerance: self.goal.position_tolerance * self.settings.model.goal_shrink,
+            heading_tolerance_deg: self.goal.heading_tolerance_deg * self.settings.model.goal_shrink,
+            ..self.goal
+        };
+        let grid = self.grid_to(&aim, GRID_CLEARANCE);
+        let view = View { durations: true, ..self.view(Some(&grid)) };
+        let lattice = crate::lattice::LatticeSettings { weight, max_expansions, ..*self.steps.lattice() };
+        let r = crate::lattice::search(&view, from, START_MODE, &aim, &lattice, stop);
+        ModelPath {
+            reached: r.reached,
+            steps: r.path.len(),
+            duration: r.path.len() as f64 * self.steps.model.step_duration(),
+            expansions: r.expansions,
+            stopped: r.stopped,
+        }
+    }
+
+    /// The weight of weighted A* the searches run with (the setting, or where it is 0 the
+    /// one derived from the model's steps: [`super::derived_weight`]).
+    pub fn weight(&self) -> f64 {
+        self.steps.lattice().weight
     }
 
     /// The pose of the vertex the walk stands at.
@@ -139,7 +192,9 @@ where
                 match self.replan(&mut w, here, &aim, &stop) {
                     Replan::Planned => {}
                     Replan::Stopped => continue,
-                    // Nowhere to go from here that the model trusts.
+                    // Nowhere to go from here that the model trusts: back to where the
+                    // step that led here started, if that may be.
+                    Replan::Exhausted if self.backtrack(&mut w) => continue,
                     Replan::Exhausted => break Stop::Exhausted,
                 }
             }
@@ -166,6 +221,26 @@ where
         self.finish(w, reason, t0)
     }
 
+    /// Steps the walk back from a dead end (a vertex where nothing the model trusts leads
+    /// on) to its parent, and bans there the step that led to it; `false` at the start or
+    /// once `max_backtracks` are spent. The search, not the robot, goes back: the path is
+    /// the tree's branch to the vertex the walk ends at.
+    fn backtrack(&mut self, w: &mut Walk<S>) -> bool {
+        let v = &w.data.vertices[w.at];
+        let (Some(parent), Some(input)) = (v.parent, v.input) else { return false };
+        if w.stats.backtracks >= self.settings.model.max_backtracks {
+            return false;
+        }
+        let mode = w.data.vertices[parent].input.map_or(START_MODE, mode_after);
+        let pose = self.executor.pose(&w.data.vertices[parent].state).array();
+        self.steps.ban(self.steps.ban_key(pose, mode, input));
+        (w.at, w.mode) = (parent, mode);
+        w.plan.clear();
+        w.recovery = Recovery::new(&self.settings.model);
+        w.stats.backtracks += 1;
+        true
+    }
+
     /// The solution and data of a walk that ended for `reason`.
     fn finish(&self, mut w: Walk<S>, reason: Stop, t0: Instant) -> Planned<S> {
         let m = &self.settings.model;
@@ -173,9 +248,10 @@ where
             Stop::Stuck => Some(w.headway.stuck(w.rollouts, m.stuck_steps, m.stuck_seconds)),
             Stop::Exhausted => Some(Some(format!(
                 "no step the model trusts leads on from where the robot is (after {} executed steps, {} of them \
-                 refused; the last refusal: {})",
+                 refused, and {} steps back from dead ends; the last refusal: {})",
                 w.rollouts,
                 w.stats.discarded,
+                w.stats.backtracks,
                 w.data.discarded.last().map_or("none", |d| d.reason.as_str())
             ))),
             _ => None,

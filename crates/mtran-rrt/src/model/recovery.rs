@@ -9,7 +9,6 @@ use super::heuristic::{CostGrid, GRID_CLEARANCE};
 use super::planner::{ModelPlanner, Walk};
 use super::roles::{MotionModel, StepExecutor};
 use super::search::search_to;
-use super::steps::lattice_settings;
 use crate::lattice::LatticeResult;
 use crate::roles::Stop;
 use crate::se2::PoseGoal;
@@ -107,7 +106,7 @@ where
         toward_waypoint: bool,
         stop: &dyn Fn() -> bool,
     ) -> LatticeResult {
-        let lattice = lattice_settings(&self.settings.model);
+        let lattice = *self.steps.lattice();
         let (stats, explored) = (&mut w.stats, &mut w.explored);
         let after_refusal = w.recovery.escaping > 0;
         let view = self.view(grid);

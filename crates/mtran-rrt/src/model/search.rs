@@ -22,6 +22,9 @@ pub(super) struct View<'a, M> {
     pub(super) grid: Option<&'a CostGrid>,
     /// A state whose steps are checked less strictly, and how.
     pub(super) loose_first: Option<([f64; 3], FirstStep)>,
+    /// Whether every edge costs its duration alone (no switching cost): the search then
+    /// minimises the path's duration.
+    pub(super) durations: bool,
 }
 
 /// How the first step of a search from a state the model's footprints leave no way out of
@@ -59,7 +62,12 @@ impl<M: MotionModel> View<'_, M> {
 
 impl<M: MotionModel> Lattice for View<'_, M> {
     fn edges(&self, mode: usize, out: &mut Vec<Primitive>) {
+        let from = out.len();
         self.steps.edges(mode, out);
+        if self.durations {
+            let dt = self.steps.model.step_duration();
+            out[from..].iter_mut().for_each(|p| p.cost = dt);
+        }
     }
 
     fn valid(&self, from: [f64; 3], mode: usize, p: &Primitive) -> bool {

@@ -37,7 +37,28 @@ pub(super) fn trusted(p: &Prediction) -> bool {
     p.valid_fraction >= 1.0 && p.spread <= TRUSTED_SPREAD + TRUSTED_SHARE * p.motion[0].hypot(p.motion[1])
 }
 
-/// The lattice settings the model planner searches with.
+/// The share of the searched steps that move less than the pace [`derived_weight`] takes.
+const PACE_QUANTILE: f64 = 0.75;
+
+/// The weight of weighted A* that [`ModelSettings::weight`] 0 asks for: the fastest step's
+/// length `vmax`, at whose pace the heuristic prices the way to the goal, over the pace paths
+/// keep up, taken as the length that three quarters of the `primitives` (each situation's
+/// first steps) do not exceed; within 1..=100. The heuristic underestimates a path's time
+/// by about that ratio, so the weight keeps the search's greed the same for an input set of
+/// a few fast strides among many small moves (Table I with the evolved set: 8.2) and for one
+/// of similar steps (Table I alone: 2.5).
+pub fn derived_weight<'a>(primitives: impl Iterator<Item = &'a Primitive>, vmax: f64) -> f64 {
+    let mut lengths: Vec<f64> = primitives.map(|p| p.motion[0].hypot(p.motion[1])).collect();
+    if lengths.is_empty() {
+        return 1.0;
+    }
+    lengths.sort_by(f64::total_cmp);
+    let pace = lengths[((lengths.len() - 1) as f64 * PACE_QUANTILE).round() as usize];
+    if pace > 0.0 { (vmax / pace).clamp(1.0, 100.0) } else { 1.0 }
+}
+
+/// The lattice settings the model planner searches with (a `weight` of 0 stays 0 here:
+/// [`Steps::lattice`] holds the resolved one).
 pub(super) fn lattice_settings(s: &ModelSettings) -> LatticeSettings {
     LatticeSettings {
         weight: s.weight,
@@ -92,7 +113,19 @@ impl<M: MotionModel> Steps<M> {
         };
         s.primitives = s.select_primitives(overhead);
         s.refresh_limits();
+        if settings.weight == 0.0 {
+            // The input set's own steps, not told apart by height: the weight follows the
+            // set, not the obstacles of one world.
+            let flat = if overhead { s.select_primitives(false) } else { s.primitives.clone() };
+            s.lattice.weight = derived_weight(flat.iter().flatten(), s.limits.0);
+        }
         s
+    }
+
+    /// The lattice settings the searches run with (the weight resolved: see
+    /// [`derived_weight`]).
+    pub(super) fn lattice(&self) -> &LatticeSettings {
+        &self.lattice
     }
 
     /// The fastest trusted step whose highest point passes under `underside`.

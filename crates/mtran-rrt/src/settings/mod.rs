@@ -99,7 +99,8 @@ pub struct RrtSettings {
 /// [`crate::model`].
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct ModelSettings {
-    /// The weight of weighted A*.
+    /// The weight of weighted A*; 0 derives it from the motion model's steps
+    /// ([`crate::model::derived_weight`]).
     pub weight: f64,
     /// Clearance kept from walls on top of each step's spread, u.
     pub margin: f64,
@@ -121,6 +122,8 @@ pub struct ModelSettings {
     pub max_unreached: usize,
     /// Discarded steps in a row that do not count toward `max_unreached`.
     pub max_escapes: usize,
+    /// Steps back to an earlier executed state, where nothing leads on, per run.
+    pub max_backtracks: usize,
     /// How far ahead along the grid's way a waypoint is put.
     pub waypoint_ahead: f64,
     /// How close the robot must come to a waypoint.
@@ -169,6 +172,7 @@ impl Default for PlannerSettings {
                 switch_cost: 0.0,
                 max_unreached: 0,
                 max_escapes: 0,
+                max_backtracks: 0,
                 waypoint_ahead: 0.0,
                 waypoint_tolerance: 0.0,
                 route_clearance: 0.0,

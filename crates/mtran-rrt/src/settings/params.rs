@@ -238,17 +238,21 @@ pub const PARAMS: &[Param] = &[
         "Greedy extensions of a new vertex toward the same target while each ends nearer (RRT-Connect's).",
         rrt.connect
     ),
-    p!(
-        weight,
-        Model,
-        Float,
-        8.0,
-        Range::closed(1.0, 100.0),
-        "",
-        "",
-        "Weight of weighted A* (f = g + weight h); 1 is plain A*.",
-        model.weight
-    ),
+    Param {
+        name: "weight",
+        section: Section::Model,
+        ty: Type::Float,
+        default: Default::Derived(Value::Float(0.0), "the input set's steps (0)"),
+        range: Some(Range::closed(0.0, 100.0)),
+        unit: "",
+        note: "0: derived from the input set, its fastest step over the pace of its steps",
+        doc: "Weight of weighted A* (f = g + weight h); 1 is plain A*. 0 (the default) derives it from the \
+              motion model's steps: the fastest step, at whose pace the heuristic prices the way, over \
+              the 75th percentile of the searched steps' lengths, the pace paths keep up (8.2 for \
+              table1_evolved, 2.5 for Table I alone).",
+        get: |s| Value::Float(s.model.weight),
+        set: |s, v| s.model.weight = float(v),
+    },
     p!(
         margin,
         Model,
@@ -363,6 +367,19 @@ pub const PARAMS: &[Param] = &[
         "Steps discarded in a row whose following searches do not count toward max_unreached (a discarded step \
          is banned where it started, so the next search has one way fewer).",
         model.max_escapes
+    ),
+    p!(
+        max_backtracks,
+        Model,
+        Int,
+        8,
+        Range::closed(0.0, 100_000.0),
+        "",
+        "0: off",
+        "Times per run the walk may step back to the executed state before the one where nothing the model \
+         trusts leads on, banning there the step that led to it (the path is the tree's branch to the goal, so \
+         a dead end costs only the planning time).",
+        model.max_backtracks
     ),
     p!(
         waypoint_ahead,

@@ -38,21 +38,22 @@ impl StanceModel {
     /// step from there (a lower bound on what it needs overhead). A situation with no valid
     /// step has none.
     pub fn footprints(&self) -> Vec<Footprint> {
+        (0..self.model.situations.len()).filter_map(|s| self.footprint(s)).collect()
+    }
+
+    /// The robot at rest in `situation` (0: the start, as it settles), as [`Self::footprints`]
+    /// has it; `None` where it has no valid step.
+    pub fn footprint(&self, situation: usize) -> Option<Footprint> {
         let n = self.model.inputs;
-        (0..self.model.situations.len())
-            .filter_map(|s| {
-                let entries = (0..n).map(|i| self.model.entry(s, i)).filter(|e| !e.rects.is_empty());
-                let mut rect = None;
-                let mut height = f64::INFINITY;
-                for e in entries {
-                    rect.get_or_insert(e.rects[0]);
-                    let lowest =
-                        e.samples.iter().filter(|x| x.valid).map(|x| x.max_height).fold(f64::INFINITY, f64::min);
-                    height = height.min(lowest);
-                }
-                Some(Footprint { rect: rect?, height })
-            })
-            .collect()
+        let entries = (0..n).map(|i| self.model.entry(situation, i)).filter(|e| !e.rects.is_empty());
+        let mut rect = None;
+        let mut height = f64::INFINITY;
+        for e in entries {
+            rect.get_or_insert(e.rects[0]);
+            let lowest = e.samples.iter().filter(|x| x.valid).map(|x| x.max_height).fold(f64::INFINITY, f64::min);
+            height = height.min(lowest);
+        }
+        Some(Footprint { rect: rect?, height })
     }
 }
 
