@@ -105,3 +105,36 @@ fn a_step_physics_refuses_says_which_obstacle_it_touched_and_plan_json_lists_ref
     let v = run.plan_json(&system);
     assert_eq!(v["discarded"].as_array().unwrap().len(), run.data.count("discarded").unwrap());
 }
+
+#[test]
+fn a_dead_end_beside_a_wall_is_left_by_a_step_back_and_without_one_the_run_is_stuck() {
+    // A wall nearly along the way, left of it: the robot's strides take it beside the wall,
+    // where every step physics tries swings a block into it (a problem of the generator's
+    // tuning set, seed 1).
+    let text = std::fs::read_to_string(root().join("scenarios/open_field.ron")).unwrap().replace(
+        "goal: (pose: (18, 0, 0), position_tolerance: 1.5, heading_tolerance_deg: 30),",
+        "goal: (pose: (17.296, -1.138, -31.03), position_tolerance: 1.5, heading_tolerance_deg: 30),
+         obstacles: [(center: (9.044, 3.321, 1.5), size: (0.505, 5.070, 3.0), yaw_deg: 81.05)],",
+    );
+    let system = System::new(Scenario::from_ron(&text, "dead_end.ron").unwrap()).unwrap();
+    let run_with = |backtracks: u64| {
+        let overrides = Overrides::default().with("seed", 1u64).unwrap().with("max_backtracks", backtracks).unwrap();
+        let settings = system.settings(&overrides).unwrap();
+        let start = system.start(Start::Seeded(&settings)).unwrap();
+        system.run(start, &overrides, &mut |_| {}).unwrap()
+    };
+    let run = run_with(8);
+    let count = |r: &mtran::PlanRun, n: &str| r.data.count(n).unwrap();
+    println!("{:?}, counts {:?}", run.solution.status, run.data.counts);
+    assert!(run.solved(), "{:?}: {:?}", run.solution.status, run.solution.reason);
+    assert!(count(&run, "backtracks") >= 1, "{:?}", run.data.counts);
+    assert!(count(&run, "discarded") >= 1, "the dead end refused steps: {:?}", run.data.counts);
+    let stuck = run_with(0);
+    assert!(
+        matches!(stuck.solution.status, mtran::mtran_rrt::PlannerStatus::Stuck { .. }),
+        "{:?}",
+        stuck.solution.status
+    );
+    let why = stuck.solution.reason.as_deref().unwrap_or_default();
+    assert!(why.contains("no step the model trusts leads on") && why.contains("touched obstacle 0"), "{why}");
+}

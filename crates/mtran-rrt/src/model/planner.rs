@@ -236,7 +236,7 @@ where
         self.steps.ban(self.steps.ban_key(pose, mode, input));
         (w.at, w.mode) = (parent, mode);
         w.plan.clear();
-        w.recovery = Recovery::new(&self.settings.model);
+        w.recovery.restart();
         w.stats.backtracks += 1;
         true
     }

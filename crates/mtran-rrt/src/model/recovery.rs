@@ -8,7 +8,7 @@
 use super::heuristic::{CostGrid, GRID_CLEARANCE};
 use super::planner::{ModelPlanner, Walk};
 use super::roles::{MotionModel, StepExecutor};
-use super::search::search_to;
+use super::search::{View, search_to};
 use crate::lattice::LatticeResult;
 use crate::roles::Stop;
 use crate::se2::PoseGoal;
@@ -33,6 +33,8 @@ pub(super) struct Recovery {
     /// Whether it has had to head for one: from then on, every search that runs out short of
     /// the goal is followed by one.
     astray: bool,
+    /// Whether a search has needed `narrow_margin`: from then on, every search keeps it.
+    pub(super) narrow: bool,
 }
 
 impl Recovery {
@@ -45,7 +47,14 @@ impl Recovery {
             max_escapes: settings.max_escapes,
             waypoint: None,
             astray: false,
+            narrow: false,
         }
+    }
+
+    /// Starts over at another vertex (after a step back), keeping only whether the
+    /// searches keep `narrow_margin`.
+    pub(super) fn restart(&mut self) {
+        (self.unreached, self.escaping, self.waypoint, self.astray) = (0, 0, None, false);
     }
 
     /// Records an executed step: it joined the path, or it was discarded.
@@ -109,8 +118,23 @@ where
         let lattice = *self.steps.lattice();
         let (stats, explored) = (&mut w.stats, &mut w.explored);
         let after_refusal = w.recovery.escaping > 0;
-        let view = self.view(grid);
-        search_to(view, here, w.mode, target, toward_waypoint, after_refusal, &lattice, stop, stats, explored)
+        let narrow = self.settings.model.narrow_margin;
+        let tried = narrow < self.settings.model.margin;
+        let view = if w.recovery.narrow { View { margin: narrow, ..self.view(grid) } } else { self.view(grid) };
+        let r = search_to(view, here, w.mode, target, toward_waypoint, after_refusal, &lattice, stop, stats, explored);
+        if r.reached || r.stopped || !tried || w.recovery.narrow {
+            return r;
+        }
+        // Perhaps a passage narrower than the robot's swept width plus twice the margin: tried
+        // again closer to the walls, and kept so from then on (physics confirms every step).
+        let view = View { margin: narrow, ..self.view(grid) };
+        let again =
+            search_to(view, here, w.mode, target, toward_waypoint, after_refusal, &lattice, stop, stats, explored);
+        if again.path.is_empty() && !again.stopped {
+            return r;
+        }
+        w.recovery.narrow = true;
+        again
     }
 
     /// Searches from `here` for the goal (or the waypoint the walk is heading for) and puts

@@ -122,6 +122,9 @@ pub struct ModelSettings {
     pub max_unreached: usize,
     /// Discarded steps in a row that do not count toward `max_unreached`.
     pub max_escapes: usize,
+    /// The margin a search that ran out short of its target is repeated with (and every
+    /// search after one that needed it).
+    pub narrow_margin: f64,
     /// Steps back to an earlier executed state, where nothing leads on, per run.
     pub max_backtracks: usize,
     /// How far ahead along the grid's way a waypoint is put.
@@ -172,6 +175,7 @@ impl Default for PlannerSettings {
                 switch_cost: 0.0,
                 max_unreached: 0,
                 max_escapes: 0,
+                narrow_margin: 0.0,
                 max_backtracks: 0,
                 waypoint_ahead: 0.0,
                 waypoint_tolerance: 0.0,

@@ -369,6 +369,19 @@ pub const PARAMS: &[Param] = &[
         model.max_escapes
     ),
     p!(
+        narrow_margin,
+        Model,
+        Float,
+        0.0,
+        Range::closed(0.0, 10.0),
+        "u",
+        "at least margin: off",
+        "The margin a search that ran out short of its target is repeated with, so that a passage narrower than \
+         the robot's swept width plus twice margin is still tried; once a search needed it, the rest of the run \
+         searches with it (every step is still confirmed in physics).",
+        model.narrow_margin
+    ),
+    p!(
         max_backtracks,
         Model,
         Int,
