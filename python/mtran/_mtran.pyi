@@ -334,6 +334,8 @@ def plan(
     switch_cost: Optional[float] = None,
     max_unreached: Optional[int] = None,
     max_escapes: Optional[int] = None,
+    narrow_margin: Optional[float] = None,
+    max_backtracks: Optional[int] = None,
     waypoint_ahead: Optional[float] = None,
     waypoint_tolerance: Optional[float] = None,
     route_clearance: Optional[float] = None,

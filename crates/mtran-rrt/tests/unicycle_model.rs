@@ -113,7 +113,7 @@ fn plain_a_star_on_the_model_finds_a_path_no_longer_than_a_greedier_search() {
     let greedy = p.model_path([0.0, 0.0, 0.0], 8.0, 2_000_000, &|| false);
     println!("plain {plain:?}, greedy {greedy:?}");
     assert!(plain.reached && greedy.reached && !plain.stopped);
-    // 11.4 u to the region aimed at (the goal shrunk to 0.6 u), at most 3 u per step.
+    // 11 u to the goal region (within 1 u of (12, 0)), at most 3 u per step.
     assert!(plain.steps >= 4, "{plain:?}");
     assert!(plain.duration <= greedy.duration, "{plain:?} against {greedy:?}");
     assert!(plain.expansions >= greedy.expansions, "plain A* expands more: {plain:?} against {greedy:?}");

@@ -1,7 +1,7 @@
 //! Path quality: for every solved run of a finished `bench` sweep, the executed path's
 //! duration against the shortest the motion model itself finds from the same start with
-//! plain A* (weight 1, every step costing its duration, the obstacles and the goal region
-//! the planner's searches aim at) within a large budget. Prints one line per run and the
+//! plain A* (weight 1, every step costing its duration, the planner's margin from the
+//! obstacles, the whole goal region) within a large budget. Prints one line per run and the
 //! ratio's median and quartiles over the runs whose reference search finished, and counts
 //! the rest. Runs the reference searches `--jobs` at a time.
 //!

@@ -118,17 +118,14 @@ where
     }
 
     /// The shortest path in duration that the model alone (no physics) finds from `from`
-    /// (in the start's mode) to the region the planner's searches aim at (the goal shrunk by
-    /// `goal_shrink`): one weighted A* search with `weight` (1: plain A*, so the path is the
-    /// shortest on the lattice when the search finishes) and at most `max_expansions`,
-    /// stopping when `stop()` says so. Each step costs its duration alone, so the result is
-    /// what the planner's executed paths can be measured against.
+    /// (in the start's mode) to the goal region (its full tolerances, not the share the
+    /// planner's searches aim at): one weighted A* search with `weight` (1: plain A*, so the
+    /// path is the shortest on the lattice when the search finishes) and at most
+    /// `max_expansions`, stopping when `stop()` says so. Each step costs its duration alone
+    /// and is checked with the planner's margin, so the result is what the planner's
+    /// executed paths can be measured against.
     pub fn model_path(&self, from: [f64; 3], weight: f64, max_expansions: usize, stop: &dyn Fn() -> bool) -> ModelPath {
-        let aim = PoseGoal {
-            position_tolerance: self.goal.position_tolerance * self.settings.model.goal_shrink,
-            heading_tolerance_deg: self.goal.heading_tolerance_deg * self.settings.model.goal_shrink,
-            ..self.goal
-        };
+        let aim = self.goal;
         let grid = self.grid_to(&aim, GRID_CLEARANCE);
         let view = View { durations: true, ..self.view(Some(&grid)) };
         let lattice = crate::lattice::LatticeSettings { weight, max_expansions, ..*self.steps.lattice() };
