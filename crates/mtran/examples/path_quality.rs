@@ -11,10 +11,8 @@
 //! `RUNS_DIR` is the sweep's `bench --out` folder; `--every K` takes every K-th solved run
 //! (in the sweep's order) to bound the time.
 
-use mtran::bench::{BenchSpec, finished};
-use mtran::overrides::Overrides;
-use mtran::system::{Start, System};
-use mtran_rrt::settings::table::Value;
+use mtran::bench::{BenchSpec, finished, run_setup};
+use mtran::system::Start;
 use rayon::prelude::*;
 use std::path::PathBuf;
 use std::time::{Duration, Instant};
@@ -70,12 +68,7 @@ struct Measured {
 }
 
 fn measure(spec: &BenchSpec, key: &mtran::bench::RunKey, steps: usize, a: &Args) -> Result<Measured, String> {
-    let scenario = spec.scenario(key.scenario).map_err(|e| e.to_string())?;
-    let system = System::new(spec.configured(scenario, &spec.planners[key.planner])).map_err(|e| e.to_string())?;
-    let mut settings = spec.settings.clone();
-    settings.extend([("seed", Value::Int(key.seed)), ("threads", Value::Int(1))]);
-    let overrides = Overrides { settings, ..Default::default() };
-    let settings = system.settings(&overrides).map_err(|e| e.to_string())?;
+    let (system, overrides, settings) = run_setup(spec, key, None).map_err(|e| e.to_string())?;
     let start = system.start(Start::Seeded(&settings)).map_err(|e| e.to_string())?;
     let model = system.motion_model(&overrides, None, &|_| {}).map_err(|e| e.to_string())?;
     let planner = system.model_planner(model, settings).map_err(|e| e.to_string())?;

@@ -1,9 +1,10 @@
 //! Problems nobody tuned for: scenario files drawn from seeded distributions of obstacle
 //! layouts and goals ([`Family`]), each checked before it is written (a free start, also
 //! where a planning seed moves it, a goal region that holds the robot in one of its stances,
-//! a way for its narrowest stance from start to goal), with the draws rejected and why ([`Generated::rejected`]). Every problem
-//! `i` of a set comes from `ChaCha8(seed, stream i)` alone, so a set is the same whatever is
-//! drawn or rejected before it, and a held-out set is just other seeds.
+//! a way for its narrowest stance from start to goal), with the draws rejected and why
+//! ([`Generated::rejected`]). Every problem `i` of a set comes from `ChaCha8(seed, stream
+//! i)` alone, so a set is the same whatever is drawn or rejected before it, and a held-out
+//! set is just other seeds.
 //!
 //! The families, on the paper's field (bounds `(-6, -12)` to `(24, 12)` u, start `(0, 0, 0)`,
 //! goal drawn with `x` in `[12, 20]`, `y` in `[-6, 6]`, heading uniform, within 1.5 u and
@@ -116,7 +117,7 @@ const MAX_DRAWS: usize = 1000;
 /// Draws `count` checked problems of `family` from `seed`: problem `i` from
 /// `ChaCha8(seed, stream i)`, redrawn from the same stream until it passes the checks.
 pub fn generate(family: Family, count: usize, seed: u64) -> Result<Generated, ScenarioError> {
-    let shapes = shipped_footprints()?;
+    let shapes = shipped_shapes()?;
     let mut out = Generated { scenarios: Vec::new(), rejected: Vec::new() };
     for i in 0..count {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -151,7 +152,7 @@ pub fn generate(family: Family, count: usize, seed: u64) -> Result<Generated, Sc
 /// stances of the shipped `table1_evolved` model, a way for the narrowest of them from
 /// start to goal.
 pub fn check_problem(s: &Scenario) -> Result<Option<Rejection>, ScenarioError> {
-    check(s, &shipped_footprints()?)
+    check(s, &shipped_shapes()?)
 }
 
 /// The resting footprints of the shipped `table1_evolved` model (every generated problem
@@ -164,7 +165,7 @@ struct Shapes {
 }
 
 /// The shipped model's [`Shapes`].
-fn shipped_footprints() -> Result<Shapes, ScenarioError> {
+fn shipped_shapes() -> Result<Shapes, ScenarioError> {
     let model = MotionModel::builtin_table1_evolved()?.expect("the shipped table1_evolved model");
     let inputs: Vec<_> = mtran_core::input_set::InputSet::table1_evolved().iter().collect();
     let model = StanceModel::new(model, &inputs).expect("the shipped set's model");

@@ -125,11 +125,10 @@ where
     /// and is checked with the planner's margin, so the result is what the planner's
     /// executed paths can be measured against.
     pub fn model_path(&self, from: [f64; 3], weight: f64, max_expansions: usize, stop: &dyn Fn() -> bool) -> ModelPath {
-        let aim = self.goal;
-        let grid = self.grid_to(&aim, GRID_CLEARANCE);
+        let grid = self.grid_to(&self.goal, GRID_CLEARANCE);
         let view = View { durations: true, ..self.view(Some(&grid)) };
         let lattice = crate::lattice::LatticeSettings { weight, max_expansions, ..*self.steps.lattice() };
-        let r = crate::lattice::search(&view, from, START_MODE, &aim, &lattice, stop);
+        let r = crate::lattice::search(&view, from, START_MODE, &self.goal, &lattice, stop);
         ModelPath {
             reached: r.reached,
             steps: r.path.len(),

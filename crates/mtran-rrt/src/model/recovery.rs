@@ -119,17 +119,26 @@ where
         let (stats, explored) = (&mut w.stats, &mut w.explored);
         let after_refusal = w.recovery.escaping > 0;
         let narrow = self.settings.model.narrow_margin;
-        let tried = narrow < self.settings.model.margin;
-        let view = if w.recovery.narrow { View { margin: narrow, ..self.view(grid) } } else { self.view(grid) };
+        let narrow_view = || View { margin: narrow, ..self.view(grid) };
+        let view = if w.recovery.narrow { narrow_view() } else { self.view(grid) };
         let r = search_to(view, here, w.mode, target, toward_waypoint, after_refusal, &lattice, stop, stats, explored);
-        if r.reached || r.stopped || !tried || w.recovery.narrow {
+        if r.reached || r.stopped || w.recovery.narrow || narrow >= self.settings.model.margin {
             return r;
         }
         // Perhaps a passage narrower than the robot's swept width plus twice the margin: tried
         // again closer to the walls, and kept so from then on (physics confirms every step).
-        let view = View { margin: narrow, ..self.view(grid) };
-        let again =
-            search_to(view, here, w.mode, target, toward_waypoint, after_refusal, &lattice, stop, stats, explored);
+        let again = search_to(
+            narrow_view(),
+            here,
+            w.mode,
+            target,
+            toward_waypoint,
+            after_refusal,
+            &lattice,
+            stop,
+            stats,
+            explored,
+        );
         if again.path.is_empty() && !again.stopped {
             return r;
         }

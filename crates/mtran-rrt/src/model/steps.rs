@@ -57,17 +57,6 @@ pub fn derived_weight<'a>(primitives: impl Iterator<Item = &'a Primitive>, vmax:
     if pace > 0.0 { (vmax / pace).clamp(1.0, 100.0) } else { 1.0 }
 }
 
-/// The lattice settings the model planner searches with (a `weight` of 0 stays 0 here:
-/// [`Steps::lattice`] holds the resolved one).
-pub(super) fn lattice_settings(s: &ModelSettings) -> LatticeSettings {
-    LatticeSettings {
-        weight: s.weight,
-        cell: s.cell,
-        heading_cell_deg: s.heading_cell_deg,
-        max_expansions: s.max_expansions,
-    }
-}
-
 /// The model and the lattice made of it. Modes are the start ([`START_MODE`]) and "after
 /// input `l`" ([`mode_after`]): from there an input `i != l` is predicted from the situation
 /// `l` leads to, and `l` itself (held again) by its repeat prediction. States merge per
@@ -108,7 +97,12 @@ impl<M: MotionModel> Steps<M> {
             next,
             banned: HashSet::new(),
             limits: (1.0, 1.0, 1.0),
-            lattice: lattice_settings(settings),
+            lattice: LatticeSettings {
+                weight: settings.weight,
+                cell: settings.cell,
+                heading_cell_deg: settings.heading_cell_deg,
+                max_expansions: settings.max_expansions,
+            },
             switch_cost: settings.switch_cost,
         };
         s.primitives = s.select_primitives(overhead);
@@ -116,8 +110,9 @@ impl<M: MotionModel> Steps<M> {
         if settings.weight == 0.0 {
             // The input set's own steps, not told apart by height: the weight follows the
             // set, not the obstacles of one world.
-            let flat = if overhead { s.select_primitives(false) } else { s.primitives.clone() };
-            s.lattice.weight = derived_weight(flat.iter().flatten(), s.limits.0);
+            let flat = overhead.then(|| s.select_primitives(false));
+            let steps = flat.as_ref().unwrap_or(&s.primitives);
+            s.lattice.weight = derived_weight(steps.iter().flatten(), s.limits.0);
         }
         s
     }

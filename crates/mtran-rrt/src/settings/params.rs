@@ -12,47 +12,39 @@ const MAX_COUNT: f64 = 100_000_000.0;
 const MAX_TIME_LIMIT: f64 = 604_800.0;
 
 macro_rules! p {
-    ($name:ident, $section:ident, Int, $default:expr, $range:expr, $unit:expr, $note:expr, $doc:expr, $($path:ident).+) => {
+    // The fields every parameter fills the same way.
+    (@param $name:ident, $section:ident, $ty:ident, $default:expr, $range:expr, $unit:expr, $note:expr, $doc:expr,
+     $get:expr, $set:expr) => {
         Param {
             name: stringify!($name),
             section: Section::$section,
-            ty: Type::Int,
-            default: Default::Fixed(Value::Int($default)),
-            range: Some($range),
+            ty: Type::$ty,
+            default: $default,
+            range: $range,
             unit: $unit,
             note: $note,
             doc: $doc,
-            get: |s| Value::Int(s.$($path).+ as u64),
-            set: |s, v| s.$($path).+ = int(v) as _,
+            get: $get,
+            set: $set,
         }
+    };
+    ($name:ident, $section:ident, Int, $default:expr, $range:expr, $unit:expr, $note:expr, $doc:expr, $($path:ident).+) => {
+        p!(@param $name, $section, Int, Default::Fixed(Value::Int($default)), Some($range), $unit, $note, $doc,
+           |s| Value::Int(s.$($path).+ as u64), |s, v| s.$($path).+ = int(v) as _)
+    };
+    // A number whose default `$default` asks for a value derived from `$from`.
+    ($name:ident, $section:ident, Float, derived($default:expr, $from:expr), $range:expr, $unit:expr, $note:expr,
+     $doc:expr, $($path:ident).+) => {
+        p!(@param $name, $section, Float, Default::Derived(Value::Float($default), $from), Some($range), $unit,
+           $note, $doc, |s| Value::Float(s.$($path).+), |s, v| s.$($path).+ = float(v))
     };
     ($name:ident, $section:ident, Float, $default:expr, $range:expr, $unit:expr, $note:expr, $doc:expr, $($path:ident).+) => {
-        Param {
-            name: stringify!($name),
-            section: Section::$section,
-            ty: Type::Float,
-            default: Default::Fixed(Value::Float($default)),
-            range: Some($range),
-            unit: $unit,
-            note: $note,
-            doc: $doc,
-            get: |s| Value::Float(s.$($path).+),
-            set: |s, v| s.$($path).+ = float(v),
-        }
+        p!(@param $name, $section, Float, Default::Fixed(Value::Float($default)), Some($range), $unit, $note, $doc,
+           |s| Value::Float(s.$($path).+), |s, v| s.$($path).+ = float(v))
     };
     ($name:ident, $section:ident, Bool, $default:expr, $doc:expr, $($path:ident).+) => {
-        Param {
-            name: stringify!($name),
-            section: Section::$section,
-            ty: Type::Bool,
-            default: Default::Fixed(Value::Bool($default)),
-            range: None,
-            unit: "",
-            note: "",
-            doc: $doc,
-            get: |s| Value::Bool(s.$($path).+),
-            set: |s, v| s.$($path).+ = flag(v),
-        }
+        p!(@param $name, $section, Bool, Default::Fixed(Value::Bool($default)), None, "", "", $doc,
+           |s| Value::Bool(s.$($path).+), |s, v| s.$($path).+ = flag(v))
     };
 }
 
@@ -238,21 +230,20 @@ pub const PARAMS: &[Param] = &[
         "Greedy extensions of a new vertex toward the same target while each ends nearer (RRT-Connect's).",
         rrt.connect
     ),
-    Param {
-        name: "weight",
-        section: Section::Model,
-        ty: Type::Float,
-        default: Default::Derived(Value::Float(0.0), "the input set's steps (0)"),
-        range: Some(Range::closed(0.0, 100.0)),
-        unit: "",
-        note: "0: derived from the input set, its fastest step over the pace of its steps",
-        doc: "Weight of weighted A* (f = g + weight h); 1 is plain A*. 0 (the default) derives it from the \
-              motion model's steps: the fastest step, at whose pace the heuristic prices the way, over \
-              the 75th percentile of the searched steps' lengths, the pace paths keep up (8.2 for \
-              table1_evolved, 2.5 for Table I alone).",
-        get: |s| Value::Float(s.model.weight),
-        set: |s, v| s.model.weight = float(v),
-    },
+    p!(
+        weight,
+        Model,
+        Float,
+        derived(0.0, "the input set's steps (0)"),
+        Range::closed(0.0, 100.0),
+        "",
+        "0: derived from the input set, its fastest step over the pace of its steps",
+        "Weight of weighted A* (f = g + weight h); 1 is plain A*. 0 (the default) derives it from the \
+         motion model's steps: the fastest step, at whose pace the heuristic prices the way, over the 75th \
+         percentile of the searched steps' lengths, the pace paths keep up (8.2 for table1_evolved, 2.5 for \
+         Table I alone).",
+        model.weight
+    ),
     p!(
         margin,
         Model,

@@ -12,7 +12,7 @@ mod ompl;
 mod spec;
 mod table;
 
-use mtran_rrt::Value;
+use mtran_rrt::{PlannerSettings, Value};
 pub use ompl::{OMPL_RUN_PROPERTIES, ompl_log};
 pub use spec::{BenchSpec, PlannerConfig, RunKey, Seeds};
 pub use table::{csv, summary_markdown};
@@ -93,11 +93,27 @@ impl RunRecord {
     }
 }
 
+/// What run `key` of `spec` plans with: the system of its scenario configured by its planner
+/// configuration, the overrides of the sweep with the run's seed, its threads and `cancel`,
+/// and the settings they make.
+pub fn run_setup(
+    spec: &BenchSpec,
+    key: &RunKey,
+    cancel: Option<Arc<AtomicBool>>,
+) -> Result<(System, Overrides, PlannerSettings), ScenarioError> {
+    let scenario = spec.scenario(key.scenario)?;
+    let system = System::new(spec.configured(scenario, &spec.planners[key.planner]))?;
+    let mut settings = spec.settings.clone();
+    settings.extend([("seed", Value::Int(key.seed)), ("threads", Value::Int(spec.threads_per_run as u64))]);
+    let overrides = Overrides { settings, cancel, ..Default::default() };
+    let settings = system.settings(&overrides)?;
+    Ok((system, overrides, settings))
+}
+
 /// Runs one run of `spec` (scenario, planner, seed of `key`) with its limits, single-threaded
 /// unless the spec says otherwise; `cancel` stops it (the run then returns
 /// [`ScenarioError`]-free but marked by its `stop`).
 pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) -> Result<RunRecord, ScenarioError> {
-    let scenario = spec.scenario(key.scenario)?;
     let config = &spec.planners[key.planner];
     if config.external {
         return Err(ScenarioError::Bench(format!(
@@ -105,11 +121,7 @@ pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) 
             config.name
         )));
     }
-    let system = System::new(spec.configured(scenario, config))?;
-    let mut settings = spec.settings.clone();
-    settings.extend([("seed", Value::Int(key.seed)), ("threads", Value::Int(spec.threads_per_run as u64))]);
-    let overrides = Overrides { settings, cancel, ..Default::default() };
-    let settings = system.settings(&overrides)?;
+    let (system, overrides, settings) = run_setup(spec, key, cancel)?;
     let start = match system.start(Start::Seeded(&settings)) {
         Ok(s) => s,
         // The seed's start touches an obstacle (or leaves the bounds): a run that cannot
