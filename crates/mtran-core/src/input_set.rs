@@ -4,7 +4,9 @@
 //! parameters together from a list of value rows ([`Choices::Tied`]; a row of one value sets
 //! every parameter of the group to it), or is a union of alternative products
 //! ([`Choices::Union`], for patterns such as the paper's two kinds of phase settings). Every
-//! member must set each of the 18 parameters exactly once.
+//! member must set each parameter of its robot's [`ParamSpace`] exactly once: the set's names
+//! make its space (`alpha1..n` with no gap, and so on), and [`InputSet::for_space`] checks it
+//! against the robot it is used with.
 //!
 //! # Example
 //! ```
@@ -18,7 +20,7 @@
 //! assert!(params.omega() >= 140.0);
 //! ```
 
-use crate::params::{CoherentParams, ParamName};
+use crate::params::{CoherentParams, ParamName, ParamSpace};
 use crate::source::{SourceError, from_ron_file, from_ron_str};
 use rand::SeedableRng;
 use serde::{Deserialize, Serialize};
@@ -112,6 +114,24 @@ pub enum InputSetError {
         /// The parameter.
         param: ParamName,
     },
+    /// The set's parameters are not the robot's.
+    #[error("{}", wrong_robot(robot, missing, extra))]
+    WrongRobot {
+        /// The robot's name.
+        robot: String,
+        /// Parameters of the robot the set does not set.
+        missing: Vec<ParamName>,
+        /// Parameters the set sets that the robot does not have.
+        extra: Vec<ParamName>,
+    },
+    /// More groups or phases than a parameter space may have.
+    #[error("the input set sets {param}: {why}")]
+    Space {
+        /// The parameter past the limit.
+        param: ParamName,
+        /// Why.
+        why: String,
+    },
     /// The alternatives of a union set different parameters.
     #[error("axis `{axis}`: alternative {alternative} sets other parameters than alternative 0")]
     AlternativesDiffer {
@@ -120,6 +140,45 @@ pub enum InputSetError {
         /// The alternative.
         alternative: usize,
     },
+}
+
+fn wrong_robot(robot: &str, missing: &[ParamName], extra: &[ParamName]) -> String {
+    let list = |v: &[ParamName]| v.iter().map(|p| p.to_string()).collect::<Vec<_>>().join(", ");
+    let mut parts = Vec::new();
+    if !extra.is_empty() {
+        parts.push(format!("sets {} that robot `{robot}` does not have", list(extra)));
+    }
+    if !missing.is_empty() {
+        parts.push(format!("does not set {} of robot `{robot}`", list(missing)));
+    }
+    format!("the input set {}", parts.join(" and "))
+}
+
+/// The space a set of parameter names makes: each kind numbered from 1 with no gap (a gap is
+/// the first name missing), the stance every offset group.
+fn space_of(names: &[ParamName]) -> Result<ParamSpace, InputSetError> {
+    let count = |kind: fn(u8) -> ParamName| (1..=u8::MAX).take_while(|&n| names.contains(&kind(n))).count();
+    let (a, b, p) = (count(ParamName::Alpha), count(ParamName::Beta), count(ParamName::Phi));
+    let expected: Vec<ParamName> = (1..=a as u8)
+        .map(ParamName::Alpha)
+        .chain((1..=b as u8).map(ParamName::Beta))
+        .chain((1..=p as u8).map(ParamName::Phi))
+        .chain(std::iter::once(ParamName::Omega))
+        .collect();
+    if let Some(&param) = expected.iter().find(|n| !names.contains(n)) {
+        return Err(InputSetError::NotSet { param });
+    }
+    if let Some(&extra) = names.iter().find(|n| !expected.contains(n)) {
+        // A name past a gap: the gap is the missing one.
+        let param = match extra {
+            ParamName::Alpha(_) => ParamName::Alpha(a as u8 + 1),
+            ParamName::Beta(_) => ParamName::Beta(b as u8 + 1),
+            _ => ParamName::Phi(p as u8 + 1),
+        };
+        return Err(InputSetError::NotSet { param });
+    }
+    let all: Vec<usize> = (1..=b).collect();
+    ParamSpace::new(a, b, p, &all).map_err(|e| InputSetError::Space { param: expected[expected.len() - 2], why: e.0 })
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -221,21 +280,21 @@ impl Product {
         }
     }
 
-    fn assign(&self, mut index: usize, out: &mut [f64; ParamName::COUNT]) {
+    fn assign(&self, mut index: usize, space: &ParamSpace, out: &mut [f64]) {
         for (node, count) in self.axes.iter().rev() {
             let k = index % count;
             index /= count;
             match node {
                 Node::Tied { params, rows } => {
                     for (p, v) in params.iter().zip(&rows[k]) {
-                        out[p.index()] = *v;
+                        out[space.index(*p).expect("checked to be the set's")] = *v;
                     }
                 }
                 Node::Union(alts) => {
                     let mut k = k;
                     for alt in alts {
                         if k < alt.len {
-                            alt.assign(k, out);
+                            alt.assign(k, space, out);
                             break;
                         }
                         k -= alt.len;
@@ -255,6 +314,7 @@ pub const MAX_INPUTS: usize = 1_000_000;
 pub struct InputSet {
     desc: InputSetDesc,
     root: Product,
+    space: ParamSpace,
 }
 
 /// Table I of the paper: the crate's `data/table1.ron`, which the repository also links as
@@ -272,26 +332,52 @@ pub const BUILTIN_INPUT_SETS: [&str; 3] = ["table1", "evolved", "table1_evolved"
 
 impl InputSet {
     /// Validates a description: no empty axis, rows of the right length and finite, every
-    /// member sets each parameter exactly once, and at most [`MAX_INPUTS`] inputs.
+    /// member sets each parameter exactly once, the parameters make a space (`alpha1..n`,
+    /// `beta1..m`, `phi1..k` with no gap, and `omega`), and at most [`MAX_INPUTS`] inputs.
+    /// The stance of its members is every offset group until [`InputSet::for_space`] gives
+    /// them a robot's.
     pub fn new(desc: InputSetDesc) -> Result<Self, InputSetError> {
         let (root, set) = Product::build(&desc)?;
-        if let Some(param) = ParamName::all().find(|p| !set.contains(p)) {
-            return Err(InputSetError::NotSet { param });
-        }
+        let space = space_of(&set)?;
         if root.len > MAX_INPUTS {
             return Err(InputSetError::TooLarge { len: root.len, max: MAX_INPUTS });
         }
-        Ok(Self { desc, root })
+        Ok(Self { desc, root, space })
     }
 
-    /// The paper's Table I: 2160 inputs.
+    /// The set for a robot of parameter space `space` (named `robot` in messages): an error
+    /// naming the parameters the robot has and the set does not set, and those the set sets
+    /// that the robot does not have; else the set whose members are parameters of `space`
+    /// (its stance groups).
+    pub fn for_space(mut self, space: &ParamSpace, robot: &str) -> Result<Self, InputSetError> {
+        let mine: Vec<ParamName> = self.space.names().collect();
+        let theirs: Vec<ParamName> = space.names().collect();
+        let missing: Vec<ParamName> = theirs.iter().filter(|n| !mine.contains(n)).copied().collect();
+        let extra: Vec<ParamName> = mine.iter().filter(|n| !theirs.contains(n)).copied().collect();
+        if !missing.is_empty() || !extra.is_empty() {
+            return Err(InputSetError::WrongRobot { robot: robot.into(), missing, extra });
+        }
+        self.space = *space;
+        Ok(self)
+    }
+
+    /// The parameter space of the set's members.
+    pub fn space(&self) -> ParamSpace {
+        self.space
+    }
+
+    /// The paper's Table I: 2160 inputs of the nine-module robot.
     pub fn table1() -> Self {
-        InputSet::from_ron(TABLE1_RON, "table1.ron").expect("the shipped Table I is valid")
+        InputSet::from_ron(TABLE1_RON, "table1.ron")
+            .and_then(|s| s.for_space(&ParamSpace::NINE_MODULE, "nine_module"))
+            .expect("the shipped Table I is valid")
     }
 
     /// The evolved input set of the nine-module robot ([`EVOLVED_RON`]).
     pub fn evolved() -> Self {
-        InputSet::from_ron(EVOLVED_RON, "evolved.ron").expect("the shipped evolved set is valid")
+        InputSet::from_ron(EVOLVED_RON, "evolved.ron")
+            .and_then(|s| s.for_space(&ParamSpace::NINE_MODULE, "nine_module"))
+            .expect("the shipped evolved set is valid")
     }
 
     /// Table I followed by the evolved set ([`InputSet::union`]): input `i < 2160` is Table
@@ -304,9 +390,15 @@ impl InputSet {
     /// The members of `sets`, one set after the other, as one set named `name`: each set's
     /// inputs keep their order, and a set's input `i` is the union's input `i` plus the
     /// lengths of the sets before it.
+    ///
+    /// # Panics
+    /// If the sets are not all of one parameter space (or `sets` is empty).
     pub fn union(name: &str, sets: &[InputSet]) -> Self {
         let axis = Axis { name: name.into(), choices: Choices::Union(sets.iter().map(|s| s.desc.clone()).collect()) };
-        InputSet::new(InputSetDesc { axes: vec![axis] }).expect("a union of valid sets is valid")
+        let mut set = InputSet::new(InputSetDesc { axes: vec![axis] }).expect("a union of valid sets is valid");
+        assert!(sets.iter().all(|s| s.space == sets[0].space), "a union of sets of one parameter space");
+        set.space = sets[0].space;
+        set
     }
 
     /// A built-in input set by name (one of [`BUILTIN_INPUT_SETS`]), or `None`.
@@ -329,6 +421,27 @@ impl InputSet {
         InputSet::new(from_ron_file(path.as_ref())?)
     }
 
+    /// Reads a RON file for a robot of parameter space `space` (named `robot` in messages):
+    /// [`InputSet::load`] then [`InputSet::for_space`], a parameter the robot does not have
+    /// reported at the first place the file names it (`file:line:column`), one it does not
+    /// set at the file's start.
+    pub fn load_for(path: impl AsRef<Path>, space: &ParamSpace, robot: &str) -> Result<Self, InputSetError> {
+        let path = path.as_ref();
+        InputSet::load(path)?.for_space(space, robot).map_err(|e| {
+            let InputSetError::WrongRobot { extra, .. } = &e else { return e };
+            let text = std::fs::read_to_string(path).unwrap_or_default();
+            let at = extra.first().and_then(|p| text.find(&format!("\"{p}\""))).unwrap_or(0);
+            let line = text[..at].matches('\n').count() + 1;
+            let column = at - text[..at].rfind('\n').map_or(0, |n| n + 1) + 1;
+            InputSetError::Source(SourceError {
+                file: path.display().to_string(),
+                line,
+                column,
+                message: e.to_string(),
+            })
+        })
+    }
+
     /// The description.
     pub fn description(&self) -> &InputSetDesc {
         &self.desc
@@ -349,13 +462,9 @@ impl InputSet {
         if index >= self.root.len {
             return None;
         }
-        let mut v = [0.0; ParamName::COUNT];
-        self.root.assign(index, &mut v);
-        let a = |i: usize| [v[i], v[i + 1], v[i + 2], v[i + 3], v[i + 4], v[i + 5]];
-        Some(
-            CoherentParams::new(a(0), a(6), [v[12], v[13], v[14], v[15], v[16]], v[17])
-                .expect("rows were checked finite"),
-        )
+        let mut v = vec![0.0; self.space.len()];
+        self.root.assign(index, &self.space, &mut v);
+        Some(self.space.from_values(&v).expect("rows were checked finite"))
     }
 
     /// The names of the axes that make member `index`, in the description's order, with the

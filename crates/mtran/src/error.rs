@@ -18,7 +18,7 @@ pub enum ScenarioError {
     #[error("robot: {0}")]
     Robot(#[from] RobotError),
     /// An unknown built-in robot.
-    #[error("unknown robot `{0}` (built in: nine_module)")]
+    #[error("unknown robot `{0}` (built in: {robots})", robots = mtran_core::robot::Robot::builtin_names().collect::<Vec<_>>().join(", "))]
     UnknownRobot(String),
     /// An unknown built-in input set.
     #[error("unknown input set `{0}` (built in: {set})", set = crate::scenario::builtin_input_sets())]

@@ -13,7 +13,8 @@ use std::path::{Path, PathBuf};
 /// Which robot a scenario uses.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum RobotSource {
-    /// A robot built into the library: `"nine_module"`.
+    /// A robot built into the library: `"nine_module"`, `"caterpillar9"`, ...
+    /// ([`mtran_core::robot::BUILTIN_ROBOTS`]).
     Builtin(String),
     /// A robot description file, relative to the scenario file.
     File(PathBuf),
@@ -23,9 +24,18 @@ impl RobotSource {
     /// Builds the robot: the built-in one, or the description file read and validated.
     pub fn robot(&self) -> Result<Robot, ScenarioError> {
         match self {
-            RobotSource::Builtin(n) if n == "nine_module" => Ok(Robot::nine_module()),
-            RobotSource::Builtin(n) => Err(ScenarioError::UnknownRobot(n.clone())),
+            RobotSource::Builtin(n) => Robot::builtin(n).ok_or_else(|| ScenarioError::UnknownRobot(n.clone())),
             RobotSource::File(p) => Ok(Robot::load(p)?),
+        }
+    }
+
+    /// The robot a command-line argument names: a built-in robot's name, else a description
+    /// file.
+    pub fn from_arg(arg: &str) -> Self {
+        if Robot::builtin_names().any(|n| n == arg) {
+            RobotSource::Builtin(arg.into())
+        } else {
+            RobotSource::File(arg.into())
         }
     }
 }
@@ -48,14 +58,20 @@ pub enum InputSource {
 }
 
 impl InputSource {
-    /// Builds the set: the built-in one, the file read and validated, or the inline set
-    /// validated.
-    pub fn input_set(&self) -> Result<InputSet, ScenarioError> {
-        match self {
-            InputSource::Builtin(n) => InputSet::builtin(n).ok_or_else(|| ScenarioError::UnknownInputSet(n.clone())),
-            InputSource::File(p) => Ok(InputSet::load(p)?),
-            InputSource::InputSet { axes } => Ok(InputSet::new(InputSetDesc { axes: axes.clone() })?),
-        }
+    /// Builds the set for `robot`: the built-in one, the file read and validated, or the
+    /// inline set validated; then checked to set exactly the robot's parameters (an error
+    /// naming the missing and extra ones, where in the file for a file).
+    pub fn input_set(&self, robot: &Robot) -> Result<InputSet, ScenarioError> {
+        let (space, name) = (robot.space(), robot.name());
+        Ok(match self {
+            InputSource::Builtin(n) => InputSet::builtin(n)
+                .ok_or_else(|| ScenarioError::UnknownInputSet(n.clone()))?
+                .for_space(&space, name)?,
+            InputSource::File(p) => InputSet::load_for(p, &space, name)?,
+            InputSource::InputSet { axes } => {
+                InputSet::new(InputSetDesc { axes: axes.clone() })?.for_space(&space, name)?
+            }
+        })
     }
 }
 
@@ -203,11 +219,11 @@ impl Scenario {
         self.robot.robot()
     }
 
-    /// The input set.
-    pub fn input_set(&self) -> Result<InputSet, ScenarioError> {
+    /// The input set, for the scenario's robot ([`InputSource::input_set`]).
+    pub fn input_set(&self, robot: &Robot) -> Result<InputSet, ScenarioError> {
         match &self.inputs {
-            None => Ok(InputSet::table1()),
-            Some(src) => src.input_set(),
+            None => Ok(InputSet::table1().for_space(&robot.space(), robot.name())?),
+            Some(src) => src.input_set(robot),
         }
     }
 

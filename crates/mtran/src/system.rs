@@ -69,7 +69,7 @@ impl System {
     pub fn new(scenario: Scenario) -> Result<Self, ScenarioError> {
         scenario.validate()?;
         let robot = scenario.robot()?;
-        let set = scenario.input_set()?;
+        let set = scenario.input_set(&robot)?;
         let sim = Simulator::new(robot, scenario.physics, scenario.obstacles.clone(), Some(scenario.bounds))?;
         let p = &scenario.planner;
         let space =

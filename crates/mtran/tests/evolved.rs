@@ -28,21 +28,26 @@ fn a_scenario_names_its_input_set_built_in_by_file_or_inline() {
     // A file is read relative to the scenario file, wherever the program runs.
     std::fs::write(dir.join("s.ron"), with_inputs(r#"File("sets/mine.ron")"#)).unwrap();
     let s = Scenario::load(dir.join("s.ron")).unwrap();
-    assert_eq!(s.input_set().unwrap(), InputSet::load(dir.join("sets/mine.ron")).unwrap());
+    let nine = s.robot().unwrap();
+    let mine = InputSet::load(dir.join("sets/mine.ron")).unwrap().for_space(&nine.space(), "nine_module").unwrap();
+    assert_eq!(s.input_set(&nine).unwrap(), mine);
     // Built in by name.
     let s = Scenario::from_ron(&with_inputs(r#"Builtin("evolved")"#), "b.ron").unwrap();
-    assert_eq!(s.input_set().unwrap(), InputSet::evolved());
+    assert_eq!(s.input_set(&nine).unwrap(), InputSet::evolved());
     assert_eq!(InputSource::from_arg("table1"), InputSource::Builtin("table1".into()));
     assert_eq!(InputSource::from_arg("my.ron"), InputSource::File("my.ron".into()));
     // Written out, as before: an input set file's text after `inputs:`.
     let table = std::fs::read_to_string(scenarios().join("inputs/table1.ron")).unwrap();
     let body = table.lines().filter(|l| !l.trim_start().starts_with("//")).collect::<Vec<_>>().join("\n");
     let s = Scenario::from_ron(&with_inputs(&body), "inline.ron").unwrap();
-    assert_eq!(s.input_set().unwrap(), InputSet::table1());
+    assert_eq!(s.input_set(&nine).unwrap(), InputSet::table1());
     // Errors say what and where.
     let s = Scenario::from_ron(&with_inputs(r#"Builtin("tabel1")"#), "u.ron").unwrap();
-    let e = s.input_set().unwrap_err().to_string();
-    assert!(matches!(s.input_set(), Err(ScenarioError::UnknownInputSet(_))) && e.contains("table1, evolved"), "{e}");
+    let e = s.input_set(&nine).unwrap_err().to_string();
+    assert!(
+        matches!(s.input_set(&nine), Err(ScenarioError::UnknownInputSet(_))) && e.contains("table1, evolved"),
+        "{e}"
+    );
     std::fs::write(dir.join("m.ron"), with_inputs(r#"File("sets/missing.ron")"#)).unwrap();
     let e = System::new(Scenario::load(dir.join("m.ron")).unwrap()).err().unwrap().to_string();
     assert!(e.contains("missing.ron"), "{e}");

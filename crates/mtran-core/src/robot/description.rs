@@ -89,9 +89,9 @@ pub struct ActuatorDesc {
     pub block: Block,
     /// `+1` or `-1`: the physical angle is `sign * a`.
     pub sign: f64,
-    /// The shared amplitude, one of `alpha1..6`.
+    /// The shared amplitude group, `alphaN` (actuators that mirror each other share one).
     pub alpha: ParamName,
-    /// The shared offset, one of `beta1..6`.
+    /// The shared offset group, `betaN`.
     pub beta: ParamName,
 }
 
@@ -104,7 +104,7 @@ pub struct EdgeDesc {
     pub from: String,
     /// The following actuator.
     pub to: String,
-    /// The shared phase difference, one of `phi1..5`.
+    /// The shared phase difference, `phiN`.
     pub phi: ParamName,
     /// `+1` (default) or `-1`.
     #[serde(default = "one")]
@@ -151,6 +151,10 @@ pub struct RobotDescription {
     /// The robot's forward direction in the assembled description (default `+x`).
     #[serde(default = "default_forward")]
     pub forward: [f64; 3],
+    /// The offset groups that make the robot's stance ([`crate::stance::Stance`]); empty
+    /// (the default) takes every offset group of a joint whose axis is off the vertical.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub stance: Vec<ParamName>,
 }
 
 impl RobotDescription {

@@ -131,6 +131,19 @@ pub enum RobotError {
         /// The same, with actuator names.
         message: String,
     },
+    /// Two blocks of different modules in one place.
+    #[error(
+        "blocks {first} and {second} overlap: their centres are {distance:.3} u apart, and blocks \
+         meet at 1 u (face to face)"
+    )]
+    Overlap {
+        /// One block, `module.A` or `module.B`.
+        first: String,
+        /// The other.
+        second: String,
+        /// The distance between their centres, u.
+        distance: f64,
+    },
     /// The reference module or the heading blocks are missing or unusable.
     #[error("{0}")]
     BadReference(String),
@@ -142,7 +155,7 @@ pub enum RobotError {
          ({first_angle_deg} deg and {second_angle_deg} deg) ask for different values of it"
     )]
     AssembledAnglesDisagree {
-        /// The shared offset, one of `beta1..6`.
+        /// The shared offset group, `betaN`.
         param: ParamName,
         /// The first actuator taking it.
         first: String,

@@ -32,7 +32,7 @@ pub use geometry::JOINT_LIMIT_DEG;
 
 use crate::network::OscillatorNetwork;
 use crate::oscillator::{DEFAULT_GAIN, Drive, Oscillators};
-use crate::params::CoherentParams;
+use crate::params::{CoherentParams, ParamSpace};
 use crate::units::deg;
 use nalgebra::{Isometry3, Point3, Vector3};
 use std::path::Path;
@@ -107,18 +107,39 @@ pub struct Robot {
     heading: Vec<(usize, Vector3<f64>)>,
     block_poses: Vec<[Isometry3<f64>; 2]>,
     hold: CoherentParams,
+    space: ParamSpace,
 }
 
 /// The nine-module description: the crate's `data/nine_module.ron`, which the repository also
 /// links as `scenarios/robots/nine_module.ron`.
 pub const NINE_MODULE_RON: &str = include_str!("../../data/nine_module.ron");
 
+/// The built-in robots, by name: the crate's `data/NAME.ron` (linked as
+/// `scenarios/robots/NAME.ron` in the repository; `scenarios/robots/README.md` draws each).
+pub const BUILTIN_ROBOTS: [(&str, &str); 5] = [
+    ("nine_module", NINE_MODULE_RON),
+    ("caterpillar9", include_str!("../../data/caterpillar9.ron")),
+    ("caterpillar5", include_str!("../../data/caterpillar5.ron")),
+    ("caterpillar3", include_str!("../../data/caterpillar3.ron")),
+    ("mini_walker", include_str!("../../data/mini_walker.ron")),
+];
+
 impl Robot {
     /// The nine-module coherent configuration of the paper's Fig. 3 (MODEL.md section 3).
     pub fn nine_module() -> Self {
-        let desc =
-            RobotDescription::from_ron(NINE_MODULE_RON, "nine_module.ron").expect("the shipped description parses");
-        Robot::new(desc).expect("the shipped description is valid")
+        Robot::builtin("nine_module").expect("the shipped description is valid")
+    }
+
+    /// A built-in robot by name ([`BUILTIN_ROBOTS`]), or `None`.
+    pub fn builtin(name: &str) -> Option<Self> {
+        let (file, text) = BUILTIN_ROBOTS.iter().find(|(n, _)| *n == name)?;
+        let desc = RobotDescription::from_ron(text, &format!("{file}.ron")).expect("the shipped description parses");
+        Some(Robot::new(desc).expect("the shipped description is valid"))
+    }
+
+    /// The names of the built-in robots, in [`BUILTIN_ROBOTS`]' order.
+    pub fn builtin_names() -> impl Iterator<Item = &'static str> {
+        BUILTIN_ROBOTS.iter().map(|(n, _)| *n)
     }
 
     /// Reads and validates a description file.
@@ -190,12 +211,22 @@ impl Robot {
         self.hold
     }
 
-    /// Expands shared parameters onto actuators and edges (radians).
+    /// The robot's coherent parameters: its amplitude and offset groups, phase differences,
+    /// `omega` and stance groups.
+    pub fn space(&self) -> ParamSpace {
+        self.space
+    }
+
+    /// Expands shared parameters onto actuators and edges (radians). A parameter the robot has
+    /// and `params` do not (parameters of another robot) drives as 0; use parameters of
+    /// [`Robot::space`], which [`InputSet::for_space`](crate::input_set::InputSet::for_space)
+    /// and [`ParamSpace::adopt`] check.
     pub fn drive(&self, params: &CoherentParams) -> Drive {
+        let get = |p| params.get(p).unwrap_or(0.0);
         Drive {
-            alpha: self.desc.actuators.iter().map(|a| deg(params.get(a.alpha))).collect(),
-            beta: self.desc.actuators.iter().map(|a| deg(params.get(a.beta))).collect(),
-            phi: self.desc.edges.iter().map(|e| deg(e.sign * params.get(e.phi))).collect(),
+            alpha: self.desc.actuators.iter().map(|a| deg(get(a.alpha))).collect(),
+            beta: self.desc.actuators.iter().map(|a| deg(get(a.beta))).collect(),
+            phi: self.desc.edges.iter().map(|e| deg(e.sign * get(e.phi))).collect(),
             omega: deg(params.omega()),
         }
     }
@@ -229,6 +260,30 @@ mod tests {
     }
 
     #[test]
+    fn every_built_in_robot_validates_and_is_named_as_its_file() {
+        let expected = [
+            ("nine_module", 9, "alpha1..6, beta1..6, phi1..5, omega", "beta1, beta2, beta3, beta4"),
+            ("caterpillar9", 9, "alpha1..2, beta1..2, phi1..4, omega", "beta1"),
+            ("caterpillar5", 5, "alpha1..2, beta1..2, phi1..4, omega", "beta1"),
+            ("caterpillar3", 3, "alpha1..2, beta1..2, phi1..4, omega", "beta1"),
+            ("mini_walker", 5, "alpha1..3, beta1..3, phi1..4, omega", "beta1, beta2, beta3"),
+        ];
+        assert_eq!(Robot::builtin_names().collect::<Vec<_>>(), expected.map(|e| e.0));
+        for (name, modules, space, stance) in expected {
+            let r = Robot::builtin(name).unwrap();
+            assert_eq!((r.name(), r.module_count()), (name, modules));
+            assert_eq!(r.actuator_count(), 2 * modules);
+            assert_eq!(r.network().edge_count(), 2 * modules - 1, "{name}: a tree over the actuators");
+            assert_eq!(r.space().to_string(), space, "{name}");
+            let groups: Vec<String> = r.space().stance_groups().map(|g| g.to_string()).collect();
+            assert_eq!(groups.join(", "), stance, "{name}");
+            // The hold input has the robot's own parameters.
+            assert_eq!(r.hold_params().space(), r.space());
+        }
+        assert!(Robot::builtin("walker").is_none());
+    }
+
+    #[test]
     fn the_drive_maps_shared_parameters() {
         let r = Robot::nine_module();
         let p = CoherentParams::preset("fig6").unwrap();
@@ -246,9 +301,11 @@ mod tests {
         let expected = CoherentParams::new([0.0; 6], [0.0, 0.0, 0.0, 0.0, -90.0, 90.0], [0.0; 5], 180.0).unwrap();
         assert_eq!(hold, expected);
         // Bit for bit: no negative zeros.
-        let bits = |p: &CoherentParams| p.beta().map(f64::to_bits);
-        assert_eq!(bits(&hold), bits(&expected));
-        assert_eq!(hold.alpha().map(f64::to_bits), expected.alpha().map(f64::to_bits));
-        assert_eq!(hold.phi().map(f64::to_bits), expected.phi().map(f64::to_bits));
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(hold.beta()), bits(expected.beta()));
+        assert_eq!(bits(hold.alpha()), bits(expected.alpha()));
+        assert_eq!(bits(hold.phi()), bits(expected.phi()));
+        assert_eq!(hold.space(), ParamSpace::NINE_MODULE, "the stance is the legs' offsets, derived");
+        assert_eq!(Robot::nine_module().space(), ParamSpace::NINE_MODULE);
     }
 }

@@ -1,6 +1,9 @@
-//! `simulate`: settle the nine-module robot, run one parameter set, report how it moved.
+//! `simulate`: settle a robot (the nine-module one unless `--robot` names another), run one
+//! parameter set, report how it moved.
 //!
 //! ```text
+//! cargo run --release --bin simulate -- --list-robots
+//! cargo run --release --bin simulate -- --robot caterpillar5 --hold --seconds 5
 //! cargo run --release --bin simulate -- --preset fig6 --seconds 20 [--reversed] [--json]
 //! cargo run --release --bin simulate -- --params '(alpha: [..6], beta: [..6], phi: [..5], omega: 180)'
 //! cargo run --release --bin simulate -- --params my_params.ron
@@ -13,9 +16,9 @@
 //! the end, bodies sampled at 30 Hz; see `mtran::glb`), to watch in Blender or any glTF viewer.
 
 use clap::Parser;
-use mtran::InputSource;
 use mtran::cli::fail;
 use mtran::glb::{RECORD_RATE_HZ, Surroundings, write_glb};
+use mtran::{InputSource, RobotSource};
 use mtran_core::params::{CoherentParams, PRESETS};
 use mtran_core::robot::Robot;
 use mtran_core::source::{from_ron_file, from_ron_str};
@@ -23,11 +26,20 @@ use mtran_sim::{Invalid, Pose2, RolloutOptions, SimConfig, Simulator};
 use std::path::Path;
 use std::process::ExitCode;
 
-/// Settle the nine-module M-TRAN robot, run a parameter set, print how it moved.
+/// Settle an M-TRAN robot, run a parameter set, print how it moved.
 #[derive(Parser, Debug)]
 #[command(name = "simulate", version)]
 struct Args {
-    /// One of the paper's parameter sets: fig5, fig6, fig7, fig8.
+    /// The robot: a built-in one's name (`--list-robots`) or a robot description file.
+    #[arg(long, value_name = "NAME|FILE", default_value = "nine_module")]
+    robot: String,
+    /// Print the built-in robots' names, one a line, and exit.
+    #[arg(long)]
+    list_robots: bool,
+    /// Run the robot's hold input (every amplitude 0: it keeps its assembled pose).
+    #[arg(long, conflicts_with_all = ["preset", "params", "input"])]
+    hold: bool,
+    /// One of the paper's parameter sets of the nine-module robot: fig5, fig6, fig7, fig8.
     #[arg(long, conflicts_with_all = ["params", "input"])]
     preset: Option<String>,
     /// Explicit parameters: RON text `(alpha: [..], beta: [..], phi: [..], omega: ..)` (degrees)
@@ -55,9 +67,9 @@ struct Args {
 }
 
 /// The input of `--input N` and the names of the axes that make it.
-fn input(args: &Args, n: usize) -> Result<(CoherentParams, Vec<String>), String> {
+fn input(args: &Args, robot: &Robot, n: usize) -> Result<(CoherentParams, Vec<String>), String> {
     let source = InputSource::from_arg(args.inputs.as_deref().unwrap_or("table1"));
-    let set = source.input_set().map_err(|e| e.to_string())?;
+    let set = source.input_set(robot).map_err(|e| e.to_string())?;
     match (set.get(n), set.names_of(n)) {
         (Some(p), Some(names)) => Ok((p, names)),
         _ => Err(format!("--input {n}: the input set has {} inputs (0 to {})", set.len(), set.len().saturating_sub(1))),
@@ -66,30 +78,47 @@ fn input(args: &Args, n: usize) -> Result<(CoherentParams, Vec<String>), String>
 
 /// The parameters to run, and the input's name where `--input` picks it from a set that
 /// names its inputs (the evolved set's "flat forward").
-fn params(args: &Args) -> Result<(CoherentParams, Option<String>), String> {
+fn params(args: &Args, robot: &Robot) -> Result<(CoherentParams, Option<String>), String> {
     if let Some(n) = args.input {
-        return input(args, n).map(|(p, names)| (p, names.last().cloned()));
+        return input(args, robot, n).map(|(p, names)| (p, names.last().cloned()));
     }
+    if args.hold {
+        return Ok((robot.hold_params(), Some("hold".into())));
+    }
+    let space = robot.space();
+    let of_robot = |p: CoherentParams, what: &str| {
+        space.adopt(&p).map_err(|e| format!("{what}: {e} (robot `{}` has {space})", robot.name()))
+    };
     match (&args.preset, &args.params) {
-        (Some(name), _) => CoherentParams::preset(name)
-            .map(|p| (p, None))
-            .ok_or_else(|| format!("unknown preset `{name}` (choose one of {})", PRESETS.join(", "))),
-        (None, Some(text)) => {
-            let r =
-                if Path::new(text).is_file() { from_ron_file(Path::new(text)) } else { from_ron_str(text, "--params") };
-            r.map(|p| (p, None)).map_err(|e| e.to_string())
+        (Some(name), _) => {
+            let p = CoherentParams::preset(name)
+                .ok_or_else(|| format!("unknown preset `{name}` (choose one of {})", PRESETS.join(", ")))?;
+            of_robot(p, &format!("--preset {name} is the nine-module robot's")).map(|p| (p, None))
         }
-        (None, None) => Err("give --preset NAME, --params RON or --input N".into()),
+        (None, Some(text)) => {
+            let r: Result<CoherentParams, _> =
+                if Path::new(text).is_file() { from_ron_file(Path::new(text)) } else { from_ron_str(text, "--params") };
+            of_robot(r.map_err(|e| e.to_string())?, "--params").map(|p| (p, None))
+        }
+        (None, None) => Err("give --preset NAME, --params RON, --input N or --hold".into()),
     }
 }
 
 fn main() -> ExitCode {
     let args = Args::parse();
-    let (p, name) = match params(&args) {
+    if args.list_robots {
+        Robot::builtin_names().for_each(|n| println!("{n}"));
+        return ExitCode::SUCCESS;
+    }
+    let robot = match RobotSource::from_arg(&args.robot).robot() {
+        Ok(r) => r,
+        Err(e) => return fail(e),
+    };
+    let (p, name) = match params(&args, &robot) {
         Ok((p, name)) => (if args.reversed { p.reversed() } else { p }, name),
         Err(e) => return fail(e),
     };
-    let sim = match Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None) {
+    let sim = match Simulator::new(robot, SimConfig::default(), vec![], None) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
@@ -115,6 +144,7 @@ fn main() -> ExitCode {
     }
     let (forward, lateral, turn) = r.displacement();
     let out = serde_json::json!({
+        "robot": sim.robot().name(),
         "params": p,
         "input": args.input,
         "input_name": name,

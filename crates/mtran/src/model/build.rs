@@ -259,10 +259,10 @@ pub fn extend_model(
     let added = &inputs[old..];
     for (j, p) in added.iter().enumerate() {
         if base.situation_after(p).is_none() {
-            let b = p.stance().beta;
+            let stance = p.stance().name();
             return Err(ModelError::NewStance {
                 input: old + j,
-                stance: format!("{}/{}/{}/{}", b[0], b[1], b[2], b[3]),
+                stance: stance.trim_start_matches("stance ").to_string(),
             });
         }
     }

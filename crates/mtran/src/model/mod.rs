@@ -311,8 +311,7 @@ impl MotionModel {
         for p in inputs {
             let st = p.stance();
             if seen.insert(st.key()) {
-                let b = st.beta;
-                out.push((format!("stance {}/{}/{}/{}", b[0], b[1], b[2], b[3]), st.key()));
+                out.push((st.name(), st.key()));
             }
         }
         out

@@ -37,13 +37,13 @@ pub(super) fn actuators(desc: &RobotDescription, names: &ModuleNames) -> Result<
         if !matches!(a.alpha, ParamName::Alpha(_)) {
             return Err(RobotError::BadParameter {
                 context,
-                what: format!("alpha names `{}`, not a shared amplitude alpha1..6", a.alpha),
+                what: format!("alpha names `{}`, not a shared amplitude alphaN", a.alpha),
             });
         }
         if !matches!(a.beta, ParamName::Beta(_)) {
             return Err(RobotError::BadParameter {
                 context,
-                what: format!("beta names `{}`, not a shared offset beta1..6", a.beta),
+                what: format!("beta names `{}`, not a shared offset betaN", a.beta),
             });
         }
         if a.sign != 1.0 && a.sign != -1.0 {

@@ -77,3 +77,25 @@ fn faces_meet(k: usize, a: (&Connector, usize), b: (&Connector, usize), frames: 
     }
     Ok(())
 }
+
+/// No two blocks of different modules in one place: each block holds a ball of 1 u diameter
+/// about its centre (its joint axis passes through it), so two blocks whose centres are
+/// closer than 1 u overlap. Bonded blocks meet face to face, their centres 1 u apart.
+pub(super) fn no_overlap(desc: &RobotDescription, frames: &Frames) -> Result<(), RobotError> {
+    let centres: Vec<(usize, Block, nalgebra::Vector3<f64>)> = (0..desc.modules.len())
+        .flat_map(|m| [Block::A, Block::B].map(|b| (m, b, frames.blocks[m][b.index()].translation.vector)))
+        .collect();
+    for (i, (m1, b1, c1)) in centres.iter().enumerate() {
+        for (m2, b2, c2) in &centres[i + 1..] {
+            let distance = (c1 - c2).norm();
+            if m1 != m2 && distance < 1.0 - 1e-6 {
+                return Err(RobotError::Overlap {
+                    first: format!("{}.{b1:?}", desc.modules[*m1].name),
+                    second: format!("{}.{b2:?}", desc.modules[*m2].name),
+                    distance,
+                });
+            }
+        }
+    }
+    Ok(())
+}

@@ -2,7 +2,7 @@
 //! robot still in its assembled pose ([`Robot::hold_params`](crate::robot::Robot::hold_params)).
 
 use super::ModuleNames;
-use crate::params::{CoherentParams, ParamName};
+use crate::params::{CoherentParams, ParamName, ParamSpace};
 use crate::robot::description::RobotDescription;
 use crate::robot::error::RobotError;
 
@@ -10,10 +10,14 @@ use crate::robot::error::RobotError;
 /// difference 0, `omega` 180 deg/s, and each shared offset at `sign * q` of the actuators that
 /// take it (`q` the assembled physical angle); an offset no actuator takes stays 0. Actuators
 /// that share an offset must agree on it.
-pub(super) fn hold_params(desc: &RobotDescription, names: &ModuleNames) -> Result<CoherentParams, RobotError> {
-    let mut beta = [0.0; 6];
+pub(super) fn hold_params(
+    desc: &RobotDescription,
+    names: &ModuleNames,
+    space: &ParamSpace,
+) -> Result<CoherentParams, RobotError> {
+    let mut beta = vec![0.0; space.beta_count()];
     // The first actuator to set each offset, and its assembled angle.
-    let mut set_by: [Option<(usize, f64)>; 6] = [None; 6];
+    let mut set_by: Vec<Option<(usize, f64)>> = vec![None; space.beta_count()];
     for (i, a) in desc.actuators.iter().enumerate() {
         let ParamName::Beta(n) = a.beta else { continue };
         let Some(k) = (n as usize).checked_sub(1).filter(|&k| k < beta.len()) else { continue };
@@ -39,5 +43,7 @@ pub(super) fn hold_params(desc: &RobotDescription, names: &ModuleNames) -> Resul
             Some(_) => {}
         }
     }
-    Ok(CoherentParams::new([0.0; 6], beta, [0.0; 5], 180.0).expect("assembled angles were checked finite"))
+    Ok(space
+        .params(&vec![0.0; space.alpha_count()], &beta, &vec![0.0; space.phi_count()], 180.0)
+        .expect("assembled angles were checked finite"))
 }

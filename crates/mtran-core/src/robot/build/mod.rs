@@ -15,6 +15,7 @@ mod frames;
 mod hold;
 mod network;
 mod reference;
+mod space;
 
 use super::Robot;
 use super::description::{Block, RobotDescription};
@@ -26,6 +27,7 @@ use frames::module_frames;
 use hold::hold_params;
 use network::network;
 use reference::reference_and_heading;
+use space::param_space;
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -33,12 +35,15 @@ impl Robot {
     /// Validates a description: names unique and known, module axes sound, each connector used
     /// once, bonds between different modules and face to face, one piece, no kinematic loop,
     /// one actuator per joint with shared parameters of the right kind, a tree of oscillator
-    /// edges, and actuators that share an offset asking for the same value of it to hold the
+    /// edges, no two blocks of different modules overlapping, shared groups numbered from 1
+    /// with none left out (the robot's [`ParamSpace`](crate::params::ParamSpace)), and actuators that share an offset asking for the same value of it to hold the
     /// assembled pose ([`Robot::hold_params`]).
     pub fn new(desc: RobotDescription) -> Result<Self, RobotError> {
         let names = ModuleNames::new(&desc)?;
         // Module frames and block frames.
         let frames = module_frames(&desc)?;
+        // No two blocks of different modules in one place.
+        bonds::no_overlap(&desc, &frames)?;
         // Bonds: connectors used once, different modules, faces meeting; loops and pieces.
         let rigid = bonds(&desc, &names, &frames)?;
         // Actuators: one per joint, parameters of the right kind.
@@ -50,8 +55,9 @@ impl Robot {
         let tree = joint_tree(&desc, &frames, &groups, &actuators);
         // Reference and heading.
         let reference = reference_and_heading(&desc, &names, &groups, &tree)?;
-        // The input that holds the assembled pose.
-        let hold = hold_params(&desc, &names)?;
+        // The coherent parameters, and the input that holds the assembled pose.
+        let space = param_space(&desc)?;
+        let hold = hold_params(&desc, &names, &space)?;
         Ok(Self {
             desc,
             bodies: tree.bodies,
@@ -61,6 +67,7 @@ impl Robot {
             heading: reference.heading,
             block_poses: frames.blocks,
             hold,
+            space,
         })
     }
 }
@@ -107,6 +114,40 @@ mod tests {
 
     fn expect(desc: RobotDescription) -> RobotError {
         Robot::new(desc).expect_err("the description is bad")
+    }
+
+    #[test]
+    fn overlapping_blocks_are_refused_naming_both() {
+        // LF2 moved onto LF1: its block A sits where LF1's block B is.
+        let mut d = nine();
+        let lf2 = d.modules.iter().position(|m| m.name == "LF2").unwrap();
+        d.modules[lf2].position = [1.5, 1.0, 0.0];
+        d.bonds.retain(|b| b.1.module != "LF2");
+        match expect(d) {
+            RobotError::Overlap { first, second, distance } => {
+                assert_eq!((first.as_str(), second.as_str()), ("LF1.A", "LF2.A"));
+                assert!(distance < 1.0, "{distance}");
+            }
+            e => panic!("{e}"),
+        }
+    }
+
+    #[test]
+    fn the_stance_is_declared_or_the_offsets_of_joints_off_the_vertical() {
+        // Derived: Module 1's joints turn about vertical axes, so beta5 and beta6 are not in it.
+        let derived: Vec<ParamName> = Robot::new(nine()).unwrap().space().stance_groups().collect();
+        assert_eq!(derived, (1..=4).map(ParamName::Beta).collect::<Vec<_>>());
+        let mut d = nine();
+        d.stance = vec![ParamName::Beta(4), ParamName::Beta(2)];
+        let declared: Vec<ParamName> = Robot::new(d.clone()).unwrap().space().stance_groups().collect();
+        assert_eq!(declared, vec![ParamName::Beta(2), ParamName::Beta(4)]);
+        d.stance = vec![ParamName::Beta(7)];
+        assert!(expect(d.clone()).to_string().contains("`beta7` is not one of the robot's offset groups (beta1..6)"));
+        d.stance = vec![ParamName::Alpha(1)];
+        assert!(matches!(expect(d), RobotError::BadParameter { .. }));
+        // An empty declaration is not written, so the description (and the motion model's key,
+        // which hashes it) is what it was.
+        assert!(!nine().to_ron().contains("stance"));
     }
 
     #[test]
@@ -220,17 +261,24 @@ mod tests {
             }
             e => panic!("{e}"),
         }
-        // An offset no actuator takes holds at 0; opposite signs hold opposite angles.
+        // Opposite signs hold opposite angles; the groups are numbered from 1 with none left
+        // out.
         let text = r#"RobotDescription(name: "pair", reference: "P", heading: [(module: "P", block: A)],
             modules: [(name: "P", position: (0, 0, 0), x_axis: (1, 0, 0), joint_axis: (0, 1, 0), angles: (30, -30))],
             bonds: [],
             actuators: [
-              (name: "p", module: "P", block: A, sign: 1, alpha: "alpha1", beta: "beta2"),
-              (name: "q", module: "P", block: B, sign: -1, alpha: "alpha1", beta: "beta2"),
+              (name: "p", module: "P", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
+              (name: "q", module: "P", block: B, sign: -1, alpha: "alpha1", beta: "beta1"),
             ],
             edges: [(from: "p", to: "q", phi: "phi1")],
         )"#;
         let r = Robot::new(RobotDescription::from_ron(text, "pair.ron").unwrap()).unwrap();
-        assert_eq!(r.hold_params().beta(), [0.0, 30.0, 0.0, 0.0, 0.0, 0.0]);
+        assert_eq!(r.hold_params().beta(), [30.0]);
+        assert_eq!(r.space().to_string(), "alpha1, beta1, phi1, omega");
+        let gap = text.replace("\"beta1\"", "\"beta2\"");
+        match Robot::new(RobotDescription::from_ron(&gap, "pair.ron").unwrap()).unwrap_err() {
+            RobotError::BadParameter { what, .. } => assert!(what.contains("no offset group is beta1"), "{what}"),
+            e => panic!("{e}"),
+        }
     }
 }

@@ -24,7 +24,7 @@ pub(super) fn network(desc: &RobotDescription, actuators: &Actuators) -> Result<
         if !matches!(e.phi, ParamName::Phi(_)) {
             return Err(RobotError::BadParameter {
                 context,
-                what: format!("phi names `{}`, not a shared phase difference phi1..5", e.phi),
+                what: format!("phi names `{}`, not a shared phase difference phiN", e.phi),
             });
         }
         if e.sign != 1.0 && e.sign != -1.0 {

@@ -1,0 +1,81 @@
+//! The library of coherent structures: every built-in robot settles and holds still, its
+//! parameters are its own (an input set of another robot is refused, naming the parameters
+//! and, in a file, where), and `simulate` takes any of them.
+
+use mtran::mtran_core::input_set::InputSet;
+use mtran::mtran_core::robot::Robot;
+use mtran::{Scenario, ScenarioError, System};
+use std::process::Command;
+
+fn open_field(robot: &str, inputs: &str) -> String {
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../scenarios/open_field.ron")).unwrap();
+    let robot_line = r#"robot: Builtin("nine_module"),"#;
+    assert!(text.contains(robot_line), "open_field names its robot");
+    let text = text.replace(robot_line, &format!(r#"robot: Builtin("{robot}"),"#));
+    let shipped = r#"inputs: Builtin("table1_evolved"),"#;
+    assert!(text.contains(shipped), "open_field names its input set");
+    text.replace(shipped, &format!("inputs: {inputs},"))
+}
+
+#[test]
+fn another_robots_input_set_is_refused_naming_the_parameters() {
+    let s = Scenario::from_ron(&open_field("caterpillar5", r#"Builtin("table1")"#), "c.ron").unwrap();
+    let e = System::new(s).err().expect("Table I is the nine-module robot's").to_string();
+    assert!(e.contains("sets alpha3, alpha4, alpha5, alpha6, beta3, beta4, beta5, beta6, phi5"), "{e}");
+    assert!(e.contains("robot `caterpillar5`"), "{e}");
+    // In a file: where the file names the first parameter the robot does not have.
+    let dir = std::env::temp_dir().join(format!("mtran-robots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let set = "InputSet(axes: [\n  (name: \"a\", choices: Tied(params: [\"alpha1\", \"alpha2\"], values: [[10]])),\n  \
+               (name: \"b\", choices: Tied(params: [\"beta1\", \"beta2\", \"beta3\"], values: [[0]])),\n  \
+               (name: \"p\", choices: Tied(params: [\"phi1\", \"phi2\", \"phi3\", \"phi4\", \"omega\"], values: [[60, 30, 0, 30, 360]])),\n])\n";
+    std::fs::write(dir.join("set.ron"), set).unwrap();
+    std::fs::write(dir.join("s.ron"), open_field("caterpillar5", r#"File("set.ron")"#)).unwrap();
+    let e = System::new(Scenario::load(dir.join("s.ron")).unwrap()).err().unwrap().to_string();
+    assert!(e.contains("set.ron:3:56: the input set sets beta3 that robot `caterpillar5` does not have"), "{e}");
+    // The same set without beta3 is the caterpillar's.
+    let ok = set.replace(", \"beta3\"", "");
+    std::fs::write(dir.join("set.ron"), &ok).unwrap();
+    let system = System::new(Scenario::load(dir.join("s.ron")).unwrap()).unwrap();
+    assert_eq!(system.inputs.len(), 1);
+    assert_eq!(system.inputs[0].space(), Robot::builtin("caterpillar5").unwrap().space());
+    // And the nine-module robot is told what it misses.
+    std::fs::write(dir.join("n.ron"), open_field("nine_module", r#"File("set.ron")"#)).unwrap();
+    let e = System::new(Scenario::load(dir.join("n.ron")).unwrap()).err().unwrap().to_string();
+    assert!(e.contains("does not set alpha3, alpha4, alpha5, alpha6, beta3, beta4, beta5, beta6, phi5"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+    // An unknown robot names the built-in ones.
+    let s = Scenario::from_ron(&open_field("walker", r#"Builtin("table1")"#), "w.ron").unwrap();
+    let e = System::new(s).err().unwrap();
+    assert!(matches!(e, ScenarioError::UnknownRobot(_)), "{e}");
+    assert!(e.to_string().contains("nine_module, caterpillar9, caterpillar5, caterpillar3, mini_walker"), "{e}");
+    assert_eq!(InputSet::table1().space(), Robot::nine_module().space());
+}
+
+fn simulate(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_simulate")).args(args).output().unwrap()
+}
+
+#[test]
+fn simulate_lists_the_robots_and_settles_each_one_still() {
+    let out = simulate(&["--list-robots"]);
+    assert!(out.status.success());
+    let names: Vec<String> = String::from_utf8(out.stdout).unwrap().lines().map(String::from).collect();
+    assert_eq!(names, Robot::builtin_names().collect::<Vec<_>>());
+    for name in &names {
+        let out = simulate(&["--robot", name, "--hold", "--seconds", "1", "--json"]);
+        assert!(out.status.success(), "{name}: {}", String::from_utf8_lossy(&out.stderr));
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["robot"], name.as_str());
+        assert_eq!(v["invalid"], serde_json::Value::Null, "{name} holds its assembled pose without tipping");
+        let moved = v["forward_u"].as_f64().unwrap().hypot(v["lateral_u"].as_f64().unwrap());
+        assert!(moved < 0.05, "{name} moved {moved} u holding still");
+        // Every module lies on the ground: the highest point is one block high.
+        assert!((v["max_height_u"].as_f64().unwrap() - 1.0).abs() < 0.05, "{name}: {}", v["max_height_u"]);
+    }
+    // The nine-module robot's presets are refused for another robot, with what it has.
+    let out = simulate(&["--robot", "caterpillar5", "--preset", "fig6", "--seconds", "1"]);
+    assert_eq!(out.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(e.contains("alpha needs 2 values, got 6") && e.contains("alpha1..2, beta1..2, phi1..4, omega"), "{e}");
+}
