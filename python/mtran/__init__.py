@@ -21,5 +21,6 @@ from . import _mtran
 from ._mtran import *  # noqa: F401,F403  (the native module's __all__ lists every class)
 
 from ._bench import bench  # noqa: E402
+from ._learn import learn  # noqa: E402
 
-__all__ = list(_mtran.__all__) + ["bench"]
+__all__ = list(_mtran.__all__) + ["bench", "learn"]

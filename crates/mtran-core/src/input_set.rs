@@ -327,8 +327,19 @@ pub const TABLE1_RON: &str = include_str!("../data/table1.ron");
 /// oscillator parameters (`python -m mtran.evolve`; BENCHMARKS.md compares it with Table I).
 pub const EVOLVED_RON: &str = include_str!("../data/evolved.ron");
 
-/// The names of the built-in input sets, for [`InputSet::builtin`].
-pub const BUILTIN_INPUT_SETS: [&str; 3] = ["table1", "evolved", "table1_evolved"];
+/// The learned input sets of the other built-in robots, as `learn NAME` wrote them: (set,
+/// robot, RON). Each robot's default set.
+const LEARNED: [(&str, &str, &str); 4] = [
+    ("caterpillar9_learned", "caterpillar9", include_str!("../data/caterpillar9_learned.ron")),
+    ("caterpillar5_learned", "caterpillar5", include_str!("../data/caterpillar5_learned.ron")),
+    ("caterpillar3_learned", "caterpillar3", include_str!("../data/caterpillar3_learned.ron")),
+    ("mini_walker_learned", "mini_walker", include_str!("../data/mini_walker_learned.ron")),
+];
+
+/// The names of the built-in input sets, for [`InputSet::builtin`]: the nine-module robot's
+/// three, then each other built-in robot's learned set (`NAME_learned`).
+pub const BUILTIN_INPUT_SETS: [&str; 7] =
+    ["table1", "evolved", "table1_evolved", LEARNED[0].0, LEARNED[1].0, LEARNED[2].0, LEARNED[3].0];
 
 impl InputSet {
     /// Validates a description: no empty axis, rows of the right length and finite, every
@@ -407,8 +418,23 @@ impl InputSet {
             "table1" => Some(Self::table1()),
             "evolved" => Some(Self::evolved()),
             "table1_evolved" => Some(Self::table1_evolved()),
-            _ => None,
+            _ => {
+                let (set, robot, text) = LEARNED.iter().find(|(n, _, _)| *n == name)?;
+                let space = crate::robot::Robot::builtin(robot).expect("a built-in robot").space();
+                let file = format!("{set}.ron");
+                Some(InputSet::from_ron(text, &file).and_then(|s| s.for_space(&space, robot)).expect("a valid set"))
+            }
         }
+    }
+
+    /// The built-in input set a scenario of robot `robot` gets when it names none: Table I
+    /// for the nine-module robot (the paper's), a built-in robot's learned set
+    /// (`NAME_learned`) for another; `None` for a robot with neither.
+    pub fn default_name_for(robot: &str) -> Option<&'static str> {
+        if robot == "nine_module" {
+            return Some("table1");
+        }
+        LEARNED.iter().find(|(_, r, _)| *r == robot).map(|(n, _, _)| *n)
     }
 
     /// Parses and validates RON text; `file` labels errors.

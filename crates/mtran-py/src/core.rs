@@ -23,6 +23,39 @@ impl PyRobot {
         Self { inner: Arc::new(Robot::nine_module()) }
     }
 
+    /// A built-in robot by name (`Robot.builtin_names()`): `"nine_module"`,
+    /// `"caterpillar9"`, `"caterpillar5"`, `"caterpillar3"`, `"mini_walker"`.
+    #[staticmethod]
+    fn builtin(name: &str) -> PyResult<Self> {
+        Robot::builtin(name).map(|r| Self { inner: Arc::new(r) }).ok_or_else(|| {
+            let all: Vec<&str> = Robot::builtin_names().collect();
+            PyValueError::new_err(format!("unknown robot `{name}` (built in: {})", all.join(", ")))
+        })
+    }
+
+    /// The names of the built-in robots.
+    #[staticmethod]
+    fn builtin_names() -> Vec<&'static str> {
+        Robot::builtin_names().collect()
+    }
+
+    /// The robot's coherent parameters, as text: `"alpha1..6, beta1..6, phi1..5, omega"`.
+    #[getter]
+    fn space(&self) -> String {
+        self.inner.space().to_string()
+    }
+
+    /// The offset groups that make the robot's stance, e.g. `["beta1", "beta2"]`.
+    #[getter]
+    fn stance_groups(&self) -> Vec<String> {
+        self.inner.space().stance_groups().map(|g| g.to_string()).collect()
+    }
+
+    /// The input that holds the robot still in its assembled pose.
+    fn hold_params(&self) -> PyParams {
+        PyParams { inner: self.inner.hold_params() }
+    }
+
     /// Reads a robot description (RON).
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<Self> {
@@ -111,13 +144,22 @@ fn array<const N: usize>(name: &str, v: Vec<f64>) -> PyResult<[f64; N]> {
 
 #[pymethods]
 impl PyParams {
-    /// `alpha` (6 amplitudes), `beta` (6 offsets), `phi` (5 phase differences), degrees;
-    /// `omega` in degrees per second.
+    /// `alpha` (amplitudes), `beta` (offsets), `phi` (phase differences), degrees; `omega`
+    /// in degrees per second: the nine-module robot's (6, 6 and 5 of them), or `robot`'s.
     #[new]
-    #[pyo3(signature = (alpha, beta, phi, omega))]
-    fn new(alpha: Vec<f64>, beta: Vec<f64>, phi: Vec<f64>, omega: f64) -> PyResult<Self> {
-        let p = CoherentParams::new(array("alpha", alpha)?, array("beta", beta)?, array("phi", phi)?, omega)
-            .map_err(param_error)?;
+    #[pyo3(signature = (alpha, beta, phi, omega, robot = None))]
+    fn new(
+        alpha: Vec<f64>,
+        beta: Vec<f64>,
+        phi: Vec<f64>,
+        omega: f64,
+        robot: Option<PyRef<'_, PyRobot>>,
+    ) -> PyResult<Self> {
+        let p = match robot {
+            Some(r) => r.inner.space().params(&alpha, &beta, &phi, omega).map_err(param_error)?,
+            None => CoherentParams::new(array("alpha", alpha)?, array("beta", beta)?, array("phi", phi)?, omega)
+                .map_err(param_error)?,
+        };
         Ok(Self { inner: p })
     }
 
@@ -223,10 +265,28 @@ impl PyInputSet {
         Self { inner: Arc::new(InputSet::table1_evolved()) }
     }
 
-    /// Reads an input set description (RON).
+    /// A built-in input set by name: `"table1"`, `"evolved"`, `"table1_evolved"` (the
+    /// nine-module robot's) or another built-in robot's learned set, `"NAME_learned"`.
     #[staticmethod]
-    fn load(path: PathBuf) -> PyResult<Self> {
-        Ok(Self { inner: Arc::new(InputSet::load(&path).map_err(input_set_error)?) })
+    fn builtin(name: &str) -> PyResult<Self> {
+        InputSet::builtin(name).map(|s| Self { inner: Arc::new(s) }).ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "unknown input set `{name}` (built in: {})",
+                mtran_core::input_set::BUILTIN_INPUT_SETS.join(", ")
+            ))
+        })
+    }
+
+    /// Reads an input set description (RON); with `robot`, checked to set exactly its
+    /// parameters (an error naming the missing and extra ones, and where).
+    #[staticmethod]
+    #[pyo3(signature = (path, robot = None))]
+    fn load(path: PathBuf, robot: Option<PyRef<'_, PyRobot>>) -> PyResult<Self> {
+        let set = match robot {
+            Some(r) => InputSet::load_for(&path, &r.inner.space(), r.inner.name()),
+            None => InputSet::load(&path),
+        };
+        Ok(Self { inner: Arc::new(set.map_err(input_set_error)?) })
     }
 
     fn __len__(&self) -> usize {

@@ -10,6 +10,7 @@ mod bench;
 mod core;
 mod errors;
 mod generate;
+mod learn;
 mod oscillators;
 mod plan;
 mod sim;
@@ -58,6 +59,7 @@ fn _mtran(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     oscillators::register(m)?;
     plan::register(m)?;
+    learn::register(m)?;
     bench::register(m)?;
     generate::register(m)?;
     // The plumbing `mtran.bench` calls (names starting with `_`) is not exported.

@@ -1,12 +1,17 @@
 //! Prints every entry of a shipped motion model: per context and input, the mean motion, its
-//! spread and the highest point of each sample (`--evolved` for the evolved set's model).
+//! spread and the highest point of each sample (`--evolved` for the evolved set's model, or
+//! the path of a model file, such as `crates/mtran/data/caterpillar5_learned.mtm`).
 use mtran::model::MotionModel;
 
 fn main() {
     let evolved = std::env::args().any(|a| a == "--evolved");
-    let m = if evolved { MotionModel::builtin_evolved() } else { MotionModel::builtin() }
-        .expect("a readable model")
-        .expect("a shipped model");
+    let file = std::env::args().skip(1).find(|a| a.ends_with(".mtm"));
+    let m = match file {
+        Some(f) => MotionModel::read(std::path::Path::new(&f)).expect("a readable model"),
+        None => if evolved { MotionModel::builtin_evolved() } else { MotionModel::builtin() }
+            .expect("a readable model")
+            .expect("a shipped model"),
+    };
     let show = |name: &str, e: &mtran::model::Entry| {
         let p = e.prediction();
         let heights: Vec<String> = e.samples.iter().map(|s| format!("{:.2}", s.max_height)).collect();

@@ -104,7 +104,8 @@ fn figure(robot: &Robot) -> String {
     let hi = |k: usize| centres.iter().map(|c| c[k]).fold(f64::NEG_INFINITY, f64::max) + 1.0;
     let (w, d, h) = (hi(0) - lo(0), hi(1) - lo(1), hi(2) - lo(2));
     let margin = 24.0;
-    let width = w * SCALE + 2.0 * margin;
+    // Wide enough for the labels, however narrow the robot.
+    let width = (w * SCALE + 2.0 * margin).max(420.0);
     let top_h = d * SCALE;
     let side_h = h * SCALE;
     let height = top_h + side_h + 3.0 * margin + 20.0;

@@ -23,6 +23,12 @@ pub enum ScenarioError {
     /// An unknown built-in input set.
     #[error("unknown input set `{0}` (built in: {set})", set = crate::scenario::builtin_input_sets())]
     UnknownInputSet(String),
+    /// A robot with no built-in input set, in a scenario that names none.
+    #[error(
+        "robot `{0}` has no built-in input set: learn one with `learn ROBOT.ron` and name it in the scenario \
+         (inputs: File(\"learned/NAME/NAME_learned.ron\"))"
+    )]
+    NoInputSet(String),
     /// The input set is invalid or empty.
     #[error("input set: {0}")]
     Inputs(#[from] InputSetError),

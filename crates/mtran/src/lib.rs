@@ -28,6 +28,7 @@ pub mod error;
 pub mod generate;
 pub mod glb;
 pub mod label;
+pub mod learn;
 pub mod mjcf;
 pub mod model;
 pub mod overrides;
@@ -42,7 +43,7 @@ pub use label::StanceLabel;
 pub use overrides::Overrides;
 pub use replay::{Replay, UnderStep};
 pub use report::PlanRun;
-pub use scenario::{GoalSpec, InputSource, RobotSource, Scenario};
+pub use scenario::{GoalSpec, InputSource, RobotSource, Scenario, Structure};
 pub use system::{Node, SETTLE_SECONDS, Start, System};
 
 pub use mtran_core;

@@ -162,7 +162,8 @@ pub struct Scenario {
     /// Static box obstacles.
     #[serde(default)]
     pub obstacles: Vec<Obstacle>,
-    /// The input set (Table I when absent): built in, a file, or written out.
+    /// The input set (when absent the robot's default: Table I for the nine-module robot, a
+    /// built-in robot's learned set for another): built in, a file, or written out.
     #[serde(default)]
     pub inputs: Option<InputSource>,
     /// Planner settings (each checked by [`PlannerSettings::validate`]).
@@ -171,9 +172,39 @@ pub struct Scenario {
     /// Physics settings (each checked by [`SimConfig::validate`]).
     #[serde(default)]
     pub physics: SimConfig,
+    /// The structures `plan` may choose from: when given, it plans for each one (instead of
+    /// `robot` with `inputs`) and keeps the solved and confirmed plan of the shortest duration
+    /// ([`Scenario::structures`]).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub robots: Vec<Structure>,
+}
+
+/// One structure a scenario offers: a robot and, optionally, its input set (else the robot's
+/// default, [`InputSet::default_name_for`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Structure {
+    /// The robot.
+    pub robot: RobotSource,
+    /// Its input set.
+    #[serde(default)]
+    pub inputs: Option<InputSource>,
 }
 
 impl Scenario {
+    /// The scenarios of the structures it offers: one per entry of `robots`, each this
+    /// scenario with that robot and input set (and no `robots`); this scenario alone if it
+    /// offers none.
+    pub fn structures(&self) -> Vec<Scenario> {
+        if self.robots.is_empty() {
+            return vec![self.clone()];
+        }
+        self.robots
+            .iter()
+            .map(|s| Scenario { robot: s.robot.clone(), inputs: s.inputs.clone(), robots: Vec::new(), ..self.clone() })
+            .collect()
+    }
+
     /// The paper's problem without obstacles: the built-in nine-module robot, Table I, default
     /// physics and planner, bounds `(-6, -12)` to `(24, 12)`, start `(0, 0, 0)`, goal
     /// `(18, 0, 0)` within 1.5 u and 30 degrees.
@@ -188,6 +219,7 @@ impl Scenario {
             inputs: None,
             planner: PlannerSettings::default(),
             physics: SimConfig::default(),
+            robots: Vec::new(),
         }
     }
 
@@ -206,6 +238,18 @@ impl Scenario {
                 s.inputs = Some(InputSource::File(dir.join(f)));
             }
         }
+        for st in &mut s.robots {
+            if let RobotSource::File(f) = &st.robot {
+                if f.is_relative() {
+                    st.robot = RobotSource::File(dir.join(f));
+                }
+            }
+            if let Some(InputSource::File(f)) = &st.inputs {
+                if f.is_relative() {
+                    st.inputs = Some(InputSource::File(dir.join(f)));
+                }
+            }
+        }
         Ok(s)
     }
 
@@ -219,10 +263,15 @@ impl Scenario {
         self.robot.robot()
     }
 
-    /// The input set, for the scenario's robot ([`InputSource::input_set`]).
+    /// The input set, for the scenario's robot ([`InputSource::input_set`]); a scenario that
+    /// names none gets the robot's default ([`InputSet::default_name_for`]: Table I for the
+    /// nine-module robot, a built-in robot's learned set for another).
     pub fn input_set(&self, robot: &Robot) -> Result<InputSet, ScenarioError> {
         match &self.inputs {
-            None => Ok(InputSet::table1().for_space(&robot.space(), robot.name())?),
+            None => match InputSet::default_name_for(robot.name()) {
+                Some(n) => InputSource::Builtin(n.into()).input_set(robot),
+                None => Err(ScenarioError::NoInputSet(robot.name().into())),
+            },
             Some(src) => src.input_set(robot),
         }
     }

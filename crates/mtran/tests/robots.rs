@@ -79,3 +79,23 @@ fn simulate_lists_the_robots_and_settles_each_one_still() {
     let e = String::from_utf8_lossy(&out.stderr);
     assert!(e.contains("alpha needs 2 values, got 6") && e.contains("alpha1..2, beta1..2, phi1..4, omega"), "{e}");
 }
+
+#[test]
+fn every_structure_scenario_has_its_shipped_model_and_the_selections_offer_three() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/structures");
+    let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
+    files.sort();
+    assert_eq!(files.len(), 10, "{files:?}");
+    for f in &files {
+        let s = Scenario::load(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let structures = s.structures();
+        let selection = f.file_name().unwrap().to_string_lossy().starts_with("select_");
+        assert_eq!(structures.len(), if selection { 3 } else { 1 }, "{}", f.display());
+        for st in structures {
+            let robot = st.robot.clone();
+            let system = System::new(st).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+            let model = mtran::model::MotionModel::builtin_for(system.model_key()).unwrap();
+            assert!(model.is_some(), "{}: {robot:?} has its model built in", f.display());
+        }
+    }
+}

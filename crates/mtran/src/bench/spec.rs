@@ -1,6 +1,6 @@
 //! The sweep file: which scenarios, planner configurations and seeds, with which limits.
 
-use crate::scenario::InputSource;
+use crate::scenario::{InputSource, RobotSource};
 use crate::{Scenario, ScenarioError};
 use mtran_core::source::from_ron_file;
 use mtran_rrt::{PlannerSettings, Value};
@@ -64,6 +64,11 @@ pub struct PlannerConfig {
     /// relative to the sweep file's folder). `None`: each scenario's own.
     #[serde(default)]
     pub inputs: Option<InputSource>,
+    /// The robot for every scenario (a sweep over robots: one configuration per robot), with
+    /// its own default input set unless `inputs` names one (a file is relative to the sweep
+    /// file's folder). `None`: each scenario's own.
+    #[serde(default)]
+    pub robot: Option<RobotSource>,
     /// Runs of this planner come from another program (OMPL's planners:
     /// `benches/ompl_peers.py`), saved where the sweep keeps its runs; `bench` does not run
     /// them and writes those it finds.
@@ -151,7 +156,7 @@ impl BenchSpec {
             if !names.insert(&p.name) {
                 return bad(format!("planner name {:?} given twice", p.name));
             }
-            if p.external && (p.planner.is_some() || p.inputs.is_some()) {
+            if p.external && (p.planner.is_some() || p.inputs.is_some() || p.robot.is_some()) {
                 return bad(format!("planner {:?}: an external planner takes no settings", p.name));
             }
             if let Some(s) = &p.planner {
@@ -187,7 +192,7 @@ impl BenchSpec {
         for i in 0..self.scenarios.len() {
             let s = self.scenario(i)?;
             for p in self.planners.iter().filter(|p| !p.external) {
-                if p.planner.is_some() || p.inputs.is_some() {
+                if p.planner.is_some() || p.inputs.is_some() || p.robot.is_some() {
                     crate::System::new(self.configured(s.clone(), p))?;
                 }
             }
@@ -195,11 +200,23 @@ impl BenchSpec {
         Ok(())
     }
 
-    /// `scenario` with the settings and the input set of planner configuration `p`, where it
-    /// gives them.
+    /// `scenario` with the settings, the robot and the input set of planner configuration
+    /// `p`, where it gives them (another robot than the scenario's brings its own default
+    /// input set unless `p` names one).
     pub fn configured(&self, mut scenario: Scenario, p: &PlannerConfig) -> Scenario {
         if let Some(settings) = p.planner {
             scenario.planner = settings;
+        }
+        if let Some(robot) = &p.robot {
+            let robot = match robot {
+                RobotSource::File(f) if f.is_relative() => RobotSource::File(self.base.join(f)),
+                other => other.clone(),
+            };
+            if robot != scenario.robot {
+                scenario.inputs = None;
+            }
+            scenario.robot = robot;
+            scenario.robots.clear();
         }
         if let Some(inputs) = &p.inputs {
             scenario.inputs = Some(match inputs {

@@ -24,9 +24,10 @@ use std::process::ExitCode;
 #[derive(Parser, Debug)]
 #[command(name = "mjcf", version)]
 struct Args {
-    /// A robot description file (RON); default: the scenario's robot, or the nine-module robot.
-    #[arg(long, value_name = "FILE")]
-    robot: Option<PathBuf>,
+    /// A built-in robot's name or a robot description file (RON); default: the scenario's
+    /// robot, or the nine-module robot.
+    #[arg(long, value_name = "NAME|FILE")]
+    robot: Option<String>,
     /// A scenario file whose obstacles and physical settings to use.
     #[arg(long, value_name = "FILE")]
     scenario: Option<PathBuf>,
@@ -38,7 +39,7 @@ struct Args {
 fn build(args: &Args) -> Result<String, String> {
     let scenario = args.scenario.as_ref().map(Scenario::load).transpose().map_err(|e| e.to_string())?;
     let robot = match (&args.robot, &scenario) {
-        (Some(path), _) => Robot::load(path).map_err(|e| e.to_string())?,
+        (Some(r), _) => mtran::RobotSource::from_arg(r).robot().map_err(|e| e.to_string())?,
         (None, Some(s)) => s.robot().map_err(|e| e.to_string())?,
         (None, None) => Robot::nine_module(),
     };

@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo run --release --bin model -- [SCENARIO] [--out FILE] [--threads N] [--inputs NAME|FILE]
-//!     [--extend BASE.mtm] [--rekey OLD.mtm]
+//!     [--robot NAME|FILE] [--extend BASE.mtm] [--rekey OLD.mtm]
 //! ```
 //! With `--rekey`, a model file of the previous format (2, whose key did not name the physics
 //! engine) built for the same robot, input set, physics and `dt` is written in the current
@@ -42,6 +42,10 @@ struct Args {
     /// file.
     #[arg(long, value_name = "NAME|FILE")]
     inputs: Option<String>,
+    /// The robot to build for instead of the scenario's: a built-in robot's name or a robot
+    /// description file (with its own default input set unless `--inputs` names one).
+    #[arg(long, value_name = "NAME|FILE")]
+    robot: Option<String>,
     /// A model of the first inputs of the set (same robot, physics and dt) to extend: only
     /// the added inputs are rolled out.
     #[arg(long, value_name = "BASE.mtm")]
@@ -79,6 +83,13 @@ fn main() -> ExitCode {
         },
         None => Scenario::builtin_default(),
     };
+    if let Some(r) = &args.robot {
+        let robot = mtran::RobotSource::from_arg(r);
+        if robot != scenario.robot {
+            scenario.inputs = None;
+        }
+        scenario.robot = robot;
+    }
     if let Some(i) = &args.inputs {
         scenario.inputs = Some(InputSource::from_arg(i));
     }

@@ -3,7 +3,7 @@
 //!
 //! ```text
 //! cargo run --release --bin plan -- SCENARIO [--out DIR] [--model-dir DIR] [--build-model]
-//!                                            [--inputs table1|evolved|FILE]
+//!                                            [--robot NAME|FILE] [--inputs table1|evolved|FILE]
 //!                                            [--PARAMETER VALUE ...]
 //! ```
 //! Every declared planner parameter is a flag (`--seed N`, `--threads N`, `--time-limit S`,
@@ -17,13 +17,19 @@
 //! written). Ctrl-C while planning stops planning and the path found so far is replayed and
 //! written; a second Ctrl-C stops the replay as well (the result is written, its replay
 //! marked `cancelled`). The time limit counts from the start, a model build included.
+//!
+//! A scenario that offers several structures (`robots: [...]`) is planned for each one, side
+//! by side; the solved and confirmed plan of the shortest duration is written (each
+//! structure's own run under `structures/NAME/`), and `plan.json`'s `structures` says for
+//! each whether it solved, its path's duration and its planning time. Only when no offered
+//! structure can start (an unreachable goal, a missing model) is the run refused.
 
 use clap::{CommandFactory, FromArgMatches, Parser};
 use indicatif::{ProgressBar, ProgressStyle};
 use mtran::cli::{BuildBar, CtrlC, fail, interrupted};
 use mtran::mtran_rrt::PlannerSettings;
-use mtran::scenario::InputSource;
-use mtran::{Overrides, Scenario, Start, System};
+use mtran::scenario::{InputSource, RobotSource};
+use mtran::{Overrides, PlanRun, Scenario, Start, System};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::{Duration, Instant};
@@ -57,6 +63,11 @@ struct Args {
     /// file.
     #[arg(long, value_name = "NAME|FILE")]
     inputs: Option<String>,
+    /// The robot to plan for instead of the scenario's (or its `robots`): a built-in robot's
+    /// name or a robot description file; its own default input set unless `--inputs` names
+    /// one (or it is the scenario's robot).
+    #[arg(long, value_name = "NAME|FILE")]
+    robot: Option<String>,
 }
 
 fn main() -> ExitCode {
@@ -69,7 +80,7 @@ fn main() -> ExitCode {
         Ok(o) => o,
         Err(e) => return fail(e),
     };
-    let system = match load(&args) {
+    let scenario = match load(&args) {
         Ok(s) => s,
         Err(e) => return fail(e),
     };
@@ -84,33 +95,60 @@ fn main() -> ExitCode {
         build_model: args.build_model,
         ..args.settings.clone()
     };
+    let out = args.out.clone().unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    let structures = scenario.structures();
+    if structures.len() == 1 {
+        return match plan_one(structures[0].clone(), &overrides, true) {
+            Ok((system, run)) => finish(&system, &run, &out, None),
+            Err(e) if ctrl_c.cancelled() => interrupted(e),
+            Err(e) => fail(e),
+        };
+    }
+    choose(structures, &overrides, &out, &ctrl_c)
+}
+
+/// Plans one structure: its system, settings, planner (its model built if `--build-model`
+/// allows) and seeded start, with a status line if `status`.
+fn plan_one(scenario: Scenario, overrides: &Overrides, status: bool) -> Result<(System, PlanRun), String> {
+    let system = System::new(scenario).map_err(|e| e.to_string())?;
     // The overrides are checked with the scenario's own settings, before the robot settles.
-    let settings = match system.settings(&overrides) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
+    let settings = system.settings(overrides).map_err(|e| e.to_string())?;
     // The planner (for the model planner, its motion model, built here if it is missing and
     // `--build-model` allows: the time limit counts from now, the build included).
     let t0 = Instant::now();
     let bar = BuildBar::new("building the motion model {bar:40} {pos}/{len} entries (eta {eta})");
-    let planner = system.planner(&settings, &overrides, t0, &|p| bar.show(p));
+    let planner = system.planner(&settings, overrides, t0, &|p| bar.show(p));
     bar.finish();
-    let planner = match planner {
-        Ok(p) => p,
-        Err(e) if ctrl_c.cancelled() => return interrupted(e),
-        Err(e) => return fail(e),
-    };
-    let start = match system.start(Start::Seeded(&settings)) {
-        Ok(s) => s,
-        Err(e) => return fail(e),
-    };
+    let planner = planner.map_err(|e| e.to_string())?;
+    let start = system.start(Start::Seeded(&settings)).map_err(|e| e.to_string())?;
     announce(&system, planner.name(), &start);
-    let run = plan_with_status_line(&system, planner, start, settings, &overrides, t0);
-    let out = args.out.unwrap_or_else(|| Path::new("out").join(&system.scenario.name));
-    if let Err(e) = run.write(&system, &out) {
+    let run = if status {
+        plan_with_status_line(&system, planner, start, settings, overrides, t0)
+    } else {
+        system.run_with(planner, start, settings, overrides, t0, &mut |_| {})
+    };
+    Ok((system, run))
+}
+
+/// Writes a run, prints its summary and gives its exit code; `structures` is added to
+/// `plan.json` when the run was chosen among several.
+fn finish(system: &System, run: &PlanRun, out: &Path, structures: Option<serde_json::Value>) -> ExitCode {
+    if let Err(e) = run.write(system, out) {
         return fail(format!("cannot write {}: {e}", out.display()));
     }
-    summarise(&system, &run, &out);
+    if let Some(v) = structures {
+        let path = out.join("plan.json");
+        let added =
+            std::fs::read_to_string(&path).ok().and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok());
+        if let Some(mut plan) = added {
+            plan["structures"] = v;
+            let text = serde_json::to_string_pretty(&plan).expect("plain data");
+            if let Err(e) = std::fs::write(&path, text) {
+                return fail(format!("cannot write {}: {e}", path.display()));
+            }
+        }
+    }
+    summarise(system, run, out);
     match run.solution.status {
         _ if run.solved() => ExitCode::SUCCESS,
         mtran::mtran_rrt::PlannerStatus::Stuck { .. } => ExitCode::from(STUCK),
@@ -118,13 +156,78 @@ fn main() -> ExitCode {
     }
 }
 
-/// The scenario with the command line's input set, as a system.
-fn load(args: &Args) -> Result<System, mtran::ScenarioError> {
+/// Plans every offered structure side by side, writes each under `structures/NAME/` and the
+/// solved, confirmed one of the shortest path duration (the first offered among equals; the
+/// first that ran if none solved) as the run's result.
+fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: &CtrlC) -> ExitCode {
+    let runs: Vec<Result<(System, PlanRun), String>> = std::thread::scope(|scope| {
+        let handles: Vec<_> =
+            structures.into_iter().map(|s| scope.spawn(move || plan_one(s, overrides, false))).collect();
+        handles.into_iter().map(|h| h.join().unwrap_or_else(|_| Err("the planner panicked".into()))).collect()
+    });
+    let mut rows = Vec::new();
+    let mut best: Option<(usize, f64)> = None;
+    for (k, r) in runs.iter().enumerate() {
+        let row = match r {
+            Ok((system, run)) => {
+                let name = system.sim.robot().name().to_string();
+                let _ = run.write(system, &out.join("structures").join(&name));
+                let seconds = run.path_inputs().len() as f64 * system.scenario.planner.dt;
+                let key = if run.solved() { seconds } else { f64::INFINITY };
+                if best.is_none_or(|(_, b)| key < b) {
+                    best = Some((k, key));
+                }
+                serde_json::json!({
+                    "robot": name,
+                    "inputs": system.inputs.len(),
+                    "status": run.solution.status.name(),
+                    "solved": run.solved(),
+                    "path_steps": run.path_inputs().len(),
+                    "path_seconds": seconds,
+                    "planning_seconds": run.solution.elapsed.as_secs_f64(),
+                    "reason": run.solution.reason,
+                })
+            }
+            Err(e) => serde_json::json!({ "error": e }),
+        };
+        eprintln!("structure {k}: {row}");
+        rows.push(row);
+    }
+    let Some((k, _)) = best else {
+        let why: Vec<String> = runs.iter().filter_map(|r| r.as_ref().err().cloned()).collect();
+        return if ctrl_c.cancelled() {
+            interrupted(why.join("; "))
+        } else {
+            fail(format!("no offered structure can plan this scenario: {}", why.join("; ")))
+        };
+    };
+    let (system, run) = runs[k].as_ref().expect("the chosen one ran");
+    eprintln!("chosen: {} (structure {k})", system.sim.robot().name());
+    let mut v = serde_json::Value::Array(rows);
+    for (i, row) in v.as_array_mut().expect("an array").iter_mut().enumerate() {
+        row["chosen"] = serde_json::Value::Bool(i == k);
+    }
+    finish(system, run, out, Some(v))
+}
+
+/// The scenario with the command line's robot and input set.
+fn load(args: &Args) -> Result<Scenario, mtran::ScenarioError> {
     let mut scenario = Scenario::load(&args.scenario)?;
+    if let Some(r) = &args.robot {
+        let robot = RobotSource::from_arg(r);
+        if robot != scenario.robot {
+            scenario.inputs = None;
+        }
+        scenario.robot = robot;
+        scenario.robots.clear();
+    }
     if let Some(i) = &args.inputs {
         scenario.inputs = Some(InputSource::from_arg(i));
+        for s in &mut scenario.robots {
+            s.inputs = Some(InputSource::from_arg(i));
+        }
     }
-    System::new(scenario)
+    Ok(scenario)
 }
 
 /// The line that says what is about to be planned.

@@ -38,6 +38,16 @@ static BUILTIN_EVOLVED: &[u8] = include_bytes!("../../data/nine_module_evolved.m
 /// crates/mtran/data/nine_module_table1_evolved.mtm`).
 static BUILTIN_TABLE1_EVOLVED: &[u8] = include_bytes!("../../data/nine_module_table1_evolved.mtm");
 
+/// The models of the other built-in robots with their learned input sets
+/// (`InputSet::builtin("NAME_learned")`), the default physics and `dt = 2 s`, as `learn NAME`
+/// wrote them (`scenarios/robots/README.md`).
+static BUILTIN_LEARNED: [(&[u8], &str); 4] = [
+    (include_bytes!("../../data/caterpillar9_learned.mtm"), "<built-in caterpillar9_learned model>"),
+    (include_bytes!("../../data/caterpillar5_learned.mtm"), "<built-in caterpillar5_learned model>"),
+    (include_bytes!("../../data/caterpillar3_learned.mtm"), "<built-in caterpillar3_learned model>"),
+    (include_bytes!("../../data/mini_walker_learned.mtm"), "<built-in mini_walker_learned model>"),
+];
+
 /// Why a motion model cannot be built, read or used.
 #[derive(Debug, Error)]
 #[non_exhaustive]
@@ -72,7 +82,8 @@ pub enum ModelError {
     },
     /// No model for this key exists and building was not allowed.
     #[error(
-        "no motion model for key {0} (robot, input set, physics and dt of the scenario); build it with the `model` command or allow building"
+        "no motion model for key {0} (robot, input set, physics and dt of the scenario); build it with the `model` command \
+         (`model SCENARIO`, or `learn ROBOT` for a structure's learned set) or allow building (`plan --build-model`)"
     )]
     Missing(ModelKey),
     /// A physics rollout of the build failed.
@@ -265,14 +276,15 @@ impl MotionModel {
     }
 
     /// The shipped model whose key is `key`, if any ([`MotionModel::builtin`],
-    /// [`MotionModel::builtin_evolved`], [`MotionModel::builtin_table1_evolved`]); each is
-    /// decoded only until one matches.
+    /// [`MotionModel::builtin_evolved`], [`MotionModel::builtin_table1_evolved`], and the
+    /// other built-in robots' learned models); each is decoded only until one matches.
     pub fn builtin_for(key: ModelKey) -> Result<Option<Self>, ModelError> {
-        for (bytes, label) in [
+        let nine = [
             (BUILTIN_EVOLVED, "<built-in evolved model>"),
             (BUILTIN_TABLE1_EVOLVED, "<built-in table1_evolved model>"),
             (BUILTIN, "<built-in model>"),
-        ] {
+        ];
+        for (bytes, label) in nine.into_iter().chain(BUILTIN_LEARNED) {
             if Self::key_of_bytes(bytes) == Some(key) {
                 return Self::shipped(bytes, label);
             }

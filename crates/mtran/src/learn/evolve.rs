@@ -1,0 +1,297 @@
+//! Evolving one input per stance and behaviour: CMA-ES (the `cmaes` crate) over the robot's
+//! oscillator parameters that are not its stance, scored by rollouts from start states of the
+//! stance.
+
+use super::stances::{FoundStance, stance_params};
+use super::{Behaviour, LearnError, LearnSettings};
+use mtran_core::params::{CoherentParams, ParamName};
+use mtran_core::robot::Robot;
+use mtran_sim::{Pose2, Rollout, RolloutOptions, SimState, Simulator};
+use rand::{RngExt, SeedableRng};
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The score of a rollout that tipped, blew up or left the bounds.
+pub const INVALID_SCORE: f64 = -1000.0;
+
+/// One searched parameter and its range.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Gene {
+    /// The parameter.
+    pub name: ParamName,
+    /// Lowest value.
+    pub lo: f64,
+    /// Highest value.
+    pub hi: f64,
+}
+
+/// The searched parameters of `robot`: every amplitude in `[0, max_amplitude]`, every offset
+/// that is not a stance group within `max_amplitude` of its hold value (and the joints'
+/// +-90 deg), every phase difference in `[-180, 180]`; `omega` is fixed (the settings').
+pub fn genes(robot: &Robot, settings: &LearnSettings) -> Vec<Gene> {
+    let space = robot.space();
+    let stance: Vec<ParamName> = space.stance_groups().collect();
+    let hold = robot.hold_params();
+    let a = settings.max_amplitude;
+    space
+        .names()
+        .filter_map(|name| match name {
+            ParamName::Alpha(_) => Some(Gene { name, lo: 0.0, hi: a }),
+            ParamName::Beta(_) if stance.contains(&name) => None,
+            ParamName::Beta(_) => {
+                let h = hold.get(name).expect("the robot's own");
+                Some(Gene { name, lo: (h - a).max(-90.0), hi: (h + a).min(90.0) })
+            }
+            ParamName::Phi(_) => Some(Gene { name, lo: -180.0, hi: 180.0 }),
+            ParamName::Omega => None,
+        })
+        .collect()
+}
+
+/// The input of normalised genes `x` (each in `[0, 1]`, clipped) in `stance`.
+pub fn params_of(robot: &Robot, genes: &[Gene], x: &[f64], stance: &FoundStance, omega: f64) -> CoherentParams {
+    let mut p = stance_params(robot, &stance.offsets).with(ParamName::Omega, omega).expect("a finite omega");
+    for (g, v) in genes.iter().zip(x) {
+        let value = g.lo + v.clamp(0.0, 1.0) * (g.hi - g.lo);
+        // Rounded to thousandths of a degree, as the set file writes it.
+        p = p.with(g.name, (value * 1000.0).round() / 1000.0).expect("a gene of the robot's own space");
+    }
+    p
+}
+
+/// What a rollout did in its start state's frame: u, u, degrees; its highest point, u.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Motion {
+    /// Along the start heading, u.
+    pub dx: f64,
+    /// Across it (left positive), u.
+    pub dy: f64,
+    /// Heading change, degrees (left positive).
+    pub turn: f64,
+    /// Highest point of the robot, u.
+    pub max_height: f64,
+    /// Whether the rollout stayed valid.
+    pub valid: bool,
+}
+
+impl Motion {
+    /// The motion of a rollout.
+    pub fn of(r: &Rollout) -> Self {
+        let (dx, dy, turn) = r.displacement();
+        Motion { dx, dy, turn, max_height: r.max_height, valid: r.invalid.is_none() }
+    }
+}
+
+/// The behaviour's own motion, signed so that more is better: u or degrees.
+pub fn main_metric(b: Behaviour, m: &Motion) -> f64 {
+    match b {
+        Behaviour::Forward | Behaviour::Low => m.dx,
+        Behaviour::Backward => -m.dx,
+        Behaviour::TurnLeft => m.turn,
+        Behaviour::TurnRight => -m.turn,
+        Behaviour::SidewaysLeft => m.dy,
+        Behaviour::SidewaysRight => -m.dy,
+    }
+}
+
+/// The score of one rollout: the behaviour's motion less half the drift across it and
+/// 0.02 u per degree of turn (straight and sideways), or the degrees turned less one per u
+/// moved (turns); a low crawl loses 20 u per u its highest point rises above `low_height`.
+/// The nine-module robot's evolved set was scored the same way (`python -m mtran.evolve`).
+/// Every behaviour also loses `rise_penalty` per u its highest point rises more than
+/// `max_rise` above the stance's at rest (`rest_height`): a gait that rears up far from its
+/// stance moves very differently from one state to the next, which the motion model cannot
+/// predict.
+pub fn score(b: Behaviour, m: &Motion, settings: &LearnSettings, rest_height: f64) -> f64 {
+    if !m.valid {
+        return INVALID_SCORE;
+    }
+    let rise = settings.rise_penalty * (m.max_height - rest_height - settings.max_rise).max(0.0);
+    let low_height = settings.low_height;
+    let main = main_metric(b, m) - rise;
+    match b {
+        Behaviour::TurnLeft | Behaviour::TurnRight => main - m.dx.hypot(m.dy),
+        Behaviour::SidewaysLeft | Behaviour::SidewaysRight => main - 0.5 * m.dx.abs() - 0.02 * m.turn.abs(),
+        _ => {
+            let s = main - 0.5 * m.dy.abs() - 0.02 * m.turn.abs();
+            if b == Behaviour::Low { s - 20.0 * (m.max_height - low_height).max(0.0) } else { s }
+        }
+    }
+}
+
+/// The fitness of an input from its start states' scores: their mean and their worst,
+/// averaged, so that one lucky start cannot carry it.
+pub fn fitness(scores: &[f64]) -> f64 {
+    let mean = scores.iter().sum::<f64>() / scores.len() as f64;
+    0.5 * (mean + scores.iter().copied().fold(f64::INFINITY, f64::min))
+}
+
+/// Start states of a stance: the robot settled into it, then walked for one planner step by
+/// a random input of the stance (amplitudes up to half the searched range, seeded by `seed`
+/// and `stream`; an input that tips is drawn again, at most 20 times). States of other
+/// streams are start states the optimiser never saw.
+pub fn start_states(
+    sim: &Simulator,
+    genes: &[Gene],
+    stance: &FoundStance,
+    settings: &LearnSettings,
+    stream: u64,
+    count: usize,
+) -> Result<(Vec<SimState>, usize), LearnError> {
+    let (settled, _) = super::stances::settle_into(sim, &stance.offsets)?
+        .ok_or_else(|| LearnError::StanceLost(stance.name.clone()))?;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(settings.seed);
+    rng.set_stream(stream);
+    let mut out = Vec::new();
+    let mut rollouts = 2;
+    let mut tries = 0;
+    while out.len() < count {
+        tries += 1;
+        if tries > 20 * count {
+            return Err(LearnError::StanceLost(stance.name.clone()));
+        }
+        let x: Vec<f64> = genes
+            .iter()
+            .map(|g| match g.name {
+                // Half the amplitude range: a gentle walk, not the search's extremes.
+                ParamName::Alpha(_) => rng.random::<f64>() * 0.5,
+                _ => rng.random::<f64>(),
+            })
+            .collect();
+        let p = params_of(sim.robot(), genes, &x, stance, settings.omega);
+        rollouts += 1;
+        let r = sim.rollout(&settled, &p, settings.step_seconds, &RolloutOptions::default())?;
+        if r.invalid.is_none() {
+            let mut s = r.end;
+            s.time = 0.0;
+            out.push(s);
+        }
+    }
+    Ok((out, rollouts))
+}
+
+/// The motion of `p` from each of `starts`, `seconds` long, in parallel on `pool`.
+pub fn motions(
+    sim: &Simulator,
+    pool: &rayon::ThreadPool,
+    p: &CoherentParams,
+    starts: &[SimState],
+    seconds: f64,
+) -> Result<Vec<Motion>, LearnError> {
+    use rayon::prelude::*;
+    pool.install(|| {
+        starts
+            .par_iter()
+            .map(|s| Ok(Motion::of(&sim.rollout(s, p, seconds, &RolloutOptions::default())?)))
+            .collect::<Result<Vec<_>, LearnError>>()
+    })
+}
+
+/// An evaluated candidate of a search.
+#[derive(Clone, Debug)]
+pub struct Candidate {
+    /// Its normalised genes.
+    pub x: Vec<f64>,
+    /// Its fitness.
+    pub fitness: f64,
+}
+
+/// The result of one search.
+pub struct Search {
+    /// Every distinct candidate evaluated, best first (ties in gene order, so the order does
+    /// not depend on the threads).
+    pub candidates: Vec<Candidate>,
+    /// Physics rollouts made.
+    pub rollouts: usize,
+    /// Generations run.
+    pub generations: usize,
+}
+
+/// CMA-ES for one stance and behaviour: normalised genes from 0.5 with step
+/// `settings.sigma`, `settings.generations` generations of `settings.popsize` (0: CMA-ES's
+/// default), each candidate rolled out for `settings.steps` planner steps from every start
+/// state, candidates of one generation in parallel. `tick` is called once per generation.
+#[allow(clippy::too_many_arguments)]
+pub fn search(
+    sim: &Simulator,
+    pool: &rayon::ThreadPool,
+    genes: &[Gene],
+    stance: &FoundStance,
+    behaviour: Behaviour,
+    starts: &[SimState],
+    settings: &LearnSettings,
+    seed: u64,
+    tick: &(dyn Fn() + Sync),
+) -> Result<Search, LearnError> {
+    use cmaes::{CMAESOptions, DVector, Mode};
+    let seen: Mutex<Vec<Candidate>> = Mutex::new(Vec::new());
+    let failure: Mutex<Option<LearnError>> = Mutex::new(None);
+    let rollouts = AtomicUsize::new(0);
+    let seconds = settings.step_seconds * settings.steps as f64;
+    let objective = |x: &DVector<f64>| -> f64 {
+        let x: Vec<f64> = x.iter().copied().collect();
+        let p = params_of(sim.robot(), genes, &x, stance, settings.omega);
+        rollouts.fetch_add(starts.len(), Ordering::Relaxed);
+        // One candidate's start states run one after the other: the generation's candidates
+        // already fill the pool.
+        let scores: Result<Vec<f64>, LearnError> = starts
+            .iter()
+            .map(|s| {
+                let r = sim.rollout(s, &p, seconds, &RolloutOptions::default())?;
+                Ok(score(behaviour, &Motion::of(&r), settings, stance.max_height))
+            })
+            .collect();
+        let f = match scores {
+            Ok(s) => fitness(&s),
+            Err(e) => {
+                failure.lock().expect("not poisoned").get_or_insert(e);
+                INVALID_SCORE
+            }
+        };
+        seen.lock().expect("not poisoned").push(Candidate { x, fitness: f });
+        f
+    };
+    let mut options = CMAESOptions::new(vec![0.5; genes.len()], settings.sigma)
+        .mode(Mode::Maximize)
+        .seed(seed)
+        .max_generations(settings.generations);
+    if settings.popsize > 0 {
+        options = options.population_size(settings.popsize);
+    }
+    let mut cmaes = options.build(objective).map_err(|e| LearnError::Optimiser(format!("{e:?}")))?;
+    let mut generations = 0;
+    pool.install(|| -> Result<(), LearnError> {
+        loop {
+            let done = cmaes.next_parallel();
+            generations += 1;
+            tick();
+            if let Some(e) = failure.lock().expect("not poisoned").take() {
+                return Err(e);
+            }
+            if done.is_some() {
+                return Ok(());
+            }
+        }
+    })?;
+    drop(cmaes);
+    let mut candidates = seen.into_inner().expect("not poisoned");
+    candidates.sort_by(|a, b| {
+        b.fitness.total_cmp(&a.fitness).then_with(|| {
+            a.x.iter().zip(&b.x).map(|(p, q)| p.total_cmp(q)).find(|o| o.is_ne()).unwrap_or(std::cmp::Ordering::Equal)
+        })
+    });
+    candidates.dedup_by(|a, b| a.x == b.x);
+    Ok(Search { candidates, rollouts: rollouts.into_inner(), generations })
+}
+
+/// A random draw, for seeds of the searches.
+pub fn derive_seed(seed: u64, stance: usize, behaviour: Behaviour) -> u64 {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(1_000 + 16 * stance as u64 + behaviour as u64);
+    rng.random()
+}
+
+/// The start pose of a rollout (for reports).
+pub fn pose_of(sim: &Simulator, s: &SimState) -> Result<Pose2, LearnError> {
+    Ok(sim.pose(s)?)
+}

@@ -1,0 +1,487 @@
+//! Learning a coherent structure: find its stances, evolve one input per stance and
+//! behaviour, check each against the fine physics step and a long run, write the input set
+//! and build its motion model (`learn ROBOT.ron`, Python's `mtran.learn`).
+//!
+//! The steps, each measured by physics rollouts:
+//! 1. **Stances** ([`stances::find_stances`]): every combination of
+//!    [`LearnSettings::stance_values`] over the robot's stance groups is held for 3 s after
+//!    settling; those that neither tip nor keep moving are told apart by the blocks on the
+//!    ground and the reference module's height, and the flat stance (all offsets 0) and up to
+//!    [`LearnSettings::stances`]` - 1` more that differ most are kept.
+//! 2. **Inputs** ([`evolve::search`]): per stance and [`Behaviour`], CMA-ES over the
+//!    amplitudes, the offsets that are not the stance, and the phase differences (`omega`
+//!    fixed, 360 deg/s: two oscillations per planner step, so that a held input repeats its
+//!    step as the motion model assumes), each candidate scored by
+//!    [`LearnSettings::steps`] planner steps from [`LearnSettings::starts`] start states of
+//!    the stance ([`evolve::score`]: the behaviour's motion, less the drift and, for a gait
+//!    that rears up more than [`LearnSettings::max_rise`] above its stance, the rise;
+//!    [`evolve::fitness`]).
+//! 3. **Checks**: the best candidates in order until one passes: from
+//!    [`LearnSettings::check_starts`] start states the search never saw, it must move at
+//!    least [`LearnSettings::min_motion`], at the fine physics step
+//!    ([`LearnSettings::fine_dt`]) keep the direction and
+//!    [`LearnSettings::fine_share`] of its motion, and a straight one must run
+//!    [`LearnSettings::tip_seconds`] without tipping; a behaviour none of whose candidates
+//!    pass, or whose motion is below [`LearnSettings::min_motion`], is left out and reported.
+//! 4. **Output**: `NAME_learned.ron` (the input set: input `k` is its `k`th alternative,
+//!    named `"STANCE BEHAVIOUR"`), `NAME_learned.mtm` (its motion model for the default
+//!    physics and 2 s steps; also as `<key>.mtm`, so that `plan --model-dir OUT` finds it)
+//!    and `learn.json` (what was found and measured) in the output folder; each finished stance and behaviour is saved at once in `progress/`, so a run
+//!    that is stopped resumes where it was (same robot and settings).
+//!
+//! Every random choice comes from [`LearnSettings::seed`]; the result does not depend on the
+//! number of threads (rollouts are deterministic and the optimiser sees its scores in order).
+
+pub mod evolve;
+mod output;
+pub mod stances;
+
+pub use output::{LearnReport, LearnedInput};
+
+use crate::model::{BuildProgress, ModelError, build_model};
+use evolve::{Gene, Motion, main_metric};
+use mtran_core::robot::Robot;
+use mtran_sim::{SimConfig, SimError, Simulator};
+use serde::{Deserialize, Serialize};
+use stances::FoundStance;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use thiserror::Error;
+
+/// What an input is for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Behaviour {
+    /// Along the heading.
+    Forward,
+    /// Against it.
+    Backward,
+    /// Turning left on the spot.
+    TurnLeft,
+    /// Turning right.
+    TurnRight,
+    /// Across the heading, to the left.
+    SidewaysLeft,
+    /// To the right.
+    SidewaysRight,
+    /// Forward, keeping under [`LearnSettings::low_height`].
+    Low,
+}
+
+impl Behaviour {
+    /// Every behaviour, in the learned set's order.
+    pub const ALL: [Behaviour; 7] = [
+        Behaviour::Forward,
+        Behaviour::Backward,
+        Behaviour::TurnLeft,
+        Behaviour::TurnRight,
+        Behaviour::SidewaysLeft,
+        Behaviour::SidewaysRight,
+        Behaviour::Low,
+    ];
+
+    /// Its name in the learned set: `forward`, `turn_left`, ...
+    pub fn name(self) -> &'static str {
+        match self {
+            Behaviour::Forward => "forward",
+            Behaviour::Backward => "backward",
+            Behaviour::TurnLeft => "turn_left",
+            Behaviour::TurnRight => "turn_right",
+            Behaviour::SidewaysLeft => "sideways_left",
+            Behaviour::SidewaysRight => "sideways_right",
+            Behaviour::Low => "low",
+        }
+    }
+
+    /// Whether it goes straight (checked for [`LearnSettings::tip_seconds`] without tipping).
+    pub fn is_straight(self) -> bool {
+        !matches!(self, Behaviour::TurnLeft | Behaviour::TurnRight)
+    }
+
+    /// The unit of its motion: `u` or `deg`.
+    pub fn unit(self) -> &'static str {
+        if self.is_straight() { "u" } else { "deg" }
+    }
+}
+
+/// What [`learn`] does; every field has a `learn` flag of the same name.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct LearnSettings {
+    /// Seed of every random choice.
+    pub seed: u64,
+    /// Stances to keep (the flat one and up to this many less one more).
+    pub stances: usize,
+    /// The offsets tried on every stance group, degrees.
+    pub stance_values: Vec<f64>,
+    /// The behaviours to evolve in every stance ([`Behaviour::Low`] only in the flat one).
+    pub behaviours: Vec<Behaviour>,
+    /// Start states per stance that the search scores on.
+    pub starts: usize,
+    /// Start states per stance, never seen by the search, that the checks and the reported
+    /// figures use.
+    pub check_starts: usize,
+    /// Planner steps per scored rollout.
+    pub steps: usize,
+    /// Seconds of one planner step.
+    pub step_seconds: f64,
+    /// CMA-ES generations per stance and behaviour.
+    pub generations: usize,
+    /// CMA-ES population (0: its default, `4 + 3 ln n`).
+    pub popsize: usize,
+    /// CMA-ES initial step, as a share of each parameter's range.
+    pub sigma: f64,
+    /// The oscillators' speed of every input, deg/s.
+    pub omega: f64,
+    /// The largest amplitude searched, and how far an offset that is not the stance may move
+    /// from its hold value, degrees.
+    pub max_amplitude: f64,
+    /// The height limit of [`Behaviour::Low`], u.
+    pub low_height: f64,
+    /// How far a gait's highest point may rise above its stance's at rest before its score
+    /// pays for it, u ([`evolve::score`]).
+    pub max_rise: f64,
+    /// What each u of rise beyond `max_rise` costs the score, u of motion per u.
+    pub rise_penalty: f64,
+
+    /// The fine physics step of the check, s.
+    pub fine_dt: f64,
+    /// The share of its motion an input must keep at the fine step.
+    pub fine_share: f64,
+    /// Seconds a straight input must run without tipping.
+    pub tip_seconds: f64,
+    /// Candidates tried against the checks, best first.
+    pub candidates: usize,
+    /// The least motion per planner step an input must keep (u, or degrees for a turn, each
+    /// times 10), else its behaviour is left out.
+    pub min_motion: f64,
+    /// Worker threads (0: one per core).
+    pub threads: usize,
+}
+
+impl Default for LearnSettings {
+    fn default() -> Self {
+        Self {
+            seed: 1,
+            stances: 2,
+            stance_values: vec![-30.0, 0.0, 30.0],
+            behaviours: Behaviour::ALL[..6].to_vec(),
+            starts: 2,
+            check_starts: 3,
+            steps: 1,
+            step_seconds: 2.0,
+            generations: 25,
+            popsize: 0,
+            sigma: 0.25,
+            omega: 360.0,
+            max_amplitude: 30.0,
+            low_height: 1.2,
+            max_rise: 1.0,
+            rise_penalty: 2.0,
+            fine_dt: 1.0 / 1200.0,
+            fine_share: 0.75,
+            tip_seconds: 20.0,
+            candidates: 6,
+            min_motion: 0.1,
+            threads: 0,
+        }
+    }
+}
+
+/// Why a structure could not be learned.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum LearnError {
+    /// The physics failed.
+    #[error(transparent)]
+    Sim(#[from] SimError),
+    /// The motion model could not be built or written.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// A file could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What failed.
+        source: std::io::Error,
+    },
+    /// The robot tips or keeps moving with every stance offset at 0.
+    #[error("the robot does not settle with its stance offsets at 0, so it has no flat stance to start from")]
+    NoFlatStance,
+    /// A stance that settled once no longer gives start states.
+    #[error("stance `{0}`: no start states could be walked into it without tipping")]
+    StanceLost(String),
+    /// The optimiser refused its options.
+    #[error("the optimiser: {0}")]
+    Optimiser(String),
+    /// Nothing passed the checks.
+    #[error("no behaviour of any stance passed the checks: nothing to write")]
+    NothingLearned,
+    /// Stopped by the caller (Ctrl-C); what finished is kept in `progress/`.
+    #[error("stopped; what finished is saved and a rerun resumes from it")]
+    Cancelled,
+    /// Bad settings.
+    #[error("{0}")]
+    Settings(String),
+}
+
+/// What [`learn`] reports as it goes.
+#[derive(Clone, Debug)]
+pub enum LearnProgress {
+    /// The stances are being searched.
+    Stances,
+    /// One generation of a search finished: searches done and of all, generations done in
+    /// this one and of all.
+    Generation {
+        /// The stance's name and the behaviour.
+        task: String,
+        /// Searches finished before this one.
+        done: usize,
+        /// Searches in all.
+        total: usize,
+    },
+    /// The motion model is being built.
+    Model(BuildProgress),
+}
+
+impl LearnSettings {
+    /// Checks the settings: counts at least 1, steps and shares in range.
+    pub fn validate(&self) -> Result<(), LearnError> {
+        let bad = |what: &str| Err(LearnError::Settings(what.into()));
+        if self.stances == 0 || self.starts == 0 || self.check_starts == 0 || self.steps == 0 {
+            return bad("stances, starts, check_starts and steps must be at least 1");
+        }
+        if self.generations == 0 || self.candidates == 0 || self.behaviours.is_empty() || self.stance_values.is_empty()
+        {
+            return bad("generations, candidates, behaviours and stance_values must not be 0 or empty");
+        }
+        if !(self.step_seconds > 0.0 && self.step_seconds <= 60.0) {
+            return bad("step_seconds must be in (0, 60]");
+        }
+        if !(self.sigma > 0.0 && self.sigma <= 1.0 && self.fine_share > 0.0 && self.fine_share <= 1.0) {
+            return bad("sigma and fine_share must be in (0, 1]");
+        }
+        if !(self.fine_dt >= 0.0001 && self.fine_dt <= 0.05) {
+            return bad("fine_dt must be in [0.0001, 0.05] s");
+        }
+        if !(self.max_amplitude > 0.0 && self.max_amplitude <= 90.0 && self.omega.is_finite()) {
+            return bad("max_amplitude must be in (0, 90] deg and omega finite");
+        }
+        if !self.stance_values.iter().all(|v| v.abs() <= 90.0) {
+            return bad("stance_values must be in [-90, 90] deg");
+        }
+        Ok(())
+    }
+}
+
+/// The fine-step simulator of the checks: one stabilisation sweep, as the accuracy
+/// reference has (`SimConfig::stabilization_iterations`).
+fn fine_config(settings: &LearnSettings) -> SimConfig {
+    SimConfig { dt: settings.fine_dt, stabilization_iterations: 1, ..SimConfig::default() }
+}
+
+/// One stance and behaviour to learn.
+struct Task<'a> {
+    stance_index: usize,
+    stance: &'a FoundStance,
+    behaviour: Behaviour,
+}
+
+/// Learns `robot`: stances, one checked input per stance and behaviour, the input set and its
+/// motion model, written into `out` (see the [module docs](self)). `stop` is asked between
+/// generations and rollouts of the model build.
+pub fn learn(
+    robot: Robot,
+    settings: &LearnSettings,
+    out: &Path,
+    progress: &(dyn Fn(LearnProgress) + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<LearnReport, LearnError> {
+    settings.validate()?;
+    let started = Instant::now();
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| LearnError::Io { path, source }
+    };
+    std::fs::create_dir_all(out.join("progress")).map_err(io(&out.join("progress")))?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(settings.threads)
+        .build()
+        .map_err(|e| LearnError::Settings(format!("threads: {e}")))?;
+    let sim = Simulator::new(robot.clone(), SimConfig::default(), vec![], None)?;
+    let fine = Simulator::new(robot.clone(), fine_config(settings), vec![], None)?;
+    let mut report = LearnReport::new(&robot, settings);
+    progress(LearnProgress::Stances);
+    let t = Instant::now();
+    let ((stances, rollouts), reused) =
+        output::cached(out, "stances", &report.fingerprint, || stances::find_stances(&sim, settings))?;
+    if reused {
+        report.resumed.push("stances".into());
+    }
+    report.rollouts += rollouts;
+    report.seconds.insert("stances".into(), t.elapsed().as_secs_f64());
+    let genes = evolve::genes(&robot, settings);
+    let tasks: Vec<Task<'_>> = stances
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| {
+            settings.behaviours.iter().filter(move |b| **b != Behaviour::Low || k == 0).map(move |&b| Task {
+                stance_index: k,
+                stance: s,
+                behaviour: b,
+            })
+        })
+        .collect();
+    let t = Instant::now();
+    for (done, task) in tasks.iter().enumerate() {
+        if stop() {
+            return Err(LearnError::Cancelled);
+        }
+        let key = format!("{}-{}", task.stance.name, task.behaviour.name());
+        let label = format!("{} {}", task.stance.name, task.behaviour.name());
+        let tick = || progress(LearnProgress::Generation { task: label.clone(), done, total: tasks.len() });
+        let ((result, rollouts), reused) = output::cached(out, &key, &report.fingerprint, || {
+            learn_one(&sim, &fine, &pool, &genes, task, settings, &tick, stop)
+        })?;
+        if reused {
+            report.resumed.push(key);
+        }
+        report.rollouts += rollouts;
+        report.add(task.stance, task.behaviour, result);
+    }
+    report.stances = stances.clone();
+    report.seconds.insert("inputs".into(), t.elapsed().as_secs_f64());
+    let inputs: Vec<_> = report.inputs.iter().map(|i| i.params).collect();
+    if inputs.is_empty() {
+        return Err(LearnError::NothingLearned);
+    }
+    let set_path = out.join(format!("{}_learned.ron", robot.name()));
+    std::fs::write(&set_path, report.input_set_ron()).map_err(io(&set_path))?;
+    let t = Instant::now();
+    let show = |p: BuildProgress| progress(LearnProgress::Model(p));
+    let model =
+        build_model(&robot, &inputs, SimConfig::default(), settings.step_seconds, settings.threads, &show, stop)?;
+    let model_path = out.join(format!("{}_learned.mtm", robot.name()));
+    model.write(&model_path)?;
+    // The same file under the name `plan --model-dir OUT` looks for.
+    model.write(&out.join(crate::model::MotionModel::file_name(model.key)))?;
+    report.model_rollouts = model.build_rollouts;
+    report.model_key = model.key.to_string();
+    report.rollouts += model.build_rollouts;
+    report.seconds.insert("model".into(), t.elapsed().as_secs_f64());
+    report.seconds.insert("total".into(), started.elapsed().as_secs_f64());
+    let json_path = out.join("learn.json");
+    std::fs::write(&json_path, serde_json::to_string_pretty(&report).expect("plain data")).map_err(io(&json_path))?;
+    Ok(report)
+}
+
+/// What one search and its checks gave.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TaskResult {
+    /// The input that passed, if one did.
+    pub input: Option<mtran_core::params::CoherentParams>,
+    /// Its fitness in the search.
+    pub fitness: f64,
+    /// Its motion per planner step from the unseen start states (mean; u or degrees), at
+    /// the planner's physics step.
+    pub per_step: f64,
+    /// The same at the fine step.
+    pub per_step_fine: f64,
+    /// Candidates tried against the checks.
+    pub tried: usize,
+    /// Why none passed, if none did.
+    pub why_not: Option<String>,
+    /// Generations the search ran.
+    pub generations: usize,
+}
+
+/// The search and checks of one stance and behaviour.
+#[allow(clippy::too_many_arguments)]
+fn learn_one(
+    sim: &Simulator,
+    fine: &Simulator,
+    pool: &rayon::ThreadPool,
+    genes: &[Gene],
+    task: &Task<'_>,
+    settings: &LearnSettings,
+    tick: &(dyn Fn() + Sync),
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<(TaskResult, usize), LearnError> {
+    let stream = task.stance_index as u64;
+    let (starts, mut rollouts) = evolve::start_states(sim, genes, task.stance, settings, 2 * stream, settings.starts)?;
+    let seed = evolve::derive_seed(settings.seed, task.stance_index, task.behaviour);
+    let ticked = || {
+        tick();
+    };
+    let search = evolve::search(sim, pool, genes, task.stance, task.behaviour, &starts, settings, seed, &ticked)?;
+    rollouts += search.rollouts;
+    if stop() {
+        return Err(LearnError::Cancelled);
+    }
+    // Start states the search never saw, at both physics steps.
+    let (unseen, r1) = evolve::start_states(sim, genes, task.stance, settings, 2 * stream + 1, settings.check_starts)?;
+    let (unseen_fine, r2) =
+        evolve::start_states(fine, genes, task.stance, settings, 2 * stream + 1, settings.check_starts)?;
+    rollouts += r1 + r2;
+    let mut result = TaskResult {
+        input: None,
+        fitness: 0.0,
+        per_step: 0.0,
+        per_step_fine: 0.0,
+        tried: 0,
+        why_not: None,
+        generations: search.generations,
+    };
+    let seconds = settings.step_seconds * settings.steps as f64;
+    let per_step = |m: &[Motion]| {
+        m.iter().map(|m| main_metric(task.behaviour, m)).sum::<f64>() / m.len() as f64 / settings.steps as f64
+    };
+    let need = if task.behaviour.is_straight() { settings.min_motion } else { 10.0 * settings.min_motion };
+    for c in search.candidates.iter().take(settings.candidates) {
+        result.tried += 1;
+        let p = evolve::params_of(sim.robot(), genes, &c.x, task.stance, settings.omega);
+        // Cheapest first: the planner's step from the unseen start states, then the fine
+        // step, then the long run.
+        let coarse = evolve::motions(sim, pool, &p, &unseen, seconds)?;
+        rollouts += unseen.len();
+        let a = per_step(&coarse);
+        let unit = task.behaviour.unit();
+        let mut why = if coarse.iter().any(|m| !m.valid) {
+            Some("invalid from an unseen start state".to_string())
+        } else if a < need {
+            Some(format!("{a:.2} {unit} per step from unseen start states, under {need}"))
+        } else {
+            None
+        };
+        let mut b = 0.0;
+        if why.is_none() {
+            let fine_m = evolve::motions(fine, pool, &p, &unseen_fine, seconds)?;
+            rollouts += unseen.len();
+            b = per_step(&fine_m);
+            if fine_m.iter().any(|m| !m.valid) {
+                why = Some("invalid at the fine step".into());
+            } else if b < settings.fine_share * a {
+                why = Some(format!("{b:.2} {unit} per step at the fine step against {a:.2}"));
+            }
+        }
+        if why.is_none() && task.behaviour.is_straight() {
+            let long = evolve::motions(sim, pool, &p, &unseen, settings.tip_seconds)?;
+            rollouts += unseen.len();
+            if long.iter().any(|m| !m.valid) {
+                why = Some(format!("tipped within {} s", settings.tip_seconds));
+            }
+        }
+        match why {
+            None => {
+                result.input = Some(p);
+                result.fitness = c.fitness;
+                result.per_step = a;
+                result.per_step_fine = b;
+                result.why_not = None;
+                break;
+            }
+            Some(w) => result.why_not = Some(w),
+        }
+    }
+    Ok((result, rollouts))
+}

@@ -1,0 +1,82 @@
+//! `learn`, small: a structure's stance and one behaviour, written as an input set of the
+//! robot with its motion model; the same seed gives the same set whatever the threads, and a
+//! second run resumes from the first one's saved steps instead of searching again.
+
+use mtran::learn::{Behaviour, LearnSettings, learn};
+use mtran::model::MotionModel;
+use mtran::mtran_core::input_set::InputSet;
+use mtran::mtran_core::robot::Robot;
+use std::path::PathBuf;
+
+fn small(threads: usize) -> LearnSettings {
+    LearnSettings {
+        stances: 1,
+        stance_values: vec![0.0],
+        behaviours: vec![Behaviour::Forward],
+        starts: 1,
+        check_starts: 1,
+        generations: 2,
+        popsize: 6,
+        candidates: 3,
+        tip_seconds: 4.0,
+        threads,
+        ..LearnSettings::default()
+    }
+}
+
+fn dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("mtran-learn-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    d
+}
+
+#[test]
+fn a_small_learn_writes_a_set_of_the_robot_with_its_model_and_resumes() {
+    let robot = Robot::builtin("caterpillar3").unwrap();
+    let (a, b) = (dir("a"), dir("b"));
+    let first = learn(robot.clone(), &small(2), &a, &|_| {}, &|| false).unwrap();
+    assert_eq!(first.stances.len(), 1);
+    assert_eq!(first.stances[0].offsets, vec![0.0]);
+    assert_eq!(first.inputs.len() + first.left_out.len(), 1);
+    assert!(first.rollouts > first.model_rollouts && first.model_rollouts > 0);
+    // The set is the robot's, and its model is keyed by robot, set, physics and dt.
+    let set = InputSet::load_for(a.join("caterpillar3_learned.ron"), &robot.space(), "caterpillar3").unwrap();
+    assert_eq!(set.len(), first.inputs.len());
+    for (k, i) in first.inputs.iter().enumerate() {
+        assert_eq!(set.get(k).unwrap(), i.params);
+        assert_eq!(set.names_of(k).unwrap().last().unwrap(), &i.name);
+        // What it did from a start state the search never saw is what it is kept for.
+        assert!(i.per_step >= LearnSettings::default().min_motion, "{i:?}");
+        assert!(i.per_step_fine >= 0.75 * i.per_step, "{i:?}");
+    }
+    let model = MotionModel::read(&a.join("caterpillar3_learned.mtm")).unwrap();
+    assert_eq!(model.inputs, set.len());
+    // One thread: the same set, bit for bit.
+    let second = learn(robot.clone(), &small(1), &b, &|_| {}, &|| false).unwrap();
+    let text = |d: &PathBuf| std::fs::read_to_string(d.join("caterpillar3_learned.ron")).unwrap();
+    assert_eq!(text(&a), text(&b));
+    assert_eq!(first.inputs, second.inputs);
+    // A rerun resumes: the saved stance and search are reused (same report, no new search).
+    assert!(first.resumed.is_empty());
+    let again = learn(robot.clone(), &small(2), &a, &|_| {}, &|| false).unwrap();
+    assert_eq!(again.inputs, first.inputs);
+    assert_eq!(again.fingerprint, first.fingerprint);
+    assert_eq!(again.resumed, vec!["stances".to_string(), "flat-forward".to_string()]);
+    // Other settings are another fingerprint: nothing is reused.
+    let other = learn(robot, &LearnSettings { seed: 2, ..small(2) }, &a, &|_| {}, &|| false).unwrap();
+    assert!(other.resumed.is_empty() && other.fingerprint != first.fingerprint);
+    let _ = std::fs::remove_dir_all(&a);
+    let _ = std::fs::remove_dir_all(&b);
+}
+
+#[test]
+fn a_stopped_learn_says_so_and_keeps_nothing_half_done() {
+    let robot = Robot::builtin("caterpillar3").unwrap();
+    let d = dir("stop");
+    let e = learn(robot, &small(1), &d, &|_| {}, &|| true).unwrap_err();
+    assert!(e.to_string().contains("stopped"), "{e}");
+    assert!(!d.join("caterpillar3_learned.ron").exists());
+    let bad = LearnSettings { generations: 0, ..small(1) };
+    assert!(learn(Robot::builtin("caterpillar3").unwrap(), &bad, &d, &|_| {}, &|| false).is_err());
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -1,0 +1,64 @@
+"""The library of coherent structures from Python: built-in robots with their own parameters
+and learned sets, parameters and sets checked against a robot, and ``mtran.learn``."""
+
+from pathlib import Path
+
+import pytest
+
+import mtran
+
+OTHERS = ["caterpillar9", "caterpillar5", "caterpillar3", "mini_walker"]
+
+
+def test_the_built_in_robots_have_their_own_parameters_and_learned_sets() -> None:
+    assert mtran.Robot.builtin_names() == ["nine_module"] + OTHERS
+    assert mtran.Robot.nine_module().space == "alpha1..6, beta1..6, phi1..5, omega"
+    assert mtran.Robot.nine_module().stance_groups == ["beta1", "beta2", "beta3", "beta4"]
+    for name in OTHERS:
+        robot = mtran.Robot.builtin(name)
+        assert robot.name == name and robot.actuator_count == 2 * robot.module_count
+        learned = mtran.InputSet.builtin(f"{name}_learned")
+        assert len(learned) >= 4, name
+        p = learned[0]
+        # The set's inputs are the robot's own parameters.
+        assert robot.space.startswith(f"alpha1..{len(p.alpha)}, beta1..{len(p.beta)}, phi1..{len(p.phi)}")
+        assert len(robot.hold_params().beta) == len(p.beta)
+    with pytest.raises(ValueError, match="unknown robot `walker`"):
+        mtran.Robot.builtin("walker")
+
+
+def test_parameters_and_sets_are_checked_against_a_robot(tmp_path: Path) -> None:
+    cat = mtran.Robot.builtin("caterpillar5")
+    p = mtran.Params([20, 10], [0, 0], [60, 30, 0, 30], 360, robot=cat)
+    assert p.phi == [60, 30, 0, 30]
+    with pytest.raises(mtran.ParamError, match="phi needs 4 values, got 5"):
+        mtran.Params([20, 10], [0, 0], [60, 30, 0, 30, 0], 360, robot=cat)
+    table = (Path(__file__).parent.parent / "scenarios" / "inputs" / "table1.ron").read_text()
+    (tmp_path / "t.ron").write_text(table)
+    with pytest.raises(mtran.InputSetError, match=r"t\.ron:\d+:\d+: the input set sets alpha3"):
+        mtran.InputSet.load(tmp_path / "t.ron", robot=cat)
+    assert len(mtran.InputSet.load(tmp_path / "t.ron", robot=mtran.Robot.nine_module())) == 2160
+
+
+def test_a_small_learn_from_python(tmp_path: Path) -> None:
+    robot = mtran.Robot.builtin("caterpillar3")
+    report = mtran.learn(
+        robot,
+        tmp_path,
+        stances=1,
+        stance_values=[0],
+        behaviours=["forward"],
+        generations=2,
+        starts=1,
+        check_starts=1,
+        candidates=3,
+        tip_seconds=4.0,
+    )
+    assert report["robot"] == "caterpillar3" and [s["name"] for s in report["stances"]] == ["flat"]
+    assert len(report["inputs"]) + len(report["left_out"]) == 1
+    assert (tmp_path / "caterpillar3_learned.ron").exists() and (tmp_path / "learn.json").exists()
+    if report["inputs"]:
+        learned = mtran.InputSet.load(tmp_path / "caterpillar3_learned.ron", robot=robot)
+        assert learned[0].alpha == report["inputs"][0]["params"]["alpha"]
+    with pytest.raises(ValueError, match="unknown behaviour `hop`"):
+        mtran.learn(robot, tmp_path, behaviours=["hop"])
