@@ -179,6 +179,21 @@ pub struct Scenario {
     pub robots: Vec<Structure>,
 }
 
+/// A robot file and an input set file named relative to `dir` (the scenario file's folder),
+/// joined to it.
+fn relative_to(dir: &Path, robot: &mut RobotSource, inputs: &mut Option<InputSource>) {
+    if let RobotSource::File(f) = robot {
+        if f.is_relative() {
+            *f = dir.join(&*f);
+        }
+    }
+    if let Some(InputSource::File(f)) = inputs {
+        if f.is_relative() {
+            *f = dir.join(&*f);
+        }
+    }
+}
+
 /// One structure a scenario offers: a robot and, optionally, its input set (else the robot's
 /// default, [`InputSet::default_name_for`]).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -228,27 +243,9 @@ impl Scenario {
         let path = path.as_ref();
         let mut s: Scenario = from_ron_file(path)?;
         let dir = path.parent().unwrap_or(Path::new("."));
-        if let RobotSource::File(f) = &s.robot {
-            if f.is_relative() {
-                s.robot = RobotSource::File(dir.join(f));
-            }
-        }
-        if let Some(InputSource::File(f)) = &s.inputs {
-            if f.is_relative() {
-                s.inputs = Some(InputSource::File(dir.join(f)));
-            }
-        }
+        relative_to(dir, &mut s.robot, &mut s.inputs);
         for st in &mut s.robots {
-            if let RobotSource::File(f) = &st.robot {
-                if f.is_relative() {
-                    st.robot = RobotSource::File(dir.join(f));
-                }
-            }
-            if let Some(InputSource::File(f)) = &st.inputs {
-                if f.is_relative() {
-                    st.inputs = Some(InputSource::File(dir.join(f)));
-                }
-            }
+            relative_to(dir, &mut st.robot, &mut st.inputs);
         }
         Ok(s)
     }
