@@ -6,7 +6,7 @@ use super::stances::{FoundStance, stance_params};
 use super::{Behaviour, LearnError, LearnSettings};
 use mtran_core::params::{CoherentParams, ParamName};
 use mtran_core::robot::Robot;
-use mtran_sim::{Pose2, Rollout, RolloutOptions, SimState, Simulator};
+use mtran_sim::{Rollout, RolloutOptions, SimState, Simulator};
 use rand::{RngExt, SeedableRng};
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -289,9 +289,4 @@ pub fn derive_seed(seed: u64, stance: usize, behaviour: Behaviour) -> u64 {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(1_000 + 16 * stance as u64 + behaviour as u64);
     rng.random()
-}
-
-/// The start pose of a rollout (for reports).
-pub fn pose_of(sim: &Simulator, s: &SimState) -> Result<Pose2, LearnError> {
-    Ok(sim.pose(s)?)
 }

@@ -410,10 +410,7 @@ fn learn_one(
     let stream = task.stance_index as u64;
     let (starts, mut rollouts) = evolve::start_states(sim, genes, task.stance, settings, 2 * stream, settings.starts)?;
     let seed = evolve::derive_seed(settings.seed, task.stance_index, task.behaviour);
-    let ticked = || {
-        tick();
-    };
-    let search = evolve::search(sim, pool, genes, task.stance, task.behaviour, &starts, settings, seed, &ticked)?;
+    let search = evolve::search(sim, pool, genes, task.stance, task.behaviour, &starts, settings, seed, tick)?;
     rollouts += search.rollouts;
     if stop() {
         return Err(LearnError::Cancelled);
