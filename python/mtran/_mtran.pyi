@@ -360,6 +360,7 @@ def plan(
     route_clearance: Optional[float] = None,
     stuck_steps: Optional[int] = None,
     stuck_seconds: Optional[float] = None,
+    untrusted: Optional[bool] = None,
 ) -> PlanResult: ...
 
 def planner_params() -> list[dict[str, Any]]: ...

@@ -300,7 +300,8 @@ impl PyPlanResult {
 
     /// The `counts` of `plan.json` as a dict: `iterations`, `nodes`, `rollouts` (physics
     /// rollouts made to plan), `trapped`; for the model planner also `searches`, `repairs`,
-    /// `expansions`, `model_edges`, `discarded`, `primitives`, `waypoints`, `backtracks`.
+    /// `expansions`, `model_edges`, `discarded`, `primitives`, `waypoints`, `backtracks`,
+    /// `untrusted`.
     #[getter]
     fn counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let json = py.import("json")?;

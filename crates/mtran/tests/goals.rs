@@ -108,6 +108,8 @@ fn a_step_physics_refuses_says_which_obstacle_it_touched_and_plan_json_lists_ref
 
 #[test]
 fn a_dead_end_beside_a_wall_is_left_by_a_step_back_and_without_one_the_run_is_stuck() {
+    // (With `untrusted` off: without a step back, the walk would otherwise plan on with the
+    // steps the model knows less well.)
     // A wall nearly along the way, left of it: the robot's strides take it beside the wall,
     // where every step physics tries swings a block into it (a problem of the generator's
     // tuning set, seed 1).
@@ -118,7 +120,13 @@ fn a_dead_end_beside_a_wall_is_left_by_a_step_back_and_without_one_the_run_is_st
     );
     let system = System::new(Scenario::from_ron(&text, "dead_end.ron").unwrap()).unwrap();
     let run_with = |backtracks: u64| {
-        let overrides = Overrides::default().with("seed", 1u64).unwrap().with("max_backtracks", backtracks).unwrap();
+        let overrides = Overrides::default()
+            .with("seed", 1u64)
+            .unwrap()
+            .with("max_backtracks", backtracks)
+            .unwrap()
+            .with("untrusted", false)
+            .unwrap();
         let settings = system.settings(&overrides).unwrap();
         let start = system.start(Start::Seeded(&settings)).unwrap();
         system.run(start, &overrides, &mut |_| {}).unwrap()

@@ -7,7 +7,7 @@
 use super::ModelStats;
 use super::planner::{ModelPlanner, Walk};
 use super::roles::{Execution, MotionModel, StepExecutor, Verdict};
-use super::steps::{BanKey, mode_after};
+use super::steps::{BanKey, mode_after, trusted};
 use crate::data::{Discarded, Vertex};
 use crate::lattice::{LatticeStep, apply};
 use crate::roles::Stop;
@@ -70,6 +70,9 @@ where
                 self.discard(&mut w.stats, &mut w.plan, None);
             }
             Execution::Done { verdict: Verdict::Valid, observation, state } => {
+                if self.steps.is_loose() && expected.is_some_and(|p| !trusted(&p)) {
+                    w.stats.untrusted += 1;
+                }
                 self.steps.learn(w.mode, input, &observation);
                 let pose = self.executor.pose(&state).array();
                 w.data.vertices.push(Vertex { state, parent: Some(w.at), input: Some(input) });

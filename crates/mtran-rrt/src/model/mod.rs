@@ -82,6 +82,9 @@ pub struct ModelStats {
     pub waypoints: usize,
     /// Steps back from dead ends (`max_backtracks`).
     pub backtracks: usize,
+    /// Executed steps accepted in physics, once the walk has loosened the trust rule (nothing
+    /// trusted led on: the `untrusted` setting), whose prediction the rule does not admit.
+    pub untrusted: usize,
 }
 
 impl ModelStats {
@@ -96,6 +99,7 @@ impl ModelStats {
             ("primitives", self.primitives),
             ("waypoints", self.waypoints),
             ("backtracks", self.backtracks),
+            ("untrusted", self.untrusted),
         ]
         .into_iter()
         .map(|(n, v)| (n.to_string(), v))

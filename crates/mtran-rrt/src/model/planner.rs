@@ -191,6 +191,12 @@ where
                     // Nowhere to go from here that the model trusts: back to where the
                     // step that led here started, if that may be.
                     Replan::Exhausted if self.backtrack(&mut w) => continue,
+                    // Nor a step back: plan on with the steps the model knows less well.
+                    Replan::Exhausted if self.settings.model.untrusted && self.steps.loosen() => {
+                        w.recovery.restart();
+                        w.stats.primitives = self.steps.primitives.iter().map(Vec::len).sum();
+                        continue;
+                    }
                     Replan::Exhausted => break Stop::Exhausted,
                 }
             }
@@ -243,8 +249,9 @@ where
         let stuck = match reason {
             Stop::Stuck => Some(w.headway.stuck(w.rollouts, m.stuck_steps, m.stuck_seconds)),
             Stop::Exhausted => Some(Some(format!(
-                "no step the model trusts leads on from where the robot is (after {} executed steps, {} of them \
+                "no step the model trusts leads on from where the robot is{} (after {} executed steps, {} of them \
                  refused, and {} steps back from dead ends; the last refusal: {})",
+                if self.steps.is_loose() { ", nor any step valid in all its samples" } else { "" },
                 w.rollouts,
                 w.stats.discarded,
                 w.stats.backtracks,

@@ -37,6 +37,12 @@ pub(super) fn trusted(p: &Prediction) -> bool {
     p.valid_fraction >= 1.0 && p.spread <= TRUSTED_SPREAD + TRUSTED_SHARE * p.motion[0].hypot(p.motion[1])
 }
 
+/// Whether a prediction is searched once the walk has loosened the trust rule
+/// ([`Steps::loosen`]): valid in every sample, however far the samples spread.
+fn valid_always(p: &Prediction) -> bool {
+    p.valid_fraction >= 1.0
+}
+
 /// The share of the searched steps that move less than the pace [`derived_weight`] takes.
 const PACE_QUANTILE: f64 = 0.75;
 
@@ -78,6 +84,12 @@ pub(super) struct Steps<M> {
     /// The lattice's cells (and weight, budget) and the switching cost.
     lattice: LatticeSettings,
     switch_cost: f64,
+    /// Whether the weight is derived from the steps ([`ModelSettings::weight`] 0).
+    derived: bool,
+    /// Whether the world has overhead obstacles (steps are told apart by height too).
+    overhead: bool,
+    /// Whether the trust rule is loosened ([`Steps::loosen`]).
+    loose: bool,
 }
 
 impl<M: MotionModel> Steps<M> {
@@ -104,17 +116,25 @@ impl<M: MotionModel> Steps<M> {
                 max_expansions: settings.max_expansions,
             },
             switch_cost: settings.switch_cost,
+            derived: settings.weight == 0.0,
+            overhead,
+            loose: false,
         };
         s.primitives = s.select_primitives(overhead);
         s.refresh_limits();
         if settings.weight == 0.0 {
-            // The input set's own steps, not told apart by height: the weight follows the
-            // set, not the obstacles of one world.
-            let flat = overhead.then(|| s.select_primitives(false));
-            let steps = flat.as_ref().unwrap_or(&s.primitives);
-            s.lattice.weight = derived_weight(steps.iter().flatten(), s.limits.0);
+            s.derive_weight();
         }
         s
+    }
+
+    /// The weight [`derived_weight`] gives the steps searched: the input set's own steps, not
+    /// told apart by height, so that the weight follows the set, not the obstacles of one
+    /// world.
+    fn derive_weight(&mut self) {
+        let flat = self.overhead.then(|| self.select_primitives(false));
+        let steps = flat.as_ref().unwrap_or(&self.primitives);
+        self.lattice.weight = derived_weight(steps.iter().flatten(), self.limits.0);
     }
 
     /// The lattice settings the searches run with (the weight resolved: see
@@ -123,18 +143,49 @@ impl<M: MotionModel> Steps<M> {
         &self.lattice
     }
 
-    /// The fastest trusted step whose highest point passes under `underside`.
+    /// Whether a prediction is searched: [`trusted`], or once the walk has loosened the rule,
+    /// valid in every sample.
+    pub(super) fn admits(&self, p: &Prediction) -> bool {
+        if self.loose { valid_always(p) } else { trusted(p) }
+    }
+
+    /// Loosens the trust rule for the rest of the walk: every step valid in all its samples
+    /// is searched, however far they spread (the clearance check still charges the spread);
+    /// a derived weight is derived again from them.
+    /// `false` where it was loose already or no step is added by it.
+    pub(super) fn loosen(&mut self) -> bool {
+        if self.loose {
+            return false;
+        }
+        self.loose = true;
+        let before: usize = self.primitives.iter().map(Vec::len).sum();
+        self.primitives = self.select_primitives(self.overhead);
+        self.refresh_limits();
+        if self.derived {
+            self.derive_weight();
+        }
+        self.primitives.iter().map(Vec::len).sum::<usize>() > before
+            || (0..self.model.inputs()).any(|l| self.repeat_preds[l].is_some_and(|p| !trusted(&p) && valid_always(&p)))
+    }
+
+    /// Whether the trust rule has been loosened.
+    pub(super) fn is_loose(&self) -> bool {
+        self.loose
+    }
+
+    /// The fastest step searched ([`Steps::admits`]) whose highest point passes under
+    /// `underside`.
     pub(super) fn low_speed(&self, underside: f64) -> f64 {
         self.preds
             .iter()
             .chain(self.repeat_preds.iter())
             .flatten()
-            .filter(|p| trusted(p) && p.max_height + HEIGHT_MARGIN < underside)
+            .filter(|p| self.admits(p) && p.max_height + HEIGHT_MARGIN < underside)
             .map(|p| p.motion[0].hypot(p.motion[1]))
             .fold(0.0, f64::max)
     }
 
-    /// The primitives of each situation: the trusted predictions ([`trusted`]) that move the
+    /// The primitives of each situation: the predictions searched ([`Steps::admits`]) that move the
     /// robot or change its situation; of those whose mean motions fall in the same small cell
     /// ([`MERGE_CELL`], [`MERGE_HEADING_DEG`]; with overhead obstacles about, the same band of
     /// [`MERGE_HEIGHT`]) the one with the smallest spread.
@@ -145,7 +196,7 @@ impl<M: MotionModel> Steps<M> {
             .map(|c| {
                 let mut best: HashMap<MotionCell, (f64, usize)> = HashMap::new();
                 for i in 0..n {
-                    let Some(p) = self.preds[c * n + i].filter(trusted) else { continue };
+                    let Some(p) = self.preds[c * n + i].filter(|p| self.admits(p)) else { continue };
                     if !moves(&p) && self.next[i] == c {
                         continue;
                     }
@@ -189,9 +240,10 @@ impl<M: MotionModel> Steps<M> {
         if mode == START_MODE { 0 } else { self.next[mode - 1] }
     }
 
-    /// The edge holding input `l` again, if its repeat prediction is trusted and moves.
+    /// The edge holding input `l` again, if its repeat prediction is searched
+    /// ([`Steps::admits`]) and moves.
     pub(super) fn repeat_primitive(&self, l: usize) -> Option<Primitive> {
-        let p = self.repeat_preds[l].filter(|p| trusted(p) && moves(p))?;
+        let p = self.repeat_preds[l].filter(|p| self.admits(p) && moves(p))?;
         Some(Primitive { input: l, next: mode_after(l), motion: p.motion, cost: self.model.step_duration() })
     }
 

@@ -137,6 +137,9 @@ pub struct ModelSettings {
     pub stuck_steps: usize,
     /// Seconds without progress toward the goal after which a run stops as stuck.
     pub stuck_seconds: f64,
+    /// Whether, where nothing the model trusts leads on, the walk plans on with the steps
+    /// valid in all their samples whatever their spread.
+    pub untrusted: bool,
 }
 
 impl Default for PlannerSettings {
@@ -182,6 +185,7 @@ impl Default for PlannerSettings {
                 route_clearance: 0.0,
                 stuck_steps: 0,
                 stuck_seconds: 0.0,
+                untrusted: false,
             },
         };
         for p in PARAMS {

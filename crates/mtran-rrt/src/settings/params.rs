@@ -443,4 +443,14 @@ pub const PARAMS: &[Param] = &[
         "Stop as stuck after this long without progress toward the goal (as for stuck_steps).",
         model.stuck_seconds
     ),
+    p!(
+        untrusted,
+        Model,
+        Bool,
+        true,
+        "Where nothing the model trusts leads on (and no step back is left), plan on with every step valid in all \
+         its samples however far they spread (each still executed in physics, its spread kept clear of walls); \
+         `counts.untrusted` says how many such steps the path took.",
+        model.untrusted
+    ),
 ];
