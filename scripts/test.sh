@@ -32,4 +32,4 @@ python -m pip install --quiet "maturin>=1.7,<2" "numpy>=1.21" "pytest>=7" "mypy>
 # The dev profile builds the dependencies optimised (Cargo.toml), reusing `cargo test`'s.
 maturin develop --quiet
 python -m mypy.stubtest mtran._mtran
-python -m pytest -q tests
+python -m pytest -q --durations=10 tests

@@ -1,8 +1,7 @@
 //! The learned input model (`guided`) and `keep_all`: what they promise and what they buy.
 
-mod unicycle;
+use crate::unicycle::*;
 use mtran_rrt::*;
-use unicycle::*;
 
 /// 400 inputs, most of them slow: 20 speeds from 0.05 to 1.5 times 20 turn rates.
 fn many_inputs() -> Vec<Input> {

@@ -1,12 +1,11 @@
 //! The planner on a unicycle among discs: success rate, replayed paths, reproducibility,
 //! termination.
 
-mod unicycle;
+use crate::unicycle::*;
 use mtran_rrt::*;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Duration;
-use unicycle::*;
 
 /// At least 95% of 50 seeds reach the goal within 3000 iterations, and every path replays
 /// from the start into the goal region without touching a disc.

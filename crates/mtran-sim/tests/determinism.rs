@@ -1,8 +1,7 @@
 //! The same state and parameters give a bit-identical rollout on any thread, in any world,
 //! whatever ran before; states survive serialisation exactly.
 
-mod common;
-use common::*;
+use crate::common::*;
 use mtran_sim::{Pose2, Rollout, RolloutOptions, SimError};
 
 fn fingerprint(r: &mtran_sim::Rollout) -> String {

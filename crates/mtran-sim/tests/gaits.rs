@@ -1,7 +1,6 @@
 //! The paper's gaits, measured over 20 s from the settled robot (MODEL.md section 5).
 
-mod common;
-use common::*;
+use crate::common::*;
 use mtran_core::prelude::*;
 use mtran_sim::RolloutOptions;
 

@@ -1,7 +1,6 @@
 //! Stances and heights: a positive leg offset curls the legs toward the ground.
 
-mod common;
-use common::*;
+use crate::common::*;
 use mtran_core::prelude::*;
 use mtran_sim::RolloutOptions;
 

@@ -1,7 +1,6 @@
 //! Rollouts report what made them invalid; bad input is a typed error, never a panic.
 
-mod common;
-use common::*;
+use crate::common::*;
 use mtran_core::prelude::*;
 use mtran_sim::*;
 

@@ -2,14 +2,11 @@
 //! the robot settled where they build), robot descriptions and input sets give a value or a
 //! typed error, never a panic or a hang.
 
-#[path = "common/mutate.rs"]
-mod mutate;
-
+use crate::mutate::{EXTREMES, Edit, TOKENS, mutate, numbers, replace};
 use mtran::model::MotionModel;
 use mtran::mtran_core::input_set::{InputSet, MAX_INPUTS, TABLE1_RON};
 use mtran::mtran_core::robot::{NINE_MODULE_RON, Robot, RobotDescription};
 use mtran::{Scenario, Start, System};
-use mutate::{EXTREMES, Edit, TOKENS, mutate, numbers, replace};
 use proptest::prelude::*;
 use std::path::Path;
 

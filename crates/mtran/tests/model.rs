@@ -205,7 +205,7 @@ fn another_physics_or_dt_needs_another_model_and_says_so() {
     s.physics.friction = 0.8;
     let system = System::new(s.clone()).unwrap();
     assert_ne!(system.model_key(), builtin().key);
-    let dir = std::env::temp_dir().join(format!("mtran-no-models-{}", std::process::id()));
+    let dir = std::env::temp_dir().join(format!("mtran-models-missing-{}", std::process::id()));
     let overrides = Overrides { model_dir: Some(dir), ..Default::default() };
     let start = system.start(Start::Scenario).unwrap();
     match system.run(start, &overrides, &mut |_| {}) {
@@ -288,6 +288,8 @@ fn searches_that_run_out_short_of_the_goal_are_followed_by_waypoints_round_the_w
     s.inputs = Some(mtran::scenario::InputSource::Builtin("table1".into()));
     s.planner.model.max_expansions = 1500;
     s.planner.model.weight = 4.0;
+    // Progress is what this test is about, not a busy machine's wall time.
+    s.planner.model.stuck_seconds = 3600.0;
     let system = System::new(s).unwrap();
     let start = system.start(Start::Scenario).unwrap();
     let run = system.run(start, &Overrides::default(), &mut |_| {}).unwrap();

@@ -44,7 +44,7 @@ fn shipped_scenarios_plan_with_a_small_budget_and_replay() {
         // The glb is a valid glTF binary: the robot's 19 bodies, the ground, the obstacles,
         // start and goal; an animation when there is a path.
         let glb = std::fs::read(out.join("replay.glb")).unwrap();
-        let (doc, _, _) = gltf::import_slice(&glb).unwrap_or_else(|e| panic!("{name}: {e}"));
+        let (doc, _) = crate::glb::read_glb(&glb).unwrap_or_else(|e| panic!("{name}: {e}"));
         let obstacles = scenario_obstacles(&scenario);
         assert_eq!(doc.nodes().count(), 19 + 1 + obstacles + 2, "{name}");
         assert_eq!(doc.animations().count(), usize::from(!path.is_empty()), "{name}");

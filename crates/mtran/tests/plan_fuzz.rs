@@ -3,8 +3,7 @@
 //! says exact, replay to the goal touching nothing. Short runs here (well under a minute
 //! in all); `examples/plan_fuzz.rs` runs it for as long as asked.
 
-#[path = "common/plan_fuzz.rs"]
-mod plan_fuzz;
+use crate::plan_fuzz_cases as plan_fuzz;
 
 #[test]
 fn generated_problems_with_random_settings_keep_their_limits_and_their_word() {

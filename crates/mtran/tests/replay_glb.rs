@@ -42,7 +42,7 @@ fn replay_glb_holds_the_bodies_the_scene_and_the_replayed_motion() {
     run.write(&system, &dir).unwrap();
     let bytes = std::fs::read(dir.join("replay.glb")).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
-    let (doc, buffers, _) = gltf::import_slice(&bytes).expect("a valid glTF binary");
+    let (doc, buffers) = crate::glb::read_glb(&bytes).expect("a valid glTF binary");
 
     // Nodes: the nine-module robot's rigid bodies (bonded block groups and nine links), then
     // the ground, fig12's bar and the start and goal markers.
@@ -115,7 +115,7 @@ fn replay_glb_holds_the_bodies_the_scene_and_the_replayed_motion() {
     let mut times = Vec::new();
     let mut tracks: Vec<Track> = vec![(Vec::new(), Vec::new()); bodies];
     for ch in anim.channels() {
-        let reader = ch.reader(|b| Some(&buffers[b.index()]));
+        let reader = ch.reader(|b| Some(buffers[b.index()].as_slice()));
         times = reader.read_inputs().unwrap().collect();
         let node = ch.target().node().index();
         match reader.read_outputs().unwrap() {
@@ -169,14 +169,14 @@ fn simulate_writes_the_gait_as_an_animated_glb() {
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let bytes = std::fs::read(&path).unwrap();
     let _ = std::fs::remove_file(&path);
-    let (doc, buffers, _) = gltf::import_slice(&bytes).expect("a valid glTF binary");
+    let (doc, buffers) = crate::glb::read_glb(&bytes).expect("a valid glTF binary");
     // The 19 bodies and the ground; no obstacles or markers without a scenario.
     assert_eq!(doc.nodes().count(), 19 + 1);
     let anim = doc.animations().next().expect("one animation");
     let mut times = Vec::new();
     let mut reference = Vec::new();
     for ch in anim.channels() {
-        let reader = ch.reader(|b| Some(&buffers[b.index()]));
+        let reader = ch.reader(|b| Some(buffers[b.index()].as_slice()));
         times = reader.read_inputs().unwrap().collect();
         if ch.target().node().name() == Some("M1.link") {
             if let Some(gltf::animation::util::ReadOutputs::Translations(t)) = reader.read_outputs() {

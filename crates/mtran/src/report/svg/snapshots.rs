@@ -238,8 +238,10 @@ fn panel_frames(o: &mut String, frame: &Frame, number: usize, (x, y): (f64, f64)
 
 /// Legend of `snapshots.svg`: the path, the modules' colours, the scene.
 fn snapshot_legend(system: &System) -> Vec<(Swatch, String)> {
-    let mut out = vec![(Swatch::Line(PATH_RED, 1.2, false), "path of Module 1 (replay)".to_string())];
-    let names: Vec<String> = system.sim.robot().description().modules.iter().map(|m| m.name.clone()).collect();
+    let desc = system.sim.robot().description();
+    // The path is the reference module's (Module 1 of the nine-module robot).
+    let mut out = vec![(Swatch::Line(PATH_RED, 1.2, false), format!("path of module {} (replay)", desc.reference))];
+    let names: Vec<String> = desc.modules.iter().map(|m| m.name.clone()).collect();
     for (m, name) in names.iter().enumerate() {
         out.push((Swatch::Block(module_colour(m)), format!("module {name}")));
     }

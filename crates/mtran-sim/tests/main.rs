@@ -1,0 +1,8 @@
+//! The integration tests of `mtran-sim`, one test binary (each file a module, `common/` what
+//! they share).
+
+mod common;
+mod determinism;
+mod gaits;
+mod stance;
+mod validity;
