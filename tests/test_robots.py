@@ -2,6 +2,7 @@
 and learned sets, parameters and sets checked against a robot, and ``mtran.learn``."""
 
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -62,3 +63,34 @@ def test_a_small_learn_from_python(tmp_path: Path) -> None:
         assert learned[0].alpha == report["inputs"][0]["params"]["alpha"]
     with pytest.raises(ValueError, match="unknown behaviour `hop`"):
         mtran.learn(robot, tmp_path, behaviours=["hop"])
+
+
+def test_learn_on_ray_gives_the_local_result(tmp_path: Path) -> None:
+    ray = pytest.importorskip("ray")
+    robot = mtran.Robot.builtin("caterpillar3")
+    small: dict[str, Any] = dict(
+        stances=1,
+        stance_values=[0],
+        behaviours=["forward", "turn_left"],
+        generations=2,
+        starts=1,
+        check_starts=1,
+        candidates=2,
+        tip_seconds=2.0,
+        threads=1,
+    )
+    local = mtran.learn(robot, tmp_path / "local", **small)
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        remote = mtran.learn(robot, tmp_path / "ray", executor="ray", **small)
+    finally:
+        ray.shutdown()
+    # The final run found every search done by the Ray tasks and only wrote the set and model.
+    assert sorted(remote["resumed"]) == ["flat-forward", "flat-turn_left", "stances"]
+    assert remote["inputs"] == local["inputs"] and remote["left_out"] == local["left_out"]
+    assert remote["model_key"] == local["model_key"]
+    assert (tmp_path / "ray" / "caterpillar3_learned.ron").read_text() == (
+        tmp_path / "local" / "caterpillar3_learned.ron"
+    ).read_text()
+    with pytest.raises(ValueError, match="executor must be"):
+        mtran.learn(robot, tmp_path / "x", executor="dask", **small)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import json
 import os
+import tempfile
+from pathlib import Path
 from typing import Any, Optional, Sequence, Union
 
 from . import _mtran
@@ -25,6 +27,7 @@ def learn(
     behaviours: Optional[Sequence[str]] = None,
     stance_values: Optional[Sequence[float]] = None,
     threads: int = 0,
+    executor: Optional[str] = None,
 ) -> dict[str, Any]:
     """Learns ``robot``: its stances (offsets of its stance groups that settle without tipping
     and differ in their contacts or height), one input per stance and behaviour evolved by
@@ -39,10 +42,15 @@ def learn(
     ``behaviours`` are among ``forward``, ``backward``, ``turn_left``, ``turn_right``,
     ``sideways_left``, ``sideways_right`` and ``low`` (default all but ``low``);
     ``stance_values`` are the offsets tried on every stance group (default -30, 0, 30 deg).
+
+    ``executor``: ``None`` or ``"local"`` runs every search here, on ``threads`` threads (0:
+    one per core); ``"ray"`` finds the stances here, sends each stance and behaviour's search
+    to Ray as one task of ``threads`` CPUs (at least 1; ``ray.init()`` is called if Ray is not
+    running; a worker needs no shared folder: it gets the stances and returns its search's
+    result, saved here in ``out/progress``), then writes the set and builds its model here.
+    The result is the same as a local run's.
     """
-    text = _mtran._learn(
-        robot,
-        os.fspath(out),
+    settings: dict[str, Any] = dict(
         seed=seed,
         generations=generations,
         stances=stances,
@@ -54,5 +62,39 @@ def learn(
         stance_values=stance_values,
         threads=threads,
     )
-    report: dict[str, Any] = json.loads(text)
+    if executor == "ray":
+        _learn_on_ray(robot, Path(out), settings)
+    elif executor not in (None, "local"):
+        raise ValueError(f"executor must be None, 'local' or 'ray', not {executor!r}")
+    report: dict[str, Any] = json.loads(_mtran._learn(robot, os.fspath(out), **settings))
     return report
+
+
+def _learn_on_ray(robot: _mtran.Robot, out: Path, settings: dict[str, Any]) -> None:
+    """Runs the searches of ``learn`` as Ray tasks and saves each one's result in
+    ``out/progress``, where the final local run finds them."""
+    import ray
+
+    keys: list[str] = json.loads(_mtran._learn(robot, os.fspath(out), list_tasks=True, **settings))
+    progress = out / "progress"
+    stances = (progress / "stances.json").read_text()
+    if not ray.is_initialized():
+        ray.init()
+    remote = ray.remote(num_cpus=max(1, int(settings["threads"])))(_search)
+    refs = [remote.remote(robot.to_ron(), key, settings, stances) for key in keys]
+    for ref in refs:
+        name, text = ray.get(ref)
+        (progress / name).write_text(text)
+
+
+def _search(robot_ron: str, key: str, settings: dict[str, Any], stances: str) -> tuple[str, str]:
+    """One search on a Ray worker, in a folder of its own: the stances the driver found, the
+    search, and its saved result (file name and text) for the driver."""
+    robot = _mtran.Robot.from_ron(robot_ron, "<robot>")
+    with tempfile.TemporaryDirectory(prefix="mtran-learn-") as tmp:
+        progress = Path(tmp) / "progress"
+        progress.mkdir()
+        (progress / "stances.json").write_text(stances)
+        _mtran._learn(robot, tmp, task=key, **settings)
+        name = f"{key}.json"
+        return name, (progress / name).read_text()

@@ -381,6 +381,8 @@ def _learn(
     behaviours: Optional[Sequence[str]] = None,
     stance_values: Optional[Sequence[float]] = None,
     threads: int = 0,
+    list_tasks: bool = False,
+    task: Optional[str] = None,
 ) -> str: ...
 
 

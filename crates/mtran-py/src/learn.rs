@@ -20,10 +20,14 @@ fn behaviour(name: &str) -> PyResult<Behaviour> {
 /// Learns `robot` into the folder `out` as the `learn` command does: its stances, one checked
 /// input per stance and behaviour, `NAME_learned.ron`, `NAME_learned.mtm` and `learn.json`;
 /// resumes from what a stopped run saved there. Returns the report (`learn.json`) as JSON
-/// text; `mtran.learn` gives it as a dict.
+/// text; `mtran.learn` gives it as a dict. With `list_tasks`, only finds the stances and
+/// returns the searches' keys as a JSON list (`mtran::learn::learn_tasks`); with `task`, runs
+/// that one search into `out/progress` and returns `{"task": key, "reused": bool}`
+/// (`mtran::learn::learn_task`): how `mtran.learn` spreads the searches over Ray.
 #[pyfunction]
 #[pyo3(signature = (robot, out, *, seed = 1, generations = 25, stances = 2, starts = 2, check_starts = 3,
-    candidates = 6, tip_seconds = 20.0, behaviours = None, stance_values = None, threads = 0))]
+    candidates = 6, tip_seconds = 20.0, behaviours = None, stance_values = None, threads = 0, list_tasks = false,
+    task = None))]
 #[allow(clippy::too_many_arguments)]
 fn _learn(
     py: Python<'_>,
@@ -39,6 +43,8 @@ fn _learn(
     behaviours: Option<Vec<String>>,
     stance_values: Option<Vec<f64>>,
     threads: usize,
+    list_tasks: bool,
+    task: Option<String>,
 ) -> PyResult<String> {
     let defaults = LearnSettings::default();
     let behaviours = match behaviours {
@@ -62,11 +68,20 @@ fn _learn(
     let robot = (*robot.inner).clone();
     let cancel = Arc::new(AtomicBool::new(false));
     let c = cancel.clone();
-    let report = interruptible(py, &cancel, move || {
-        mtran::learn::learn(robot, &settings, &out, &|_| {}, &|| c.load(Ordering::Relaxed))
+    let text = interruptible(py, &cancel, move || {
+        let stop = || c.load(Ordering::Relaxed);
+        if list_tasks {
+            mtran::learn::learn_tasks(&robot, &settings, &out).map(|keys| serde_json::json!(keys).to_string())
+        } else if let Some(key) = task {
+            mtran::learn::learn_task(&robot, &settings, &out, &key, &stop)
+                .map(|reused| serde_json::json!({"task": key, "reused": reused}).to_string())
+        } else {
+            mtran::learn::learn(robot, &settings, &out, &|_| {}, &stop)
+                .map(|r| serde_json::to_string(&r).expect("plain data"))
+        }
     })?;
-    match report {
-        Ok(r) => Ok(serde_json::to_string(&r).expect("plain data")),
+    match text {
+        Ok(t) => Ok(t),
         Err(LearnError::Settings(e)) => Err(PyValueError::new_err(e)),
         Err(e) => Err(PyRuntimeError::new_err(e.to_string())),
     }

@@ -2,7 +2,7 @@
 //! robot with its motion model; the same seed gives the same set whatever the threads, and a
 //! second run resumes from the first one's saved steps instead of searching again.
 
-use mtran::learn::{Behaviour, LearnSettings, learn};
+use mtran::learn::{Behaviour, LearnSettings, learn, learn_task, learn_tasks};
 use mtran::model::MotionModel;
 use mtran::mtran_core::input_set::InputSet;
 use mtran::mtran_core::robot::Robot;
@@ -51,6 +51,12 @@ fn a_small_learn_writes_a_set_of_the_robot_with_its_model_and_resumes() {
     }
     let model = MotionModel::read(&a.join("caterpillar3_learned.mtm")).unwrap();
     assert_eq!(model.inputs, set.len());
+    // The searches by name, as they are spread over other machines: found saved, and an
+    // unknown one named with the known ones.
+    assert_eq!(learn_tasks(&robot, &small(2), &a).unwrap(), ["flat-forward"]);
+    assert!(learn_task(&robot, &small(2), &a, "flat-forward", &|| false).unwrap());
+    let e = learn_task(&robot, &small(2), &a, "flat-hop", &|| false).unwrap_err().to_string();
+    assert!(e.contains("no search `flat-hop`") && e.contains("flat-forward"), "{e}");
     // One thread: the same set, bit for bit.
     let second = learn(robot.clone(), &small(1), &b, &|_| {}, &|| false).unwrap();
     let text = |d: &PathBuf| std::fs::read_to_string(d.join("caterpillar3_learned.ron")).unwrap();

@@ -287,6 +287,104 @@ struct Task<'a> {
     behaviour: Behaviour,
 }
 
+impl Task<'_> {
+    /// The name its result is saved under in `progress/`.
+    fn key(&self) -> String {
+        format!("{}-{}", self.stance.name, self.behaviour.name())
+    }
+}
+
+/// What every run of [`learn`], [`learn_tasks`] and [`learn_task`] starts from: the
+/// simulators, the pool, the report so far, the stances (found, or read back from
+/// `progress/`) and the genes of the searches.
+struct Begun {
+    sim: Simulator,
+    fine: Simulator,
+    pool: rayon::ThreadPool,
+    report: LearnReport,
+    stances: Vec<FoundStance>,
+    genes: Vec<evolve::Gene>,
+}
+
+/// Checks the settings, makes `out/progress` and finds the stances of `robot` (or reads them
+/// back).
+fn begin(
+    robot: &Robot,
+    settings: &LearnSettings,
+    out: &Path,
+    progress: &(dyn Fn(LearnProgress) + Sync),
+) -> Result<Begun, LearnError> {
+    settings.validate()?;
+    let dir = out.join("progress");
+    std::fs::create_dir_all(&dir).map_err(|source| LearnError::Io { path: dir.clone(), source })?;
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(settings.threads)
+        .build()
+        .map_err(|e| LearnError::Settings(format!("threads: {e}")))?;
+    let sim = Simulator::new(robot.clone(), SimConfig::default(), vec![], None)?;
+    let fine = Simulator::new(robot.clone(), fine_config(settings), vec![], None)?;
+    let mut report = LearnReport::new(robot, settings);
+    progress(LearnProgress::Stances);
+    let t = Instant::now();
+    let ((stances, rollouts), reused) =
+        output::cached(out, "stances", &report.fingerprint, || stances::find_stances(&sim, settings))?;
+    if reused {
+        report.resumed.push("stances".into());
+    }
+    report.rollouts += rollouts;
+    report.seconds.insert("stances".into(), t.elapsed().as_secs_f64());
+    let genes = evolve::genes(robot, settings);
+    Ok(Begun { sim, fine, pool, report, stances, genes })
+}
+
+/// The searches of a run: each stance with each behaviour (the low crawl in the first,
+/// flattest stance only).
+fn tasks_of<'a>(stances: &'a [FoundStance], settings: &'a LearnSettings) -> Vec<Task<'a>> {
+    stances
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| {
+            settings.behaviours.iter().filter(move |b| **b != Behaviour::Low || k == 0).map(move |&b| Task {
+                stance_index: k,
+                stance: s,
+                behaviour: b,
+            })
+        })
+        .collect()
+}
+
+/// The searches [`learn`] runs for `robot` with `settings`, by the key each is saved under
+/// in `out/progress` (`STANCE-BEHAVIOUR`, such as `flat-forward`), after finding the stances
+/// (saved there too). With [`learn_task`] the searches can run anywhere (as `mtran.learn`
+/// sends them to Ray) and a final [`learn`] with the same settings and `out` finds them all
+/// done and writes the set and its model.
+pub fn learn_tasks(robot: &Robot, settings: &LearnSettings, out: &Path) -> Result<Vec<String>, LearnError> {
+    let begun = begin(robot, settings, out, &|_| {})?;
+    Ok(tasks_of(&begun.stances, settings).iter().map(Task::key).collect())
+}
+
+/// Runs the one search of [`learn_tasks`] named `key` and saves it in `out/progress`
+/// (nothing to do where it is saved already: `Ok(true)`). An unknown key is an error that
+/// lists the known ones.
+pub fn learn_task(
+    robot: &Robot,
+    settings: &LearnSettings,
+    out: &Path,
+    key: &str,
+    stop: &(dyn Fn() -> bool + Sync),
+) -> Result<bool, LearnError> {
+    let b = begin(robot, settings, out, &|_| {})?;
+    let tasks = tasks_of(&b.stances, settings);
+    let Some(task) = tasks.iter().find(|t| t.key() == key) else {
+        let known: Vec<String> = tasks.iter().map(Task::key).collect();
+        return Err(LearnError::Settings(format!("no search `{key}`; this robot's are {}", known.join(", "))));
+    };
+    let ((_, _), reused) = output::cached(out, key, &b.report.fingerprint, || {
+        learn_one(&b.sim, &b.fine, &b.pool, &b.genes, task, settings, &|| {}, stop)
+    })?;
+    Ok(reused)
+}
+
 /// Learns `robot`: stances, one checked input per stance and behaviour, the input set and its
 /// motion model, written into `out` (see the [module docs](self)). `stop` is asked between
 /// generations and rollouts of the model build.
@@ -297,47 +395,19 @@ pub fn learn(
     progress: &(dyn Fn(LearnProgress) + Sync),
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<LearnReport, LearnError> {
-    settings.validate()?;
     let started = Instant::now();
     let io = |path: &Path| {
         let path = path.to_path_buf();
         move |source| LearnError::Io { path, source }
     };
-    std::fs::create_dir_all(out.join("progress")).map_err(io(&out.join("progress")))?;
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(settings.threads)
-        .build()
-        .map_err(|e| LearnError::Settings(format!("threads: {e}")))?;
-    let sim = Simulator::new(robot.clone(), SimConfig::default(), vec![], None)?;
-    let fine = Simulator::new(robot.clone(), fine_config(settings), vec![], None)?;
-    let mut report = LearnReport::new(&robot, settings);
-    progress(LearnProgress::Stances);
-    let t = Instant::now();
-    let ((stances, rollouts), reused) =
-        output::cached(out, "stances", &report.fingerprint, || stances::find_stances(&sim, settings))?;
-    if reused {
-        report.resumed.push("stances".into());
-    }
-    report.rollouts += rollouts;
-    report.seconds.insert("stances".into(), t.elapsed().as_secs_f64());
-    let genes = evolve::genes(&robot, settings);
-    let tasks: Vec<Task<'_>> = stances
-        .iter()
-        .enumerate()
-        .flat_map(|(k, s)| {
-            settings.behaviours.iter().filter(move |b| **b != Behaviour::Low || k == 0).map(move |&b| Task {
-                stance_index: k,
-                stance: s,
-                behaviour: b,
-            })
-        })
-        .collect();
+    let Begun { sim, fine, pool, mut report, stances, genes } = begin(&robot, settings, out, progress)?;
+    let tasks = tasks_of(&stances, settings);
     let t = Instant::now();
     for (done, task) in tasks.iter().enumerate() {
         if stop() {
             return Err(LearnError::Cancelled);
         }
-        let key = format!("{}-{}", task.stance.name, task.behaviour.name());
+        let key = task.key();
         let label = format!("{} {}", task.stance.name, task.behaviour.name());
         let tick = || progress(LearnProgress::Generation { task: label.clone(), done, total: tasks.len() });
         let ((result, rollouts), reused) = output::cached(out, &key, &report.fingerprint, || {
