@@ -97,3 +97,46 @@ def test_ctrl_c_stops_a_long_run(sim: mtran.Simulator, settled: mtran.State) -> 
     assert time.monotonic() - t0 < 1.5
     # The simulator is still usable.
     assert sim.rollout(settled, mtran.Params.preset("fig5"), 0.5).valid
+
+
+CHAIN4 = os.path.join(os.path.dirname(__file__), "..", "crates", "mtran-sim", "examples", "chain4.ron")
+RING = ("P4.B.End", "P1.A.End")
+MIDDLE = ("P2.B.End", "P3.A.End")
+
+
+def test_a_curled_chain_docks_its_ends_in_a_rollout() -> None:
+    robot = mtran.Robot.load(CHAIN4)
+    sim = mtran.Simulator(robot)
+    start = sim.settle(seconds=0.5)
+    assert start.bonds is None
+    assert sim.alignment(start, *RING)["distance"] > 5.0
+    curl = mtran.Params([0.0], [-45.0, 45.0], [0.0], 180.0, robot=robot)
+    dock = {"make": [RING], "release": [MIDDLE]}
+    r = sim.rollout(start, curl, 2.0, docks=[dock])
+    assert r.valid
+    [event] = r.bond_changes
+    assert 0.0 < event["time"] < 2.0 and event["distance"] < 1.0 / 6.0
+    assert event["make"] == [RING] and event["release"] == [MIDDLE]
+    bonds = r.end.bonds
+    assert bonds is not None and RING in bonds and MIDDLE not in bonds
+    # The end state carries its structure through pickling, and rolls on in it.
+    again = pickle.loads(pickle.dumps(r.end))
+    assert again == r.end and again.bonds == bonds
+    flat = mtran.Params([0.0], [0.0, 0.0], [0.0], 180.0, robot=robot)
+    a, b = sim.rollout(r.end, flat, 1.0), sim.rollout(again, flat, 1.0)
+    assert np.array_equal(a.pose, b.pose) and a.bond_changes == []
+    assert sim.alignment(a.end, *MIDDLE)["distance"] > 3.0
+    assert len(sim.joint_coords(a.end)) == 8
+
+
+def test_a_change_of_bonds_that_cannot_be_made_says_why() -> None:
+    sim = mtran.Simulator(mtran.Robot.load(CHAIN4))
+    start = sim.settle(seconds=0.5)
+    with pytest.raises(mtran.SimError, match="not aligned"):
+        sim.rebond(start, make=[RING], release=[MIDDLE])
+    with pytest.raises(mtran.SimError, match="no bond"):
+        sim.rebond(start, release=[RING])
+    with pytest.raises(mtran.SimError, match="module.block.face"):
+        sim.rebond(start, make=[("P4.B", "P1.A.End")])
+    with pytest.raises(mtran.SimError, match="`make` and `release`"):
+        sim.rollout(start, mtran.Params([0.0], [0.0, 0.0], [0.0], 180.0, robot=sim.robot), 0.1, docks=[{"made": []}])

@@ -4,6 +4,7 @@ use crate::core::{PyParams, PyRobot};
 use crate::errors::{SimError, sim_error};
 use crate::interruptible;
 use mtran_core::prelude::*;
+use mtran_core::robot::{Block, Bond, BondChange, Connector, Face};
 use mtran_sim::{Bounds, Invalid, Obstacle, Pose2, Rollout, RolloutOptions, SimConfig, SimState, Simulator};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -136,6 +137,14 @@ impl PyState {
         self.inner.phases.clone()
     }
 
+    /// The bonds of the structure the state is in when they changed during a simulation
+    /// (`Simulator.rebond`, a rollout's `docks`), as `("module.block.face", ...)` pairs; `None`
+    /// for the simulator's own robot.
+    #[getter]
+    fn bonds(&self) -> Option<Vec<(String, String)>> {
+        self.inner.topology.as_ref().map(|d| d.bonds.iter().map(bond_pair).collect())
+    }
+
     /// The root body's pose: translation (m) and unit quaternion `(x, y, z, w)`; the root is
     /// the first of `Robot.body_names` (the free body of the exported MJCF).
     #[getter]
@@ -154,6 +163,59 @@ impl PyState {
     fn __repr__(&self) -> String {
         format!("State(time={:.3})", self.inner.time)
     }
+}
+
+/// A bond as a pair of connector names, `module.block.face`.
+fn bond_pair(b: &Bond) -> (String, String) {
+    (b.0.to_string(), b.1.to_string())
+}
+
+/// A connector from its name, `module.block.face` (`"P1.A.End"`; faces `End`, `SidePlus`,
+/// `SideMinus`).
+fn connector_of(name: &str) -> PyResult<Connector> {
+    let bad = |why: &str| {
+        SimError::new_err(format!("connector `{name}`: {why} (a connector is `module.block.face`, e.g. `P1.A.End`)"))
+    };
+    let mut parts = name.rsplitn(3, '.');
+    let (face, block, module) = (parts.next(), parts.next(), parts.next());
+    let (Some(face), Some(block), Some(module)) = (face, block, module) else { return Err(bad("not three parts")) };
+    let block = match block {
+        "A" => Block::A,
+        "B" => Block::B,
+        _ => return Err(bad("the block is A or B")),
+    };
+    let face = match face {
+        "End" => Face::End,
+        "SidePlus" => Face::SidePlus,
+        "SideMinus" => Face::SideMinus,
+        _ => return Err(bad("the face is End, SidePlus or SideMinus")),
+    };
+    Ok(Connector { module: module.to_string(), block, face })
+}
+
+/// Bonds from `(connector, connector)` name pairs.
+fn bonds_of(pairs: &[(String, String)]) -> PyResult<Vec<Bond>> {
+    pairs.iter().map(|(a, b)| Ok(Bond(connector_of(a)?, connector_of(b)?))).collect()
+}
+
+/// A change of bonds from a dict with `make` and `release`, each a list of connector pairs.
+fn change_of(d: &Bound<'_, PyAny>) -> PyResult<BondChange> {
+    let d = d
+        .cast::<PyDict>()
+        .map_err(|_| pyo3::exceptions::PyTypeError::new_err("a change of bonds is a dict with `make` and `release`"))?;
+    for k in d.keys() {
+        let k: String = k.extract()?;
+        if k != "make" && k != "release" {
+            return Err(SimError::new_err(format!("a change of bonds has `make` and `release`, not `{k}`")));
+        }
+    }
+    let list = |k: &str| -> PyResult<Vec<Bond>> {
+        match d.get_item(k)? {
+            Some(v) => bonds_of(&v.extract::<Vec<(String, String)>>()?),
+            None => Ok(Vec::new()),
+        }
+    };
+    Ok(BondChange { make: list("make")?, release: list("release")? })
 }
 
 fn invalid_name(i: Option<Invalid>) -> Option<&'static str> {
@@ -200,6 +262,7 @@ pub struct PyRollout {
     samples: Samples,
     invalid: Option<Invalid>,
     max_height: f64,
+    bond_changes: Vec<mtran_sim::BondEvent>,
 }
 
 #[pymethods]
@@ -254,6 +317,24 @@ impl PyRollout {
         self.max_height
     }
 
+    /// The changes of bonds made during the rollout (its `docks`), in order: dicts with
+    /// `time` (s), `distance` (u, the largest between two faces it bonded), `make` and
+    /// `release` (connector pairs).
+    #[getter]
+    fn bond_changes<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
+        self.bond_changes
+            .iter()
+            .map(|e| {
+                let d = PyDict::new(py);
+                d.set_item("time", e.time)?;
+                d.set_item("distance", e.distance)?;
+                d.set_item("make", e.change.make.iter().map(bond_pair).collect::<Vec<_>>())?;
+                d.set_item("release", e.change.release.iter().map(bond_pair).collect::<Vec<_>>())?;
+                Ok(d)
+            })
+            .collect()
+    }
+
     /// Module 1's final pose `(X, Y, Theta)`.
     #[getter]
     fn final_pose(&self) -> (f64, f64, f64) {
@@ -271,7 +352,7 @@ impl PyRollout {
     fn from_rollout(r: Rollout, n_joints: usize) -> Self {
         let mut samples = Samples::new(n_joints);
         samples.push(&r, false);
-        Self { end: r.end, samples, invalid: r.invalid, max_height: r.max_height }
+        Self { end: r.end, samples, invalid: r.invalid, max_height: r.max_height, bond_changes: r.bond_changes }
     }
 }
 
@@ -356,7 +437,11 @@ impl PySimulator {
     /// `Robot.actuator_names`, of `Oscillators.joint_targets` and of the exported MJCF's
     /// actuators; 0 in the assembled pose, as the MJCF hinges' `qpos`).
     fn joint_coords(&self, state: &PyState) -> PyResult<Vec<f64>> {
-        let robot = self.inner.robot();
+        let derived = match &state.inner.topology {
+            Some(d) => Some(Robot::new((**d).clone()).map_err(|e| SimError::new_err(e.to_string()))?),
+            None => None,
+        };
+        let robot = derived.as_ref().unwrap_or(self.inner.robot());
         let coords = &state.inner.joint_coords;
         if coords.len() != robot.joints().len() {
             return Err(sim_error(mtran_sim::SimError::StateMismatch {
@@ -377,14 +462,55 @@ impl PySimulator {
         mtran::mjcf::to_mjcf(&self.inner)
     }
 
+    /// How well two faces meet in `state`: a dict with `distance` (between the face centres,
+    /// u), `normal_deg` (0: face to face) and `twist_deg` (about the normal, from the nearest
+    /// quarter turn). Connectors are named `module.block.face` (`"P1.A.End"`).
+    fn alignment<'py>(&self, py: Python<'py>, state: &PyState, a: &str, b: &str) -> PyResult<Bound<'py, PyDict>> {
+        let bond = Bond(connector_of(a)?, connector_of(b)?);
+        let al = self.inner.alignment(&state.inner, &bond).map_err(sim_error)?;
+        let d = PyDict::new(py);
+        d.set_item("distance", al.distance)?;
+        d.set_item("normal_deg", al.normal_deg)?;
+        d.set_item("twist_deg", al.twist_deg)?;
+        Ok(d)
+    }
+
+    /// `state` after making the bonds `make` and releasing the bonds `release` at once (lists
+    /// of connector pairs, `("P4.B.End", "P1.A.End")`): the same instant, every block where it
+    /// is, in the structure the change makes (`State.bonds`). Raises `SimError` saying why when
+    /// the change cannot be made there (faces not aligned within the connector tolerance, a bond
+    /// the robot does not have, a loop left or the robot split).
+    #[pyo3(signature = (state, make = Vec::new(), release = Vec::new()))]
+    fn rebond(
+        &self,
+        state: &PyState,
+        make: Vec<(String, String)>,
+        release: Vec<(String, String)>,
+    ) -> PyResult<PyState> {
+        let change = BondChange { make: bonds_of(&make)?, release: bonds_of(&release)? };
+        Ok(PyState { inner: self.inner.rebond(&state.inner, &change).map_err(sim_error)? })
+    }
+
     /// The rollout primitive: from `state`, under `params`, for `duration` seconds. Stops
-    /// early at the first invalid step (see `Rollout.invalid`).
-    fn rollout(&self, py: Python<'_>, state: &PyState, params: &PyParams, duration: f64) -> PyResult<PyRollout> {
+    /// early at the first invalid step (see `Rollout.invalid`). `docks`: changes of bonds
+    /// armed for the rollout, dicts with `make` and `release` (connector pairs), each made at
+    /// the first physics step at which its faces align (`Rollout.bond_changes`).
+    #[pyo3(signature = (state, params, duration, docks = Vec::new()))]
+    fn rollout(
+        &self,
+        py: Python<'_>,
+        state: &PyState,
+        params: &PyParams,
+        duration: f64,
+        docks: Vec<Bound<'_, PyAny>>,
+    ) -> PyResult<PyRollout> {
+        let docks = docks.iter().map(change_of).collect::<PyResult<Vec<_>>>()?;
         let (sim, s, p) = (self.inner.clone(), state.inner.clone(), params.inner);
         let cancel = Arc::new(AtomicBool::new(false));
         let c = cancel.clone();
         let r = interruptible(py, &cancel, move || {
-            sim.rollout(&s, &p, duration, &RolloutOptions::until(&|| c.load(Ordering::Relaxed)))
+            let stop = || c.load(Ordering::Relaxed);
+            sim.rollout(&s, &p, duration, &RolloutOptions { docks: &docks, ..RolloutOptions::until(&stop) })
         })?;
         Ok(PyRollout::from_rollout(r.map_err(sim_error)?, self.inner.robot().actuator_count()))
     }
@@ -397,7 +523,7 @@ impl PySimulator {
             Some(s) => s.clone(),
             None => self.settle(py, 0.0, 0.0, 0.0, 1.0)?,
         };
-        self.rollout(py, &start, params, seconds)
+        self.rollout(py, &start, params, seconds, Vec::new())
     }
 
     fn __repr__(&self) -> String {

@@ -64,6 +64,16 @@ pub enum SimError {
     /// A start pose that is not finite.
     #[error("start pose {0:?} is not finite")]
     BadPose(Pose2),
+    /// A change of bonds that cannot be made, or a state's structure that is not a robot.
+    #[error("bonds: {0}")]
+    Rebond(mtran_core::robot::RobotError),
+    /// A state whose structure ([`SimState::topology`](crate::SimState::topology)) has other
+    /// modules than the simulator's robot.
+    #[error("the state's structure has other modules than the robot `{robot}`")]
+    OtherModules {
+        /// The simulator's robot.
+        robot: String,
+    },
     /// The caller's stop condition ([`RolloutOptions::stop`](crate::RolloutOptions::stop))
     /// became true during a rollout or a settle.
     #[error("cancelled")]

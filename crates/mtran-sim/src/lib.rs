@@ -11,6 +11,7 @@
 
 mod bounds;
 pub mod config;
+mod docking;
 mod error;
 mod geometry;
 mod obstacle;
@@ -23,6 +24,7 @@ mod world;
 
 pub use config::{Bounds, GRAVITY, MotorConfig, Obstacle, SimConfig};
 pub use geometry::block_shape;
+pub use rollout::BondEvent;
 pub use simulator::{BodyMass, SimError, Simulator};
 pub use state::{BodyFrame, BodyPose, Frame, Invalid, Pose2, Rollout, RolloutOptions, SimState};
 

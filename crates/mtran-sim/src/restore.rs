@@ -35,13 +35,15 @@ impl Simulator {
             phases: vec![0.0; self.robot.actuator_count()],
             params: self.robot.hold_params(),
             time: 0.0,
+            topology: self.topology.clone(),
         })
     }
 
     /// Module 1's planar pose in a state.
     pub fn pose(&self, state: &SimState) -> Result<Pose2, SimError> {
-        let sets = self.restore(state)?;
-        Ok(self.pose_of(&self.body_poses(&sets)))
+        let sim = self.for_state(state)?;
+        let sets = sim.restore(state)?;
+        Ok(sim.pose_of(&sim.body_poses(&sets)))
     }
 
     /// Module 1's planar pose from every body's pose (m, Z up; in the order of
@@ -69,8 +71,9 @@ impl Simulator {
 
     /// Where every block is in a state (the same snapshot a rollout from it records first).
     pub fn frame_of(&self, state: &SimState) -> Result<Frame, SimError> {
-        let sets = self.restore(state)?;
-        Ok(self.frame(&self.body_poses(&sets), state.time))
+        let sim = self.for_state(state)?;
+        let sets = sim.restore(state)?;
+        Ok(sim.frame(&sim.body_poses(&sets), state.time))
     }
 
     /// Restores `state` into a fresh copy of the template: the root body's pose, the joint
@@ -124,6 +127,7 @@ impl Simulator {
             phases: osc.phases().to_vec(),
             params,
             time,
+            topology: self.topology.clone(),
         }
     }
 }

@@ -3,6 +3,7 @@
 //! how a rollout may also record or stop ([`RolloutOptions`]) and what it returns ([`Rollout`],
 //! with its [`Frame`]s).
 
+use crate::docking::SimRef;
 use crate::error::SimError;
 use crate::geometry::{from_pose, pack};
 use crate::simulator::Simulator;
@@ -10,7 +11,7 @@ use crate::state::{BodyPose, Invalid, Pose2, SimState};
 use crate::world::Sets;
 use mtran_core::oscillator::Oscillators;
 use mtran_core::params::CoherentParams;
-use mtran_core::robot::JOINT_LIMIT_DEG;
+use mtran_core::robot::{BondChange, BondTolerance, JOINT_LIMIT_DEG};
 use mtran_core::units::{U, wrap_pi};
 use nalgebra::Isometry3;
 use rapier3d::prelude::*;
@@ -48,6 +49,22 @@ pub struct Rollout {
     /// ([`RolloutOptions::record_hz`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub bodies: Vec<BodyFrame>,
+    /// The changes of bonds made during the rollout ([`RolloutOptions::docks`]), in order.
+    /// After each, [`Rollout::bodies`] holds the bodies of the structure it made.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub bond_changes: Vec<BondEvent>,
+}
+
+/// A change of bonds made during a rollout.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct BondEvent {
+    /// Simulated time of the physics step at whose end it was made, s.
+    pub time: f64,
+    /// The change ([`RolloutOptions::docks`]' entry).
+    pub change: BondChange,
+    /// The largest distance between the centres of two faces it bonded, u (within
+    /// [`BondTolerance::CONNECTOR`]).
+    pub distance: f64,
 }
 
 /// Every rigid body's pose at one instant, in the physics' frame (m, Z up), in the order of
@@ -91,12 +108,19 @@ pub struct RolloutOptions<'a> {
     /// Asked before every physics step; the rollout gives up with [`SimError::Cancelled`] at
     /// the first step at which it is true (a cancel flag, a deadline, or both).
     pub stop: Option<&'a dyn Fn() -> bool>,
+    /// Changes of bonds armed for the rollout: each is made at the end of the first physics
+    /// step at which every face it bonds is aligned within [`BondTolerance::CONNECTOR`]
+    /// ([`Simulator::rebond`]), once, and the rollout goes on in the structure it makes
+    /// ([`Rollout::bond_changes`]). A change that aligns but cannot be made (a loop left, the
+    /// robot split) ends the rollout with [`SimError::Rebond`]. Empty (the default): the bonds
+    /// stay as they are.
+    pub docks: &'a [BondChange],
 }
 
 impl<'a> RolloutOptions<'a> {
     /// The plain rollout that gives up when `stop()` is true ([`RolloutOptions::stop`]).
     pub fn until(stop: &'a dyn Fn() -> bool) -> Self {
-        Self { stop: Some(stop), record_hz: None }
+        Self { stop: Some(stop), ..Self::default() }
     }
 
     /// These options, also recording every body's pose at `hz` ([`RolloutOptions::record_hz`]).
@@ -110,8 +134,18 @@ impl std::fmt::Debug for RolloutOptions<'_> {
         f.debug_struct("RolloutOptions")
             .field("record_hz", &self.record_hz)
             .field("stop", &self.stop.map(|_| "Fn() -> bool"))
+            .field("docks", &self.docks)
             .finish()
     }
+}
+
+/// A rollout's world under way: the physics sets, the oscillators, the pipeline and the
+/// joints' links in the multibody.
+struct Running {
+    sets: Sets,
+    osc: Oscillators,
+    pipeline: PhysicsPipeline,
+    joint_ids: Vec<usize>,
 }
 
 impl Simulator {
@@ -122,7 +156,7 @@ impl Simulator {
     /// first physics step at which `stop()` is true.
     pub fn settle(&self, start: Pose2, seconds: f64, stop: Option<&dyn Fn() -> bool>) -> Result<SimState, SimError> {
         let s = self.initial_state(start)?;
-        let mut end = self.rollout_inner(&s, &self.robot.hold_params(), seconds, stop, None)?.end;
+        let mut end = self.rollout_inner(&s, &self.robot.hold_params(), seconds, stop, None, &[])?.end;
         end.time = 0.0;
         Ok(end)
     }
@@ -149,17 +183,20 @@ impl Simulator {
             Some(rate) if !(rate.is_finite() && rate > 0.0) => return Err(SimError::BadRate(rate)),
             Some(rate) => Some(((1.0 / (rate * self.config.dt)).round() as usize).max(1)),
         };
-        self.rollout_inner(state, params, duration, options.stop, every)
+        self.rollout_inner(state, params, duration, options.stop, every, options.docks)
     }
 
     /// Every body's pose (m, Z up) in `state`, in the order of [`Rollout::bodies`]' frames.
+    /// For a state of another structure ([`SimState::topology`]), its bodies.
     pub fn body_poses_of(&self, state: &SimState) -> Result<Vec<BodyPose>, SimError> {
-        Ok(self.packed_poses(&self.restore(state)?))
+        let sim = self.for_state(state)?;
+        Ok(sim.packed_poses(&sim.restore(state)?))
     }
 
     /// The rollout: restore, then per step drive the motors, step the physics and the
-    /// oscillators, check validity and record the samples due (body poses every
-    /// `bodies_every` steps if given).
+    /// oscillators, check validity, make an armed change of bonds whose faces align (and go
+    /// on in the world of the structure it makes, as a rollout from the state after it
+    /// would) and record the samples due (body poses every `bodies_every` steps if given).
     fn rollout_inner(
         &self,
         state: &SimState,
@@ -167,14 +204,14 @@ impl Simulator {
         duration: f64,
         stop: Option<&dyn Fn() -> bool>,
         bodies_every: Option<usize>,
+        docks: &[BondChange],
     ) -> Result<Rollout, SimError> {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::BadDuration(duration));
         }
-        let mut sets = self.restore(state)?;
-        let mut osc = Oscillators::new(self.robot.network().clone(), self.config.gain, self.robot.drive(params));
-        osc.set_phases(&state.phases);
-        let mut pipeline = PhysicsPipeline::new();
+        let mut sim = self.for_state(state)?;
+        let mut world = sim.begin(state, params)?;
+        let mut armed: Vec<&BondChange> = docks.iter().collect();
         let dt = self.config.dt;
         let steps = ((duration / dt).round() as usize).max(1);
         // Sample `k` (at `k / sample_rate` s) falls on the first step at or after its time, so
@@ -184,41 +221,81 @@ impl Simulator {
         let limit = JOINT_LIMIT_DEG.to_radians();
         let n_act = self.robot.actuator_count();
         let (mut a, mut da) = (vec![0.0; n_act], vec![0.0; n_act]);
-        let joint_ids: Vec<usize> =
-            self.joint_handles.iter().map(|h| sets.multibody_joints.get(*h).expect("joint").1).collect();
         let tip_cos = self.tip_cos();
 
         let mut time = state.time;
-        let mut out = self.first_sample(state, &sets);
+        let mut out = sim.first_sample(state, &world.sets);
         if bodies_every.is_some() {
-            out.bodies.push(self.body_frame(&sets, state.time));
+            out.bodies.push(sim.body_frame(&world.sets, state.time));
         }
         let frame_marks = [steps / 4, steps / 2, 3 * steps / 4];
         for step in 1..=steps {
             if stop.is_some_and(|stop| stop()) {
                 return Err(SimError::Cancelled);
             }
-            osc.outputs_into(-limit, limit, &mut a, &mut da);
-            self.drive_motors(&mut sets, &joint_ids, &a, &da);
-            self.step_physics(&mut pipeline, &mut sets);
-            osc.step(dt);
+            world.osc.outputs_into(-limit, limit, &mut a, &mut da);
+            sim.drive_motors(&mut world.sets, &world.joint_ids, &a, &da);
+            sim.step_physics(&mut world.pipeline, &mut world.sets);
+            world.osc.step(dt);
             time = state.time + step as f64 * dt;
 
-            let invalid = self.check(&sets, tip_cos);
-            out.max_height = out.max_height.max(self.height(&sets));
+            let invalid = sim.check(&world.sets, tip_cos);
+            out.max_height = out.max_height.max(sim.height(&world.sets));
             let last = step == steps || invalid.is_some();
             let sample = samples_due(step) > samples_due(step - 1) || last;
-            self.record(&mut out, &sets, time, sample, frame_marks.contains(&step) || last);
+            sim.record(&mut out, &world.sets, time, sample, frame_marks.contains(&step) || last);
             if bodies_every.is_some_and(|k| step % k == 0 || last) {
-                out.bodies.push(self.body_frame(&sets, time));
+                out.bodies.push(sim.body_frame(&world.sets, time));
             }
             if let Some(inv) = invalid {
                 out.invalid = Some(inv);
                 break;
             }
+            if last {
+                break;
+            }
+            if let Some((k, distance)) = sim.aligned_dock(&world.sets, &armed)? {
+                let now = sim.capture(&world.sets, &world.osc, *params, time);
+                let (next_sim, next) = sim.rebond_in(&world.sets, &now, armed[k])?;
+                out.bond_changes.push(BondEvent { time, change: armed.remove(k).clone(), distance });
+                sim = SimRef::Other(Box::new(next_sim));
+                world = sim.begin(&next, params)?;
+            }
         }
-        out.end = self.capture(&sets, &osc, *params, time);
+        out.end = sim.capture(&world.sets, &world.osc, *params, time);
         Ok(out)
+    }
+
+    /// A world holding `state`, with its oscillators under `params` and a fresh pipeline: how
+    /// every rollout starts.
+    fn begin(&self, state: &SimState, params: &CoherentParams) -> Result<Running, SimError> {
+        let sets = self.restore(state)?;
+        let mut osc = Oscillators::new(self.robot.network().clone(), self.config.gain, self.robot.drive(params));
+        osc.set_phases(&state.phases);
+        let joint_ids = self.joint_handles.iter().map(|h| sets.multibody_joints.get(*h).expect("joint").1).collect();
+        Ok(Running { sets, osc, pipeline: PhysicsPipeline::new(), joint_ids })
+    }
+
+    /// The first armed change whose every new bond is aligned within the connector tolerance
+    /// now, with the largest face distance among its bonds.
+    fn aligned_dock(&self, sets: &Sets, armed: &[&BondChange]) -> Result<Option<(usize, f64)>, SimError> {
+        if armed.is_empty() {
+            return Ok(None);
+        }
+        let blocks = self.block_frames(sets);
+        for (k, change) in armed.iter().enumerate() {
+            let mut worst: f64 = 0.0;
+            let mut all = !change.make.is_empty();
+            for bond in &change.make {
+                let al = self.robot.alignment(&blocks, bond).map_err(SimError::Rebond)?;
+                all &= al.within(BondTolerance::CONNECTOR);
+                worst = worst.max(al.distance);
+            }
+            if all {
+                return Ok(Some((k, worst)));
+            }
+        }
+        Ok(None)
     }
 
     /// Sets every joint's motor to follow its actuator's output `a` (rad) and rate `da`
@@ -271,6 +348,7 @@ impl Simulator {
             frames: vec![self.frame(&poses, state.time)],
             invalid: None,
             bodies: Vec::new(),
+            bond_changes: Vec::new(),
         }
     }
 

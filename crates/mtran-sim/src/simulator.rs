@@ -63,6 +63,9 @@ pub struct Simulator {
     pub(crate) reference_up: Vector3<f64>,
     /// Template pose of each body (m), for the start state.
     pub(crate) template_poses: Vec<Isometry3<f64>>,
+    /// The derived description this simulator was built for, when it simulates a structure
+    /// a change of bonds made (what the states it captures carry), else `None`.
+    pub(crate) topology: Option<Arc<mtran_core::robot::RobotDescription>>,
 }
 
 impl Simulator {

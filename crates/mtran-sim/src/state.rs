@@ -2,7 +2,9 @@
 //! is in `rollout.rs`, why a motion is invalid in `validity.rs`; both are re-exported here.)
 
 use mtran_core::params::CoherentParams;
+use mtran_core::robot::RobotDescription;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// A body pose: translation (m) and unit quaternion `(x, y, z, w)`, in the physics' own `f32`.
 pub type BodyPose = [f32; 7];
@@ -29,6 +31,13 @@ pub struct SimState {
     pub params: CoherentParams,
     /// Simulated time, s.
     pub time: f64,
+    /// The robot's structure when its bonds have changed since the simulator's robot was
+    /// built ([`Simulator::rebond`](crate::Simulator::rebond)): the derived description of the
+    /// structure it has become (its modules posed as at the change, its bonds). `None`: the
+    /// simulator's own robot. A rollout from a state of another structure runs in a world
+    /// built for it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub topology: Option<Arc<RobotDescription>>,
 }
 
 impl SimState {

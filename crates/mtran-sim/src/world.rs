@@ -91,6 +91,7 @@ impl Simulator {
             blocks,
             reference_up,
             template_poses,
+            topology: None,
         })
     }
 }

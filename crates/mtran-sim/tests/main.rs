@@ -3,6 +3,7 @@
 
 mod common;
 mod determinism;
+mod docking;
 mod gaits;
 mod stance;
 mod validity;

@@ -155,6 +155,50 @@ pub struct RobotDescription {
     /// (the default) takes every offset group of a joint whose axis is off the vertical.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub stance: Vec<ParamName>,
+    /// Set only on a description a simulation derived when the robot's bonds changed
+    /// ([`Robot::rebonded`](super::Robot::rebonded)): its modules are posed as they were at the
+    /// change, its new bonds were made where the faces were, and it holds still as the robot it
+    /// came from did. `None` (the default, and what a written description says): every bond
+    /// is held to [`BondTolerance::EXACT`] and the hold input follows the assembled angles.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub derived: Option<Derived>,
+}
+
+/// What a description derived in a simulation carries ([`RobotDescription::derived`]).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Derived {
+    /// How far apart its bonded faces may be ([`BondTolerance::CONNECTOR`]).
+    pub tolerance: BondTolerance,
+    /// The offsets of its hold input, `beta1..` (the robot's it was derived from: the assembled
+    /// angles of a derived description are wherever the joints were, which need not agree
+    /// within an offset group).
+    pub hold_beta: Vec<f64>,
+}
+
+/// How far apart two faces may be and still be bonded: the distance between their centres and
+/// the angle between one's normal and the other's reversed, and (for a bond being made) the
+/// twist of one face against the other about the normal, to the nearest quarter turn.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BondTolerance {
+    /// Distance between the face centres, u.
+    pub distance: f64,
+    /// Angle between the normals (and the twist), degrees.
+    pub angle_deg: f64,
+}
+
+impl BondTolerance {
+    /// What a written description is held to: face centres within 1e-3 u, normals within
+    /// 0.1 deg.
+    pub const EXACT: Self = Self { distance: 1e-3, angle_deg: 0.1 };
+
+    /// When a connector latches: face centres within 0.01 m (1/6 u) and normals and twist
+    /// within 0.2 rad (11.46 deg). M-TRAN's own latching tolerance is not published in the
+    /// sources this project follows; these are the defaults of the Webots `Connector` node
+    /// (`distanceTolerance` 0.01 m, `axisTolerance` and `rotationTolerance` 0.2 rad), made for
+    /// the reconfiguration of modular robots, at M-TRAN's scale (u = 0.06 m).
+    pub const CONNECTOR: Self = Self { distance: 0.01 / crate::units::U, angle_deg: 11.459155902616464 };
 }
 
 impl RobotDescription {

@@ -166,4 +166,40 @@ pub enum RobotError {
         /// That actuator's physical angle in the assembled robot, degrees.
         second_angle_deg: f64,
     },
+    /// A bond change releases a bond the robot does not have.
+    #[error("there is no bond {bond} to release")]
+    NoSuchBond {
+        /// The bond, `module.block.face` to `module.block.face`.
+        bond: String,
+    },
+    /// A bond change makes a bond whose faces are not aligned within the connector tolerance.
+    #[error(
+        "faces {a} and {b} are not aligned to bond: {distance:.3} u apart, normals at \
+         {normal_deg:.1} deg, twisted {twist_deg:.1} deg from a quarter turn (tolerance {tolerance_u:.3} u, \
+         {tolerance_deg:.1} deg)"
+    )]
+    NotAligned {
+        /// First connector.
+        a: String,
+        /// Second connector.
+        b: String,
+        /// Distance between the face centres, u.
+        distance: f64,
+        /// Angle between one normal and the other's opposite, degrees.
+        normal_deg: f64,
+        /// Twist about the normal from the nearest quarter turn, degrees.
+        twist_deg: f64,
+        /// The distance allowed, u.
+        tolerance_u: f64,
+        /// The angles allowed, degrees.
+        tolerance_deg: f64,
+    },
+    /// Module poses or angles that are not one per module of the robot.
+    #[error("expected {expected} module poses and angle pairs, one per module, got {got}")]
+    ModuleCount {
+        /// The robot's module count.
+        expected: usize,
+        /// How many were given.
+        got: usize,
+    },
 }

@@ -22,11 +22,16 @@
 
 mod build;
 mod description;
+mod docking;
 mod error;
 mod geometry;
 mod union_find;
 
-pub use description::{ActuatorDesc, Block, BlockRef, Bond, Connector, EdgeDesc, Face, ModuleDesc, RobotDescription};
+pub use description::{
+    ActuatorDesc, Block, BlockRef, Bond, BondTolerance, Connector, Derived, EdgeDesc, Face, ModuleDesc,
+    RobotDescription,
+};
+pub use docking::{Alignment, BondChange};
 pub use error::RobotError;
 pub use geometry::JOINT_LIMIT_DEG;
 

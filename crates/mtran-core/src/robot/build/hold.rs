@@ -9,12 +9,18 @@ use crate::robot::error::RobotError;
 /// The input that holds the robot still in its assembled pose: every amplitude and phase
 /// difference 0, `omega` 180 deg/s, and each shared offset at `sign * q` of the actuators that
 /// take it (`q` the assembled physical angle); an offset no actuator takes stays 0. Actuators
-/// that share an offset must agree on it.
+/// that share an offset must agree on it. A derived description ([`RobotDescription::derived`])
+/// holds with the offsets it carries.
 pub(super) fn hold_params(
     desc: &RobotDescription,
     names: &ModuleNames,
     space: &ParamSpace,
 ) -> Result<CoherentParams, RobotError> {
+    if let Some(d) = &desc.derived {
+        return space
+            .params(&vec![0.0; space.alpha_count()], &d.hold_beta, &vec![0.0; space.phi_count()], 180.0)
+            .map_err(|e| RobotError::BadReference(format!("the derived hold input: {e}")));
+    }
     let mut beta = vec![0.0; space.beta_count()];
     // The first actuator to set each offset, and its assembled angle.
     let mut set_by: Vec<Option<(usize, f64)>> = vec![None; space.beta_count()];

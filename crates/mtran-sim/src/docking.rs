@@ -1,0 +1,211 @@
+//! Bonds made and released during a simulation: the simulator of a state's structure, how
+//! well two faces meet in a state, and a state carried across a change of bonds
+//! ([`Simulator::rebond`]).
+//!
+//! A change of bonds changes the rigid bodies and the tree of joints, so the robot after it is
+//! another multibody: its description is derived from where the modules are
+//! ([`Robot::rebonded`]), carried in the state ([`SimState::topology`]), and every rollout from
+//! such a state runs in a world built for it. The switch is atomic: the bonds made and
+//! released change at one physics step, every block stays where it is (the new bonds are made
+//! where the faces are, within the connector tolerance), and every body keeps its velocity
+//! but for the relative velocity of the faces being bonded, which the latch stops.
+
+use crate::error::SimError;
+use crate::geometry::{pack, scale_to_m};
+use crate::simulator::Simulator;
+use crate::state::SimState;
+use crate::world::Sets;
+use mtran_core::robot::{Alignment, Bond, BondChange, Robot};
+use mtran_core::units::U;
+use nalgebra::{Isometry3, Translation3, Vector3};
+use std::ops::Deref;
+use std::sync::Arc;
+
+/// A simulator of the structure a state is in: the one asked, or one built for the state's
+/// topology.
+pub(crate) enum SimRef<'a> {
+    /// The simulator asked (the state has its structure).
+    Home(&'a Simulator),
+    /// A simulator built for the state's topology.
+    Other(Box<Simulator>),
+}
+
+impl Deref for SimRef<'_> {
+    type Target = Simulator;
+    fn deref(&self) -> &Simulator {
+        match self {
+            SimRef::Home(s) => s,
+            SimRef::Other(s) => s,
+        }
+    }
+}
+
+/// A body's velocity: of the point at its frame's origin (m/s) and angular (rad/s), world.
+type BodyVelocity = (Vector3<f64>, Vector3<f64>);
+
+impl Simulator {
+    /// The simulator of `state`'s structure: `self` when the state has the robot's own bonds,
+    /// else one built for [`SimState::topology`] with the same settings, obstacles and bounds.
+    pub(crate) fn for_state(&self, state: &SimState) -> Result<SimRef<'_>, SimError> {
+        let Some(d) = &state.topology else { return Ok(SimRef::Home(self)) };
+        if **d == *self.robot.description() {
+            return Ok(SimRef::Home(self));
+        }
+        let names = |ms: &[mtran_core::robot::ModuleDesc]| ms.iter().map(|m| m.name.clone()).collect::<Vec<_>>();
+        if names(&d.modules) != names(&self.robot.description().modules) {
+            return Err(SimError::OtherModules { robot: self.robot.name().to_string() });
+        }
+        let robot = Robot::new((**d).clone()).map_err(SimError::Rebond)?;
+        let mut sim = Simulator::new(robot, self.config, self.obstacles.clone(), self.bounds)?;
+        sim.topology = Some(d.clone());
+        Ok(SimRef::Other(Box::new(sim)))
+    }
+
+    /// How well the two faces of `bond` meet in `state` ([`Alignment`]).
+    pub fn alignment(&self, state: &SimState, bond: &Bond) -> Result<Alignment, SimError> {
+        let sim = self.for_state(state)?;
+        let sets = sim.restore(state)?;
+        sim.robot.alignment(&sim.block_frames(&sets), bond).map_err(SimError::Rebond)
+    }
+
+    /// `state` after `change`: the same instant, every block where it is, in the structure
+    /// the change makes ([`Robot::rebonded`]; its description in [`SimState::topology`]).
+    /// Refused with [`SimError::Rebond`] when the change cannot be made there (a face not
+    /// aligned within the connector tolerance, a bond the robot does not have, a result with a
+    /// loop or in two pieces).
+    pub fn rebond(&self, state: &SimState, change: &BondChange) -> Result<SimState, SimError> {
+        let sim = self.for_state(state)?;
+        let sets = sim.restore(state)?;
+        Ok(sim.rebond_in(&sets, state, change)?.1)
+    }
+
+    /// Every block's frame (u), per module, A then B.
+    pub(crate) fn block_frames(&self, sets: &Sets) -> Vec<[Isometry3<f64>; 2]> {
+        let poses = self.body_poses(sets);
+        let block = |i: usize| {
+            let (b, local) = &self.blocks[i];
+            to_u(&(poses[*b] * local))
+        };
+        (0..self.robot.module_count()).map(|m| [block(2 * m), block(2 * m + 1)]).collect()
+    }
+
+    /// The change made in the world `sets` holding `state`: the simulator of the structure it
+    /// makes and the state in it.
+    pub(crate) fn rebond_in(
+        &self,
+        sets: &Sets,
+        state: &SimState,
+        change: &BondChange,
+    ) -> Result<(Simulator, SimState), SimError> {
+        let poses = self.body_poses(sets);
+        let robot = &self.robot;
+        let mut links = vec![Isometry3::identity(); robot.module_count()];
+        for (i, b) in robot.bodies().iter().enumerate() {
+            if let Some(m) = b.link_of {
+                links[m] = to_u(&poses[i]);
+            }
+        }
+        // Physical angles (rad) and rates (rad/s) by module and block.
+        let rates = self.joint_rates(sets, state);
+        let (mut q, mut dq) = (vec![[0.0; 2]; robot.module_count()], vec![[0.0; 2]; robot.module_count()]);
+        for (j, info) in robot.joints().iter().enumerate() {
+            q[info.module][info.block.index()] = info.assembled_angle + info.direction * state.joint_coords[j] as f64;
+            dq[info.module][info.block.index()] = info.direction * rates[j];
+        }
+        let angles_deg: Vec<[f64; 2]> = q.iter().map(|a| a.map(f64::to_degrees)).collect();
+        let next = robot.rebonded(&links, &angles_deg, change).map_err(SimError::Rebond)?;
+        let desc = Arc::new(next.description().clone());
+        let mut sim = Simulator::new(next, self.config, self.obstacles.clone(), self.bounds)?;
+        sim.topology = Some(desc.clone());
+
+        // The new structure's assembled frame (u) to the world (u), by the reference link.
+        let new = &sim.robot;
+        let reference = new.bodies()[new.reference_body()].link_of.expect("the reference body is a link");
+        let to_world = links[reference] * new.bodies()[new.reference_body()].pose.inverse();
+        let root = scale_to_m(&(to_world * new.bodies()[0].pose));
+        // The root's velocity: that of the old body holding its first block (or its link).
+        let old_body = match (new.bodies()[0].blocks.first(), new.bodies()[0].link_of) {
+            (Some(&(m, b)), _) => self.blocks[m * 2 + b.index()].0,
+            (None, Some(m)) => robot.bodies().iter().position(|b| b.link_of == Some(m)).expect("a link body"),
+            (None, None) => unreachable!("a body holds blocks or is a link"),
+        };
+        let (v_old, w) = self.body_velocities(sets, state, &rates)[old_body];
+        let o_old = poses[old_body].translation.vector;
+        let com = root * sim.body_mass(0).com;
+        let v_com = v_old + w.cross(&(com.coords - o_old));
+
+        let mut coords = Vec::with_capacity(new.joints().len());
+        let mut joint_rates = Vec::with_capacity(new.joints().len());
+        for info in new.joints() {
+            let (m, b) = (info.module, info.block.index());
+            coords.push((info.direction * (q[m][b] - info.assembled_angle)) as f32);
+            joint_rates.push(info.direction * dq[m][b]);
+        }
+        let mut velocities = vec![0.0f32; 6 + joint_rates.len()];
+        for k in 0..3 {
+            velocities[k] = v_com[k] as f32;
+            velocities[3 + k] = w[k] as f32;
+        }
+        for (j, slot) in sim.joint_slots().into_iter().enumerate() {
+            velocities[slot] = joint_rates[j] as f32;
+        }
+        let next_state = SimState {
+            root_pose: pack(&crate::geometry::to_pose(&root)),
+            joint_coords: coords,
+            velocities,
+            phases: state.phases.clone(),
+            params: state.params,
+            time: state.time,
+            topology: Some(desc),
+        };
+        Ok((sim, next_state))
+    }
+
+    /// Each joint's place in the multibody's generalised velocities, in joint order.
+    pub(crate) fn joint_slots(&self) -> Vec<usize> {
+        let Some(&h0) = self.joint_handles.first() else { return Vec::new() };
+        let mb = &self.template.multibody_joints.get(h0).expect("joint").0;
+        self.joint_handles
+            .iter()
+            .map(|h| {
+                let id = self.template.multibody_joints.get(*h).expect("joint").1;
+                mb.link(id).expect("link").assembly_id()
+            })
+            .collect()
+    }
+
+    /// Each joint's coordinate rate (rad/s) in `state`, in joint order.
+    fn joint_rates(&self, _sets: &Sets, state: &SimState) -> Vec<f64> {
+        self.joint_slots().into_iter().map(|s| state.velocities[s] as f64).collect()
+    }
+
+    /// Every body's velocity in the world `sets` holding `state`: the root's from its free
+    /// joint (its centre of mass's), the others down the tree of joints.
+    fn body_velocities(&self, sets: &Sets, state: &SimState, rates: &[f64]) -> Vec<BodyVelocity> {
+        let poses = self.body_poses(sets);
+        let v = &state.velocities;
+        let (v_com, w0) =
+            (Vector3::new(v[0] as f64, v[1] as f64, v[2] as f64), Vector3::new(v[3] as f64, v[4] as f64, v[5] as f64));
+        let com0 = poses[0] * self.body_mass(0).com;
+        let mut out = vec![(Vector3::zeros(), Vector3::zeros()); poses.len()];
+        out[0] = (v_com + w0.cross(&(poses[0].translation.vector - com0.coords)), w0);
+        for (j, info) in self.robot.joints().iter().enumerate() {
+            let (p, c) = (info.parent, info.child);
+            let frame = poses[c] * self.joint_frames[j];
+            let (anchor, axis) = (frame.translation.vector, frame.rotation * Vector3::x());
+            let (vp, wp) = out[p];
+            let wc = wp + axis * rates[j];
+            let v_anchor = vp + wp.cross(&(anchor - poses[p].translation.vector));
+            out[c] = (v_anchor + wc.cross(&(poses[c].translation.vector - anchor)), wc);
+        }
+        out
+    }
+}
+
+/// A pose in m to one in u.
+fn to_u(iso: &Isometry3<f64>) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::from(iso.translation.vector / U),
+        nalgebra::UnitQuaternion::new_normalize(iso.rotation.into_inner()),
+    )
+}

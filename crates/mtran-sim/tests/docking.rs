@@ -1,0 +1,179 @@
+//! Bonds made and released during a simulation: a chain of four modules curls into a ring,
+//! its free ends latch and it opens at another bond, in one rollout; the switch moves no block
+//! and keeps the motion; a rollout from the state after it continues it exactly; and changes
+//! that cannot be made are refused with the reason.
+
+use mtran_core::prelude::*;
+use mtran_core::robot::{Block, Bond, BondChange, BondTolerance, Connector, Face};
+use mtran_sim::*;
+
+/// The robot of `examples/chain4.ron`: four modules in a line on the ground, joint axes
+/// vertical, bonded end to end (P1.B to P2.A, P2.B to P3.A, P3.B to P4.A).
+const CHAIN4: &str = include_str!("../examples/chain4.ron");
+
+fn face(module: &str, block: Block, face: Face) -> Connector {
+    Connector { module: module.into(), block, face }
+}
+
+/// The bond that closes the ring: P4's free end to P1's.
+fn ring_bond() -> Bond {
+    Bond(face("P4", Block::B, Face::End), face("P1", Block::A, Face::End))
+}
+
+/// The bond in the middle of the chain.
+fn middle_bond() -> Bond {
+    Bond(face("P2", Block::B, Face::End), face("P3", Block::A, Face::End))
+}
+
+/// Latch the ring's ends and release the middle: the chain P1-P2-P3-P4 becomes P3-P4-P1-P2.
+fn open_in_the_middle() -> BondChange {
+    BondChange { make: vec![ring_bond()], release: vec![middle_bond()] }
+}
+
+fn sim() -> Simulator {
+    let robot = Robot::new(RobotDescription::from_ron(CHAIN4, "chain4.ron").unwrap()).unwrap();
+    Simulator::new(robot, SimConfig::default(), vec![], None).unwrap()
+}
+
+/// Every joint bent by 45 deg the same way round: eight turns of 45 deg close an octagon whose
+/// sides are the links and the bonded block pairs, so P4's end comes to face P1's.
+fn curl(sim: &Simulator) -> CoherentParams {
+    sim.robot().space().params(&[0.0], &[-45.0, 45.0], &[0.0], 180.0).unwrap()
+}
+
+fn straighten(sim: &Simulator) -> CoherentParams {
+    sim.robot().space().params(&[0.0], &[0.0, 0.0], &[0.0], 180.0).unwrap()
+}
+
+/// The largest distance between a block's centre in one frame and in the other, u, and the
+/// largest angle between its orientations, degrees.
+fn block_shift(a: &Frame, b: &Frame) -> (f64, f64) {
+    let mut worst: (f64, f64) = (0.0, 0.0);
+    for (p, q) in a.blocks.iter().zip(&b.blocks) {
+        let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+        let dot = (p[3] * q[3] + p[4] * q[4] + p[5] * q[5] + p[6] * q[6]).abs().min(1.0);
+        worst = (worst.0.max(d), worst.1.max(2.0 * dot.acos().to_degrees()));
+    }
+    worst
+}
+
+fn docking_rollout(sim: &Simulator, start: &SimState, seconds: f64) -> Rollout {
+    let docks = [open_in_the_middle()];
+    sim.rollout(start, &curl(sim), seconds, &RolloutOptions { docks: &docks, ..Default::default() }).unwrap()
+}
+
+#[test]
+fn a_curled_chain_latches_its_ends_and_opens_in_the_middle() {
+    let sim = sim();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 0.5, None).unwrap();
+    let before = sim.alignment(&start, &ring_bond()).unwrap();
+    assert!(before.distance > 5.0, "the ends start apart: {before:?}");
+
+    let r = docking_rollout(&sim, &start, 4.0);
+    assert!(r.is_valid(), "{:?}", r.invalid);
+    assert_eq!(r.bond_changes.len(), 1, "the change is made once");
+    let event = &r.bond_changes[0];
+    assert!(event.distance <= BondTolerance::CONNECTOR.distance);
+    assert!(event.time > 0.0 && event.time < 4.0);
+    let topology = r.end.topology.as_ref().expect("the end state carries its new structure");
+    let has = |b: &Bond| topology.bonds.iter().any(|x| x.0 == b.0 && x.1 == b.1);
+    assert!(has(&ring_bond()) && !has(&middle_bond()), "{:?}", topology.bonds);
+    assert_eq!(topology.bonds.len(), 3, "still a chain of four");
+    println!("latched at t = {:.3} s, faces {:.4} u apart", event.time, event.distance);
+
+    // The same motion up to the latch, without it: the state just before the switch.
+    let upto = sim.rollout(&start, &curl(&sim), event.time, &RolloutOptions::default()).unwrap();
+    let after = sim.rebond(&upto.end, &open_in_the_middle()).unwrap();
+    // Nothing jumps: every block where it was.
+    let (moved, turned) = block_shift(&sim.frame_of(&upto.end).unwrap(), &sim.frame_of(&after).unwrap());
+    println!("at the switch: blocks moved at most {moved:.2e} u and turned {turned:.2e} deg");
+    assert!(moved < 1e-4 && turned < 1e-3, "{moved} u, {turned} deg");
+    // The rollout from the state after the switch is the rest of the docking rollout, bit for
+    // bit.
+    let rest = sim.rollout(&after, &curl(&sim), 4.0 - event.time, &RolloutOptions::default()).unwrap();
+    assert_eq!(
+        (&rest.end.root_pose, &rest.end.joint_coords, &rest.end.velocities, &rest.end.phases),
+        (&r.end.root_pose, &r.end.joint_coords, &r.end.velocities, &r.end.phases)
+    );
+    assert_eq!(rest.end.topology, r.end.topology);
+
+    // The new structure moves as one: straightened, it is the chain P3-P4-P1-P2, whose ends
+    // are the faces that were bonded in the middle, and the latched faces stay together.
+    let flat = sim.rollout(&r.end, &straighten(&sim), 4.0, &RolloutOptions::default()).unwrap();
+    assert!(flat.is_valid(), "{:?}", flat.invalid);
+    let ends = sim.alignment(&flat.end, &middle_bond()).unwrap();
+    let latched = sim.alignment(&flat.end, &ring_bond()).unwrap();
+    println!(
+        "straightened: the released faces {:.2} u apart, the latched ones {:.4} u",
+        ends.distance, latched.distance
+    );
+    assert!(ends.distance > 6.0, "{ends:?}");
+    assert!((latched.distance - event.distance).abs() < 1e-3, "{latched:?} against {event:?}");
+
+    // Replayed, and on other threads at once: bit-identical.
+    let again: Vec<Rollout> = std::thread::scope(|s| {
+        let hs: Vec<_> = (0..3).map(|_| s.spawn(|| docking_rollout(&sim, &start, 4.0))).collect();
+        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for x in again {
+        assert_eq!(x, r);
+    }
+}
+
+#[test]
+fn a_change_of_bonds_keeps_the_motion() {
+    // Mid-curl, the joints turning fast: the same structure derived again (a change that makes
+    // and releases nothing) moves on as the robot did; without its velocities it would not.
+    let sim = sim();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 0.5, None).unwrap();
+    let moving = sim.rollout(&start, &curl(&sim), 0.06, &RolloutOptions::default()).unwrap().end;
+    let derived = sim.rebond(&moving, &BondChange::default()).unwrap();
+    assert!(derived.topology.is_some());
+    let mut still = derived.clone();
+    still.velocities.iter_mut().for_each(|v| *v = 0.0);
+    let go = |s: &SimState| sim.rollout(s, &curl(&sim), 0.02, &RolloutOptions::default()).unwrap().end;
+    let (plain, carried, stopped) = (go(&moving), go(&derived), go(&still));
+    let frame = |s: &SimState| sim.frame_of(s).unwrap();
+    let (d_carried, _) = block_shift(&frame(&plain), &frame(&carried));
+    let (d_stopped, _) = block_shift(&frame(&plain), &frame(&stopped));
+    println!(
+        "after 0.02 s: {d_carried:.2e} u from the robot's own motion with velocities carried, {d_stopped:.2e} u without"
+    );
+    assert!(d_stopped > 0.02, "the robot was moving: {d_stopped}");
+    assert!(d_carried < d_stopped / 20.0, "{d_carried} against {d_stopped}");
+}
+
+#[test]
+fn changes_that_cannot_be_made_say_why() {
+    let sim = sim();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 0.5, None).unwrap();
+    let refused = |s: &SimState, c: BondChange| match sim.rebond(s, &c) {
+        Err(SimError::Rebond(e)) => e,
+        other => panic!("expected a refusal, got {other:?}"),
+    };
+    // The ends are far apart in the straight chain.
+    let e = refused(&start, open_in_the_middle());
+    assert!(matches!(e, RobotError::NotAligned { .. }), "{e}");
+    assert!(e.to_string().contains("P4.B.End") && e.to_string().contains("not aligned"), "{e}");
+    // A bond the robot does not have.
+    let e = refused(&start, BondChange { make: vec![], release: vec![ring_bond()] });
+    assert!(matches!(e, RobotError::NoSuchBond { .. }), "{e}");
+    // Curled until the ends meet: latching them without releasing a bond closes a loop, and
+    // releasing two splits the robot.
+    let docks = [open_in_the_middle()];
+    let r = sim.rollout(&start, &curl(&sim), 4.0, &RolloutOptions { docks: &docks, ..Default::default() }).unwrap();
+    let t = r.bond_changes[0].time;
+    let ring = sim.rollout(&start, &curl(&sim), t, &RolloutOptions::default()).unwrap().end;
+    let e = refused(&ring, BondChange { make: vec![ring_bond()], release: vec![] });
+    assert!(matches!(e, RobotError::KinematicLoop { .. }), "{e}");
+    let e = refused(&ring, BondChange { make: vec![], release: vec![middle_bond()] });
+    assert!(matches!(e, RobotError::TwoPieces { .. }), "{e}");
+    let two = BondChange { make: vec![ring_bond()], release: vec![middle_bond(), r_first_bond()] };
+    assert!(matches!(refused(&ring, two), RobotError::TwoPieces { .. }));
+    // The state is untouched by a refusal: the change can still be made from it.
+    assert!(sim.rebond(&ring, &open_in_the_middle()).is_ok());
+}
+
+fn r_first_bond() -> Bond {
+    Bond(face("P1", Block::B, Face::End), face("P2", Block::A, Face::End))
+}
