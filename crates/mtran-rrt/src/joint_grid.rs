@@ -142,7 +142,11 @@ pub fn plan(
         cell.iter().zip(&grid.ranges).map(|(&k, (lo, _))| lo + k as f64 * grid.step).collect()
     };
     let nearest = |c: &[f64]| -> Vec<i64> {
-        c.iter().zip(&grid.ranges).zip(&cells).map(|((v, (lo, _)), &m)| ((v - lo) / grid.step).round().clamp(0.0, m as f64) as i64).collect()
+        c.iter()
+            .zip(&grid.ranges)
+            .zip(&cells)
+            .map(|((v, (lo, _)), &m)| ((v - lo) / grid.step).round().clamp(0.0, m as f64) as i64)
+            .collect()
     };
     // The start and the goal are their own nodes, joined to their nearest grid points; a
     // straight segment between them is tried first.
@@ -257,7 +261,10 @@ mod tests {
     fn around_a_wall_every_configuration_valid_and_nearly_shortest() {
         let (start, goal) = ([-50.0, 0.0], [50.0, 0.0]);
         let p = plan(&grid(), &start, &goal, wall).unwrap();
-        assert_eq!((p.waypoints.first().unwrap().as_slice(), p.waypoints.last().unwrap().as_slice()), (&start[..], &goal[..]));
+        assert_eq!(
+            (p.waypoints.first().unwrap().as_slice(), p.waypoints.last().unwrap().as_slice()),
+            (&start[..], &goal[..])
+        );
         for w in p.waypoints.windows(2) {
             assert!(segment_valid(&w[0], &w[1], 0.5, &mut wall), "{w:?}");
         }
@@ -285,7 +292,10 @@ mod tests {
             Err(GridError::BadEnd { which: "goal", .. })
         ));
         let tight = JointGrid { max_expansions: 3, ..grid() };
-        assert!(matches!(plan(&tight, &[-50.0, 0.0], &[50.0, 0.0], wall), Err(GridError::NoPath { exhausted: false, .. })));
+        assert!(matches!(
+            plan(&tight, &[-50.0, 0.0], &[50.0, 0.0], wall),
+            Err(GridError::NoPath { exhausted: false, .. })
+        ));
         let bad = JointGrid { step: 0.0, ..grid() };
         assert!(matches!(plan(&bad, &[0.0, 0.0], &[1.0, 0.0], |_| true), Err(GridError::BadGrid(_))));
     }

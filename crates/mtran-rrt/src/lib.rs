@@ -42,6 +42,7 @@
 pub mod base;
 pub mod data;
 mod input_model;
+pub mod joint_grid;
 pub mod lattice;
 pub mod model;
 pub mod planner;

@@ -1,6 +1,7 @@
-//! Docking in physics: a chain of four modules (`chain4.ron`) curls into a ring, its free ends
-//! latch when they are aligned within the connector tolerance, and at the same physics step it
-//! releases the bond in its middle; straightened, it is a chain in another order.
+//! Docking in physics: a chain of four modules (`chain4.ron`) curls into a ring along a joint
+//! path, its free ends latch once they are aligned within the connector tolerance and come no
+//! closer, and at the same physics step it releases the bond in its middle; straightened by
+//! its oscillators, it is a chain in another order.
 //!
 //! ```sh
 //! cargo run --release -p mtran-sim --example docking
@@ -32,17 +33,19 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("start: P4's end {:.2} u from P1's", sim.alignment(&start, &ring)?.distance);
 
-    // Every joint to 45 deg, the change armed.
+    // Every joint steadily to 45 deg over 2 s and held, the change armed.
     let docks = [change.clone()];
-    let curl =
-        sim.rollout(&start, &params([-45.0, 45.0])?, 4.0, &RolloutOptions { docks: &docks, ..Default::default() })?;
+    let a = sim.joint_angles_of(&start)?;
+    let curled: Vec<f64> = (0..8).map(|i| if i % 2 == 0 { -45.0 } else { 45.0 }).collect();
+    let path = JointPath { times: vec![0.0, 2.0], angles: vec![a, curled] };
+    let curl = sim.follow(&start, &path, 1.0, &RolloutOptions { docks: &docks, ..Default::default() })?;
     let Some(event) = curl.bond_changes.first() else {
         return Err("the ends never aligned".into());
     };
     println!("latched at t = {:.3} s with the faces {:.4} u apart", event.time, event.distance);
 
     // The switch itself, from the same motion stopped there.
-    let before = sim.rollout(&start, &params([-45.0, 45.0])?, event.time, &RolloutOptions::default())?.end;
+    let before = sim.follow(&start, &path, (event.time - path.duration()).max(0.0), &RolloutOptions::default())?.end;
     let after = sim.rebond(&before, &change)?;
     let (a, b) = (sim.frame_of(&before)?, sim.frame_of(&after)?);
     let moved = a

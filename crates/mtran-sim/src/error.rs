@@ -74,6 +74,9 @@ pub enum SimError {
         /// The simulator's robot.
         robot: String,
     },
+    /// A joint path that cannot be followed ([`JointPath::validate`](crate::JointPath::validate)).
+    #[error("joint path: {0}")]
+    BadPath(String),
     /// The caller's stop condition ([`RolloutOptions::stop`](crate::RolloutOptions::stop))
     /// became true during a rollout or a settle.
     #[error("cancelled")]

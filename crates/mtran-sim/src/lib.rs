@@ -15,6 +15,7 @@ mod docking;
 mod error;
 mod geometry;
 mod obstacle;
+mod path;
 mod restore;
 mod rollout;
 pub mod simulator;
@@ -24,6 +25,7 @@ mod world;
 
 pub use config::{Bounds, GRAVITY, MotorConfig, Obstacle, SimConfig};
 pub use geometry::block_shape;
+pub use path::JointPath;
 pub use rollout::BondEvent;
 pub use simulator::{BodyMass, SimError, Simulator};
 pub use state::{BodyFrame, BodyPose, Frame, Invalid, Pose2, Rollout, RolloutOptions, SimState};

@@ -6,6 +6,7 @@
 use crate::docking::SimRef;
 use crate::error::SimError;
 use crate::geometry::{from_pose, pack};
+use crate::path::JointPath;
 use crate::simulator::Simulator;
 use crate::state::{BodyPose, Invalid, Pose2, SimState};
 use crate::world::Sets;
@@ -109,7 +110,8 @@ pub struct RolloutOptions<'a> {
     /// the first step at which it is true (a cancel flag, a deadline, or both).
     pub stop: Option<&'a dyn Fn() -> bool>,
     /// Changes of bonds armed for the rollout: each is made at the end of the first physics
-    /// step at which every face it bonds is aligned within [`BondTolerance::CONNECTOR`]
+    /// step at which every face it bonds is aligned within [`BondTolerance::CONNECTOR`] and
+    /// no longer coming closer (at rest against its partner, or just past its closest)
     /// ([`Simulator::rebond`]), once, and the rollout goes on in the structure it makes
     /// ([`Rollout::bond_changes`]). A change that aligns but cannot be made (a loop left, the
     /// robot split) ends the rollout with [`SimError::Rebond`]. Empty (the default): the bonds
@@ -139,6 +141,17 @@ impl std::fmt::Debug for RolloutOptions<'_> {
     }
 }
 
+/// Faces within the connector tolerance latch once they come closer by less than this in a
+/// physics step, u (about 0.1 mm/s at the default step).
+const LATCH_APPROACH_U: f64 = 1e-5;
+
+/// What drives the joints in a rollout: the oscillators under parameters, or a joint path.
+#[derive(Clone, Copy)]
+enum Control<'a> {
+    Oscillators(&'a CoherentParams),
+    Path(&'a JointPath),
+}
+
 /// A rollout's world under way: the physics sets, the oscillators, the pipeline and the
 /// joints' links in the multibody.
 struct Running {
@@ -156,7 +169,8 @@ impl Simulator {
     /// first physics step at which `stop()` is true.
     pub fn settle(&self, start: Pose2, seconds: f64, stop: Option<&dyn Fn() -> bool>) -> Result<SimState, SimError> {
         let s = self.initial_state(start)?;
-        let mut end = self.rollout_inner(&s, &self.robot.hold_params(), seconds, stop, None, &[])?.end;
+        let hold = self.robot.hold_params();
+        let mut end = self.rollout_inner(&s, Control::Oscillators(&hold), seconds, stop, None, &[])?.end;
         end.time = 0.0;
         Ok(end)
     }
@@ -178,12 +192,38 @@ impl Simulator {
         duration: f64,
         options: &RolloutOptions<'_>,
     ) -> Result<Rollout, SimError> {
-        let every = match options.record_hz {
-            None => None,
-            Some(rate) if !(rate.is_finite() && rate > 0.0) => return Err(SimError::BadRate(rate)),
-            Some(rate) => Some(((1.0 / (rate * self.config.dt)).round() as usize).max(1)),
-        };
-        self.rollout_inner(state, params, duration, options.stop, every, options.docks)
+        let every = self.record_every(options.record_hz)?;
+        self.rollout_inner(state, Control::Oscillators(params), duration, options.stop, every, options.docks)
+    }
+
+    /// Moves the robot from `state` along `path` ([`JointPath`]: every actuator's angle over
+    /// time, followed piecewise linearly, then held), for the path's duration and `hold`
+    /// seconds more, recording, stopping and docking as `options` say. The oscillators do not
+    /// run (the state's phases and parameters are kept). Besides a rollout's checks, the
+    /// motion is invalid where two blocks of different modules go through each other
+    /// ([`Invalid::SelfCollision`]).
+    pub fn follow(
+        &self,
+        state: &SimState,
+        path: &JointPath,
+        hold: f64,
+        options: &RolloutOptions<'_>,
+    ) -> Result<Rollout, SimError> {
+        path.validate(self.robot.actuator_count())?;
+        if !(hold.is_finite() && hold >= 0.0) {
+            return Err(SimError::BadDuration(hold));
+        }
+        let every = self.record_every(options.record_hz)?;
+        self.rollout_inner(state, Control::Path(path), path.duration() + hold, options.stop, every, options.docks)
+    }
+
+    /// Physics steps between recorded body poses at `rate` Hz.
+    fn record_every(&self, rate: Option<f64>) -> Result<Option<usize>, SimError> {
+        match rate {
+            None => Ok(None),
+            Some(rate) if !(rate.is_finite() && rate > 0.0) => Err(SimError::BadRate(rate)),
+            Some(rate) => Ok(Some(((1.0 / (rate * self.config.dt)).round() as usize).max(1))),
+        }
     }
 
     /// Every body's pose (m, Z up) in `state`, in the order of [`Rollout::bodies`]' frames.
@@ -200,18 +240,23 @@ impl Simulator {
     fn rollout_inner(
         &self,
         state: &SimState,
-        params: &CoherentParams,
+        control: Control<'_>,
         duration: f64,
         stop: Option<&dyn Fn() -> bool>,
         bodies_every: Option<usize>,
         docks: &[BondChange],
     ) -> Result<Rollout, SimError> {
+        let params = match control {
+            Control::Oscillators(p) => p,
+            Control::Path(_) => &state.params,
+        };
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::BadDuration(duration));
         }
         let mut sim = self.for_state(state)?;
         let mut world = sim.begin(state, params)?;
-        let mut armed: Vec<&BondChange> = docks.iter().collect();
+        // Each armed change and the largest distance between its faces at the last step.
+        let mut armed: Vec<(&BondChange, f64)> = docks.iter().map(|c| (c, f64::INFINITY)).collect();
         let dt = self.config.dt;
         let steps = ((duration / dt).round() as usize).max(1);
         // Sample `k` (at `k / sample_rate` s) falls on the first step at or after its time, so
@@ -233,13 +278,23 @@ impl Simulator {
             if stop.is_some_and(|stop| stop()) {
                 return Err(SimError::Cancelled);
             }
-            world.osc.outputs_into(-limit, limit, &mut a, &mut da);
+            match control {
+                Control::Oscillators(_) => world.osc.outputs_into(-limit, limit, &mut a, &mut da),
+                Control::Path(path) => path.at_into((step - 1) as f64 * dt, &mut a, &mut da),
+            }
             sim.drive_motors(&mut world.sets, &world.joint_ids, &a, &da);
             sim.step_physics(&mut world.pipeline, &mut world.sets);
-            world.osc.step(dt);
+            if let Control::Oscillators(_) = control {
+                world.osc.step(dt);
+            }
             time = state.time + step as f64 * dt;
 
-            let invalid = sim.check(&world.sets, tip_cos);
+            let mut invalid = sim.check(&world.sets, tip_cos);
+            if invalid.is_none() && matches!(control, Control::Path(_)) {
+                invalid = sim
+                    .blocks_through_each_other(&world.sets)
+                    .map(|(first, second)| Invalid::SelfCollision { first, second });
+            }
             out.max_height = out.max_height.max(sim.height(&world.sets));
             let last = step == steps || invalid.is_some();
             let sample = samples_due(step) > samples_due(step - 1) || last;
@@ -254,10 +309,12 @@ impl Simulator {
             if last {
                 break;
             }
-            if let Some((k, distance)) = sim.aligned_dock(&world.sets, &armed)? {
+            if let Some((k, distance)) = sim.aligned_dock(&world.sets, &mut armed)? {
+                // From the captured state, as `Simulator::rebond` would: the rest of the rollout
+                // is then a rollout from the state after the change, bit for bit.
                 let now = sim.capture(&world.sets, &world.osc, *params, time);
-                let (next_sim, next) = sim.rebond_in(&world.sets, &now, armed[k])?;
-                out.bond_changes.push(BondEvent { time, change: armed.remove(k).clone(), distance });
+                let (next_sim, next) = sim.rebond_in(&sim.restore(&now)?, &now, armed[k].0)?;
+                out.bond_changes.push(BondEvent { time, change: armed.remove(k).0.clone(), distance });
                 sim = SimRef::Other(Box::new(next_sim));
                 world = sim.begin(&next, params)?;
             }
@@ -276,14 +333,17 @@ impl Simulator {
         Ok(Running { sets, osc, pipeline: PhysicsPipeline::new(), joint_ids })
     }
 
-    /// The first armed change whose every new bond is aligned within the connector tolerance
-    /// now, with the largest face distance among its bonds.
-    fn aligned_dock(&self, sets: &Sets, armed: &[&BondChange]) -> Result<Option<(usize, f64)>, SimError> {
+    /// The first armed change to latch now: every face it bonds aligned within the connector
+    /// tolerance and no longer coming closer than at the last step (at rest against its
+    /// partner, or just past its closest), with the largest face distance among its bonds.
+    /// Each change's distance is kept for the next step.
+    fn aligned_dock(&self, sets: &Sets, armed: &mut [(&BondChange, f64)]) -> Result<Option<(usize, f64)>, SimError> {
         if armed.is_empty() {
             return Ok(None);
         }
         let blocks = self.block_frames(sets);
-        for (k, change) in armed.iter().enumerate() {
+        let mut latch = None;
+        for (k, (change, last)) in armed.iter_mut().enumerate() {
             let mut worst: f64 = 0.0;
             let mut all = !change.make.is_empty();
             for bond in &change.make {
@@ -291,11 +351,13 @@ impl Simulator {
                 all &= al.within(BondTolerance::CONNECTOR);
                 worst = worst.max(al.distance);
             }
-            if all {
-                return Ok(Some((k, worst)));
+            let settled = worst >= *last - LATCH_APPROACH_U;
+            *last = worst;
+            if all && settled && latch.is_none() {
+                latch = Some((k, worst));
             }
         }
-        Ok(None)
+        Ok(latch)
     }
 
     /// Sets every joint's motor to follow its actuator's output `a` (rad) and rate `da`
@@ -398,7 +460,7 @@ impl Simulator {
     }
 
     /// Joint angles in the actuators' convention (`a = sign * q`, degrees), actuator order.
-    fn joint_angles(&self, sets: &Sets) -> Vec<f64> {
+    pub(crate) fn joint_angles(&self, sets: &Sets) -> Vec<f64> {
         let mut out = vec![0.0; self.robot.actuator_count()];
         if let Some(&h0) = self.joint_handles.first() {
             let (mb, _) = sets.multibody_joints.get(h0).expect("joint");

@@ -57,6 +57,8 @@ pub struct Simulator {
     pub(crate) joint_frames: Vec<Isometry3<f64>>,
     pub(crate) obstacle_colliders: Vec<ColliderHandle>,
     pub(crate) robot_colliders: Vec<ColliderHandle>,
+    /// Per block (module * 2 + block index): its collider.
+    pub(crate) block_colliders: Vec<ColliderHandle>,
     /// Per block (module * 2 + block index): body index and pose in the body frame (m).
     pub(crate) blocks: Vec<(usize, Isometry3<f64>)>,
     /// Module 1's up axis in the reference body's frame.

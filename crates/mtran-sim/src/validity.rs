@@ -24,6 +24,16 @@ pub enum Invalid {
     Tipped,
     /// The simulation produced NaN or an absurd velocity.
     BlowUp,
+    /// Two blocks of different modules went through each other (deeper than the connector's
+    /// distance tolerance), by their indices `module * 2 + block` (A = 0, B = 1). Checked only
+    /// by [`Simulator::follow`](crate::Simulator::follow): the physics has no contacts between
+    /// the robot's own blocks, so a gait cannot do it and a joint path must not.
+    SelfCollision {
+        /// The first block.
+        first: usize,
+        /// The second.
+        second: usize,
+    },
 }
 
 /// Touching: a contact point closer than this (m), or one the solver pushed on. (Rapier also
@@ -31,13 +41,14 @@ pub enum Invalid {
 const TOUCH_M: f32 = 1e-3;
 
 impl Invalid {
-    /// A short name: `collision`, `out_of_bounds`, `tipped`, `blow_up`.
+    /// A short name: `collision`, `out_of_bounds`, `tipped`, `blow_up`, `self_collision`.
     pub fn name(&self) -> &'static str {
         match self {
             Invalid::Collision { .. } => "collision",
             Invalid::OutOfBounds => "out_of_bounds",
             Invalid::Tipped => "tipped",
             Invalid::BlowUp => "blow_up",
+            Invalid::SelfCollision { .. } => "self_collision",
         }
     }
 
@@ -57,6 +68,9 @@ impl std::fmt::Display for Invalid {
             Invalid::OutOfBounds => f.write_str("left the bounds"),
             Invalid::Tipped => f.write_str("tipped over"),
             Invalid::BlowUp => f.write_str("the physics blew up"),
+            Invalid::SelfCollision { first, second } => {
+                write!(f, "blocks {first} and {second} went through each other")
+            }
         }
     }
 }

@@ -42,6 +42,8 @@ struct RobotBodies {
     /// Per block (module * 2 + block index): body index and pose in the body frame (m).
     blocks: Vec<(usize, Isometry3<f64>)>,
     robot_colliders: Vec<ColliderHandle>,
+    /// Per block (module * 2 + block index): its collider.
+    block_colliders: Vec<ColliderHandle>,
 }
 
 impl Simulator {
@@ -75,7 +77,7 @@ impl Simulator {
         let reference_up = robot.bodies()[ref_body].pose.rotation.inverse() * Vector3::z();
         let template = Sets::template(bodies, colliders, multibody_joints, &joint_handles);
 
-        let RobotBodies { body_handles, template_poses, blocks, robot_colliders } = parts;
+        let RobotBodies { body_handles, template_poses, blocks, robot_colliders, block_colliders } = parts;
         Ok(Self {
             robot: Arc::new(robot),
             config,
@@ -88,6 +90,7 @@ impl Simulator {
             joint_frames,
             obstacle_colliders,
             robot_colliders,
+            block_colliders,
             blocks,
             reference_up,
             template_poses,
@@ -151,6 +154,7 @@ fn insert_bodies(
         template_poses: Vec::new(),
         blocks: vec![(0, Isometry3::identity()); robot.module_count() * 2],
         robot_colliders: Vec::new(),
+        block_colliders: vec![ColliderHandle::invalid(); robot.module_count() * 2],
     };
     for (bi, info) in robot.bodies().iter().enumerate() {
         let pose = lift * scale_to_m(&info.pose);
@@ -159,8 +163,10 @@ fn insert_bodies(
             let local = info.pose.inverse() * robot.block_pose(m, blk);
             let local_m = scale_to_m(&local);
             let collider = block_collider(blk, &local_m, config, robot_groups);
-            out.robot_colliders.push(colliders.insert_with_parent(collider, handle, bodies));
+            let ch = colliders.insert_with_parent(collider, handle, bodies);
+            out.robot_colliders.push(ch);
             let idx = m * 2 + blk.index();
+            out.block_colliders[idx] = ch;
             out.blocks[idx] = (bi, local_m);
         }
         out.body_handles.push(handle);

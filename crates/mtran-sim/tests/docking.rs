@@ -51,15 +51,29 @@ fn block_shift(a: &Frame, b: &Frame) -> (f64, f64) {
     let mut worst: (f64, f64) = (0.0, 0.0);
     for (p, q) in a.blocks.iter().zip(&b.blocks) {
         let d = ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
-        let dot = (p[3] * q[3] + p[4] * q[4] + p[5] * q[5] + p[6] * q[6]).abs().min(1.0);
-        worst = (worst.0.max(d), worst.1.max(2.0 * dot.acos().to_degrees()));
+        // The angle of the rotation from one to the other, from its vector part (acos of the
+        // dot product would turn rounding of 1e-8 into 0.02 deg).
+        let rot =
+            |x: &[f64; 7]| nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(x[6], x[3], x[4], x[5]));
+        let rel = rot(p).inverse() * rot(q);
+        let angle = 2.0 * rel.imag().norm().min(1.0).asin();
+        worst = (worst.0.max(d), worst.1.max(angle.to_degrees()));
     }
     worst
 }
 
-fn docking_rollout(sim: &Simulator, start: &SimState, seconds: f64) -> Rollout {
+/// Every joint to 45 deg the same way round, steadily over 2 s: the path of the docking
+/// rollout.
+fn curl_path(sim: &Simulator, start: &SimState) -> JointPath {
+    let a = sim.joint_angles_of(start).unwrap();
+    let curled: Vec<f64> = (0..8).map(|i| if i % 2 == 0 { -45.0 } else { 45.0 }).collect();
+    JointPath { times: vec![0.0, 2.0], angles: vec![a, curled] }
+}
+
+/// The chain curled steadily for 2 s and held 1 s, the ring's ends armed to latch.
+fn docking_rollout(sim: &Simulator, start: &SimState) -> Rollout {
     let docks = [open_in_the_middle()];
-    sim.rollout(start, &curl(sim), seconds, &RolloutOptions { docks: &docks, ..Default::default() }).unwrap()
+    sim.follow(start, &curl_path(sim, start), 1.0, &RolloutOptions { docks: &docks, ..Default::default() }).unwrap()
 }
 
 #[test]
@@ -69,12 +83,12 @@ fn a_curled_chain_latches_its_ends_and_opens_in_the_middle() {
     let before = sim.alignment(&start, &ring_bond()).unwrap();
     assert!(before.distance > 5.0, "the ends start apart: {before:?}");
 
-    let r = docking_rollout(&sim, &start, 4.0);
+    let r = docking_rollout(&sim, &start);
     assert!(r.is_valid(), "{:?}", r.invalid);
     assert_eq!(r.bond_changes.len(), 1, "the change is made once");
     let event = &r.bond_changes[0];
-    assert!(event.distance <= BondTolerance::CONNECTOR.distance);
-    assert!(event.time > 0.0 && event.time < 4.0);
+    assert!(event.distance <= BondTolerance::CONNECTOR.distance, "{event:?}");
+    assert!(event.time < 3.0);
     let topology = r.end.topology.as_ref().expect("the end state carries its new structure");
     let has = |b: &Bond| topology.bonds.iter().any(|x| x.0 == b.0 && x.1 == b.1);
     assert!(has(&ring_bond()) && !has(&middle_bond()), "{:?}", topology.bonds);
@@ -82,7 +96,21 @@ fn a_curled_chain_latches_its_ends_and_opens_in_the_middle() {
     println!("latched at t = {:.3} s, faces {:.4} u apart", event.time, event.distance);
 
     // The same motion up to the latch, without it: the state just before the switch.
-    let upto = sim.rollout(&start, &curl(&sim), event.time, &RolloutOptions::default()).unwrap();
+    // The faces came to rest against each other after the joints reached their angles.
+    let path = curl_path(&sim, &start);
+    assert!(event.time > path.duration(), "{event:?}");
+    let upto = sim.follow(&start, &path, event.time - path.duration(), &RolloutOptions::default()).unwrap();
+    // They latched at the first step at which they came no closer: the step before, they were
+    // still approaching.
+    let dt = sim.config().dt;
+    let gap = |t: f64| {
+        let s = sim.follow(&start, &path, t - path.duration(), &RolloutOptions::default()).unwrap().end;
+        sim.alignment(&s, &ring_bond()).unwrap().distance
+    };
+    let (d2, d1) = (gap(event.time - 2.0 * dt), gap(event.time - dt));
+    let d0 = sim.alignment(&upto.end, &ring_bond()).unwrap().distance;
+    assert!((d0 - event.distance).abs() < 1e-6, "{d0} {}", event.distance);
+    assert!(d1 < d2 - 1e-5 && d0 >= d1 - 1e-5, "{d2} {d1} {d0}");
     let after = sim.rebond(&upto.end, &open_in_the_middle()).unwrap();
     // Nothing jumps: every block where it was.
     let (moved, turned) = block_shift(&sim.frame_of(&upto.end).unwrap(), &sim.frame_of(&after).unwrap());
@@ -90,7 +118,9 @@ fn a_curled_chain_latches_its_ends_and_opens_in_the_middle() {
     assert!(moved < 1e-4 && turned < 1e-3, "{moved} u, {turned} deg");
     // The rollout from the state after the switch is the rest of the docking rollout, bit for
     // bit.
-    let rest = sim.rollout(&after, &curl(&sim), 4.0 - event.time, &RolloutOptions::default()).unwrap();
+    let held = path.angles[1].clone();
+    let hold = JointPath { times: vec![0.0, path.duration() + 1.0 - event.time], angles: vec![held.clone(), held] };
+    let rest = sim.follow(&after, &hold, 0.0, &RolloutOptions::default()).unwrap();
     assert_eq!(
         (&rest.end.root_pose, &rest.end.joint_coords, &rest.end.velocities, &rest.end.phases),
         (&r.end.root_pose, &r.end.joint_coords, &r.end.velocities, &r.end.phases)
@@ -112,7 +142,7 @@ fn a_curled_chain_latches_its_ends_and_opens_in_the_middle() {
 
     // Replayed, and on other threads at once: bit-identical.
     let again: Vec<Rollout> = std::thread::scope(|s| {
-        let hs: Vec<_> = (0..3).map(|_| s.spawn(|| docking_rollout(&sim, &start, 4.0))).collect();
+        let hs: Vec<_> = (0..3).map(|_| s.spawn(|| docking_rollout(&sim, &start))).collect();
         hs.into_iter().map(|h| h.join().unwrap()).collect()
     });
     for x in again {
@@ -176,4 +206,28 @@ fn changes_that_cannot_be_made_say_why() {
 
 fn r_first_bond() -> Bond {
     Bond(face("P1", Block::B, Face::End), face("P2", Block::A, Face::End))
+}
+
+#[test]
+fn a_joint_path_that_folds_the_chain_through_itself_is_refused() {
+    // Every joint to a quarter turn the same way round: the chain's eight unit sides go round
+    // a square twice, so P3 comes down through P1; the physics has no contacts between the
+    // robot's blocks, so a followed path's own check must catch it.
+    let sim = sim();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 0.5, None).unwrap();
+    let a = sim.joint_angles_of(&start).unwrap();
+    let folded: Vec<f64> = (0..8).map(|i| if i % 2 == 0 { -90.0 } else { 90.0 }).collect();
+    let path = JointPath { times: vec![0.0, 2.0], angles: vec![a, folded] };
+    let r = sim.follow(&start, &path, 0.5, &RolloutOptions::default()).unwrap();
+    match r.invalid {
+        Some(Invalid::SelfCollision { first, second }) => {
+            println!("{} through {} at {:.2} s", sim.block_name(first), sim.block_name(second), r.times.last().unwrap())
+        }
+        other => panic!("expected blocks through each other, got {other:?}"),
+    }
+    // Half as far, the ring of the docking test: nothing goes through anything.
+    let curled: Vec<f64> = (0..8).map(|i| if i % 2 == 0 { -45.0 } else { 45.0 }).collect();
+    let start_angles = sim.joint_angles_of(&start).unwrap();
+    let path = JointPath { times: vec![0.0, 1.0], angles: vec![start_angles, curled] };
+    assert!(sim.follow(&start, &path, 0.5, &RolloutOptions::default()).unwrap().is_valid());
 }

@@ -33,6 +33,7 @@ pub mod mjcf;
 pub mod model;
 pub mod overrides;
 pub mod planners;
+pub mod reconfig;
 pub mod replay;
 pub mod report;
 pub mod scenario;

@@ -22,6 +22,7 @@ mod mjcf;
 mod model;
 mod plan_command;
 mod plan_fuzz;
+mod reconfig;
 mod replay_glb;
 mod robots;
 mod settings;

@@ -12,8 +12,10 @@ pub(super) fn vec3(a: [f64; 3]) -> Vector3<f64> {
     Vector3::new(a[0], a[1], a[2])
 }
 
-/// Frame of one block in the assembled robot.
-pub(super) fn block_frame(module: &Isometry3<f64>, block: Block, angle: f64) -> Isometry3<f64> {
+/// The frame of one block, given its module's link frame and the block's physical angle
+/// (rad): the link frame moved to the block's centre (`x = -1/2` for A, `+1/2` for B) and
+/// turned by the angle about `y` (see the module docs of [`crate::robot`]).
+pub fn block_frame(module: &Isometry3<f64>, block: Block, angle: f64) -> Isometry3<f64> {
     let x = match block {
         Block::A => -0.5,
         Block::B => 0.5,

@@ -33,7 +33,7 @@ pub use description::{
 };
 pub use docking::{Alignment, BondChange};
 pub use error::RobotError;
-pub use geometry::JOINT_LIMIT_DEG;
+pub use geometry::{JOINT_LIMIT_DEG, block_frame};
 
 use crate::network::OscillatorNetwork;
 use crate::oscillator::{DEFAULT_GAIN, Drive, Oscillators};

@@ -1,0 +1,141 @@
+//! Reconfiguration motions: a module standing on the side of a rail lies down onto the rail's
+//! next block, latching there and letting go of the block it stood on, planned in its joint
+//! space and confirmed in physics; motions that cannot be made say why.
+
+use mtran::mtran_core::prelude::*;
+use mtran::mtran_core::robot::{Block, Bond, Connector, Face};
+use mtran::mtran_sim::{JointPath, Pose2, RolloutOptions, SimConfig, SimError, Simulator};
+use mtran::reconfig::{MotionError, MotionSettings, plan_motion};
+
+/// A rail of two modules on the ground (R1, R2, joint axes across it) and a module L1 standing
+/// on its block A beside R1's block A, bonded side to side.
+const RAIL: &str = r#"RobotDescription(name: "rail", reference: "R1", heading: [(module: "R1", block: A)],
+    modules: [
+      (name: "R1", position: (0.5, 0, 0), x_axis: (1, 0, 0), joint_axis: (0, 1, 0)),
+      (name: "R2", position: (2.5, 0, 0), x_axis: (1, 0, 0), joint_axis: (0, 1, 0)),
+      (name: "L1", position: (0, 1, 0.5), x_axis: (0, 0, 1), joint_axis: (0, 1, 0)),
+    ],
+    bonds: [
+      ((module: "R1", block: B, face: End), (module: "R2", block: A, face: End)),
+      ((module: "L1", block: A, face: SideMinus), (module: "R1", block: A, face: SidePlus)),
+    ],
+    actuators: [
+      (name: "r1a", module: "R1", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "r1b", module: "R1", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "r2a", module: "R2", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "r2b", module: "R2", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "l1a", module: "L1", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "l1b", module: "L1", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
+    ],
+    edges: [(from: "r1a", to: "r1b", phi: "phi1"), (from: "r1b", to: "r2a", phi: "phi1"), (from: "r2a", to: "r2b", phi: "phi1"),
+            (from: "r1a", to: "l1a", phi: "phi1"), (from: "l1a", to: "l1b", phi: "phi1")],
+)"#;
+
+fn face(module: &str, block: Block, face: Face) -> Connector {
+    Connector { module: module.into(), block, face }
+}
+
+fn sim() -> Simulator {
+    let robot = Robot::new(RobotDescription::from_ron(RAIL, "rail.ron").unwrap()).unwrap();
+    Simulator::new(robot, SimConfig::default(), vec![], None).unwrap()
+}
+
+/// L1's free block B onto R1's block B, side to side.
+fn onto_r1b() -> Bond {
+    Bond(face("L1", Block::B, Face::SideMinus), face("R1", Block::B, Face::SidePlus))
+}
+
+#[test]
+fn a_standing_module_lies_down_onto_the_next_block_and_lets_go_of_the_first() {
+    let sim = sim();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+    let before = sim.frame_of(&start).unwrap();
+    let m = plan_motion(&sim, &start, "L1", &onto_r1b(), &MotionSettings::default()).unwrap();
+    println!(
+        "L1 lies down: joints {:?}, {} waypoints, {} grid points expanded, latched at {:.2} s, {:.4} u apart",
+        m.waypoints.last().unwrap(),
+        m.waypoints.len(),
+        m.expanded,
+        m.rollout.bond_changes[0].time,
+        m.rollout.bond_changes[0].distance
+    );
+    assert_eq!(m.planner, "joint-grid A*");
+    // A quarter turn of the joint L1 stands on, the other joint straight.
+    let [qa, qb] = *m.waypoints.last().unwrap();
+    assert_eq!((qa.abs(), qb), (90.0, 0.0), "{:?}", m.waypoints);
+    // The bond is made and the old one released, in physics.
+    assert!(m.rollout.is_valid());
+    let end = &m.rollout.end;
+    let bonds = &end.topology.as_ref().expect("a new structure").bonds;
+    let has = |a: &Connector, b: &Connector| bonds.iter().any(|x| (&x.0, &x.1) == (a, b) || (&x.1, &x.0) == (a, b));
+    assert!(has(&face("L1", Block::B, Face::SideMinus), &face("R1", Block::B, Face::SidePlus)));
+    assert!(!has(&face("L1", Block::A, Face::SideMinus), &face("R1", Block::A, Face::SidePlus)));
+    // L1's block B came down beside R1's block B; L1's block A stayed where it was; the rail
+    // did not move.
+    let after = sim.frame_of(end).unwrap();
+    let at = |f: &mtran::mtran_sim::Frame, i: usize| [f.blocks[i][0], f.blocks[i][1], f.blocks[i][2]];
+    let dist =
+        |a: [f64; 3], b: [f64; 3]| ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt();
+    let (l1a, l1b, r1b) = (4, 5, 1);
+    assert!(dist(at(&after, l1b), [at(&before, r1b)[0], at(&before, l1a)[1], at(&before, l1a)[2]]) < 0.1);
+    assert!(dist(at(&after, l1a), at(&before, l1a)) < 0.05);
+    for rail in 0..4 {
+        assert!(dist(at(&after, rail), at(&before, rail)) < 0.05, "rail block {rail} moved");
+    }
+    // Bit-identical when planned again.
+    let again = plan_motion(&sim, &start, "L1", &onto_r1b(), &MotionSettings::default()).unwrap();
+    assert_eq!(again.rollout, m.rollout);
+}
+
+#[test]
+fn motions_that_cannot_be_made_say_why() {
+    let sim = sim();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+    let s = MotionSettings::default();
+    // R1 is attached by both its blocks.
+    let e =
+        plan_motion(&sim, &start, "R1", &Bond(face("R1", Block::A, Face::End), face("R2", Block::B, Face::End)), &s)
+            .unwrap_err();
+    assert!(matches!(e, MotionError::NotAttachedByOneBlock { .. }), "{e}");
+    // A face of L1's attached block, a face already bonded, a face out of reach.
+    let e =
+        plan_motion(&sim, &start, "L1", &Bond(face("L1", Block::A, Face::End), face("R2", Block::B, Face::End)), &s)
+            .unwrap_err();
+    assert!(e.to_string().contains("free block L1.B"), "{e}");
+    let e = plan_motion(
+        &sim,
+        &start,
+        "L1",
+        &Bond(face("L1", Block::B, Face::End), face("R1", Block::A, Face::SidePlus)),
+        &s,
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("bonded already"), "{e}");
+    let e =
+        plan_motion(&sim, &start, "L1", &Bond(face("L1", Block::B, Face::End), face("R2", Block::B, Face::End)), &s)
+            .unwrap_err();
+    match e {
+        MotionError::Unreachable { closest, .. } => assert!(closest > 1.0, "{closest}"),
+        e => panic!("{e}"),
+    }
+    assert!(matches!(
+        plan_motion(&sim, &start, "Nope", &onto_r1b(), &s),
+        Err(MotionError::UnknownModule(name)) if name == "Nope"
+    ));
+}
+
+#[test]
+fn a_joint_path_that_cannot_be_followed_says_why() {
+    let sim = sim();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+    let a = sim.joint_angles_of(&start).unwrap();
+    let one = JointPath { times: vec![0.0], angles: vec![a.clone()] };
+    assert!(matches!(sim.follow(&start, &one, 0.0, &RolloutOptions::default()), Err(SimError::BadPath(_))));
+    let mut far = a.clone();
+    far[4] = 120.0;
+    let beyond = JointPath { times: vec![0.0, 1.0], angles: vec![a.clone(), far] };
+    let e = sim.follow(&start, &beyond, 0.0, &RolloutOptions::default()).unwrap_err();
+    assert!(e.to_string().contains("+-90"), "{e}");
+    let short = JointPath { times: vec![0.0, 1.0], angles: vec![a.clone(), a[..5].to_vec()] };
+    assert!(sim.follow(&start, &short, 0.0, &RolloutOptions::default()).unwrap_err().to_string().contains("row 1"));
+}
