@@ -140,3 +140,50 @@ def test_a_change_of_bonds_that_cannot_be_made_says_why() -> None:
         sim.rebond(start, make=[("P4.B", "P1.A.End")])
     with pytest.raises(mtran.SimError, match="`make` and `release`"):
         sim.rollout(start, mtran.Params([0.0], [0.0, 0.0], [0.0], 180.0, robot=sim.robot), 0.1, docks=[{"made": []}])
+
+
+RAIL = """RobotDescription(name: "rail", reference: "R1", heading: [(module: "R1", block: A)],
+    modules: [
+      (name: "R1", position: (0.5, 0, 0), x_axis: (1, 0, 0), joint_axis: (0, 1, 0)),
+      (name: "R2", position: (2.5, 0, 0), x_axis: (1, 0, 0), joint_axis: (0, 1, 0)),
+      (name: "L1", position: (0, 1, 0.5), x_axis: (0, 0, 1), joint_axis: (0, 1, 0)),
+    ],
+    bonds: [
+      ((module: "R1", block: B, face: End), (module: "R2", block: A, face: End)),
+      ((module: "L1", block: A, face: SideMinus), (module: "R1", block: A, face: SidePlus)),
+    ],
+    actuators: [
+      (name: "r1a", module: "R1", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "r1b", module: "R1", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "r2a", module: "R2", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "r2b", module: "R2", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "l1a", module: "L1", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
+      (name: "l1b", module: "L1", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
+    ],
+    edges: [(from: "r1a", to: "r1b", phi: "phi1"), (from: "r1b", to: "r2a", phi: "phi1"),
+            (from: "r2a", to: "r2b", phi: "phi1"), (from: "r1a", to: "l1a", phi: "phi1"),
+            (from: "l1a", to: "l1b", phi: "phi1")],
+)"""
+
+
+def test_a_module_lies_down_onto_the_rail_in_a_reconfiguration_motion() -> None:
+    sim = mtran.Simulator(mtran.Robot.from_ron(RAIL, "rail.ron"))
+    start = sim.settle()
+    m = sim.plan_motion(start, "L1", ("L1.B.SideMinus", "R1.B.SidePlus"))
+    assert m["planner"] == "joint-grid A*" and m["module"] == "L1"
+    assert m["make"] == [("L1.B.SideMinus", "R1.B.SidePlus")]
+    assert m["release"] == [("L1.A.SideMinus", "R1.A.SidePlus")]
+    r = m["rollout"]
+    assert r.valid and len(r.bond_changes) == 1
+    bonds = r.end.bonds
+    assert bonds is not None and ("L1.B.SideMinus", "R1.B.SidePlus") in bonds
+    assert abs(m["waypoints"][-1][0]) == 90.0
+    with pytest.raises(mtran.SimError, match="bonded already"):
+        sim.plan_motion(start, "L1", ("L1.B.End", "R1.A.SidePlus"))
+    # The same path by hand: the module's joints are the last two actuators.
+    a = sim.joint_angles(start)
+    down = list(a)
+    down[4], down[5] = m["waypoints"][-1]
+    by_hand = sim.follow(start, [0.0, 2.0], [a, down], hold=1.0,
+                         docks=[{"make": m["make"], "release": m["release"]}])
+    assert by_hand.valid and len(by_hand.bond_changes) == 1

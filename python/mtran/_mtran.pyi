@@ -218,6 +218,23 @@ class Simulator:
     def joint_coords(self, state: State) -> list[float]: ...
     def to_mjcf(self) -> str: ...
     def alignment(self, state: State, a: str, b: str) -> dict[str, float]: ...
+    def joint_angles(self, state: State) -> list[float]: ...
+    def follow(
+        self,
+        state: State,
+        times: Sequence[float],
+        angles: Sequence[Sequence[float]],
+        hold: float = 0.0,
+        docks: Sequence[dict[str, Sequence[Tuple[str, str]]]] = ...,
+    ) -> Rollout: ...
+    def plan_motion(
+        self,
+        state: State,
+        module: str,
+        site: Tuple[str, str],
+        joint_speed_deg_s: float = 45.0,
+        hold: float = 1.0,
+    ) -> dict[str, Any]: ...
     def rebond(
         self,
         state: State,

@@ -515,6 +515,81 @@ impl PySimulator {
         Ok(PyRollout::from_rollout(r.map_err(sim_error)?, self.inner.robot().actuator_count()))
     }
 
+    /// Moves the robot from `state` along a joint path instead of the oscillators: `times`
+    /// (s, from 0, increasing) and, at each, every actuator's angle (`angles`, degrees, in
+    /// actuator order and convention, as `joint_angles` gives them), followed piecewise
+    /// linearly, then held for `hold` s. Invalid also where blocks of different modules go
+    /// through each other (`"self_collision"`). `docks` as for `rollout`.
+    #[pyo3(signature = (state, times, angles, hold = 0.0, docks = Vec::new()))]
+    fn follow(
+        &self,
+        py: Python<'_>,
+        state: &PyState,
+        times: Vec<f64>,
+        angles: Vec<Vec<f64>>,
+        hold: f64,
+        docks: Vec<Bound<'_, PyAny>>,
+    ) -> PyResult<PyRollout> {
+        let docks = docks.iter().map(change_of).collect::<PyResult<Vec<_>>>()?;
+        let path = mtran_sim::JointPath { times, angles };
+        let (sim, s) = (self.inner.clone(), state.inner.clone());
+        let cancel = Arc::new(AtomicBool::new(false));
+        let c = cancel.clone();
+        let r = interruptible(py, &cancel, move || {
+            let stop = || c.load(Ordering::Relaxed);
+            sim.follow(&s, &path, hold, &RolloutOptions { docks: &docks, ..RolloutOptions::until(&stop) })
+        })?;
+        Ok(PyRollout::from_rollout(r.map_err(sim_error)?, self.inner.robot().actuator_count()))
+    }
+
+    /// Every actuator's angle in `state`, degrees, in actuator order and convention (the
+    /// rows `follow` takes).
+    fn joint_angles(&self, state: &PyState) -> PyResult<Vec<f64>> {
+        self.inner.joint_angles_of(&state.inner).map_err(sim_error)
+    }
+
+    /// A reconfiguration motion: `module` (attached by one block) carries its free block to
+    /// `site`, a pair of connectors (`("L1.B.SideMinus", "R1.B.SidePlus")`: a face of its free
+    /// block and a free face of another module), planned in its joint space (joint-grid A*)
+    /// and confirmed in physics. Returns a dict: `module`, `make` and `release` (the bonds),
+    /// `waypoints` (the module's physical joint angles, degrees), `expanded` (grid points),
+    /// `planner`, `rollout` (its end state in the new structure). Raises `SimError` saying
+    /// why a motion cannot be made.
+    #[pyo3(signature = (state, module, site, joint_speed_deg_s = 45.0, hold = 1.0))]
+    fn plan_motion<'py>(
+        &self,
+        py: Python<'py>,
+        state: &PyState,
+        module: &str,
+        site: (String, String),
+        joint_speed_deg_s: f64,
+        hold: f64,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        if !(joint_speed_deg_s.is_finite() && joint_speed_deg_s > 0.0) {
+            return Err(SimError::new_err(format!("joint_speed_deg_s must be positive, got {joint_speed_deg_s}")));
+        }
+        let settings = mtran::reconfig::MotionSettings {
+            joint_speed_deg_s,
+            hold_s: hold,
+            ..mtran::reconfig::MotionSettings::default()
+        };
+        let bond = Bond(connector_of(&site.0)?, connector_of(&site.1)?);
+        let (sim, s, m) = (self.inner.clone(), state.inner.clone(), module.to_string());
+        let motion = py
+            .detach(move || mtran::reconfig::plan_motion(&sim, &s, &m, &bond, &settings))
+            .map_err(|e| SimError::new_err(e.to_string()))?;
+        let d = PyDict::new(py);
+        d.set_item("module", &motion.module)?;
+        d.set_item("make", motion.change.make.iter().map(bond_pair).collect::<Vec<_>>())?;
+        d.set_item("release", motion.change.release.iter().map(bond_pair).collect::<Vec<_>>())?;
+        d.set_item("waypoints", motion.waypoints.clone())?;
+        d.set_item("expanded", motion.expanded)?;
+        d.set_item("planner", motion.planner)?;
+        let n = self.inner.robot().actuator_count();
+        d.set_item("rollout", Py::new(py, PyRollout::from_rollout(motion.rollout, n))?)?;
+        Ok(d)
+    }
+
     /// Runs `params` for `seconds` from `state` (default: the robot settled at the origin)
     /// and returns the trajectory. The same as one `rollout`, with the settling done for you.
     #[pyo3(signature = (params, seconds, state = None))]
