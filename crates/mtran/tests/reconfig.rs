@@ -139,3 +139,86 @@ fn a_joint_path_that_cannot_be_followed_says_why() {
     let short = JointPath { times: vec![0.0, 1.0], angles: vec![a.clone(), a[..5].to_vec()] };
     assert!(sim.follow(&start, &short, 0.0, &RolloutOptions::default()).unwrap_err().to_string().contains("row 1"));
 }
+
+/// The four-module floor of `examples/floor4.ron`: three modules lying in a U, a walker on top.
+const FLOOR4: &str = include_str!("../examples/floor4.ron");
+
+fn floor_sim() -> Simulator {
+    let robot = Robot::new(RobotDescription::from_ron(FLOOR4, "floor4.ron").unwrap()).unwrap();
+    Simulator::new(robot, SimConfig::default(), vec![], None).unwrap()
+}
+
+/// F3 swung round to F1's free end, the walker on F3's block A.
+fn swung_and_walked() -> Vec<Bond> {
+    vec![
+        Bond(face("F1", Block::B, Face::End), face("F2", Block::A, Face::End)),
+        Bond(face("F3", Block::B, Face::End), face("F1", Block::A, Face::End)),
+        Bond(face("W", Block::A, Face::SideMinus), face("F3", Block::A, Face::SidePlus)),
+    ]
+}
+
+#[test]
+fn a_reconfiguration_sequence_is_the_shortest_and_holds_in_physics() {
+    use mtran::reconfig::{ReconfigError, SearchSettings, confirm, plan_reconfiguration};
+    let sim = floor_sim();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+    let target = swung_and_walked();
+    let astar = plan_reconfiguration(&sim, &start, &target, &SearchSettings::default()).unwrap();
+    let bfs =
+        plan_reconfiguration(&sim, &start, &target, &SearchSettings { heuristic: false, ..SearchSettings::default() })
+            .unwrap();
+    println!(
+        "A*: {} motions, {} expanded; BFS: {} motions, {} expanded",
+        astar.moves.len(),
+        astar.expanded,
+        bfs.moves.len(),
+        bfs.expanded
+    );
+    assert_eq!(astar.moves.len(), bfs.moves.len(), "A* with its heuristic finds a shortest sequence");
+    assert_eq!(astar.moves.len(), 3);
+    assert!(astar.expanded < bfs.expanded);
+    // Every motion confirmed in physics, the bonds at the end the target's.
+    let motions = confirm(&sim, &start, &astar, &MotionSettings::default()).unwrap();
+    assert_eq!(motions.len(), 3);
+    let end = &motions.last().unwrap().rollout.end;
+    let bonds = &end.topology.as_ref().unwrap().bonds;
+    let set = |bs: &[Bond]| {
+        let mut v: Vec<(String, String)> = bs
+            .iter()
+            .map(|b| {
+                let (x, y) = (b.0.to_string(), b.1.to_string());
+                if x <= y { (x, y) } else { (y, x) }
+            })
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(set(bonds), set(&target));
+    for m in &motions {
+        assert!(m.rollout.is_valid() && m.rollout.bond_changes.len() == 1);
+        println!("{} latched {:.4} u apart", m.module, m.rollout.bond_changes[0].distance);
+    }
+    // Replayed on other threads at once: the same motions bit for bit.
+    let again: Vec<_> = std::thread::scope(|s| {
+        let hs: Vec<_> =
+            (0..2).map(|_| s.spawn(|| confirm(&sim, &start, &astar, &MotionSettings::default()).unwrap())).collect();
+        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    for run in again {
+        for (x, y) in run.iter().zip(&motions) {
+            assert_eq!(x.rollout, y.rollout);
+        }
+    }
+    // A target naming a module the robot lacks, and a budget too small.
+    let mut bad = target.clone();
+    bad[0].0.module = "F9".into();
+    assert!(matches!(
+        plan_reconfiguration(&sim, &start, &bad, &SearchSettings::default()),
+        Err(ReconfigError::UnknownModule { .. })
+    ));
+    let tight = SearchSettings { max_expansions: 1, heuristic: false, ..SearchSettings::default() };
+    assert!(matches!(
+        plan_reconfiguration(&sim, &start, &target, &tight),
+        Err(ReconfigError::Unreachable { exhausted: false, .. })
+    ));
+}

@@ -13,5 +13,7 @@
 //! made and nothing made the rollout invalid (obstacles, tipping, blocks through each other).
 
 mod pivot;
+mod search;
 
 pub use pivot::{Motion, MotionError, MotionSettings, plan_motion};
+pub use search::{Move, ReconfigError, SearchSettings, Sequence, confirm, plan_reconfiguration};

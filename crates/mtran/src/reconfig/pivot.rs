@@ -113,7 +113,10 @@ pub fn plan_motion(
 ) -> Result<Motion, MotionError> {
     let robot = sim.robot_of(state)?;
     let blocks = sim.block_frames_of(state)?;
-    let angles = sim.joint_angles_of(state)?;
+    // The held angles as targets: within the joint range (a joint at its limit reads a hair
+    // past it in physics).
+    let limit = mtran_core::robot::JOINT_LIMIT_DEG;
+    let angles: Vec<f64> = sim.joint_angles_of(state)?.iter().map(|a| a.clamp(-limit, limit)).collect();
     let m = robot.module_index(module).ok_or_else(|| MotionError::UnknownModule(module.to_string()))?;
     let name = format!("{} to {}", site.0, site.1);
     let (held, free) = attached_block(&robot, module)?;
@@ -128,25 +131,12 @@ pub fn plan_motion(
 
     // The free block's frame for the module's physical angles (deg), its held block fixed.
     let held_pose = blocks[m][held.index()];
-    let free_pose = |q: &[f64]| -> Isometry3<f64> {
-        let (qa, qb) = (q[0].to_radians(), q[1].to_radians());
-        let q_held = if held == Block::A { qa } else { qb };
-        let link = held_pose * block_frame(&Isometry3::identity(), held, q_held).inverse();
-        block_frame(&link, free, if free == Block::A { qa } else { qb })
-    };
+    let free_pose = |q: &[f64]| free_block_pose(&held_pose, held, q);
     let target_module = robot.module_index(&target.module).expect("checked");
     let target_pose = blocks[target_module][target.block.index()];
     let goal = reach(&free_pose, &face, &target_pose, &target, &start)
         .map_err(|closest| MotionError::Unreachable { site: name.clone(), closest })?;
-    let clear = |q: &[f64]| sim.block_in_the_way(m, free, &free_pose(q), &blocks).is_none();
-    let limit = mtran_core::robot::JOINT_LIMIT_DEG;
-    let grid = JointGrid {
-        ranges: vec![(-limit, limit); 2],
-        step: settings.grid_step_deg,
-        check_step: settings.check_step_deg,
-        max_expansions: settings.max_expansions,
-    };
-    let found = joint_grid::plan(&grid, &start, &goal, clear)
+    let found = joint_path(sim, m, held, &blocks, &start, &goal, settings)
         .map_err(|source| MotionError::NoPath { site: name.clone(), source })?;
 
     // Timed at the joint speed, every other actuator held where it is.
@@ -198,8 +188,43 @@ pub fn plan_motion(
     })
 }
 
+/// The frame of a module's free block (u) for its physical angles `q` (degrees, block A's then
+/// block B's), its block `held` fixed at `held_pose`.
+pub(super) fn free_block_pose(held_pose: &Isometry3<f64>, held: Block, q: &[f64]) -> Isometry3<f64> {
+    let (qa, qb) = (q[0].to_radians(), q[1].to_radians());
+    let (q_held, q_free) = if held == Block::A { (qa, qb) } else { (qb, qa) };
+    let link = held_pose * block_frame(&Isometry3::identity(), held, q_held).inverse();
+    let free = if held == Block::A { Block::B } else { Block::A };
+    block_frame(&link, free, q_free)
+}
+
+/// A joint path of module `m` (its physical angles, degrees) from `start` to `goal` by
+/// joint-grid A*, its free block clear of the other blocks (at `blocks`), the ground and the
+/// obstacles all along.
+pub(super) fn joint_path(
+    sim: &Simulator,
+    m: usize,
+    held: Block,
+    blocks: &[[Isometry3<f64>; 2]],
+    start: &[f64],
+    goal: &[f64],
+    settings: &MotionSettings,
+) -> Result<joint_grid::GridPath, GridError> {
+    let held_pose = blocks[m][held.index()];
+    let free = if held == Block::A { Block::B } else { Block::A };
+    let clear = |q: &[f64]| sim.block_in_the_way(m, free, &free_block_pose(&held_pose, held, q), blocks).is_none();
+    let limit = mtran_core::robot::JOINT_LIMIT_DEG;
+    let grid = JointGrid {
+        ranges: vec![(-limit, limit); 2],
+        step: settings.grid_step_deg,
+        check_step: settings.check_step_deg,
+        max_expansions: settings.max_expansions,
+    };
+    joint_grid::plan(&grid, start, goal, clear)
+}
+
 /// The block of `module` that holds all its bonds, and its free one.
-fn attached_block(robot: &Robot, module: &str) -> Result<(Block, Block), MotionError> {
+pub(super) fn attached_block(robot: &Robot, module: &str) -> Result<(Block, Block), MotionError> {
     let mut used = [false, false];
     for b in &robot.description().bonds {
         for c in [&b.0, &b.1] {

@@ -1,0 +1,79 @@
+//! Reconfiguration sequences against the breadth-first optimum: on the four-module floor
+//! (`floor4.ron`), for several target connection graphs, the planner's A* (heuristic: the
+//! target's bonds not yet made) and breadth-first search, their sequence lengths and the
+//! configurations each expanded; then the A* sequence of the longest confirmed in physics.
+//!
+//! ```sh
+//! cargo run --release -p mtran --example reconfig_bfs
+//! ```
+
+use mtran::mtran_core::robot::{Block, Bond, Connector, Face, Robot};
+use mtran::mtran_sim::{Pose2, SimConfig, Simulator};
+use mtran::reconfig::{SearchSettings, confirm, plan_reconfiguration};
+
+fn c(module: &str, block: Block, face: Face) -> Connector {
+    Connector { module: module.into(), block, face }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/floor4.ron");
+    let sim = Simulator::new(Robot::load(path)?, SimConfig::default(), vec![], None)?;
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
+    let floor = [
+        Bond(c("F1", Block::B, Face::End), c("F2", Block::A, Face::End)),
+        Bond(c("F2", Block::B, Face::End), c("F3", Block::A, Face::End)),
+    ];
+    let w_on =
+        |block: Block, module: &str, on: Block| Bond(c("W", block, Face::SideMinus), c(module, on, Face::SidePlus));
+    let f3_swung = Bond(c("F3", Block::B, Face::End), c("F1", Block::A, Face::End));
+    let with = |extra: Vec<Bond>| floor.iter().cloned().chain(extra).collect::<Vec<_>>();
+    let instances: Vec<(&str, Vec<Bond>)> = vec![
+        ("W onto F2.B", with(vec![w_on(Block::B, "F2", Block::B)])),
+        ("W onto F3.A", with(vec![w_on(Block::A, "F3", Block::A)])),
+        ("W onto F2.A", with(vec![w_on(Block::A, "F2", Block::A)])),
+        ("W back onto F1.B", with(vec![w_on(Block::B, "F1", Block::B)])),
+        ("F3 swung to F1, W onto F2.B", vec![floor[0].clone(), f3_swung.clone(), w_on(Block::B, "F2", Block::B)]),
+        ("F3 swung to F1, W onto F3.A", vec![floor[0].clone(), f3_swung.clone(), w_on(Block::A, "F3", Block::A)]),
+    ];
+    println!("| target | A* motions | BFS motions (optimum) | A* expanded | BFS expanded |");
+    println!("|---|---|---|---|---|");
+    let mut longest = None;
+    for (name, target) in &instances {
+        let a = plan_reconfiguration(&sim, &start, target, &SearchSettings::default());
+        let b = plan_reconfiguration(
+            &sim,
+            &start,
+            target,
+            &SearchSettings { heuristic: false, ..SearchSettings::default() },
+        );
+        match (a, b) {
+            (Ok(a), Ok(b)) => {
+                println!("| {name} | {} | {} | {} | {} |", a.moves.len(), b.moves.len(), a.expanded, b.expanded);
+                if longest
+                    .as_ref()
+                    .is_none_or(|(_, l): &(&str, mtran::reconfig::Sequence)| a.moves.len() > l.moves.len())
+                {
+                    longest = Some((*name, a));
+                }
+            }
+            (a, b) => println!("| {name} | {:?} | {:?} | | |", a.err(), b.err()),
+        }
+    }
+    if let Some((name, seq)) = longest {
+        let motions = confirm(&sim, &start, &seq, &SearchSettings::default().motion)?;
+        println!("\n{name}: {} motions confirmed in physics", motions.len());
+        for m in &motions {
+            let e = &m.rollout.bond_changes[0];
+            println!(
+                "  {} to {:?}: bonds {} to {}, latched at {:.2} s, {:.4} u apart",
+                m.module,
+                m.waypoints.last().unwrap(),
+                m.change.make[0].0,
+                m.change.make[0].1,
+                e.time,
+                e.distance
+            );
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,350 @@
+//! [`plan_reconfiguration`]: a search over the robot's connection graphs whose edges are
+//! reconfiguration motions, then every motion confirmed in physics ([`confirm`]).
+//!
+//! A configuration is where every block is, every module's joint angles and the bonds. Its
+//! moves, as RoFI's planner takes them on a lattice: every module attached by one block turns
+//! its two joints to any of the quarter-turn angles (-90, 0, +90 deg), and wherever a face of
+//! its free block then meets a free face of another module's block (within 0.05 u and 3 deg),
+//! it may bond there and release the bonds of the block it was attached by, if the robot stays
+//! one piece and a joint path to those angles keeps the free block clear (joint-grid A*, as
+//! [`plan_motion`](super::plan_motion) plans it). A* over the configurations (unit cost per
+//! motion; heuristic: the target's bonds not yet made, which no motion can make faster than
+//! one at a time, so it never overestimates) or breadth-first search (the heuristic off) finds
+//! a shortest sequence to a configuration with the target's bonds.
+
+use super::pivot::{free_block_pose, joint_path};
+use super::{Motion, MotionError, MotionSettings, plan_motion};
+use mtran_core::robot::{Alignment, Block, Bond, Connector, Face, Robot};
+use mtran_sim::{SimError, SimState, Simulator};
+use nalgebra::Isometry3;
+use std::collections::{BTreeSet, BinaryHeap, HashMap};
+use thiserror::Error;
+
+/// One motion of a reconfiguration sequence: which module, and the site its free block bonds
+/// to (a face of the free block, a face of another module).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Move {
+    /// The module that moves.
+    pub module: String,
+    /// The bond it makes.
+    pub site: Bond,
+    /// Its physical joint angles at the end (block A, block B), degrees.
+    pub angles: [f64; 2],
+}
+
+/// A sequence found by [`plan_reconfiguration`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sequence {
+    /// The motions, in order.
+    pub moves: Vec<Move>,
+    /// Configurations expanded.
+    pub expanded: usize,
+    /// Configurations seen (expanded or waiting).
+    pub seen: usize,
+}
+
+/// How [`plan_reconfiguration`] searches.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SearchSettings {
+    /// A* with the missing-bonds heuristic (`true`), or breadth-first (`false`).
+    pub heuristic: bool,
+    /// The most configurations to expand.
+    pub max_expansions: usize,
+    /// How each motion's joint path is searched.
+    pub motion: MotionSettings,
+}
+
+impl Default for SearchSettings {
+    /// A*, 5,000 configurations, the default motions.
+    fn default() -> Self {
+        Self { heuristic: true, max_expansions: 5_000, motion: MotionSettings::default() }
+    }
+}
+
+/// Why no sequence was found or confirmed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum ReconfigError {
+    /// The target names a module the robot does not have.
+    #[error("the target bond {bond} names a module the robot does not have")]
+    UnknownModule {
+        /// The bond.
+        bond: String,
+    },
+    /// No sequence reaches the target within the budget, or none exists.
+    #[error("no reconfiguration reaches the target ({expanded} configurations expanded{})", if *.exhausted { ", every reachable one" } else { ", the budget" })]
+    Unreachable {
+        /// Configurations expanded.
+        expanded: usize,
+        /// Whether every reachable configuration was expanded.
+        exhausted: bool,
+    },
+    /// The simulation could not run.
+    #[error(transparent)]
+    Physics(#[from] SimError),
+    /// A motion of the sequence was not confirmed in physics.
+    #[error("motion {index} of the sequence: {source}")]
+    Motion {
+        /// Its index in the sequence.
+        index: usize,
+        /// Why.
+        source: MotionError,
+    },
+}
+
+/// A configuration of the search.
+#[derive(Clone)]
+struct Config {
+    blocks: Vec<[Isometry3<f64>; 2]>,
+    /// Physical joint angles per module (A, B), degrees.
+    angles: Vec<[f64; 2]>,
+    bonds: Vec<Bond>,
+}
+
+/// A bond as its two connectors' names in a fixed order, for sets.
+type BondKey = (String, String);
+
+/// What identifies a configuration ([`Config::key`]).
+type ConfigKey = (BTreeSet<BondKey>, Vec<[i64; 3]>);
+
+/// A configuration of the search, how it was reached (the configuration before and the
+/// motion) and its cost so far.
+type Node = (Config, Option<(usize, Move)>, usize);
+
+/// A bond with its connectors in a fixed order, for sets.
+fn key_of(b: &Bond) -> BondKey {
+    let (x, y) = (b.0.to_string(), b.1.to_string());
+    if x <= y { (x, y) } else { (y, x) }
+}
+
+impl Config {
+    /// What identifies the configuration: its bonds and where each block's centre is (to a
+    /// tenth of a unit).
+    fn key(&self) -> ConfigKey {
+        let centres = self
+            .blocks
+            .iter()
+            .flatten()
+            .map(|p| {
+                let t = p.translation.vector;
+                [(t.x * 10.0).round() as i64, (t.y * 10.0).round() as i64, (t.z * 10.0).round() as i64]
+            })
+            .collect();
+        (self.bonds.iter().map(key_of).collect(), centres)
+    }
+}
+
+/// Every face of a block.
+const FACES: [Face; 3] = [Face::End, Face::SidePlus, Face::SideMinus];
+
+/// The motions out of `c` and the configurations they give, in a fixed order.
+fn moves(sim: &Simulator, robot: &Robot, c: &Config, settings: &MotionSettings) -> Vec<(Move, Config)> {
+    let names: Vec<&str> = robot.description().modules.iter().map(|m| m.name.as_str()).collect();
+    let taken: std::collections::HashSet<(String, Block, Face)> =
+        c.bonds.iter().flat_map(|b| [&b.0, &b.1]).map(|x| (x.module.clone(), x.block, x.face)).collect();
+    let mut out = Vec::new();
+    for (m, name) in names.iter().enumerate() {
+        let Ok((held, free)) = attached_by(&c.bonds, name) else { continue };
+        for qh in [-90.0, 0.0, 90.0] {
+            for qf in [-90.0, 0.0, 90.0] {
+                let q = if held == Block::A { [qh, qf] } else { [qf, qh] };
+                let pose = free_block_pose(&c.blocks[m][held.index()], held, &q);
+                for f in FACES {
+                    let face = Connector { module: name.to_string(), block: free, face: f };
+                    for (k, other) in names.iter().enumerate() {
+                        if k == m {
+                            continue;
+                        }
+                        for b in [Block::A, Block::B] {
+                            for g in FACES {
+                                if taken.contains(&(other.to_string(), b, g)) {
+                                    continue;
+                                }
+                                let target = Connector { module: other.to_string(), block: b, face: g };
+                                let al = Alignment::of(&pose, &face, &c.blocks[k][b.index()], &target);
+                                if al.distance > 0.05 || al.normal_deg > 3.0 || al.twist_deg > 3.0 {
+                                    continue;
+                                }
+                                let site = Bond(face.clone(), target);
+                                let mut bonds: Vec<Bond> = c
+                                    .bonds
+                                    .iter()
+                                    .filter(|x| ![&x.0, &x.1].iter().any(|y| y.module == *name && y.block == held))
+                                    .cloned()
+                                    .collect();
+                                bonds.push(site.clone());
+                                if !one_piece(names.len(), &names, &bonds) {
+                                    continue;
+                                }
+                                if joint_path(sim, m, held, &c.blocks, &c.angles[m], &q, settings).is_err() {
+                                    continue;
+                                }
+                                let mut next = c.clone();
+                                next.blocks[m][free.index()] = pose;
+                                next.angles[m] = q;
+                                next.bonds = bonds;
+                                out.push((Move { module: name.to_string(), site, angles: q }, next));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The block of module `name` that holds all its bonds among `bonds`, and its free one.
+fn attached_by(bonds: &[Bond], name: &str) -> Result<(Block, Block), ()> {
+    let mut used = [false, false];
+    for c in bonds.iter().flat_map(|b| [&b.0, &b.1]) {
+        if c.module == name {
+            used[c.block.index()] = true;
+        }
+    }
+    match used {
+        [true, false] => Ok((Block::A, Block::B)),
+        [false, true] => Ok((Block::B, Block::A)),
+        _ => Err(()),
+    }
+}
+
+/// Whether `bonds` join every module into one piece.
+fn one_piece(n: usize, names: &[&str], bonds: &[Bond]) -> bool {
+    let index = |s: &str| names.iter().position(|x| *x == s).expect("a module");
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(p: &mut [usize], x: usize) -> usize {
+        let mut r = x;
+        while p[r] != r {
+            r = p[r];
+        }
+        r
+    }
+    for b in bonds {
+        let (x, y) = (find(&mut parent, index(&b.0.module)), find(&mut parent, index(&b.1.module)));
+        parent[x] = y;
+    }
+    let root = find(&mut parent, 0);
+    (1..n).all(|i| find(&mut parent, i) == root)
+}
+
+/// An open configuration: estimated total, cost so far, arrival order (ties break by it, so
+/// the search is deterministic and breadth-first among equals).
+#[derive(PartialEq, Eq)]
+struct Open {
+    f: usize,
+    g: usize,
+    order: usize,
+}
+
+impl Ord for Open {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        other.f.cmp(&self.f).then(other.order.cmp(&self.order))
+    }
+}
+
+impl PartialOrd for Open {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// A shortest sequence of reconfiguration motions from `state` to a configuration whose bonds
+/// are `target`'s (as a set), planned on the kinematics of the robot where it is (the rest of
+/// the robot taken to hold still during each motion).
+pub fn plan_reconfiguration(
+    sim: &Simulator,
+    state: &SimState,
+    target: &[Bond],
+    settings: &SearchSettings,
+) -> Result<Sequence, ReconfigError> {
+    let robot = sim.robot_of(state)?;
+    for b in target {
+        if robot.module_index(&b.0.module).is_none() || robot.module_index(&b.1.module).is_none() {
+            return Err(ReconfigError::UnknownModule { bond: format!("{} to {}", b.0, b.1) });
+        }
+    }
+    let goal: BTreeSet<BondKey> = target.iter().map(key_of).collect();
+    let angles = sim.joint_angles_of(state)?;
+    let mut q = vec![[0.0; 2]; robot.module_count()];
+    for j in robot.joints() {
+        q[j.module][j.block.index()] = robot.description().actuators[j.actuator].sign * angles[j.actuator];
+    }
+    let start = Config { blocks: sim.block_frames_of(state)?, angles: q, bonds: robot.description().bonds.clone() };
+    let h = |c: &Config| {
+        if settings.heuristic {
+            let have: BTreeSet<BondKey> = c.bonds.iter().map(key_of).collect();
+            goal.difference(&have).count()
+        } else {
+            0
+        }
+    };
+    // Every configuration seen: its key's index, the configuration, how it was reached.
+    let mut index: HashMap<ConfigKey, usize> = HashMap::new();
+    let mut nodes: Vec<Node> = Vec::new();
+    index.insert(start.key(), 0);
+    let f0 = h(&start);
+    nodes.push((start, None, 0));
+    let mut open = BinaryHeap::new();
+    open.push(Open { f: f0, g: 0, order: 0 });
+    let mut expanded = 0;
+    while let Some(Open { g, order, .. }) = open.pop() {
+        if nodes[order].2 < g {
+            continue;
+        }
+        let have: BTreeSet<BondKey> = nodes[order].0.bonds.iter().map(key_of).collect();
+        if have == goal {
+            let mut moves = Vec::new();
+            let mut at = order;
+            while let Some((parent, mv)) = nodes[at].1.clone() {
+                moves.push(mv);
+                at = parent;
+            }
+            moves.reverse();
+            return Ok(Sequence { moves, expanded, seen: nodes.len() });
+        }
+        expanded += 1;
+        if expanded > settings.max_expansions {
+            return Err(ReconfigError::Unreachable { expanded, exhausted: false });
+        }
+        let current = nodes[order].0.clone();
+        for (mv, next) in moves(sim, &robot, &current, &settings.motion) {
+            let key = next.key();
+            let g_next = g + 1;
+            match index.get(&key) {
+                Some(&i) if nodes[i].2 <= g_next => continue,
+                Some(&i) => {
+                    nodes[i] = (next, Some((order, mv)), g_next);
+                    open.push(Open { f: g_next + h(&nodes[i].0), g: g_next, order: i });
+                }
+                None => {
+                    let i = nodes.len();
+                    index.insert(key, i);
+                    let f = g_next + h(&next);
+                    nodes.push((next, Some((order, mv)), g_next));
+                    open.push(Open { f, g: g_next, order: i });
+                }
+            }
+        }
+    }
+    Err(ReconfigError::Unreachable { expanded, exhausted: true })
+}
+
+/// Runs `sequence` in physics from `state`, each motion planned again from where the robot
+/// really is ([`plan_motion`]) and confirmed; the motions, the last one's end state the
+/// robot's.
+pub fn confirm(
+    sim: &Simulator,
+    state: &SimState,
+    sequence: &Sequence,
+    settings: &MotionSettings,
+) -> Result<Vec<Motion>, ReconfigError> {
+    let mut at = state.clone();
+    let mut out = Vec::new();
+    for (index, mv) in sequence.moves.iter().enumerate() {
+        let motion = plan_motion(sim, &at, &mv.module, &mv.site, settings)
+            .map_err(|source| ReconfigError::Motion { index, source })?;
+        at = motion.rollout.end.clone();
+        out.push(motion);
+    }
+    Ok(out)
+}
