@@ -1,15 +1,17 @@
 //! Reconfiguration sequences against the breadth-first optimum: on the four-module floor
 //! (`floor4.ron`), for several target connection graphs, the planner's A* (heuristic: the
 //! target's bonds not yet made) and breadth-first search, their sequence lengths and the
-//! configurations each expanded; then the A* sequence of the longest confirmed in physics.
+//! configurations each expanded; then the A* sequence of the longest confirmed in physics and
+//! drawn (`reconfiguration.svg`, a panel per configuration).
 //!
 //! ```sh
-//! cargo run --release -p mtran --example reconfig_bfs
+//! cargo run --release -p mtran --example reconfig_bfs [OUT.svg]   # default out/reconfiguration.svg
 //! ```
 
 use mtran::mtran_core::robot::{Block, Bond, Connector, Face, Robot};
 use mtran::mtran_sim::{Pose2, SimConfig, Simulator};
 use mtran::reconfig::{SearchSettings, confirm, plan_reconfiguration};
+use mtran::report::{SequencePanel, sequence_svg};
 
 fn c(module: &str, block: Block, face: Face) -> Connector {
     Connector { module: module.into(), block, face }
@@ -62,6 +64,33 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if let Some((name, seq)) = longest {
         let motions = confirm(&sim, &start, &seq, &SearchSettings::default().motion)?;
         println!("\n{name}: {} motions confirmed in physics", motions.len());
+        let mut panels = vec![SequencePanel { caption: "start".into(), frame: sim.frame_of(&start)?, made: None }];
+        for (i, m) in motions.iter().enumerate() {
+            let end = &m.rollout.end;
+            let bond = m.change.make[0].clone();
+            let blocks = sim.block_frames_of(end)?;
+            let robot = sim.robot_of(end)?;
+            let centre = |c: &Connector| {
+                let p = blocks[robot.module_index(&c.module).unwrap()][c.block.index()].translation.vector;
+                [p.x, p.y, p.z]
+            };
+            let (a, b) = (centre(&bond.0), centre(&bond.1));
+            let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, (a[2] + b[2]) / 2.0];
+            let caption = format!("{}: {} moves ({:.0} s)", i + 1, m.module, m.path.duration());
+            panels.push(SequencePanel { caption, frame: sim.frame_of(end)?, made: Some((bond, mid)) });
+        }
+        let modules: Vec<String> = sim.robot().description().modules.iter().map(|m| m.name.clone()).collect();
+        let svg = sequence_svg(
+            &format!("floor4: {name}, {} motions, each confirmed in physics", motions.len()),
+            &panels,
+            &modules,
+        );
+        let out = std::env::args().nth(1).unwrap_or_else(|| "out/reconfiguration.svg".into());
+        if let Some(dir) = std::path::Path::new(&out).parent() {
+            std::fs::create_dir_all(dir)?;
+        }
+        std::fs::write(&out, svg)?;
+        println!("wrote {out}");
         for m in &motions {
             let e = &m.rollout.bond_changes[0];
             println!(

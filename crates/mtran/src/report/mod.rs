@@ -8,7 +8,7 @@ mod glb;
 mod json;
 mod svg;
 
-pub use svg::MAX_SNAPSHOTS;
+pub use svg::{MAX_SNAPSHOTS, SequencePanel, sequence_svg};
 
 use crate::replay::{Replay, UnderStep};
 use crate::system::{Node, System};

@@ -5,12 +5,15 @@
 //! Where things are: this file (the layout, the colours and the title lines both share),
 //! `plot.rs` (the field mapped to pixels with its axes, obstacles, start and goal; the legend;
 //! small SVG helpers), `tree.rs` (`tree.svg`), `snapshots.rs` (`snapshots.svg`: the frames
-//! it picks, their panels, the blocks drawn in their modules' colours).
+//! it picks, their panels, the blocks drawn in their modules' colours), `sequence.rs`
+//! (`reconfiguration.svg`: a reconfiguration sequence, a panel per configuration).
 
 mod plot;
+mod sequence;
 mod snapshots;
 mod tree;
 
+pub use sequence::{SequencePanel, sequence_svg};
 pub use snapshots::MAX_SNAPSHOTS;
 
 use super::PlanRun;

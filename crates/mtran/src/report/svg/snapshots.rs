@@ -260,7 +260,7 @@ fn polygon(o: &mut String, pts: &[(f64, f64)], fill: &str, opacity: f64) {
 }
 
 /// A module's colour (sRGB hex): the palette of `replay.glb`.
-fn module_colour(m: usize) -> String {
+pub(super) fn module_colour(m: usize) -> String {
     let [r, g, b] = crate::glb::module_srgb(m);
     format!("#{r:02x}{g:02x}{b:02x}")
 }
@@ -276,7 +276,7 @@ fn block_outline(b: &[f64; 7], block_a: bool) -> Vec<Vector3<f64>> {
 
 /// Draws the blocks `order` of `frame` as the hulls of their outlines projected by
 /// `project` (u to px), in their modules' colours; returns the topmost projected point.
-fn draw_blocks(
+pub(super) fn draw_blocks(
     o: &mut String,
     frame: &Frame,
     order: &[usize],
