@@ -10,6 +10,17 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 SCENARIOS = ROOT / "scenarios"
 
 
+@pytest.fixture()
+def ray_cluster():  # type: ignore[no-untyped-def]
+    """A local Ray cluster of two CPUs for one test, shut down after it."""
+    ray = pytest.importorskip("ray")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    try:
+        yield ray
+    finally:
+        ray.shutdown()
+
+
 @pytest.fixture(scope="session")
 def sim() -> mtran.Simulator:
     return mtran.Simulator(mtran.Robot.nine_module())

@@ -36,15 +36,9 @@ def test_the_local_executor_writes_the_sweep(local: tuple[pathlib.Path, list[dic
 
 
 def test_ray_with_two_workers_gives_the_same_rows(
-    local: tuple[pathlib.Path, list[dict]], tmp_path: pathlib.Path
+    local: tuple[pathlib.Path, list[dict]], tmp_path: pathlib.Path, ray_cluster: object
 ) -> None:
-    import ray
-
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    try:
-        records = mtran.bench(TINY, out=tmp_path / "ray", executor="ray")
-    finally:
-        ray.shutdown()
+    records = mtran.bench(TINY, out=tmp_path / "ray", executor="ray")
     assert _untimed(records) == _untimed(local[1])
     assert (tmp_path / "ray" / "runs.csv").read_text().count("\n") == 5
 

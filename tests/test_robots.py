@@ -65,8 +65,7 @@ def test_a_small_learn_from_python(tmp_path: Path) -> None:
         mtran.learn(robot, tmp_path, behaviours=["hop"])
 
 
-def test_learn_on_ray_gives_the_local_result(tmp_path: Path) -> None:
-    ray = pytest.importorskip("ray")
+def test_learn_on_ray_gives_the_local_result(tmp_path: Path, ray_cluster: object) -> None:
     robot = mtran.Robot.builtin("caterpillar3")
     small: dict[str, Any] = dict(
         stances=1,
@@ -80,11 +79,7 @@ def test_learn_on_ray_gives_the_local_result(tmp_path: Path) -> None:
         threads=1,
     )
     local = mtran.learn(robot, tmp_path / "local", **small)
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
-    try:
-        remote = mtran.learn(robot, tmp_path / "ray", executor="ray", **small)
-    finally:
-        ray.shutdown()
+    remote = mtran.learn(robot, tmp_path / "ray", executor="ray", **small)
     # The final run found every search done by the Ray tasks and only wrote the set and model.
     assert sorted(remote["resumed"]) == ["flat-forward", "flat-turn_left", "stances"]
     assert remote["inputs"] == local["inputs"] and remote["left_out"] == local["left_out"]

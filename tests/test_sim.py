@@ -187,3 +187,20 @@ def test_a_module_lies_down_onto_the_rail_in_a_reconfiguration_motion() -> None:
     by_hand = sim.follow(start, [0.0, 2.0], [a, down], hold=1.0,
                          docks=[{"make": m["make"], "release": m["release"]}])
     assert by_hand.valid and len(by_hand.bond_changes) == 1
+
+
+FLOOR4 = os.path.join(os.path.dirname(__file__), "..", "crates", "mtran", "examples", "floor4.ron")
+
+
+def test_a_reconfiguration_sequence_from_python_is_the_breadth_first_optimum() -> None:
+    sim = mtran.Simulator(mtran.Robot.load(FLOOR4))
+    start = sim.settle()
+    target = [("F1.B.End", "F2.A.End"), ("F2.B.End", "F3.A.End"), ("W.A.SideMinus", "F3.A.SidePlus")]
+    found = sim.plan_reconfiguration(start, target)
+    bfs = sim.plan_reconfiguration(start, target, heuristic=False, confirm=False)
+    assert len(found["moves"]) == len(bfs["moves"]) == 2
+    assert bfs["motions"] == [] and found["expanded"] <= bfs["expanded"]
+    end = found["motions"][-1]["rollout"].end
+    assert sorted(tuple(sorted(b)) for b in end.bonds) == sorted(tuple(sorted(b)) for b in target)
+    with pytest.raises(mtran.SimError, match="no reconfiguration"):
+        sim.plan_reconfiguration(start, target, heuristic=False, max_expansions=1)

@@ -235,6 +235,14 @@ class Simulator:
         joint_speed_deg_s: float = 45.0,
         hold: float = 1.0,
     ) -> dict[str, Any]: ...
+    def plan_reconfiguration(
+        self,
+        state: State,
+        target: Sequence[Tuple[str, str]],
+        heuristic: bool = True,
+        max_expansions: int = 5000,
+        confirm: bool = True,
+    ) -> dict[str, Any]: ...
     def rebond(
         self,
         state: State,

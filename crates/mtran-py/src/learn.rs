@@ -80,11 +80,10 @@ fn _learn(
                 .map(|r| serde_json::to_string(&r).expect("plain data"))
         }
     })?;
-    match text {
-        Ok(t) => Ok(t),
-        Err(LearnError::Settings(e)) => Err(PyValueError::new_err(e)),
-        Err(e) => Err(PyRuntimeError::new_err(e.to_string())),
-    }
+    text.map_err(|e| match e {
+        LearnError::Settings(e) => PyValueError::new_err(e),
+        e => PyRuntimeError::new_err(e.to_string()),
+    })
 }
 
 pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

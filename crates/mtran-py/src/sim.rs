@@ -590,6 +590,56 @@ impl PySimulator {
         Ok(d)
     }
 
+    /// A shortest sequence of reconfiguration motions from `state` to a configuration whose
+    /// bonds are `target` (connector pairs), found by A* over the robot's connection graphs
+    /// (`heuristic=False`: breadth-first), and, with `confirm` (the default), every motion
+    /// run in physics. Returns a dict: `moves` (each `(module, (face, face))`), `expanded`,
+    /// `motions` (with `confirm`: per motion the dict `plan_motion` gives). Raises `SimError`
+    /// saying why when no sequence is found within `max_expansions` or a motion fails.
+    #[pyo3(signature = (state, target, heuristic = true, max_expansions = 5000, confirm = true))]
+    fn plan_reconfiguration<'py>(
+        &self,
+        py: Python<'py>,
+        state: &PyState,
+        target: Vec<(String, String)>,
+        heuristic: bool,
+        max_expansions: usize,
+        confirm: bool,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        use mtran::reconfig::{SearchSettings, confirm as run, plan_reconfiguration};
+        let target = bonds_of(&target)?;
+        let settings = SearchSettings { heuristic, max_expansions, ..SearchSettings::default() };
+        let (sim, s) = (self.inner.clone(), state.inner.clone());
+        let found = py
+            .detach(move || -> Result<_, mtran::reconfig::ReconfigError> {
+                let seq = plan_reconfiguration(&sim, &s, &target, &settings)?;
+                let motions = if confirm { run(&sim, &s, &seq, &settings.motion)? } else { Vec::new() };
+                Ok((seq, motions))
+            })
+            .map_err(|e| SimError::new_err(e.to_string()))?;
+        let (seq, motions) = found;
+        let d = PyDict::new(py);
+        let moves: Vec<(String, (String, String))> =
+            seq.moves.iter().map(|m| (m.module.clone(), bond_pair(&m.site))).collect();
+        d.set_item("moves", moves)?;
+        d.set_item("expanded", seq.expanded)?;
+        let n = self.inner.robot().actuator_count();
+        let mut out = Vec::new();
+        for m in motions {
+            let md = PyDict::new(py);
+            md.set_item("module", &m.module)?;
+            md.set_item("make", m.change.make.iter().map(bond_pair).collect::<Vec<_>>())?;
+            md.set_item("release", m.change.release.iter().map(bond_pair).collect::<Vec<_>>())?;
+            md.set_item("waypoints", m.waypoints.clone())?;
+            md.set_item("expanded", m.expanded)?;
+            md.set_item("planner", m.planner)?;
+            md.set_item("rollout", Py::new(py, PyRollout::from_rollout(m.rollout, n))?)?;
+            out.push(md);
+        }
+        d.set_item("motions", out)?;
+        Ok(d)
+    }
+
     /// Runs `params` for `seconds` from `state` (default: the robot settled at the origin)
     /// and returns the trajectory. The same as one `rollout`, with the settling done for you.
     #[pyo3(signature = (params, seconds, state = None))]

@@ -177,7 +177,7 @@ where
             propagation: Duration::ZERO,
             recovery: Recovery::new(&self.settings.model),
             explored: Vec::new(),
-            stats: ModelStats { primitives: self.steps.primitives.iter().map(Vec::len).sum(), ..Default::default() },
+            stats: ModelStats { primitives: self.steps.primitive_count(), ..Default::default() },
         };
         let reason = loop {
             let here = self.here(&w);
@@ -194,7 +194,7 @@ where
                     // Nor a step back: plan on with the steps the model knows less well.
                     Replan::Exhausted if self.settings.model.untrusted && self.steps.loosen() => {
                         w.recovery.restart();
-                        w.stats.primitives = self.steps.primitives.iter().map(Vec::len).sum();
+                        w.stats.primitives = self.steps.primitive_count();
                         continue;
                     }
                     Replan::Exhausted => break Stop::Exhausted,

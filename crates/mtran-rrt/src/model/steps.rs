@@ -149,6 +149,11 @@ impl<M: MotionModel> Steps<M> {
         if self.loose { valid_always(p) } else { trusted(p) }
     }
 
+    /// How many primitives the lattice holds in all its modes.
+    pub(super) fn primitive_count(&self) -> usize {
+        self.primitives.iter().map(Vec::len).sum()
+    }
+
     /// Loosens the trust rule for the rest of the walk: every step valid in all its samples
     /// is searched, however far they spread (the clearance check still charges the spread);
     /// a derived weight is derived again from them.
@@ -158,7 +163,7 @@ impl<M: MotionModel> Steps<M> {
             return false;
         }
         self.loose = true;
-        let before: usize = self.primitives.iter().map(Vec::len).sum();
+        let before = self.primitive_count();
         self.primitives = self.select_primitives(self.overhead);
         self.refresh_limits();
         if self.derived {

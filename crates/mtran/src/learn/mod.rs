@@ -379,7 +379,7 @@ pub fn learn_task(
         let known: Vec<String> = tasks.iter().map(Task::key).collect();
         return Err(LearnError::Settings(format!("no search `{key}`; this robot's are {}", known.join(", "))));
     };
-    let ((_, _), reused) = output::cached(out, key, &b.report.fingerprint, || {
+    let (_, reused) = output::cached(out, key, &b.report.fingerprint, || {
         learn_one(&b.sim, &b.fine, &b.pool, &b.genes, task, settings, &|| {}, stop)
     })?;
     Ok(reused)
