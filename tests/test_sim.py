@@ -142,32 +142,11 @@ def test_a_change_of_bonds_that_cannot_be_made_says_why() -> None:
         sim.rollout(start, mtran.Params([0.0], [0.0, 0.0], [0.0], 180.0, robot=sim.robot), 0.1, docks=[{"made": []}])
 
 
-RAIL = """RobotDescription(name: "rail", reference: "R1", heading: [(module: "R1", block: A)],
-    modules: [
-      (name: "R1", position: (0.5, 0, 0), x_axis: (1, 0, 0), joint_axis: (0, 1, 0)),
-      (name: "R2", position: (2.5, 0, 0), x_axis: (1, 0, 0), joint_axis: (0, 1, 0)),
-      (name: "L1", position: (0, 1, 0.5), x_axis: (0, 0, 1), joint_axis: (0, 1, 0)),
-    ],
-    bonds: [
-      ((module: "R1", block: B, face: End), (module: "R2", block: A, face: End)),
-      ((module: "L1", block: A, face: SideMinus), (module: "R1", block: A, face: SidePlus)),
-    ],
-    actuators: [
-      (name: "r1a", module: "R1", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "r1b", module: "R1", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "r2a", module: "R2", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "r2b", module: "R2", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "l1a", module: "L1", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "l1b", module: "L1", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
-    ],
-    edges: [(from: "r1a", to: "r1b", phi: "phi1"), (from: "r1b", to: "r2a", phi: "phi1"),
-            (from: "r2a", to: "r2b", phi: "phi1"), (from: "r1a", to: "l1a", phi: "phi1"),
-            (from: "l1a", to: "l1b", phi: "phi1")],
-)"""
+RAIL3 = os.path.join(os.path.dirname(__file__), "..", "crates", "mtran", "examples", "rail3.ron")
 
 
 def test_a_module_lies_down_onto_the_rail_in_a_reconfiguration_motion() -> None:
-    sim = mtran.Simulator(mtran.Robot.from_ron(RAIL, "rail.ron"))
+    sim = mtran.Simulator(mtran.Robot.load(RAIL3))
     start = sim.settle()
     m = sim.plan_motion(start, "L1", ("L1.B.SideMinus", "R1.B.SidePlus"))
     assert m["planner"] == "joint-grid A*" and m["module"] == "L1"

@@ -218,6 +218,19 @@ fn change_of(d: &Bound<'_, PyAny>) -> PyResult<BondChange> {
     Ok(BondChange { make: list("make")?, release: list("release")? })
 }
 
+/// A reconfiguration motion as the dict `Simulator.plan_motion` returns (`n` actuators).
+fn motion_dict(py: Python<'_>, m: mtran::reconfig::Motion, n: usize) -> PyResult<Bound<'_, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("module", &m.module)?;
+    d.set_item("make", m.change.make.iter().map(bond_pair).collect::<Vec<_>>())?;
+    d.set_item("release", m.change.release.iter().map(bond_pair).collect::<Vec<_>>())?;
+    d.set_item("waypoints", m.waypoints.clone())?;
+    d.set_item("expanded", m.expanded)?;
+    d.set_item("planner", m.planner)?;
+    d.set_item("rollout", Py::new(py, PyRollout::from_rollout(m.rollout, n))?)?;
+    Ok(d)
+}
+
 fn invalid_name(i: Option<Invalid>) -> Option<&'static str> {
     i.map(|v| v.name())
 }
@@ -578,16 +591,7 @@ impl PySimulator {
         let motion = py
             .detach(move || mtran::reconfig::plan_motion(&sim, &s, &m, &bond, &settings))
             .map_err(|e| SimError::new_err(e.to_string()))?;
-        let d = PyDict::new(py);
-        d.set_item("module", &motion.module)?;
-        d.set_item("make", motion.change.make.iter().map(bond_pair).collect::<Vec<_>>())?;
-        d.set_item("release", motion.change.release.iter().map(bond_pair).collect::<Vec<_>>())?;
-        d.set_item("waypoints", motion.waypoints.clone())?;
-        d.set_item("expanded", motion.expanded)?;
-        d.set_item("planner", motion.planner)?;
-        let n = self.inner.robot().actuator_count();
-        d.set_item("rollout", Py::new(py, PyRollout::from_rollout(motion.rollout, n))?)?;
-        Ok(d)
+        motion_dict(py, motion, self.inner.robot().actuator_count())
     }
 
     /// A shortest sequence of reconfiguration motions from `state` to a configuration whose
@@ -624,18 +628,7 @@ impl PySimulator {
         d.set_item("moves", moves)?;
         d.set_item("expanded", seq.expanded)?;
         let n = self.inner.robot().actuator_count();
-        let mut out = Vec::new();
-        for m in motions {
-            let md = PyDict::new(py);
-            md.set_item("module", &m.module)?;
-            md.set_item("make", m.change.make.iter().map(bond_pair).collect::<Vec<_>>())?;
-            md.set_item("release", m.change.release.iter().map(bond_pair).collect::<Vec<_>>())?;
-            md.set_item("waypoints", m.waypoints.clone())?;
-            md.set_item("expanded", m.expanded)?;
-            md.set_item("planner", m.planner)?;
-            md.set_item("rollout", Py::new(py, PyRollout::from_rollout(m.rollout, n))?)?;
-            out.push(md);
-        }
+        let out = motions.into_iter().map(|m| motion_dict(py, m, n)).collect::<PyResult<Vec<_>>>()?;
         d.set_item("motions", out)?;
         Ok(d)
     }

@@ -7,36 +7,16 @@ use mtran::mtran_core::robot::{Block, Bond, Connector, Face};
 use mtran::mtran_sim::{JointPath, Pose2, RolloutOptions, SimConfig, SimError, Simulator};
 use mtran::reconfig::{MotionError, MotionSettings, plan_motion};
 
-/// A rail of two modules on the ground (R1, R2, joint axes across it) and a module L1 standing
-/// on its block A beside R1's block A, bonded side to side.
-const RAIL: &str = r#"RobotDescription(name: "rail", reference: "R1", heading: [(module: "R1", block: A)],
-    modules: [
-      (name: "R1", position: (0.5, 0, 0), x_axis: (1, 0, 0), joint_axis: (0, 1, 0)),
-      (name: "R2", position: (2.5, 0, 0), x_axis: (1, 0, 0), joint_axis: (0, 1, 0)),
-      (name: "L1", position: (0, 1, 0.5), x_axis: (0, 0, 1), joint_axis: (0, 1, 0)),
-    ],
-    bonds: [
-      ((module: "R1", block: B, face: End), (module: "R2", block: A, face: End)),
-      ((module: "L1", block: A, face: SideMinus), (module: "R1", block: A, face: SidePlus)),
-    ],
-    actuators: [
-      (name: "r1a", module: "R1", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "r1b", module: "R1", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "r2a", module: "R2", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "r2b", module: "R2", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "l1a", module: "L1", block: A, sign: 1, alpha: "alpha1", beta: "beta1"),
-      (name: "l1b", module: "L1", block: B, sign: 1, alpha: "alpha1", beta: "beta1"),
-    ],
-    edges: [(from: "r1a", to: "r1b", phi: "phi1"), (from: "r1b", to: "r2a", phi: "phi1"), (from: "r2a", to: "r2b", phi: "phi1"),
-            (from: "r1a", to: "l1a", phi: "phi1"), (from: "l1a", to: "l1b", phi: "phi1")],
-)"#;
+/// The robot of `examples/rail3.ron`: a rail of two modules on the ground (R1, R2, joint axes
+/// across it) and a module L1 standing on its block A beside R1's block A, bonded side to side.
+const RAIL: &str = include_str!("../examples/rail3.ron");
 
 fn face(module: &str, block: Block, face: Face) -> Connector {
     Connector { module: module.into(), block, face }
 }
 
 fn sim() -> Simulator {
-    let robot = Robot::new(RobotDescription::from_ron(RAIL, "rail.ron").unwrap()).unwrap();
+    let robot = Robot::new(RobotDescription::from_ron(RAIL, "rail3.ron").unwrap()).unwrap();
     Simulator::new(robot, SimConfig::default(), vec![], None).unwrap()
 }
 
