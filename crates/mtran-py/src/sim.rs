@@ -588,9 +588,13 @@ impl PySimulator {
         };
         let bond = Bond(connector_of(&site.0)?, connector_of(&site.1)?);
         let (sim, s, m) = (self.inner.clone(), state.inner.clone(), module.to_string());
-        let motion = py
-            .detach(move || mtran::reconfig::plan_motion(&sim, &s, &m, &bond, &settings))
-            .map_err(|e| SimError::new_err(e.to_string()))?;
+        let cancel = Arc::new(AtomicBool::new(false));
+        let c = cancel.clone();
+        let motion = interruptible(py, &cancel, move || {
+            let stop = || c.load(Ordering::Relaxed);
+            mtran::reconfig::plan_motion_until(&sim, &s, &m, &bond, &settings, Some(&stop))
+        })?
+        .map_err(|e| SimError::new_err(e.to_string()))?;
         motion_dict(py, motion, self.inner.robot().actuator_count())
     }
 
@@ -610,17 +614,20 @@ impl PySimulator {
         max_expansions: usize,
         confirm: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        use mtran::reconfig::{SearchSettings, confirm as run, plan_reconfiguration};
+        use mtran::reconfig::{SearchSettings, confirm_until, plan_reconfiguration_until};
         let target = bonds_of(&target)?;
         let settings = SearchSettings { heuristic, max_expansions, ..SearchSettings::default() };
         let (sim, s) = (self.inner.clone(), state.inner.clone());
-        let found = py
-            .detach(move || -> Result<_, mtran::reconfig::ReconfigError> {
-                let seq = plan_reconfiguration(&sim, &s, &target, &settings)?;
-                let motions = if confirm { run(&sim, &s, &seq, &settings.motion)? } else { Vec::new() };
-                Ok((seq, motions))
-            })
-            .map_err(|e| SimError::new_err(e.to_string()))?;
+        let cancel = Arc::new(AtomicBool::new(false));
+        let c = cancel.clone();
+        let found = interruptible(py, &cancel, move || -> Result<_, mtran::reconfig::ReconfigError> {
+            let stop = || c.load(Ordering::Relaxed);
+            let seq = plan_reconfiguration_until(&sim, &s, &target, &settings, Some(&stop))?;
+            let motions =
+                if confirm { confirm_until(&sim, &s, &seq, &settings.motion, Some(&stop))? } else { Vec::new() };
+            Ok((seq, motions))
+        })?
+        .map_err(|e| SimError::new_err(e.to_string()))?;
         let (seq, motions) = found;
         let d = PyDict::new(py);
         let moves: Vec<(String, (String, String))> =

@@ -202,3 +202,19 @@ fn a_reconfiguration_sequence_is_the_shortest_and_holds_in_physics() {
         Err(ReconfigError::Unreachable { exhausted: false, .. })
     ));
 }
+
+#[test]
+fn a_stop_ends_a_motion_and_a_search_at_once_and_loses_nothing() {
+    use mtran::reconfig::{ReconfigError, SearchSettings, plan_motion_until, plan_reconfiguration_until};
+    let sim = sim();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+    let stop = || true;
+    let e = plan_motion_until(&sim, &start, "L1", &onto_r1b(), &MotionSettings::default(), Some(&stop)).unwrap_err();
+    assert_eq!(e, MotionError::Physics(SimError::Cancelled));
+    let floor = floor_sim();
+    let s = floor.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+    let e = plan_reconfiguration_until(&floor, &s, &swung_and_walked(), &SearchSettings::default(), Some(&stop));
+    assert_eq!(e.unwrap_err(), ReconfigError::Physics(SimError::Cancelled));
+    // The state the caller had still plans the motion.
+    assert!(plan_motion_until(&sim, &start, "L1", &onto_r1b(), &MotionSettings::default(), None).is_ok());
+}

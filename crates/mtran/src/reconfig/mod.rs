@@ -15,5 +15,8 @@
 mod pivot;
 mod search;
 
-pub use pivot::{Motion, MotionError, MotionSettings, plan_motion};
-pub use search::{Move, ReconfigError, SearchSettings, Sequence, confirm, plan_reconfiguration};
+pub use pivot::{Motion, MotionError, MotionSettings, plan_motion, plan_motion_until};
+pub use search::{
+    Move, ReconfigError, SearchSettings, Sequence, confirm, confirm_until, plan_reconfiguration,
+    plan_reconfiguration_until,
+};

@@ -111,6 +111,19 @@ pub fn plan_motion(
     site: &Bond,
     settings: &MotionSettings,
 ) -> Result<Motion, MotionError> {
+    plan_motion_until(sim, state, module, site, settings, None)
+}
+
+/// [`plan_motion`] that gives up with [`SimError::Cancelled`] at the first physics step at
+/// which `stop()` is true (a cancel flag, a deadline).
+pub fn plan_motion_until(
+    sim: &Simulator,
+    state: &SimState,
+    module: &str,
+    site: &Bond,
+    settings: &MotionSettings,
+    stop: Option<&dyn Fn() -> bool>,
+) -> Result<Motion, MotionError> {
     let robot = sim.robot_of(state)?;
     let blocks = sim.block_frames_of(state)?;
     // The held angles as targets: within the joint range (a joint at its limit reads a hair
@@ -159,7 +172,8 @@ pub fn plan_motion(
         .collect();
     let change = BondChange { make: vec![site.clone()], release: held_bonds };
     let docks = [change.clone()];
-    let rollout = sim.follow(state, &path, settings.hold_s, &RolloutOptions { docks: &docks, ..Default::default() })?;
+    let rollout =
+        sim.follow(state, &path, settings.hold_s, &RolloutOptions { docks: &docks, stop, ..Default::default() })?;
     if let Some(why) = rollout.invalid {
         let why = match why {
             Invalid::SelfCollision { first, second } => {

@@ -13,7 +13,7 @@
 //! a shortest sequence to a configuration with the target's bonds.
 
 use super::pivot::{free_block_pose, joint_path};
-use super::{Motion, MotionError, MotionSettings, plan_motion};
+use super::{Motion, MotionError, MotionSettings, plan_motion_until};
 use mtran_core::robot::{Alignment, Block, Bond, Connector, Face, Robot};
 use mtran_sim::{SimError, SimState, Simulator};
 use nalgebra::Isometry3;
@@ -257,6 +257,18 @@ pub fn plan_reconfiguration(
     target: &[Bond],
     settings: &SearchSettings,
 ) -> Result<Sequence, ReconfigError> {
+    plan_reconfiguration_until(sim, state, target, settings, None)
+}
+
+/// [`plan_reconfiguration`] that gives up with [`SimError::Cancelled`] at the first
+/// configuration it would expand once `stop()` is true.
+pub fn plan_reconfiguration_until(
+    sim: &Simulator,
+    state: &SimState,
+    target: &[Bond],
+    settings: &SearchSettings,
+    stop: Option<&dyn Fn() -> bool>,
+) -> Result<Sequence, ReconfigError> {
     let robot = sim.robot_of(state)?;
     for b in target {
         if robot.module_index(&b.0.module).is_none() || robot.module_index(&b.1.module).is_none() {
@@ -302,6 +314,9 @@ pub fn plan_reconfiguration(
             moves.reverse();
             return Ok(Sequence { moves, expanded, seen: nodes.len() });
         }
+        if stop.is_some_and(|stop| stop()) {
+            return Err(ReconfigError::Physics(SimError::Cancelled));
+        }
         expanded += 1;
         if expanded > settings.max_expansions {
             return Err(ReconfigError::Unreachable { expanded, exhausted: false });
@@ -338,10 +353,23 @@ pub fn confirm(
     sequence: &Sequence,
     settings: &MotionSettings,
 ) -> Result<Vec<Motion>, ReconfigError> {
+    confirm_until(sim, state, sequence, settings, None)
+}
+
+/// [`confirm`] that gives up with [`SimError::Cancelled`] at the first physics step at which
+/// `stop()` is true; the motions confirmed before it are lost with the error, the state the
+/// caller had is not.
+pub fn confirm_until(
+    sim: &Simulator,
+    state: &SimState,
+    sequence: &Sequence,
+    settings: &MotionSettings,
+    stop: Option<&dyn Fn() -> bool>,
+) -> Result<Vec<Motion>, ReconfigError> {
     let mut at = state.clone();
     let mut out = Vec::new();
     for (index, mv) in sequence.moves.iter().enumerate() {
-        let motion = plan_motion(sim, &at, &mv.module, &mv.site, settings)
+        let motion = plan_motion_until(sim, &at, &mv.module, &mv.site, settings, stop)
             .map_err(|source| ReconfigError::Motion { index, source })?;
         at = motion.rollout.end.clone();
         out.push(motion);
