@@ -345,7 +345,7 @@ pub fn plan_reconfiguration_until(
 }
 
 /// Runs `sequence` in physics from `state`, each motion planned again from where the robot
-/// really is ([`plan_motion`]) and confirmed; the motions, the last one's end state the
+/// really is ([`plan_motion`](super::plan_motion)) and confirmed; the motions, the last one's end state the
 /// robot's.
 pub fn confirm(
     sim: &Simulator,
