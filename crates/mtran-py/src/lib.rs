@@ -14,6 +14,7 @@ mod learn;
 mod oscillators;
 mod plan;
 mod sim;
+mod state;
 
 use pyo3::prelude::*;
 use std::sync::Arc;

@@ -3,7 +3,8 @@
 use crate::core::PyParams;
 use crate::errors::{ScenarioError, scenario_error};
 use crate::interruptible;
-use crate::sim::{PyObstacle, PySimulator, PyState, Samples};
+use crate::sim::{PyObstacle, PySimulator};
+use crate::state::{PyState, Samples};
 use mtran::{Overrides, PlanRun, Scenario, Start, System};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray2};
