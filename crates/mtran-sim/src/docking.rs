@@ -106,10 +106,10 @@ impl Simulator {
             }
         }
         // Physical angles (rad) and rates (rad/s) by module and block.
-        let rates = self.joint_rates(sets, state);
+        let rates = self.joint_rates(state);
         let (mut q, mut dq) = (vec![[0.0; 2]; robot.module_count()], vec![[0.0; 2]; robot.module_count()]);
         for (j, info) in robot.joints().iter().enumerate() {
-            q[info.module][info.block.index()] = info.assembled_angle + info.direction * state.joint_coords[j] as f64;
+            q[info.module][info.block.index()] = info.physical_angle(state.joint_coords[j] as f64);
             dq[info.module][info.block.index()] = info.direction * rates[j];
         }
         let angles_deg: Vec<[f64; 2]> = q.iter().map(|a| a.map(f64::to_degrees)).collect();
@@ -175,7 +175,7 @@ impl Simulator {
     }
 
     /// Each joint's coordinate rate (rad/s) in `state`, in joint order.
-    fn joint_rates(&self, _sets: &Sets, state: &SimState) -> Vec<f64> {
+    fn joint_rates(&self, state: &SimState) -> Vec<f64> {
         self.joint_slots().into_iter().map(|s| state.velocities[s] as f64).collect()
     }
 

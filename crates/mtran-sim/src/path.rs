@@ -56,12 +56,11 @@ impl JointPath {
         let k = self.times.partition_point(|&x| x <= t).clamp(1, self.times.len() - 1);
         let (t0, t1) = (self.times[k - 1], self.times[k]);
         let s = ((t - t0) / (t1 - t0)).clamp(0.0, 1.0);
-        let moving = t < t1 || k < self.times.len() - 1;
         for i in 0..a.len() {
             let (x0, x1) = (self.angles[k - 1][i], self.angles[k][i]);
             // Exactly the row's angle at either end and along a held stretch (bit for bit).
             a[i] = if x0 == x1 { x0 } else { x0 * (1.0 - s) + x1 * s }.to_radians();
-            da[i] = if moving && t >= t0 { ((x1 - x0) / (t1 - t0)).to_radians() } else { 0.0 };
+            da[i] = if t < t1 { ((x1 - x0) / (t1 - t0)).to_radians() } else { 0.0 };
         }
     }
 }

@@ -467,7 +467,7 @@ impl Simulator {
             for (j, info) in self.robot.joints().iter().enumerate() {
                 let (_, id) = sets.multibody_joints.get(self.joint_handles[j]).expect("joint");
                 let c = mb.link(id).expect("link").joint().coords()[3] as f64;
-                out[info.actuator] = info.sign * (info.assembled_angle + info.direction * c).to_degrees();
+                out[info.actuator] = info.sign * info.physical_angle(c).to_degrees();
             }
         }
         out

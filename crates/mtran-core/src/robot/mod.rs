@@ -34,6 +34,7 @@ pub use description::{
 pub use docking::{Alignment, BondChange};
 pub use error::RobotError;
 pub use geometry::{JOINT_LIMIT_DEG, block_frame};
+pub use union_find::UnionFind;
 
 use crate::network::OscillatorNetwork;
 use crate::oscillator::{DEFAULT_GAIN, Drive, Oscillators};
@@ -89,6 +90,12 @@ impl JointInfo {
     /// [`JointInfo::axis`] relative to the parent (the convention of a hinge in MJCF as well).
     pub fn target(&self, a: f64, da: f64) -> (f64, f64) {
         (self.direction * (self.sign * a - self.assembled_angle), self.direction * self.sign * da)
+    }
+
+    /// The physical angle `q` (rad) at joint coordinate `coord` (rad): the inverse of
+    /// [`JointInfo::target`]'s coordinate, `assembled_angle + direction * coord`.
+    pub fn physical_angle(&self, coord: f64) -> f64 {
+        self.assembled_angle + self.direction * coord
     }
 
     /// The joint's range in its coordinate (rad): the physical limits of +-[`JOINT_LIMIT_DEG`]

@@ -1,16 +1,16 @@
 //! A union-find over `0..n`, for the bonds' connectivity.
 
 /// Disjoint sets over `0..n`: `0[x]` is `x`'s parent, a root is its own parent.
-pub(super) struct UnionFind(Vec<usize>);
+pub struct UnionFind(Vec<usize>);
 
 impl UnionFind {
     /// `n` singletons.
-    pub(super) fn new(n: usize) -> Self {
+    pub fn new(n: usize) -> Self {
         Self((0..n).collect())
     }
 
     /// The root of `x`'s set (halving the path on the way).
-    pub(super) fn find(&mut self, mut x: usize) -> usize {
+    pub fn find(&mut self, mut x: usize) -> usize {
         while self.0[x] != x {
             self.0[x] = self.0[self.0[x]];
             x = self.0[x];
@@ -19,14 +19,14 @@ impl UnionFind {
     }
 
     /// Merges the sets of `a` and `b`; `false` if they were already one.
-    pub(super) fn union(&mut self, a: usize, b: usize) -> bool {
+    pub fn union(&mut self, a: usize, b: usize) -> bool {
         let (a, b) = (self.find(a), self.find(b));
         self.0[a] = b;
         a != b
     }
 
     /// The root of `x`'s set, without changing the paths.
-    pub(super) fn clone_find(&self, mut x: usize) -> usize {
+    pub fn clone_find(&self, mut x: usize) -> usize {
         while self.0[x] != x {
             x = self.0[x];
         }

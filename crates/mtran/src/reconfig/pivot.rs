@@ -132,15 +132,14 @@ pub fn plan_motion_until(
     let angles: Vec<f64> = sim.joint_angles_of(state)?.iter().map(|a| a.clamp(-limit, limit)).collect();
     let m = robot.module_index(module).ok_or_else(|| MotionError::UnknownModule(module.to_string()))?;
     let name = format!("{} to {}", site.0, site.1);
-    let (held, free) = attached_block(&robot, module)?;
+    let (held, free) = attached_block(&robot.description().bonds, module)?;
     let (face, target) = site_faces(&robot, module, free, site, &name)?;
     let joint = |b: Block| {
         let j = robot.joints().iter().find(|j| j.module == m && j.block == b).expect("every block has a joint");
         (j.actuator, robot.description().actuators[j.actuator].sign)
     };
     let ((act_a, sign_a), (act_b, sign_b)) = (joint(Block::A), joint(Block::B));
-    let physical = |a: &[f64]| [sign_a * a[act_a], sign_b * a[act_b]];
-    let start = physical(&angles);
+    let start = physical_angles(&robot, &angles)[m];
 
     // The free block's frame for the module's physical angles (deg), its held block fixed.
     let held_pose = blocks[m][held.index()];
@@ -237,24 +236,31 @@ pub(super) fn joint_path(
     joint_grid::plan(&grid, start, goal, clear)
 }
 
-/// The block of `module` that holds all its bonds, and its free one.
-pub(super) fn attached_block(robot: &Robot, module: &str) -> Result<(Block, Block), MotionError> {
+/// The block of `module` that holds all its bonds among `bonds`, and its free one.
+pub(super) fn attached_block(bonds: &[Bond], module: &str) -> Result<(Block, Block), MotionError> {
     let mut used = [false, false];
-    for b in &robot.description().bonds {
-        for c in [&b.0, &b.1] {
-            if c.module == module {
-                used[c.block.index()] = true;
-            }
+    for c in bonds.iter().flat_map(|b| [&b.0, &b.1]) {
+        if c.module == module {
+            used[c.block.index()] = true;
         }
     }
+    let attached = |what: &str| MotionError::NotAttachedByOneBlock { module: module.into(), attached: what.into() };
     match used {
         [true, false] => Ok((Block::A, Block::B)),
         [false, true] => Ok((Block::B, Block::A)),
-        [true, true] => {
-            Err(MotionError::NotAttachedByOneBlock { module: module.into(), attached: "both blocks".into() })
-        }
-        [false, false] => Err(MotionError::NotAttachedByOneBlock { module: module.into(), attached: "nothing".into() }),
+        [true, true] => Err(attached("both blocks")),
+        [false, false] => Err(attached("nothing")),
     }
+}
+
+/// Every module's physical joint angles (block A, block B), degrees, from actuator angles
+/// (actuator order and convention, as [`Simulator::joint_angles_of`] gives them).
+pub(super) fn physical_angles(robot: &Robot, angles: &[f64]) -> Vec<[f64; 2]> {
+    let mut q = vec![[0.0; 2]; robot.module_count()];
+    for j in robot.joints() {
+        q[j.module][j.block.index()] = robot.description().actuators[j.actuator].sign * angles[j.actuator];
+    }
+    q
 }
 
 /// The site's face on the moving module's free block and the face it goes to, in that order.

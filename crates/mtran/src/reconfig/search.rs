@@ -12,9 +12,9 @@
 //! one at a time, so it never overestimates) or breadth-first search (the heuristic off) finds
 //! a shortest sequence to a configuration with the target's bonds.
 
-use super::pivot::{free_block_pose, joint_path};
+use super::pivot::{attached_block, free_block_pose, joint_path, physical_angles};
 use super::{Motion, MotionError, MotionSettings, plan_motion_until};
-use mtran_core::robot::{Alignment, Block, Bond, Connector, Face, Robot};
+use mtran_core::robot::{Alignment, Block, Bond, Connector, Face, Robot, UnionFind};
 use mtran_sim::{SimError, SimState, Simulator};
 use nalgebra::Isometry3;
 use std::collections::{BTreeSet, BinaryHeap, HashMap};
@@ -136,56 +136,53 @@ impl Config {
 /// Every face of a block.
 const FACES: [Face; 3] = [Face::End, Face::SidePlus, Face::SideMinus];
 
-/// The motions out of `c` and the configurations they give, in a fixed order.
+/// The motions out of `c` and the configurations they give, in a fixed order (modules, then
+/// their angles, their free block's faces, the free faces of the other modules).
 fn moves(sim: &Simulator, robot: &Robot, c: &Config, settings: &MotionSettings) -> Vec<(Move, Config)> {
     let names: Vec<&str> = robot.description().modules.iter().map(|m| m.name.as_str()).collect();
-    let taken: std::collections::HashSet<(String, Block, Face)> =
-        c.bonds.iter().flat_map(|b| [&b.0, &b.1]).map(|x| (x.module.clone(), x.block, x.face)).collect();
+    let taken: std::collections::HashSet<&Connector> = c.bonds.iter().flat_map(|b| [&b.0, &b.1]).collect();
+    // Every face no bond uses, with its module's index.
+    let free_faces: Vec<(usize, Connector)> = names
+        .iter()
+        .enumerate()
+        .flat_map(|(k, name)| {
+            [Block::A, Block::B]
+                .into_iter()
+                .flat_map(move |block| FACES.map(|face| (k, Connector { module: name.to_string(), block, face })))
+        })
+        .filter(|(_, f)| !taken.contains(f))
+        .collect();
     let mut out = Vec::new();
     for (m, name) in names.iter().enumerate() {
-        let Ok((held, free)) = attached_by(&c.bonds, name) else { continue };
-        for qh in [-90.0, 0.0, 90.0] {
-            for qf in [-90.0, 0.0, 90.0] {
-                let q = if held == Block::A { [qh, qf] } else { [qf, qh] };
-                let pose = free_block_pose(&c.blocks[m][held.index()], held, &q);
-                for f in FACES {
-                    let face = Connector { module: name.to_string(), block: free, face: f };
-                    for (k, other) in names.iter().enumerate() {
-                        if k == m {
-                            continue;
-                        }
-                        for b in [Block::A, Block::B] {
-                            for g in FACES {
-                                if taken.contains(&(other.to_string(), b, g)) {
-                                    continue;
-                                }
-                                let target = Connector { module: other.to_string(), block: b, face: g };
-                                let al = Alignment::of(&pose, &face, &c.blocks[k][b.index()], &target);
-                                if al.distance > 0.05 || al.normal_deg > 3.0 || al.twist_deg > 3.0 {
-                                    continue;
-                                }
-                                let site = Bond(face.clone(), target);
-                                let mut bonds: Vec<Bond> = c
-                                    .bonds
-                                    .iter()
-                                    .filter(|x| ![&x.0, &x.1].iter().any(|y| y.module == *name && y.block == held))
-                                    .cloned()
-                                    .collect();
-                                bonds.push(site.clone());
-                                if !one_piece(names.len(), &names, &bonds) {
-                                    continue;
-                                }
-                                if joint_path(sim, m, held, &c.blocks, &c.angles[m], &q, settings).is_err() {
-                                    continue;
-                                }
-                                let mut next = c.clone();
-                                next.blocks[m][free.index()] = pose;
-                                next.angles[m] = q;
-                                next.bonds = bonds;
-                                out.push((Move { module: name.to_string(), site, angles: q }, next));
-                            }
-                        }
+        let Ok((held, free)) = attached_block(&c.bonds, name) else { continue };
+        for (qh, qf) in [-90.0, 0.0, 90.0].into_iter().flat_map(|qh| [-90.0, 0.0, 90.0].map(|qf| (qh, qf))) {
+            let q = if held == Block::A { [qh, qf] } else { [qf, qh] };
+            let pose = free_block_pose(&c.blocks[m][held.index()], held, &q);
+            for f in FACES {
+                let face = Connector { module: name.to_string(), block: free, face: f };
+                for (k, target) in free_faces.iter().filter(|(k, _)| *k != m) {
+                    let al = Alignment::of(&pose, &face, &c.blocks[*k][target.block.index()], target);
+                    if al.distance > 0.05 || al.normal_deg > 3.0 || al.twist_deg > 3.0 {
+                        continue;
                     }
+                    let site = Bond(face.clone(), target.clone());
+                    let mut bonds: Vec<Bond> = c
+                        .bonds
+                        .iter()
+                        .filter(|x| ![&x.0, &x.1].iter().any(|y| y.module == *name && y.block == held))
+                        .cloned()
+                        .collect();
+                    bonds.push(site.clone());
+                    if !one_piece(&names, &bonds)
+                        || joint_path(sim, m, held, &c.blocks, &c.angles[m], &q, settings).is_err()
+                    {
+                        continue;
+                    }
+                    let mut next = c.clone();
+                    next.blocks[m][free.index()] = pose;
+                    next.angles[m] = q;
+                    next.bonds = bonds;
+                    out.push((Move { module: name.to_string(), site, angles: q }, next));
                 }
             }
         }
@@ -193,38 +190,15 @@ fn moves(sim: &Simulator, robot: &Robot, c: &Config, settings: &MotionSettings) 
     out
 }
 
-/// The block of module `name` that holds all its bonds among `bonds`, and its free one.
-fn attached_by(bonds: &[Bond], name: &str) -> Result<(Block, Block), ()> {
-    let mut used = [false, false];
-    for c in bonds.iter().flat_map(|b| [&b.0, &b.1]) {
-        if c.module == name {
-            used[c.block.index()] = true;
-        }
-    }
-    match used {
-        [true, false] => Ok((Block::A, Block::B)),
-        [false, true] => Ok((Block::B, Block::A)),
-        _ => Err(()),
-    }
-}
-
-/// Whether `bonds` join every module into one piece.
-fn one_piece(n: usize, names: &[&str], bonds: &[Bond]) -> bool {
+/// Whether `bonds` join every module of `names` into one piece.
+fn one_piece(names: &[&str], bonds: &[Bond]) -> bool {
     let index = |s: &str| names.iter().position(|x| *x == s).expect("a module");
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn find(p: &mut [usize], x: usize) -> usize {
-        let mut r = x;
-        while p[r] != r {
-            r = p[r];
-        }
-        r
-    }
+    let mut sets = UnionFind::new(names.len());
     for b in bonds {
-        let (x, y) = (find(&mut parent, index(&b.0.module)), find(&mut parent, index(&b.1.module)));
-        parent[x] = y;
+        sets.union(index(&b.0.module), index(&b.1.module));
     }
-    let root = find(&mut parent, 0);
-    (1..n).all(|i| find(&mut parent, i) == root)
+    let root = sets.find(0);
+    (1..names.len()).all(|i| sets.find(i) == root)
 }
 
 /// An open configuration: estimated total, cost so far, arrival order (ties break by it, so
@@ -276,12 +250,8 @@ pub fn plan_reconfiguration_until(
         }
     }
     let goal: BTreeSet<BondKey> = target.iter().map(key_of).collect();
-    let angles = sim.joint_angles_of(state)?;
-    let mut q = vec![[0.0; 2]; robot.module_count()];
-    for j in robot.joints() {
-        q[j.module][j.block.index()] = robot.description().actuators[j.actuator].sign * angles[j.actuator];
-    }
-    let start = Config { blocks: sim.block_frames_of(state)?, angles: q, bonds: robot.description().bonds.clone() };
+    let angles = physical_angles(&robot, &sim.joint_angles_of(state)?);
+    let start = Config { blocks: sim.block_frames_of(state)?, angles, bonds: robot.description().bonds.clone() };
     let h = |c: &Config| {
         if settings.heuristic {
             let have: BTreeSet<BondKey> = c.bonds.iter().map(key_of).collect();
