@@ -29,11 +29,14 @@ pub struct Unicycle {
     pub seed: u64,
     /// Whether the wheels spin without moving it (nothing the model was learned from).
     pub stalled: bool,
+    /// An input that topples the unicycle once it is past `x` = this input's second field
+    /// (`(input, x)`): unfit, as a robot that tips over, which the model learns.
+    pub topples: Option<(usize, f64)>,
 }
 
 /// One execution as the model learns it: the pose at the start, at the quarter points and
-/// at the end.
-pub struct Trace(pub Vec<Pose2>);
+/// at the end, and whether it stayed fit (did not topple).
+pub struct Trace(pub Vec<Pose2>, pub bool);
 
 impl Unicycle {
     /// The unicycle of the example.
@@ -42,7 +45,7 @@ impl Unicycle {
         let wall = BoxObstacle { center: [5.0, 0.0], size: [1.0, 6.0], yaw_deg: 0.0, underside: 0.0 };
         let world = BoxWorld { min: [-2.0, -8.0], max: [14.0, 8.0], obstacles: vec![wall], body_radius: 0.3 };
         let rough = Some(BoxObstacle { center: [3.0, -2.8], size: [1.0, 1.0], yaw_deg: 0.0, underside: 0.0 });
-        Self { inputs, world, rough, seed, stalled: false }
+        Self { inputs, world, rough, seed, stalled: false, topples: None }
     }
 
     /// The slip of a step from `from` with `input`: a factor on the speed and a turn rate
@@ -85,7 +88,11 @@ impl StepExecutor<State> for Unicycle {
                 trace.push(p);
             }
         }
-        Execution::Done { state: p, observation: Trace(trace), verdict }
+        let fit = self.topples.is_none_or(|(i, x)| i != input || from.x < x);
+        if !fit {
+            verdict = Verdict::Unfit("toppled".into());
+        }
+        Execution::Done { state: p, observation: Trace(trace, fit), verdict }
     }
 
     fn pose(&self, state: &State) -> Pose2 {
@@ -98,6 +105,8 @@ impl StepExecutor<State> for Unicycle {
 pub struct Learned {
     dt: f64,
     motions: Vec<Vec<[f64; 3]>>,
+    /// Per input, how many of its executions toppled.
+    unfit: Vec<usize>,
     swept: Vec<Vec<Rect>>,
 }
 
@@ -111,9 +120,10 @@ impl Learned {
             rough: None,
             seed: unicycle.seed,
             stalled: false,
+            topples: None,
         };
         let n = unicycle.inputs.len();
-        let mut model = Learned { dt, motions: vec![Vec::new(); n], swept: vec![Vec::new(); n] };
+        let mut model = Learned { dt, motions: vec![Vec::new(); n], unfit: vec![0; n], swept: vec![Vec::new(); n] };
         for input in 0..n {
             for k in 0..samples {
                 let start = Pose2::new(k as f64 * 0.37, 0.0, k as f64 * 17.0);
@@ -150,12 +160,17 @@ impl MotionModel for Learned {
         let mean = [0, 1, 2].map(|k| ms.iter().map(|m| m[k]).sum::<f64>() / n);
         let spread = ms.iter().map(|m| (m[0] - mean[0]).hypot(m[1] - mean[1])).fold(0.0, f64::max);
         let turn_spread = ms.iter().map(|m| (m[2] - mean[2]).abs()).fold(0.0, f64::max);
-        Some(Prediction { motion: mean, spread, turn_spread, max_height: 0.0, valid_fraction: 1.0 })
+        let valid_fraction = n / (n + self.unfit[input] as f64);
+        Some(Prediction { motion: mean, spread, turn_spread, max_height: 0.0, valid_fraction })
     }
     fn swept(&self, _situation: usize, input: usize, _follows: Follows) -> &[Rect] {
         &self.swept[input]
     }
     fn learn(&mut self, _situation: usize, input: usize, _follows: Follows, trace: &Trace) {
+        if !trace.1 {
+            self.unfit[input] += 1;
+            return;
+        }
         let (start, end) = (trace.0[0], *trace.0.last().expect("a trace has its start"));
         let mut motion = start.motion_to(end);
         motion[2] = turn_deg(start.theta_deg, end.theta_deg);

@@ -122,3 +122,24 @@ fn plain_a_star_on_the_model_finds_a_path_no_longer_than_a_greedier_search() {
     let stopped = p.model_path([0.0, 0.0, 0.0], 1.0, 2_000_000, &|| true);
     assert!(stopped.stopped && !stopped.reached, "{stopped:?}");
 }
+
+#[test]
+fn a_step_that_toppled_is_not_tried_again() {
+    // The fast left turn (1.5 u/s, 45 deg/s: the planner's path takes it three times past
+    // x = 1 when it does not topple) topples the unicycle once it is past x = 1: unfit,
+    // which the model learns. It is tried once; the plan goes on with the other inputs.
+    let fastest = Unicycle::new(7).inputs.iter().position(|&i| i == [1.5, 45.0]).expect("the fast left turn");
+    let unicycle = Unicycle { topples: Some((fastest, 1.0)), ..Unicycle::new(7) };
+    let (_, planned) = plan_with(unicycle, PlannerSettings::default());
+    let (solution, data) = (&planned.solution, &planned.data);
+    let toppled: Vec<_> = data.discarded.iter().filter(|d| d.reason == "toppled").collect();
+    println!("{:?}, {} executions, toppled {toppled:?}", solution.status, solution.rollouts);
+    assert_eq!(toppled.len(), 1, "the toppling step is tried once: {toppled:?}");
+    assert_eq!(solution.status, PlannerStatus::Exact);
+    let path_inputs: Vec<_> = solution.path[1..].iter().map(|&v| data.vertices[v].input).collect();
+    let after = solution.path.iter().position(|&v| data.vertices[v].state.x >= 1.0).expect("the path passes x = 1");
+    assert!(
+        solution.path[after..].iter().skip(1).all(|&v| data.vertices[v].input != Some(fastest)),
+        "the toppling input from where it topples: {path_inputs:?}"
+    );
+}

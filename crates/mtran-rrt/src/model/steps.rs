@@ -296,22 +296,26 @@ impl<M: MotionModel> Steps<M> {
         self.banned.insert(key);
     }
 
-    /// Teaches the model a step seen executed and refreshes what depends on it.
+    /// Teaches the model a step seen executed and refreshes what depends on it: the step's
+    /// primitive takes the new mean motion, or leaves the lattice once a sample of it was
+    /// invalid (a step that tipped from a place is not tried from there again and again; a
+    /// step that only spread further stays, as it was chosen).
     pub(super) fn learn(&mut self, mode: usize, input: usize, observation: &M::Observation) {
         let follows = Self::follows(mode, input);
         let s = self.situation(mode);
         self.model.learn(s, input, follows, observation);
-        match follows {
-            Follows::Itself => self.repeat_preds[input] = self.model.predict(s, input, Follows::Itself),
-            Follows::Other => {
-                let e = s * self.model.inputs() + input;
-                self.preds[e] = self.model.predict(s, input, Follows::Other);
-                if let Some(p) = self.preds[e] {
-                    for prim in self.primitives[s].iter_mut().filter(|q| q.input == input) {
-                        prim.motion = p.motion;
-                    }
+        // Both predictions of the input are refreshed: a model may learn them from the same
+        // samples (M-TRAN's keeps them apart, so there one of the two stays as it was).
+        self.repeat_preds[input] = self.model.predict(self.next[input], input, Follows::Itself);
+        let e = s * self.model.inputs() + input;
+        self.preds[e] = self.model.predict(s, input, Follows::Other);
+        match self.preds[e].filter(valid_always) {
+            Some(p) => {
+                for prim in self.primitives[s].iter_mut().filter(|q| q.input == input) {
+                    prim.motion = p.motion;
                 }
             }
+            None => self.primitives[s].retain(|q| q.input != input),
         }
     }
 }
