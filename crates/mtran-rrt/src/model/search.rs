@@ -41,7 +41,7 @@ pub(super) enum FirstStep {
 
 impl<M: MotionModel> View<'_, M> {
     /// Whether the model's step `prim` from `from` in `mode` may be taken: predicted, not
-    /// banned there, ending inside the bounds, and clear of the obstacles
+    /// banned there, ending inside the bounds by its spread, and clear of the obstacles
     /// ([`BoxWorld::step_clear`]).
     pub(super) fn step_valid(&self, from: [f64; 3], mode: usize, prim: &Primitive) -> bool {
         let (Some(pred), swept) = self.steps.prediction_of(mode, prim.input) else { return false };
@@ -49,7 +49,8 @@ impl<M: MotionModel> View<'_, M> {
             return false;
         }
         let to = apply(from, prim.motion);
-        if !self.world.inside(to[0], to[1], self.margin) {
+        // Where the step may end: its mean motion, give or take its spread.
+        if !self.world.inside(to[0], to[1], self.margin + pred.spread) {
             return false;
         }
         match self.loose_first {
