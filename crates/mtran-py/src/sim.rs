@@ -227,7 +227,7 @@ impl PySimulator {
         make: Vec<(String, String)>,
         release: Vec<(String, String)>,
     ) -> PyResult<PyState> {
-        let change = BondChange { make: bonds_of(&make)?, release: bonds_of(&release)? };
+        let change = BondChange { make: bonds_of(&make)?, release: bonds_of(&release)?, becomes: None };
         Ok(PyState { inner: self.inner.rebond(&state.inner, &change).map_err(sim_error)? })
     }
 

@@ -130,7 +130,7 @@ pub(crate) fn change_of(d: &Bound<'_, PyAny>) -> PyResult<BondChange> {
             None => Ok(Vec::new()),
         }
     };
-    Ok(BondChange { make: list("make")?, release: list("release")? })
+    Ok(BondChange { make: list("make")?, release: list("release")?, becomes: None })
 }
 
 /// A reconfiguration motion as the dict `Simulator.plan_motion` returns (`n` actuators).

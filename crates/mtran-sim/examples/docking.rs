@@ -20,7 +20,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let sim = Simulator::new(Robot::load(path)?, SimConfig::default(), vec![], None)?;
     let ring = Bond(face("P4", Block::B, Face::End), face("P1", Block::A, Face::End));
     let middle = Bond(face("P2", Block::B, Face::End), face("P3", Block::A, Face::End));
-    let change = BondChange { make: vec![ring.clone()], release: vec![middle.clone()] };
+    let change = BondChange { make: vec![ring.clone()], release: vec![middle.clone()], becomes: None };
     let params = |beta: [f64; 2]| sim.robot().space().params(&[0.0], &beta, &[0.0], 180.0);
 
     let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 0.5, None)?;

@@ -15,7 +15,7 @@ use crate::geometry::{pack, scale_to_m};
 use crate::simulator::Simulator;
 use crate::state::SimState;
 use crate::world::Sets;
-use mtran_core::robot::{Alignment, Bond, BondChange, Robot};
+use mtran_core::robot::{Alignment, Block, Bond, BondChange, Part, Robot};
 use mtran_core::units::U;
 use nalgebra::{Isometry3, Translation3, Vector3};
 use std::ops::Deref;
@@ -51,7 +51,12 @@ impl Simulator {
         if **d == *self.robot.description() {
             return Ok(SimRef::Home(self));
         }
-        let names = |ms: &[mtran_core::robot::ModuleDesc]| ms.iter().map(|m| m.name.clone()).collect::<Vec<_>>();
+        // The same modules, in any order (a structure that took over lists them in its own).
+        let names = |ms: &[mtran_core::robot::ModuleDesc]| {
+            let mut n: Vec<String> = ms.iter().map(|m| m.name.clone()).collect();
+            n.sort_unstable();
+            n
+        };
         if names(&d.modules) != names(&self.robot.description().modules) {
             return Err(SimError::OtherModules { robot: self.robot.name().to_string() });
         }
@@ -76,7 +81,7 @@ impl Simulator {
     pub fn rebond(&self, state: &SimState, change: &BondChange) -> Result<SimState, SimError> {
         let sim = self.for_state(state)?;
         let sets = sim.restore(state)?;
-        Ok(sim.rebond_in(&sets, state, change)?.1)
+        Ok(sim.rebond_in(&sets, state, change)?.state)
     }
 
     /// Every block's frame (u), per module, A then B.
@@ -90,13 +95,8 @@ impl Simulator {
     }
 
     /// The change made in the world `sets` holding `state`: the simulator of the structure it
-    /// makes and the state in it.
-    pub(crate) fn rebond_in(
-        &self,
-        sets: &Sets,
-        state: &SimState,
-        change: &BondChange,
-    ) -> Result<(Simulator, SimState), SimError> {
+    /// makes, the state in it, and how the new actuators' outputs follow from the old ones.
+    pub(crate) fn rebond_in(&self, sets: &Sets, state: &SimState, change: &BondChange) -> Result<Switch, SimError> {
         let poses = self.body_poses(sets);
         let robot = &self.robot;
         let mut links = vec![Isometry3::identity(); robot.module_count()];
@@ -113,7 +113,16 @@ impl Simulator {
             dq[info.module][info.block.index()] = info.direction * rates[j];
         }
         let angles_deg: Vec<[f64; 2]> = q.iter().map(|a| a.map(f64::to_degrees)).collect();
-        let next = robot.rebonded(&links, &angles_deg, change).map_err(SimError::Rebond)?;
+        let (next, parts) = robot.rebonded_as(&links, &angles_deg, change).map_err(SimError::Rebond)?;
+        let took_over = parts.is_some();
+        // Where a structure took over, its modules are this robot's turned as they play it: the
+        // old module, link frame, angles and rates of each new module.
+        let parts: Vec<Part> = parts.unwrap_or_else(|| {
+            (0..robot.module_count()).map(|module| Part { module, swap: false, flip: false }).collect()
+        });
+        let links: Vec<Isometry3<f64>> = parts.iter().map(|p| p.link(&links[p.module])).collect();
+        let q: Vec<[f64; 2]> = parts.iter().map(|p| p.angles(q[p.module])).collect();
+        let dq: Vec<[f64; 2]> = parts.iter().map(|p| p.angles(dq[p.module])).collect();
         let desc = Arc::new(next.description().clone());
         let mut sim = Simulator::new(next, self.config, self.obstacles.clone(), self.bounds)?;
         sim.topology = Some(desc.clone());
@@ -122,11 +131,23 @@ impl Simulator {
         let new = &sim.robot;
         let reference = new.bodies()[new.reference_body()].link_of.expect("the reference body is a link");
         let to_world = links[reference] * new.bodies()[new.reference_body()].pose.inverse();
-        let root = scale_to_m(&(to_world * new.bodies()[0].pose));
+        let root = match (new.bodies()[0].blocks.first(), new.bodies()[0].link_of) {
+            // A structure that took over is assembled as the structure is, not where the
+            // modules are: its root goes where the block (or link) it holds is.
+            (Some(&(m, b)), _) if took_over => {
+                let at = parts[m].block_frame(&self.block_frames(sets)[parts[m].module], b);
+                at * new.block_pose(m, b).inverse() * new.bodies()[0].pose
+            }
+            (None, Some(m)) if took_over => links[m],
+            _ => to_world * new.bodies()[0].pose,
+        };
+        let root = scale_to_m(&root);
         // The root's velocity: that of the old body holding its first block (or its link).
         let old_body = match (new.bodies()[0].blocks.first(), new.bodies()[0].link_of) {
-            (Some(&(m, b)), _) => self.blocks[m * 2 + b.index()].0,
-            (None, Some(m)) => robot.bodies().iter().position(|b| b.link_of == Some(m)).expect("a link body"),
+            (Some(&(m, b)), _) => self.blocks[parts[m].module * 2 + parts[m].block(b).index()].0,
+            (None, Some(m)) => {
+                robot.bodies().iter().position(|b| b.link_of == Some(parts[m].module)).expect("a link body")
+            }
             (None, None) => unreachable!("a body holds blocks or is a link"),
         };
         let (v_old, w) = self.body_velocities(sets, state, &rates)[old_body];
@@ -149,16 +170,34 @@ impl Simulator {
         for (j, slot) in sim.joint_slots().into_iter().enumerate() {
             velocities[slot] = joint_rates[j] as f32;
         }
+        // Each oscillator keeps the phase of the joint it drives; a structure that took over
+        // holds still by its own hold input.
+        let old_actuator = |m: usize, b: Block| {
+            robot.joints().iter().find(|j| j.module == m && j.block == b).map(|j| j.actuator).expect("a joint")
+        };
+        let old_joint = |a: usize| robot.joints().iter().position(|j| j.actuator == a).expect("a joint");
+        let mut phases = state.phases.clone();
+        let mut outputs = vec![(0, 1.0); new.actuator_count()];
+        for j in new.joints() {
+            let p = parts[j.module];
+            let old = old_actuator(p.module, p.block(j.block));
+            phases[j.actuator] = state.phases[old];
+            // q = sign * a in each robot's convention; a part's angle is the module's negated
+            // where it is flipped.
+            let flip = if p.flip { -1.0 } else { 1.0 };
+            outputs[j.actuator] = (old, flip * robot.joints()[old_joint(old)].sign / j.sign);
+        }
+        let params = if change.becomes.is_some() { new.hold_params() } else { state.params };
         let next_state = SimState {
             root_pose: pack(&crate::geometry::to_pose(&root)),
             joint_coords: coords,
             velocities,
-            phases: state.phases.clone(),
-            params: state.params,
+            phases,
+            params,
             time: state.time,
             topology: Some(desc),
         };
-        Ok((sim, next_state))
+        Ok(Switch { sim, state: next_state, outputs })
     }
 
     /// Each joint's place in the multibody's generalised velocities, in joint order.
@@ -203,6 +242,18 @@ impl Simulator {
 }
 
 /// A pose in m to one in u.
+/// A change of bonds made ([`Simulator::rebond_in`]).
+pub(crate) struct Switch {
+    /// The simulator of the structure the change makes.
+    pub(crate) sim: Simulator,
+    /// The state in it.
+    pub(crate) state: SimState,
+    /// Per actuator of the new structure, the old actuator driving the same joint and the
+    /// factor from the old output to the new (`+-1`; the old actuator and `1` where the
+    /// structure kept its network).
+    pub(crate) outputs: Vec<(usize, f64)>,
+}
+
 fn to_u(iso: &Isometry3<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(
         Translation3::from(iso.translation.vector / U),

@@ -246,7 +246,7 @@ impl Simulator {
         bodies_every: Option<usize>,
         docks: &[BondChange],
     ) -> Result<Rollout, SimError> {
-        let params = match control {
+        let mut params = *match control {
             Control::Oscillators(p) => p,
             Control::Path(_) => &state.params,
         };
@@ -254,7 +254,9 @@ impl Simulator {
             return Err(SimError::BadDuration(duration));
         }
         let mut sim = self.for_state(state)?;
-        let mut world = sim.begin(state, params)?;
+        let mut world = sim.begin(state, &params)?;
+        // Where a structure took over mid-rollout: the path's outputs in its actuators' order.
+        let mut outputs: Option<Vec<(usize, f64)>> = None;
         // Each armed change and the largest distance between its faces at the last step.
         let mut armed: Vec<(&BondChange, f64)> = docks.iter().map(|c| (c, f64::INFINITY)).collect();
         let dt = self.config.dt;
@@ -279,8 +281,16 @@ impl Simulator {
                 return Err(SimError::Cancelled);
             }
             match control {
+                Control::Path(path) => {
+                    path.at_into((step - 1) as f64 * dt, &mut a, &mut da);
+                    if let Some(map) = &outputs {
+                        let (old_a, old_da) = (a.clone(), da.clone());
+                        for (k, &(j, f)) in map.iter().enumerate() {
+                            (a[k], da[k]) = (f * old_a[j], f * old_da[j]);
+                        }
+                    }
+                }
                 Control::Oscillators(_) => world.osc.outputs_into(-limit, limit, &mut a, &mut da),
-                Control::Path(path) => path.at_into((step - 1) as f64 * dt, &mut a, &mut da),
             }
             sim.drive_motors(&mut world.sets, &world.joint_ids, &a, &da);
             sim.step_physics(&mut world.pipeline, &mut world.sets);
@@ -312,14 +322,24 @@ impl Simulator {
             if let Some((k, distance)) = sim.aligned_dock(&world.sets, &mut armed)? {
                 // From the captured state, as `Simulator::rebond` would: the rest of the rollout
                 // is then a rollout from the state after the change, bit for bit.
-                let now = sim.capture(&world.sets, &world.osc, *params, time);
-                let (next_sim, next) = sim.rebond_in(&sim.restore(&now)?, &now, armed[k].0)?;
-                out.bond_changes.push(BondEvent { time, change: armed.remove(k).0.clone(), distance });
-                sim = SimRef::Other(Box::new(next_sim));
-                world = sim.begin(&next, params)?;
+                let now = sim.capture(&world.sets, &world.osc, params, time);
+                let switch = sim.rebond_in(&sim.restore(&now)?, &now, armed[k].0)?;
+                let change = armed.remove(k).0;
+                out.bond_changes.push(BondEvent { time, change: change.clone(), distance });
+                if change.becomes.is_some() {
+                    // The structure's network takes over: a path goes on through its
+                    // actuators, oscillators hold it still by its own hold input.
+                    params = switch.state.params;
+                    outputs = Some(match outputs {
+                        None => switch.outputs,
+                        Some(before) => switch.outputs.iter().map(|&(j, f)| (before[j].0, before[j].1 * f)).collect(),
+                    });
+                }
+                sim = SimRef::Other(Box::new(switch.sim));
+                world = sim.begin(&switch.state, &params)?;
             }
         }
-        out.end = sim.capture(&world.sets, &world.osc, *params, time);
+        out.end = sim.capture(&world.sets, &world.osc, params, time);
         Ok(out)
     }
 

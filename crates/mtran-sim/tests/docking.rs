@@ -27,7 +27,7 @@ fn middle_bond() -> Bond {
 
 /// Latch the ring's ends and release the middle: the chain P1-P2-P3-P4 becomes P3-P4-P1-P2.
 fn open_in_the_middle() -> BondChange {
-    BondChange { make: vec![ring_bond()], release: vec![middle_bond()] }
+    BondChange { make: vec![ring_bond()], release: vec![middle_bond()], becomes: None }
 }
 
 fn sim() -> Simulator {
@@ -150,6 +150,74 @@ fn a_curled_chain_latches_its_ends_and_opens_in_the_middle() {
     }
 }
 
+/// The largest distance from a block centre in `a` to the nearest block centre in `b`, u
+/// (for frames of two structures, whose blocks are listed in other orders).
+fn nearest_shift(a: &Frame, b: &Frame) -> f64 {
+    let d = |p: &[f64; 7], q: &[f64; 7]| ((p[0] - q[0]).powi(2) + (p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+    a.blocks.iter().map(|p| b.blocks.iter().map(|q| d(p, q)).fold(f64::INFINITY, f64::min)).fold(0.0, f64::max)
+}
+
+#[test]
+fn a_change_that_forms_a_library_structure_hands_over_to_its_network() {
+    // The ring opened in the middle is a chain of four again: armed to become `chain4`, the
+    // chain P3-P4-P1-P2 takes chain4's description, played by its modules (chain4's P1 played
+    // by one of its ends), and chain4's inputs drive it as they drive chain4.
+    let sim = sim();
+    let chain4 = RobotDescription::from_ron(CHAIN4, "chain4.ron").unwrap();
+    let change = BondChange { becomes: Some(chain4.clone()), ..open_in_the_middle() };
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 0.5, None).unwrap();
+    let docks = [change.clone()];
+    let path = curl_path(&sim, &start);
+    let r = sim.follow(&start, &path, 1.0, &RolloutOptions { docks: &docks, ..Default::default() }).unwrap();
+    assert!(r.is_valid(), "{:?}", r.invalid);
+    assert_eq!(r.bond_changes.len(), 1);
+    let event = &r.bond_changes[0];
+    let topology = r.end.topology.as_ref().expect("a new structure");
+    assert_eq!(topology.name, "chain4");
+    // P3-P4-P1-P2 runs as chain4 does (each module's block B to the next one's A): P3 plays P1,
+    // every module its blocks as they are named.
+    let plays_p1 = topology.reference.clone();
+    assert_eq!(plays_p1, "P3", "chain4's P1 is the new chain's first module");
+    let a1 = topology.actuators.iter().find(|a| a.name == "a1").expect("chain4's actuator a1");
+    assert_eq!(a1.module, plays_p1, "chain4's first oscillator drives the module that plays P1");
+    let mut names: Vec<&str> = topology.modules.iter().map(|m| m.name.as_str()).collect();
+    names.sort_unstable();
+    assert_eq!(names, ["P1", "P2", "P3", "P4"], "the modules keep their names");
+
+    // At the switch the structure is assembled as it is, its bonds exact: the latched faces,
+    // 0.024 u apart, are pulled together, and no block moves further than that gap takes it
+    // (the blocks beyond the latch, by the gap and the small turn that closes it).
+    let upto = sim.follow(&start, &path, event.time - path.duration(), &RolloutOptions::default()).unwrap();
+    let after = sim.rebond(&upto.end, &change).unwrap();
+    let moved = nearest_shift(&sim.frame_of(&upto.end).unwrap(), &sim.frame_of(&after).unwrap());
+    println!(
+        "handed over at t = {:.3} s, latched {:.4} u apart; blocks moved at most {moved:.4} u",
+        event.time, event.distance
+    );
+    assert!(moved <= 1.25 * event.distance, "{moved} u for a latch {} u apart", event.distance);
+    // The path went on through chain4's actuators: the ring held curled after the switch, the
+    // latched faces together, the released ones a block apart at most.
+    let released = sim.alignment(&r.end, &middle_bond()).unwrap();
+    assert!(released.distance < 1.5, "{released:?}");
+
+    // chain4's hold straightens it, and chain4's curl closes the new chain's ends again: the
+    // faces that were bonded in the middle meet, as P4's met P1's.
+    let flat = sim.rollout(&r.end, &straighten(&sim), 4.0, &RolloutOptions::default()).unwrap();
+    assert!(flat.is_valid(), "{:?}", flat.invalid);
+    let apart = sim.alignment(&flat.end, &middle_bond()).unwrap();
+    assert!(apart.distance > 6.0, "straightened: {apart:?}");
+    let curled = sim.rollout(&flat.end, &curl(&sim), 4.0, &RolloutOptions::default()).unwrap();
+    let ends = sim.alignment(&curled.end, &middle_bond()).unwrap();
+    println!("straightened {:.2} u apart; curled by chain4's input, {:.3} u", apart.distance, ends.distance);
+    assert!(ends.within(BondTolerance::CONNECTOR), "the new chain's ends meet: {ends:?}");
+
+    // A structure the change does not make is refused, saying which.
+    let caterpillar3 = Robot::builtin("caterpillar3").unwrap().description().clone();
+    let wrong = BondChange { becomes: Some(caterpillar3), ..open_in_the_middle() };
+    let e = sim.rebond(&upto.end, &wrong).unwrap_err().to_string();
+    assert!(e.contains("caterpillar3"), "{e}");
+}
+
 #[test]
 fn a_change_of_bonds_keeps_the_motion() {
     // Mid-curl, the joints turning fast: the same structure derived again (a change that makes
@@ -186,7 +254,7 @@ fn changes_that_cannot_be_made_say_why() {
     assert!(matches!(e, RobotError::NotAligned { .. }), "{e}");
     assert!(e.to_string().contains("P4.B.End") && e.to_string().contains("not aligned"), "{e}");
     // A bond the robot does not have.
-    let e = refused(&start, BondChange { make: vec![], release: vec![ring_bond()] });
+    let e = refused(&start, BondChange { make: vec![], release: vec![ring_bond()], becomes: None });
     assert!(matches!(e, RobotError::NoSuchBond { .. }), "{e}");
     // Curled until the ends meet: latching them without releasing a bond closes a loop, and
     // releasing two splits the robot.
@@ -194,11 +262,11 @@ fn changes_that_cannot_be_made_say_why() {
     let r = sim.rollout(&start, &curl(&sim), 4.0, &RolloutOptions { docks: &docks, ..Default::default() }).unwrap();
     let t = r.bond_changes[0].time;
     let ring = sim.rollout(&start, &curl(&sim), t, &RolloutOptions::default()).unwrap().end;
-    let e = refused(&ring, BondChange { make: vec![ring_bond()], release: vec![] });
+    let e = refused(&ring, BondChange { make: vec![ring_bond()], release: vec![], becomes: None });
     assert!(matches!(e, RobotError::KinematicLoop { .. }), "{e}");
-    let e = refused(&ring, BondChange { make: vec![], release: vec![middle_bond()] });
+    let e = refused(&ring, BondChange { make: vec![], release: vec![middle_bond()], becomes: None });
     assert!(matches!(e, RobotError::TwoPieces { .. }), "{e}");
-    let two = BondChange { make: vec![ring_bond()], release: vec![middle_bond(), r_first_bond()] };
+    let two = BondChange { make: vec![ring_bond()], release: vec![middle_bond(), r_first_bond()], becomes: None };
     assert!(matches!(refused(&ring, two), RobotError::TwoPieces { .. }));
     // The state is untouched by a refusal: the change can still be made from it.
     assert!(sim.rebond(&ring, &open_in_the_middle()).is_ok());

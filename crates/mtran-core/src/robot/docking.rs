@@ -8,9 +8,10 @@
 //! (else [`RobotError::KinematicLoop`] or [`RobotError::TwoPieces`]).
 
 use super::Robot;
-use super::description::{Block, Bond, BondTolerance, Connector, Derived, ModuleDesc};
+use super::description::{Block, Bond, BondTolerance, Connector, Derived, ModuleDesc, RobotDescription};
 use super::error::RobotError;
 use super::geometry::{block_frame, face_local};
+use super::structure::Part;
 use crate::units::deg;
 use nalgebra::{Isometry3, Vector3};
 use serde::{Deserialize, Serialize};
@@ -26,6 +27,13 @@ pub struct BondChange {
     /// The bonds released (either order of the two connectors names a bond).
     #[serde(default)]
     pub release: Vec<Bond>,
+    /// The library structure the change forms, if it is to take over: the robot after the
+    /// change must be this structure ([`Robot::recognise`]), and it becomes the structure's
+    /// description played by its modules ([`Robot::as_structure`]): that structure's oscillator
+    /// network, actuator groups, parameters, stance, heading and reference, the modules' names
+    /// (and colours) kept. `None` (the default): the robot keeps its own network.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub becomes: Option<RobotDescription>,
 }
 
 /// How well two faces meet: the distance between their centres, the angle between one's
@@ -100,7 +108,42 @@ impl Robot {
     /// bond to release is not the robot's ([`RobotError::NoSuchBond`]), a bond to make is not
     /// aligned ([`RobotError::NotAligned`]) or uses a connector already bonded, or the result
     /// has a loop or is in two pieces.
+    ///
+    /// With [`BondChange::becomes`] set, the robot after the change is that structure played by
+    /// these modules ([`Robot::rebonded_as`]), or [`RobotError::NotStructure`].
     pub fn rebonded(
+        &self,
+        links: &[Isometry3<f64>],
+        angles_deg: &[[f64; 2]],
+        change: &BondChange,
+    ) -> Result<Robot, RobotError> {
+        Ok(self.rebonded_as(links, angles_deg, change)?.0)
+    }
+
+    /// [`Robot::rebonded`], and where the change forms a structure ([`BondChange::becomes`]) how
+    /// this robot's modules play it: per module of the result (the structure's order), the
+    /// [`Part`] (this robot's module, turned how). The result is then the structure's
+    /// description played by the modules ([`Robot::as_structure`]), assembled as the structure
+    /// is, its bonds held to [`BondTolerance::CONNECTOR`] and its hold input the structure's.
+    pub fn rebonded_as(
+        &self,
+        links: &[Isometry3<f64>],
+        angles_deg: &[[f64; 2]],
+        change: &BondChange,
+    ) -> Result<(Robot, Option<Vec<Part>>), RobotError> {
+        let plain = self.rebonded_here(links, angles_deg, change)?;
+        let Some(sd) = &change.becomes else { return Ok((plain, None)) };
+        let structure = Robot::new(sd.clone())?;
+        let how = plain
+            .recognise(&structure)
+            .ok_or_else(|| RobotError::NotStructure { structure: structure.name().to_string() })?;
+        let mut desc = plain.as_structure(&structure, &how);
+        desc.derived = Some(Derived { tolerance: BondTolerance::CONNECTOR, hold_beta: structure.hold.beta().to_vec() });
+        Ok((Robot::new(desc)?, Some(how.parts)))
+    }
+
+    /// The robot after `change` with this robot's network, posed where the modules are.
+    fn rebonded_here(
         &self,
         links: &[Isometry3<f64>],
         angles_deg: &[[f64; 2]],

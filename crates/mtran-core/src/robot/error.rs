@@ -95,6 +95,15 @@ pub enum RobotError {
         /// Second connector.
         b: String,
     },
+    /// The robot a change of bonds makes is not the structure the change was to form.
+    #[error(
+        "the change of bonds makes a robot that is not `{structure}`: no matching of its modules with \
+         the structure's gives every bond of the structure, turned as it is there"
+    )]
+    NotStructure {
+        /// The structure's name.
+        structure: String,
+    },
     /// A joint has no actuator.
     #[error("the joint of block {block:?} of module `{module}` has no actuator")]
     JointWithoutActuator {

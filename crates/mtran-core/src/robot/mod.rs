@@ -25,6 +25,7 @@ mod description;
 mod docking;
 mod error;
 mod geometry;
+mod structure;
 mod union_find;
 
 pub use description::{
@@ -34,6 +35,7 @@ pub use description::{
 pub use docking::{Alignment, BondChange};
 pub use error::RobotError;
 pub use geometry::{JOINT_LIMIT_DEG, block_frame};
+pub use structure::{Part, Recognition};
 pub use union_find::UnionFind;
 
 use crate::network::OscillatorNetwork;

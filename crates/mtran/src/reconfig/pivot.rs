@@ -169,7 +169,7 @@ pub fn plan_motion_until(
         .filter(|b| [&b.0, &b.1].iter().any(|c| c.module == module && c.block == held))
         .cloned()
         .collect();
-    let change = BondChange { make: vec![site.clone()], release: held_bonds };
+    let change = BondChange { make: vec![site.clone()], release: held_bonds, becomes: None };
     let docks = [change.clone()];
     let rollout =
         sim.follow(state, &path, settings.hold_s, &RolloutOptions { docks: &docks, stop, ..Default::default() })?;
