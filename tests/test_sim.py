@@ -129,6 +129,24 @@ def test_a_curled_chain_docks_its_ends_in_a_rollout() -> None:
     assert len(sim.joint_coords(a.end)) == 8
 
 
+def test_a_ring_opened_as_chain4_runs_by_chain4s_network() -> None:
+    robot = mtran.Robot.load(CHAIN4)
+    sim = mtran.Simulator(robot)
+    start = sim.settle(seconds=0.5)
+    curl = mtran.Params([0.0], [-45.0, 45.0], [0.0], 180.0, robot=robot)
+    r = sim.rollout(start, curl, 2.0, docks=[{"make": [RING], "release": [MIDDLE], "becomes": robot}])
+    [event] = r.bond_changes
+    assert event["becomes"] == "chain4" and r.end.structure == "chain4"
+    # chain4's hold straightens the chain P3-P4-P1-P2, its curl closes the new ends again.
+    flat = mtran.Params([0.0], [0.0, 0.0], [0.0], 180.0, robot=robot)
+    straight = sim.rollout(r.end, flat, 4.0)
+    assert sim.alignment(straight.end, *MIDDLE)["distance"] > 6.0
+    curled = sim.rollout(straight.end, curl, 4.0)
+    assert sim.alignment(curled.end, *MIDDLE)["distance"] < 1.0 / 6.0
+    with pytest.raises(mtran.SimError, match="caterpillar3"):
+        sim.rebond(r.end, becomes=mtran.Robot.builtin("caterpillar3"))
+
+
 def test_a_change_of_bonds_that_cannot_be_made_says_why() -> None:
     sim = mtran.Simulator(mtran.Robot.load(CHAIN4))
     start = sim.settle(seconds=0.5)
@@ -138,7 +156,7 @@ def test_a_change_of_bonds_that_cannot_be_made_says_why() -> None:
         sim.rebond(start, release=[RING])
     with pytest.raises(mtran.SimError, match="module.block.face"):
         sim.rebond(start, make=[("P4.B", "P1.A.End")])
-    with pytest.raises(mtran.SimError, match="`make` and `release`"):
+    with pytest.raises(mtran.SimError, match="`make`, `release` and `becomes`"):
         sim.rollout(start, mtran.Params([0.0], [0.0, 0.0], [0.0], 180.0, robot=sim.robot), 0.1, docks=[{"made": []}])
 
 

@@ -219,21 +219,26 @@ impl PySimulator {
     /// of connector pairs, `("P4.B.End", "P1.A.End")`): the same instant, every block where it
     /// is, in the structure the change makes (`State.bonds`). Raises `SimError` saying why when
     /// the change cannot be made there (faces not aligned within the connector tolerance, a bond
-    /// the robot does not have, a loop left or the robot split).
-    #[pyo3(signature = (state, make = Vec::new(), release = Vec::new()))]
+    /// the robot does not have, a loop left or the robot split). `becomes`: a library
+    /// structure (`Robot`) the change forms, whose network then takes over (`State.structure`);
+    /// `SimError` if the robot after the change is not that structure.
+    #[pyo3(signature = (state, make = Vec::new(), release = Vec::new(), becomes = None))]
     fn rebond(
         &self,
         state: &PyState,
         make: Vec<(String, String)>,
         release: Vec<(String, String)>,
+        becomes: Option<PyRef<'_, PyRobot>>,
     ) -> PyResult<PyState> {
-        let change = BondChange { make: bonds_of(&make)?, release: bonds_of(&release)?, becomes: None };
+        let becomes = becomes.map(|r| r.inner.description().clone());
+        let change = BondChange { make: bonds_of(&make)?, release: bonds_of(&release)?, becomes };
         Ok(PyState { inner: self.inner.rebond(&state.inner, &change).map_err(sim_error)? })
     }
 
     /// The rollout primitive: from `state`, under `params`, for `duration` seconds. Stops
     /// early at the first invalid step (see `Rollout.invalid`). `docks`: changes of bonds
-    /// armed for the rollout, dicts with `make` and `release` (connector pairs), each made at
+    /// armed for the rollout, dicts with `make` and `release` (connector pairs) and optionally
+    /// `becomes` (the library structure, a `Robot`, the change forms), each made at
     /// the first physics step at which its faces align (`Rollout.bond_changes`).
     #[pyo3(signature = (state, params, duration, docks = Vec::new()))]
     fn rollout(

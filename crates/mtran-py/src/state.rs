@@ -1,7 +1,7 @@
 //! `State` and `Rollout`, and the names of bonds and connectors (`"P1.A.End"`) the simulator's
 //! methods take and give.
 
-use crate::core::PyParams;
+use crate::core::{PyParams, PyRobot};
 use crate::errors::SimError;
 use mtran_core::robot::{Block, Bond, BondChange, Connector, Face};
 use mtran_sim::{Invalid, Rollout, SimState};
@@ -60,6 +60,14 @@ impl PyState {
         self.inner.topology.as_ref().map(|d| d.bonds.iter().map(bond_pair).collect())
     }
 
+    /// The name of the structure the state is in when its bonds changed during a simulation:
+    /// the robot's own name, or that of a library structure a change formed (`becomes`);
+    /// `None` for the simulator's own robot.
+    #[getter]
+    fn structure(&self) -> Option<String> {
+        self.inner.topology.as_ref().map(|d| d.name.clone())
+    }
+
     /// The root body's pose: translation (m) and unit quaternion `(x, y, z, w)`; the root is
     /// the first of `Robot.body_names` (the free body of the exported MJCF).
     #[getter]
@@ -113,24 +121,29 @@ pub(crate) fn bonds_of(pairs: &[(String, String)]) -> PyResult<Vec<Bond>> {
     pairs.iter().map(|(a, b)| Ok(Bond(connector_of(a)?, connector_of(b)?))).collect()
 }
 
-/// A change of bonds from a dict with `make` and `release`, each a list of connector pairs.
+/// A change of bonds from a dict with `make` and `release`, each a list of connector pairs,
+/// and optionally `becomes`, the `Robot` (a library structure) the change forms.
 pub(crate) fn change_of(d: &Bound<'_, PyAny>) -> PyResult<BondChange> {
     let d = d
         .cast::<PyDict>()
         .map_err(|_| pyo3::exceptions::PyTypeError::new_err("a change of bonds is a dict with `make` and `release`"))?;
     for k in d.keys() {
         let k: String = k.extract()?;
-        if k != "make" && k != "release" {
-            return Err(SimError::new_err(format!("a change of bonds has `make` and `release`, not `{k}`")));
+        if k != "make" && k != "release" && k != "becomes" {
+            return Err(SimError::new_err(format!("a change of bonds has `make`, `release` and `becomes`, not `{k}`")));
         }
     }
+    let becomes = match d.get_item("becomes")? {
+        Some(v) if !v.is_none() => Some(v.extract::<PyRef<'_, PyRobot>>()?.inner.description().clone()),
+        _ => None,
+    };
     let list = |k: &str| -> PyResult<Vec<Bond>> {
         match d.get_item(k)? {
             Some(v) => bonds_of(&v.extract::<Vec<(String, String)>>()?),
             None => Ok(Vec::new()),
         }
     };
-    Ok(BondChange { make: list("make")?, release: list("release")?, becomes: None })
+    Ok(BondChange { make: list("make")?, release: list("release")?, becomes })
 }
 
 /// A reconfiguration motion as the dict `Simulator.plan_motion` returns (`n` actuators).
@@ -247,7 +260,8 @@ impl PyRollout {
 
     /// The changes of bonds made during the rollout (its `docks`), in order: dicts with
     /// `time` (s), `distance` (u, the largest between two faces it bonded), `make` and
-    /// `release` (connector pairs).
+    /// `release` (connector pairs) and `becomes` (the name of the structure it formed, or
+    /// `None`).
     #[getter]
     fn bond_changes<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyDict>>> {
         self.bond_changes
@@ -258,6 +272,7 @@ impl PyRollout {
                 d.set_item("distance", e.distance)?;
                 d.set_item("make", e.change.make.iter().map(bond_pair).collect::<Vec<_>>())?;
                 d.set_item("release", e.change.release.iter().map(bond_pair).collect::<Vec<_>>())?;
+                d.set_item("becomes", e.change.becomes.as_ref().map(|b| b.name.clone()))?;
                 Ok(d)
             })
             .collect()

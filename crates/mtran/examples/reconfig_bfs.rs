@@ -2,7 +2,9 @@
 //! (`floor4.ron`), for several target connection graphs, the planner's A* (heuristic: the
 //! target's bonds not yet made) and breadth-first search, their sequence lengths and the
 //! configurations each expanded; then the A* sequence of the longest confirmed in physics and
-//! drawn (`reconfiguration.svg`, a panel per configuration).
+//! drawn (`reconfiguration.svg`, a panel per configuration); last, the same planner asked for
+//! the nine-module walker's way to the single-thread caterpillar of the same modules (any
+//! module may play any part), breadth-first.
 //!
 //! ```sh
 //! cargo run --release -p mtran --example reconfig_bfs [OUT.svg]   # default out/reconfiguration.svg
@@ -10,7 +12,7 @@
 
 use mtran::mtran_core::robot::{Block, Bond, Connector, Face, Robot};
 use mtran::mtran_sim::{Pose2, SimConfig, Simulator};
-use mtran::reconfig::{SearchSettings, confirm, plan_reconfiguration};
+use mtran::reconfig::{SearchSettings, confirm, plan_reconfiguration, plan_reconfiguration_to};
 use mtran::report::{SequencePanel, sequence_svg};
 
 fn c(module: &str, block: Block, face: Face) -> Connector {
@@ -103,6 +105,26 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
                 e.distance
             );
         }
+    }
+    walker_to_caterpillar()?;
+    Ok(())
+}
+
+/// The nine-module walker, settled flat, to caterpillar9, by the motions the planner knows.
+fn walker_to_caterpillar() -> Result<(), Box<dyn std::error::Error>> {
+    let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None)?;
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
+    let caterpillar9 = Robot::builtin("caterpillar9").expect("built in");
+    let settings = SearchSettings { heuristic: false, ..SearchSettings::default() };
+    let t = std::time::Instant::now();
+    match plan_reconfiguration_to(&sim, &start, &caterpillar9, &settings, None) {
+        Ok(seq) => println!(
+            "nine_module to caterpillar9: {} motions, {} configurations expanded, {:.1} s",
+            seq.moves.len(),
+            seq.expanded,
+            t.elapsed().as_secs_f64()
+        ),
+        Err(e) => println!("nine_module to caterpillar9: {e} ({:.1} s)", t.elapsed().as_secs_f64()),
     }
     Ok(())
 }

@@ -139,7 +139,7 @@ fn swung_and_walked() -> Vec<Bond> {
 
 #[test]
 fn a_reconfiguration_sequence_is_the_shortest_and_holds_in_physics() {
-    use mtran::reconfig::{ReconfigError, SearchSettings, confirm, plan_reconfiguration};
+    use mtran::reconfig::{ReconfigError, SearchSettings, confirm, plan_reconfiguration, plan_reconfiguration_to};
     let sim = floor_sim();
     let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
     let target = swung_and_walked();
@@ -189,6 +189,36 @@ fn a_reconfiguration_sequence_is_the_shortest_and_holds_in_physics() {
             assert_eq!(x.rollout, y.rollout);
         }
     }
+    // The structure the sequence made, its modules renamed (a library structure names its own):
+    // searched for as a structure, any module may play any part; found as short or shorter.
+    let mut made = end.topology.as_ref().unwrap().as_ref().clone();
+    let rename = |n: &str| format!("S{}", ["W", "F1", "F2", "F3"].iter().position(|x| *x == n).unwrap());
+    for m in made.modules.iter_mut() {
+        m.name = rename(&m.name);
+    }
+    for Bond(a, b) in made.bonds.iter_mut() {
+        a.module = rename(&a.module);
+        b.module = rename(&b.module);
+    }
+    for a in made.actuators.iter_mut() {
+        a.module = rename(&a.module);
+    }
+    for h in made.heading.iter_mut() {
+        h.module = rename(&h.module);
+    }
+    made.reference = rename(&made.reference);
+    made.name = "made".into();
+    let structure = Robot::new(made).unwrap();
+    assert!(sim.robot().recognise(&structure).is_none(), "the start is not that structure");
+    let bfs_settings = SearchSettings { heuristic: false, ..SearchSettings::default() };
+    let to = plan_reconfiguration_to(&sim, &start, &structure, &bfs_settings, None).unwrap();
+    println!("to the structure: {} motions, {} expanded", to.moves.len(), to.expanded);
+    assert!(!to.moves.is_empty() && to.moves.len() <= 3, "{:?}", to.moves);
+    let three = Robot::builtin("caterpillar3").unwrap();
+    assert!(matches!(
+        plan_reconfiguration_to(&sim, &start, &three, &bfs_settings, None),
+        Err(ReconfigError::ModuleCount { expected: 3, got: 4, .. })
+    ));
     // A target naming a module the robot lacks, and a budget too small.
     let mut bad = target.clone();
     bad[0].0.module = "F9".into();

@@ -283,7 +283,7 @@ mod tests {
         for (m, before) in c5.description().modules.iter().enumerate() {
             for b in [Block::A, Block::B] {
                 let q = |r: &Robot, blk: Block| r.block_pose(m, blk).translation.vector;
-                let found = [Block::A, Block::B].iter().any(|&o| (q(&again, o) - q(&c5, b)).norm() < 1e-9);
+                let found = [Block::A, Block::B].iter().any(|&o| (q(&again, o) - q(c5, b)).norm() < 1e-9);
                 assert!(found, "{}.{b:?} moved", before.name);
             }
         }
@@ -309,7 +309,7 @@ mod tests {
         }
         d.modules.reverse();
         let other = Robot::new(d).expect("a valid description");
-        let r = other.recognise(&c5).expect("the same structure");
+        let r = other.recognise(c5).expect("the same structure");
         let mut played: Vec<usize> = r.parts.iter().map(|p| p.module).collect();
         played.sort_unstable();
         assert_eq!(played, (0..c5.module_count()).collect::<Vec<_>>(), "each module plays one part: {r:?}");
@@ -349,7 +349,7 @@ mod tests {
             }
         }
         // The structure's description played by them: the same actuators on the same joints.
-        let played = Robot::new(other.as_structure(&c5, &r)).expect("a valid description");
+        let played = Robot::new(other.as_structure(c5, &r)).expect("a valid description");
         assert_eq!(played.space(), c5.space());
         assert_eq!(played.actuator_names(), c5.actuator_names());
     }

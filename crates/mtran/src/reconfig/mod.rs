@@ -18,5 +18,5 @@ mod search;
 pub use pivot::{Motion, MotionError, MotionSettings, plan_motion, plan_motion_until};
 pub use search::{
     Move, ReconfigError, SearchSettings, Sequence, confirm, confirm_until, plan_reconfiguration,
-    plan_reconfiguration_until,
+    plan_reconfiguration_to, plan_reconfiguration_until,
 };

@@ -14,9 +14,9 @@
 
 use super::pivot::{attached_block, free_block_pose, joint_path, physical_angles};
 use super::{Motion, MotionError, MotionSettings, plan_motion_until};
-use mtran_core::robot::{Alignment, Block, Bond, Connector, Face, Robot, UnionFind};
+use mtran_core::robot::{Alignment, Block, Bond, BondTolerance, Connector, Derived, Face, Robot, UnionFind};
 use mtran_sim::{SimError, SimState, Simulator};
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Vector3};
 use std::collections::{BTreeSet, BinaryHeap, HashMap};
 use thiserror::Error;
 
@@ -64,6 +64,16 @@ impl Default for SearchSettings {
 /// Why no sequence was found or confirmed.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ReconfigError {
+    /// The target structure has another number of modules than the robot.
+    #[error("the structure `{structure}` has {expected} modules, the robot {got}")]
+    ModuleCount {
+        /// The structure.
+        structure: String,
+        /// Its modules.
+        expected: usize,
+        /// The robot's.
+        got: usize,
+    },
     /// The target names a module the robot does not have.
     #[error("the target bond {bond} names a module the robot does not have")]
     UnknownModule {
@@ -117,6 +127,27 @@ fn key_of(b: &Bond) -> BondKey {
 }
 
 impl Config {
+    /// Whether the configuration is `structure`: `robot`'s modules posed where its blocks are,
+    /// with its bonds, recognised as the structure.
+    fn is(&self, robot: &Robot, structure: &Robot) -> bool {
+        if self.bonds.len() != structure.description().bonds.len() {
+            return false;
+        }
+        let mut desc = robot.description().clone();
+        desc.bonds = self.bonds.clone();
+        for ((m, blocks), q) in desc.modules.iter_mut().zip(&self.blocks).zip(&self.angles) {
+            // Block A's frame is the link's moved to x = -1/2 and turned by q_A about y.
+            let link = blocks[0]
+                * Isometry3::rotation(Vector3::y() * -q[0].to_radians())
+                * Isometry3::translation(0.5, 0.0, 0.0);
+            let (t, x, y) = (link.translation.vector, link.rotation * Vector3::x(), link.rotation * Vector3::y());
+            (m.position, m.x_axis, m.joint_axis, m.angles) = (t.into(), x.into(), y.into(), *q);
+        }
+        desc.derived =
+            Some(Derived { tolerance: BondTolerance::CONNECTOR, hold_beta: robot.hold_params().beta().to_vec() });
+        Robot::new(desc).ok().and_then(|r| r.recognise(structure)).is_some()
+    }
+
     /// What identifies the configuration: its bonds and where each block's centre is (to a
     /// tenth of a unit).
     fn key(&self) -> ConfigKey {
@@ -250,8 +281,7 @@ pub fn plan_reconfiguration_until(
         }
     }
     let goal: BTreeSet<BondKey> = target.iter().map(key_of).collect();
-    let angles = physical_angles(&robot, &sim.joint_angles_of(state)?);
-    let start = Config { blocks: sim.block_frames_of(state)?, angles, bonds: robot.description().bonds.clone() };
+    let reached = |c: &Config| c.bonds.iter().map(key_of).collect::<BTreeSet<BondKey>>() == goal;
     let h = |c: &Config| {
         if settings.heuristic {
             let have: BTreeSet<BondKey> = c.bonds.iter().map(key_of).collect();
@@ -260,6 +290,46 @@ pub fn plan_reconfiguration_until(
             0
         }
     };
+    search(sim, state, &robot, &reached, &h, settings, stop)
+}
+
+/// A shortest sequence of reconfiguration motions from `state` to a configuration that is
+/// `structure` ([`Robot::recognise`]: any of the robot's modules may play any of the
+/// structure's parts), breadth-first (no module is named, so no bond is known to be missing).
+/// Stopped as [`plan_reconfiguration_until`] is.
+pub fn plan_reconfiguration_to(
+    sim: &Simulator,
+    state: &SimState,
+    structure: &Robot,
+    settings: &SearchSettings,
+    stop: Option<&dyn Fn() -> bool>,
+) -> Result<Sequence, ReconfigError> {
+    let robot = sim.robot_of(state)?;
+    if structure.module_count() != robot.module_count() {
+        return Err(ReconfigError::ModuleCount {
+            structure: structure.name().to_string(),
+            expected: structure.module_count(),
+            got: robot.module_count(),
+        });
+    }
+    let reached = |c: &Config| c.is(&robot, structure);
+    search(sim, state, &robot, &reached, &|_| 0, settings, stop)
+}
+
+/// The search of [`plan_reconfiguration_until`] and [`plan_reconfiguration_to`]: A* from
+/// where the robot is to the first configuration `reached` says is the target, `h` its
+/// heuristic.
+fn search(
+    sim: &Simulator,
+    state: &SimState,
+    robot: &Robot,
+    reached: &dyn Fn(&Config) -> bool,
+    h: &dyn Fn(&Config) -> usize,
+    settings: &SearchSettings,
+    stop: Option<&dyn Fn() -> bool>,
+) -> Result<Sequence, ReconfigError> {
+    let angles = physical_angles(robot, &sim.joint_angles_of(state)?);
+    let start = Config { blocks: sim.block_frames_of(state)?, angles, bonds: robot.description().bonds.clone() };
     // Every configuration seen: its key's index, the configuration, how it was reached.
     let mut index: HashMap<ConfigKey, usize> = HashMap::new();
     let mut nodes: Vec<Node> = Vec::new();
@@ -273,8 +343,7 @@ pub fn plan_reconfiguration_until(
         if nodes[order].2 < g {
             continue;
         }
-        let have: BTreeSet<BondKey> = nodes[order].0.bonds.iter().map(key_of).collect();
-        if have == goal {
+        if reached(&nodes[order].0) {
             let mut moves = Vec::new();
             let mut at = order;
             while let Some((parent, mv)) = nodes[at].1.clone() {
@@ -292,7 +361,7 @@ pub fn plan_reconfiguration_until(
             return Err(ReconfigError::Unreachable { expanded, exhausted: false });
         }
         let current = nodes[order].0.clone();
-        for (mv, next) in moves(sim, &robot, &current, &settings.motion) {
+        for (mv, next) in moves(sim, robot, &current, &settings.motion) {
             let key = next.key();
             let g_next = g + 1;
             match index.get(&key) {
