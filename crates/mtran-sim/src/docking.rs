@@ -170,23 +170,8 @@ impl Simulator {
         for (j, slot) in sim.joint_slots().into_iter().enumerate() {
             velocities[slot] = joint_rates[j] as f32;
         }
-        // Each oscillator keeps the phase of the joint it drives; a structure that took over
-        // holds still by its own hold input.
-        let old_actuator = |m: usize, b: Block| {
-            robot.joints().iter().find(|j| j.module == m && j.block == b).map(|j| j.actuator).expect("a joint")
-        };
-        let old_joint = |a: usize| robot.joints().iter().position(|j| j.actuator == a).expect("a joint");
-        let mut phases = state.phases.clone();
-        let mut outputs = vec![(0, 1.0); new.actuator_count()];
-        for j in new.joints() {
-            let p = parts[j.module];
-            let old = old_actuator(p.module, p.block(j.block));
-            phases[j.actuator] = state.phases[old];
-            // q = sign * a in each robot's convention; a part's angle is the module's negated
-            // where it is flipped.
-            let flip = if p.flip { -1.0 } else { 1.0 };
-            outputs[j.actuator] = (old, flip * robot.joints()[old_joint(old)].sign / j.sign);
-        }
+        let (phases, outputs) = carried_network(robot, new, &parts, &state.phases);
+        // A structure that took over holds still by its own hold input.
         let params = if change.becomes.is_some() { new.hold_params() } else { state.params };
         let next_state = SimState {
             root_pose: pack(&crate::geometry::to_pose(&root)),
@@ -242,6 +227,27 @@ impl Simulator {
 }
 
 /// A pose in m to one in u.
+/// How the oscillators carry over a change from `robot` to `new`, whose modules `parts` play:
+/// each new oscillator keeps the phase of the old one driving its joint (`phases`: the old
+/// ones), and per new actuator, the old actuator driving the same joint and the factor from
+/// its output to the new one's (`q = sign * a` in each robot's convention; a part's angle is
+/// its module's negated where it is flipped).
+fn carried_network(robot: &Robot, new: &Robot, parts: &[Part], phases: &[f64]) -> (Vec<f64>, Vec<(usize, f64)>) {
+    let old_joint = |m: usize, b: Block| {
+        robot.joints().iter().find(|j| j.module == m && j.block == b).expect("a joint of every block")
+    };
+    let mut carried = phases.to_vec();
+    let mut outputs = vec![(0, 1.0); new.actuator_count()];
+    for j in new.joints() {
+        let p = parts[j.module];
+        let old = old_joint(p.module, p.block(j.block));
+        carried[j.actuator] = phases[old.actuator];
+        let flip = if p.flip { -1.0 } else { 1.0 };
+        outputs[j.actuator] = (old.actuator, flip * old.sign / j.sign);
+    }
+    (carried, outputs)
+}
+
 /// A change of bonds made ([`Simulator::rebond_in`]).
 pub(crate) struct Switch {
     /// The simulator of the structure the change makes.

@@ -284,10 +284,7 @@ impl Simulator {
                 Control::Path(path) => {
                     path.at_into((step - 1) as f64 * dt, &mut a, &mut da);
                     if let Some(map) = &outputs {
-                        let (old_a, old_da) = (a.clone(), da.clone());
-                        for (k, &(j, f)) in map.iter().enumerate() {
-                            (a[k], da[k]) = (f * old_a[j], f * old_da[j]);
-                        }
+                        remap(map, &mut a, &mut da);
                     }
                 }
                 Control::Oscillators(_) => world.osc.outputs_into(-limit, limit, &mut a, &mut da),
@@ -515,5 +512,14 @@ impl Simulator {
             .map(|h| sets.colliders[*h].compute_aabb().maxs.z as f64)
             .fold(f64::NEG_INFINITY, f64::max)
             / U
+    }
+}
+
+/// Outputs `a` and rates `da` in the order of the actuators `map` was made for (per actuator,
+/// the actuator of the old order driving its joint and the factor: see `Switch::outputs`).
+fn remap(map: &[(usize, f64)], a: &mut [f64], da: &mut [f64]) {
+    let (old_a, old_da) = (a.to_vec(), da.to_vec());
+    for (k, &(j, f)) in map.iter().enumerate() {
+        (a[k], da[k]) = (f * old_a[j], f * old_da[j]);
     }
 }
