@@ -327,10 +327,7 @@ impl Simulator {
                     // The structure's network takes over: a path goes on through its
                     // actuators, oscillators hold it still by its own hold input.
                     params = switch.state.params;
-                    outputs = Some(match outputs {
-                        None => switch.outputs,
-                        Some(before) => switch.outputs.iter().map(|&(j, f)| (before[j].0, before[j].1 * f)).collect(),
-                    });
+                    outputs = Some(composed(outputs.as_deref(), switch.outputs));
                 }
                 sim = SimRef::Other(Box::new(switch.sim));
                 world = sim.begin(&switch.state, &params)?;
@@ -521,5 +518,13 @@ fn remap(map: &[(usize, f64)], a: &mut [f64], da: &mut [f64]) {
     let (old_a, old_da) = (a.to_vec(), da.to_vec());
     for (k, &(j, f)) in map.iter().enumerate() {
         (a[k], da[k]) = (f * old_a[j], f * old_da[j]);
+    }
+}
+
+/// The map `then` of a switch after an earlier one's, `first`: from the first order of all.
+fn composed(first: Option<&[(usize, f64)]>, then: Vec<(usize, f64)>) -> Vec<(usize, f64)> {
+    match first {
+        None => then,
+        Some(before) => then.iter().map(|&(j, f)| (before[j].0, before[j].1 * f)).collect(),
     }
 }
