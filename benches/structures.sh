@@ -35,7 +35,7 @@ target/release/bench benches/sweeps/structures.ron --fresh >/dev/null
 cat bench-out/structures/summary.md
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-for s in select_slot select_open; do
+for s in select_slot select_open select_tunnel; do
     for seed in 1 2 3 4 5 6 7 8 9 10; do
         start=$(date +%s.%N)
         target/release/plan "scenarios/structures/$s.ron" --seed "$seed" --threads 1 --out "$work/$s-$seed" >/dev/null 2>&1 || true

@@ -143,3 +143,17 @@ fn a_step_that_toppled_is_not_tried_again() {
         "the toppling input from where it topples: {path_inputs:?}"
     );
 }
+
+#[test]
+fn a_wall_across_the_whole_field_is_said_at_once() {
+    // The wall made as long as the field is high: no way round it on the heuristic's grid.
+    let mut unicycle = Unicycle::new(7);
+    unicycle.world.obstacles[0].size[1] = 40.0;
+    let (_, planned) = plan_with(unicycle, PlannerSettings::default());
+    let s = &planned.solution;
+    assert!(matches!(s.status, PlannerStatus::Stuck { .. }), "{:?}", s.status);
+    assert_eq!(s.rollouts, 0, "nothing executed");
+    let why = s.reason.as_deref().expect("a reason");
+    assert!(why.contains("no way to the goal"), "{why}");
+    assert_eq!(planned.data.count("searches"), Some(0), "nothing searched: {:?}", planned.data.counts);
+}

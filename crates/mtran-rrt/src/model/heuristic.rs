@@ -89,6 +89,21 @@ impl CostGrid {
         iy * self.n[0] + ix
     }
 
+    /// The least cost of the cells within `radius` of `(x, y)` (and of the cell holding it).
+    pub(super) fn min_near(&self, x: f64, y: f64, radius: f64) -> f64 {
+        let mut best = self.at(x, y);
+        let k = (radius / self.cell).ceil() as i64;
+        for i in -k..=k {
+            for j in -k..=k {
+                let (dx, dy) = (i as f64 * self.cell, j as f64 * self.cell);
+                if dx.hypot(dy) <= radius {
+                    best = best.min(self.at(x + dx, y + dy));
+                }
+            }
+        }
+        best
+    }
+
     pub(super) fn at(&self, x: f64, y: f64) -> f64 {
         self.cost[self.index(x, y)]
     }

@@ -20,6 +20,11 @@ use std::collections::VecDeque;
 use std::marker::PhantomData;
 use std::time::{Duration, Instant};
 
+/// How far from the start a way to the goal on the heuristic's grid is looked for before a
+/// walk is refused as having none, u: the start's own cell may be within the grid's clearance
+/// of a wall, a cell beyond a thin wall only makes the check more lenient.
+const NO_WAY_RADIUS: f64 = 1.5;
+
 /// The model planner of one problem: the model (it learns as it plans), the lattice made of
 /// it, the executor every step goes through, the world the steps are checked against and
 /// the goal. Plan with [`Planner::solve`].
@@ -70,6 +75,8 @@ pub(super) struct Walk<S> {
     pub(super) stats: ModelStats,
     /// What each search explored, in order.
     pub(super) explored: Vec<Explored>,
+    /// Set when the walk stopped before its first step: no way to the goal on the grid.
+    pub(super) no_way: Option<String>,
 }
 
 impl<'a, S, E, M> ModelPlanner<'a, S, E, M>
@@ -164,7 +171,8 @@ where
         };
         let grid = self.grid_to(&aim, GRID_CLEARANCE);
         let gain = MIN_GAIN * self.steps.model.step_duration() / self.steps.limits.0;
-        let headway = Headway::new(&grid, &goal, self.executor.pose(&start).array(), gain);
+        let from = self.executor.pose(&start).array();
+        let headway = Headway::new(&grid, &goal, from, gain);
         self.goal_grid = Some(grid);
         self.route = None;
         let mut w = Walk {
@@ -178,8 +186,13 @@ where
             recovery: Recovery::new(&self.settings.model),
             explored: Vec::new(),
             stats: ModelStats { primitives: self.steps.primitive_count(), ..Default::default() },
+            no_way: None,
         };
+        w.no_way = self.no_way(&aim, from);
         let reason = loop {
+            if w.no_way.is_some() {
+                break Stop::Exhausted;
+            }
             let here = self.here(&w);
             if let Some(reason) = self.limit_reached(&w, here, &stop, termination, t0) {
                 break reason;
@@ -223,6 +236,38 @@ where
         self.finish(w, reason, t0)
     }
 
+    /// Why the goal cannot be reached from `p`, if it cannot even on the heuristic's grid: no
+    /// cell within [`NO_WAY_RADIUS`] of `p` has a way to `aim` past the walls and under the
+    /// overhead obstacles with the steps the model trusts, nor (where the walk may loosen its
+    /// trust rule, [`ModelSettings::untrusted`](crate::settings::ModelSettings::untrusted)) with every step valid in all its samples.
+    fn no_way(&self, aim: &PoseGoal, p: [f64; 3]) -> Option<String> {
+        let blocked = |g: &CostGrid| !g.min_near(p[0], p[1], NO_WAY_RADIUS).is_finite();
+        if !blocked(self.goal_grid.as_ref()?) {
+            return None;
+        }
+        if self.settings.model.untrusted {
+            let dt = self.steps.model.step_duration();
+            let any = |u: f64| self.steps.low_speed_valid(u);
+            let g = CostGrid::build(
+                &self.world,
+                aim,
+                self.steps.limits.0,
+                &any,
+                dt,
+                GRID_CLEARANCE,
+                self.settings.model.cell,
+            );
+            if !blocked(&g) {
+                return None;
+            }
+        }
+        Some(
+            "no way to the goal from the start: walls, and overhead obstacles lower than the highest point of \
+             every step of the motion model valid in all its samples, close every way on the heuristic's grid"
+                .to_string(),
+        )
+    }
+
     /// Steps the walk back from a dead end (a vertex where nothing the model trusts leads
     /// on) to its parent, and bans there the step that led to it; `false` at the start or
     /// once `max_backtracks` are spent. The search, not the robot, goes back: the path is
@@ -248,6 +293,7 @@ where
         let m = &self.settings.model;
         let stuck = match reason {
             Stop::Stuck => Some(w.headway.stuck(w.rollouts, m.stuck_steps, m.stuck_seconds)),
+            Stop::Exhausted if w.no_way.is_some() => Some(w.no_way.clone()),
             Stop::Exhausted => Some(Some(format!(
                 "no step the model trusts leads on from where the robot is{} (after {} executed steps, {} of them \
                  refused, and {} steps back from dead ends; the last refusal: {})",

@@ -190,6 +190,18 @@ impl<M: MotionModel> Steps<M> {
             .fold(0.0, f64::max)
     }
 
+    /// The fastest step valid in all its samples (however far they spread) whose highest
+    /// point passes under `underside`: [`Steps::low_speed`] as a loosened walk would see it.
+    pub(super) fn low_speed_valid(&self, underside: f64) -> f64 {
+        self.preds
+            .iter()
+            .chain(self.repeat_preds.iter())
+            .flatten()
+            .filter(|p| valid_always(p) && p.max_height + HEIGHT_MARGIN < underside)
+            .map(|p| p.motion[0].hypot(p.motion[1]))
+            .fold(0.0, f64::max)
+    }
+
     /// The primitives of each situation: the predictions searched ([`Steps::admits`]) that move the
     /// robot or change its situation; of those whose mean motions fall in the same small cell
     /// ([`MERGE_CELL`], [`MERGE_HEADING_DEG`]; with overhead obstacles about, the same band of
