@@ -27,7 +27,7 @@
 use clap::{CommandFactory, FromArgMatches, Parser};
 use indicatif::{ProgressBar, ProgressStyle};
 use mtran::cli::{BuildBar, CtrlC, fail, interrupted};
-use mtran::mtran_rrt::PlannerSettings;
+use mtran::mtran_rrt::{PlannerSettings, PlannerStatus};
 use mtran::scenario::{InputSource, RobotSource};
 use mtran::{Overrides, PlanRun, Scenario, Start, System};
 use std::path::{Path, PathBuf};
@@ -151,14 +151,14 @@ fn finish(system: &System, run: &PlanRun, out: &Path, structures: Option<serde_j
     summarise(system, run, out);
     match run.solution.status {
         _ if run.solved() => ExitCode::SUCCESS,
-        mtran::mtran_rrt::PlannerStatus::Stuck { .. } => ExitCode::from(STUCK),
+        PlannerStatus::Stuck { .. } => ExitCode::from(STUCK),
         _ => ExitCode::from(1),
     }
 }
 
 /// Plans every offered structure side by side, writes each under `structures/NAME/` and the
-/// solved, confirmed one of the shortest path duration (the first offered among equals; the
-/// first that ran if none solved) as the run's result.
+/// solved, confirmed one of the shortest path duration (the first offered among equals; if
+/// none solved, the one whose path ended nearest the goal) as the run's result.
 fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: &CtrlC) -> ExitCode {
     let runs: Vec<Result<(System, PlanRun), String>> = std::thread::scope(|scope| {
         let handles: Vec<_> =
@@ -166,15 +166,20 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
         handles.into_iter().map(|h| h.join().unwrap_or_else(|_| Err("the planner panicked".into()))).collect()
     });
     let mut rows = Vec::new();
-    let mut best: Option<(usize, f64)> = None;
+    // Solved ones first, by path duration; then the others, by how near the goal they ended.
+    let mut best: Option<(usize, (bool, f64))> = None;
     for (k, r) in runs.iter().enumerate() {
         let row = match r {
             Ok((system, run)) => {
                 let name = system.sim.robot().name().to_string();
                 let _ = run.write(system, &out.join("structures").join(&name));
                 let seconds = run.path_inputs().len() as f64 * system.scenario.planner.dt;
-                let key = if run.solved() { seconds } else { f64::INFINITY };
-                if best.is_none_or(|(_, b)| key < b) {
+                let key = match run.solution.status {
+                    _ if run.solved() => (false, seconds),
+                    PlannerStatus::Approximate { distance } | PlannerStatus::Stuck { distance } => (true, distance),
+                    _ => (true, f64::INFINITY),
+                };
+                if best.is_none_or(|(_, b)| key.0 < b.0 || (key.0 == b.0 && key.1 < b.1)) {
                     best = Some((k, key));
                 }
                 serde_json::json!({
@@ -202,7 +207,11 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
         };
     };
     let (system, run) = runs[k].as_ref().expect("the chosen one ran");
-    eprintln!("chosen: {} (structure {k})", system.sim.robot().name());
+    if run.solved() {
+        eprintln!("chosen: {} (structure {k})", system.sim.robot().name());
+    } else {
+        eprintln!("none solved; nearest the goal: {} (structure {k})", system.sim.robot().name());
+    }
     let mut v = serde_json::Value::Array(rows);
     for (i, row) in v.as_array_mut().expect("an array").iter_mut().enumerate() {
         row["chosen"] = serde_json::Value::Bool(i == k);
