@@ -179,7 +179,7 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
                     PlannerStatus::Approximate { distance } | PlannerStatus::Stuck { distance } => (true, distance),
                     _ => (true, f64::INFINITY),
                 };
-                if best.is_none_or(|(_, b)| key.0 < b.0 || (key.0 == b.0 && key.1 < b.1)) {
+                if best.is_none_or(|(_, b)| key.partial_cmp(&b) == Some(std::cmp::Ordering::Less)) {
                     best = Some((k, key));
                 }
                 serde_json::json!({
