@@ -201,3 +201,16 @@ def test_a_reconfiguration_sequence_from_python_is_the_breadth_first_optimum() -
     assert sorted(tuple(sorted(b)) for b in end.bonds) == sorted(tuple(sorted(b)) for b in target)
     with pytest.raises(mtran.SimError, match="no reconfiguration"):
         sim.plan_reconfiguration(start, target, heuristic=False, max_expansions=1)
+
+
+def test_a_structure_as_the_target_of_a_reconfiguration() -> None:
+    floor = mtran.Simulator(mtran.Robot.load(FLOOR4))
+    start = floor.settle()
+    # The robot is its own structure already: nothing to do.
+    assert floor.plan_reconfiguration(start, floor.robot, confirm=False)["moves"] == []
+    with pytest.raises(mtran.SimError, match="has 3 modules, the robot 4"):
+        floor.plan_reconfiguration(start, mtran.Robot.builtin("caterpillar3"))
+    # The settled walker has no single-module motion: the search is exhausted at once.
+    walker = mtran.Simulator(mtran.Robot.nine_module())
+    with pytest.raises(mtran.SimError, match="every reachable one"):
+        walker.plan_reconfiguration(walker.settle(), mtran.Robot.builtin("caterpillar9"))

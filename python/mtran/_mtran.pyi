@@ -240,7 +240,7 @@ class Simulator:
     def plan_reconfiguration(
         self,
         state: State,
-        target: Sequence[Tuple[str, str]],
+        target: Union[Sequence[Tuple[str, str]], Robot],
         heuristic: bool = True,
         max_expansions: int = 5000,
         confirm: bool = True,

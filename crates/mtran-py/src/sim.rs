@@ -332,7 +332,9 @@ impl PySimulator {
 
     /// A shortest sequence of reconfiguration motions from `state` to a configuration whose
     /// bonds are `target` (connector pairs), found by A* over the robot's connection graphs
-    /// (`heuristic=False`: breadth-first), and, with `confirm` (the default), every motion
+    /// (`heuristic=False`: breadth-first), or, with `target` a `Robot` (a library structure),
+    /// breadth-first to a configuration that is that structure (any module playing any of its
+    /// parts); and, with `confirm` (the default), every motion
     /// run in physics. Returns a dict: `moves` (each `(module, (face, face))`), `expanded`,
     /// `motions` (with `confirm`: per motion the dict `plan_motion` gives). Raises `SimError`
     /// saying why when no sequence is found within `max_expansions` or a motion fails.
@@ -341,20 +343,27 @@ impl PySimulator {
         &self,
         py: Python<'py>,
         state: &PyState,
-        target: Vec<(String, String)>,
+        target: Bound<'py, PyAny>,
         heuristic: bool,
         max_expansions: usize,
         confirm: bool,
     ) -> PyResult<Bound<'py, PyDict>> {
-        use mtran::reconfig::{SearchSettings, confirm_until, plan_reconfiguration_until};
-        let target = bonds_of(&target)?;
+        use mtran::reconfig::{SearchSettings, confirm_until, plan_reconfiguration_to, plan_reconfiguration_until};
+        let structure = target.extract::<PyRef<'_, PyRobot>>().ok().map(|r| r.inner.clone());
+        let target = match structure {
+            Some(_) => Vec::new(),
+            None => bonds_of(&target.extract::<Vec<(String, String)>>()?)?,
+        };
         let settings = SearchSettings { heuristic, max_expansions, ..SearchSettings::default() };
         let (sim, s) = (self.inner.clone(), state.inner.clone());
         let cancel = Arc::new(AtomicBool::new(false));
         let c = cancel.clone();
         let found = interruptible(py, &cancel, move || -> Result<_, mtran::reconfig::ReconfigError> {
             let stop = || c.load(Ordering::Relaxed);
-            let seq = plan_reconfiguration_until(&sim, &s, &target, &settings, Some(&stop))?;
+            let seq = match &structure {
+                Some(st) => plan_reconfiguration_to(&sim, &s, st, &settings, Some(&stop))?,
+                None => plan_reconfiguration_until(&sim, &s, &target, &settings, Some(&stop))?,
+            };
             let motions =
                 if confirm { confirm_until(&sim, &s, &seq, &settings.motion, Some(&stop))? } else { Vec::new() };
             Ok((seq, motions))
