@@ -137,7 +137,7 @@ impl Robot {
         let how = plain
             .recognise(&structure)
             .ok_or_else(|| RobotError::NotStructure { structure: structure.name().to_string() })?;
-        let mut desc = plain.as_structure(&structure, &how);
+        let mut desc = plain.as_structure(&structure, &how)?;
         desc.derived = Some(Derived { tolerance: BondTolerance::CONNECTOR, hold_beta: structure.hold.beta().to_vec() });
         Ok((Robot::new(desc)?, Some(how.parts)))
     }

@@ -12,6 +12,7 @@
 
 use super::Robot;
 use super::description::{ActuatorDesc, Block, BlockRef, Bond, Connector, Face, ModuleDesc, RobotDescription};
+use super::error::RobotError;
 use nalgebra::{Isometry3, UnitQuaternion, Vector3};
 
 /// How one module plays a part of a structure: which module, and turned how.
@@ -191,14 +192,24 @@ impl Robot {
     /// reference, heading, forward direction and stance, each module named as the one that
     /// plays it; assembled as the structure is (so its hold input is the structure's). A
     /// simulation carries the modules' poses into it with [`Part::link`] and [`Part::angles`].
-    pub fn as_structure(&self, structure: &Robot, how: &Recognition) -> RobotDescription {
+    /// [`RobotError::NotStructure`] where `how` is not a matching of this robot with
+    /// `structure` (made for another robot or structure).
+    pub fn as_structure(&self, structure: &Robot, how: &Recognition) -> Result<RobotDescription, RobotError> {
+        let mut played: Vec<usize> = how.parts.iter().map(|p| p.module).collect();
+        played.sort_unstable();
+        if how.structure != structure.name()
+            || played != (0..self.module_count()).collect::<Vec<_>>()
+            || structure.module_count() != self.module_count()
+        {
+            return Err(RobotError::NotStructure { structure: structure.name().to_string() });
+        }
         let name = |s: &str| {
             let i = structure.module_index(s).expect("a module of the structure");
             self.desc.modules[how.parts[i].module].name.clone()
         };
         let connector = |c: &Connector| Connector { module: name(&c.module), ..c.clone() };
         let d = &structure.desc;
-        RobotDescription {
+        Ok(RobotDescription {
             name: d.name.clone(),
             modules: d.modules.iter().map(|m| ModuleDesc { name: name(&m.name), ..m.clone() }).collect(),
             bonds: d.bonds.iter().map(|Bond(a, b)| Bond(connector(a), connector(b))).collect(),
@@ -209,7 +220,7 @@ impl Robot {
             forward: d.forward,
             stance: d.stance.clone(),
             derived: d.derived.clone(),
-        }
+        })
     }
 }
 
@@ -349,7 +360,9 @@ mod tests {
             }
         }
         // The structure's description played by them: the same actuators on the same joints.
-        let played = Robot::new(other.as_structure(c5, &r)).expect("a valid description");
+        let played = Robot::new(other.as_structure(c5, &r).expect("its own matching")).expect("a valid description");
+        let c3 = Robot::builtin("caterpillar3").expect("built in");
+        assert!(other.as_structure(&c3, &r).is_err(), "a matching made for another structure");
         assert_eq!(played.space(), c5.space());
         assert_eq!(played.actuator_names(), c5.actuator_names());
     }

@@ -67,6 +67,16 @@ impl CostGrid {
                 }
             }
         }
+        // The goal's own cell too, for a tolerance smaller than the cells.
+        let g = {
+            let ix = ((goal.position[0] - b.min[0]) / cell).round().clamp(0.0, (n[0] - 1) as f64) as usize;
+            let iy = ((goal.position[1] - b.min[1]) / cell).round().clamp(0.0, (n[1] - 1) as f64) as usize;
+            iy * n[0] + ix
+        };
+        if cost[g] > 0.0 {
+            cost[g] = 0.0;
+            open.push(Reverse((0f64.to_bits(), g)));
+        }
         while let Some(Reverse((c, k))) = open.pop() {
             let c = f64::from_bits(c);
             if c > cost[k] {

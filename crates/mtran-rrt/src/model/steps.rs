@@ -327,7 +327,8 @@ impl<M: MotionModel> Steps<M> {
                     prim.motion = p.motion;
                 }
             }
-            None => self.primitives[s].retain(|q| q.input != input),
+            // Chosen again: another input of the same motion cell may take its place.
+            None => self.primitives[s] = self.select_primitives(self.overhead).swap_remove(s),
         }
     }
 }

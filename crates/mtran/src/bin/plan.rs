@@ -177,9 +177,11 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
                 let key = match run.solution.status {
                     _ if run.solved() => (false, seconds),
                     PlannerStatus::Approximate { distance } | PlannerStatus::Stuck { distance } => (true, distance),
+                    // Planned to the goal but not confirmed by the replay: near it on the plan.
+                    PlannerStatus::Exact => (true, 0.0),
                     _ => (true, f64::INFINITY),
                 };
-                if best.is_none_or(|(_, b)| key.partial_cmp(&b) == Some(std::cmp::Ordering::Less)) {
+                if best.is_none_or(|(_, b)| key.0.cmp(&b.0).then(key.1.total_cmp(&b.1)).is_lt()) {
                     best = Some((k, key));
                 }
                 serde_json::json!({

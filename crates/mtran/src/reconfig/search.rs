@@ -14,7 +14,9 @@
 
 use super::pivot::{attached_block, free_block_pose, joint_path, physical_angles};
 use super::{Motion, MotionError, MotionSettings, plan_motion_until};
-use mtran_core::robot::{Alignment, Block, Bond, BondTolerance, Connector, Derived, Face, Robot, UnionFind};
+use mtran_core::robot::{
+    Alignment, Block, Bond, BondTolerance, Connector, Derived, Face, JOINT_LIMIT_DEG, Robot, UnionFind,
+};
 use mtran_sim::{SimError, SimState, Simulator};
 use nalgebra::{Isometry3, Vector3};
 use std::collections::{BTreeSet, BinaryHeap, HashMap};
@@ -141,7 +143,9 @@ impl Config {
                 * Isometry3::rotation(Vector3::y() * -q[0].to_radians())
                 * Isometry3::translation(0.5, 0.0, 0.0);
             let (t, x, y) = (link.translation.vector, link.rotation * Vector3::x(), link.rotation * Vector3::y());
-            (m.position, m.x_axis, m.joint_axis, m.angles) = (t.into(), x.into(), y.into(), *q);
+            // The physics may carry a joint a little past its range; a description may not.
+            let angles = q.map(|a| a.clamp(-JOINT_LIMIT_DEG, JOINT_LIMIT_DEG));
+            (m.position, m.x_axis, m.joint_axis, m.angles) = (t.into(), x.into(), y.into(), angles);
         }
         desc.derived =
             Some(Derived { tolerance: BondTolerance::CONNECTOR, hold_beta: robot.hold_params().beta().to_vec() });
