@@ -268,6 +268,8 @@ impl Simulator {
         let limit = JOINT_LIMIT_DEG.to_radians();
         let n_act = self.robot.actuator_count();
         let (mut a, mut da) = (vec![0.0; n_act], vec![0.0; n_act]);
+        // A path's outputs in its own actuators' order, once a structure took over.
+        let mut scratch = (vec![0.0; n_act], vec![0.0; n_act]);
         let tip_cos = self.tip_cos();
 
         let mut time = state.time;
@@ -282,10 +284,7 @@ impl Simulator {
             }
             match control {
                 Control::Path(path) => {
-                    path.at_into((step - 1) as f64 * dt, &mut a, &mut da);
-                    if let Some(map) = &outputs {
-                        remap(map, &mut a, &mut da);
-                    }
+                    path_outputs(path, (step - 1) as f64 * dt, outputs.as_deref(), &mut scratch, &mut a, &mut da)
                 }
                 Control::Oscillators(_) => world.osc.outputs_into(-limit, limit, &mut a, &mut da),
             }
@@ -512,12 +511,22 @@ impl Simulator {
     }
 }
 
-/// Outputs `a` and rates `da` in the order of the actuators `map` was made for (per actuator,
-/// the actuator of the old order driving its joint and the factor: see `Switch::outputs`).
-fn remap(map: &[(usize, f64)], a: &mut [f64], da: &mut [f64]) {
-    let (old_a, old_da) = (a.to_vec(), da.to_vec());
+/// `path`'s outputs `a` and rates `da` at `t`: in the path's own actuators' order, or, once a
+/// structure took over, in the order of the actuators `map` was made for (per actuator, the
+/// path's actuator driving its joint and the factor: see `Switch::outputs`), through
+/// `scratch`.
+fn path_outputs(
+    path: &JointPath,
+    t: f64,
+    map: Option<&[(usize, f64)]>,
+    scratch: &mut (Vec<f64>, Vec<f64>),
+    a: &mut [f64],
+    da: &mut [f64],
+) {
+    let Some(map) = map else { return path.at_into(t, a, da) };
+    path.at_into(t, &mut scratch.0, &mut scratch.1);
     for (k, &(j, f)) in map.iter().enumerate() {
-        (a[k], da[k]) = (f * old_a[j], f * old_da[j]);
+        (a[k], da[k]) = (f * scratch.0[j], f * scratch.1[j]);
     }
 }
 

@@ -140,13 +140,11 @@ impl Robot {
                 let there = self.partner(&here)?;
                 let m = self.module_index(&there.module)?;
                 let swap = there.block != other.block;
-                let candidates: Vec<Part> = [false, true]
+                let p = [false, true]
                     .into_iter()
                     .map(|flip| Part { module: m, swap, flip })
                     .filter(|p| p.face(other.face) == there.face)
-                    .filter(|p| self.turned_alike(structure, (&part, mine), (p, other)))
-                    .collect();
-                let p = *candidates.first()?;
+                    .find(|p| self.turned_alike(structure, (&part, mine), (p, other)))?;
                 match parts[t] {
                     Some(q) if q == p => {}
                     Some(_) => return None,

@@ -25,6 +25,14 @@ pub(super) struct CostGrid {
     cost: Vec<f64>,
 }
 
+/// The index of the cell nearest `(x, y)` in a grid of `n` cells of `cell` from `min`
+/// (clamped to the grid).
+fn cell_index(min: [f64; 2], n: [usize; 2], cell: f64, x: f64, y: f64) -> usize {
+    let ix = ((x - min[0]) / cell).round().clamp(0.0, (n[0] - 1) as f64) as usize;
+    let iy = ((y - min[1]) / cell).round().clamp(0.0, (n[1] - 1) as f64) as usize;
+    iy * n[0] + ix
+}
+
 impl CostGrid {
     pub(super) fn build(
         world: &BoxWorld,
@@ -68,11 +76,7 @@ impl CostGrid {
             }
         }
         // The goal's own cell too, for a tolerance smaller than the cells.
-        let g = {
-            let ix = ((goal.position[0] - b.min[0]) / cell).round().clamp(0.0, (n[0] - 1) as f64) as usize;
-            let iy = ((goal.position[1] - b.min[1]) / cell).round().clamp(0.0, (n[1] - 1) as f64) as usize;
-            iy * n[0] + ix
-        };
+        let g = cell_index(b.min, n, cell, goal.position[0], goal.position[1]);
         if cost[g] > 0.0 {
             cost[g] = 0.0;
             open.push(Reverse((0f64.to_bits(), g)));
@@ -94,9 +98,7 @@ impl CostGrid {
     }
 
     fn index(&self, x: f64, y: f64) -> usize {
-        let ix = ((x - self.min[0]) / self.cell).round().clamp(0.0, (self.n[0] - 1) as f64) as usize;
-        let iy = ((y - self.min[1]) / self.cell).round().clamp(0.0, (self.n[1] - 1) as f64) as usize;
-        iy * self.n[0] + ix
+        cell_index(self.min, self.n, self.cell, x, y)
     }
 
     /// The least cost of the cells within `radius` of `(x, y)` (and of the cell holding it).

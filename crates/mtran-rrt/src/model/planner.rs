@@ -107,9 +107,15 @@ where
     /// The heuristic's grid toward `goal`, keeping `clearance` from walls, at the fastest
     /// step's pace (under overhead obstacles the fastest that fits).
     pub(super) fn grid_to(&self, goal: &PoseGoal, clearance: f64) -> CostGrid {
+        self.grid_with(goal, clearance, &|u| self.steps.low_speed(u))
+    }
+
+    /// [`ModelPlanner::grid_to`] with `low_speed` the pace under an overhead obstacle of a
+    /// given underside.
+    fn grid_with(&self, goal: &PoseGoal, clearance: f64, low_speed: &dyn Fn(f64) -> f64) -> CostGrid {
         let dt = self.steps.model.step_duration();
         let cell = self.settings.model.cell;
-        CostGrid::build(&self.world, goal, self.steps.limits.0, &|u| self.steps.low_speed(u), dt, clearance, cell)
+        CostGrid::build(&self.world, goal, self.steps.limits.0, low_speed, dt, clearance, cell)
     }
 
     /// A view of the lattice priced by `grid`.
@@ -245,21 +251,10 @@ where
         if !blocked(self.goal_grid.as_ref()?) {
             return None;
         }
-        if self.settings.model.untrusted {
-            let dt = self.steps.model.step_duration();
-            let any = |u: f64| self.steps.low_speed_valid(u);
-            let g = CostGrid::build(
-                &self.world,
-                aim,
-                self.steps.limits.0,
-                &any,
-                dt,
-                GRID_CLEARANCE,
-                self.settings.model.cell,
-            );
-            if !blocked(&g) {
-                return None;
-            }
+        if self.settings.model.untrusted
+            && !blocked(&self.grid_with(aim, GRID_CLEARANCE, &|u| self.steps.low_speed_valid(u)))
+        {
+            return None;
         }
         Some(
             "no way to the goal from the start: walls, and overhead obstacles lower than the highest point of \

@@ -181,11 +181,16 @@ impl<M: MotionModel> Steps<M> {
     /// The fastest step searched ([`Steps::admits`]) whose highest point passes under
     /// `underside`.
     pub(super) fn low_speed(&self, underside: f64) -> f64 {
+        self.low_speed_by(underside, &|p| self.admits(p))
+    }
+
+    /// The fastest step that `rule` admits whose highest point passes under `underside`.
+    fn low_speed_by(&self, underside: f64, rule: &dyn Fn(&Prediction) -> bool) -> f64 {
         self.preds
             .iter()
             .chain(self.repeat_preds.iter())
             .flatten()
-            .filter(|p| self.admits(p) && p.max_height + HEIGHT_MARGIN < underside)
+            .filter(|p| rule(p) && p.max_height + HEIGHT_MARGIN < underside)
             .map(|p| p.motion[0].hypot(p.motion[1]))
             .fold(0.0, f64::max)
     }
@@ -193,13 +198,7 @@ impl<M: MotionModel> Steps<M> {
     /// The fastest step valid in all its samples (however far they spread) whose highest
     /// point passes under `underside`: [`Steps::low_speed`] as a loosened walk would see it.
     pub(super) fn low_speed_valid(&self, underside: f64) -> f64 {
-        self.preds
-            .iter()
-            .chain(self.repeat_preds.iter())
-            .flatten()
-            .filter(|p| valid_always(p) && p.max_height + HEIGHT_MARGIN < underside)
-            .map(|p| p.motion[0].hypot(p.motion[1]))
-            .fold(0.0, f64::max)
+        self.low_speed_by(underside, &valid_always)
     }
 
     /// The primitives of each situation: the predictions searched ([`Steps::admits`]) that move the
