@@ -210,7 +210,20 @@ def test_a_structure_as_the_target_of_a_reconfiguration() -> None:
     assert floor.plan_reconfiguration(start, floor.robot, confirm=False)["moves"] == []
     with pytest.raises(mtran.SimError, match="has 3 modules, the robot 4"):
         floor.plan_reconfiguration(start, mtran.Robot.builtin("caterpillar3"))
-    # The settled walker has no single-module motion: the search is exhausted at once.
+    # The settled walker has no motion of a module alone: the search is exhausted at once.
     walker = mtran.Simulator(mtran.Robot.nine_module())
     with pytest.raises(mtran.SimError, match="every reachable one"):
-        walker.plan_reconfiguration(walker.settle(), mtran.Robot.builtin("caterpillar9"))
+        walker.plan_reconfiguration(walker.settle(), mtran.Robot.builtin("caterpillar9"), max_carried=0)
+
+
+def test_a_module_carries_the_module_beyond_it_and_hands_it_over() -> None:
+    sim = mtran.Simulator(mtran.Robot.builtin("caterpillar3"))
+    start = sim.settle()
+    target = [("C1.B.End", "C2.A.End"), ("C3.A.SidePlus", "C1.B.SidePlus")]
+    found = sim.plan_reconfiguration(start, target)
+    assert found["moves"] == [("C2", ("C3.A.SidePlus", "C1.B.SidePlus"))]
+    assert found["carried"] == [["C3"]] and found["released"] == [("C2.B.End", "C3.A.End")]
+    m = found["motions"][0]
+    assert m["carried"] == ["C3"] and m["rollout"].valid
+    with pytest.raises(mtran.SimError, match="no reconfiguration"):
+        sim.plan_reconfiguration(start, target, max_carried=0, max_expansions=50)

@@ -244,6 +244,7 @@ class Simulator:
         heuristic: bool = True,
         max_expansions: int = 5000,
         confirm: bool = True,
+        max_carried: int = 2,
     ) -> dict[str, Any]: ...
     def rebond(
         self,

@@ -335,10 +335,14 @@ impl PySimulator {
     /// (`heuristic=False`: breadth-first), or, with `target` a `Robot` (a library structure),
     /// breadth-first to a configuration that is that structure (any module playing any of its
     /// parts); and, with `confirm` (the default), every motion
-    /// run in physics. Returns a dict: `moves` (each `(module, (face, face))`), `expanded`,
-    /// `motions` (with `confirm`: per motion the dict `plan_motion` gives). Raises `SimError`
-    /// saying why when no sequence is found within `max_expansions` or a motion fails.
-    #[pyo3(signature = (state, target, heuristic = true, max_expansions = 5000, confirm = true))]
+    /// run in physics. A motion's module may carry up to `max_carried` modules bonded beyond
+    /// its free block (0: every module moves alone). Returns a dict: `moves` (each
+    /// `(module, (face, face))`), `carried` (per move the modules it carries), `released` (per
+    /// move the bond released), `expanded`, `motions` (with `confirm`: per motion the dict
+    /// `plan_motion` gives, with `carried`). Raises `SimError` saying why when no sequence is
+    /// found within `max_expansions` or a motion fails.
+    #[pyo3(signature = (state, target, heuristic = true, max_expansions = 5000, confirm = true, max_carried = 2))]
+    #[allow(clippy::too_many_arguments)]
     fn plan_reconfiguration<'py>(
         &self,
         py: Python<'py>,
@@ -347,6 +351,7 @@ impl PySimulator {
         heuristic: bool,
         max_expansions: usize,
         confirm: bool,
+        max_carried: usize,
     ) -> PyResult<Bound<'py, PyDict>> {
         use mtran::reconfig::{SearchSettings, confirm_until, plan_reconfiguration_to, plan_reconfiguration_until};
         let structure = target.extract::<PyRef<'_, PyRobot>>().ok().map(|r| r.inner.clone());
@@ -354,7 +359,7 @@ impl PySimulator {
             Some(_) => Vec::new(),
             None => bonds_of(&target.extract::<Vec<(String, String)>>()?)?,
         };
-        let settings = SearchSettings { heuristic, max_expansions, ..SearchSettings::default() };
+        let settings = SearchSettings { heuristic, max_expansions, max_carried, ..SearchSettings::default() };
         let (sim, s) = (self.inner.clone(), state.inner.clone());
         let cancel = Arc::new(AtomicBool::new(false));
         let c = cancel.clone();
@@ -374,6 +379,8 @@ impl PySimulator {
         let moves: Vec<(String, (String, String))> =
             seq.moves.iter().map(|m| (m.module.clone(), bond_pair(&m.site))).collect();
         d.set_item("moves", moves)?;
+        d.set_item("carried", seq.moves.iter().map(|m| m.carried.clone()).collect::<Vec<_>>())?;
+        d.set_item("released", seq.moves.iter().map(|m| bond_pair(&m.release)).collect::<Vec<_>>())?;
         d.set_item("expanded", seq.expanded)?;
         let n = self.inner.robot().actuator_count();
         let out = motions.into_iter().map(|m| motion_dict(py, m, n)).collect::<PyResult<Vec<_>>>()?;

@@ -150,6 +150,7 @@ pub(crate) fn change_of(d: &Bound<'_, PyAny>) -> PyResult<BondChange> {
 pub(crate) fn motion_dict(py: Python<'_>, m: mtran::reconfig::Motion, n: usize) -> PyResult<Bound<'_, PyDict>> {
     let d = PyDict::new(py);
     d.set_item("module", &m.module)?;
+    d.set_item("carried", &m.carried)?;
     d.set_item("make", m.change.make.iter().map(bond_pair).collect::<Vec<_>>())?;
     d.set_item("release", m.change.release.iter().map(bond_pair).collect::<Vec<_>>())?;
     d.set_item("waypoints", m.waypoints.clone())?;

@@ -130,34 +130,49 @@ impl Simulator {
         pose: &Isometry3<f64>,
         blocks: &[[Isometry3<f64>; 2]],
     ) -> Option<String> {
+        self.group_in_the_way(&[(module, block, *pose)], blocks)
+    }
+
+    /// [`Simulator::block_in_the_way`] for several blocks moving together (module, block,
+    /// frame in u): what, if anything, one of them would go into among the blocks that do not
+    /// move (a moving block is not checked against the other block of its own module), the
+    /// ground or an obstacle.
+    pub fn group_in_the_way(
+        &self,
+        moving: &[(usize, Block, Isometry3<f64>)],
+        blocks: &[[Isometry3<f64>; 2]],
+    ) -> Option<String> {
         let shape_of = |b: Block| self.template.colliders[self.block_colliders[b.index()]].shape();
         let to_m = |p: &Isometry3<f64>| -> Pose {
             let mut q = *p;
             q.translation.vector *= mtran_core::units::U;
             crate::geometry::to_pose(&q)
         };
-        let (here, shape) = (to_m(pose), shape_of(block));
-        for (m, pair) in blocks.iter().enumerate() {
-            if m == module {
-                continue;
-            }
-            for b in [Block::A, Block::B] {
-                if let Ok(Some(c)) = query::contact(&here, shape, &to_m(&pair[b.index()]), shape_of(b), 0.0) {
-                    if (c.dist as f64) < -SELF_PENETRATION_M {
-                        return Some(format!("block {}", self.block_name(m * 2 + b.index())));
+        let moves = |m: usize, b: Block| moving.iter().any(|(mm, bb, _)| *mm == m && *bb == b);
+        for (module, block, pose) in moving {
+            let (here, shape) = (to_m(pose), shape_of(*block));
+            for (m, pair) in blocks.iter().enumerate() {
+                for b in [Block::A, Block::B] {
+                    if m == *module || moves(m, b) {
+                        continue;
+                    }
+                    if let Ok(Some(c)) = query::contact(&here, shape, &to_m(&pair[b.index()]), shape_of(b), 0.0) {
+                        if (c.dist as f64) < -SELF_PENETRATION_M {
+                            return Some(format!("block {}", self.block_name(m * 2 + b.index())));
+                        }
                     }
                 }
             }
-        }
-        let lowest = shape.compute_aabb(&here).mins.z as f64;
-        if lowest < -SELF_PENETRATION_M {
-            return Some(format!("the ground ({:.3} u below it)", -lowest / mtran_core::units::U));
-        }
-        for (i, h) in self.obstacle_colliders.iter().enumerate() {
-            let o = &self.template.colliders[*h];
-            if let Ok(Some(c)) = query::contact(&here, shape, o.position(), o.shape(), 0.0) {
-                if c.dist <= 0.0 {
-                    return Some(format!("obstacle {i}"));
+            let lowest = shape.compute_aabb(&here).mins.z as f64;
+            if lowest < -SELF_PENETRATION_M {
+                return Some(format!("the ground ({:.3} u below it)", -lowest / mtran_core::units::U));
+            }
+            for (i, h) in self.obstacle_colliders.iter().enumerate() {
+                let o = &self.template.colliders[*h];
+                if let Ok(Some(c)) = query::contact(&here, shape, o.position(), o.shape(), 0.0) {
+                    if c.dist <= 0.0 {
+                        return Some(format!("obstacle {i}"));
+                    }
                 }
             }
         }

@@ -248,3 +248,67 @@ fn a_stop_ends_a_motion_and_a_search_at_once_and_loses_nothing() {
     // The state the caller had still plans the motion.
     assert!(plan_motion_until(&sim, &start, "L1", &onto_r1b(), &MotionSettings::default(), None).is_ok());
 }
+
+/// caterpillar3 lying flat: its middle module C2 (vertical joint axes) holds its block A and
+/// swings C3, bonded beyond its block B, round beside C1.
+#[test]
+fn a_module_carries_the_module_beyond_it_round_and_hands_it_over() {
+    use mtran::reconfig::{Pivot, SearchSettings, confirm, plan_pivot_until, plan_reconfiguration};
+    let sim = Simulator::new(Robot::builtin("caterpillar3").unwrap(), SimConfig::default(), vec![], None).unwrap();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+    let tail = Bond(face("C1", Block::B, Face::End), face("C2", Block::A, Face::End));
+    let head = Bond(face("C2", Block::B, Face::End), face("C3", Block::A, Face::End));
+    let beside = Bond(face("C3", Block::A, Face::SidePlus), face("C1", Block::B, Face::SidePlus));
+    let seq = plan_reconfiguration(&sim, &start, &[tail.clone(), beside.clone()], &SearchSettings::default()).unwrap();
+    assert_eq!(seq.moves.len(), 1, "{:?}", seq.moves);
+    let mv = &seq.moves[0];
+    assert_eq!((mv.module.as_str(), mv.held, mv.carried.clone()), ("C2", Block::A, vec!["C3".to_string()]));
+    assert_eq!(mv.release, head);
+    // Without groups the search has no such motion.
+    let alone = SearchSettings { max_carried: 0, max_expansions: 50, ..SearchSettings::default() };
+    assert!(plan_reconfiguration(&sim, &start, &[tail.clone(), beside.clone()], &alone).is_err());
+
+    // In physics: the faces latch and C2 lets go of C3 at the same step.
+    let motions = confirm(&sim, &start, &seq, &MotionSettings::default()).unwrap();
+    let m = &motions[0];
+    assert_eq!(m.carried, vec!["C3".to_string()]);
+    assert!(m.rollout.is_valid() && m.rollout.bond_changes.len() == 1);
+    let latch = &m.rollout.bond_changes[0];
+    println!("latched at {:.2} s, {:.4} u apart", latch.time, latch.distance);
+    assert!(latch.distance <= 0.05, "{}", latch.distance);
+    let robot = sim.robot_of(&m.rollout.end).unwrap();
+    let key = |b: &Bond| {
+        let (x, y) = (b.0.to_string(), b.1.to_string());
+        if x <= y { (x, y) } else { (y, x) }
+    };
+    let mut got: Vec<_> = robot.description().bonds.iter().map(key).collect();
+    let mut want = vec![key(&tail), key(&beside)];
+    got.sort();
+    want.sort();
+    assert_eq!(got, want);
+    // C3 now lies beside C1, on the ground: C3.A one unit from C1.B, C3.B from C1.A. (The
+    // turn's reaction turns C1 on the ground too: the plan holds it still, the physics does
+    // not; the next motion is planned from where it is.)
+    let (before, after) = (sim.block_frames_of(&start).unwrap(), sim.block_frames_of(&m.rollout.end).unwrap());
+    let (c1, c3) = (robot.module_index("C1").unwrap(), robot.module_index("C3").unwrap());
+    for (x, y) in [(0, 1), (1, 0)] {
+        let across = (after[c3][x].translation.vector - after[c1][y].translation.vector).norm();
+        assert!((across - 1.0).abs() < 0.05, "{across}");
+        assert!((after[c3][x].translation.z - before[c3][x].translation.z).abs() < 0.05);
+    }
+    let turned = (after[c1][0].translation.vector - before[c1][0].translation.vector).norm();
+    println!("C1.A moved {turned:.2} u on the ground");
+
+    // A release that would leave a loop, or split the robot, is refused by name.
+    let pivot = Pivot { module: "C2".into(), held: Block::A, site: beside.clone(), release: vec![] };
+    let e = plan_pivot_until(&sim, &start, &pivot, &MotionSettings::default(), None).unwrap_err();
+    assert!(matches!(e, MotionError::BadRelease { .. }), "{e}");
+    let both = Pivot { release: vec![tail.clone(), head.clone()], ..pivot.clone() };
+    let e = plan_pivot_until(&sim, &start, &both, &MotionSettings::default(), None).unwrap_err();
+    assert!(e.to_string().contains("one piece"), "{e}");
+    // A site with neither face on what C2 carries.
+    let wrong =
+        Pivot { site: Bond(face("C1", Block::A, Face::SidePlus), face("C2", Block::A, Face::SidePlus)), ..pivot };
+    let e = plan_pivot_until(&sim, &start, &wrong, &MotionSettings::default(), None).unwrap_err();
+    assert!(matches!(e, MotionError::BadSite { .. }), "{e}");
+}

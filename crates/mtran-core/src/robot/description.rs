@@ -24,6 +24,14 @@ impl Block {
             Block::B => 1,
         }
     }
+
+    /// The module's other block.
+    pub fn other(self) -> Block {
+        match self {
+            Block::A => Block::B,
+            Block::B => Block::A,
+        }
+    }
 }
 
 /// One of a block's three connecting faces.

@@ -15,7 +15,7 @@
 mod pivot;
 mod search;
 
-pub use pivot::{Motion, MotionError, MotionSettings, plan_motion, plan_motion_until};
+pub use pivot::{Motion, MotionError, MotionSettings, Pivot, plan_motion, plan_motion_until, plan_pivot_until};
 pub use search::{
     Move, ReconfigError, SearchSettings, Sequence, confirm, confirm_until, plan_reconfiguration,
     plan_reconfiguration_to, plan_reconfiguration_until,

@@ -4,7 +4,7 @@
 use mtran_core::robot::{Alignment, Block, Bond, BondChange, BondTolerance, Connector, Robot, block_frame};
 use mtran_rrt::joint_grid::{self, GridError, JointGrid};
 use mtran_sim::{Invalid, JointPath, Rollout, RolloutOptions, SimError, SimState, Simulator};
-use nalgebra::Isometry3;
+use nalgebra::{Isometry3, Vector3};
 use thiserror::Error;
 
 /// How a motion is planned and run.
@@ -20,14 +20,42 @@ pub struct MotionSettings {
     pub max_expansions: usize,
     /// How long the motion holds its last angles for the faces to latch, s.
     pub hold_s: f64,
+    /// The share of the motors' stall torque ([`mtran_sim::MotorConfig::max_torque`]) that
+    /// gravity on what a joint carries may take, held still, anywhere along the path (the rest
+    /// is left to accelerate it and to track the path).
+    pub torque_share: f64,
 }
 
 impl Default for MotionSettings {
     /// 45 deg/s (a quarter turn in 2 s), a 5 deg grid checked every degree, 20,000
-    /// expansions, 1 s of hold.
+    /// expansions, 1 s of hold, half the stall torque for gravity.
     fn default() -> Self {
-        Self { joint_speed_deg_s: 45.0, grid_step_deg: 5.0, check_step_deg: 1.0, max_expansions: 20_000, hold_s: 1.0 }
+        Self {
+            joint_speed_deg_s: 45.0,
+            grid_step_deg: 5.0,
+            check_step_deg: 1.0,
+            max_expansions: 20_000,
+            hold_s: 1.0,
+            torque_share: 0.5,
+        }
     }
+}
+
+/// A pivot: `module` holds still by its block `held` and turns its two joints, carrying its
+/// other block and every module bonded beyond that block (a group), until a face of what it
+/// carries meets a free face of the rest of the robot (`site`, either face first); at the
+/// latch the bonds `release` are released, at the same physics step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pivot {
+    /// The module that turns its joints.
+    pub module: String,
+    /// Its block that holds still.
+    pub held: Block,
+    /// The bond made: a face of the carried part, a free face of the rest.
+    pub site: Bond,
+    /// The bonds released at the latch (one of the loop the site closes, so that the robot
+    /// stays a tree).
+    pub release: Vec<Bond>,
 }
 
 /// A reconfiguration motion, planned and confirmed in physics.
@@ -35,6 +63,8 @@ impl Default for MotionSettings {
 pub struct Motion {
     /// The module that moved.
     pub module: String,
+    /// The modules it carried with its free block (none: the module moved alone).
+    pub carried: Vec<String>,
     /// The bonds made and released.
     pub change: BondChange,
     /// The joint path followed (every actuator; the others held).
@@ -64,7 +94,7 @@ pub enum MotionError {
         /// What it is attached by.
         attached: String,
     },
-    /// The site does not name a face of the moving module's free block and a face of another.
+    /// The site does not name a face of the carried part and a free face of the rest.
     #[error("site {site}: {why}")]
     BadSite {
         /// The site.
@@ -72,7 +102,17 @@ pub enum MotionError {
         /// What is wrong.
         why: String,
     },
-    /// No joint angles put the free block's face on the site.
+    /// The bonds to release would not leave the robot one tree.
+    #[error("releasing {release} at site {site}: {why}")]
+    BadRelease {
+        /// The site.
+        site: String,
+        /// The bonds to release.
+        release: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// No joint angles put the carried face on the site.
     #[error("site {site} is out of reach: the nearest the face comes is {closest:.2} u")]
     Unreachable {
         /// The site.
@@ -80,7 +120,7 @@ pub enum MotionError {
         /// The smallest distance between the faces over the joints' range, u.
         closest: f64,
     },
-    /// No joint path keeps the moving block clear.
+    /// No joint path keeps the moving blocks clear (and within the torque).
     #[error("no clear joint path to site {site}: {source}")]
     NoPath {
         /// The site.
@@ -125,15 +165,38 @@ pub fn plan_motion_until(
     stop: Option<&dyn Fn() -> bool>,
 ) -> Result<Motion, MotionError> {
     let robot = sim.robot_of(state)?;
+    robot.module_index(module).ok_or_else(|| MotionError::UnknownModule(module.to_string()))?;
+    let bonds = &robot.description().bonds;
+    let (held, _) = attached_block(bonds, module)?;
+    let release = bonds.iter().filter(|b| [&b.0, &b.1].iter().any(|c| c.module == module && c.block == held)).cloned();
+    let pivot = Pivot { module: module.to_string(), held, site: site.clone(), release: release.collect() };
+    plan_pivot_until(sim, state, &pivot, settings, stop)
+}
+
+/// Plans and runs a [`Pivot`]: the joint angles that put the carried face on the site, a
+/// joint path to them that keeps every moving block clear and within the torque, followed in
+/// physics with every other joint held, the bond made and `release` released at the latch.
+/// Stopped as [`plan_motion_until`] is.
+pub fn plan_pivot_until(
+    sim: &Simulator,
+    state: &SimState,
+    pivot: &Pivot,
+    settings: &MotionSettings,
+    stop: Option<&dyn Fn() -> bool>,
+) -> Result<Motion, MotionError> {
+    let robot = sim.robot_of(state)?;
     let blocks = sim.block_frames_of(state)?;
     // The held angles as targets: within the joint range (a joint at its limit reads a hair
     // past it in physics).
     let limit = mtran_core::robot::JOINT_LIMIT_DEG;
     let angles: Vec<f64> = sim.joint_angles_of(state)?.iter().map(|a| a.clamp(-limit, limit)).collect();
+    let module = pivot.module.as_str();
     let m = robot.module_index(module).ok_or_else(|| MotionError::UnknownModule(module.to_string()))?;
-    let name = format!("{} to {}", site.0, site.1);
-    let (held, free) = attached_block(&robot.description().bonds, module)?;
-    let (face, target) = site_faces(&robot, module, free, site, &name)?;
+    let name = format!("{} to {}", pivot.site.0, pivot.site.1);
+    let (held, free) = (pivot.held, pivot.held.other());
+    let carried = carried_modules(&robot, m, free);
+    let (face, target) = site_faces(&robot, m, free, &carried, &pivot.site, &name)?;
+    check_release(&robot, pivot, &name)?;
     let joint = |b: Block| {
         let j = robot.joints().iter().find(|j| j.module == m && j.block == b).expect("every block has a joint");
         (j.actuator, robot.description().actuators[j.actuator].sign)
@@ -141,14 +204,20 @@ pub fn plan_motion_until(
     let ((act_a, sign_a), (act_b, sign_b)) = (joint(Block::A), joint(Block::B));
     let start = physical_angles(&robot, &angles)[m];
 
-    // The free block's frame for the module's physical angles (deg), its held block fixed.
-    let held_pose = blocks[m][held.index()];
-    let free_pose = |q: &[f64]| free_block_pose(&held_pose, held, q);
+    // The carried face's block frame for the module's physical angles (deg).
+    let face_module = robot.module_index(&face.module).expect("checked");
+    let face_pose = |q: &[f64]| {
+        moved_blocks(&blocks, m, held, &carried, q)
+            .into_iter()
+            .find(|(k, b, _)| *k == face_module && *b == face.block)
+            .expect("the face is on a moving block")
+            .2
+    };
     let target_module = robot.module_index(&target.module).expect("checked");
     let target_pose = blocks[target_module][target.block.index()];
-    let goal = reach(&free_pose, &face, &target_pose, &target, &start)
+    let goal = reach(&face_pose, &face, &target_pose, &target, &start)
         .map_err(|closest| MotionError::Unreachable { site: name.clone(), closest })?;
-    let found = joint_path(sim, m, held, &blocks, &start, &goal, settings)
+    let found = joint_path(sim, m, held, &carried, &blocks, &start, &goal, settings)
         .map_err(|source| MotionError::NoPath { site: name.clone(), source })?;
 
     // Timed at the joint speed, every other actuator held where it is.
@@ -162,14 +231,7 @@ pub fn plan_motion_until(
         rows.push(row);
     }
     let path = JointPath { times, angles: rows };
-    let held_bonds: Vec<Bond> = robot
-        .description()
-        .bonds
-        .iter()
-        .filter(|b| [&b.0, &b.1].iter().any(|c| c.module == module && c.block == held))
-        .cloned()
-        .collect();
-    let change = BondChange { make: vec![site.clone()], release: held_bonds, becomes: None };
+    let change = BondChange { make: vec![pivot.site.clone()], release: pivot.release.clone(), becomes: None };
     let docks = [change.clone()];
     let rollout =
         sim.follow(state, &path, settings.hold_s, &RolloutOptions { docks: &docks, stop, ..Default::default() })?;
@@ -183,15 +245,17 @@ pub fn plan_motion_until(
         return Err(MotionError::NotConfirmed { site: name, why });
     }
     if rollout.bond_changes.len() != 1 {
-        let left = sim.alignment(&rollout.end, site)?;
+        let left = sim.alignment(&rollout.end, &pivot.site)?;
         let why = format!(
             "the faces never latched (they end {:.3} u apart, normals at {:.1} deg)",
             left.distance, left.normal_deg
         );
         return Err(MotionError::NotConfirmed { site: name, why });
     }
+    let names = |ks: &[usize]| ks.iter().map(|&k| robot.description().modules[k].name.clone()).collect();
     Ok(Motion {
         module: module.to_string(),
+        carried: names(&carried),
         change,
         path,
         planner: "joint-grid A*",
@@ -199,6 +263,112 @@ pub fn plan_motion_until(
         expanded: found.expanded,
         rollout,
     })
+}
+
+/// The modules bonded beyond block `free` of module `m` (by its bonds, and theirs, never
+/// back through `m`), in module order: what `m` carries when it holds its other block still.
+pub(super) fn carried_modules(robot: &Robot, m: usize, free: Block) -> Vec<usize> {
+    carried_by(robot, &robot.description().bonds, m, free)
+}
+
+/// [`carried_modules`] for the bonds `bonds` of `robot`'s modules.
+pub(super) fn carried_by(robot: &Robot, bonds: &[Bond], m: usize, free: Block) -> Vec<usize> {
+    let index = |c: &Connector| robot.module_index(&c.module).expect("a module of the robot");
+    let mut seen = vec![false; robot.module_count()];
+    seen[m] = true;
+    let mut todo: Vec<usize> = bonds
+        .iter()
+        .filter_map(|b| {
+            let (x, y) = (index(&b.0), index(&b.1));
+            if x == m && b.0.block == free {
+                Some(y)
+            } else if y == m && b.1.block == free {
+                Some(x)
+            } else {
+                None
+            }
+        })
+        .collect();
+    while let Some(k) = todo.pop() {
+        if std::mem::replace(&mut seen[k], true) {
+            continue;
+        }
+        for b in bonds {
+            let (x, y) = (index(&b.0), index(&b.1));
+            if x == k && !seen[y] {
+                todo.push(y);
+            } else if y == k && !seen[x] {
+                todo.push(x);
+            }
+        }
+    }
+    seen[m] = false;
+    (0..seen.len()).filter(|&k| seen[k]).collect()
+}
+
+/// Every block that moves when module `m`, holding its block `held` still at `blocks`, turns
+/// to the physical angles `q` (degrees), with its frame there: the free block, then the
+/// carried modules' blocks (A, B each), carried rigidly with it.
+pub(super) fn moved_blocks(
+    blocks: &[[Isometry3<f64>; 2]],
+    m: usize,
+    held: Block,
+    carried: &[usize],
+    q: &[f64],
+) -> Vec<(usize, Block, Isometry3<f64>)> {
+    let free = held.other();
+    let pose = free_block_pose(&blocks[m][held.index()], held, q);
+    let carry = pose * blocks[m][free.index()].inverse();
+    let mut out = vec![(m, free, pose)];
+    for &k in carried {
+        out.extend([Block::A, Block::B].map(|b| (k, b, carry * blocks[k][b.index()])));
+    }
+    out
+}
+
+/// The largest gravity torque (N m) either joint of module `m` bears holding the moving blocks
+/// `moving` ([`moved_blocks`]) still, its block `held` at `held_pose`: about the held block's
+/// axis the link and every moving block, about the free block's axis what it carries.
+fn gravity_torque(sim: &Simulator, held_pose: &Isometry3<f64>, moving: &[(usize, Block, Isometry3<f64>)]) -> f64 {
+    let config = sim.config();
+    let (g, u) = (9.81, mtran_core::units::U);
+    let free_pose = moving[0].2;
+    let about = |axis_pose: &Isometry3<f64>, masses: &mut dyn Iterator<Item = (Vector3<f64>, f64)>| {
+        let (p, a) = (axis_pose.translation.vector, axis_pose.rotation * Vector3::y());
+        let moment: Vector3<f64> = masses.map(|(r, mass)| (r - p).cross(&Vector3::new(0.0, 0.0, -mass * g))).sum();
+        (a.dot(&moment) * u).abs()
+    };
+    let blocks = || moving.iter().map(|(_, _, pose)| (pose.translation.vector, config.block_mass));
+    let link = (held_pose.translation.vector + free_pose.translation.vector) / 2.0;
+    let held_axis = about(held_pose, &mut blocks().chain([(link, config.link_mass)]));
+    let free_axis = about(&free_pose, &mut blocks());
+    held_axis.max(free_axis)
+}
+
+/// Whether `pivot`'s release leaves the robot, with the site made, one tree.
+fn check_release(robot: &Robot, pivot: &Pivot, name: &str) -> Result<(), MotionError> {
+    let bonds = &robot.description().bonds;
+    let bad = |why: String| MotionError::BadRelease {
+        site: name.to_string(),
+        release: pivot.release.iter().map(|b| format!("{} to {}", b.0, b.1)).collect::<Vec<_>>().join(", "),
+        why,
+    };
+    if let Some(b) = pivot.release.iter().find(|b| !bonds.iter().any(|x| same_bond(x, b))) {
+        return Err(bad(format!("{} to {} is not a bond of the robot", b.0, b.1)));
+    }
+    let mut after: Vec<Bond> =
+        bonds.iter().filter(|x| !pivot.release.iter().any(|b| same_bond(x, b))).cloned().collect();
+    after.push(pivot.site.clone());
+    let names: Vec<&str> = robot.description().modules.iter().map(|m| m.name.as_str()).collect();
+    if after.len() + 1 != names.len() || !super::search::one_piece(&names, &after) {
+        return Err(bad("the robot would not stay one piece without a loop".into()));
+    }
+    Ok(())
+}
+
+/// Whether two bonds join the same two faces (in either order).
+pub(super) fn same_bond(x: &Bond, y: &Bond) -> bool {
+    (x.0 == y.0 && x.1 == y.1) || (x.0 == y.1 && x.1 == y.0)
 }
 
 /// The frame of a module's free block (u) for its physical angles `q` (degrees, block A's then
@@ -212,20 +382,28 @@ pub(super) fn free_block_pose(held_pose: &Isometry3<f64>, held: Block, q: &[f64]
 }
 
 /// A joint path of module `m` (its physical angles, degrees) from `start` to `goal` by
-/// joint-grid A*, its free block clear of the other blocks (at `blocks`), the ground and the
-/// obstacles all along.
+/// joint-grid A*, its free block and the modules it carries (`carried`) clear of the other
+/// blocks (at `blocks`), the ground and the obstacles all along, and away from the start
+/// within the torque ([`MotionSettings::torque_share`]).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn joint_path(
     sim: &Simulator,
     m: usize,
     held: Block,
+    carried: &[usize],
     blocks: &[[Isometry3<f64>; 2]],
     start: &[f64],
     goal: &[f64],
     settings: &MotionSettings,
 ) -> Result<joint_grid::GridPath, GridError> {
     let held_pose = blocks[m][held.index()];
-    let free = if held == Block::A { Block::B } else { Block::A };
-    let clear = |q: &[f64]| sim.block_in_the_way(m, free, &free_block_pose(&held_pose, held, q), blocks).is_none();
+    let limit_nm = settings.torque_share * sim.config().motor.max_torque;
+    // The start is where the robot is (part of what it carries may rest on the ground).
+    let clear = |q: &[f64]| {
+        let moving = moved_blocks(blocks, m, held, carried, q);
+        sim.group_in_the_way(&moving, blocks).is_none()
+            && (q == start || gravity_torque(sim, &held_pose, &moving) <= limit_nm)
+    };
     let limit = mtran_core::robot::JOINT_LIMIT_DEG;
     let grid = JointGrid {
         ranges: vec![(-limit, limit); 2],
@@ -263,28 +441,43 @@ pub(super) fn physical_angles(robot: &Robot, angles: &[f64]) -> Vec<[f64; 2]> {
     q
 }
 
-/// The site's face on the moving module's free block and the face it goes to, in that order.
+/// The site's face on the moving part (module `m`'s free block or a module it carries) and
+/// the free face of the rest of the robot it goes to, in that order.
 fn site_faces(
     robot: &Robot,
-    module: &str,
+    m: usize,
     free: Block,
+    carried: &[usize],
     site: &Bond,
     name: &str,
 ) -> Result<(Connector, Connector), MotionError> {
     let bad = |why: String| MotionError::BadSite { site: name.to_string(), why };
-    let (face, target) = if site.0.module == module { (&site.0, &site.1) } else { (&site.1, &site.0) };
-    if face.module != module || face.block != free {
-        return Err(bad(format!("one of its faces must be on the free block {module}.{free:?}")));
+    for c in [&site.0, &site.1] {
+        if robot.module_index(&c.module).is_none() {
+            return Err(MotionError::UnknownModule(c.module.clone()));
+        }
     }
-    if target.module == module {
+    let moves = |c: &Connector| {
+        let k = robot.module_index(&c.module).expect("checked");
+        (k == m && c.block == free) || carried.contains(&k)
+    };
+    let (face, target) = match (moves(&site.0), moves(&site.1)) {
+        (true, false) => (&site.0, &site.1),
+        (false, true) => (&site.1, &site.0),
+        _ => {
+            let module = &robot.description().modules[m].name;
+            return Err(bad(format!(
+                "one of its faces must be on the free block {module}.{free:?} or a module it carries, the other on the rest"
+            )));
+        }
+    };
+    if robot.module_index(&target.module) == Some(m) {
         return Err(bad("its other face must be another module's".into()));
     }
-    if robot.module_index(&target.module).is_none() {
-        return Err(MotionError::UnknownModule(target.module.clone()));
-    }
-    let taken = robot.description().bonds.iter().any(|b| [&b.0, &b.1].contains(&target));
-    if taken {
-        return Err(bad(format!("face {target} is bonded already")));
+    for c in [face, target] {
+        if robot.description().bonds.iter().any(|b| [&b.0, &b.1].contains(&c)) {
+            return Err(bad(format!("face {c} is bonded already")));
+        }
     }
     Ok((face.clone(), target.clone()))
 }

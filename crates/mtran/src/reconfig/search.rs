@@ -12,26 +12,45 @@
 //! one at a time, so it never overestimates) or breadth-first search (the heuristic off) finds
 //! a shortest sequence to a configuration with the target's bonds.
 
-use super::pivot::{attached_block, free_block_pose, joint_path, physical_angles};
-use super::{Motion, MotionError, MotionSettings, plan_motion_until};
+use super::pivot::{carried_by, joint_path, moved_blocks, physical_angles, same_bond};
+use super::{Motion, MotionError, MotionSettings, Pivot, plan_pivot_until};
 use mtran_core::robot::{
     Alignment, Block, Bond, BondTolerance, Connector, Derived, Face, JOINT_LIMIT_DEG, Robot, UnionFind,
 };
 use mtran_sim::{SimError, SimState, Simulator};
 use nalgebra::{Isometry3, Vector3};
-use std::collections::{BTreeSet, BinaryHeap, HashMap};
+use std::collections::{BTreeSet, BinaryHeap, HashMap, HashSet};
 use thiserror::Error;
 
-/// One motion of a reconfiguration sequence: which module, and the site its free block bonds
-/// to (a face of the free block, a face of another module).
+/// One motion of a reconfiguration sequence: which module turns, the block it holds still,
+/// the site its free block or a module it carries bonds to (a face of the carried part, a free
+/// face of the rest) and the bond of the loop that closes released at the latch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Move {
     /// The module that moves.
     pub module: String,
+    /// Its block that holds still.
+    pub held: Block,
+    /// The modules it carries with its free block (none: it moves alone).
+    pub carried: Vec<String>,
     /// The bond it makes.
     pub site: Bond,
+    /// The bond released.
+    pub release: Bond,
     /// Its physical joint angles at the end (block A, block B), degrees.
     pub angles: [f64; 2],
+}
+
+impl Move {
+    /// The motion as a [`Pivot`], to plan it again from where the robot is.
+    pub fn pivot(&self) -> Pivot {
+        Pivot {
+            module: self.module.clone(),
+            held: self.held,
+            site: self.site.clone(),
+            release: vec![self.release.clone()],
+        }
+    }
 }
 
 /// A sequence found by [`plan_reconfiguration`].
@@ -52,14 +71,17 @@ pub struct SearchSettings {
     pub heuristic: bool,
     /// The most configurations to expand.
     pub max_expansions: usize,
+    /// The most modules a motion may carry with its free block (0: every module moves
+    /// alone).
+    pub max_carried: usize,
     /// How each motion's joint path is searched.
     pub motion: MotionSettings,
 }
 
 impl Default for SearchSettings {
-    /// A*, 5,000 configurations, the default motions.
+    /// A*, 5,000 configurations, groups of up to 2 modules carried, the default motions.
     fn default() -> Self {
-        Self { heuristic: true, max_expansions: 5_000, motion: MotionSettings::default() }
+        Self { heuristic: true, max_expansions: 5_000, max_carried: 2, motion: MotionSettings::default() }
     }
 }
 
@@ -171,53 +193,79 @@ impl Config {
 /// Every face of a block.
 const FACES: [Face; 3] = [Face::End, Face::SidePlus, Face::SideMinus];
 
-/// The motions out of `c` and the configurations they give, in a fixed order (modules, then
-/// their angles, their free block's faces, the free faces of the other modules).
-fn moves(sim: &Simulator, robot: &Robot, c: &Config, settings: &MotionSettings) -> Vec<(Move, Config)> {
+/// The motions out of `c` and the configurations they give, in a fixed order (modules, the
+/// block each holds, their angles, the carried part's faces, the free faces of the rest, the
+/// bond released).
+fn moves(sim: &Simulator, robot: &Robot, c: &Config, settings: &SearchSettings) -> Vec<(Move, Config)> {
     let names: Vec<&str> = robot.description().modules.iter().map(|m| m.name.as_str()).collect();
-    let taken: std::collections::HashSet<&Connector> = c.bonds.iter().flat_map(|b| [&b.0, &b.1]).collect();
-    // Every face no bond uses, with its module's index.
-    let free_faces: Vec<(usize, Connector)> = names
-        .iter()
-        .enumerate()
-        .flat_map(|(k, name)| {
-            [Block::A, Block::B]
-                .into_iter()
-                .flat_map(move |block| FACES.map(|face| (k, Connector { module: name.to_string(), block, face })))
-        })
-        .filter(|(_, f)| !taken.contains(f))
-        .collect();
+    let taken: HashSet<&Connector> = c.bonds.iter().flat_map(|b| [&b.0, &b.1]).collect();
+    let free_faces = |k: usize, block: Block| {
+        FACES
+            .map(|face| Connector { module: names[k].to_string(), block, face })
+            .into_iter()
+            .filter(|f| !taken.contains(f))
+    };
     let mut out = Vec::new();
     for (m, name) in names.iter().enumerate() {
-        let Ok((held, free)) = attached_block(&c.bonds, name) else { continue };
-        for (qh, qf) in [-90.0, 0.0, 90.0].into_iter().flat_map(|qh| [-90.0, 0.0, 90.0].map(|qf| (qh, qf))) {
-            let q = if held == Block::A { [qh, qf] } else { [qf, qh] };
-            let pose = free_block_pose(&c.blocks[m][held.index()], held, &q);
-            for f in FACES {
-                let face = Connector { module: name.to_string(), block: free, face: f };
-                for (k, target) in free_faces.iter().filter(|(k, _)| *k != m) {
-                    let al = Alignment::of(&pose, &face, &c.blocks[*k][target.block.index()], target);
-                    if al.distance > 0.05 || al.normal_deg > 3.0 || al.twist_deg > 3.0 {
-                        continue;
+        for held in [Block::A, Block::B] {
+            let free = held.other();
+            let bonded =
+                |b: Block| c.bonds.iter().any(|x| [&x.0, &x.1].iter().any(|y| y.module == *name && y.block == b));
+            if !bonded(held) {
+                continue;
+            }
+            let carried = carried_by(robot, &c.bonds, m, free);
+            if carried.len() > settings.max_carried {
+                continue;
+            }
+            // The faces of the rest of the robot a carried face may bond to.
+            let targets: Vec<(usize, Connector)> = (0..names.len())
+                .filter(|k| *k != m && !carried.contains(k))
+                .flat_map(|k| [Block::A, Block::B].into_iter().flat_map(move |b| free_faces(k, b).map(move |f| (k, f))))
+                .collect();
+            for (qh, qf) in [-90.0, 0.0, 90.0].into_iter().flat_map(|qh| [-90.0, 0.0, 90.0].map(|qf| (qh, qf))) {
+                let q = if held == Block::A { [qh, qf] } else { [qf, qh] };
+                let moving = moved_blocks(&c.blocks, m, held, &carried, &q);
+                // Whether a joint path gets there, asked once a site is found.
+                let mut reachable: Option<bool> = None;
+                for (k, block, pose) in &moving {
+                    for face in free_faces(*k, *block) {
+                        for (t, target) in &targets {
+                            let al = Alignment::of(pose, &face, &c.blocks[*t][target.block.index()], target);
+                            if al.distance > 0.05 || al.normal_deg > 3.0 || al.twist_deg > 3.0 {
+                                continue;
+                            }
+                            let ok = *reachable.get_or_insert_with(|| {
+                                joint_path(sim, m, held, &carried, &c.blocks, &c.angles[m], &q, &settings.motion)
+                                    .is_ok()
+                            });
+                            if !ok {
+                                continue;
+                            }
+                            let site = Bond(face.clone(), target.clone());
+                            for release in loop_releases(robot, &c.bonds, m, held, *k, *t) {
+                                let mut bonds: Vec<Bond> =
+                                    c.bonds.iter().filter(|x| !same_bond(x, &release)).cloned().collect();
+                                bonds.push(site.clone());
+                                let mut next = c.clone();
+                                for (kk, bb, pp) in &moving {
+                                    next.blocks[*kk][bb.index()] = *pp;
+                                }
+                                next.angles[m] = q;
+                                next.bonds = bonds;
+                                let carried = carried.iter().map(|&x| names[x].to_string()).collect();
+                                let mv = Move {
+                                    module: name.to_string(),
+                                    held,
+                                    carried,
+                                    site: site.clone(),
+                                    release,
+                                    angles: q,
+                                };
+                                out.push((mv, next));
+                            }
+                        }
                     }
-                    let site = Bond(face.clone(), target.clone());
-                    let mut bonds: Vec<Bond> = c
-                        .bonds
-                        .iter()
-                        .filter(|x| ![&x.0, &x.1].iter().any(|y| y.module == *name && y.block == held))
-                        .cloned()
-                        .collect();
-                    bonds.push(site.clone());
-                    if !one_piece(&names, &bonds)
-                        || joint_path(sim, m, held, &c.blocks, &c.angles[m], &q, settings).is_err()
-                    {
-                        continue;
-                    }
-                    let mut next = c.clone();
-                    next.blocks[m][free.index()] = pose;
-                    next.angles[m] = q;
-                    next.bonds = bonds;
-                    out.push((Move { module: name.to_string(), site, angles: q }, next));
                 }
             }
         }
@@ -225,8 +273,54 @@ fn moves(sim: &Simulator, robot: &Robot, c: &Config, settings: &MotionSettings) 
     out
 }
 
+/// The bonds a motion of module `m` (holding its block `held`) may release when a face of the
+/// carried module `k` bonds to the rest's module `t`: the bond of the loop this closes at
+/// `m`'s held block (the module goes with what it carried), and, where `k` is not `m`, the
+/// loop's bond at `m`'s free block (the module hands what it carried over).
+fn loop_releases(robot: &Robot, bonds: &[Bond], m: usize, held: Block, k: usize, t: usize) -> Vec<Bond> {
+    let index = |c: &Connector| robot.module_index(&c.module).expect("a module of the robot");
+    let at = |block: Block, side: &dyn Fn(usize) -> bool| {
+        bonds.iter().find(|b| {
+            let (x, y) = (index(&b.0), index(&b.1));
+            (x == m && b.0.block == block && side(y)) || (y == m && b.1.block == block && side(x))
+        })
+    };
+    let mut out = Vec::new();
+    // The held block's bond toward t: the one whose far side (everything beyond it) holds t.
+    let beyond_held = |y: usize| y == t || carried_beyond(robot, bonds, m, y).contains(&t);
+    out.extend(at(held, &beyond_held).cloned());
+    if k != m {
+        let beyond_free = |y: usize| y == k || carried_beyond(robot, bonds, m, y).contains(&k);
+        out.extend(at(held.other(), &beyond_free).cloned());
+    }
+    out
+}
+
+/// Every module reached from module `y` by bonds without passing module `m`.
+fn carried_beyond(robot: &Robot, bonds: &[Bond], m: usize, y: usize) -> Vec<usize> {
+    let index = |c: &Connector| robot.module_index(&c.module).expect("a module of the robot");
+    let mut seen = vec![false; robot.module_count()];
+    let (mut todo, mut out) = (vec![y], Vec::new());
+    seen[m] = true;
+    while let Some(x) = todo.pop() {
+        if std::mem::replace(&mut seen[x], true) {
+            continue;
+        }
+        out.push(x);
+        for b in bonds {
+            let (p, q) = (index(&b.0), index(&b.1));
+            if p == x && !seen[q] {
+                todo.push(q);
+            } else if q == x && !seen[p] {
+                todo.push(p);
+            }
+        }
+    }
+    out
+}
+
 /// Whether `bonds` join every module of `names` into one piece.
-fn one_piece(names: &[&str], bonds: &[Bond]) -> bool {
+pub(super) fn one_piece(names: &[&str], bonds: &[Bond]) -> bool {
     let index = |s: &str| names.iter().position(|x| *x == s).expect("a module");
     let mut sets = UnionFind::new(names.len());
     for b in bonds {
@@ -365,7 +459,7 @@ fn search(
             return Err(ReconfigError::Unreachable { expanded, exhausted: false });
         }
         let current = nodes[order].0.clone();
-        for (mv, next) in moves(sim, robot, &current, &settings.motion) {
+        for (mv, next) in moves(sim, robot, &current, settings) {
             let key = next.key();
             let g_next = g + 1;
             match index.get(&key) {
@@ -412,7 +506,7 @@ pub fn confirm_until(
     let mut at = state.clone();
     let mut out = Vec::new();
     for (index, mv) in sequence.moves.iter().enumerate() {
-        let motion = plan_motion_until(sim, &at, &mv.module, &mv.site, settings, stop)
+        let motion = plan_pivot_until(sim, &at, &mv.pivot(), settings, stop)
             .map_err(|source| ReconfigError::Motion { index, source })?;
         at = motion.rollout.end.clone();
         out.push(motion);
