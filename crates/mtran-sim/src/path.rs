@@ -149,11 +149,22 @@ impl Simulator {
             crate::geometry::to_pose(&q)
         };
         let moves = |m: usize, b: Block| moving.iter().any(|(mm, bb, _)| *mm == m && *bb == b);
+        // Blocks whose bounding spheres are apart cannot meet (most pairs: checked first).
+        let reach_u = |b: Block| shape_of(b).compute_local_bounding_sphere();
+        let reach_u = |b: Block| {
+            let s = reach_u(b);
+            (s.center.length() + s.radius) as f64 / mtran_core::units::U
+        };
+        let reach = [reach_u(Block::A), reach_u(Block::B)];
         for (module, block, pose) in moving {
             let (here, shape) = (to_m(pose), shape_of(*block));
             for (m, pair) in blocks.iter().enumerate() {
                 for b in [Block::A, Block::B] {
                     if m == *module || moves(m, b) {
+                        continue;
+                    }
+                    let apart = (pose.translation.vector - pair[b.index()].translation.vector).norm();
+                    if apart > reach[block.index()] + reach[b.index()] {
                         continue;
                     }
                     if let Ok(Some(c)) = query::contact(&here, shape, &to_m(&pair[b.index()]), shape_of(b), 0.0) {

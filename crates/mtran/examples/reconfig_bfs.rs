@@ -1,32 +1,40 @@
-//! Reconfiguration sequences against the breadth-first optimum: on the four-module floor
-//! (`floor4.ron`), for several target connection graphs, the planner's A* (heuristic: the
-//! target's bonds not yet made) and breadth-first search, their sequence lengths and the
-//! configurations each expanded; then the A* sequence of the longest confirmed in physics and
-//! drawn (`reconfiguration.svg`, a panel per configuration); last, the same planner asked for
-//! the nine-module walker's way to the single-thread caterpillar of the same modules (any
-//! module may play any part), breadth-first.
+//! Reconfiguration sequences against the breadth-first optimum, on two robots: the four-module
+//! floor (`floor4.ron`) and caterpillar5 lying flat (where modules carry the module beyond
+//! them), for several target connection graphs: the planner's A* (heuristic: the target's bonds
+//! not yet made) and breadth-first search, their sequence lengths and the configurations each
+//! expanded. Then the A* sequence of the longest instance of each robot confirmed in physics
+//! and drawn (a panel per configuration: `OUT_DIR/floor4_reconfiguration.svg`,
+//! `OUT_DIR/caterpillar5_reconfiguration.svg`); last, the same planner asked for one library
+//! structure from another of the same modules (any module may play any part), A* on the
+//! kinds of faces bonded, within `MAX_EXPANSIONS` configurations.
 //!
 //! ```sh
-//! cargo run --release -p mtran --example reconfig_bfs [OUT.svg]   # default out/reconfiguration.svg
+//! cargo run --release -p mtran --example reconfig_bfs [OUT_DIR [MAX_EXPANSIONS]]   # out, 1000
 //! ```
 
 use mtran::mtran_core::robot::{Block, Bond, Connector, Face, Robot};
-use mtran::mtran_sim::{Pose2, SimConfig, Simulator};
-use mtran::reconfig::{SearchSettings, confirm, plan_reconfiguration, plan_reconfiguration_to};
+use mtran::mtran_sim::{Pose2, SimConfig, SimState, Simulator};
+use mtran::reconfig::{SearchSettings, Sequence, confirm, plan_reconfiguration, plan_reconfiguration_to};
 use mtran::report::{SequencePanel, sequence_svg};
 
 fn c(module: &str, block: Block, face: Face) -> Connector {
     Connector { module: module.into(), block, face }
 }
 
+/// Block B's end of `a` to block A's end of `b`.
+fn chain(a: &str, b: &str) -> Bond {
+    Bond(c(a, Block::B, Face::End), c(b, Block::A, Face::End))
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let out = std::env::args().nth(1).unwrap_or_else(|| "out".into());
+    let budget: usize = std::env::args().nth(2).map(|s| s.parse()).transpose()?.unwrap_or(1000);
+    std::fs::create_dir_all(&out)?;
+
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/examples/floor4.ron");
     let sim = Simulator::new(Robot::load(path)?, SimConfig::default(), vec![], None)?;
     let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
-    let floor = [
-        Bond(c("F1", Block::B, Face::End), c("F2", Block::A, Face::End)),
-        Bond(c("F2", Block::B, Face::End), c("F3", Block::A, Face::End)),
-    ];
+    let floor = [chain("F1", "F2"), chain("F2", "F3")];
     let w_on =
         |block: Block, module: &str, on: Block| Bond(c("W", block, Face::SideMinus), c(module, on, Face::SidePlus));
     let f3_swung = Bond(c("F3", Block::B, Face::End), c("F1", Block::A, Face::End));
@@ -39,92 +47,122 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ("F3 swung to F1, W onto F2.B", vec![floor[0].clone(), f3_swung.clone(), w_on(Block::B, "F2", Block::B)]),
         ("F3 swung to F1, W onto F3.A", vec![floor[0].clone(), f3_swung.clone(), w_on(Block::A, "F3", Block::A)]),
     ];
+    println!("floor4 (4 modules):\n");
+    let longest = table(&sim, &start, &instances);
+    draw(&sim, &start, longest, "floor4", &format!("{out}/floor4_reconfiguration.svg"))?;
+
+    let sim = Simulator::new(Robot::builtin("caterpillar5").expect("built in"), SimConfig::default(), vec![], None)?;
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
+    let side = |a: &str, ab: Block, fa: Face, b: &str, bb: Block, fb: Face| Bond(c(a, ab, fa), c(b, bb, fb));
+    let (plus, minus) = (Face::SidePlus, Face::SideMinus);
+    let head_beside = |f| side("C5", Block::A, f, "C3", Block::B, f);
+    let tail_beside = |f| side("C1", Block::B, f, "C3", Block::A, f);
+    let instances: Vec<(&str, Vec<Bond>)> = vec![
+        ("C5 handed over beside C3", vec![chain("C1", "C2"), chain("C2", "C3"), chain("C3", "C4"), head_beside(plus)]),
+        ("C4 goes with C5 beside C3", vec![chain("C1", "C2"), chain("C2", "C3"), chain("C4", "C5"), head_beside(plus)]),
+        ("C1 handed over beside C3", vec![chain("C2", "C3"), chain("C3", "C4"), chain("C4", "C5"), tail_beside(plus)]),
+        (
+            "C1 and C5 beside C3, either side",
+            vec![chain("C2", "C3"), chain("C3", "C4"), head_beside(plus), tail_beside(minus)],
+        ),
+        (
+            "C1 and C5 beside C3, one side",
+            vec![chain("C2", "C3"), chain("C3", "C4"), head_beside(plus), tail_beside(plus)],
+        ),
+    ];
+    println!("\ncaterpillar5 (5 modules, groups of up to 2 carried):\n");
+    let longest = table(&sim, &start, &instances);
+    draw(&sim, &start, longest, "caterpillar5", &format!("{out}/caterpillar5_reconfiguration.svg"))?;
+
+    println!("\nlibrary structures, A* on the kinds of faces bonded, {budget} configurations at most:\n");
+    for (from, to) in
+        [("mini_walker", "caterpillar5"), ("caterpillar5", "mini_walker"), ("nine_module", "caterpillar9")]
+    {
+        let sim = Simulator::new(Robot::builtin(from).expect("built in"), SimConfig::default(), vec![], None)?;
+        let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
+        let target = Robot::builtin(to).expect("built in");
+        let settings = SearchSettings { max_expansions: budget, ..SearchSettings::default() };
+        let t = std::time::Instant::now();
+        match plan_reconfiguration_to(&sim, &start, &target, &settings, None) {
+            Ok(seq) => println!(
+                "{from} to {to}: {} motions, {} configurations expanded, {:.1} s",
+                seq.moves.len(),
+                seq.expanded,
+                t.elapsed().as_secs_f64()
+            ),
+            Err(e) => println!("{from} to {to}: {e} ({:.1} s)", t.elapsed().as_secs_f64()),
+        }
+    }
+    Ok(())
+}
+
+/// Prints the A* and breadth-first table of `instances` from `start`; the longest A* sequence.
+fn table<'a>(sim: &Simulator, start: &SimState, instances: &'a [(&'a str, Vec<Bond>)]) -> Option<(&'a str, Sequence)> {
     println!("| target | A* motions | BFS motions (optimum) | A* expanded | BFS expanded |");
     println!("|---|---|---|---|---|");
-    let mut longest = None;
-    for (name, target) in &instances {
-        let a = plan_reconfiguration(&sim, &start, target, &SearchSettings::default());
-        let b = plan_reconfiguration(
-            &sim,
-            &start,
-            target,
-            &SearchSettings { heuristic: false, ..SearchSettings::default() },
-        );
+    let mut longest: Option<(&str, Sequence)> = None;
+    for (name, target) in instances {
+        let a = plan_reconfiguration(sim, start, target, &SearchSettings::default());
+        let bfs = SearchSettings { heuristic: false, ..SearchSettings::default() };
+        let b = plan_reconfiguration(sim, start, target, &bfs);
         match (a, b) {
             (Ok(a), Ok(b)) => {
                 println!("| {name} | {} | {} | {} | {} |", a.moves.len(), b.moves.len(), a.expanded, b.expanded);
-                if longest
-                    .as_ref()
-                    .is_none_or(|(_, l): &(&str, mtran::reconfig::Sequence)| a.moves.len() > l.moves.len())
-                {
+                if longest.as_ref().is_none_or(|(_, l)| a.moves.len() > l.moves.len()) {
                     longest = Some((*name, a));
                 }
             }
             (a, b) => println!("| {name} | {:?} | {:?} | | |", a.err(), b.err()),
         }
     }
-    if let Some((name, seq)) = longest {
-        let motions = confirm(&sim, &start, &seq, &SearchSettings::default().motion)?;
-        println!("\n{name}: {} motions confirmed in physics", motions.len());
-        let mut panels = vec![SequencePanel { caption: "start".into(), frame: sim.frame_of(&start)?, made: None }];
-        for (i, m) in motions.iter().enumerate() {
-            let end = &m.rollout.end;
-            let bond = m.change.make[0].clone();
-            let blocks = sim.block_frames_of(end)?;
-            let robot = sim.robot_of(end)?;
-            let centre = |c: &Connector| {
-                let p = blocks[robot.module_index(&c.module).unwrap()][c.block.index()].translation.vector;
-                [p.x, p.y, p.z]
-            };
-            let (a, b) = (centre(&bond.0), centre(&bond.1));
-            let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, (a[2] + b[2]) / 2.0];
-            let caption = format!("{}: {} moves ({:.0} s)", i + 1, m.module, m.path.duration());
-            panels.push(SequencePanel { caption, frame: sim.frame_of(end)?, made: Some((bond, mid)) });
-        }
-        let modules: Vec<String> = sim.robot().description().modules.iter().map(|m| m.name.clone()).collect();
-        let svg = sequence_svg(
-            &format!("floor4: {name}, {} motions, each confirmed in physics", motions.len()),
-            &panels,
-            &modules,
-        );
-        let out = std::env::args().nth(1).unwrap_or_else(|| "out/reconfiguration.svg".into());
-        if let Some(dir) = std::path::Path::new(&out).parent() {
-            std::fs::create_dir_all(dir)?;
-        }
-        std::fs::write(&out, svg)?;
-        println!("wrote {out}");
-        for m in &motions {
-            let e = &m.rollout.bond_changes[0];
-            println!(
-                "  {} to {:?}: bonds {} to {}, latched at {:.2} s, {:.4} u apart",
-                m.module,
-                m.waypoints.last().unwrap(),
-                m.change.make[0].0,
-                m.change.make[0].1,
-                e.time,
-                e.distance
-            );
-        }
-    }
-    walker_to_caterpillar()?;
-    Ok(())
+    longest
 }
 
-/// The nine-module walker, settled flat, to caterpillar9, by the motions the planner knows.
-fn walker_to_caterpillar() -> Result<(), Box<dyn std::error::Error>> {
-    let sim = Simulator::new(Robot::nine_module(), SimConfig::default(), vec![], None)?;
-    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
-    let caterpillar9 = Robot::builtin("caterpillar9").expect("built in");
-    let settings = SearchSettings { heuristic: false, ..SearchSettings::default() };
-    let t = std::time::Instant::now();
-    match plan_reconfiguration_to(&sim, &start, &caterpillar9, &settings, None) {
-        Ok(seq) => println!(
-            "nine_module to caterpillar9: {} motions, {} configurations expanded, {:.1} s",
-            seq.moves.len(),
-            seq.expanded,
-            t.elapsed().as_secs_f64()
-        ),
-        Err(e) => println!("nine_module to caterpillar9: {e} ({:.1} s)", t.elapsed().as_secs_f64()),
+/// Confirms `sequence` in physics from `start` and draws it to `path`.
+fn draw(
+    sim: &Simulator,
+    start: &SimState,
+    sequence: Option<(&str, Sequence)>,
+    robot: &str,
+    path: &str,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let Some((name, seq)) = sequence else { return Ok(()) };
+    let motions = confirm(sim, start, &seq, &SearchSettings::default().motion)?;
+    println!("\n{name}: {} motions confirmed in physics", motions.len());
+    let mut panels = vec![SequencePanel { caption: "start".into(), frame: sim.frame_of(start)?, made: None }];
+    for (i, m) in motions.iter().enumerate() {
+        let end = &m.rollout.end;
+        let bond = m.change.make[0].clone();
+        let blocks = sim.block_frames_of(end)?;
+        let robot = sim.robot_of(end)?;
+        let centre = |c: &Connector| {
+            let p = blocks[robot.module_index(&c.module).unwrap()][c.block.index()].translation.vector;
+            [p.x, p.y, p.z]
+        };
+        let (a, b) = (centre(&bond.0), centre(&bond.1));
+        let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, (a[2] + b[2]) / 2.0];
+        let carrying = if m.carried.is_empty() { String::new() } else { format!(" with {}", m.carried.join(", ")) };
+        let caption = format!("{}: {}{carrying} ({:.0} s)", i + 1, m.module, m.path.duration());
+        panels.push(SequencePanel { caption, frame: sim.frame_of(end)?, made: Some((bond, mid)) });
+    }
+    let modules: Vec<String> = sim.robot().description().modules.iter().map(|m| m.name.clone()).collect();
+    let title = format!("{robot}: {name}, {} motions, each confirmed in physics", motions.len());
+    std::fs::write(path, sequence_svg(&title, &panels, &modules))?;
+    println!("wrote {path}");
+    for m in &motions {
+        let e = &m.rollout.bond_changes[0];
+        println!(
+            "  {} (carrying {:?}) to {:?}: bonds {} to {}, releases {} to {}, latched at {:.2} s, {:.4} u apart",
+            m.module,
+            m.carried,
+            m.waypoints.last().unwrap(),
+            m.change.make[0].0,
+            m.change.make[0].1,
+            m.change.release[0].0,
+            m.change.release[0].1,
+            e.time,
+            e.distance
+        );
     }
     Ok(())
 }

@@ -5,6 +5,7 @@ use mtran_core::robot::{Alignment, Block, Bond, BondChange, BondTolerance, Conne
 use mtran_rrt::joint_grid::{self, GridError, JointGrid};
 use mtran_sim::{Invalid, JointPath, Rollout, RolloutOptions, SimError, SimState, Simulator};
 use nalgebra::{Isometry3, Vector3};
+use std::collections::HashMap;
 use thiserror::Error;
 
 /// How a motion is planned and run.
@@ -22,13 +23,15 @@ pub struct MotionSettings {
     pub hold_s: f64,
     /// The share of the motors' stall torque ([`mtran_sim::MotorConfig::max_torque`]) that
     /// gravity on what a joint carries may take, held still, anywhere along the path (the rest
-    /// is left to accelerate it and to track the path).
+    /// is left to accelerate it and to track the path). Measured by the example `group_lift`
+    /// (a joint lifting two modules a quarter turn in 2 s): on target to 0.0 deg up to 0.7 of
+    /// the stall torque, 0.2 deg behind at 0.9, unable at 1.1.
     pub torque_share: f64,
 }
 
 impl Default for MotionSettings {
     /// 45 deg/s (a quarter turn in 2 s), a 5 deg grid checked every degree, 20,000
-    /// expansions, 1 s of hold, half the stall torque for gravity.
+    /// expansions, 1 s of hold, 0.7 of the stall torque for gravity.
     fn default() -> Self {
         Self {
             joint_speed_deg_s: 45.0,
@@ -36,7 +39,7 @@ impl Default for MotionSettings {
             check_step_deg: 1.0,
             max_expansions: 20_000,
             hold_s: 1.0,
-            torque_share: 0.5,
+            torque_share: 0.7,
         }
     }
 }
@@ -217,7 +220,8 @@ pub fn plan_pivot_until(
     let target_pose = blocks[target_module][target.block.index()];
     let goal = reach(&face_pose, &face, &target_pose, &target, &start)
         .map_err(|closest| MotionError::Unreachable { site: name.clone(), closest })?;
-    let found = joint_path(sim, m, held, &carried, &blocks, &start, &goal, settings)
+    let motion = Pivoting { m, held, carried: &carried, blocks: &blocks };
+    let found = joint_path(sim, &motion, &start, &goal, settings, &mut HashMap::new())
         .map_err(|source| MotionError::NoPath { site: name.clone(), source })?;
 
     // Timed at the joint speed, every other actuator held where it is.
@@ -381,28 +385,42 @@ pub(super) fn free_block_pose(held_pose: &Isometry3<f64>, held: Block, q: &[f64]
     block_frame(&link, free, q_free)
 }
 
-/// A joint path of module `m` (its physical angles, degrees) from `start` to `goal` by
-/// joint-grid A*, its free block and the modules it carries (`carried`) clear of the other
-/// blocks (at `blocks`), the ground and the obstacles all along, and away from the start
-/// within the torque ([`MotionSettings::torque_share`]).
-#[allow(clippy::too_many_arguments)]
+/// What turns in a pivot: module `m`, holding its block `held` still, with the modules it
+/// carries, every block at `blocks` before it turns.
+pub(super) struct Pivoting<'a> {
+    /// The module.
+    pub m: usize,
+    /// Its block held still.
+    pub held: Block,
+    /// The modules bonded beyond its free block.
+    pub carried: &'a [usize],
+    /// Every block's frame (per module, A then B, u).
+    pub blocks: &'a [[Isometry3<f64>; 2]],
+}
+
+/// A joint path of the pivoting module (its physical angles, degrees) from `start` to `goal`
+/// by joint-grid A*, its free block and the modules it carries clear of the other blocks, the
+/// ground and the obstacles all along, and away from the start within the torque
+/// ([`MotionSettings::torque_share`]). `memo` keeps each angle pair's verdict (to a hundredth
+/// of a degree), so that paths from one start to several goals check each pair once.
 pub(super) fn joint_path(
     sim: &Simulator,
-    m: usize,
-    held: Block,
-    carried: &[usize],
-    blocks: &[[Isometry3<f64>; 2]],
+    p: &Pivoting<'_>,
     start: &[f64],
     goal: &[f64],
     settings: &MotionSettings,
+    memo: &mut HashMap<[i64; 2], bool>,
 ) -> Result<joint_grid::GridPath, GridError> {
-    let held_pose = blocks[m][held.index()];
+    let held_pose = p.blocks[p.m][p.held.index()];
     let limit_nm = settings.torque_share * sim.config().motor.max_torque;
     // The start is where the robot is (part of what it carries may rest on the ground).
-    let clear = |q: &[f64]| {
-        let moving = moved_blocks(blocks, m, held, carried, q);
-        sim.group_in_the_way(&moving, blocks).is_none()
-            && (q == start || gravity_torque(sim, &held_pose, &moving) <= limit_nm)
+    let mut clear = |q: &[f64]| {
+        let key = [(q[0] * 100.0).round() as i64, (q[1] * 100.0).round() as i64];
+        *memo.entry(key).or_insert_with(|| {
+            let moving = moved_blocks(p.blocks, p.m, p.held, p.carried, q);
+            sim.group_in_the_way(&moving, p.blocks).is_none()
+                && (q == start || gravity_torque(sim, &held_pose, &moving) <= limit_nm)
+        })
     };
     let limit = mtran_core::robot::JOINT_LIMIT_DEG;
     let grid = JointGrid {
@@ -411,7 +429,7 @@ pub(super) fn joint_path(
         check_step: settings.check_step_deg,
         max_expansions: settings.max_expansions,
     };
-    joint_grid::plan(&grid, start, goal, clear)
+    joint_grid::plan(&grid, start, goal, &mut clear)
 }
 
 /// The block of `module` that holds all its bonds among `bonds`, and its free one.
@@ -509,4 +527,44 @@ fn reach(
         }
     }
     best.map(|(_, _, q)| q).ok_or(closest)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use mtran_sim::{Pose2, SimConfig};
+
+    /// caterpillar9 lying flat; C7 holding its block A, carrying C8 and C9.
+    fn lift() -> (Simulator, Vec<[Isometry3<f64>; 2]>, [f64; 2], usize, Vec<usize>) {
+        let robot = Robot::builtin("caterpillar9").unwrap();
+        let sim = Simulator::new(robot.clone(), SimConfig::default(), vec![], None).unwrap();
+        let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+        let blocks = sim.block_frames_of(&start).unwrap();
+        let q = physical_angles(&robot, &sim.joint_angles_of(&start).unwrap());
+        let m = robot.module_index("C7").unwrap();
+        let carried = carried_modules(&robot, m, Block::B);
+        assert_eq!(carried, vec![robot.module_index("C8").unwrap(), robot.module_index("C9").unwrap()]);
+        (sim, blocks, q[m], m, carried)
+    }
+
+    #[test]
+    fn a_joint_lifts_a_group_only_within_its_share_of_the_stall_torque() {
+        let (sim, blocks, start, m, carried) = lift();
+        let moving = moved_blocks(&blocks, m, Block::A, &carried, &start);
+        // Three blocks and a link out to 5 u, horizontal: 0.18 kg at 1..5 u and 0.04 kg at 0.5 u.
+        let by_hand = (0.18 * 15.0 + 0.04 * 0.5) * mtran_core::units::U * 9.81;
+        let got = gravity_torque(&sim, &blocks[m][0], &moving);
+        assert!((got - by_hand).abs() < 0.02, "{got} N m against {by_hand}");
+        // A quarter turn up: refused at 0.7 of the 2 N m stall torque (1.4 < 1.6), planned at 0.9.
+        let p = Pivoting { m, held: Block::A, carried: &carried, blocks: &blocks };
+        let lifted = |share: f64| {
+            let settings = MotionSettings { torque_share: share, ..MotionSettings::default() };
+            [90.0, -90.0].iter().any(|up| {
+                let goal = [*up, start[1]];
+                joint_path(&sim, &p, &start, &goal, &settings, &mut HashMap::new()).is_ok()
+            })
+        };
+        assert!(!lifted(0.7));
+        assert!(lifted(0.9));
+    }
 }

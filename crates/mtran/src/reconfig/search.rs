@@ -12,7 +12,7 @@
 //! one at a time, so it never overestimates) or breadth-first search (the heuristic off) finds
 //! a shortest sequence to a configuration with the target's bonds.
 
-use super::pivot::{carried_by, joint_path, moved_blocks, physical_angles, same_bond};
+use super::pivot::{Pivoting, carried_by, joint_path, moved_blocks, physical_angles, same_bond};
 use super::{Motion, MotionError, MotionSettings, Pivot, plan_pivot_until};
 use mtran_core::robot::{
     Alignment, Block, Bond, BondTolerance, Connector, Derived, Face, JOINT_LIMIT_DEG, Robot, UnionFind,
@@ -138,7 +138,7 @@ struct Config {
 type BondKey = (String, String);
 
 /// What identifies a configuration ([`Config::key`]).
-type ConfigKey = (BTreeSet<BondKey>, Vec<[i64; 3]>);
+type ConfigKey = (BTreeSet<BondKey>, Vec<[[i64; 3]; 3]>);
 
 /// A configuration of the search, how it was reached (the configuration before and the
 /// motion) and its cost so far.
@@ -174,20 +174,46 @@ impl Config {
         Robot::new(desc).ok().and_then(|r| r.recognise(structure)).is_some()
     }
 
-    /// What identifies the configuration: its bonds and where each block's centre is (to a
-    /// tenth of a unit).
+    /// What identifies the configuration: its bonds, where each block's centre is (to a tenth
+    /// of a unit) and which way it faces (its x and joint axes, to a tenth).
     fn key(&self) -> ConfigKey {
-        let centres = self
+        let tenths =
+            |v: Vector3<f64>| [(v.x * 10.0).round() as i64, (v.y * 10.0).round() as i64, (v.z * 10.0).round() as i64];
+        let frames = self
             .blocks
             .iter()
             .flatten()
             .map(|p| {
-                let t = p.translation.vector;
-                [(t.x * 10.0).round() as i64, (t.y * 10.0).round() as i64, (t.z * 10.0).round() as i64]
+                [tenths(p.translation.vector), tenths(p.rotation * Vector3::x()), tenths(p.rotation * Vector3::y())]
             })
             .collect();
-        (self.bonds.iter().map(key_of).collect(), centres)
+        (self.bonds.iter().map(key_of).collect(), frames)
     }
+}
+
+/// A bond's faces as kinds (an end or a side, the two sides alike), in a fixed order: what a
+/// library structure's bond keeps whichever of the robot's modules play its parts.
+fn kinds(b: &Bond) -> (bool, bool) {
+    let side = |c: &Connector| c.face != Face::End;
+    let (x, y) = (side(&b.0), side(&b.1));
+    if x <= y { (x, y) } else { (y, x) }
+}
+
+/// How many of `structure`'s bonds have no bond of the same kinds ([`kinds`]) among `bonds`:
+/// a motion makes one bond, so no sequence reaches the structure in fewer motions.
+fn kinds_missing(structure: &Robot, bonds: &[Bond]) -> usize {
+    let mut have: HashMap<(bool, bool), usize> = HashMap::new();
+    for b in bonds {
+        *have.entry(kinds(b)).or_default() += 1;
+    }
+    let mut missing = 0;
+    for b in &structure.description().bonds {
+        match have.get_mut(&kinds(b)) {
+            Some(n) if *n > 0 => *n -= 1,
+            _ => missing += 1,
+        }
+    }
+    missing
 }
 
 /// Every face of a block.
@@ -223,6 +249,8 @@ fn moves(sim: &Simulator, robot: &Robot, c: &Config, settings: &SearchSettings) 
                 .filter(|k| *k != m && !carried.contains(k))
                 .flat_map(|k| [Block::A, Block::B].into_iter().flat_map(move |b| free_faces(k, b).map(move |f| (k, f))))
                 .collect();
+            let pivoting = Pivoting { m, held, carried: &carried, blocks: &c.blocks };
+            let mut memo = HashMap::new();
             for (qh, qf) in [-90.0, 0.0, 90.0].into_iter().flat_map(|qh| [-90.0, 0.0, 90.0].map(|qf| (qh, qf))) {
                 let q = if held == Block::A { [qh, qf] } else { [qf, qh] };
                 let moving = moved_blocks(&c.blocks, m, held, &carried, &q);
@@ -236,8 +264,7 @@ fn moves(sim: &Simulator, robot: &Robot, c: &Config, settings: &SearchSettings) 
                                 continue;
                             }
                             let ok = *reachable.get_or_insert_with(|| {
-                                joint_path(sim, m, held, &carried, &c.blocks, &c.angles[m], &q, &settings.motion)
-                                    .is_ok()
+                                joint_path(sim, &pivoting, &c.angles[m], &q, &settings.motion, &mut memo).is_ok()
                             });
                             if !ok {
                                 continue;
@@ -393,8 +420,10 @@ pub fn plan_reconfiguration_until(
 
 /// A shortest sequence of reconfiguration motions from `state` to a configuration that is
 /// `structure` ([`Robot::recognise`]: any of the robot's modules may play any of the
-/// structure's parts), breadth-first (no module is named, so no bond is known to be missing).
-/// Stopped as [`plan_reconfiguration_until`] is.
+/// structure's parts): A* with the heuristic the structure's bonds whose kinds of faces (end
+/// or side, each side) no bond has yet ([`SearchSettings::heuristic`]; it never
+/// overestimates, since a motion makes one bond), or breadth-first. Stopped as
+/// [`plan_reconfiguration_until`] is.
 pub fn plan_reconfiguration_to(
     sim: &Simulator,
     state: &SimState,
@@ -411,7 +440,8 @@ pub fn plan_reconfiguration_to(
         });
     }
     let reached = |c: &Config| c.is(&robot, structure);
-    search(sim, state, &robot, &reached, &|_| 0, settings, stop)
+    let h = |c: &Config| if settings.heuristic { kinds_missing(structure, &c.bonds) } else { 0 };
+    search(sim, state, &robot, &reached, &h, settings, stop)
 }
 
 /// The search of [`plan_reconfiguration_until`] and [`plan_reconfiguration_to`]: A* from
