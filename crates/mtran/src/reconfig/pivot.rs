@@ -534,22 +534,17 @@ mod tests {
     use super::*;
     use mtran_sim::{Pose2, SimConfig};
 
-    /// caterpillar9 lying flat; C7 holding its block A, carrying C8 and C9.
-    fn lift() -> (Simulator, Vec<[Isometry3<f64>; 2]>, [f64; 2], usize, Vec<usize>) {
-        let robot = Robot::builtin("caterpillar9").unwrap();
-        let sim = Simulator::new(robot.clone(), SimConfig::default(), vec![], None).unwrap();
-        let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
-        let blocks = sim.block_frames_of(&start).unwrap();
-        let q = physical_angles(&robot, &sim.joint_angles_of(&start).unwrap());
-        let m = robot.module_index("C7").unwrap();
-        let carried = carried_modules(&robot, m, Block::B);
-        assert_eq!(carried, vec![robot.module_index("C8").unwrap(), robot.module_index("C9").unwrap()]);
-        (sim, blocks, q[m], m, carried)
-    }
-
     #[test]
     fn a_joint_lifts_a_group_only_within_its_share_of_the_stall_torque() {
-        let (sim, blocks, start, m, carried) = lift();
+        // caterpillar9 lying flat; C7 holding its block A, carrying C8 and C9.
+        let robot = Robot::builtin("caterpillar9").unwrap();
+        let sim = Simulator::new(robot.clone(), SimConfig::default(), vec![], None).unwrap();
+        let state = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None).unwrap();
+        let blocks = sim.block_frames_of(&state).unwrap();
+        let m = robot.module_index("C7").unwrap();
+        let start = physical_angles(&robot, &sim.joint_angles_of(&state).unwrap())[m];
+        let carried = carried_modules(&robot, m, Block::B);
+        assert_eq!(carried, vec![robot.module_index("C8").unwrap(), robot.module_index("C9").unwrap()]);
         let moving = moved_blocks(&blocks, m, Block::A, &carried, &start);
         // Three blocks and a link out to 5 u, horizontal: 0.18 kg at 1..5 u and 0.04 kg at 0.5 u.
         let by_hand = (0.18 * 15.0 + 0.04 * 0.5) * mtran_core::units::U * 9.81;
