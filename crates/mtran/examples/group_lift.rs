@@ -25,7 +25,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     );
     println!("|---|---|---|---|");
     for share in [0.3, 0.5, 0.7, 0.9, 1.1] {
-        let config = SimConfig { motor: MotorConfig { max_torque: torque / share, ..base.motor }, ..base.clone() };
+        let config = SimConfig { motor: MotorConfig { max_torque: torque / share, ..base.motor }, ..base };
         let sim = Simulator::new(robot.clone(), config, vec![], None)?;
         let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
         let a0 = sim.joint_angles_of(&start)?;
