@@ -278,9 +278,7 @@ pub(super) fn carried_modules(robot: &Robot, m: usize, free: Block) -> Vec<usize
 /// [`carried_modules`] for the bonds `bonds` of `robot`'s modules.
 pub(super) fn carried_by(robot: &Robot, bonds: &[Bond], m: usize, free: Block) -> Vec<usize> {
     let index = |c: &Connector| robot.module_index(&c.module).expect("a module of the robot");
-    let mut seen = vec![false; robot.module_count()];
-    seen[m] = true;
-    let mut todo: Vec<usize> = bonds
+    let todo: Vec<usize> = bonds
         .iter()
         .filter_map(|b| {
             let (x, y) = (index(&b.0), index(&b.1));
@@ -293,6 +291,15 @@ pub(super) fn carried_by(robot: &Robot, bonds: &[Bond], m: usize, free: Block) -
             }
         })
         .collect();
+    beyond(robot, bonds, m, todo)
+}
+
+/// Every module reached by `bonds` from the modules `from` without passing module `m`, in
+/// module order.
+pub(super) fn beyond(robot: &Robot, bonds: &[Bond], m: usize, mut todo: Vec<usize>) -> Vec<usize> {
+    let index = |c: &Connector| robot.module_index(&c.module).expect("a module of the robot");
+    let mut seen = vec![false; robot.module_count()];
+    seen[m] = true;
     while let Some(k) = todo.pop() {
         if std::mem::replace(&mut seen[k], true) {
             continue;

@@ -12,7 +12,7 @@
 //! one at a time, so it never overestimates) or breadth-first search (the heuristic off) finds
 //! a shortest sequence to a configuration with the target's bonds.
 
-use super::pivot::{Pivoting, carried_by, joint_path, moved_blocks, physical_angles, same_bond};
+use super::pivot::{Pivoting, beyond, carried_by, joint_path, moved_blocks, physical_angles, same_bond};
 use super::{Motion, MotionError, MotionSettings, Pivot, plan_pivot_until};
 use mtran_core::robot::{
     Alignment, Block, Bond, BondTolerance, Connector, Derived, Face, JOINT_LIMIT_DEG, Robot, UnionFind,
@@ -314,34 +314,11 @@ fn loop_releases(robot: &Robot, bonds: &[Bond], m: usize, held: Block, k: usize,
     };
     let mut out = Vec::new();
     // The held block's bond toward t: the one whose far side (everything beyond it) holds t.
-    let beyond_held = |y: usize| y == t || carried_beyond(robot, bonds, m, y).contains(&t);
+    let beyond_held = |y: usize| beyond(robot, bonds, m, vec![y]).contains(&t);
     out.extend(at(held, &beyond_held).cloned());
     if k != m {
-        let beyond_free = |y: usize| y == k || carried_beyond(robot, bonds, m, y).contains(&k);
+        let beyond_free = |y: usize| beyond(robot, bonds, m, vec![y]).contains(&k);
         out.extend(at(held.other(), &beyond_free).cloned());
-    }
-    out
-}
-
-/// Every module reached from module `y` by bonds without passing module `m`.
-fn carried_beyond(robot: &Robot, bonds: &[Bond], m: usize, y: usize) -> Vec<usize> {
-    let index = |c: &Connector| robot.module_index(&c.module).expect("a module of the robot");
-    let mut seen = vec![false; robot.module_count()];
-    let (mut todo, mut out) = (vec![y], Vec::new());
-    seen[m] = true;
-    while let Some(x) = todo.pop() {
-        if std::mem::replace(&mut seen[x], true) {
-            continue;
-        }
-        out.push(x);
-        for b in bonds {
-            let (p, q) = (index(&b.0), index(&b.1));
-            if p == x && !seen[q] {
-                todo.push(q);
-            } else if q == x && !seen[p] {
-                todo.push(p);
-            }
-        }
     }
     out
 }
