@@ -117,6 +117,11 @@ pub struct RolloutOptions<'a> {
     /// robot split) ends the rollout with [`SimError::Rebond`]. Empty (the default): the bonds
     /// stay as they are.
     pub docks: &'a [BondChange],
+    /// Seconds from the rollout's start before which no armed change is made (the connectors
+    /// switched on then, as a motion switches them on when it reaches its site, so that faces
+    /// aligned on the way, or from the start, do not latch early). 0 (the default): from the
+    /// first step.
+    pub dock_after: f64,
 }
 
 impl<'a> RolloutOptions<'a> {
@@ -137,6 +142,7 @@ impl std::fmt::Debug for RolloutOptions<'_> {
             .field("record_hz", &self.record_hz)
             .field("stop", &self.stop.map(|_| "Fn() -> bool"))
             .field("docks", &self.docks)
+            .field("dock_after", &self.dock_after)
             .finish()
     }
 }
@@ -170,7 +176,8 @@ impl Simulator {
     pub fn settle(&self, start: Pose2, seconds: f64, stop: Option<&dyn Fn() -> bool>) -> Result<SimState, SimError> {
         let s = self.initial_state(start)?;
         let hold = self.robot.hold_params();
-        let mut end = self.rollout_inner(&s, Control::Oscillators(&hold), seconds, stop, None, &[])?.end;
+        let options = RolloutOptions { stop, ..Default::default() };
+        let mut end = self.rollout_inner(&s, Control::Oscillators(&hold), seconds, None, &options)?.end;
         end.time = 0.0;
         Ok(end)
     }
@@ -193,7 +200,7 @@ impl Simulator {
         options: &RolloutOptions<'_>,
     ) -> Result<Rollout, SimError> {
         let every = self.record_every(options.record_hz)?;
-        self.rollout_inner(state, Control::Oscillators(params), duration, options.stop, every, options.docks)
+        self.rollout_inner(state, Control::Oscillators(params), duration, every, options)
     }
 
     /// Moves the robot from `state` along `path` ([`JointPath`]: every actuator's angle over
@@ -214,7 +221,7 @@ impl Simulator {
             return Err(SimError::BadDuration(hold));
         }
         let every = self.record_every(options.record_hz)?;
-        self.rollout_inner(state, Control::Path(path), path.duration() + hold, options.stop, every, options.docks)
+        self.rollout_inner(state, Control::Path(path), path.duration() + hold, every, options)
     }
 
     /// Physics steps between recorded body poses at `rate` Hz.
@@ -242,16 +249,19 @@ impl Simulator {
         state: &SimState,
         control: Control<'_>,
         duration: f64,
-        stop: Option<&dyn Fn() -> bool>,
         bodies_every: Option<usize>,
-        docks: &[BondChange],
+        options: &RolloutOptions<'_>,
     ) -> Result<Rollout, SimError> {
+        let (stop, docks) = (options.stop, options.docks);
         let mut params = *match control {
             Control::Oscillators(p) => p,
             Control::Path(_) => &state.params,
         };
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::BadDuration(duration));
+        }
+        if !(options.dock_after.is_finite() && options.dock_after >= 0.0) {
+            return Err(SimError::BadDuration(options.dock_after));
         }
         let mut sim = self.for_state(state)?;
         let mut world = sim.begin(state, &params)?;
@@ -314,6 +324,9 @@ impl Simulator {
             }
             if last {
                 break;
+            }
+            if time - state.time < options.dock_after {
+                continue;
             }
             if let Some((k, distance)) = sim.aligned_dock(&world.sets, &mut armed)? {
                 // From the captured state, as `Simulator::rebond` would: the rest of the rollout

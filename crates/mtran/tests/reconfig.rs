@@ -300,12 +300,18 @@ fn a_module_carries_the_module_beyond_it_round_and_hands_it_over() {
     println!("C1.A moved {turned:.2} u on the ground");
 
     // A release that would leave a loop, or split the robot, is refused by name.
-    let pivot = Pivot { module: "C2".into(), held: Block::A, site: beside.clone(), release: vec![] };
+    let pivot = Pivot { module: "C2".into(), held: Block::A, site: beside.clone(), release: vec![], angles: None };
     let e = plan_pivot_until(&sim, &start, &pivot, &MotionSettings::default(), None).unwrap_err();
     assert!(matches!(e, MotionError::BadRelease { .. }), "{e}");
     let both = Pivot { release: vec![tail.clone(), head.clone()], ..pivot.clone() };
     let e = plan_pivot_until(&sim, &start, &both, &MotionSettings::default(), None).unwrap_err();
     assert!(e.to_string().contains("one piece"), "{e}");
+    let twice = Pivot { release: vec![head.clone(), head.clone()], ..pivot.clone() };
+    let e = plan_pivot_until(&sim, &start, &twice, &MotionSettings::default(), None).unwrap_err();
+    assert!(matches!(e, MotionError::BadRelease { .. }), "{e}");
+    // Planned as the search chose it, the same motion as the search's.
+    let planned = plan_pivot_until(&sim, &start, &mv.pivot(), &MotionSettings::default(), None).unwrap();
+    assert_eq!(planned.waypoints.last().unwrap(), &mv.angles);
     // A site with neither face on what C2 carries.
     let wrong =
         Pivot { site: Bond(face("C1", Block::A, Face::SidePlus), face("C2", Block::A, Face::SidePlus)), ..pivot };

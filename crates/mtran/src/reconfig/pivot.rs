@@ -1,5 +1,5 @@
-//! [`plan_motion`]: one module carries its free block to a site, in its joint space, then in
-//! physics.
+//! [`plan_motion`] and [`plan_pivot_until`]: one module carries its free block, and the
+//! modules bonded beyond it, to a site, in its joint space, then in physics.
 
 use mtran_core::robot::{Alignment, Block, Bond, BondChange, BondTolerance, Connector, Robot, block_frame};
 use mtran_rrt::joint_grid::{self, GridError, JointGrid};
@@ -56,9 +56,15 @@ pub struct Pivot {
     pub held: Block,
     /// The bond made: a face of the carried part, a free face of the rest.
     pub site: Bond,
-    /// The bonds released at the latch (one of the loop the site closes, so that the robot
-    /// stays a tree).
+    /// The bonds released at the latch: as many as are made (one), so that the robot, one
+    /// piece, has no more loops than before.
     pub release: Vec<Bond>,
+    /// The module's physical joint angles (block A, block B, degrees) the site was planned at,
+    /// if it was: of the angles that put the face on the site, those within 10 deg of these
+    /// are taken (a side face turns about its own normal with the free block's joint, so
+    /// several angles align it, each carrying a group another way). `None`: the aligned angles
+    /// nearest the start.
+    pub angles: Option<[f64; 2]>,
 }
 
 /// A reconfiguration motion, planned and confirmed in physics.
@@ -172,7 +178,8 @@ pub fn plan_motion_until(
     let bonds = &robot.description().bonds;
     let (held, _) = attached_block(bonds, module)?;
     let release = bonds.iter().filter(|b| [&b.0, &b.1].iter().any(|c| c.module == module && c.block == held)).cloned();
-    let pivot = Pivot { module: module.to_string(), held, site: site.clone(), release: release.collect() };
+    let pivot =
+        Pivot { module: module.to_string(), held, site: site.clone(), release: release.collect(), angles: None };
     plan_pivot_until(sim, state, &pivot, settings, stop)
 }
 
@@ -218,7 +225,7 @@ pub fn plan_pivot_until(
     };
     let target_module = robot.module_index(&target.module).expect("checked");
     let target_pose = blocks[target_module][target.block.index()];
-    let goal = reach(&face_pose, &face, &target_pose, &target, &start)
+    let goal = reach(&face_pose, &face, &target_pose, &target, &start, pivot.angles)
         .map_err(|closest| MotionError::Unreachable { site: name.clone(), closest })?;
     let motion = Pivoting { m, held, carried: &carried, blocks: &blocks };
     let found = joint_path(sim, &motion, &start, &goal, settings, &mut HashMap::new())
@@ -237,8 +244,11 @@ pub fn plan_pivot_until(
     let path = JointPath { times, angles: rows };
     let change = BondChange { make: vec![pivot.site.clone()], release: pivot.release.clone(), becomes: None };
     let docks = [change.clone()];
-    let rollout =
-        sim.follow(state, &path, settings.hold_s, &RolloutOptions { docks: &docks, stop, ..Default::default() })?;
+    // The connectors switched on once the joints reach the site's angles: a face that meets
+    // its site on the way (a side face on the free block's own axis meets it all along)
+    // latches where the motion was planned to end, not on the way.
+    let options = RolloutOptions { docks: &docks, dock_after: path.duration(), stop, ..Default::default() };
+    let rollout = sim.follow(state, &path, settings.hold_s, &options)?;
     if let Some(why) = rollout.invalid {
         let why = match why {
             Invalid::SelfCollision { first, second } => {
@@ -294,8 +304,8 @@ pub(super) fn carried_by(robot: &Robot, bonds: &[Bond], m: usize, free: Block) -
     beyond(robot, bonds, m, todo)
 }
 
-/// Every module reached by `bonds` from the modules `from` without passing module `m`, in
-/// module order.
+/// Every module reached by `bonds` from the modules `todo` (themselves included) without
+/// passing module `m`, in module order.
 pub(super) fn beyond(robot: &Robot, bonds: &[Bond], m: usize, mut todo: Vec<usize>) -> Vec<usize> {
     let index = |c: &Connector| robot.module_index(&c.module).expect("a module of the robot");
     let mut seen = vec![false; robot.module_count()];
@@ -367,11 +377,17 @@ fn check_release(robot: &Robot, pivot: &Pivot, name: &str) -> Result<(), MotionE
     if let Some(b) = pivot.release.iter().find(|b| !bonds.iter().any(|x| same_bond(x, b))) {
         return Err(bad(format!("{} to {} is not a bond of the robot", b.0, b.1)));
     }
+    let twice = pivot.release.iter().enumerate().find(|(i, b)| pivot.release[..*i].iter().any(|x| same_bond(x, b)));
+    if let Some((_, b)) = twice {
+        return Err(bad(format!("{} to {} is named twice", b.0, b.1)));
+    }
     let mut after: Vec<Bond> =
         bonds.iter().filter(|x| !pivot.release.iter().any(|b| same_bond(x, b))).cloned().collect();
     after.push(pivot.site.clone());
     let names: Vec<&str> = robot.description().modules.iter().map(|m| m.name.as_str()).collect();
-    if after.len() + 1 != names.len() || !super::search::one_piece(&names, &after) {
+    // As many bonds after as before (one made, one released, none twice) and one piece: no
+    // more loops than the robot had.
+    if after.len() != bonds.len() || !super::search::one_piece(&names, &after) {
         return Err(bad("the robot would not stay one piece without a loop".into()));
     }
     Ok(())
@@ -509,19 +525,24 @@ fn site_faces(
 
 /// The module's physical angles (deg, on a 1 deg grid) that bring `face` closest to `target`
 /// aligned within the connector tolerance (of those equally close, the nearest to `start` in
-/// joint space), or the closest distance found if none does.
+/// joint space), or the closest distance found if none does. With `planned`, only angles
+/// within 10 deg of it on both joints count.
 fn reach(
     free_pose: &impl Fn(&[f64]) -> Isometry3<f64>,
     face: &Connector,
     target_pose: &Isometry3<f64>,
     target: &Connector,
     start: &[f64],
+    planned: Option<[f64; 2]>,
 ) -> Result<Vec<f64>, f64> {
     let mut best: Option<(f64, f64, Vec<f64>)> = None;
     let mut closest = f64::INFINITY;
     for qa in -90..=90 {
         for qb in -90..=90 {
             let q = [qa as f64, qb as f64];
+            if planned.is_some_and(|p| (p[0] - q[0]).abs() > 10.0 || (p[1] - q[1]).abs() > 10.0) {
+                continue;
+            }
             let al = Alignment::of(&free_pose(&q), face, target_pose, target);
             closest = closest.min(al.distance);
             // Alignment first (to a micro-unit), then the turn from the start.
@@ -553,7 +574,7 @@ mod tests {
         let carried = carried_modules(&robot, m, Block::B);
         assert_eq!(carried, vec![robot.module_index("C8").unwrap(), robot.module_index("C9").unwrap()]);
         let moving = moved_blocks(&blocks, m, Block::A, &carried, &start);
-        // Three blocks and a link out to 5 u, horizontal: 0.18 kg at 1..5 u and 0.04 kg at 0.5 u.
+        // Five blocks and a link out to 5 u, horizontal: 0.18 kg at 1..5 u and 0.04 kg at 0.5 u.
         let by_hand = (0.18 * 15.0 + 0.04 * 0.5) * mtran_core::units::U * 9.81;
         let got = gravity_torque(&sim, &blocks[m][0], &moving);
         assert!((got - by_hand).abs() < 0.02, "{got} N m against {by_hand}");

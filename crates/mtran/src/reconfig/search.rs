@@ -1,16 +1,19 @@
 //! [`plan_reconfiguration`]: a search over the robot's connection graphs whose edges are
 //! reconfiguration motions, then every motion confirmed in physics ([`confirm`]).
 //!
-//! A configuration is where every block is, every module's joint angles and the bonds. Its
-//! moves, as RoFI's planner takes them on a lattice: every module attached by one block turns
-//! its two joints to any of the quarter-turn angles (-90, 0, +90 deg), and wherever a face of
-//! its free block then meets a free face of another module's block (within 0.05 u and 3 deg),
-//! it may bond there and release the bonds of the block it was attached by, if the robot stays
-//! one piece and a joint path to those angles keeps the free block clear (joint-grid A*, as
-//! [`plan_motion`](super::plan_motion) plans it). A* over the configurations (unit cost per
-//! motion; heuristic: the target's bonds not yet made, which no motion can make faster than
-//! one at a time, so it never overestimates) or breadth-first search (the heuristic off) finds
-//! a shortest sequence to a configuration with the target's bonds.
+//! A configuration is where every block is, which way it faces, every module's joint angles
+//! and the bonds. Its moves, as RoFI's planner takes them on a lattice: every module holding
+//! one of its bonded blocks still turns its two joints to any of the quarter-turn angles
+//! (-90, 0, +90 deg), carrying its free block and the modules bonded beyond it (up to
+//! [`SearchSettings::max_carried`]), and wherever a face of what it carries then meets a free
+//! face of the rest (within 0.05 u and 3 deg), it may bond there and release the bond of the
+//! loop this closes at its held block (it goes with what it carried) or at its free block (it
+//! hands it over), if a joint path to those angles keeps every moving block clear and each
+//! joint's gravity load within its share of the stall torque (joint-grid A*, as
+//! [`plan_pivot_until`] plans it). A* over the configurations (unit cost per motion;
+//! heuristic: the target's bonds not yet made, or for a library structure the kinds of faces
+//! its bonds join not yet joined; a motion makes one bond, so neither overestimates) or
+//! breadth-first search (the heuristic off) finds a shortest sequence to the target.
 
 use super::pivot::{Pivoting, beyond, carried_by, joint_path, moved_blocks, physical_angles, same_bond};
 use super::{Motion, MotionError, MotionSettings, Pivot, plan_pivot_until};
@@ -49,6 +52,7 @@ impl Move {
             held: self.held,
             site: self.site.clone(),
             release: vec![self.release.clone()],
+            angles: Some(self.angles),
         }
     }
 }
@@ -67,7 +71,8 @@ pub struct Sequence {
 /// How [`plan_reconfiguration`] searches.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SearchSettings {
-    /// A* with the missing-bonds heuristic (`true`), or breadth-first (`false`).
+    /// A* with its heuristic (the target's missing bonds, or a structure's missing kinds of
+    /// bonds) (`true`), or breadth-first (`false`).
     pub heuristic: bool,
     /// The most configurations to expand.
     pub max_expansions: usize,
@@ -433,7 +438,11 @@ fn search(
     settings: &SearchSettings,
     stop: Option<&dyn Fn() -> bool>,
 ) -> Result<Sequence, ReconfigError> {
-    let angles = physical_angles(robot, &sim.joint_angles_of(state)?);
+    // Within the joints' range, as a motion takes them (a joint at its limit reads a hair past
+    // it in physics).
+    let limit = mtran_core::robot::JOINT_LIMIT_DEG;
+    let read: Vec<f64> = sim.joint_angles_of(state)?.iter().map(|a| a.clamp(-limit, limit)).collect();
+    let angles = physical_angles(robot, &read);
     let start = Config { blocks: sim.block_frames_of(state)?, angles, bonds: robot.description().bonds.clone() };
     // Every configuration seen: its key's index, the configuration, how it was reached.
     let mut index: HashMap<ConfigKey, usize> = HashMap::new();
@@ -489,8 +498,8 @@ fn search(
 }
 
 /// Runs `sequence` in physics from `state`, each motion planned again from where the robot
-/// really is ([`plan_motion`](super::plan_motion)) and confirmed; the motions, the last one's end state the
-/// robot's.
+/// really is ([`plan_pivot_until`], at the angles the search chose) and confirmed; the
+/// motions, the last one's end state the robot's.
 pub fn confirm(
     sim: &Simulator,
     state: &SimState,
