@@ -2,18 +2,20 @@
 //! floor (`floor4.ron`) and caterpillar5 lying flat (where modules carry the module beyond
 //! them), for several target connection graphs: the planner's A* (heuristic: the target's bonds
 //! not yet made) and breadth-first search, their sequence lengths and the configurations each
-//! expanded. Then the A* sequence of the longest instance of each robot confirmed in physics
+//! expanded (breadth-first within 8,000 configurations). Then the A* sequence of the longest instance of each robot confirmed in physics
 //! and drawn (a panel per configuration: `OUT_DIR/floor4_reconfiguration.svg`,
 //! `OUT_DIR/caterpillar5_reconfiguration.svg`); last, the same planner asked for one library
 //! structure from another of the same modules (any module may play any part), A* on the
-//! kinds of faces bonded, within `MAX_EXPANSIONS` configurations.
+//! kinds of faces bonded, within `MAX_EXPANSIONS` configurations, each structure settled and
+//! then turned in 2 s to its assembled joint angles (the description's: every block on the
+//! lattice), held 1 s.
 //!
 //! ```sh
 //! cargo run --release -p mtran --example reconfig_bfs [OUT_DIR [MAX_EXPANSIONS]]   # out, 1000
 //! ```
 
 use mtran::mtran_core::robot::{Block, Bond, Connector, Face, Robot};
-use mtran::mtran_sim::{Pose2, SimConfig, SimState, Simulator};
+use mtran::mtran_sim::{JointPath, Pose2, RolloutOptions, SimConfig, SimState, Simulator};
 use mtran::reconfig::{SearchSettings, Sequence, confirm, plan_reconfiguration, plan_reconfiguration_to};
 use mtran::report::{SequencePanel, sequence_svg};
 
@@ -78,8 +80,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for (from, to) in
         [("mini_walker", "caterpillar5"), ("caterpillar5", "mini_walker"), ("nine_module", "caterpillar9")]
     {
-        let sim = Simulator::new(Robot::builtin(from).expect("built in"), SimConfig::default(), vec![], None)?;
-        let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
+        let robot = Robot::builtin(from).expect("built in");
+        let sim = Simulator::new(robot.clone(), SimConfig::default(), vec![], None)?;
+        let settled = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
+        let now = sim.joint_angles_of(&settled)?;
+        let mut assembled = now.clone();
+        for j in robot.joints() {
+            let sign = robot.description().actuators[j.actuator].sign;
+            assembled[j.actuator] = sign * robot.description().modules[j.module].angles[j.block.index()];
+        }
+        let path = JointPath { times: vec![0.0, 2.0], angles: vec![now, assembled] };
+        let start = sim.follow(&settled, &path, 1.0, &RolloutOptions::default())?.end;
         let target = Robot::builtin(to).expect("built in");
         let settings = SearchSettings { max_expansions: budget, ..SearchSettings::default() };
         let t = std::time::Instant::now();
@@ -103,7 +114,7 @@ fn table<'a>(sim: &Simulator, start: &SimState, instances: &'a [(&'a str, Vec<Bo
     let mut longest: Option<(&str, Sequence)> = None;
     for (name, target) in instances {
         let a = plan_reconfiguration(sim, start, target, &SearchSettings::default());
-        let bfs = SearchSettings { heuristic: false, ..SearchSettings::default() };
+        let bfs = SearchSettings { heuristic: false, max_expansions: 8000, ..SearchSettings::default() };
         let b = plan_reconfiguration(sim, start, target, &bfs);
         match (a, b) {
             (Ok(a), Ok(b)) => {
