@@ -122,6 +122,11 @@ pub struct RolloutOptions<'a> {
     /// aligned on the way, or from the start, do not latch early). 0 (the default): from the
     /// first step.
     pub dock_after: f64,
+    /// The block (`module * 2 + block`) whose tilt from its orientation at the start counts
+    /// as the robot tipping ([`Invalid::Tipped`]), instead of the reference body's tilt from
+    /// upright: for a motion that turns the reference module itself, the block that holds
+    /// still. `None` (the default): the reference body.
+    pub tip_block: Option<usize>,
 }
 
 impl<'a> RolloutOptions<'a> {
@@ -143,6 +148,7 @@ impl std::fmt::Debug for RolloutOptions<'_> {
             .field("stop", &self.stop.map(|_| "Fn() -> bool"))
             .field("docks", &self.docks)
             .field("dock_after", &self.dock_after)
+            .field("tip_block", &self.tip_block)
             .finish()
     }
 }
@@ -252,7 +258,6 @@ impl Simulator {
         bodies_every: Option<usize>,
         options: &RolloutOptions<'_>,
     ) -> Result<Rollout, SimError> {
-        let (stop, docks) = (options.stop, options.docks);
         let mut params = *match control {
             Control::Oscillators(p) => p,
             Control::Path(_) => &state.params,
@@ -260,28 +265,24 @@ impl Simulator {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::BadDuration(duration));
         }
-        if !(options.dock_after.is_finite() && options.dock_after >= 0.0) {
-            return Err(SimError::BadDuration(options.dock_after));
-        }
         let mut sim = self.for_state(state)?;
         let mut world = sim.begin(state, &params)?;
+        let tip = sim.tip_block_up(&world.sets, options)?;
         // Where a structure took over mid-rollout: the path's outputs in its actuators' order.
         let mut outputs: Option<Vec<(usize, f64)>> = None;
         // Each armed change and the largest distance between its faces at the last step.
-        let mut armed: Vec<(&BondChange, f64)> = docks.iter().map(|c| (c, f64::INFINITY)).collect();
+        let mut armed: Vec<(&BondChange, f64)> = options.docks.iter().map(|c| (c, f64::INFINITY)).collect();
         let dt = self.config.dt;
         let steps = ((duration / dt).round() as usize).max(1);
         // Sample `k` (at `k / sample_rate` s) falls on the first step at or after its time, so
         // the rate holds on average whether or not it divides the steps per second.
-        let rate = self.config.sample_rate;
-        let samples_due = |step: usize| (step as f64 * dt * rate + 1e-9).floor() as u64;
+        let samples_due = |step: usize| (step as f64 * dt * self.config.sample_rate + 1e-9).floor() as u64;
         let limit = JOINT_LIMIT_DEG.to_radians();
         let n_act = self.robot.actuator_count();
         let (mut a, mut da) = (vec![0.0; n_act], vec![0.0; n_act]);
         // A path's outputs in its own actuators' order, once a structure took over.
         let mut scratch = (vec![0.0; n_act], vec![0.0; n_act]);
         let tip_cos = self.tip_cos();
-
         let mut time = state.time;
         let mut out = sim.first_sample(state, &world.sets);
         if bodies_every.is_some() {
@@ -289,7 +290,7 @@ impl Simulator {
         }
         let frame_marks = [steps / 4, steps / 2, 3 * steps / 4];
         for step in 1..=steps {
-            if stop.is_some_and(|stop| stop()) {
+            if options.stop.is_some_and(|stop| stop()) {
                 return Err(SimError::Cancelled);
             }
             match control {
@@ -305,7 +306,7 @@ impl Simulator {
             }
             time = state.time + step as f64 * dt;
 
-            let mut invalid = sim.check(&world.sets, tip_cos);
+            let mut invalid = sim.check(&world.sets, tip_cos, tip);
             if invalid.is_none() && matches!(control, Control::Path(_)) {
                 invalid = sim
                     .blocks_through_each_other(&world.sets)
@@ -347,6 +348,27 @@ impl Simulator {
         }
         out.end = sim.capture(&world.sets, &world.osc, params, time);
         Ok(out)
+    }
+
+    /// The block [`RolloutOptions::tip_block`] names with its up at the start in its own frame
+    /// (a change of bonds that forms no library structure keeps the modules' order, so the
+    /// index holds through it); and the options' [`RolloutOptions::dock_after`] checked.
+    fn tip_block_up(
+        &self,
+        sets: &Sets,
+        options: &RolloutOptions<'_>,
+    ) -> Result<Option<(usize, nalgebra::Vector3<f64>)>, SimError> {
+        if !(options.dock_after.is_finite() && options.dock_after >= 0.0) {
+            return Err(SimError::BadDuration(options.dock_after));
+        }
+        match options.tip_block {
+            Some(b) if b < 2 * self.robot.module_count() => {
+                let frames = self.block_frames(sets);
+                Ok(Some((b, frames[b / 2][b % 2].rotation.inverse() * nalgebra::Vector3::z())))
+            }
+            Some(b) => Err(SimError::BadPath(format!("no block {b} to check for tipping"))),
+            None => Ok(None),
+        }
     }
 
     /// A world holding `state`, with its oscillators under `params` and a fresh pipeline: how

@@ -7,6 +7,7 @@ use crate::geometry::from_pose;
 use crate::simulator::Simulator;
 use crate::world::Sets;
 use mtran_core::units::U;
+use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
 /// Why a rollout's motion is not acceptable to a planner.
@@ -86,7 +87,10 @@ impl Simulator {
     }
 
     /// What, if anything, makes the current step invalid; `tip_cos` is [`Simulator::tip_cos`].
-    pub(crate) fn check(&self, sets: &Sets, tip_cos: f64) -> Option<Invalid> {
+    /// With `tip`, a block (its index, `module * 2 + block`) and the vector of its frame that
+    /// points up when it is upright: that block's tilt is the one checked, instead of the
+    /// reference body's.
+    pub(crate) fn check(&self, sets: &Sets, tip_cos: f64, tip: Option<(usize, Vector3<f64>)>) -> Option<Invalid> {
         if self.blown_up(sets) {
             return Some(Invalid::BlowUp);
         }
@@ -94,7 +98,14 @@ impl Simulator {
             return Some(Invalid::Collision { obstacle });
         }
         let r = from_pose(sets.bodies[self.body_handles[self.robot.reference_body()]].position());
-        if (r.rotation * self.reference_up).z < tip_cos {
+        let up = match tip {
+            Some((block, up)) => {
+                let (body, local) = &self.blocks[block];
+                (from_pose(sets.bodies[self.body_handles[*body]].position()) * local).rotation * up
+            }
+            None => r.rotation * self.reference_up,
+        };
+        if up.z < tip_cos {
             return Some(Invalid::Tipped);
         }
         if let Some(b) = self.bounds {

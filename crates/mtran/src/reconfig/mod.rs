@@ -14,6 +14,7 @@
 
 mod pivot;
 mod search;
+mod statics;
 
 pub use pivot::{Motion, MotionError, MotionSettings, Pivot, plan_motion, plan_motion_until, plan_pivot_until};
 pub use search::{
