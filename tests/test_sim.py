@@ -184,6 +184,12 @@ def test_a_module_lies_down_onto_the_rail_in_a_reconfiguration_motion() -> None:
     by_hand = sim.follow(start, [0.0, 2.0], [a, down], hold=1.0,
                          docks=[{"make": m["make"], "release": m["release"]}])
     assert by_hand.valid and len(by_hand.bond_changes) == 1
+    # The connectors switched on at the site, and L1's standing block as the one that tips.
+    on_arrival = sim.follow(start, [0.0, 2.0], [a, down], hold=1.0, dock_after=2.0, tip_block="L1.A",
+                            docks=[{"make": m["make"], "release": m["release"]}])
+    assert on_arrival.valid and len(on_arrival.bond_changes) == 1
+    with pytest.raises(mtran.SimError, match="tip_block"):
+        sim.follow(start, [0.0, 2.0], [a, down], tip_block="L1.C")
 
 
 FLOOR4 = os.path.join(os.path.dirname(__file__), "..", "crates", "mtran", "examples", "floor4.ron")

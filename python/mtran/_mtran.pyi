@@ -228,6 +228,8 @@ class Simulator:
         angles: Sequence[Sequence[float]],
         hold: float = 0.0,
         docks: Sequence[dict[str, Sequence[Tuple[str, str]]]] = ...,
+        dock_after: float = 0.0,
+        tip_block: Optional[str] = None,
     ) -> Rollout: ...
     def plan_motion(
         self,

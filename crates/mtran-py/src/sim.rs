@@ -264,8 +264,13 @@ impl PySimulator {
     /// (s, from 0, increasing) and, at each, every actuator's angle (`angles`, degrees, in
     /// actuator order and convention, as `joint_angles` gives them), followed piecewise
     /// linearly, then held for `hold` s. Invalid also where blocks of different modules go
-    /// through each other (`"self_collision"`). `docks` as for `rollout`.
-    #[pyo3(signature = (state, times, angles, hold = 0.0, docks = Vec::new()))]
+    /// through each other (`"self_collision"`). `docks` as for `rollout`, made no sooner than
+    /// `dock_after` s from the start (a motion switches its connectors on when it reaches its
+    /// site, as `plan_motion` does); `tip_block` (`"MODULE.A"` or `"MODULE.B"`): the block
+    /// whose tilt from where it started counts as tipping, instead of the reference module's
+    /// (the block a motion holds still).
+    #[pyo3(signature = (state, times, angles, hold = 0.0, docks = Vec::new(), dock_after = 0.0, tip_block = None))]
+    #[allow(clippy::too_many_arguments)]
     fn follow(
         &self,
         py: Python<'_>,
@@ -274,7 +279,26 @@ impl PySimulator {
         angles: Vec<Vec<f64>>,
         hold: f64,
         docks: Vec<Bound<'_, PyAny>>,
+        dock_after: f64,
+        tip_block: Option<String>,
     ) -> PyResult<PyRollout> {
+        let tip_block = match tip_block {
+            None => None,
+            Some(name) => {
+                let robot = self.inner.robot_of(&state.inner).map_err(sim_error)?;
+                let block = name.rsplit_once('.').and_then(|(m, b)| {
+                    let k = robot.module_index(m)?;
+                    match b {
+                        "A" => Some(2 * k),
+                        "B" => Some(2 * k + 1),
+                        _ => None,
+                    }
+                });
+                Some(block.ok_or_else(|| {
+                    SimError::new_err(format!("tip_block `{name}`: not MODULE.A or MODULE.B of this robot"))
+                })?)
+            }
+        };
         let docks = docks.iter().map(change_of).collect::<PyResult<Vec<_>>>()?;
         let path = mtran_sim::JointPath { times, angles };
         let (sim, s) = (self.inner.clone(), state.inner.clone());
@@ -282,7 +306,8 @@ impl PySimulator {
         let c = cancel.clone();
         let r = interruptible(py, &cancel, move || {
             let stop = || c.load(Ordering::Relaxed);
-            sim.follow(&s, &path, hold, &RolloutOptions { docks: &docks, ..RolloutOptions::until(&stop) })
+            let options = RolloutOptions { docks: &docks, dock_after, tip_block, ..RolloutOptions::until(&stop) };
+            sim.follow(&s, &path, hold, &options)
         })?;
         Ok(PyRollout::from_rollout(r.map_err(sim_error)?, self.inner.robot().actuator_count()))
     }
