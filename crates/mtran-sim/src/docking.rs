@@ -226,7 +226,6 @@ impl Simulator {
     }
 }
 
-/// A pose in m to one in u.
 /// How the oscillators carry over a change from `robot` to `new`, whose modules `parts` play:
 /// each new oscillator keeps the phase of the old one driving its joint (`phases`: the old
 /// ones), and per new actuator, the old actuator driving the same joint and the factor from
@@ -260,6 +259,7 @@ pub(crate) struct Switch {
     pub(crate) outputs: Vec<(usize, f64)>,
 }
 
+/// A pose in m to one in u.
 fn to_u(iso: &Isometry3<f64>) -> Isometry3<f64> {
     Isometry3::from_parts(
         Translation3::from(iso.translation.vector / U),

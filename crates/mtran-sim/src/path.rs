@@ -150,9 +150,8 @@ impl Simulator {
         };
         let moves = |m: usize, b: Block| moving.iter().any(|(mm, bb, _)| *mm == m && *bb == b);
         // Blocks whose bounding spheres are apart cannot meet (most pairs: checked first).
-        let reach_u = |b: Block| shape_of(b).compute_local_bounding_sphere();
         let reach_u = |b: Block| {
-            let s = reach_u(b);
+            let s = shape_of(b).compute_local_bounding_sphere();
             (s.center.length() + s.radius) as f64 / mtran_core::units::U
         };
         let reach = [reach_u(Block::A), reach_u(Block::B)];

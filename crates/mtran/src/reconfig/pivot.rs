@@ -427,7 +427,9 @@ pub(super) fn joint_path(
         *memo.entry(key).or_insert_with(|| {
             let moving = moved_blocks(p.blocks, p.m, p.held, p.carried, q);
             sim.group_in_the_way(&moving, p.blocks).is_none()
-                && (q == start || (gravity_torque(sim, &held_pose, &moving) <= limit_nm && stands(p.blocks, &moving)))
+                && (q == start
+                    || (gravity_torque(sim, &held_pose, &moving) <= limit_nm
+                        && stands(sim.config(), p.blocks, &moving)))
         })
     };
     let limit = mtran_core::robot::JOINT_LIMIT_DEG;

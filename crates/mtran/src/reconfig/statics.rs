@@ -3,7 +3,7 @@
 //! ([`stands`]).
 
 use mtran_core::robot::Block;
-use mtran_sim::Simulator;
+use mtran_sim::{SimConfig, Simulator};
 use nalgebra::{Isometry3, Vector3};
 
 /// The largest gravity torque (N m) either joint of module `m` bears holding the moving blocks
@@ -33,22 +33,26 @@ pub(super) fn gravity_torque(
 const STANCE_MARGIN_U: f64 = 0.1;
 
 /// Whether the robot, every block at `blocks` but the moving ones at their frames in `moving`,
-/// stands: its centre of mass (the blocks' and the links' masses alike) over the convex hull
+/// stands: its centre of mass (the simulator's block and link masses) over the convex hull
 /// of the corners of its blocks' boxes that touch the ground (within 0.05 u), at least
 /// [`STANCE_MARGIN_U`] inside. Statics only: what tips held still tips moving.
-pub(super) fn stands(blocks: &[[Isometry3<f64>; 2]], moving: &[(usize, Block, Isometry3<f64>)]) -> bool {
+pub(super) fn stands(
+    config: &SimConfig,
+    blocks: &[[Isometry3<f64>; 2]],
+    moving: &[(usize, Block, Isometry3<f64>)],
+) -> bool {
     let mut frames = blocks.to_vec();
     for (k, b, pose) in moving {
         frames[*k][b.index()] = *pose;
     }
-    // Blocks of 0.18 kg and links of 0.04 kg (at their blocks' midpoint): the ratio is what
-    // counts.
+    // Each link at its blocks' midpoint.
+    let (block, link) = (config.block_mass, config.link_mass);
     let (mut sum, mut mass) = (Vector3::zeros(), 0.0);
     let mut feet = Vec::new();
     for pair in &frames {
         let (a, b) = (pair[0].translation.vector, pair[1].translation.vector);
-        sum += a * 0.18 + b * 0.18 + (a + b) / 2.0 * 0.04;
-        mass += 0.4;
+        sum += (a + b) * block + (a + b) / 2.0 * link;
+        mass += 2.0 * block + link;
         for pose in pair {
             for corner in
                 [-0.5, 0.5].iter().flat_map(|x| [-0.5, 0.5].iter().flat_map(move |y| [-0.5, 0.5].map(|z| [*x, *y, z])))
@@ -103,7 +107,7 @@ mod tests {
     use super::super::pivot::{carried_modules, moved_blocks};
     use super::*;
     use mtran_core::robot::Robot;
-    use mtran_sim::{Pose2, SimConfig};
+    use mtran_sim::Pose2;
 
     #[test]
     fn the_centre_of_mass_must_stand_over_the_feet() {
@@ -122,17 +126,17 @@ mod tests {
             (robot, sim.block_frames_of(&state).unwrap())
         };
         let (robot, blocks) = flat("caterpillar9");
-        assert!(stands(&blocks, &[]));
+        assert!(stands(&SimConfig::default(), &blocks, &[]));
         let m = robot.module_index("C7").unwrap();
         let carried = carried_modules(&robot, m, Block::B);
         let up = [90.0, -90.0].map(|q| moved_blocks(&blocks, m, Block::A, &carried, &[q, 0.0]));
         let lifted = up.iter().find(|mv| mv.iter().all(|(_, _, p)| p.translation.z > 0.4)).expect("one way is up");
-        assert!(stands(&blocks, lifted));
+        assert!(stands(&SimConfig::default(), &blocks, lifted));
         let (robot, blocks) = flat("caterpillar3");
-        assert!(stands(&blocks, &[]));
+        assert!(stands(&SimConfig::default(), &blocks, &[]));
         let c3 = robot.module_index("C3").unwrap();
         let away = Isometry3::translation(4.0, 0.0, 1.0);
         let held_out = [Block::A, Block::B].map(|b| (c3, b, away * blocks[c3][b.index()]));
-        assert!(!stands(&blocks, &held_out));
+        assert!(!stands(&SimConfig::default(), &blocks, &held_out));
     }
 }
