@@ -81,6 +81,18 @@ pub enum ScenarioError {
         /// Its size along its own y.
         sy: f64,
     },
+    /// No way leads from the start to the goal region even for the robot's narrowest stance.
+    #[error(
+        "no way from the start to the goal region for this robot: in the narrowest of its {stances} stances it is \
+         {width:.2} u across, and walls narrower than that (or overhead obstacles lower than its stances) close \
+         every way on a 0.25 u grid; widen the passage, move the goal or offer a narrower structure"
+    )]
+    NoRoute {
+        /// The narrowest stance's width (its block centres' narrower side, blocks included), u.
+        width: f64,
+        /// The stances tried (the motion model's situations).
+        stances: usize,
+    },
     /// The motion model cannot be built, read or used.
     #[error("{0}")]
     Model(#[from] crate::model::ModelError),

@@ -26,7 +26,7 @@ use crate::error::ScenarioError;
 use crate::model::{MotionModel, StanceModel, box_world};
 use crate::scenario::{GoalSpec, InputSource, Scenario};
 use crate::system::{START_JITTER, START_JITTER_DEG, Start, System};
-use mtran_rrt::model::{BoxWorld, Footprint};
+use mtran_rrt::model::{BoxWorld, Disc, Footprint};
 use mtran_sim::Obstacle;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -208,51 +208,14 @@ fn check(s: &Scenario, shapes: &Shapes) -> Result<Option<Rejection>, ScenarioErr
 }
 
 /// Whether the robot's narrowest stance (a disc of half its narrowest width, bodies
-/// included) has a way on a 0.25 u grid from `from` to `to` past the walls and the overhead
-/// obstacles lower than that stance.
+/// included) has a way on the route grid from `from` to `to` past the walls and the
+/// overhead obstacles lower than that stance.
 fn route(world: &BoxWorld, footprints: &[Footprint], from: [f64; 2], to: [f64; 2]) -> bool {
-    let narrow = footprints
+    let narrowest = footprints
         .iter()
-        .map(|f| {
-            let (l, w) = ((f.rect[1] - f.rect[0]) as f64, (f.rect[3] - f.rect[2]) as f64);
-            (l.min(w) / 2.0 + world.body_radius, f.height)
-        })
-        .fold((f64::INFINITY, f64::INFINITY), |a, b| if b.0 < a.0 { b } else { a });
-    let (radius, height) = narrow;
-    let cell = 0.25;
-    let n = [((world.max[0] - world.min[0]) / cell) as usize + 1, ((world.max[1] - world.min[1]) / cell) as usize + 1];
-    let at = |k: usize| [world.min[0] + (k % n[0]) as f64 * cell, world.min[1] + (k / n[0]) as f64 * cell];
-    let free = |k: usize| {
-        let [x, y] = at(k);
-        world.obstacles.iter().all(|o| (o.is_overhead() && o.underside > height) || o.footprint_distance(x, y) > radius)
-    };
-    let index = |p: [f64; 2]| {
-        let ix = ((p[0] - world.min[0]) / cell).round().clamp(0.0, (n[0] - 1) as f64) as usize;
-        let iy = ((p[1] - world.min[1]) / cell).round().clamp(0.0, (n[1] - 1) as f64) as usize;
-        iy * n[0] + ix
-    };
-    let (start, goal) = (index(from), index(to));
-    let mut seen = vec![false; n[0] * n[1]];
-    let mut todo = std::collections::VecDeque::from([start]);
-    seen[start] = true;
-    while let Some(k) = todo.pop_front() {
-        if k == goal {
-            return true;
-        }
-        let (ix, iy) = (k % n[0], k / n[0]);
-        for (dx, dy) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
-            let (jx, jy) = (ix as i64 + dx, iy as i64 + dy);
-            if jx < 0 || jy < 0 || jx >= n[0] as i64 || jy >= n[1] as i64 {
-                continue;
-            }
-            let j = jy as usize * n[0] + jx as usize;
-            if !seen[j] && free(j) {
-                seen[j] = true;
-                todo.push_back(j);
-            }
-        }
-    }
-    false
+        .map(|f| f.disc(world.body_radius))
+        .fold(None, |a: Option<Disc>, d| if a.is_some_and(|a| a.radius <= d.radius) { a } else { Some(d) });
+    narrowest.is_some_and(|d| world.has_route(&[d], from, 0.0, to, 0.0))
 }
 
 /// A wall or box standing on the ground, 3 u high.

@@ -5,7 +5,7 @@
 
 use crate::error::ScenarioError;
 use crate::label::StanceLabel;
-use crate::model::{BuildProgress, MotionModel, MtranModelPlanner, StanceModel, box_world};
+use crate::model::{BLOCK_HALF_WIDTH, BuildProgress, MotionModel, MtranModelPlanner, StanceModel, box_world};
 use crate::overrides::Overrides;
 use crate::report::PlanRun;
 use crate::system::{Node, System};
@@ -15,6 +15,12 @@ use mtran_rrt::{
     Events, Planned, Planner, PlannerKind, PlannerSettings, Progress, Rrt, Se2Goal, Se2Space, Termination,
 };
 use std::time::Instant;
+
+/// How far from the scenario's start the way of [`System::model_planner`]'s route check may
+/// begin, u: a start beside a wall leaves it by turning, which the check's discs do not see,
+/// and a seed moves the start by up to half a unit. Fixed: it is the model planner's own
+/// reach for the same question on its heuristic's grid.
+const START_CLEARING: f64 = 1.5;
 
 /// The paper's kinodynamic RRT ([`Rrt`]) over `system`'s physics: states are [`Node`]s, a
 /// propagation is a rollout that stops within one physics step of the termination's deadline
@@ -73,6 +79,13 @@ impl System {
                 sx: o.size[0],
                 sy: o.size[1],
             });
+        }
+        let discs: Vec<_> = footprints.iter().map(|f| f.disc(BLOCK_HALF_WIDTH)).collect();
+        let from = [self.scenario.start.0, self.scenario.start.1];
+        let g = &self.goal;
+        if !discs.is_empty() && !world.has_route(&discs, from, START_CLEARING, g.position, g.position_tolerance) {
+            let narrowest = discs.iter().map(|d| d.radius).fold(f64::INFINITY, f64::min);
+            return Err(ScenarioError::NoRoute { width: 2.0 * narrowest, stances: footprints.len() });
         }
         Ok(ModelPlanner::new(self, model, world, self.goal, settings))
     }

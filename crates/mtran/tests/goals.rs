@@ -52,6 +52,37 @@ fn a_goal_region_no_stance_fits_is_refused_before_planning_naming_the_obstacle()
 }
 
 #[test]
+fn a_slot_narrower_than_the_robot_in_every_stance_is_refused_before_planning() {
+    // A wall across the whole field at x = 9 with a slot at y = 0: the nine-module robot is
+    // 3 u across in its narrowest stance.
+    let wall = |slot: f64| {
+        let half = (12.0 - slot / 2.0) / 2.0;
+        format!(
+            "(center: (9, {y}, 1.5), size: (1, {len}, 3), yaw_deg: 0), (center: (9, -{y}, 1.5), size: (1, {len}, 3), yaw_deg: 0)",
+            y = slot / 2.0 + half,
+            len = 2.0 * half
+        )
+    };
+    let goal = "(pose: (18, 0, 0), position_tolerance: 1.5, heading_tolerance_deg: 30)";
+    let system = System::new(open_field_with(&wall(2.0), goal)).unwrap();
+    let start = system.start(Start::Scenario).unwrap();
+    let t0 = Instant::now();
+    let e = system.run(start, &Overrides::default(), &mut |_| {}).err().expect("refused");
+    match &e {
+        ScenarioError::NoRoute { width, stances } => {
+            assert!((2.9..3.1).contains(width) && *stances == 4, "{e}")
+        }
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("3.00 u across"), "{e}");
+    assert!(t0.elapsed().as_secs_f64() < 5.0, "refused at once: {:?}", t0.elapsed());
+    // A slot 4 u wide lets it through: not refused.
+    let system = System::new(open_field_with(&wall(4.0), goal)).unwrap();
+    let start = system.start(Start::Scenario).unwrap();
+    system.run(start, &Overrides::default(), &mut |_| {}).expect("plans");
+}
+
+#[test]
 fn the_plan_command_exits_2_for_an_unreachable_goal_and_3_for_a_stuck_run() {
     let dir = std::env::temp_dir().join(format!("mtran-goals-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

@@ -53,6 +53,10 @@ pub const PREP_SEED: u64 = 0x6d74_7261_6e30;
 /// inside the footprint of anything it touches.
 pub const BLOCK_RADIUS: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
+/// Half the least width of a block seen from above, u: whatever way it is turned, a block
+/// covers the disc of this radius about its centre (the shadow of the sphere inside it).
+pub const BLOCK_HALF_WIDTH: f64 = 0.5;
+
 /// What a model is a model of: the hash of the robot description, the input set (each input
 /// as enumerated), the physics settings, `dt`, the physics engine and its version
 /// ([`mtran_sim::PHYSICS_ENGINE`]) and the way models are built (file format,
