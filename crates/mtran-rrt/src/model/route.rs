@@ -62,9 +62,9 @@ impl BoxWorld {
         let mut seen = vec![false; n[0] * n[1]];
         let mut todo = VecDeque::from([start]);
         seen[start] = true;
-        for k in 0..n[0] * n[1] {
-            if !seen[k] && near(k, from, from_radius) && free(k) {
-                seen[k] = true;
+        for (k, seen) in seen.iter_mut().enumerate() {
+            if !*seen && near(k, from, from_radius) && free(k) {
+                *seen = true;
                 todo.push_back(k);
             }
         }
