@@ -14,6 +14,11 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// The score of a rollout that tipped, blew up or left the bounds.
 pub const INVALID_SCORE: f64 = -1000.0;
 
+/// What each degree a veer's turn misses its aim costs its score, u of forward motion: a
+/// veer 5 degrees off loses half a unit, about what the caterpillars walk forward in a step,
+/// so that hitting the turn weighs as much as moving. Fixed by that reading, not tuned.
+pub const VEER_PENALTY: f64 = 0.1;
+
 /// One searched parameter and its range.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Gene {
@@ -85,7 +90,7 @@ impl Motion {
 /// The behaviour's own motion, signed so that more is better: u or degrees.
 pub fn main_metric(b: Behaviour, m: &Motion) -> f64 {
     match b {
-        Behaviour::Forward | Behaviour::Low => m.dx,
+        Behaviour::Forward | Behaviour::Low | Behaviour::VeerLeft | Behaviour::VeerRight => m.dx,
         Behaviour::Backward => -m.dx,
         Behaviour::TurnLeft => m.turn,
         Behaviour::TurnRight => -m.turn,
@@ -96,8 +101,9 @@ pub fn main_metric(b: Behaviour, m: &Motion) -> f64 {
 
 /// The score of one rollout: the behaviour's motion less half the drift across it and
 /// 0.02 u per degree of turn (straight and sideways), or the degrees turned less one per u
-/// moved (turns); a low crawl loses 20 u per u its highest point rises above `low_height`.
-/// The nine-module robot's evolved set was scored the same way (`python -m mtran.evolve`).
+/// moved (turns); a low crawl loses 20 u per u its highest point rises above `low_height`;
+/// a veer is its forward motion less [`VEER_PENALTY`] per degree its turn misses
+/// `veer_deg`, its drift across free. The nine-module robot's evolved set was scored the same way (`python -m mtran.evolve`).
 /// Every behaviour also loses `rise_penalty` per u its highest point rises more than
 /// `max_rise` above the stance's at rest (`rest_height`): a gait that rears up far from its
 /// stance moves very differently from one state to the next, which the motion model cannot
@@ -112,6 +118,8 @@ pub fn score(b: Behaviour, m: &Motion, settings: &LearnSettings, rest_height: f6
     match b {
         Behaviour::TurnLeft | Behaviour::TurnRight => main - m.dx.hypot(m.dy),
         Behaviour::SidewaysLeft | Behaviour::SidewaysRight => main - 0.5 * m.dx.abs() - 0.02 * m.turn.abs(),
+        // An arc moves across as it turns: only the turn is held to its aim.
+        Behaviour::VeerLeft | Behaviour::VeerRight => main - VEER_PENALTY * (m.turn - b.veer(settings)).abs(),
         _ => {
             let s = main - 0.5 * m.dy.abs() - 0.02 * m.turn.abs();
             if b == Behaviour::Low { s - 20.0 * (m.max_height - low_height).max(0.0) } else { s }
@@ -289,4 +297,25 @@ pub fn derive_seed(seed: u64, stance: usize, behaviour: Behaviour) -> u64 {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     rng.set_stream(1_000 + 16 * stance as u64 + behaviour as u64);
     rng.random()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn moved(dx: f64, dy: f64, turn: f64) -> Motion {
+        Motion { dx, dy, turn, max_height: 1.0, valid: true }
+    }
+
+    #[test]
+    fn a_veer_scores_its_forward_motion_less_what_its_turn_misses_and_not_its_drift() {
+        let s = LearnSettings::default();
+        let left = |m: &Motion| score(Behaviour::VeerLeft, m, &s, 1.0);
+        assert!((left(&moved(1.0, 0.0, 10.0)) - 1.0).abs() < 1e-12);
+        assert!((left(&moved(1.0, 0.3, 10.0)) - 1.0).abs() < 1e-12, "drift across is free");
+        assert!((left(&moved(1.0, 0.0, 5.0)) - 0.5).abs() < 1e-12);
+        assert!(left(&moved(1.0, 0.0, -10.0)) < left(&moved(0.2, 0.0, 10.0)), "the wrong way loses");
+        let right = score(Behaviour::VeerRight, &moved(1.0, 0.0, -10.0), &s, 1.0);
+        assert!((right - 1.0).abs() < 1e-12);
+    }
 }

@@ -66,17 +66,24 @@ pub enum Behaviour {
     SidewaysRight,
     /// Forward, keeping under [`LearnSettings::low_height`].
     Low,
+    /// Forward on a gentle arc to the left, turning about [`LearnSettings::veer_deg`] per
+    /// planner step: how a long robot lines itself up with a passage.
+    VeerLeft,
+    /// The same to the right.
+    VeerRight,
 }
 
 impl Behaviour {
     /// Every behaviour, in the learned set's order.
-    pub const ALL: [Behaviour; 7] = [
+    pub const ALL: [Behaviour; 9] = [
         Behaviour::Forward,
         Behaviour::Backward,
         Behaviour::TurnLeft,
         Behaviour::TurnRight,
         Behaviour::SidewaysLeft,
         Behaviour::SidewaysRight,
+        Behaviour::VeerLeft,
+        Behaviour::VeerRight,
         Behaviour::Low,
     ];
 
@@ -90,6 +97,23 @@ impl Behaviour {
             Behaviour::SidewaysLeft => "sideways_left",
             Behaviour::SidewaysRight => "sideways_right",
             Behaviour::Low => "low",
+            Behaviour::VeerLeft => "veer_left",
+            Behaviour::VeerRight => "veer_right",
+        }
+    }
+
+    /// Whether it is learned in the first, flattest stance only ([`Behaviour::Low`] and the
+    /// veers: one stance's arcs line the robot up, and the flat stance is the narrowest).
+    pub fn first_stance_only(self) -> bool {
+        matches!(self, Behaviour::Low | Behaviour::VeerLeft | Behaviour::VeerRight)
+    }
+
+    /// The turn per planner step it aims at, degrees (0 for all but the veers).
+    pub fn veer(self, settings: &LearnSettings) -> f64 {
+        match self {
+            Behaviour::VeerLeft => settings.veer_deg,
+            Behaviour::VeerRight => -settings.veer_deg,
+            _ => 0.0,
         }
     }
 
@@ -113,7 +137,8 @@ pub struct LearnSettings {
     pub stances: usize,
     /// The offsets tried on every stance group, degrees.
     pub stance_values: Vec<f64>,
-    /// The behaviours to evolve in every stance ([`Behaviour::Low`] only in the flat one).
+    /// The behaviours to evolve in every stance ([`Behaviour::Low`] and the veers only in the
+    /// flat one, [`Behaviour::first_stance_only`]).
     pub behaviours: Vec<Behaviour>,
     /// Start states per stance that the search scores on.
     pub starts: usize,
@@ -137,6 +162,9 @@ pub struct LearnSettings {
     pub max_amplitude: f64,
     /// The height limit of [`Behaviour::Low`], u.
     pub low_height: f64,
+    /// The turn per planner step of [`Behaviour::VeerLeft`] and [`Behaviour::VeerRight`],
+    /// degrees (the planner's heading cell: one cell per step).
+    pub veer_deg: f64,
     /// How far a gait's highest point may rise above its stance's at rest before its score
     /// pays for it, u ([`evolve::score`]).
     pub max_rise: f64,
@@ -164,7 +192,7 @@ impl Default for LearnSettings {
             seed: 1,
             stances: 2,
             stance_values: vec![-30.0, 0.0, 30.0],
-            behaviours: Behaviour::ALL[..6].to_vec(),
+            behaviours: Behaviour::ALL[..8].to_vec(),
             starts: 2,
             check_starts: 3,
             steps: 1,
@@ -175,6 +203,7 @@ impl Default for LearnSettings {
             omega: 360.0,
             max_amplitude: 30.0,
             low_height: 1.2,
+            veer_deg: 10.0,
             max_rise: 1.0,
             rise_penalty: 2.0,
             fine_dt: 1.0 / 1200.0,
@@ -267,6 +296,9 @@ impl LearnSettings {
         if !(self.max_amplitude > 0.0 && self.max_amplitude <= 90.0 && self.omega.is_finite()) {
             return bad("max_amplitude must be in (0, 90] deg and omega finite");
         }
+        if !(self.veer_deg > 0.0 && self.veer_deg <= 90.0) {
+            return bad("veer_deg must be in (0, 90] deg");
+        }
         if !self.stance_values.iter().all(|v| v.abs() <= 90.0) {
             return bad("stance_values must be in [-90, 90] deg");
         }
@@ -337,14 +369,14 @@ fn begin(
     Ok(Begun { sim, fine, pool, report, stances, genes })
 }
 
-/// The searches of a run: each stance with each behaviour (the low crawl in the first,
-/// flattest stance only).
+/// The searches of a run: each stance with each behaviour (the low crawl and the veers in
+/// the first, flattest stance only).
 fn tasks_of<'a>(stances: &'a [FoundStance], settings: &'a LearnSettings) -> Vec<Task<'a>> {
     stances
         .iter()
         .enumerate()
         .flat_map(|(k, s)| {
-            settings.behaviours.iter().filter(move |b| **b != Behaviour::Low || k == 0).map(move |&b| Task {
+            settings.behaviours.iter().filter(move |b| !b.first_stance_only() || k == 0).map(move |&b| Task {
                 stance_index: k,
                 stance: s,
                 behaviour: b,
@@ -465,6 +497,19 @@ pub struct TaskResult {
     pub generations: usize,
 }
 
+/// Why a veer's turn from unseen start states (their mean per planner step) is not what it
+/// aims at: off its aim by more than half of it. `None` for a veer that turns as it should
+/// and for every other behaviour.
+fn veer_missed(b: Behaviour, motions: &[Motion], settings: &LearnSettings) -> Option<String> {
+    let aim = b.veer(settings);
+    if aim == 0.0 {
+        return None;
+    }
+    let turn = motions.iter().map(|m| m.turn).sum::<f64>() / motions.len() as f64 / settings.steps as f64;
+    ((turn - aim).abs() > aim.abs() / 2.0)
+        .then(|| format!("turns {turn:.1} deg per step from unseen start states, aiming at {aim:.1}"))
+}
+
 /// The search and checks of one stance and behaviour.
 #[allow(clippy::too_many_arguments)]
 fn learn_one(
@@ -518,7 +563,7 @@ fn learn_one(
         } else if a < need {
             Some(format!("{a:.2} {unit} per step from unseen start states, under {need}"))
         } else {
-            None
+            veer_missed(task.behaviour, &coarse, settings)
         };
         let mut b = 0.0;
         if why.is_none() {
@@ -552,3 +597,23 @@ fn learn_one(
     }
     Ok((result, rollouts))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn turned(turn: f64) -> Motion {
+        Motion { dx: 1.0, dy: 0.0, turn, max_height: 1.0, valid: true }
+    }
+
+    #[test]
+    fn a_veer_is_kept_only_where_it_turns_within_half_its_aim_and_the_way_it_should() {
+        let s = LearnSettings::default();
+        assert!(veer_missed(Behaviour::VeerLeft, &[turned(8.0), turned(12.0)], &s).is_none());
+        assert!(veer_missed(Behaviour::VeerLeft, &[turned(2.0), turned(4.0)], &s).is_some());
+        assert!(veer_missed(Behaviour::VeerRight, &[turned(10.0)], &s).is_some());
+        assert!(veer_missed(Behaviour::VeerRight, &[turned(-14.0)], &s).is_none());
+        assert!(veer_missed(Behaviour::Forward, &[turned(40.0)], &s).is_none(), "not a veer");
+    }
+}
+
