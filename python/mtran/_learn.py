@@ -26,6 +26,7 @@ def learn(
     tip_seconds: float = 20.0,
     behaviours: Optional[Sequence[str]] = None,
     stance_values: Optional[Sequence[float]] = None,
+    veer_deg: float = 10.0,
     threads: int = 0,
     executor: Optional[str] = None,
 ) -> dict[str, Any]:
@@ -40,8 +41,10 @@ def learn(
     turn, from the unseen start states), ``left_out``, ``rollouts`` and ``seconds``.
 
     ``behaviours`` are among ``forward``, ``backward``, ``turn_left``, ``turn_right``,
-    ``sideways_left``, ``sideways_right`` and ``low`` (default all but ``low``);
-    ``stance_values`` are the offsets tried on every stance group (default -30, 0, 30 deg).
+    ``sideways_left``, ``sideways_right``, ``veer_left``, ``veer_right`` and ``low``
+    (default the first six; the veers, forward on an arc of about ``veer_deg`` per step, and
+    the low crawl are learned in the flat stance only); ``stance_values`` are the offsets
+    tried on every stance group (default -30, 0, 30 deg).
 
     ``executor``: ``None`` or ``"local"`` runs every search here, on ``threads`` threads (0:
     one per core); ``"ray"`` finds the stances here, sends each stance and behaviour's search
@@ -60,6 +63,7 @@ def learn(
         tip_seconds=tip_seconds,
         behaviours=behaviours,
         stance_values=stance_values,
+        veer_deg=veer_deg,
         threads=threads,
     )
     if executor == "ray":

@@ -428,6 +428,7 @@ def _learn(
     tip_seconds: float = 20.0,
     behaviours: Optional[Sequence[str]] = None,
     stance_values: Optional[Sequence[float]] = None,
+    veer_deg: float = 10.0,
     threads: int = 0,
     list_tasks: bool = False,
     task: Optional[str] = None,

@@ -86,3 +86,33 @@ fn a_stopped_learn_says_so_and_keeps_nothing_half_done() {
     assert!(learn(Robot::builtin("caterpillar3").unwrap(), &bad, &d, &|_| {}, &|| false).is_err());
     let _ = std::fs::remove_dir_all(&d);
 }
+
+#[test]
+fn the_veers_are_searched_in_the_flat_stance_only_and_bad_behaviours_or_aims_are_refused() {
+    let robot = Robot::builtin("caterpillar3").unwrap();
+    let d = dir("veer");
+    let settings = LearnSettings {
+        stances: 2,
+        stance_values: vec![-30.0, 0.0],
+        behaviours: vec![Behaviour::Forward, Behaviour::VeerLeft, Behaviour::VeerRight],
+        ..small(1)
+    };
+    let keys = learn_tasks(&robot, &settings, &d).unwrap();
+    let veers: Vec<&String> = keys.iter().filter(|k| k.contains("veer")).collect();
+    assert_eq!(keys.len(), 4, "forward in both stances, the veers in the first: {keys:?}");
+    assert!(
+        veers.len() == 2 && veers.iter().all(|k| k.starts_with(&format!("{}-", keys[0].split('-').next().unwrap())))
+    );
+    let bad = LearnSettings { veer_deg: 0.0, ..settings };
+    assert!(learn_tasks(&robot, &bad, &d).unwrap_err().to_string().contains("veer_deg"));
+    let _ = std::fs::remove_dir_all(&d);
+    // The command names the behaviour it does not know and exits 2.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_learn"))
+        .args(["caterpillar3", "--behaviours", "forward,veer_up", "--out"])
+        .arg(dir("veer-cli"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("veer_up") && err.contains("veer_left"), "{err}");
+}

@@ -3,7 +3,8 @@
 //!
 //! ```text
 //! cargo run --release --bin learn -- ROBOT [--out DIR] [--seed S] [--threads N]
-//!     [--generations G] [--stances K] [--fresh]
+//!     [--generations G] [--stances K] [--behaviours forward,veer_left,...] [--veer-deg D]
+//!     [--fresh]
 //! ```
 //! `ROBOT` is a built-in robot's name (`simulate --list-robots`) or a robot description file.
 //! Writes `NAME_learned.ron` (the input set), `NAME_learned.mtm` (its motion model, also as
@@ -18,7 +19,7 @@ use clap::Parser;
 use indicatif::{ProgressBar, ProgressStyle};
 use mtran::RobotSource;
 use mtran::cli::{CtrlC, fail, interrupted};
-use mtran::learn::{LearnError, LearnProgress, LearnSettings, learn};
+use mtran::learn::{Behaviour, LearnError, LearnProgress, LearnSettings, learn};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -46,9 +47,24 @@ struct Args {
     /// Start states per stance the search scores on.
     #[arg(long, default_value_t = LearnSettings::default().starts)]
     starts: usize,
+    /// The behaviours to learn, comma-separated (default: forward, backward, turn_left,
+    /// turn_right, sideways_left, sideways_right; also veer_left, veer_right and low).
+    #[arg(long, value_delimiter = ',', value_parser = behaviour)]
+    behaviours: Option<Vec<Behaviour>>,
+    /// The turn per step the veers aim at, degrees.
+    #[arg(long, default_value_t = LearnSettings::default().veer_deg)]
+    veer_deg: f64,
     /// Forget saved progress and start again.
     #[arg(long)]
     fresh: bool,
+}
+
+/// A behaviour by its name in the learned set.
+fn behaviour(name: &str) -> Result<Behaviour, String> {
+    Behaviour::ALL.into_iter().find(|b| b.name() == name).ok_or_else(|| {
+        let all: Vec<&str> = Behaviour::ALL.iter().map(|b| b.name()).collect();
+        format!("unknown behaviour `{name}` (expected one of {})", all.join(", "))
+    })
 }
 
 fn main() -> ExitCode {
@@ -67,6 +83,8 @@ fn main() -> ExitCode {
         generations: args.generations,
         stances: args.stances,
         starts: args.starts,
+        behaviours: args.behaviours.clone().unwrap_or_else(|| LearnSettings::default().behaviours),
+        veer_deg: args.veer_deg,
         ..LearnSettings::default()
     };
     let ctrl_c = CtrlC::install();

@@ -35,18 +35,21 @@
 pub mod evolve;
 mod output;
 pub mod stances;
+mod task;
 
 pub use output::{LearnReport, LearnedInput};
 
 use crate::model::{BuildProgress, ModelError, build_model};
-use evolve::{Gene, Motion, main_metric};
 use mtran_core::robot::Robot;
 use mtran_sim::{SimConfig, SimError, Simulator};
 use serde::{Deserialize, Serialize};
 use stances::FoundStance;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
+use task::{Task, learn_one};
 use thiserror::Error;
+
+pub use task::TaskResult;
 
 /// What an input is for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -138,7 +141,8 @@ pub struct LearnSettings {
     /// The offsets tried on every stance group, degrees.
     pub stance_values: Vec<f64>,
     /// The behaviours to evolve in every stance ([`Behaviour::Low`] and the veers only in the
-    /// flat one, [`Behaviour::first_stance_only`]).
+    /// flat one, [`Behaviour::first_stance_only`]); by default the first six of
+    /// [`Behaviour::ALL`], the veers and the low crawl on request.
     pub behaviours: Vec<Behaviour>,
     /// Start states per stance that the search scores on.
     pub starts: usize,
@@ -192,7 +196,7 @@ impl Default for LearnSettings {
             seed: 1,
             stances: 2,
             stance_values: vec![-30.0, 0.0, 30.0],
-            behaviours: Behaviour::ALL[..8].to_vec(),
+            behaviours: Behaviour::ALL[..6].to_vec(),
             starts: 2,
             check_starts: 3,
             steps: 1,
@@ -310,20 +314,6 @@ impl LearnSettings {
 /// reference has (`SimConfig::stabilization_iterations`).
 fn fine_config(settings: &LearnSettings) -> SimConfig {
     SimConfig { dt: settings.fine_dt, stabilization_iterations: 1, ..SimConfig::default() }
-}
-
-/// One stance and behaviour to learn.
-struct Task<'a> {
-    stance_index: usize,
-    stance: &'a FoundStance,
-    behaviour: Behaviour,
-}
-
-impl Task<'_> {
-    /// The name its result is saved under in `progress/`.
-    fn key(&self) -> String {
-        format!("{}-{}", self.stance.name, self.behaviour.name())
-    }
 }
 
 /// What every run of [`learn`], [`learn_tasks`] and [`learn_task`] starts from: the
@@ -476,144 +466,3 @@ pub fn learn(
     std::fs::write(&json_path, serde_json::to_string_pretty(&report).expect("plain data")).map_err(io(&json_path))?;
     Ok(report)
 }
-
-/// What one search and its checks gave.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct TaskResult {
-    /// The input that passed, if one did.
-    pub input: Option<mtran_core::params::CoherentParams>,
-    /// Its fitness in the search.
-    pub fitness: f64,
-    /// Its motion per planner step from the unseen start states (mean; u or degrees), at
-    /// the planner's physics step.
-    pub per_step: f64,
-    /// The same at the fine step.
-    pub per_step_fine: f64,
-    /// Candidates tried against the checks.
-    pub tried: usize,
-    /// Why none passed, if none did.
-    pub why_not: Option<String>,
-    /// Generations the search ran.
-    pub generations: usize,
-}
-
-/// Why a veer's turn from unseen start states (their mean per planner step) is not what it
-/// aims at: off its aim by more than half of it. `None` for a veer that turns as it should
-/// and for every other behaviour.
-fn veer_missed(b: Behaviour, motions: &[Motion], settings: &LearnSettings) -> Option<String> {
-    let aim = b.veer(settings);
-    if aim == 0.0 {
-        return None;
-    }
-    let turn = motions.iter().map(|m| m.turn).sum::<f64>() / motions.len() as f64 / settings.steps as f64;
-    ((turn - aim).abs() > aim.abs() / 2.0)
-        .then(|| format!("turns {turn:.1} deg per step from unseen start states, aiming at {aim:.1}"))
-}
-
-/// The search and checks of one stance and behaviour.
-#[allow(clippy::too_many_arguments)]
-fn learn_one(
-    sim: &Simulator,
-    fine: &Simulator,
-    pool: &rayon::ThreadPool,
-    genes: &[Gene],
-    task: &Task<'_>,
-    settings: &LearnSettings,
-    tick: &(dyn Fn() + Sync),
-    stop: &(dyn Fn() -> bool + Sync),
-) -> Result<(TaskResult, usize), LearnError> {
-    let stream = task.stance_index as u64;
-    let (starts, mut rollouts) = evolve::start_states(sim, genes, task.stance, settings, 2 * stream, settings.starts)?;
-    let seed = evolve::derive_seed(settings.seed, task.stance_index, task.behaviour);
-    let search = evolve::search(sim, pool, genes, task.stance, task.behaviour, &starts, settings, seed, tick)?;
-    rollouts += search.rollouts;
-    if stop() {
-        return Err(LearnError::Cancelled);
-    }
-    // Start states the search never saw, at both physics steps.
-    let (unseen, r1) = evolve::start_states(sim, genes, task.stance, settings, 2 * stream + 1, settings.check_starts)?;
-    let (unseen_fine, r2) =
-        evolve::start_states(fine, genes, task.stance, settings, 2 * stream + 1, settings.check_starts)?;
-    rollouts += r1 + r2;
-    let mut result = TaskResult {
-        input: None,
-        fitness: 0.0,
-        per_step: 0.0,
-        per_step_fine: 0.0,
-        tried: 0,
-        why_not: None,
-        generations: search.generations,
-    };
-    let seconds = settings.step_seconds * settings.steps as f64;
-    let per_step = |m: &[Motion]| {
-        m.iter().map(|m| main_metric(task.behaviour, m)).sum::<f64>() / m.len() as f64 / settings.steps as f64
-    };
-    let need = if task.behaviour.is_straight() { settings.min_motion } else { 10.0 * settings.min_motion };
-    for c in search.candidates.iter().take(settings.candidates) {
-        result.tried += 1;
-        let p = evolve::params_of(sim.robot(), genes, &c.x, task.stance, settings.omega);
-        // Cheapest first: the planner's step from the unseen start states, then the fine
-        // step, then the long run.
-        let coarse = evolve::motions(sim, pool, &p, &unseen, seconds)?;
-        rollouts += unseen.len();
-        let a = per_step(&coarse);
-        let unit = task.behaviour.unit();
-        let mut why = if coarse.iter().any(|m| !m.valid) {
-            Some("invalid from an unseen start state".to_string())
-        } else if a < need {
-            Some(format!("{a:.2} {unit} per step from unseen start states, under {need}"))
-        } else {
-            veer_missed(task.behaviour, &coarse, settings)
-        };
-        let mut b = 0.0;
-        if why.is_none() {
-            let fine_m = evolve::motions(fine, pool, &p, &unseen_fine, seconds)?;
-            rollouts += unseen.len();
-            b = per_step(&fine_m);
-            if fine_m.iter().any(|m| !m.valid) {
-                why = Some("invalid at the fine step".into());
-            } else if b < settings.fine_share * a {
-                why = Some(format!("{b:.2} {unit} per step at the fine step against {a:.2}"));
-            }
-        }
-        if why.is_none() && task.behaviour.is_straight() {
-            let long = evolve::motions(sim, pool, &p, &unseen, settings.tip_seconds)?;
-            rollouts += unseen.len();
-            if long.iter().any(|m| !m.valid) {
-                why = Some(format!("tipped within {} s", settings.tip_seconds));
-            }
-        }
-        match why {
-            None => {
-                result.input = Some(p);
-                result.fitness = c.fitness;
-                result.per_step = a;
-                result.per_step_fine = b;
-                result.why_not = None;
-                break;
-            }
-            Some(w) => result.why_not = Some(w),
-        }
-    }
-    Ok((result, rollouts))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn turned(turn: f64) -> Motion {
-        Motion { dx: 1.0, dy: 0.0, turn, max_height: 1.0, valid: true }
-    }
-
-    #[test]
-    fn a_veer_is_kept_only_where_it_turns_within_half_its_aim_and_the_way_it_should() {
-        let s = LearnSettings::default();
-        assert!(veer_missed(Behaviour::VeerLeft, &[turned(8.0), turned(12.0)], &s).is_none());
-        assert!(veer_missed(Behaviour::VeerLeft, &[turned(2.0), turned(4.0)], &s).is_some());
-        assert!(veer_missed(Behaviour::VeerRight, &[turned(10.0)], &s).is_some());
-        assert!(veer_missed(Behaviour::VeerRight, &[turned(-14.0)], &s).is_none());
-        assert!(veer_missed(Behaviour::Forward, &[turned(40.0)], &s).is_none(), "not a veer");
-    }
-}
-
