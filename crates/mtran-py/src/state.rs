@@ -3,7 +3,7 @@
 
 use crate::core::{PyParams, PyRobot};
 use crate::errors::SimError;
-use mtran_core::robot::{Block, Bond, BondChange, Connector, Face};
+use mtran_core::robot::{Bond, BondChange, Connector, ConnectorError};
 use mtran_sim::{Invalid, Rollout, SimState};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -96,24 +96,7 @@ pub(crate) fn bond_pair(b: &Bond) -> (String, String) {
 /// A connector from its name, `module.block.face` (`"P1.A.End"`; faces `End`, `SidePlus`,
 /// `SideMinus`).
 pub(crate) fn connector_of(name: &str) -> PyResult<Connector> {
-    let bad = |why: &str| {
-        SimError::new_err(format!("connector `{name}`: {why} (a connector is `module.block.face`, e.g. `P1.A.End`)"))
-    };
-    let mut parts = name.rsplitn(3, '.');
-    let (face, block, module) = (parts.next(), parts.next(), parts.next());
-    let (Some(face), Some(block), Some(module)) = (face, block, module) else { return Err(bad("not three parts")) };
-    let block = match block {
-        "A" => Block::A,
-        "B" => Block::B,
-        _ => return Err(bad("the block is A or B")),
-    };
-    let face = match face {
-        "End" => Face::End,
-        "SidePlus" => Face::SidePlus,
-        "SideMinus" => Face::SideMinus,
-        _ => return Err(bad("the face is End, SidePlus or SideMinus")),
-    };
-    Ok(Connector { module: module.to_string(), block, face })
+    name.parse().map_err(|e: ConnectorError| SimError::new_err(e.to_string()))
 }
 
 /// Bonds from `(connector, connector)` name pairs.

@@ -15,9 +15,11 @@
 //! ```
 
 use mtran::mtran_core::robot::{Block, Bond, Connector, Face, Robot};
-use mtran::mtran_sim::{JointPath, Pose2, RolloutOptions, SimConfig, SimState, Simulator};
-use mtran::reconfig::{SearchSettings, Sequence, confirm, plan_reconfiguration, plan_reconfiguration_to};
-use mtran::report::{SequencePanel, sequence_svg};
+use mtran::mtran_sim::{Pose2, SimConfig, SimState, Simulator};
+use mtran::reconfig::{
+    SearchSettings, Sequence, confirm, plan_reconfiguration, plan_reconfiguration_to, sequence_panels, start_state,
+};
+use mtran::report::sequence_svg;
 
 fn c(module: &str, block: Block, face: Face) -> Connector {
     Connector { module: module.into(), block, face }
@@ -82,15 +84,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     {
         let robot = Robot::builtin(from).expect("built in");
         let sim = Simulator::new(robot.clone(), SimConfig::default(), vec![], None)?;
-        let settled = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
-        let now = sim.joint_angles_of(&settled)?;
-        let mut assembled = now.clone();
-        for j in robot.joints() {
-            let sign = robot.description().actuators[j.actuator].sign;
-            assembled[j.actuator] = sign * robot.description().modules[j.module].angles[j.block.index()];
-        }
-        let path = JointPath { times: vec![0.0, 2.0], angles: vec![now, assembled] };
-        let start = sim.follow(&settled, &path, 1.0, &RolloutOptions::default())?.end;
+        let start = start_state(&sim, true)?;
         let target = Robot::builtin(to).expect("built in");
         let settings = SearchSettings { max_expansions: budget, ..SearchSettings::default() };
         let t = std::time::Instant::now();
@@ -140,22 +134,7 @@ fn draw(
     let Some((name, seq)) = sequence else { return Ok(()) };
     let motions = confirm(sim, start, &seq, &SearchSettings::default().motion)?;
     println!("\n{name}: {} motions confirmed in physics", motions.len());
-    let mut panels = vec![SequencePanel { caption: "start".into(), frame: sim.frame_of(start)?, made: None }];
-    for (i, m) in motions.iter().enumerate() {
-        let end = &m.rollout.end;
-        let bond = m.change.make[0].clone();
-        let blocks = sim.block_frames_of(end)?;
-        let robot = sim.robot_of(end)?;
-        let centre = |c: &Connector| {
-            let p = blocks[robot.module_index(&c.module).unwrap()][c.block.index()].translation.vector;
-            [p.x, p.y, p.z]
-        };
-        let (a, b) = (centre(&bond.0), centre(&bond.1));
-        let mid = [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0, (a[2] + b[2]) / 2.0];
-        let carrying = if m.carried.is_empty() { String::new() } else { format!(" with {}", m.carried.join(", ")) };
-        let caption = format!("{}: {}{carrying} ({:.0} s)", i + 1, m.module, m.path.duration());
-        panels.push(SequencePanel { caption, frame: sim.frame_of(end)?, made: Some((bond, mid)) });
-    }
+    let panels = sequence_panels(sim, start, &motions)?;
     let modules: Vec<String> = sim.robot().description().modules.iter().map(|m| m.name.clone()).collect();
     let title = format!("{robot}: {name}, {} motions, each confirmed in physics", motions.len());
     std::fs::write(path, sequence_svg(&title, &panels, &modules))?;

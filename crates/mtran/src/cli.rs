@@ -1,4 +1,5 @@
-//! What the commands (`plan`, `bench`, `model`, `simulate`, `mjcf`) share: how they report bad
+//! What the commands (`plan`, `bench`, `model`, `simulate`, `mjcf`, `learn`, `generate`,
+//! `reconfig`) share: how they report bad
 //! input ([`fail`], exit code [`BAD_INPUT`]), the flags Ctrl-C sets ([`CtrlC`], exit code
 //! [`INTERRUPTED`]) and the progress bar of a motion model's build ([`BuildBar`]).
 

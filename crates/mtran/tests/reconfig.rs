@@ -318,3 +318,42 @@ fn a_module_carries_the_module_beyond_it_round_and_hands_it_over() {
     let e = plan_pivot_until(&sim, &start, &wrong, &MotionSettings::default(), None).unwrap_err();
     assert!(matches!(e, MotionError::BadSite { .. }), "{e}");
 }
+
+#[test]
+fn the_reconfig_command_plans_confirms_and_writes_the_sequence_and_says_why_not() {
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_reconfig")).args(args).output().unwrap();
+        (out.status.code(), String::from_utf8_lossy(&out.stderr).into_owned())
+    };
+    let dir = std::env::temp_dir().join(format!("mtran-reconfig-cli-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    // caterpillar3 lying flat: C2 swings C3 round beside C1, in one motion, confirmed.
+    let (code, err) =
+        run(&["caterpillar3", "--bond", "C1.B.End,C2.A.End", "--bond", "C3.A.SidePlus,C1.B.SidePlus", "--out", out]);
+    assert_eq!(code, Some(0), "{err}");
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("reconfig.json")).unwrap()).unwrap();
+    assert_eq!(record["confirmed"], true);
+    let motions = record["motions"].as_array().unwrap();
+    assert_eq!(motions.len(), 1, "{record}");
+    assert_eq!((motions[0]["module"].as_str(), motions[0]["carried"][0].as_str()), (Some("C2"), Some("C3")));
+    assert!(motions[0]["latch_distance"].as_f64().unwrap() <= 0.05, "{record}");
+    assert!(std::fs::read_to_string(dir.join("reconfig.svg")).unwrap().contains("1 motion, each confirmed"));
+    let _ = std::fs::remove_dir_all(&dir);
+    // What it refuses, each with exit code 2 and the reason, writing nothing.
+    for (args, says) in [
+        (vec!["caterpillar5", "--to", "caterpillar3"], "has 3 modules, the robot 5"),
+        (vec!["caterpillar5", "--to", "mini_walker", "--max-expansions", "3"], "no reconfiguration reaches the target"),
+        (vec!["caterpillar5", "--bond", "C1.X.End,C2.A.End"], "the block is A or B"),
+        (vec!["caterpillar5", "--bond", "C1.B.End,Q9.A.End"], "names a module the robot does not have"),
+        (vec!["caterpillar5"], "name the target"),
+        (vec!["no_such_robot", "--to", "caterpillar5"], "no_such_robot"),
+    ] {
+        let mut args = args;
+        args.extend(["--out", out]);
+        let (code, err) = run(&args);
+        assert_eq!(code, Some(2), "{args:?}: {err}");
+        assert!(err.contains(says), "{args:?}: {err}");
+        assert!(!dir.join("reconfig.json").exists(), "{args:?} wrote a record");
+    }
+}

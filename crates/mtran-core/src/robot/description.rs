@@ -63,6 +63,45 @@ impl std::fmt::Display for Connector {
     }
 }
 
+/// A connector name that is not `module.block.face`: the name and what is wrong with it.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("connector `{name}`: {why} (a connector is `module.block.face`, e.g. `P1.A.End`)")]
+pub struct ConnectorError {
+    /// The name given.
+    pub name: String,
+    /// What is wrong with it.
+    pub why: &'static str,
+}
+
+impl std::str::FromStr for Connector {
+    type Err = ConnectorError;
+
+    /// A connector from its name as [`Connector`]'s `Display` writes it: `P1.A.End`,
+    /// `C3.B.SidePlus` (the module's name may itself hold dots).
+    fn from_str(name: &str) -> Result<Self, Self::Err> {
+        let bad = |why| ConnectorError { name: name.to_string(), why };
+        let mut parts = name.rsplitn(3, '.');
+        let (Some(face), Some(block), Some(module)) = (parts.next(), parts.next(), parts.next()) else {
+            return Err(bad("not three parts"));
+        };
+        let block = match block {
+            "A" => Block::A,
+            "B" => Block::B,
+            _ => return Err(bad("the block is A or B")),
+        };
+        let face = match face {
+            "End" => Face::End,
+            "SidePlus" => Face::SidePlus,
+            "SideMinus" => Face::SideMinus,
+            _ => return Err(bad("the face is End, SidePlus or SideMinus")),
+        };
+        if module.is_empty() {
+            return Err(bad("no module"));
+        }
+        Ok(Connector { module: module.to_string(), block, face })
+    }
+}
+
 /// One module: where its link is and how it is turned, in the assembled robot.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -223,5 +262,26 @@ impl RobotDescription {
     /// The description as pretty RON.
     pub fn to_ron(&self) -> String {
         ron::ser::to_string_pretty(self, ron::ser::PrettyConfig::default()).expect("a description always serialises")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_connector_reads_back_from_its_name_and_a_bad_name_says_what_is_wrong() {
+        for c in [
+            Connector { module: "C1".into(), block: Block::B, face: Face::End },
+            Connector { module: "arm.left".into(), block: Block::A, face: Face::SideMinus },
+        ] {
+            assert_eq!(c.to_string().parse::<Connector>(), Ok(c));
+        }
+        let why = |s: &str| s.parse::<Connector>().unwrap_err().why;
+        assert_eq!(why("C1.End"), "not three parts");
+        assert_eq!(why("C1.C.End"), "the block is A or B");
+        assert_eq!(why("C1.A.Top"), "the face is End, SidePlus or SideMinus");
+        assert_eq!(why(".A.End"), "no module");
+        assert!("C1.C.End".parse::<Connector>().unwrap_err().to_string().contains("`C1.C.End`"));
     }
 }

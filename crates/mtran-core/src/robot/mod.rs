@@ -29,7 +29,7 @@ mod structure;
 mod union_find;
 
 pub use description::{
-    ActuatorDesc, Block, BlockRef, Bond, BondTolerance, Connector, Derived, EdgeDesc, Face, ModuleDesc,
+    ActuatorDesc, Block, BlockRef, Bond, BondTolerance, Connector, ConnectorError, Derived, EdgeDesc, Face, ModuleDesc,
     RobotDescription,
 };
 pub use docking::{Alignment, BondChange};
