@@ -1,7 +1,7 @@
 //! What the commands (`plan`, `bench`, `model`, `simulate`, `mjcf`, `learn`, `generate`,
-//! `reconfig`) share: how they report bad
-//! input ([`fail`], exit code [`BAD_INPUT`]), the flags Ctrl-C sets ([`CtrlC`], exit code
-//! [`INTERRUPTED`]) and the progress bar of a motion model's build ([`BuildBar`]).
+//! `reconfig`) share: how they report bad input ([`fail`], exit code [`BAD_INPUT`]), the
+//! flags Ctrl-C sets ([`CtrlC`], exit code [`INTERRUPTED`]) and the progress bar of a motion
+//! model's build ([`BuildBar`]).
 
 use crate::model::BuildProgress;
 use indicatif::{ProgressBar, ProgressStyle};
