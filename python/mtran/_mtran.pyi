@@ -247,6 +247,7 @@ class Simulator:
         max_expansions: int = 5000,
         confirm: bool = True,
         max_carried: int = 2,
+        weight: int = 1,
     ) -> dict[str, Any]: ...
     def rebond(
         self,

@@ -365,8 +365,11 @@ impl PySimulator {
     /// `(module, (face, face))`), `carried` (per move the modules it carries), `released` (per
     /// move the bond released), `expanded`, `motions` (with `confirm`: per motion the dict
     /// `plan_motion` gives, with `carried`). Raises `SimError` saying why when no sequence is
-    /// found within `max_expansions` or a motion fails.
-    #[pyo3(signature = (state, target, heuristic = true, max_expansions = 5000, confirm = true, max_carried = 2))]
+    /// found within `max_expansions` or a motion fails. `weight` (1: a shortest sequence)
+    /// weights the heuristic: fewer configurations expanded, a sequence at most that many
+    /// times as long.
+    #[pyo3(signature = (state, target, heuristic = true, max_expansions = 5000, confirm = true, max_carried = 2,
+        weight = 1))]
     #[allow(clippy::too_many_arguments)]
     fn plan_reconfiguration<'py>(
         &self,
@@ -377,6 +380,7 @@ impl PySimulator {
         max_expansions: usize,
         confirm: bool,
         max_carried: usize,
+        weight: usize,
     ) -> PyResult<Bound<'py, PyDict>> {
         use mtran::reconfig::{SearchSettings, confirm_until, plan_reconfiguration_to, plan_reconfiguration_until};
         let structure = target.extract::<PyRef<'_, PyRobot>>().ok().map(|r| r.inner.clone());
@@ -384,7 +388,7 @@ impl PySimulator {
             Some(_) => Vec::new(),
             None => bonds_of(&target.extract::<Vec<(String, String)>>()?)?,
         };
-        let settings = SearchSettings { heuristic, max_expansions, max_carried, ..SearchSettings::default() };
+        let settings = SearchSettings { heuristic, weight, max_expansions, max_carried, ..SearchSettings::default() };
         let (sim, s) = (self.inner.clone(), state.inner.clone());
         let cancel = Arc::new(AtomicBool::new(false));
         let c = cancel.clone();

@@ -157,6 +157,17 @@ fn a_reconfiguration_sequence_is_the_shortest_and_holds_in_physics() {
     assert_eq!(astar.moves.len(), bfs.moves.len(), "A* with its heuristic finds a shortest sequence");
     assert_eq!(astar.moves.len(), 3);
     assert!(astar.expanded < bfs.expanded);
+    // Weighted, the search still finds one, at most its weight times as long; and it stops at
+    // its budget, saying how many it expanded.
+    let weighted = SearchSettings { weight: 3, ..SearchSettings::default() };
+    let w = plan_reconfiguration(&sim, &start, &target, &weighted).unwrap();
+    println!("weight 3: {} motions, {} expanded", w.moves.len(), w.expanded);
+    assert!(w.moves.len() <= 3 * astar.moves.len());
+    let tight = SearchSettings { max_expansions: 1, ..SearchSettings::default() };
+    match plan_reconfiguration(&sim, &start, &target, &tight) {
+        Err(ReconfigError::Unreachable { expanded: 1, exhausted: false }) => {}
+        other => panic!("{other:?}"),
+    }
     // Every motion confirmed in physics, the bonds at the end the target's.
     let motions = confirm(&sim, &start, &astar, &MotionSettings::default()).unwrap();
     assert_eq!(motions.len(), 3);

@@ -2,7 +2,8 @@
 //!
 //! ```text
 //! cargo run --release --bin reconfig -- ROBOT (--to STRUCTURE | --bond CONN,CONN ...)
-//!     [--out DIR] [--max-expansions N] [--max-carried K] [--bfs] [--assembled] [--no-confirm]
+//!     [--out DIR] [--max-expansions N] [--max-carried K] [--bfs | --weight W] [--assembled]
+//!     [--no-confirm]
 //! ```
 //! `ROBOT` and `STRUCTURE` are built-in robots' names (`simulate --list-robots`) or robot
 //! description files; `--bond C1.B.End,C2.A.End`, given once per bond, names the target's
@@ -58,6 +59,10 @@ struct Args {
     /// Breadth-first instead of A*.
     #[arg(long)]
     bfs: bool,
+    /// The heuristic's weight: 1 finds a shortest sequence, a larger one a sequence at most
+    /// that many times as long, sooner.
+    #[arg(long, default_value_t = SearchSettings::default().weight)]
+    weight: usize,
     /// Drive the joints to the description's assembled angles before searching.
     #[arg(long)]
     assembled: bool,
@@ -89,6 +94,7 @@ fn main() -> ExitCode {
     };
     let settings = SearchSettings {
         heuristic: !args.bfs,
+        weight: args.weight,
         max_expansions: args.max_expansions,
         max_carried: args.max_carried,
         ..SearchSettings::default()

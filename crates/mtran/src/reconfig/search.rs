@@ -74,6 +74,9 @@ pub struct SearchSettings {
     /// A* with its heuristic (the target's missing bonds, or a structure's missing kinds of
     /// bonds) (`true`), or breadth-first (`false`).
     pub heuristic: bool,
+    /// The heuristic's weight (weighted A*): 1 finds a shortest sequence; a larger weight
+    /// expands fewer configurations for a sequence at most that many times as long.
+    pub weight: usize,
     /// The most configurations to expand.
     pub max_expansions: usize,
     /// The most modules a motion may carry with its free block (0: every module moves
@@ -84,9 +87,10 @@ pub struct SearchSettings {
 }
 
 impl Default for SearchSettings {
-    /// A*, 5,000 configurations, groups of up to 2 modules carried, the default motions.
+    /// A* (weight 1), 5,000 configurations, groups of up to 2 modules carried, the default
+    /// motions.
     fn default() -> Self {
-        Self { heuristic: true, max_expansions: 5_000, max_carried: 2, motion: MotionSettings::default() }
+        Self { heuristic: true, weight: 1, max_expansions: 5_000, max_carried: 2, motion: MotionSettings::default() }
     }
 }
 
@@ -448,6 +452,7 @@ fn search(
     let mut index: HashMap<ConfigKey, usize> = HashMap::new();
     let mut nodes: Vec<Node> = Vec::new();
     index.insert(start.key(), 0);
+    let h = |c: &Config| settings.weight.max(1) * h(c);
     let f0 = h(&start);
     nodes.push((start, None, 0));
     let mut open = BinaryHeap::new();
@@ -470,10 +475,10 @@ fn search(
         if stop.is_some_and(|stop| stop()) {
             return Err(ReconfigError::Physics(SimError::Cancelled));
         }
-        expanded += 1;
-        if expanded > settings.max_expansions {
+        if expanded >= settings.max_expansions {
             return Err(ReconfigError::Unreachable { expanded, exhausted: false });
         }
+        expanded += 1;
         let current = nodes[order].0.clone();
         for (mv, next) in moves(sim, robot, &current, settings) {
             let key = next.key();
