@@ -207,6 +207,9 @@ def test_a_reconfiguration_sequence_from_python_is_the_breadth_first_optimum() -
     assert sorted(tuple(sorted(b)) for b in end.bonds) == sorted(tuple(sorted(b)) for b in target)
     with pytest.raises(mtran.SimError, match="no reconfiguration"):
         sim.plan_reconfiguration(start, target, heuristic=False, max_expansions=1)
+    # Weighted, a sequence at most the weight times as long.
+    weighted = sim.plan_reconfiguration(start, target, weight=3, confirm=False)
+    assert 0 < len(weighted["moves"]) <= 3 * len(found["moves"])
 
 
 def test_a_structure_as_the_target_of_a_reconfiguration() -> None:
