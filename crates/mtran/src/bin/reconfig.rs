@@ -121,11 +121,9 @@ fn main() -> ExitCode {
     };
     let searched = t0.elapsed().as_secs_f64();
     let n = seq.moves.len();
-    eprintln!(
-        "found {n} motion{} ({} configurations expanded) in {searched:.1} s",
-        if n == 1 { "" } else { "s" },
-        seq.expanded
-    );
+    let plural = |k: usize| if k == 1 { "" } else { "s" };
+    let e = seq.expanded;
+    eprintln!("found {n} motion{} ({e} configuration{} expanded) in {searched:.1} s", plural(n), plural(e));
     let (motions, why) = if args.no_confirm {
         (Vec::new(), None)
     } else {

@@ -114,7 +114,15 @@ pub enum ReconfigError {
         bond: String,
     },
     /// No sequence reaches the target within the budget, or none exists.
-    #[error("no reconfiguration reaches the target ({expanded} configurations expanded{})", if *.exhausted { ", every reachable one" } else { ", the budget" })]
+    #[error(
+        "no reconfiguration reaches the target ({expanded} configuration{} expanded, {})",
+        if *.expanded == 1 { "" } else { "s" },
+        match (*.exhausted, *.expanded) {
+            (true, 1) => "every reachable one: no motion is possible from the start",
+            (true, _) => "every reachable one",
+            (false, _) => "the budget",
+        }
+    )]
     Unreachable {
         /// Configurations expanded.
         expanded: usize,
