@@ -90,7 +90,7 @@ fn every_structure_scenario_has_its_shipped_model_and_the_selections_offer_three
         let s = Scenario::load(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let structures = s.structures();
         let selection = f.file_name().unwrap().to_string_lossy().starts_with("select_");
-        assert_eq!(structures.len(), if selection { 3 } else { 1 }, "{}", f.display());
+        assert_eq!(structures.len(), if selection { 4 } else { 1 }, "{}", f.display());
         for st in structures {
             let robot = st.robot.clone();
             let system = System::new(st).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
