@@ -139,6 +139,15 @@ impl<'a> RolloutOptions<'a> {
     pub fn recording(self, hz: f64) -> Self {
         Self { record_hz: Some(hz), ..self }
     }
+
+    /// [`RolloutOptions::dock_after`] is a duration: finite, not negative.
+    fn check_dock_after(&self) -> Result<(), SimError> {
+        if self.dock_after.is_finite() && self.dock_after >= 0.0 {
+            Ok(())
+        } else {
+            Err(SimError::BadDuration(self.dock_after))
+        }
+    }
 }
 
 impl std::fmt::Debug for RolloutOptions<'_> {
@@ -265,9 +274,10 @@ impl Simulator {
         if !(duration.is_finite() && duration > 0.0) {
             return Err(SimError::BadDuration(duration));
         }
+        options.check_dock_after()?;
         let mut sim = self.for_state(state)?;
         let mut world = sim.begin(state, &params)?;
-        let tip = sim.tip_block_up(&world.sets, options)?;
+        let tip = sim.tip_block_up(&world.sets, options.tip_block)?;
         // Where a structure took over mid-rollout: the path's outputs in its actuators' order.
         let mut outputs: Option<Vec<(usize, f64)>> = None;
         // Each armed change and the largest distance between its faces at the last step.
@@ -350,18 +360,15 @@ impl Simulator {
         Ok(out)
     }
 
-    /// The block [`RolloutOptions::tip_block`] names with its up at the start in its own frame
-    /// (a change of bonds that forms no library structure keeps the modules' order, so the
-    /// index holds through it); and the options' [`RolloutOptions::dock_after`] checked.
+    /// The block `tip_block` ([`RolloutOptions::tip_block`]) names with its up at the start in
+    /// its own frame (a change of bonds that forms no library structure keeps the modules'
+    /// order, so the index holds through it).
     fn tip_block_up(
         &self,
         sets: &Sets,
-        options: &RolloutOptions<'_>,
+        tip_block: Option<usize>,
     ) -> Result<Option<(usize, nalgebra::Vector3<f64>)>, SimError> {
-        if !(options.dock_after.is_finite() && options.dock_after >= 0.0) {
-            return Err(SimError::BadDuration(options.dock_after));
-        }
-        match options.tip_block {
+        match tip_block {
             Some(b) if b < 2 * self.robot.module_count() => {
                 let frames = self.block_frames(sets);
                 Ok(Some((b, frames[b / 2][b % 2].rotation.inverse() * nalgebra::Vector3::z())))

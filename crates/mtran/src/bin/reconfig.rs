@@ -25,8 +25,8 @@ use mtran::cli::{CtrlC, fail, interrupted};
 use mtran::mtran_core::robot::{Bond, Connector, Robot};
 use mtran::mtran_sim::{SimConfig, SimError, Simulator};
 use mtran::reconfig::{
-    ReconfigError, SearchSettings, plan_pivot_until, plan_reconfiguration_to, plan_reconfiguration_until,
-    sequence_json, sequence_panels, start_state,
+    ReconfigError, SearchSettings, confirm_prefix, plan_reconfiguration_to, plan_reconfiguration_until, sequence_json,
+    sequence_panels, start_state,
 };
 use mtran::report::sequence_svg;
 use std::path::PathBuf;
@@ -127,24 +127,15 @@ fn main() -> ExitCode {
     let (motions, why) = if args.no_confirm {
         (Vec::new(), None)
     } else {
-        // One motion at a time, each from where the one before left the robot, so that what
-        // was confirmed before a failure or a Ctrl-C is kept.
-        let mut motions: Vec<mtran::reconfig::Motion> = Vec::new();
-        let mut why = None;
-        for (i, mv) in seq.moves.iter().enumerate() {
-            let at = motions.last().map_or(&start, |m| &m.rollout.end);
-            match plan_pivot_until(&sim, at, &mv.pivot(), &settings.motion, Some(&stop)) {
-                Ok(m) => motions.push(m),
-                Err(_) if stop() => {
-                    why = Some(format!("stopped by Ctrl-C before motion {} was confirmed", i + 1));
-                    break;
-                }
-                Err(e) => {
-                    why = Some(format!("motion {}: {e}", i + 1));
-                    break;
-                }
+        // What was confirmed before a failure or a Ctrl-C is kept.
+        let (motions, failed) = confirm_prefix(&sim, &start, &seq, &settings.motion, Some(&stop));
+        let why = failed.map(|e| match e {
+            ReconfigError::Motion { index, .. } if stop() => {
+                format!("stopped by Ctrl-C before motion {} was confirmed", index + 1)
             }
-        }
+            ReconfigError::Motion { index, source } => format!("motion {}: {source}", index + 1),
+            other => other.to_string(),
+        });
         (motions, why)
     };
     let code = write(&args, &sim, &start, &robot, &seq, &motions, why.as_deref(), searched);

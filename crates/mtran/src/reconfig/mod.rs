@@ -20,6 +20,6 @@ mod statics;
 pub use pivot::{Motion, MotionError, MotionSettings, Pivot, plan_motion, plan_motion_until, plan_pivot_until};
 pub use report::{sequence_json, sequence_panels, start_state};
 pub use search::{
-    Move, ReconfigError, SearchSettings, Sequence, confirm, confirm_until, plan_reconfiguration,
+    Move, ReconfigError, SearchSettings, Sequence, confirm, confirm_prefix, confirm_until, plan_reconfiguration,
     plan_reconfiguration_to, plan_reconfiguration_until,
 };

@@ -532,13 +532,28 @@ pub fn confirm_until(
     settings: &MotionSettings,
     stop: Option<&dyn Fn() -> bool>,
 ) -> Result<Vec<Motion>, ReconfigError> {
-    let mut at = state.clone();
-    let mut out = Vec::new();
-    for (index, mv) in sequence.moves.iter().enumerate() {
-        let motion = plan_pivot_until(sim, &at, &mv.pivot(), settings, stop)
-            .map_err(|source| ReconfigError::Motion { index, source })?;
-        at = motion.rollout.end.clone();
-        out.push(motion);
+    match confirm_prefix(sim, state, sequence, settings, stop) {
+        (motions, None) => Ok(motions),
+        (_, Some(e)) => Err(e),
     }
-    Ok(out)
+}
+
+/// [`confirm_until`] that keeps what it confirmed: the motions confirmed in order, up to the
+/// first that was not (or the stop), and why that one was not ([`ReconfigError::Motion`]).
+pub fn confirm_prefix(
+    sim: &Simulator,
+    state: &SimState,
+    sequence: &Sequence,
+    settings: &MotionSettings,
+    stop: Option<&dyn Fn() -> bool>,
+) -> (Vec<Motion>, Option<ReconfigError>) {
+    let mut out: Vec<Motion> = Vec::new();
+    for (index, mv) in sequence.moves.iter().enumerate() {
+        let at = out.last().map_or(state, |m| &m.rollout.end);
+        match plan_pivot_until(sim, at, &mv.pivot(), settings, stop) {
+            Ok(motion) => out.push(motion),
+            Err(source) => return (out, Some(ReconfigError::Motion { index, source })),
+        }
+    }
+    (out, None)
 }
