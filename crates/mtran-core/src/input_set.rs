@@ -329,17 +329,26 @@ pub const EVOLVED_RON: &str = include_str!("../data/evolved.ron");
 
 /// The learned input sets of the other built-in robots, as `learn NAME` wrote them: (set,
 /// robot, RON). Each robot's default set.
-const LEARNED: [(&str, &str, &str); 4] = [
+const LEARNED: [(&str, &str, &str); 5] = [
     ("caterpillar9_learned", "caterpillar9", include_str!("../data/caterpillar9_learned.ron")),
     ("caterpillar5_learned", "caterpillar5", include_str!("../data/caterpillar5_learned.ron")),
     ("caterpillar3_learned", "caterpillar3", include_str!("../data/caterpillar3_learned.ron")),
     ("mini_walker_learned", "mini_walker", include_str!("../data/mini_walker_learned.ron")),
+    ("folded5_learned", "folded5", include_str!("../data/folded5_learned.ron")),
 ];
 
 /// The names of the built-in input sets, for [`InputSet::builtin`]: the nine-module robot's
 /// three, then each other built-in robot's learned set (`NAME_learned`).
-pub const BUILTIN_INPUT_SETS: [&str; 7] =
-    ["table1", "evolved", "table1_evolved", LEARNED[0].0, LEARNED[1].0, LEARNED[2].0, LEARNED[3].0];
+pub const BUILTIN_INPUT_SETS: [&str; 8] = [
+    "table1",
+    "evolved",
+    "table1_evolved",
+    LEARNED[0].0,
+    LEARNED[1].0,
+    LEARNED[2].0,
+    LEARNED[3].0,
+    LEARNED[4].0,
+];
 
 impl InputSet {
     /// Validates a description: no empty axis, rows of the right length and finite, every

@@ -34,6 +34,7 @@ pub mod model;
 pub mod overrides;
 pub mod planners;
 pub mod reconfig;
+pub mod reshape;
 pub mod replay;
 pub mod report;
 pub mod scenario;

@@ -32,7 +32,7 @@ pub use headway::{MIN_GAIN, MIN_TURN_GAIN_DEG};
 pub use heuristic::GRID_CLEARANCE;
 pub use planner::{ModelPath, ModelPlanner};
 pub use roles::{Execution, Follows, MotionModel, Prediction, Rect, StepExecutor, Verdict};
-pub use route::{Disc, ROUTE_CELL};
+pub use route::{Disc, ROUTE_CELL, RouteField};
 pub use steps::{START_MODE, derived_weight, mode_after};
 pub use world::{BoxObstacle, BoxWorld, Footprint, GoalBlocked, HEIGHT_MARGIN};
 

@@ -30,6 +30,48 @@ impl Footprint {
     }
 }
 
+/// The cells a robot can reach from a place, with the number of cell steps to each
+/// ([`BoxWorld::route_field`]).
+#[derive(Clone, Debug)]
+pub struct RouteField {
+    min: [f64; 2],
+    n: [usize; 2],
+    /// Cell steps from the start, per cell (row by row); `u32::MAX` where the way does not lead.
+    steps: Vec<u32>,
+}
+
+impl RouteField {
+    /// The centre of cell `k`.
+    fn at(&self, k: usize) -> [f64; 2] {
+        [self.min[0] + (k % self.n[0]) as f64 * ROUTE_CELL, self.min[1] + (k / self.n[0]) as f64 * ROUTE_CELL]
+    }
+
+    /// The cell nearest `p` (clamped into the grid).
+    fn index(&self, p: [f64; 2]) -> usize {
+        let ix = ((p[0] - self.min[0]) / ROUTE_CELL).round().clamp(0.0, (self.n[0] - 1) as f64) as usize;
+        let iy = ((p[1] - self.min[1]) / ROUTE_CELL).round().clamp(0.0, (self.n[1] - 1) as f64) as usize;
+        iy * self.n[0] + ix
+    }
+
+    /// The fewest cell steps from the start to `p`'s own cell or to a cell within `radius` of
+    /// `p`; `None` where the way leads to none of them.
+    pub fn steps_to(&self, p: [f64; 2], radius: f64) -> Option<u32> {
+        let own = self.steps[self.index(p)];
+        let near = (0..self.steps.len())
+            .filter(|&k| {
+                let q = self.at(k);
+                (q[0] - p[0]).hypot(q[1] - p[1]) <= radius
+            })
+            .map(|k| self.steps[k]);
+        near.chain([own]).min().filter(|&s| s != u32::MAX)
+    }
+
+    /// The cells the way leads to: their centres and cell steps from the start.
+    pub fn reached(&self) -> impl Iterator<Item = ([f64; 2], u32)> + '_ {
+        (0..self.steps.len()).filter(|&k| self.steps[k] != u32::MAX).map(|k| (self.at(k), self.steps[k]))
+    }
+}
+
 impl BoxWorld {
     /// Whether a way of grid cells ([`ROUTE_CELL`], 4-connected) leads from `from` to within
     /// `to_radius` of `to` (or to `to`'s own cell), each cell on it holding one of `discs`
@@ -38,40 +80,40 @@ impl BoxWorld {
     /// cell within `from_radius` of it (a robot that starts beside a wall leaves it by
     /// turning, which the discs do not see).
     pub fn has_route(&self, discs: &[Disc], from: [f64; 2], from_radius: f64, to: [f64; 2], to_radius: f64) -> bool {
+        self.route_field(discs, from, from_radius).steps_to(to, to_radius).is_some()
+    }
+
+    /// Whether one of `discs` fits at `(x, y)`: clear of the walls, and of the overhead
+    /// obstacles lower than that disc's height.
+    pub fn disc_fits(&self, discs: &[Disc], x: f64, y: f64) -> bool {
+        discs.iter().any(|d| {
+            self.obstacles
+                .iter()
+                .all(|o| (o.is_overhead() && o.underside > d.height) || o.footprint_distance(x, y) > d.radius)
+        })
+    }
+
+    /// Every cell a way of [`BoxWorld::has_route`] leads to from `from`, with its cell steps
+    /// (breadth first, 4-connected).
+    pub fn route_field(&self, discs: &[Disc], from: [f64; 2], from_radius: f64) -> RouteField {
         let cell = ROUTE_CELL;
         let n = [((self.max[0] - self.min[0]) / cell) as usize + 1, ((self.max[1] - self.min[1]) / cell) as usize + 1];
-        let at = |k: usize| [self.min[0] + (k % n[0]) as f64 * cell, self.min[1] + (k / n[0]) as f64 * cell];
-        let free = |k: usize| {
-            let [x, y] = at(k);
-            discs.iter().any(|d| {
-                self.obstacles
-                    .iter()
-                    .all(|o| (o.is_overhead() && o.underside > d.height) || o.footprint_distance(x, y) > d.radius)
-            })
+        let mut field = RouteField { min: self.min, n, steps: vec![u32::MAX; n[0] * n[1]] };
+        let free = |f: &RouteField, k: usize| {
+            let [x, y] = f.at(k);
+            self.disc_fits(discs, x, y)
         };
-        let index = |p: [f64; 2]| {
-            let ix = ((p[0] - self.min[0]) / cell).round().clamp(0.0, (n[0] - 1) as f64) as usize;
-            let iy = ((p[1] - self.min[1]) / cell).round().clamp(0.0, (n[1] - 1) as f64) as usize;
-            iy * n[0] + ix
-        };
-        let near = |k: usize, p: [f64; 2], r: f64| {
-            let q = at(k);
-            (q[0] - p[0]).hypot(q[1] - p[1]) <= r
-        };
-        let (start, goal) = (index(from), index(to));
-        let mut seen = vec![false; n[0] * n[1]];
+        let start = field.index(from);
         let mut todo = VecDeque::from([start]);
-        seen[start] = true;
-        for (k, seen) in seen.iter_mut().enumerate() {
-            if !*seen && near(k, from, from_radius) && free(k) {
-                *seen = true;
+        field.steps[start] = 0;
+        for k in 0..field.steps.len() {
+            let q = field.at(k);
+            if field.steps[k] == u32::MAX && (q[0] - from[0]).hypot(q[1] - from[1]) <= from_radius && free(&field, k) {
+                field.steps[k] = 0;
                 todo.push_back(k);
             }
         }
         while let Some(k) = todo.pop_front() {
-            if k == goal || near(k, to, to_radius) {
-                return true;
-            }
             let (ix, iy) = (k % n[0], k / n[0]);
             for (dx, dy) in [(-1i64, 0i64), (1, 0), (0, -1), (0, 1)] {
                 let (jx, jy) = (ix as i64 + dx, iy as i64 + dy);
@@ -79,13 +121,13 @@ impl BoxWorld {
                     continue;
                 }
                 let j = jy as usize * n[0] + jx as usize;
-                if !seen[j] && free(j) {
-                    seen[j] = true;
+                if field.steps[j] == u32::MAX && free(&field, j) {
+                    field.steps[j] = field.steps[k] + 1;
                     todo.push_back(j);
                 }
             }
         }
-        false
+        field
     }
 }
 

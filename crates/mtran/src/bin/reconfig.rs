@@ -12,8 +12,10 @@
 //! sequence of reconfiguration motions is searched (A*, or breadth-first with `--bfs`) and
 //! each motion is confirmed in physics, one after another. Writes `reconfig.json` (the motions
 //! as planned and as confirmed: bonds made and released, durations, when and how close each
-//! latched) and `reconfig.svg` (a panel per confirmed configuration) into `--out` (default
-//! `out/reconfig`). Exit code 0: found and confirmed; 1: found, but a motion was not
+//! latched), `reconfig.svg` (a panel per confirmed configuration) and, when a motion was
+//! confirmed, `structure.ron` (the robot description of the last confirmed configuration, its
+//! modules posed where they came to rest: a robot file `learn` and `plan` take) into `--out`
+//! (default `out/reconfig`). Exit code 0: found and confirmed; 1: found, but a motion was not
 //! confirmed in physics (`reconfig.json` says which and why, with the motions before it);
 //! 2: bad input, or no sequence reaches the target within the budget; 130: stopped by
 //! Ctrl-C (during the search nothing is written; during the confirmation, what was
@@ -181,6 +183,12 @@ fn write(
         let svg = args.out.join("reconfig.svg");
         if let Err(e) = std::fs::write(&svg, sequence_svg(&title, &panels, &modules)) {
             return fail(format!("{}: {e}", svg.display()));
+        }
+        if let Some(desc) = motions.last().and_then(|m| m.rollout.end.topology.as_deref()) {
+            let ron = args.out.join("structure.ron");
+            if let Err(e) = std::fs::write(&ron, desc.to_ron()) {
+                return fail(format!("{}: {e}", ron.display()));
+            }
         }
     }
     for (i, m) in motions.iter().enumerate() {

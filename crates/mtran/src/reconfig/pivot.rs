@@ -28,11 +28,14 @@ pub struct MotionSettings {
     /// (a joint lifting two modules a quarter turn in 2 s): on target to 0.0 deg up to 0.7 of
     /// the stall torque, 0.2 deg behind at 0.9, unable at 1.1.
     pub torque_share: f64,
+    /// Also record every body's pose along each motion at this rate, Hz
+    /// ([`RolloutOptions::record_hz`]; the motion is the same with or without).
+    pub record_hz: Option<f64>,
 }
 
 impl Default for MotionSettings {
     /// 45 deg/s (a quarter turn in 2 s), a 5 deg grid checked every degree, 20,000
-    /// expansions, 1 s of hold, 0.7 of the stall torque for gravity.
+    /// expansions, 1 s of hold, 0.7 of the stall torque for gravity, nothing recorded.
     fn default() -> Self {
         Self {
             joint_speed_deg_s: 45.0,
@@ -41,6 +44,7 @@ impl Default for MotionSettings {
             max_expansions: 20_000,
             hold_s: 1.0,
             torque_share: 0.7,
+            record_hz: None,
         }
     }
 }
@@ -251,7 +255,14 @@ pub fn plan_pivot_until(
     // The robot tips when the held block does (the module's other block and what it carries
     // turn by design, the reference module among them, maybe).
     let tip_block = Some(2 * m + held.index());
-    let options = RolloutOptions { docks: &docks, dock_after: path.duration(), stop, tip_block, ..Default::default() };
+    let options = RolloutOptions {
+        docks: &docks,
+        dock_after: path.duration(),
+        stop,
+        tip_block,
+        record_hz: settings.record_hz,
+        ..Default::default()
+    };
     let rollout = sim.follow(state, &path, settings.hold_s, &options)?;
     if let Some(why) = rollout.invalid {
         let why = match why {
