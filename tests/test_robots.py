@@ -8,7 +8,7 @@ import pytest
 
 import mtran
 
-OTHERS = ["caterpillar9", "caterpillar5", "caterpillar3", "mini_walker", "folded5"]
+OTHERS = ["caterpillar9", "caterpillar5", "caterpillar3", "mini_walker", "folded5", "folded3"]
 
 
 def test_the_built_in_robots_have_their_own_parameters_and_learned_sets() -> None:

@@ -329,17 +329,18 @@ pub const EVOLVED_RON: &str = include_str!("../data/evolved.ron");
 
 /// The learned input sets of the other built-in robots, as `learn NAME` wrote them: (set,
 /// robot, RON). Each robot's default set.
-const LEARNED: [(&str, &str, &str); 5] = [
+const LEARNED: [(&str, &str, &str); 6] = [
     ("caterpillar9_learned", "caterpillar9", include_str!("../data/caterpillar9_learned.ron")),
     ("caterpillar5_learned", "caterpillar5", include_str!("../data/caterpillar5_learned.ron")),
     ("caterpillar3_learned", "caterpillar3", include_str!("../data/caterpillar3_learned.ron")),
     ("mini_walker_learned", "mini_walker", include_str!("../data/mini_walker_learned.ron")),
     ("folded5_learned", "folded5", include_str!("../data/folded5_learned.ron")),
+    ("folded3_learned", "folded3", include_str!("../data/folded3_learned.ron")),
 ];
 
 /// The names of the built-in input sets, for [`InputSet::builtin`]: the nine-module robot's
 /// three, then each other built-in robot's learned set (`NAME_learned`).
-pub const BUILTIN_INPUT_SETS: [&str; 8] = [
+pub const BUILTIN_INPUT_SETS: [&str; 9] = [
     "table1",
     "evolved",
     "table1_evolved",
@@ -348,6 +349,7 @@ pub const BUILTIN_INPUT_SETS: [&str; 8] = [
     LEARNED[2].0,
     LEARNED[3].0,
     LEARNED[4].0,
+    LEARNED[5].0,
 ];
 
 impl InputSet {

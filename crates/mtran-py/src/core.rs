@@ -24,7 +24,7 @@ impl PyRobot {
     }
 
     /// A built-in robot by name (`Robot.builtin_names()`): `"nine_module"`,
-    /// `"caterpillar9"`, `"caterpillar5"`, `"caterpillar3"`, `"mini_walker"`, `"folded5"`.
+    /// `"caterpillar9"`, `"caterpillar5"`, `"caterpillar3"`, `"mini_walker"`, `"folded5"`, `"folded3"`.
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Self> {
         Robot::builtin(name).map(|r| Self { inner: Arc::new(r) }).ok_or_else(|| {

@@ -93,6 +93,10 @@ pub enum ScenarioError {
         /// The stances tried (the motion model's situations).
         stances: usize,
     },
+    /// A scenario that allows changes of shape (`reconfigure: true`) with structures it cannot
+    /// change between: fewer than two, or one with another number of modules than the first.
+    #[error("reconfigure: {0}")]
+    Reconfigure(String),
     /// The motion model cannot be built, read or used.
     #[error("{0}")]
     Model(#[from] crate::model::ModelError),

@@ -20,7 +20,7 @@ use std::time::Instant;
 /// begin, u: a start beside a wall leaves it by turning, which the check's discs do not see,
 /// and a seed moves the start by up to half a unit. Fixed: it is the model planner's own
 /// reach for the same question on its heuristic's grid.
-const START_CLEARING: f64 = 1.5;
+pub(crate) const START_CLEARING: f64 = 1.5;
 
 /// The paper's kinodynamic RRT ([`Rrt`]) over `system`'s physics: states are [`Node`]s, a
 /// propagation is a rollout that stops within one physics step of the termination's deadline
@@ -168,5 +168,21 @@ impl System {
         let wall_seconds = t0.elapsed().as_secs_f64();
         let planner = planner.name();
         PlanRun { start, solution, data, replay, seed: settings.termination.seed, settings, wall_seconds, planner }
+    }
+}
+
+impl System {
+    /// The footprints of the stances of this system's motion model (found as
+    /// [`System::motion_model`] finds it, never built here), each with its disc of the route
+    /// check ([`mtran_rrt::model::Footprint::disc`]).
+    pub fn stance_footprints(
+        &self,
+        overrides: &Overrides,
+    ) -> Result<Vec<(mtran_rrt::model::Footprint, mtran_rrt::model::Disc)>, ScenarioError> {
+        let plain = Overrides { build_model: false, ..overrides.clone() };
+        let model = self.motion_model(&plain, None, &|_| {})?;
+        let key = model.key;
+        let model = StanceModel::new(model, &self.inputs).ok_or(crate::model::ModelError::Missing(key))?;
+        Ok(model.footprints().into_iter().map(|f| (f, f.disc(BLOCK_HALF_WIDTH))).collect())
     }
 }

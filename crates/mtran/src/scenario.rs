@@ -177,6 +177,12 @@ pub struct Scenario {
     /// ([`Scenario::structures`]).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub robots: Vec<Structure>,
+    /// The robot may change its shape on the way: it starts as the first of `robots` and may
+    /// become any other of them with as many modules, by reconfiguration motions in physics
+    /// ([`crate::reshape`]); `plan` keeps the solved plan of the shortest duration, changing
+    /// shape only where that is shorter than keeping it.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub reconfigure: bool,
 }
 
 /// A robot file and an input set file named relative to `dir` (the scenario file's folder),
@@ -216,7 +222,13 @@ impl Scenario {
         }
         self.robots
             .iter()
-            .map(|s| Scenario { robot: s.robot.clone(), inputs: s.inputs.clone(), robots: Vec::new(), ..self.clone() })
+            .map(|s| Scenario {
+                robot: s.robot.clone(),
+                inputs: s.inputs.clone(),
+                robots: Vec::new(),
+                reconfigure: false,
+                ..self.clone()
+            })
             .collect()
     }
 
@@ -235,6 +247,7 @@ impl Scenario {
             planner: PlannerSettings::default(),
             physics: SimConfig::default(),
             robots: Vec::new(),
+            reconfigure: false,
         }
     }
 

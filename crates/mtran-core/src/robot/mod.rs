@@ -130,13 +130,14 @@ pub const NINE_MODULE_RON: &str = include_str!("../../data/nine_module.ron");
 
 /// The built-in robots, by name: the crate's `data/NAME.ron` (linked as
 /// `scenarios/robots/NAME.ron` in the repository; `scenarios/robots/README.md` draws each).
-pub const BUILTIN_ROBOTS: [(&str, &str); 6] = [
+pub const BUILTIN_ROBOTS: [(&str, &str); 7] = [
     ("nine_module", NINE_MODULE_RON),
     ("caterpillar9", include_str!("../../data/caterpillar9.ron")),
     ("caterpillar5", include_str!("../../data/caterpillar5.ron")),
     ("caterpillar3", include_str!("../../data/caterpillar3.ron")),
     ("mini_walker", include_str!("../../data/mini_walker.ron")),
     ("folded5", include_str!("../../data/folded5.ron")),
+    ("folded3", include_str!("../../data/folded3.ron")),
 ];
 
 impl Robot {
@@ -283,6 +284,7 @@ mod tests {
             ("caterpillar3", 3, "alpha1..2, beta1..2, phi1..4, omega", "beta1"),
             ("mini_walker", 5, "alpha1..3, beta1..3, phi1..4, omega", "beta1, beta2, beta3"),
             ("folded5", 5, "alpha1..2, beta1..2, phi1..4, omega", "beta1"),
+            ("folded3", 3, "alpha1..2, beta1..2, phi1..4, omega", "beta1"),
         ];
         assert_eq!(Robot::builtin_names().collect::<Vec<_>>(), expected.map(|e| e.0));
         for (name, modules, space, stance) in expected {

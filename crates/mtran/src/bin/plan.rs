@@ -96,6 +96,9 @@ fn main() -> ExitCode {
         ..args.settings.clone()
     };
     let out = args.out.clone().unwrap_or_else(|| Path::new("out").join(&scenario.name));
+    if scenario.reconfigure {
+        return reshape(&scenario, &overrides, &out, &ctrl_c);
+    }
     let structures = scenario.structures();
     if structures.len() == 1 {
         return match plan_one(structures[0].clone(), &overrides, true) {
@@ -219,6 +222,81 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
         row["chosen"] = serde_json::Value::Bool(i == k);
     }
     finish(system, run, out, Some(v))
+}
+
+/// Plans a scenario whose robot may change its shape ([`mtran::reshape`]): the first
+/// structure alone and each change of shape side by side; writes the solved plan of the
+/// shortest duration (or, if none solved, the plan that ended nearest the goal) with
+/// `plan.json`'s `tried` saying what else was planned.
+fn reshape(scenario: &Scenario, overrides: &Overrides, out: &Path, ctrl_c: &CtrlC) -> ExitCode {
+    use mtran::reshape::{Chosen, plan_changing_shape};
+    let names: Vec<String> = scenario
+        .structures()
+        .iter()
+        .map(|s| s.robot().map_or_else(|_| "(not loaded)".to_string(), |r| r.name().to_string()))
+        .collect();
+    let tried = match plan_changing_shape(scenario, overrides) {
+        Ok(t) => t,
+        Err(e) if ctrl_c.cancelled() => return interrupted(e),
+        Err(e) => return fail(e),
+    };
+    let rows = tried.rows(&names);
+    for (k, row) in rows.as_array().into_iter().flatten().enumerate() {
+        eprintln!("plan {k}: {row}");
+    }
+    let nearest = || {
+        let after = tried.changes.iter().enumerate().filter_map(|(k, c)| c.2.as_ref().ok().map(|p| (k, p)));
+        let distance = |p: &mtran::reshape::Reshaped| {
+            let [x, y, _] = p.after.run.replay.final_pose;
+            let g = p.after.system.goal.position;
+            (x - g[0]).hypot(y - g[1])
+        };
+        after.min_by(|a, b| distance(a.1).total_cmp(&distance(b.1))).map(|(k, _)| Chosen::Change(k))
+    };
+    let pick = tried.chosen().or_else(|| tried.alone.as_ref().ok().map(|_| Chosen::Alone)).or_else(nearest);
+    match pick {
+        None => {
+            let why: Vec<String> = std::iter::once(tried.alone.as_ref().err().cloned())
+                .chain(tried.changes.iter().map(|c| c.2.as_ref().err().cloned()))
+                .flatten()
+                .collect();
+            fail(format!("no plan for this scenario: {}", why.join("; ")))
+        }
+        Some(Chosen::Alone) => {
+            let leg = tried.alone.as_ref().expect("picked because it ran");
+            eprintln!("keeps its shape: {}", leg.system.sim.robot().name());
+            finish(&leg.system, &leg.run, out, Some(rows))
+        }
+        Some(Chosen::Change(k)) => {
+            let p = tried.changes[k].2.as_ref().expect("picked because it ran");
+            if let Err(e) = p.write(out, rows) {
+                return fail(format!("cannot write {}: {e}", out.display()));
+            }
+            let c = &p.change;
+            eprintln!(
+                "{}: {} steps as {}, {} to {} in {} motions ({:.1} s, {} bond changes), {} steps as {}; {:.0} s of motion; written to {}",
+                if p.solved() { "solved" } else { "not solved" },
+                p.before.as_ref().map_or(0, |l| l.run.path_inputs().len()),
+                c.from,
+                c.from,
+                c.to,
+                c.motions.len(),
+                c.seconds(),
+                c.bond_changes(),
+                p.after.run.path_inputs().len(),
+                c.to,
+                p.seconds(),
+                out.display()
+            );
+            if ctrl_c.cancelled() {
+                interrupted("stopped; what was confirmed is written")
+            } else if p.solved() {
+                ExitCode::SUCCESS
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
 }
 
 /// The scenario with the command line's robot and input set.

@@ -21,10 +21,12 @@
 //! animation `motion`).
 
 mod animation;
+mod changing;
 mod meshes;
 mod scene;
 mod writer;
 
+pub use changing::{Stretch, write_glb_changing};
 pub use scene::{Marker, Surroundings, motion_of};
 
 use meshes::{block_mesh, box_mesh, link_mesh, marker_mesh};
@@ -71,6 +73,15 @@ pub fn write_glb(sim: &Simulator, around: &Surroundings, frames: &[BodyFrame]) -
         };
         b.node(&info.name, mesh, t, r);
     }
+    write_surroundings(&mut b, around);
+    if frames.len() >= 2 {
+        b.animation(robot.bodies().len(), frames);
+    }
+    b.finish()
+}
+
+/// The ground, the obstacles and the markers of `around`, as nodes after the robot's.
+fn write_surroundings(b: &mut Builder, around: &Surroundings) {
     b.ground(around.ground);
     for (k, o) in around.obstacles.iter().enumerate() {
         let mat = b.material(&format!("obstacle {}", k + 1), [0.45, 0.45, 0.48, 1.0]);
@@ -87,10 +98,6 @@ pub fn write_glb(sim: &Simulator, around: &Surroundings, frames: &[BodyFrame]) -
         let t = yup([(m.pose[0] * U) as f32, (m.pose[1] * U) as f32, 0.0]);
         b.node(&m.name, mesh, t, yaw_q(m.pose[2]));
     }
-    if frames.len() >= 2 {
-        b.animation(robot.bodies().len(), frames);
-    }
-    b.finish()
 }
 
 /// A module's colour in sRGB: a palette of nine (Tableau 10 without its grey), then the

@@ -41,12 +41,13 @@ static BUILTIN_TABLE1_EVOLVED: &[u8] = include_bytes!("../../data/nine_module_ta
 /// The models of the other built-in robots with their learned input sets
 /// (`InputSet::builtin("NAME_learned")`), the default physics and `dt = 2 s`, as `learn NAME`
 /// wrote them (`scenarios/robots/README.md`).
-static BUILTIN_LEARNED: [(&[u8], &str); 5] = [
+static BUILTIN_LEARNED: [(&[u8], &str); 6] = [
     (include_bytes!("../../data/caterpillar9_learned.mtm"), "<built-in caterpillar9_learned model>"),
     (include_bytes!("../../data/caterpillar5_learned.mtm"), "<built-in caterpillar5_learned model>"),
     (include_bytes!("../../data/caterpillar3_learned.mtm"), "<built-in caterpillar3_learned model>"),
     (include_bytes!("../../data/mini_walker_learned.mtm"), "<built-in mini_walker_learned model>"),
     (include_bytes!("../../data/folded5_learned.mtm"), "<built-in folded5_learned model>"),
+    (include_bytes!("../../data/folded3_learned.mtm"), "<built-in folded3_learned model>"),
 ];
 
 /// Why a motion model cannot be built, read or used.

@@ -9,6 +9,7 @@ mod json;
 mod svg;
 
 pub use svg::{MAX_SNAPSHOTS, SequencePanel, sequence_svg};
+pub(crate) use glb::surroundings;
 
 use crate::replay::{Replay, UnderStep};
 use crate::system::{Node, System};

@@ -3,7 +3,7 @@
 //! confirmed motion by motion), the target's network taking over, and its joints driven to
 //! the target's assembled angles.
 
-use crate::reconfig::{Motion, ReconfigError, SearchSettings, Sequence, confirm_prefix, plan_reconfiguration_to};
+use crate::reconfig::{Motion, MotionSettings, ReconfigError, SearchSettings, Sequence, confirm_prefix, plan_reconfiguration_to};
 use mtran_core::robot::BondChange;
 use mtran_sim::{JointPath, Rollout, RolloutOptions, SimError, SimState, Simulator};
 use std::time::Instant;
@@ -117,14 +117,16 @@ fn assemble(
 }
 
 /// Changes the robot of `from` (in `state`) into the structure of `to`: its joints to its
-/// assembled angles, the shortest sequence of reconfiguration motions to the structure
-/// (`settings`), each confirmed in physics, the structure's network taking over at rest, its
-/// joints to its assembled angles. Every rollout records body poses at `record_hz` if given;
-/// `stop` stops within one physics step ([`SimError::Cancelled`]).
+/// assembled angles, a shortest sequence of reconfiguration motions to the structure
+/// (`known`, or searched with `settings`), each motion planned again from where the robot is
+/// and confirmed in physics, the structure's network taking over at rest, its joints to its
+/// assembled angles. Every rollout records body poses at `record_hz` if given; `stop` stops
+/// within one physics step ([`SimError::Cancelled`]).
 pub fn change_shape(
     from: &Simulator,
     state: &SimState,
     to: &Simulator,
+    known: Option<&Sequence>,
     settings: &SearchSettings,
     record_hz: Option<f64>,
     stop: Option<&dyn Fn() -> bool>,
@@ -133,9 +135,13 @@ pub fn change_shape(
     let reconfig = |source| ChangeError::Reconfig { from: names.0.clone(), to: names.1.clone(), source };
     let prepare = assemble(from, state, record_hz, stop)?;
     let t0 = Instant::now();
-    let sequence = plan_reconfiguration_to(from, &prepare.end, to.robot(), settings, stop).map_err(reconfig)?;
+    let sequence = match known {
+        Some(s) => s.clone(),
+        None => plan_reconfiguration_to(from, &prepare.end, to.robot(), settings, stop).map_err(reconfig)?,
+    };
     let search_seconds = t0.elapsed().as_secs_f64();
-    let (motions, failed) = confirm_prefix(from, &prepare.end, &sequence, &settings.motion, stop);
+    let motion = MotionSettings { record_hz, ..settings.motion.clone() };
+    let (motions, failed) = confirm_prefix(from, &prepare.end, &sequence, &motion, stop);
     if let Some(e) = failed {
         return Err(reconfig(e));
     }

@@ -1,0 +1,218 @@
+//! What a plan that changes shape writes: `plan.json` (the legs, the change, the counts),
+//! `replay.glb` (every block and link through the change), `snapshots.svg`, and each leg's
+//! own outputs under `legs/`.
+
+use super::plan::{Leg, Reshaped, Tried};
+use crate::glb::{Stretch, motion_of, write_glb_changing};
+use crate::reconfig::{sequence_json, sequence_panels};
+use crate::report::sequence_svg;
+use mtran_core::robot::Robot;
+use mtran_sim::{BodyFrame, SimError, Simulator};
+use serde_json::{Value, json};
+use std::path::Path;
+
+/// An owned stretch of the motion: a structure's simulator, who plays its modules, its frames.
+type Owned = (Simulator, Vec<String>, Vec<BodyFrame>);
+
+impl Reshaped {
+    /// The folder names of the legs under `legs/`: the locomotion before (if any), the
+    /// change, the locomotion after.
+    pub fn leg_folders(&self) -> (Option<String>, String, String) {
+        let n = usize::from(self.before.is_some());
+        (
+            self.before.as_ref().map(|l| format!("1-{}", l.system.sim.robot().name())),
+            format!("{}-change", n + 1),
+            format!("{}-{}", n + 2, self.after.system.sim.robot().name()),
+        )
+    }
+
+    /// The motion stretch by stretch, each in the structure it is in: the locomotion before,
+    /// the move to the assembled angles, each reconfiguration motion (split where its bond
+    /// is made), the new structure's move to its assembled angles, the locomotion after.
+    fn stretches(&self) -> Result<Vec<Owned>, SimError> {
+        let home = &self.home.sim;
+        let names = |r: &Robot| r.description().modules.iter().map(|m| m.name.clone()).collect::<Vec<_>>();
+        let again = |sim: &Simulator| Simulator::new(sim.robot().clone(), *sim.config(), sim.obstacles().to_vec(), sim.bounds());
+        let of = |d: &mtran_core::robot::RobotDescription| -> Result<Owned, SimError> {
+            let robot = Robot::new(d.clone()).map_err(SimError::Rebond)?;
+            let n = names(&robot);
+            Ok((Simulator::new(robot, *home.config(), home.obstacles().to_vec(), home.bounds())?, n, vec![]))
+        };
+        let mut out: Vec<Owned> = Vec::new();
+        if let Some(l) = &self.before {
+            out.push((again(home)?, names(home.robot()), motion_of(&l.run.replay.steps)));
+        }
+        out.push((again(home)?, names(home.robot()), self.change.prepare.bodies.clone()));
+        let mut at = None;
+        for m in &self.change.motions {
+            let t = m.rollout.bond_changes.first().map_or(f64::INFINITY, |e| e.time);
+            let (pre, post): (Vec<BodyFrame>, Vec<BodyFrame>) = m.rollout.bodies.iter().cloned().partition(|f| f.time <= t);
+            let mut before = match at {
+                None => (again(home)?, names(home.robot()), vec![]),
+                Some(d) => of(d)?,
+            };
+            before.2 = pre;
+            out.push(before);
+            if let Some(d) = m.rollout.end.topology.as_deref() {
+                let mut after = of(d)?;
+                after.2 = post;
+                out.push(after);
+                at = Some(d);
+            }
+        }
+        let target = &self.after.system.sim;
+        out.push((again(target)?, self.change.modules.clone(), self.change.assemble.bodies.clone()));
+        out.push((again(target)?, self.change.modules.clone(), motion_of(&self.after.run.replay.steps)));
+        out.retain(|s| !s.2.is_empty());
+        Ok(out)
+    }
+
+    /// `replay.glb` of the whole plan ([`write_glb_changing`]): every block and link
+    /// through both legs and the change, over the scenario's ground with its obstacles,
+    /// start and goal.
+    pub fn replay_glb(&self) -> std::io::Result<Vec<u8>> {
+        let owned = self.stretches().map_err(std::io::Error::other)?;
+        let stretches: Vec<Stretch<'_>> =
+            owned.iter().map(|(sim, modules, frames)| Stretch { sim, modules: modules.clone(), frames: frames.clone() }).collect();
+        write_glb_changing(&stretches, &crate::report::surroundings(&self.home))
+    }
+
+    /// The content of `plan.json`: the status of the whole plan, the structures along it,
+    /// `counts` (locomotion `path_steps`, `reconfigurations`, `bond_changes` made and
+    /// released, reconfiguration `motions`), its duration, the place of the change, the legs
+    /// (each locomotion's steps and folder; the change's sequence, motions and the module
+    /// playing each part of the new structure), and what else was tried (`tried`).
+    pub fn plan_json(&self, tried: Value) -> Value {
+        let (before_dir, change_dir, after_dir) = self.leg_folders();
+        let leg = |l: &Leg, dir: &str| {
+            json!({
+                "kind": "locomotion",
+                "robot": l.system.sim.robot().name(),
+                "status": l.run.solution.status.name(),
+                "solved": l.run.solved(),
+                "steps": l.run.path_inputs().len(),
+                "inputs": l.run.path_inputs(),
+                "seconds": l.seconds(),
+                "start": [l.run.start.pose.x, l.run.start.pose.y, l.run.start.pose.theta_deg],
+                "end": l.run.replay.final_pose,
+                "folder": format!("legs/{dir}"),
+            })
+        };
+        let c = &self.change;
+        let mut legs = Vec::new();
+        if let (Some(l), Some(d)) = (&self.before, &before_dir) {
+            legs.push(leg(l, d));
+        }
+        legs.push(json!({
+            "kind": "reconfiguration",
+            "from": c.from,
+            "to": c.to,
+            "seconds": c.seconds(),
+            "bond_changes": c.bond_changes(),
+            "modules": c.modules,
+            "search_seconds": c.search_seconds,
+            "sequence": sequence_json(&c.sequence, &c.motions),
+            "folder": format!("legs/{change_dir}"),
+        }));
+        legs.push(leg(&self.after, &after_dir));
+        let s = &self.switch;
+        json!({
+            "scenario": self.home.scenario.name,
+            "status": self.after.run.solution.status.name(),
+            "solved": self.solved(),
+            "seed": self.after.run.seed,
+            "structures_along": [c.from, c.to],
+            "counts": {
+                "path_steps": self.path_steps(),
+                "reconfigurations": 1,
+                "bond_changes": c.bond_changes(),
+                "motions": c.motions.len(),
+            },
+            "path_seconds": self.seconds(),
+            "switch": {"pose": [s.pose.0, s.pose.1, s.pose.2], "at_start": s.at_start},
+            "start": [self.start.pose.x, self.start.pose.y, self.start.pose.theta_deg],
+            "legs": legs,
+            "replay": {"confirmed": self.solved(), "final_pose": self.after.run.replay.final_pose},
+            "tried": tried,
+        })
+    }
+
+    /// Writes the plan into `dir` (`plan.json`, `replay.glb`, and each leg's own outputs
+    /// under `legs/`: a locomotion's six files, the change's `reconfig.json` and
+    /// `reconfig.svg`), into a fresh sibling folder first, then swapped into place.
+    pub fn write(&self, dir: &Path, tried: Value) -> std::io::Result<()> {
+        let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+        std::fs::create_dir_all(parent)?;
+        let leaf = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
+        let tmp = parent.join(format!(".{leaf}.tmp-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&tmp);
+        let (before_dir, change_dir, after_dir) = self.leg_folders();
+        if let (Some(l), Some(d)) = (&self.before, &before_dir) {
+            l.run.write(&l.system, &tmp.join("legs").join(d))?;
+        }
+        self.after.run.write(&self.after.system, &tmp.join("legs").join(&after_dir))?;
+        let change = tmp.join("legs").join(&change_dir);
+        std::fs::create_dir_all(&change)?;
+        let c = &self.change;
+        let seq = serde_json::to_string_pretty(&sequence_json(&c.sequence, &c.motions)).map_err(std::io::Error::other)?;
+        std::fs::write(change.join("reconfig.json"), seq)?;
+        let panels = sequence_panels(&self.home.sim, &c.prepare.end, &c.motions).map_err(std::io::Error::other)?;
+        let title = format!("{} to {}: {} motions, each confirmed in physics", c.from, c.to, c.motions.len());
+        std::fs::write(change.join("reconfig.svg"), sequence_svg(&title, &panels, &names_of(&self.home)))?;
+        let plan = serde_json::to_string_pretty(&self.plan_json(tried)).map_err(std::io::Error::other)?;
+        std::fs::write(tmp.join("plan.json"), plan)?;
+        std::fs::write(tmp.join("replay.glb"), self.replay_glb()?)?;
+        let old = parent.join(format!(".{leaf}.old-{}", std::process::id()));
+        if dir.exists() {
+            std::fs::rename(dir, &old)?;
+        }
+        std::fs::rename(&tmp, dir)?;
+        let _ = std::fs::remove_dir_all(&old);
+        Ok(())
+    }
+}
+
+/// The module names of a system's robot, in its order.
+fn names_of(system: &crate::system::System) -> Vec<String> {
+    system.sim.robot().description().modules.iter().map(|m| m.name.clone()).collect()
+}
+
+impl Tried {
+    /// One row per plan tried: the plan that keeps its shape, then each change (the structure
+    /// it becomes, where, whether it solved, its locomotion steps, its duration, or why not),
+    /// `chosen` on the one kept.
+    pub fn rows(&self, structures: &[String]) -> Value {
+        let chosen = self.chosen();
+        let mut rows = vec![match &self.alone {
+            Ok(l) => json!({
+                "structures": [structures[0]],
+                "solved": l.run.solved(),
+                "status": l.run.solution.status.name(),
+                "path_steps": l.run.path_inputs().len(),
+                "path_seconds": l.seconds(),
+                "reason": l.run.solution.reason,
+                "chosen": chosen == Some(super::Chosen::Alone),
+            }),
+            Err(e) => json!({"structures": [structures[0]], "solved": false, "error": e, "chosen": false}),
+        }];
+        for (k, (to, switch, r)) in self.changes.iter().enumerate() {
+            let at = switch.map(|s| json!({"pose": [s.pose.0, s.pose.1, s.pose.2], "at_start": s.at_start}));
+            let chosen = chosen == Some(super::Chosen::Change(k));
+            rows.push(match r {
+                Ok(p) => json!({
+                    "structures": [structures[0], structures[*to]],
+                    "switch": at,
+                    "solved": p.solved(),
+                    "status": p.after.run.solution.status.name(),
+                    "path_steps": p.path_steps(),
+                    "path_seconds": p.seconds(),
+                    "reconfiguration_seconds": p.change.seconds(),
+                    "reason": p.after.run.solution.reason,
+                    "chosen": chosen,
+                }),
+                Err(e) => json!({"structures": [structures[0], structures[*to]], "switch": at, "solved": false, "error": e, "chosen": false}),
+            });
+        }
+        Value::Array(rows)
+    }
+}
