@@ -24,5 +24,6 @@ mod plan_command;
 mod plan_fuzz;
 mod reconfig;
 mod replay_glb;
+mod reshape;
 mod robots;
 mod settings;

@@ -15,7 +15,8 @@ pub struct Stretch<'a> {
     pub sim: &'a Simulator,
     /// Per module of the structure, the name of the module playing it.
     pub modules: Vec<String>,
-    /// The frames, each time on the stretch's own clock.
+    /// The frames, on the clock of the whole motion (a frame at or before the last one of
+    /// the stretch before, the same instant, is left out).
     pub frames: Vec<BodyFrame>,
 }
 
@@ -29,14 +30,13 @@ fn pack(i: &Isometry3<f64>) -> BodyPose {
     [t.x as f32, t.y as f32, t.z as f32, q.x as f32, q.y as f32, q.z as f32, q.w as f32]
 }
 
-/// The glTF binary of a motion through `stretches` (in order, their clocks joined end to end)
-/// among `around`: per module of the first stretch (in its order, coloured as in
+/// The glTF binary of a motion through `stretches` (in order, on one clock; the file's time
+/// starts at 0 at the first frame) among `around`: per module of the first stretch (in its order, coloured as in
 /// `replay.glb`), a node for its block A, its block B and its link, each following that part
 /// through every structure it is in. A module missing from a stretch is an error.
 pub fn write_glb_changing(stretches: &[Stretch<'_>], around: &Surroundings) -> std::io::Result<Vec<u8>> {
     let names: Vec<String> = stretches.first().map(|s| s.modules.clone()).unwrap_or_default();
     let mut frames: Vec<BodyFrame> = Vec::new();
-    let mut clock = 0.0;
     for s in stretches {
         let index: Vec<usize> = names
             .iter()
@@ -46,10 +46,8 @@ pub fn write_glb_changing(stretches: &[Stretch<'_>], around: &Surroundings) -> s
         let links: Vec<usize> =
             index.iter().map(|&i| s.sim.robot().bodies().iter().position(|b| b.link_of == Some(i)).unwrap_or(0)).collect();
         let places = s.sim.block_placements();
-        let t0 = s.frames.first().map_or(0.0, |f| f.time);
-        for (k, f) in s.frames.iter().enumerate() {
-            // A stretch's first frame is the instant the one before ended.
-            if k == 0 && !frames.is_empty() {
+        for f in &s.frames {
+            if frames.last().is_some_and(|l| f.time <= l.time) {
                 continue;
             }
             let mut poses = Vec::with_capacity(3 * names.len());
@@ -60,9 +58,8 @@ pub fn write_glb_changing(stretches: &[Stretch<'_>], around: &Surroundings) -> s
                 }
                 poses.push(f.poses[links[m]]);
             }
-            frames.push(BodyFrame { time: clock + f.time - t0, poses });
+            frames.push(BodyFrame { time: f.time, poses });
         }
-        clock += s.frames.last().map_or(0.0, |f| f.time) - t0;
     }
     let mut b = Builder::default();
     for (m, name) in names.iter().enumerate() {

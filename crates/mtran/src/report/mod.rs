@@ -10,6 +10,7 @@ mod svg;
 
 pub use svg::{MAX_SNAPSHOTS, SequencePanel, sequence_svg};
 pub(crate) use glb::surroundings;
+pub(crate) use svg::{legs_tree_svg, snapshots_page};
 
 use crate::replay::{Replay, UnderStep};
 use crate::system::{Node, System};

@@ -7,7 +7,8 @@ use crate::glb::{Stretch, motion_of, write_glb_changing};
 use crate::reconfig::{sequence_json, sequence_panels};
 use crate::report::sequence_svg;
 use mtran_core::robot::Robot;
-use mtran_sim::{BodyFrame, SimError, Simulator};
+use mtran_sim::{BodyFrame, Frame, SimError, Simulator};
+use std::fmt::Write as _;
 use serde_json::{Value, json};
 use std::path::Path;
 
@@ -62,9 +63,125 @@ impl Reshaped {
         }
         let target = &self.after.system.sim;
         out.push((again(target)?, self.change.modules.clone(), self.change.assemble.bodies.clone()));
-        out.push((again(target)?, self.change.modules.clone(), motion_of(&self.after.run.replay.steps)));
+        let mut after = motion_of(&self.after.run.replay.steps);
+        for f in &mut after {
+            f.time += self.after_offset();
+        }
+        out.push((again(target)?, self.change.modules.clone(), after));
         out.retain(|s| !s.2.is_empty());
         Ok(out)
+    }
+
+    /// Where the locomotion after the change starts on the plan's clock (its own starts at 0;
+    /// the legs before and the change run on the start's): the change's end.
+    fn after_offset(&self) -> f64 {
+        self.change.assemble.times.last().copied().unwrap_or(0.0)
+    }
+
+    /// Every recorded frame of the plan on one clock (from 0 at the start), its blocks in the
+    /// order of the first structure's modules (so that each keeps its colour).
+    fn frames(&self) -> Result<Vec<Frame>, SimError> {
+        let home = names_of(&self.home);
+        let mut runs: Vec<(Vec<String>, Vec<Frame>)> = Vec::new();
+        if let Some(l) = &self.before {
+            runs.push((home.clone(), l.run.replay.steps.iter().flat_map(|r| r.frames.iter().cloned()).collect()));
+        }
+        runs.push((home.clone(), self.change.prepare.frames.clone()));
+        let mut at = home.clone();
+        for m in &self.change.motions {
+            let t = m.rollout.bond_changes.first().map_or(f64::INFINITY, |e| e.time);
+            let (pre, post): (Vec<Frame>, Vec<Frame>) = m.rollout.frames.iter().cloned().partition(|f| f.time <= t);
+            runs.push((at.clone(), pre));
+            if let Some(d) = m.rollout.end.topology.as_deref() {
+                at = d.modules.iter().map(|m| m.name.clone()).collect();
+            }
+            runs.push((at.clone(), post));
+        }
+        runs.push((self.change.modules.clone(), self.change.assemble.frames.clone()));
+        let after = self.after.run.replay.steps.iter().flat_map(|r| r.frames.iter().cloned()).collect();
+        runs.push((self.change.modules.clone(), after));
+        let last = runs.len() - 1;
+        let mut out: Vec<Frame> = Vec::new();
+        for (k, (names, frames)) in runs.into_iter().enumerate() {
+            let shift = if k == last { self.after_offset() } else { 0.0 };
+            for f in frames {
+                let time = f.time + shift;
+                if out.last().is_some_and(|l| time <= l.time) {
+                    continue;
+                }
+                let mut blocks = Vec::with_capacity(f.blocks.len());
+                for n in &home {
+                    let i = names.iter().position(|m| m == n).ok_or(SimError::OtherModules { robot: n.clone() })?;
+                    blocks.extend_from_slice(&f.blocks[2 * i..2 * i + 2]);
+                }
+                out.push(Frame { time, blocks });
+            }
+        }
+        Ok(out)
+    }
+
+    /// The two title lines of the plan's figures.
+    fn title(&self, o: &mut String, what: &str) {
+        let c = &self.change;
+        let status = if self.solved() { "solved" } else { "not solved" };
+        let line1 = format!("{} \u{00b7} seed {} \u{00b7} {status}", self.home.scenario.name, self.after.run.seed);
+        let before = self.before.as_ref().map_or(0, |l| l.run.path_inputs().len());
+        let line2 = format!(
+            "{what}: {before} steps as {}, {} motions to {} ({:.1} s, {} bond changes), {} steps as {} \u{00b7} {:.0} s of motion",
+            c.from,
+            c.motions.len(),
+            c.to,
+            c.seconds(),
+            c.bond_changes(),
+            self.after.run.path_inputs().len(),
+            c.to,
+            self.seconds()
+        );
+        let esc = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
+        let font = "font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\"";
+        let _ = writeln!(o, "<text id=\"title\" x=\"58\" y=\"20\" {font} font-size=\"15\" font-weight=\"bold\">{}</text>", esc(&line1));
+        let _ = writeln!(o, "<text x=\"58\" y=\"38\" {font} font-size=\"12\" fill=\"#444\">{}</text>", esc(&line2));
+    }
+
+    /// `snapshots.svg` of the whole plan ([`crate::report::MAX_SNAPSHOTS`] frames at most):
+    /// the start, frames of the locomotion before, of the change (its start, each motion's
+    /// end, the new structure assembled) and of the locomotion after, each module in its
+    /// colour throughout.
+    pub fn snapshots_svg(&self) -> std::io::Result<String> {
+        let frames = self.frames().map_err(std::io::Error::other)?;
+        let mut path: Vec<(f64, f64)> = Vec::new();
+        if let Some(l) = &self.before {
+            path.extend(l.run.replay.steps.iter().flat_map(|r| r.poses.iter()).map(|p| (p.x, p.y)));
+        }
+        path.extend(self.after.run.replay.steps.iter().flat_map(|r| r.poses.iter()).map(|p| (p.x, p.y)));
+        // The times to show: spread over the legs, and the change's start and end.
+        let change_start = self.change.prepare.times.first().copied().unwrap_or(0.0);
+        let change_end = self.after_offset();
+        let end = frames.last().map_or(0.0, |f| f.time);
+        let mut want = vec![0.0, change_start, (change_start + change_end) / 2.0, change_end];
+        let spare = crate::report::MAX_SNAPSHOTS.saturating_sub(want.len() + 1);
+        let (b, a) = if self.before.is_some() { (spare / 2, spare - spare / 2) } else { (0, spare) };
+        want.extend((1..=b).map(|k| change_start * k as f64 / (b + 1) as f64));
+        want.extend((1..=a).map(|k| change_end + (end - change_end) * k as f64 / (a + 1) as f64));
+        want.push(end);
+        want.sort_by(f64::total_cmp);
+        let mut picked: Vec<usize> = want
+            .iter()
+            .filter_map(|&t| (0..frames.len()).min_by(|&x, &y| (frames[x].time - t).abs().total_cmp(&(frames[y].time - t).abs())))
+            .collect();
+        picked.dedup();
+        let shown: Vec<&Frame> = picked.iter().map(|&i| &frames[i]).collect();
+        Ok(crate::report::snapshots_page(&self.home, &|o| self.title(o, "replay"), &path, &shown))
+    }
+
+    /// `tree.svg` of the whole plan: both legs' searches and executed paths, and where the
+    /// shape changed.
+    pub fn tree_svg(&self) -> String {
+        let mut legs: Vec<&crate::report::PlanRun> = self.before.iter().map(|l| &l.run).collect();
+        legs.push(&self.after.run);
+        let p = self.change.prepare.final_pose();
+        let label = format!("{} to {}", self.change.from, self.change.to);
+        crate::report::legs_tree_svg(&self.home, &|o| self.title(o, "explored"), &legs, &[([p.x, p.y], label)])
     }
 
     /// `replay.glb` of the whole plan ([`write_glb_changing`]): every block and link
@@ -162,6 +279,8 @@ impl Reshaped {
         let plan = serde_json::to_string_pretty(&self.plan_json(tried)).map_err(std::io::Error::other)?;
         std::fs::write(tmp.join("plan.json"), plan)?;
         std::fs::write(tmp.join("replay.glb"), self.replay_glb()?)?;
+        std::fs::write(tmp.join("snapshots.svg"), self.snapshots_svg()?)?;
+        std::fs::write(tmp.join("tree.svg"), self.tree_svg())?;
         let old = parent.join(format!(".{leaf}.old-{}", std::process::id()));
         if dir.exists() {
             std::fs::rename(dir, &old)?;

@@ -6,8 +6,10 @@
 //! `plot.rs` (the field mapped to pixels with its axes, obstacles, start and goal; the legend;
 //! small SVG helpers), `tree.rs` (`tree.svg`), `snapshots.rs` (`snapshots.svg`: the frames
 //! it picks, their panels, the blocks drawn in their modules' colours), `sequence.rs`
-//! (`reconfiguration.svg`: a reconfiguration sequence, a panel per configuration).
+//! (`reconfiguration.svg`: a reconfiguration sequence, a panel per configuration), `legs.rs`
+//! (`tree.svg` of a plan in legs, a plan that changes shape).
 
+mod legs;
 mod plot;
 mod sequence;
 mod snapshots;
@@ -15,6 +17,8 @@ mod tree;
 
 pub use sequence::{SequencePanel, sequence_svg};
 pub use snapshots::MAX_SNAPSHOTS;
+pub(crate) use legs::legs_tree_svg;
+pub(crate) use snapshots::snapshots_page;
 
 use super::PlanRun;
 use crate::system::System;

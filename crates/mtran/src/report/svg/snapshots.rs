@@ -29,54 +29,9 @@ impl PlanRun {
     /// +Y) with the obstacles at true scale, so that its posture shows. Blocks are coloured
     /// by module, as in `replay.glb`.
     pub fn snapshots_svg(&self, system: &System) -> String {
-        let plot = Plot::new(system, LEFT, TOP, SCALE);
         let frames = self.snapshot_frames(system);
-        let rows = frames.len().div_ceil(PANELS_PER_ROW).max(1);
-        let (pw, ah, sh) = (PANEL_W * PANEL_SCALE, ABOVE_H * PANEL_SCALE, SIDE_H * PANEL_SCALE);
-        let (gap_x, gap_y) = (14.0, 40.0);
-        let panels_top = plot.y0 + plot.h + BOTTOM + 40.0;
-        let width = (plot.x0 + plot.w + RIGHT + LEGEND_W).max(LEFT + PANELS_PER_ROW as f64 * (pw + gap_x));
-        let height = panels_top + rows as f64 * (ah + sh + gap_y + 6.0) + 4.0;
-        let mut o = svg_header(width, height);
-        self.title(&mut o, system, "replay");
-        plot.axes(&mut o);
-        plot.obstacles(&mut o, &system.scenario.obstacles);
-        plot.start_goal(&mut o, system);
-        // The whole path, thin, under the frames.
-        let pts: Vec<String> = self
-            .replay
-            .steps
-            .iter()
-            .flat_map(|r| r.poses.iter())
-            .map(|p| format!("{:.1},{:.1}", plot.px(p.x), plot.py(p.y)))
-            .collect();
-        let _ = writeln!(
-            o,
-            "<polyline id=\"path\" points=\"{}\" fill=\"none\" stroke=\"{PATH_RED}\" stroke-width=\"1.2\" stroke-opacity=\"0.7\"/>",
-            pts.join(" ")
-        );
-        for (n, f) in frames.iter().enumerate() {
-            let _ = writeln!(o, "<g class=\"overview\" id=\"overview-{}\">", n + 1);
-            let all: Vec<usize> = (0..f.blocks.len()).collect();
-            let top = draw_blocks(&mut o, f, &all, &|p| (plot.px(p.x), plot.py(p.y)), 0.3);
-            badge(&mut o, top.0, top.1 - 9.0, n + 1);
-            o.push_str("</g>\n");
-        }
-        draw_legend(&mut o, plot.x0 + plot.w + RIGHT + 8.0, plot.y0, &snapshot_legend(system));
-        let _ = writeln!(
-            o,
-            "<text x=\"{LEFT}\" y=\"{:.1}\" {FONT} font-size=\"13\" font-weight=\"bold\">{} frames of the replay, each from above ({PANEL_W} u x {ABOVE_H} u around the robot) and from the side (X-Z, looking along +Y)</text>",
-            panels_top - 26.0,
-            frames.len()
-        );
-        for (n, f) in frames.iter().enumerate() {
-            let (row, col) = (n / PANELS_PER_ROW, n % PANELS_PER_ROW);
-            let x = LEFT + col as f64 * (pw + gap_x);
-            let y = panels_top + row as f64 * (ah + sh + gap_y + 6.0);
-            frame_panels(&mut o, system, f, n + 1, x, y);
-        }
-        o.push_str("</svg>\n");
-        o
+        let path: Vec<(f64, f64)> = self.replay.steps.iter().flat_map(|r| r.poses.iter()).map(|p| (p.x, p.y)).collect();
+        snapshots_page(system, &|o| self.title(o, system, "replay"), &path, &frames)
     }
 
     /// The frames drawn by `snapshots.svg`: up to [`MAX_SNAPSHOTS`] spread evenly over the
@@ -115,6 +70,54 @@ impl PlanRun {
         picked.dedup();
         picked.into_iter().map(|i| all[i]).collect()
     }
+}
+
+/// The page of `snapshots.svg`: `title`'s lines, the field from above with `path` (u) thin
+/// and the `frames` on it lightly, each numbered; then per frame its two panels
+/// ([`frame_panels`]). Blocks are coloured by their index in the frame (module `i / 2` of the
+/// system's robot).
+pub(crate) fn snapshots_page(system: &System, title: &dyn Fn(&mut String), path: &[(f64, f64)], frames: &[&Frame]) -> String {
+    let plot = Plot::new(system, LEFT, TOP, SCALE);
+    let rows = frames.len().div_ceil(PANELS_PER_ROW).max(1);
+    let (pw, ah, sh) = (PANEL_W * PANEL_SCALE, ABOVE_H * PANEL_SCALE, SIDE_H * PANEL_SCALE);
+    let (gap_x, gap_y) = (14.0, 40.0);
+    let panels_top = plot.y0 + plot.h + BOTTOM + 40.0;
+    let width = (plot.x0 + plot.w + RIGHT + LEGEND_W).max(LEFT + PANELS_PER_ROW as f64 * (pw + gap_x));
+    let height = panels_top + rows as f64 * (ah + sh + gap_y + 6.0) + 4.0;
+    let mut o = svg_header(width, height);
+    title(&mut o);
+    plot.axes(&mut o);
+    plot.obstacles(&mut o, &system.scenario.obstacles);
+    plot.start_goal(&mut o, system);
+    // The whole path, thin, under the frames.
+    let pts: Vec<String> = path.iter().map(|p| format!("{:.1},{:.1}", plot.px(p.0), plot.py(p.1))).collect();
+    let _ = writeln!(
+        o,
+        "<polyline id=\"path\" points=\"{}\" fill=\"none\" stroke=\"{PATH_RED}\" stroke-width=\"1.2\" stroke-opacity=\"0.7\"/>",
+        pts.join(" ")
+    );
+    for (n, f) in frames.iter().enumerate() {
+        let _ = writeln!(o, "<g class=\"overview\" id=\"overview-{}\">", n + 1);
+        let all: Vec<usize> = (0..f.blocks.len()).collect();
+        let top = draw_blocks(&mut o, f, &all, &|p| (plot.px(p.x), plot.py(p.y)), 0.3);
+        badge(&mut o, top.0, top.1 - 9.0, n + 1);
+        o.push_str("</g>\n");
+    }
+    draw_legend(&mut o, plot.x0 + plot.w + RIGHT + 8.0, plot.y0, &snapshot_legend(system));
+    let _ = writeln!(
+        o,
+        "<text x=\"{LEFT}\" y=\"{:.1}\" {FONT} font-size=\"13\" font-weight=\"bold\">{} frames of the replay, each from above ({PANEL_W} u x {ABOVE_H} u around the robot) and from the side (X-Z, looking along +Y)</text>",
+        panels_top - 26.0,
+        frames.len()
+    );
+    for (n, f) in frames.iter().enumerate() {
+        let (row, col) = (n / PANELS_PER_ROW, n % PANELS_PER_ROW);
+        let x = LEFT + col as f64 * (pw + gap_x);
+        let y = panels_top + row as f64 * (ah + sh + gap_y + 6.0);
+        frame_panels(&mut o, system, f, n + 1, x, y);
+    }
+    o.push_str("</svg>\n");
+    o
 }
 
 /// A frame's two panels at `(x, y)`: from above in a window of [`PANEL_W`] x [`ABOVE_H`] u

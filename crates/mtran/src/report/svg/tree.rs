@@ -70,7 +70,7 @@ impl PlanRun {
     }
 
     /// The model planner's searches on `plot`.
-    fn model_explored(&self, o: &mut String, plot: &Plot, legend: &mut Vec<(Swatch, String)>) {
+    pub(super) fn model_explored(&self, o: &mut String, plot: &Plot, legend: &mut Vec<(Swatch, String)>) {
         // Model edges of the first search (the plan from the start), merged when their ends
         // fall in the same 2 px cells.
         let first = &self.data.searches[0];

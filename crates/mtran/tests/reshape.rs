@@ -1,0 +1,154 @@
+//! Plans that change shape (`reconfigure: true`, [`mtran::reshape`]): the folded robot of
+//! `reshape_slot` cannot pass the slot and unfolds into a caterpillar to pass it, the change
+//! confirmed in physics and written with the plan; a change that does not pay is not made;
+//! a scenario whose structures cannot change into each other is refused; the plan is the same
+//! on any number of threads.
+
+use mtran::reshape::{Chosen, plan_changing_shape};
+use mtran::{Overrides, Scenario};
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn reshape_slot() -> Scenario {
+    Scenario::load(root().join("scenarios/structures/reshape_slot.ron")).unwrap()
+}
+
+#[test]
+fn the_folded_robot_unfolds_to_pass_the_slot_and_the_plan_says_so_in_every_output() {
+    let out = std::env::temp_dir().join(format!("mtran-reshape-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_plan"))
+        .args(["scenarios/structures/reshape_slot.ron", "--seed", "11", "--out"])
+        .arg(&out)
+        .current_dir(root())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{stderr}");
+    let plan: Value = serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
+    assert_eq!(plan["solved"], true, "{plan}");
+    assert_eq!(plan["structures_along"], serde_json::json!(["folded3", "caterpillar3"]));
+    assert_eq!(plan["counts"]["reconfigurations"], 1);
+    // Each motion makes one bond and releases one.
+    let motions = plan["counts"]["motions"].as_u64().unwrap();
+    assert!(motions >= 1);
+    assert_eq!(plan["counts"]["bond_changes"].as_u64().unwrap(), 2 * motions);
+    // folded3 alone was refused (2 u across at the slot's 2 u), and the plan kept changes.
+    let tried = plan["tried"].as_array().unwrap();
+    assert!(tried[0]["error"].as_str().unwrap().contains("no way from the start"), "{}", tried[0]);
+    assert_eq!(tried.iter().filter(|t| t["chosen"] == true).count(), 1);
+    let legs = plan["legs"].as_array().unwrap();
+    let kinds: Vec<&str> = legs.iter().map(|l| l["kind"].as_str().unwrap()).collect();
+    assert_eq!(kinds.last(), Some(&"locomotion"));
+    let change = legs.iter().find(|l| l["kind"] == "reconfiguration").unwrap();
+    let mut modules: Vec<&str> = change["modules"].as_array().unwrap().iter().map(|m| m.as_str().unwrap()).collect();
+    modules.sort_unstable();
+    assert_eq!(modules, ["C1", "C2", "C3"], "every module plays a part of the caterpillar");
+    for leg in legs {
+        let dir = out.join(leg["folder"].as_str().unwrap());
+        let own = if leg["kind"] == "locomotion" { "plan.json" } else { "reconfig.json" };
+        assert!(dir.join(own).exists(), "{}", dir.display());
+    }
+    // The last leg ends in the goal; the durations add up.
+    let seconds: f64 = legs.iter().map(|l| l["seconds"].as_f64().unwrap()).sum();
+    assert!((seconds - plan["path_seconds"].as_f64().unwrap()).abs() < 1e-9);
+    // replay.glb: three nodes per module (blocks A and B, the link) moving through the
+    // change without a jump: during the change no part moves more than 0.2 u between frames
+    // 1/30 s apart (the joints turn at 45 deg/s, 0.12 u a frame at the far end of the
+    // straightening chain; a part that changed places with another at a switch of bonds
+    // would move a block's length, 1 u). The gaits move blocks faster, so the locomotion is
+    // left out.
+    let (mut t0, mut t1) = (0.0, 0.0);
+    for leg in legs {
+        let s = leg["seconds"].as_f64().unwrap();
+        if leg["kind"] == "reconfiguration" {
+            t1 = t0 + s;
+            break;
+        }
+        t0 += s;
+    }
+    let bytes = std::fs::read(out.join("replay.glb")).unwrap();
+    let (doc, buffers) = crate::glb::read_glb(&bytes).expect("a valid glTF binary");
+    let names: Vec<String> = doc.nodes().take(9).map(|n| n.name().unwrap_or("").to_string()).collect();
+    assert_eq!(names, ["C1 A", "C1 B", "C1 link", "C2 A", "C2 B", "C2 link", "C3 A", "C3 B", "C3 link"]);
+    let anim = doc.animations().next().expect("the motion");
+    let mut largest = 0.0f32;
+    for ch in anim.channels() {
+        let reader = ch.reader(|b| Some(&buffers[b.index()]));
+        let times: Vec<f32> = reader.read_inputs().unwrap().collect();
+        if let Some(gltf::animation::util::ReadOutputs::Translations(t)) = reader.read_outputs() {
+            let t: Vec<[f32; 3]> = t.collect();
+            for (k, w) in t.windows(2).enumerate() {
+                if (times[k] as f64) < t0 || (times[k + 1] as f64) > t1 {
+                    continue;
+                }
+                let d = ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2) + (w[1][2] - w[0][2]).powi(2)).sqrt();
+                largest = largest.max(d);
+            }
+        }
+    }
+    let u = mtran::mtran_core::units::U as f32;
+    assert!(largest < 0.2 * u, "a part jumps {} u between frames", largest / u);
+    for svg in ["snapshots.svg", "tree.svg"] {
+        let text = std::fs::read_to_string(out.join(svg)).unwrap();
+        roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{svg}: {e}"));
+        assert!(text.contains("folded3") && text.contains("caterpillar3"), "{svg} names both structures");
+    }
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn a_change_that_does_not_pay_is_not_made_and_the_plan_is_the_same_on_any_number_of_threads() {
+    // The goal 4 u behind it in the open, where folded3's fastest gait (backward, 2.7 u a
+    // step) takes it in a few steps, sooner than the change alone (8 s) would take.
+    let mut s = reshape_slot();
+    s.obstacles.clear();
+    s.goal.pose = (-4.0, 0.0, 180.0);
+    s.planner.termination.seed = 11;
+    let tried = plan_changing_shape(&s, &Overrides::default()).unwrap();
+    assert_eq!(tried.chosen(), Some(Chosen::Alone));
+    let alone = tried.alone.as_ref().unwrap();
+    let changed = tried.changes.iter().filter_map(|c| c.2.as_ref().ok()).filter(|p| p.solved());
+    for p in changed {
+        assert!(p.seconds() >= alone.seconds(), "{} s with a change against {} s without", p.seconds(), alone.seconds());
+    }
+    // reshape_slot, seed 12, on one thread and on two: the same plan, bit for bit.
+    let mut slot = reshape_slot();
+    slot.planner.termination.seed = 12;
+    let end = |threads: usize| {
+        let o = Overrides::default().with("threads", threads).unwrap();
+        let tried = plan_changing_shape(&slot, &o).unwrap();
+        let Some(Chosen::Change(k)) = tried.chosen() else { panic!("reshape_slot is solved by a change") };
+        let p = tried.changes[k].2.as_ref().unwrap();
+        let last = p.after.run.replay.steps.last().unwrap().end.clone();
+        (p.path_steps(), p.change.motions.len(), last.joint_coords, last.root_pose)
+    };
+    assert_eq!(end(1), end(2));
+}
+
+#[test]
+fn structures_that_cannot_change_into_each_other_are_refused_with_what_is_wrong() {
+    let mut s = reshape_slot();
+    s.robots.truncate(1);
+    let e = plan_changing_shape(&s, &Overrides::default()).err().unwrap().to_string();
+    assert!(e.contains("at least two structures"), "{e}");
+    let mut s = reshape_slot();
+    s.robots[1].robot = mtran::RobotSource::Builtin("caterpillar5".into());
+    let e = plan_changing_shape(&s, &Overrides::default()).err().unwrap().to_string();
+    assert!(e.contains("folded3 has 3 modules and caterpillar5 5"), "{e}");
+    // From the command line: exit 2 and the same message.
+    let dir = std::env::temp_dir().join(format!("mtran-reshape-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/structures/reshape_slot.ron")).unwrap();
+    let bad = dir.join("bad.ron");
+    std::fs::write(&bad, text.replace("Builtin(\"caterpillar3\")", "Builtin(\"caterpillar5\")")).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_plan")).arg(&bad).arg("--out").arg(dir.join("out")).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("every structure needs as many as the first"));
+    assert!(!dir.join("out").exists(), "nothing is written");
+    let _ = std::fs::remove_dir_all(&dir);
+}
