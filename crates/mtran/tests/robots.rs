@@ -81,16 +81,23 @@ fn simulate_lists_the_robots_and_settles_each_one_still() {
 }
 
 #[test]
-fn every_structure_scenario_has_its_shipped_model_and_the_selections_offer_three() {
+fn every_structure_scenario_has_its_shipped_models_and_offers_its_structures() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/structures");
     let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
     files.sort();
-    assert_eq!(files.len(), 11, "{files:?}");
+    assert_eq!(files.len(), 12, "{files:?}");
     for f in &files {
         let s = Scenario::load(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let structures = s.structures();
-        let selection = f.file_name().unwrap().to_string_lossy().starts_with("select_");
-        assert_eq!(structures.len(), if selection { 4 } else { 1 }, "{}", f.display());
+        let name = f.file_name().unwrap().to_string_lossy().to_string();
+        let offered = if name.starts_with("select_") {
+            4
+        } else if name.starts_with("reshape_") {
+            2
+        } else {
+            1
+        };
+        assert_eq!(structures.len(), offered, "{}", f.display());
         for st in structures {
             let robot = st.robot.clone();
             let system = System::new(st).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
