@@ -47,7 +47,7 @@ for name in sorted({r[0] for r in runs}):
         walls.append(float(wall))
         if "legs" in p:
             change = next(l for l in p["legs"] if l["kind"] == "reconfiguration")
-            where = "at the start" if p["switch"]["at_start"] else "at ({:.1}, {:.1})".format(*p["switch"]["pose"][:2])
+            where = "at the start" if p["switch"]["at_start"] else "at ({:.1f}, {:.1f})".format(*p["switch"]["pose"][:2])
             kept = f"{change['from']} to {change['to']} {where}"
             c = p["counts"]
             cells = [kept, c["path_steps"], c["motions"], c["bond_changes"], f"{p['path_seconds']:.0f}"]

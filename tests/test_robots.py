@@ -89,3 +89,15 @@ def test_learn_on_ray_gives_the_local_result(tmp_path: Path, ray_cluster: object
     ).read_text()
     with pytest.raises(ValueError, match="executor must be"):
         mtran.learn(robot, tmp_path / "x", executor="dask", **small)
+
+
+def test_a_folded_robot_unfolds_to_pass_the_slot(tmp_path: Path) -> None:
+    scenario = mtran.Scenario.load(Path(__file__).parent.parent / "scenarios" / "structures" / "reshape_slot.ron")
+    plan = mtran.plan_changing_shape(scenario, seed=11, out=tmp_path / "out")
+    assert plan["solved"] and plan["structures_along"] == ["folded3", "caterpillar3"]
+    assert plan["counts"]["reconfigurations"] == 1
+    assert plan["counts"]["bond_changes"] == 2 * plan["counts"]["motions"]
+    change = next(leg for leg in plan["legs"] if leg["kind"] == "reconfiguration")
+    assert sorted(change["modules"]) == ["C1", "C2", "C3"]
+    assert "no way from the start" in plan["tried"][0]["error"]
+    assert (tmp_path / "out" / "replay.glb").exists() and (tmp_path / "out" / "plan.json").exists()

@@ -34,6 +34,7 @@ __all__ = [
     "default_config",
     "plan",
     "reference_config",
+    "plan_changing_shape",
     "planner_params",
     "generate",
 ]
@@ -412,6 +413,13 @@ def plan(
     untrusted: Optional[bool] = None,
 ) -> PlanResult: ...
 
+def plan_changing_shape(
+    scenario: Scenario,
+    *,
+    out: Optional[_Path] = None,
+    model_dir: Optional[_Path] = None,
+    **settings: Any,
+) -> dict[str, Any]: ...
 def planner_params() -> list[dict[str, Any]]: ...
 def generate(family: str, count: int, seed: int, out: _Path) -> dict[str, Any]: ...
 
