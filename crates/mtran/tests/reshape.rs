@@ -152,3 +152,25 @@ fn structures_that_cannot_change_into_each_other_are_refused_with_what_is_wrong(
     assert!(!dir.join("out").exists(), "nothing is written");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_sweep_counts_the_changes_of_shape_of_each_run() {
+    let dir = std::env::temp_dir().join(format!("mtran-reshape-sweep-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = root().join("scenarios/structures/reshape_slot.ron");
+    let sweep = format!(
+        "(name: \"reshape\", scenarios: [{:?}], planners: [(name: \"default\")], seeds: (first: 11, count: 1))",
+        scenario.display().to_string()
+    );
+    std::fs::write(dir.join("sweep.ron"), sweep).unwrap();
+    let spec = mtran::bench::BenchSpec::load(dir.join("sweep.ron")).unwrap();
+    let key = spec.runs()[0];
+    let r = mtran::bench::run_one(&spec, &key, None).unwrap();
+    assert!(r.solved && r.replay_confirmed, "{r:?}");
+    assert_eq!((r.reconfigurations, r.bond_changes), (1, 4), "{r:?}");
+    assert!(r.path_steps > 0 && r.rollouts > 0);
+    let csv = mtran::bench::csv(&[&r]);
+    assert!(csv.lines().next().unwrap().ends_with("replay_confirmed,reconfigurations,bond_changes"));
+    assert!(csv.lines().nth(1).unwrap().ends_with("true,1,4"), "{csv}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

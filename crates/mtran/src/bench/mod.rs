@@ -60,6 +60,13 @@ pub struct RunRecord {
     /// Whether the replay of the path confirms it ([`crate::Replay::confirms`]: run to its
     /// end, in the goal, touching nothing).
     pub replay_confirmed: bool,
+    /// Changes of shape in the plan kept ([`crate::reshape`]; 0 for a scenario that allows
+    /// none).
+    #[serde(default)]
+    pub reconfigurations: usize,
+    /// Bonds made and released by those changes.
+    #[serde(default)]
+    pub bond_changes: usize,
 }
 
 impl RunRecord {
@@ -84,6 +91,8 @@ impl RunRecord {
             path_steps: 0,
             solution_length: 0.0,
             replay_confirmed: false,
+            reconfigurations: 0,
+            bond_changes: 0,
         }
     }
 
@@ -121,6 +130,10 @@ pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) 
             config.name
         )));
     }
+    let configured = spec.configured(spec.scenario(key.scenario)?, config);
+    if configured.reconfigure {
+        return run_reshaping(spec, key, &configured, cancel);
+    }
     let (system, overrides, settings) = run_setup(spec, key, cancel)?;
     let start = match system.start(Start::Seeded(&settings)) {
         Ok(s) => s,
@@ -134,22 +147,21 @@ pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) 
         Err(e) => return Err(e),
     };
     let run = system.run(start, &overrides, &mut |_| {})?;
+    Ok(record_of(&system, &run, &config.name, key.seed))
+}
+
+/// The record of one plain run.
+fn record_of(system: &System, run: &crate::PlanRun, planner: &str, seed: u64) -> RunRecord {
     let s = &run.solution;
-    let poses: Vec<[f64; 2]> = s
-        .path
-        .iter()
-        .map(|&v| {
-            let p = run.data.vertices[v].state.pose;
-            [p.x, p.y]
-        })
-        .collect();
-    let length = poses.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum();
-    let end = poses.last().copied().unwrap_or([run.start.pose.x, run.start.pose.y]);
+    let end = s.path.last().map_or([run.start.pose.x, run.start.pose.y], |&v| {
+        let p = run.data.vertices[v].state.pose;
+        [p.x, p.y]
+    });
     let goal = system.goal;
-    Ok(RunRecord {
+    RunRecord {
         scenario: system.scenario.name.clone(),
-        planner: config.name.clone(),
-        seed: key.seed,
+        planner: planner.to_string(),
+        seed,
         solved: run.solved(),
         status: s.status.name().to_string(),
         stop: s.stop.map(|x| format!("{x:?}")),
@@ -161,9 +173,76 @@ pub fn run_one(spec: &BenchSpec, key: &RunKey, cancel: Option<Arc<AtomicBool>>) 
         rollouts: s.rollouts,
         graph_states: run.data.vertices.len(),
         path_steps: run.path_inputs().len(),
-        solution_length: length,
+        solution_length: path_length(run),
         replay_confirmed: run.replay.confirms(),
-    })
+        reconfigurations: 0,
+        bond_changes: 0,
+    }
+}
+
+/// Length of Module 1's path over the ground through the path's states, u.
+fn path_length(run: &crate::PlanRun) -> f64 {
+    let poses: Vec<[f64; 2]> = run
+        .solution
+        .path
+        .iter()
+        .map(|&v| {
+            let p = run.data.vertices[v].state.pose;
+            [p.x, p.y]
+        })
+        .collect();
+    poses.windows(2).map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1])).sum()
+}
+
+/// A run of a scenario that allows changes of shape: [`crate::reshape::plan_changing_shape`],
+/// the plan kept recorded (both legs' counts and times added up, the change's motions'
+/// rollouts not counted as planning rollouts; `reconfigurations` and `bond_changes` set).
+fn run_reshaping(
+    spec: &BenchSpec,
+    key: &RunKey,
+    scenario: &crate::Scenario,
+    cancel: Option<Arc<AtomicBool>>,
+) -> Result<RunRecord, ScenarioError> {
+    use crate::reshape::{Chosen, plan_changing_shape};
+    let t0 = std::time::Instant::now();
+    let mut settings = spec.settings.clone();
+    settings.extend([("seed", Value::Int(key.seed)), ("threads", Value::Int(spec.threads_per_run as u64))]);
+    let overrides = Overrides { settings, cancel, ..Default::default() };
+    let tried = plan_changing_shape(scenario, &overrides)?;
+    let planner = &spec.planners[key.planner].name;
+    let chosen = tried.chosen().or_else(|| tried.alone.as_ref().ok().map(|_| Chosen::Alone));
+    let p = match chosen {
+        Some(Chosen::Change(k)) => tried.changes[k].2.as_ref().map_err(|e| ScenarioError::Bench(e.clone()))?,
+        Some(Chosen::Alone) => {
+            let l = tried.alone.as_ref().map_err(|e| ScenarioError::Bench(e.clone()))?;
+            return Ok(record_of(&l.system, &l.run, planner, key.seed));
+        }
+        None => {
+            let (x, y, _) = scenario.start;
+            let distance = scenario.goal.region().errors(x, y, 0.0).0;
+            let mut r = RunRecord::unstarted(scenario.name.clone(), planner.clone(), key.seed, distance);
+            r.status = "no_plan".into();
+            r.wall_time = t0.elapsed().as_secs_f64();
+            return Ok(r);
+        }
+    };
+    let mut r = record_of(&p.after.system, &p.after.run, planner, key.seed);
+    r.scenario = scenario.name.clone();
+    if let Some(b) = &p.before {
+        let s = &b.run.solution;
+        r.time += s.elapsed.as_secs_f64();
+        r.propagation_time += s.propagation_time.as_secs_f64();
+        r.iterations += s.iterations;
+        r.rollouts += s.rollouts;
+        r.graph_states += b.run.data.vertices.len();
+        r.path_steps += b.run.path_inputs().len();
+        r.solution_length += path_length(&b.run);
+    }
+    r.time += p.change.search_seconds;
+    r.wall_time = t0.elapsed().as_secs_f64();
+    r.reconfigurations = 1;
+    r.bond_changes = p.change.bond_changes();
+    Ok(r)
 }
 
 /// Where a finished run's record is kept under the sweep's output folder `out`.

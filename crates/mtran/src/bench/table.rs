@@ -5,7 +5,7 @@ use super::{BenchSpec, RunRecord};
 use std::fmt::Write as _;
 
 /// The CSV columns, in order.
-const COLUMNS: &str = "scenario,planner,seed,solved,status,stop,goal_distance,time,wall_time,propagation_time,iterations,rollouts,graph_states,path_steps,solution_length,replay_confirmed";
+const COLUMNS: &str = "scenario,planner,seed,solved,status,stop,goal_distance,time,wall_time,propagation_time,iterations,rollouts,graph_states,path_steps,solution_length,replay_confirmed,reconfigurations,bond_changes";
 
 /// `runs.csv`: a header and one row per record.
 pub fn csv(records: &[&RunRecord]) -> String {
@@ -14,7 +14,7 @@ pub fn csv(records: &[&RunRecord]) -> String {
     for r in records {
         let _ = writeln!(
             o,
-            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+            "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
             r.scenario,
             r.planner,
             r.seed,
@@ -30,7 +30,9 @@ pub fn csv(records: &[&RunRecord]) -> String {
             r.graph_states,
             r.path_steps,
             r.solution_length,
-            r.replay_confirmed
+            r.replay_confirmed,
+            r.reconfigurations,
+            r.bond_changes
         );
     }
     o
