@@ -13,6 +13,7 @@ mod generate;
 mod learn;
 mod oscillators;
 mod plan;
+mod reshape;
 mod sim;
 mod state;
 

@@ -19,7 +19,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 #[pyclass(name = "Scenario", module = "mtran", frozen)]
 #[derive(Clone)]
 pub struct PyScenario {
-    inner: Scenario,
+    pub(crate) inner: Scenario,
 }
 
 fn json_of(obj: &Bound<'_, PyAny>) -> PyResult<String> {
@@ -405,74 +405,8 @@ fn plan(
     Ok(PyPlanResult { system, run })
 }
 
-/// Plans a scenario whose robot may change its shape (`reconfigure: true`): its first
-/// structure alone and each change of shape into another offered structure side by side
-/// (`mtran::reshape::plan_changing_shape`), keeping the solved plan of the shortest duration
-/// (the first structure alone among equals). Returns the kept plan's `plan.json` as a dict:
-/// `solved`, `structures_along`, `counts` (`path_steps`, `reconfigurations`,
-/// `bond_changes`, `motions`), `legs` (each locomotion's robot and steps, the change's
-/// sequence and the module playing each part of the new structure), `tried` (every plan
-/// tried and why it was or was not kept); a plan that keeps its shape has the keys of a plain
-/// run's `plan.json` and `tried`. With `out`, also writes the plan's files there as the
-/// `plan` command does. Keyword arguments override planner parameters as for `plan()`.
-/// Raises `ScenarioError` when the structures cannot change into each other or nothing could
-/// be planned; releases the GIL; Ctrl-C stops it with `KeyboardInterrupt`.
-#[pyfunction]
-#[pyo3(signature = (scenario, *, out = None, model_dir = None, **settings))]
-fn plan_changing_shape<'py>(
-    py: Python<'py>,
-    scenario: &PyScenario,
-    out: Option<PathBuf>,
-    model_dir: Option<PathBuf>,
-    settings: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    use mtran::reshape::Chosen;
-    let cancel = Arc::new(AtomicBool::new(false));
-    let mut overrides = Overrides {
-        cancel: Some(cancel.clone()),
-        cancel_replay: Some(cancel.clone()),
-        model_dir,
-        ..Default::default()
-    };
-    for (k, v) in settings.into_iter().flat_map(|d| d.iter()) {
-        let name: String = k.extract()?;
-        if !v.is_none() {
-            overrides.set(&name, setting_value(&name, &v)?).map_err(pyo3::exceptions::PyTypeError::new_err)?;
-        }
-    }
-    let scenario = scenario.inner.clone();
-    let text = interruptible(py, &cancel, move || -> Result<String, String> {
-        let tried = mtran::reshape::plan_changing_shape(&scenario, &overrides).map_err(|e| e.to_string())?;
-        let names: Vec<String> =
-            scenario.structures().iter().map(|s| s.robot().map_or_else(|_| String::new(), |r| r.name().into())).collect();
-        let rows = tried.rows(&names);
-        let plan = match tried.chosen().or_else(|| tried.alone.as_ref().ok().map(|_| Chosen::Alone)) {
-            Some(Chosen::Alone) => {
-                let l = tried.alone.as_ref().map_err(Clone::clone)?;
-                if let Some(dir) = &out {
-                    l.run.write(&l.system, dir).map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
-                }
-                let mut v = l.run.plan_json(&l.system);
-                v["tried"] = rows;
-                v
-            }
-            Some(Chosen::Change(k)) => {
-                let p = tried.changes[k].2.as_ref().map_err(Clone::clone)?;
-                if let Some(dir) = &out {
-                    p.write(dir, rows.clone()).map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
-                }
-                p.plan_json(rows)
-            }
-            None => return Err(format!("no plan for this scenario: {rows}")),
-        };
-        Ok(plan.to_string())
-    })?
-    .map_err(ScenarioError::new_err)?;
-    py.import("json")?.call_method1("loads", (text,))
-}
-
 /// The Python value of keyword argument `name` as the declared parameter's type.
-fn setting_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<mtran::mtran_rrt::Value> {
+pub(crate) fn setting_value(name: &str, v: &Bound<'_, PyAny>) -> PyResult<mtran::mtran_rrt::Value> {
     use mtran::mtran_rrt::{Value, settings::table::Type};
     let p = mtran::mtran_rrt::settings::param(name).ok_or_else(|| {
         let names: Vec<&str> = mtran::mtran_rrt::PARAMS.iter().map(|p| p.name).collect();
@@ -594,7 +528,7 @@ pub(crate) fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyReplay>()?;
     m.add_class::<PyPlanResult>()?;
     m.add_function(wrap_pyfunction!(plan, m)?)?;
-    m.add_function(wrap_pyfunction!(plan_changing_shape, m)?)?;
+    m.add_function(wrap_pyfunction!(crate::reshape::plan_changing_shape, m)?)?;
     m.add_function(wrap_pyfunction!(build_model, m)?)?;
     m.add_function(wrap_pyfunction!(planner_params, m)?)?;
     Ok(())

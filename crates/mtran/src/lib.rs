@@ -34,9 +34,9 @@ pub mod model;
 pub mod overrides;
 pub mod planners;
 pub mod reconfig;
-pub mod reshape;
 pub mod replay;
 pub mod report;
+pub mod reshape;
 pub mod scenario;
 pub mod system;
 

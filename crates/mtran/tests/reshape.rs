@@ -86,7 +86,8 @@ fn the_folded_robot_unfolds_to_pass_the_slot_and_the_plan_says_so_in_every_outpu
                 if (times[k] as f64) < t0 || (times[k + 1] as f64) > t1 {
                     continue;
                 }
-                let d = ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2) + (w[1][2] - w[0][2]).powi(2)).sqrt();
+                let d =
+                    ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2) + (w[1][2] - w[0][2]).powi(2)).sqrt();
                 largest = largest.max(d);
             }
         }
@@ -114,7 +115,12 @@ fn a_change_that_does_not_pay_is_not_made_and_the_plan_is_the_same_on_any_number
     let alone = tried.alone.as_ref().unwrap();
     let changed = tried.changes.iter().filter_map(|c| c.2.as_ref().ok()).filter(|p| p.solved());
     for p in changed {
-        assert!(p.seconds() >= alone.seconds(), "{} s with a change against {} s without", p.seconds(), alone.seconds());
+        assert!(
+            p.seconds() >= alone.seconds(),
+            "{} s with a change against {} s without",
+            p.seconds(),
+            alone.seconds()
+        );
     }
     // reshape_slot, seed 12, on one thread and on two: the same plan, bit for bit.
     let mut slot = reshape_slot();

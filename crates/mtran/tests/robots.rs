@@ -48,7 +48,10 @@ fn another_robots_input_set_is_refused_naming_the_parameters() {
     let s = Scenario::from_ron(&open_field("walker", r#"Builtin("table1")"#), "w.ron").unwrap();
     let e = System::new(s).err().unwrap();
     assert!(matches!(e, ScenarioError::UnknownRobot(_)), "{e}");
-    assert!(e.to_string().contains("nine_module, caterpillar9, caterpillar5, caterpillar3, mini_walker, folded5, folded3"), "{e}");
+    assert!(
+        e.to_string().contains("nine_module, caterpillar9, caterpillar5, caterpillar3, mini_walker, folded5, folded3"),
+        "{e}"
+    );
     assert_eq!(InputSet::table1().space(), Robot::nine_module().space());
 }
 

@@ -43,8 +43,10 @@ pub fn write_glb_changing(stretches: &[Stretch<'_>], around: &Surroundings) -> s
             .map(|n| s.modules.iter().position(|m| m == n))
             .collect::<Option<_>>()
             .ok_or_else(|| std::io::Error::other("a stretch of the motion lacks one of the robot's modules"))?;
-        let links: Vec<usize> =
-            index.iter().map(|&i| s.sim.robot().bodies().iter().position(|b| b.link_of == Some(i)).unwrap_or(0)).collect();
+        let links: Vec<usize> = index
+            .iter()
+            .map(|&i| s.sim.robot().bodies().iter().position(|b| b.link_of == Some(i)).unwrap_or(0))
+            .collect();
         let places = s.sim.block_placements();
         for f in &s.frames {
             if frames.last().is_some_and(|l| f.time <= l.time) {
@@ -65,11 +67,9 @@ pub fn write_glb_changing(stretches: &[Stretch<'_>], around: &Surroundings) -> s
     for (m, name) in names.iter().enumerate() {
         let block = b.material(&format!("module {}", m + 1), module_colour(m, 1.0));
         let link = b.material(&format!("module {} link", m + 1), module_colour(m, 0.55));
-        for (part, mesh, mat) in [
-            ("A", block_mesh(-1.0), block),
-            ("B", block_mesh(1.0), block),
-            ("link", link_mesh(), link),
-        ] {
+        for (part, mesh, mat) in
+            [("A", block_mesh(-1.0), block), ("B", block_mesh(1.0), block), ("link", link_mesh(), link)]
+        {
             let node = format!("{name} {part}");
             let prim = b.primitive(&mesh.in_file_frame(), mat);
             let mesh = b.mesh(&node, vec![prim]);

@@ -255,14 +255,8 @@ pub fn plan_pivot_until(
     // The robot tips when the held block does (the module's other block and what it carries
     // turn by design, the reference module among them, maybe).
     let tip_block = Some(2 * m + held.index());
-    let options = RolloutOptions {
-        docks: &docks,
-        dock_after: path.duration(),
-        stop,
-        tip_block,
-        record_hz: settings.record_hz,
-        ..Default::default()
-    };
+    let options =
+        RolloutOptions { docks: &docks, dock_after: path.duration(), stop, tip_block, record_hz: settings.record_hz };
     let rollout = sim.follow(state, &path, settings.hold_s, &options)?;
     if let Some(why) = rollout.invalid {
         let why = match why {

@@ -8,8 +8,8 @@ mod glb;
 mod json;
 mod svg;
 
-pub use svg::{MAX_SNAPSHOTS, SequencePanel, sequence_svg};
 pub(crate) use glb::surroundings;
+pub use svg::{MAX_SNAPSHOTS, SequencePanel, sequence_svg};
 pub(crate) use svg::{legs_tree_svg, snapshots_page};
 
 use crate::replay::{Replay, UnderStep};

@@ -3,7 +3,9 @@
 //! confirmed motion by motion), the target's network taking over, and its joints driven to
 //! the target's assembled angles.
 
-use crate::reconfig::{Motion, MotionSettings, ReconfigError, SearchSettings, Sequence, confirm_prefix, plan_reconfiguration_to};
+use crate::reconfig::{
+    Motion, MotionSettings, ReconfigError, SearchSettings, Sequence, confirm_prefix, plan_reconfiguration_to,
+};
 use mtran_core::robot::BondChange;
 use mtran_sim::{JointPath, Rollout, RolloutOptions, SimError, SimState, Simulator};
 use std::time::Instant;
@@ -68,7 +70,7 @@ pub enum ChangeError {
         /// The structure to become.
         to: String,
         /// Why.
-        source: ReconfigError,
+        source: Box<ReconfigError>,
     },
     /// A move to the assembled angles touched something or tipped the robot.
     #[error("{structure}: driving the joints to its assembled angles is not valid there ({why})")]
@@ -112,7 +114,9 @@ fn assemble(
     let r = sim.follow(state, &path, ASSEMBLE_HOLD_S, &options)?;
     match &r.invalid {
         None => Ok(r),
-        Some(why) => Err(ChangeError::Assemble { structure: sim.robot_of(state)?.name().to_string(), why: why.to_string() }),
+        Some(why) => {
+            Err(ChangeError::Assemble { structure: sim.robot_of(state)?.name().to_string(), why: why.to_string() })
+        }
     }
 }
 
@@ -132,7 +136,8 @@ pub fn change_shape(
     stop: Option<&dyn Fn() -> bool>,
 ) -> Result<Change, ChangeError> {
     let names = (from.robot().name().to_string(), to.robot().name().to_string());
-    let reconfig = |source| ChangeError::Reconfig { from: names.0.clone(), to: names.1.clone(), source };
+    let reconfig =
+        |source| ChangeError::Reconfig { from: names.0.clone(), to: names.1.clone(), source: Box::new(source) };
     let prepare = assemble(from, state, record_hz, stop)?;
     let t0 = Instant::now();
     let sequence = match known {
@@ -151,14 +156,5 @@ pub fn change_shape(
     let desc = taken.topology.take().expect("a structure that took over is carried in the state");
     let modules: Vec<String> = desc.modules.iter().map(|m| m.name.clone()).collect();
     let assemble = assemble(to, &taken, record_hz, stop)?;
-    Ok(Change {
-        from: names.0,
-        to: names.1,
-        prepare,
-        sequence,
-        motions,
-        assemble,
-        modules,
-        search_seconds,
-    })
+    Ok(Change { from: names.0, to: names.1, prepare, sequence, motions, assemble, modules, search_seconds })
 }

@@ -250,7 +250,8 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
 fn check_structures(structures: &[Scenario]) -> Result<(), ScenarioError> {
     if structures.len() < 2 {
         return Err(ScenarioError::Reconfigure(
-            "a robot that may change its shape needs at least two structures in `robots` (it starts as the first)".into(),
+            "a robot that may change its shape needs at least two structures in `robots` (it starts as the first)"
+                .into(),
         ));
     }
     let first = structures[0].robot()?;

@@ -8,8 +8,8 @@ use crate::reconfig::{sequence_json, sequence_panels};
 use crate::report::sequence_svg;
 use mtran_core::robot::Robot;
 use mtran_sim::{BodyFrame, Frame, SimError, Simulator};
-use std::fmt::Write as _;
 use serde_json::{Value, json};
+use std::fmt::Write as _;
 use std::path::Path;
 
 /// An owned stretch of the motion: a structure's simulator, who plays its modules, its frames.
@@ -33,7 +33,9 @@ impl Reshaped {
     fn stretches(&self) -> Result<Vec<Owned>, SimError> {
         let home = &self.home.sim;
         let names = |r: &Robot| r.description().modules.iter().map(|m| m.name.clone()).collect::<Vec<_>>();
-        let again = |sim: &Simulator| Simulator::new(sim.robot().clone(), *sim.config(), sim.obstacles().to_vec(), sim.bounds());
+        let again = |sim: &Simulator| {
+            Simulator::new(sim.robot().clone(), *sim.config(), sim.obstacles().to_vec(), sim.bounds())
+        };
         let of = |d: &mtran_core::robot::RobotDescription| -> Result<Owned, SimError> {
             let robot = Robot::new(d.clone()).map_err(SimError::Rebond)?;
             let n = names(&robot);
@@ -47,7 +49,8 @@ impl Reshaped {
         let mut at = None;
         for m in &self.change.motions {
             let t = m.rollout.bond_changes.first().map_or(f64::INFINITY, |e| e.time);
-            let (pre, post): (Vec<BodyFrame>, Vec<BodyFrame>) = m.rollout.bodies.iter().cloned().partition(|f| f.time <= t);
+            let (pre, post): (Vec<BodyFrame>, Vec<BodyFrame>) =
+                m.rollout.bodies.iter().cloned().partition(|f| f.time <= t);
             let mut before = match at {
                 None => (again(home)?, names(home.robot()), vec![]),
                 Some(d) => of(d)?,
@@ -139,7 +142,11 @@ impl Reshaped {
         );
         let esc = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
         let font = "font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\"";
-        let _ = writeln!(o, "<text id=\"title\" x=\"58\" y=\"20\" {font} font-size=\"15\" font-weight=\"bold\">{}</text>", esc(&line1));
+        let _ = writeln!(
+            o,
+            "<text id=\"title\" x=\"58\" y=\"20\" {font} font-size=\"15\" font-weight=\"bold\">{}</text>",
+            esc(&line1)
+        );
         let _ = writeln!(o, "<text x=\"58\" y=\"38\" {font} font-size=\"12\" fill=\"#444\">{}</text>", esc(&line2));
     }
 
@@ -167,7 +174,9 @@ impl Reshaped {
         want.sort_by(f64::total_cmp);
         let mut picked: Vec<usize> = want
             .iter()
-            .filter_map(|&t| (0..frames.len()).min_by(|&x, &y| (frames[x].time - t).abs().total_cmp(&(frames[y].time - t).abs())))
+            .filter_map(|&t| {
+                (0..frames.len()).min_by(|&x, &y| (frames[x].time - t).abs().total_cmp(&(frames[y].time - t).abs()))
+            })
             .collect();
         picked.dedup();
         let shown: Vec<&Frame> = picked.iter().map(|&i| &frames[i]).collect();
@@ -189,8 +198,10 @@ impl Reshaped {
     /// start and goal.
     pub fn replay_glb(&self) -> std::io::Result<Vec<u8>> {
         let owned = self.stretches().map_err(std::io::Error::other)?;
-        let stretches: Vec<Stretch<'_>> =
-            owned.iter().map(|(sim, modules, frames)| Stretch { sim, modules: modules.clone(), frames: frames.clone() }).collect();
+        let stretches: Vec<Stretch<'_>> = owned
+            .iter()
+            .map(|(sim, modules, frames)| Stretch { sim, modules: modules.clone(), frames: frames.clone() })
+            .collect();
         write_glb_changing(&stretches, &crate::report::surroundings(&self.home))
     }
 
@@ -271,7 +282,8 @@ impl Reshaped {
         let change = tmp.join("legs").join(&change_dir);
         std::fs::create_dir_all(&change)?;
         let c = &self.change;
-        let seq = serde_json::to_string_pretty(&sequence_json(&c.sequence, &c.motions)).map_err(std::io::Error::other)?;
+        let seq =
+            serde_json::to_string_pretty(&sequence_json(&c.sequence, &c.motions)).map_err(std::io::Error::other)?;
         std::fs::write(change.join("reconfig.json"), seq)?;
         let panels = sequence_panels(&self.home.sim, &c.prepare.end, &c.motions).map_err(std::io::Error::other)?;
         let title = format!("{} to {}: {} motions, each confirmed in physics", c.from, c.to, c.motions.len());

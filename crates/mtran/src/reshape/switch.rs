@@ -49,8 +49,10 @@ pub fn sweep_of(
     let settled = a.rollout(&s0, &a.robot().hold_params(), 1.0, &RolloutOptions { stop, ..Default::default() })?;
     let (at, start) = (settled.final_pose(), settled.end);
     let change = change_shape(&a, &start, &b, None, settings, None, stop)?;
-    let rollouts: Vec<&Rollout> =
-        std::iter::once(&change.prepare).chain(change.motions.iter().map(|m| &m.rollout)).chain([&change.assemble]).collect();
+    let rollouts: Vec<&Rollout> = std::iter::once(&change.prepare)
+        .chain(change.motions.iter().map(|m| &m.rollout))
+        .chain([&change.assemble])
+        .collect();
     let mut points = Vec::new();
     for r in rollouts {
         for f in &r.frames {

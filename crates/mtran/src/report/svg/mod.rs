@@ -15,9 +15,9 @@ mod sequence;
 mod snapshots;
 mod tree;
 
+pub(crate) use legs::legs_tree_svg;
 pub use sequence::{SequencePanel, sequence_svg};
 pub use snapshots::MAX_SNAPSHOTS;
-pub(crate) use legs::legs_tree_svg;
 pub(crate) use snapshots::snapshots_page;
 
 use super::PlanRun;

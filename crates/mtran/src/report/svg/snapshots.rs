@@ -76,7 +76,12 @@ impl PlanRun {
 /// and the `frames` on it lightly, each numbered; then per frame its two panels
 /// ([`frame_panels`]). Blocks are coloured by their index in the frame (module `i / 2` of the
 /// system's robot).
-pub(crate) fn snapshots_page(system: &System, title: &dyn Fn(&mut String), path: &[(f64, f64)], frames: &[&Frame]) -> String {
+pub(crate) fn snapshots_page(
+    system: &System,
+    title: &dyn Fn(&mut String),
+    path: &[(f64, f64)],
+    frames: &[&Frame],
+) -> String {
     let plot = Plot::new(system, LEFT, TOP, SCALE);
     let rows = frames.len().div_ceil(PANELS_PER_ROW).max(1);
     let (pw, ah, sh) = (PANEL_W * PANEL_SCALE, ABOVE_H * PANEL_SCALE, SIDE_H * PANEL_SCALE);
