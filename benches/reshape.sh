@@ -27,6 +27,18 @@ for f in $(grep -l "reconfigure: true" scenarios/*.ron scenarios/structures/*.ro
         echo "$name $s $code $(echo "$t1 - $t0" | bc)" >> "$out/runs.txt"
     done
 done
+# The same plan on 1, 2 and 8 threads: every locomotion leg's trajectory.csv (the replayed
+# poses) and the change's reconfig.json (each motion's latch time and distance) must agree to
+# the byte.
+for t in 1 2 8; do
+    target/release/plan scenarios/structures/reshape_slot.ron --seed 7 --threads "$t" --out "$out/threads/$t" > /dev/null 2>&1
+done
+for t in 2 8; do
+    for f in $(cd "$out/threads/1" && find legs -name trajectory.csv -o -name reconfig.json | sort); do
+        cmp -s "$out/threads/1/$f" "$out/threads/$t/$f" || { echo "threads $t: $f differs" >&2; exit 1; }
+    done
+done
+echo "reshape_slot seed 7 on 1, 2 and 8 threads: every leg's replay and the change identical"
 for f in scenarios/open_field.ron scenarios/fig11_obstacle_front.ron scenarios/fig12_under_obstacle.ron; do
     name="$(basename "$f" .ron)"
     target/release/plan "$f" --seed 1 --out "$out/plain/$name" > /dev/null 2>&1 || true

@@ -82,15 +82,24 @@ impl PlanRun {
 
 /// Writes files into a fresh sibling folder, then swaps it into place.
 fn write_atomically(dir: &Path, files: &[(&str, Vec<u8>)]) -> std::io::Result<()> {
+    fill_atomically(dir, &|tmp| {
+        for (name, text) in files {
+            std::fs::write(tmp.join(name), text)?;
+        }
+        Ok(())
+    })
+}
+
+/// Fills a fresh sibling folder of `dir` with `fill`, then swaps it into place: a failure
+/// leaves whatever `dir` held before.
+pub(crate) fn fill_atomically(dir: &Path, fill: &dyn Fn(&Path) -> std::io::Result<()>) -> std::io::Result<()> {
     let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
     std::fs::create_dir_all(parent)?;
     let leaf = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
     let tmp = parent.join(format!(".{leaf}.tmp-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&tmp);
     std::fs::create_dir_all(&tmp)?;
-    for (name, text) in files {
-        std::fs::write(tmp.join(name), text)?;
-    }
+    fill(&tmp)?;
     let old = parent.join(format!(".{leaf}.old-{}", std::process::id()));
     if dir.exists() {
         std::fs::rename(dir, &old)?;

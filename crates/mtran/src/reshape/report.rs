@@ -265,41 +265,34 @@ impl Reshaped {
         })
     }
 
-    /// Writes the plan into `dir` (`plan.json`, `replay.glb`, and each leg's own outputs
-    /// under `legs/`: a locomotion's six files, the change's `reconfig.json` and
-    /// `reconfig.svg`), into a fresh sibling folder first, then swapped into place.
+    /// Writes the plan into `dir` (`plan.json`, `replay.glb`, `snapshots.svg`, `tree.svg`,
+    /// and each leg's own outputs under `legs/`: a locomotion's six files, the change's
+    /// `reconfig.json` and `reconfig.svg`), into a fresh sibling folder first, then swapped
+    /// into place.
     pub fn write(&self, dir: &Path, tried: Value) -> std::io::Result<()> {
-        let parent = dir.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
-        std::fs::create_dir_all(parent)?;
-        let leaf = dir.file_name().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "out".into());
-        let tmp = parent.join(format!(".{leaf}.tmp-{}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&tmp);
-        let (before_dir, change_dir, after_dir) = self.leg_folders();
-        if let (Some(l), Some(d)) = (&self.before, &before_dir) {
-            l.run.write(&l.system, &tmp.join("legs").join(d))?;
-        }
-        self.after.run.write(&self.after.system, &tmp.join("legs").join(&after_dir))?;
-        let change = tmp.join("legs").join(&change_dir);
-        std::fs::create_dir_all(&change)?;
+        let plan = serde_json::to_string_pretty(&self.plan_json(tried)).map_err(std::io::Error::other)?;
         let c = &self.change;
         let seq =
             serde_json::to_string_pretty(&sequence_json(&c.sequence, &c.motions)).map_err(std::io::Error::other)?;
-        std::fs::write(change.join("reconfig.json"), seq)?;
         let panels = sequence_panels(&self.home.sim, &c.prepare.end, &c.motions).map_err(std::io::Error::other)?;
         let title = format!("{} to {}: {} motions, each confirmed in physics", c.from, c.to, c.motions.len());
-        std::fs::write(change.join("reconfig.svg"), sequence_svg(&title, &panels, &names_of(&self.home)))?;
-        let plan = serde_json::to_string_pretty(&self.plan_json(tried)).map_err(std::io::Error::other)?;
-        std::fs::write(tmp.join("plan.json"), plan)?;
-        std::fs::write(tmp.join("replay.glb"), self.replay_glb()?)?;
-        std::fs::write(tmp.join("snapshots.svg"), self.snapshots_svg()?)?;
-        std::fs::write(tmp.join("tree.svg"), self.tree_svg())?;
-        let old = parent.join(format!(".{leaf}.old-{}", std::process::id()));
-        if dir.exists() {
-            std::fs::rename(dir, &old)?;
-        }
-        std::fs::rename(&tmp, dir)?;
-        let _ = std::fs::remove_dir_all(&old);
-        Ok(())
+        let figure = sequence_svg(&title, &panels, &names_of(&self.home));
+        let (glb, snapshots, tree) = (self.replay_glb()?, self.snapshots_svg()?, self.tree_svg());
+        let (before_dir, change_dir, after_dir) = self.leg_folders();
+        crate::report::fill_atomically(dir, &|tmp| {
+            if let (Some(l), Some(d)) = (&self.before, &before_dir) {
+                l.run.write(&l.system, &tmp.join("legs").join(d))?;
+            }
+            self.after.run.write(&self.after.system, &tmp.join("legs").join(&after_dir))?;
+            let change = tmp.join("legs").join(&change_dir);
+            std::fs::create_dir_all(&change)?;
+            std::fs::write(change.join("reconfig.json"), &seq)?;
+            std::fs::write(change.join("reconfig.svg"), &figure)?;
+            std::fs::write(tmp.join("plan.json"), &plan)?;
+            std::fs::write(tmp.join("replay.glb"), &glb)?;
+            std::fs::write(tmp.join("snapshots.svg"), &snapshots)?;
+            std::fs::write(tmp.join("tree.svg"), &tree)
+        })
     }
 }
 
