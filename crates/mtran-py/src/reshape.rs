@@ -65,7 +65,7 @@ pub(crate) fn plan_changing_shape<'py>(
                 v
             }
             Some(Chosen::Change(k)) => {
-                let p = tried.changes[k].2.as_ref().map_err(Clone::clone)?;
+                let p = tried.changes[k].2.as_ref().map_err(|f| f.why.clone())?;
                 if let Some(dir) = &out {
                     p.write(dir, rows.clone()).map_err(|e| format!("cannot write {}: {e}", dir.display()))?;
                 }

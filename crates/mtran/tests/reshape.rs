@@ -180,3 +180,36 @@ fn a_sweep_counts_the_changes_of_shape_of_each_run() {
     assert!(csv.lines().nth(1).unwrap().ends_with("true,1,4"), "{csv}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_change_stopped_midway_keeps_the_motions_confirmed_before_the_stop() {
+    use mtran::mtran_core::robot::Robot;
+    use mtran::mtran_sim::{Pose2, SimConfig, Simulator};
+    use mtran::reconfig::SearchSettings;
+    use mtran::reshape::{change_shape, change_shape_keeping};
+    use std::cell::Cell;
+    let sim = |name: &str| Simulator::new(Robot::builtin(name).unwrap(), SimConfig::default(), vec![], None).unwrap();
+    let (folded, chain) = (sim("folded3"), sim("caterpillar3"));
+    let start = folded.settle(Pose2::new(0.0, 0.0, 0.0), 1.0, None).unwrap();
+    let whole = change_shape(&folded, &start, &chain, None, &SearchSettings::default(), None, None).unwrap();
+    assert_eq!(whole.motions.len(), 2);
+    // Stopped at a fixed physics step of the second motion (the stop is asked once a step):
+    // counted from the whole change's own steps, the second motion starts after the move to
+    // the assembled angles and the first motion.
+    let steps = |r: &mtran::mtran_sim::Rollout| {
+        ((r.times.last().unwrap() - r.times[0]) / SimConfig::default().dt).round() as usize
+    };
+    let at = steps(&whole.prepare) + steps(&whole.motions[0].rollout) + 50;
+    let calls = Cell::new(0usize);
+    let stop = || {
+        calls.set(calls.get() + 1);
+        calls.get() > at
+    };
+    let u =
+        change_shape_keeping(&folded, &start, &chain, None, &SearchSettings::default(), None, Some(&stop)).unwrap_err();
+    assert!(u.why.to_string().contains("cancelled") || u.why.to_string().contains("stopped"), "{}", u.why);
+    assert!(u.prepare.is_some() && u.sequence.is_some());
+    assert_eq!(u.motions.len(), 1, "the first motion was confirmed before the stop, the second was not");
+    // What was kept is what the whole change did up to there, bit for bit.
+    assert_eq!(u.motions[0].rollout.end, whole.motions[0].rollout.end);
+}

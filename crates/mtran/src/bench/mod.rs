@@ -212,7 +212,7 @@ fn run_reshaping(
     let planner = &spec.planners[key.planner].name;
     let chosen = tried.chosen().or_else(|| tried.alone.as_ref().ok().map(|_| Chosen::Alone));
     let p = match chosen {
-        Some(Chosen::Change(k)) => tried.changes[k].2.as_ref().map_err(|e| ScenarioError::Bench(e.clone()))?,
+        Some(Chosen::Change(k)) => tried.changes[k].2.as_ref().map_err(|e| ScenarioError::Bench(e.why.clone()))?,
         Some(Chosen::Alone) => {
             let l = tried.alone.as_ref().map_err(|e| ScenarioError::Bench(e.clone()))?;
             return Ok(record_of(&l.system, &l.run, planner, key.seed));

@@ -230,6 +230,7 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
 /// `plan.json`'s `tried` saying what else was planned.
 fn reshape(scenario: &Scenario, overrides: &Overrides, out: &Path, ctrl_c: &CtrlC) -> ExitCode {
     use mtran::reshape::{Chosen, plan_changing_shape};
+    let t0 = Instant::now();
     let names: Vec<String> = scenario
         .structures()
         .iter()
@@ -256,10 +257,34 @@ fn reshape(scenario: &Scenario, overrides: &Overrides, out: &Path, ctrl_c: &Ctrl
     let pick = tried.chosen().or_else(|| tried.alone.as_ref().ok().map(|_| Chosen::Alone)).or_else(nearest);
     match pick {
         None => {
+            // Nothing planned to its end: what was confirmed of the plan that got furthest
+            // (one stopped during its change) is written, if anything was.
+            let begun = |f: &&mtran::reshape::Failed| f.before.is_some() || f.change.is_some();
+            let cut =
+                tried.changes.iter().filter_map(|c| c.2.as_ref().err()).filter(begun).max_by_key(|f| f.progress());
+            if let Some(f) = cut {
+                if let Err(e) = f.write(out, &scenario.name, rows) {
+                    return fail(format!("cannot write {}: {e}", out.display()));
+                }
+                eprintln!("not finished: {}; what was confirmed is written to {}", f.why, out.display());
+                return if ctrl_c.cancelled() {
+                    interrupted("stopped during a change of shape")
+                } else {
+                    ExitCode::from(1)
+                };
+            }
             let why: Vec<String> = std::iter::once(tried.alone.as_ref().err().cloned())
-                .chain(tried.changes.iter().map(|c| c.2.as_ref().err().cloned()))
+                .chain(tried.changes.iter().map(|c| c.2.as_ref().err().map(|f| f.why.clone())))
                 .flatten()
                 .collect();
+            if ctrl_c.cancelled() {
+                return interrupted(why.join("; "));
+            }
+            let limit = overrides.apply(&scenario.planner).termination.time_limit;
+            if t0.elapsed().as_secs_f64() >= limit {
+                eprintln!("not solved within the time limit ({limit} s), nothing confirmed: {}", why.join("; "));
+                return ExitCode::from(1);
+            }
             fail(format!("no plan for this scenario: {}", why.join("; ")))
         }
         Some(Chosen::Alone) => {
@@ -268,7 +293,7 @@ fn reshape(scenario: &Scenario, overrides: &Overrides, out: &Path, ctrl_c: &Ctrl
             finish(&leg.system, &leg.run, out, Some(rows))
         }
         Some(Chosen::Change(k)) => {
-            let p = tried.changes[k].2.as_ref().expect("picked because it ran");
+            let Ok(p) = tried.changes[k].2.as_ref() else { return fail("the plan kept did not run") };
             if let Err(e) = p.write(out, rows) {
                 return fail(format!("cannot write {}: {e}", out.display()));
             }

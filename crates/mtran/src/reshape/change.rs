@@ -120,6 +120,21 @@ fn assemble(
     }
 }
 
+/// What was confirmed of a change that was not finished ([`change_shape_keeping`]): why not,
+/// the move to the assembled angles, the sequence if one was found, and the motions confirmed
+/// before the one that failed or was stopped.
+#[derive(Debug)]
+pub struct Unfinished {
+    /// Why the change was not finished.
+    pub why: ChangeError,
+    /// The joints driven to the assembled angles, if that was done.
+    pub prepare: Option<Rollout>,
+    /// The sequence, if one was found.
+    pub sequence: Option<Sequence>,
+    /// The motions confirmed, in order.
+    pub motions: Vec<Motion>,
+}
+
 /// Changes the robot of `from` (in `state`) into the structure of `to`: its joints to its
 /// assembled angles, a shortest sequence of reconfiguration motions to the structure
 /// (`known`, or searched with `settings`), each motion planned again from where the robot is
@@ -135,26 +150,50 @@ pub fn change_shape(
     record_hz: Option<f64>,
     stop: Option<&dyn Fn() -> bool>,
 ) -> Result<Change, ChangeError> {
+    change_shape_keeping(from, state, to, known, settings, record_hz, stop).map_err(|u| u.why)
+}
+
+/// [`change_shape`] that keeps what it confirmed when the change fails or is stopped
+/// ([`Unfinished`]).
+pub fn change_shape_keeping(
+    from: &Simulator,
+    state: &SimState,
+    to: &Simulator,
+    known: Option<&Sequence>,
+    settings: &SearchSettings,
+    record_hz: Option<f64>,
+    stop: Option<&dyn Fn() -> bool>,
+) -> Result<Change, Box<Unfinished>> {
     let names = (from.robot().name().to_string(), to.robot().name().to_string());
     let reconfig =
         |source| ChangeError::Reconfig { from: names.0.clone(), to: names.1.clone(), source: Box::new(source) };
-    let prepare = assemble(from, state, record_hz, stop)?;
+    let unfinished = |why, prepare: Option<&Rollout>, sequence: Option<&Sequence>, motions: Vec<Motion>| {
+        Box::new(Unfinished { why, prepare: prepare.cloned(), sequence: sequence.cloned(), motions })
+    };
+    let prepare = assemble(from, state, record_hz, stop).map_err(|e| unfinished(e, None, None, vec![]))?;
     let t0 = Instant::now();
     let sequence = match known {
         Some(s) => s.clone(),
-        None => plan_reconfiguration_to(from, &prepare.end, to.robot(), settings, stop).map_err(reconfig)?,
+        None => plan_reconfiguration_to(from, &prepare.end, to.robot(), settings, stop)
+            .map_err(|e| unfinished(reconfig(e), Some(&prepare), None, vec![]))?,
     };
     let search_seconds = t0.elapsed().as_secs_f64();
     let motion = MotionSettings { record_hz, ..settings.motion.clone() };
     let (motions, failed) = confirm_prefix(from, &prepare.end, &sequence, &motion, stop);
     if let Some(e) = failed {
-        return Err(reconfig(e));
+        return Err(unfinished(reconfig(e), Some(&prepare), Some(&sequence), motions));
     }
     let last = motions.last().map_or(&prepare.end, |m| &m.rollout.end);
     let take_over = BondChange { make: vec![], release: vec![], becomes: Some(to.robot().description().clone()) };
-    let mut taken = from.rebond(last, &take_over)?;
+    let mut taken = match from.rebond(last, &take_over) {
+        Ok(t) => t,
+        Err(e) => return Err(unfinished(e.into(), Some(&prepare), Some(&sequence), motions)),
+    };
     let desc = taken.topology.take().expect("a structure that took over is carried in the state");
     let modules: Vec<String> = desc.modules.iter().map(|m| m.name.clone()).collect();
-    let assemble = assemble(to, &taken, record_hz, stop)?;
+    let assemble = match assemble(to, &taken, record_hz, stop) {
+        Ok(a) => a,
+        Err(e) => return Err(unfinished(e, Some(&prepare), Some(&sequence), motions)),
+    };
     Ok(Change { from: names.0, to: names.1, prepare, sequence, motions, assemble, modules, search_seconds })
 }

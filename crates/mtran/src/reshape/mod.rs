@@ -6,8 +6,11 @@ mod plan;
 mod report;
 mod switch;
 
-pub use change::{ASSEMBLE_HOLD_S, ASSEMBLE_SPEED_DEG_S, Change, ChangeError, assembled_path, change_shape};
-pub use plan::{Chosen, Leg, ReshapeError, Reshaped, Tried, plan_changing_shape, plan_reshaped};
+pub use change::{
+    ASSEMBLE_HOLD_S, ASSEMBLE_SPEED_DEG_S, Change, ChangeError, Unfinished, assembled_path, change_shape,
+    change_shape_keeping,
+};
+pub use plan::{Chosen, Failed, Leg, ReshapeError, Reshaped, Tried, plan_changing_shape, plan_reshaped};
 pub use switch::{
     SWEEP_MARGIN, SWITCH_HEADING_TOLERANCE_DEG, SWITCH_POSITION_TOLERANCE, Sweep, Switch, sweep_of, switches,
 };

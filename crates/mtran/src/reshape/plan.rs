@@ -3,7 +3,7 @@
 //! the new structure to the goal; and the choice among such plans and the plan that keeps
 //! its shape ([`plan_changing_shape`]).
 
-use super::change::{Change, ChangeError, change_shape};
+use super::change::{Change, ChangeError, Unfinished, change_shape_keeping};
 use super::switch::{Sweep, Switch, sweep_of, switches};
 use crate::error::ScenarioError;
 use crate::glb::RECORD_RATE_HZ;
@@ -88,10 +88,42 @@ pub enum ReshapeError {
     Change(#[from] ChangeError),
 }
 
+/// A plan that changes shape that was not made: why, and what of it was confirmed (the
+/// locomotion before the change, and what of the change), to be written when nothing better
+/// was planned (a stop during the change).
+pub struct Failed {
+    /// Why.
+    pub why: String,
+    /// The locomotion to the place of the change, if it was made.
+    pub before: Option<Box<Leg>>,
+    /// What of the change was confirmed, if it was begun.
+    pub change: Option<Box<Unfinished>>,
+}
+
+impl std::fmt::Debug for Failed {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let steps = self.before.as_ref().map(|l| l.run.path_inputs().len());
+        let motions = self.change.as_ref().map(|c| c.motions.len());
+        f.debug_struct("Failed")
+            .field("why", &self.why)
+            .field("steps_before", &steps)
+            .field("motions", &motions)
+            .finish()
+    }
+}
+
+impl From<ReshapeError> for Failed {
+    fn from(e: ReshapeError) -> Self {
+        Failed { why: e.to_string(), before: None, change: None }
+    }
+}
+
 /// Plans `scenario`'s first structure to `switch`, changes it into structure `to` (an index
 /// into [`Scenario::structures`]) by `sweep`'s sequence, each motion planned again where the
 /// robot is and confirmed, and plans that structure on to the goal. Every limit of
-/// `overrides` holds for the whole plan, counted from `t0`.
+/// `overrides` holds for the whole plan, counted from `t0`. Where the change is not made
+/// (it fails in physics, or a stop or the time limit comes during it), what was confirmed
+/// comes back with the reason ([`Failed`]).
 pub fn plan_reshaped(
     scenario: &Scenario,
     to: usize,
@@ -99,12 +131,12 @@ pub fn plan_reshaped(
     sweep: &Sweep,
     overrides: &Overrides,
     t0: Instant,
-) -> Result<Reshaped, ReshapeError> {
+) -> Result<Reshaped, Failed> {
     let structures = scenario.structures();
     let (first, next) = (structures[0].clone(), structures[to].clone());
-    let home = System::new(first.clone())?;
-    let settings = home.settings(overrides)?;
-    let start = home.start(Start::Seeded(&settings))?;
+    let home = System::new(first.clone()).map_err(ReshapeError::from)?;
+    let settings = home.settings(overrides).map_err(ReshapeError::from)?;
+    let start = home.start(Start::Seeded(&settings)).map_err(ReshapeError::from)?;
     let deadline = settings.deadline(t0);
     let cancel = overrides.cancel.clone();
     let stop = move || Instant::now() >= deadline || cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed));
@@ -117,33 +149,33 @@ pub fn plan_reshaped(
             position_tolerance: g.position_tolerance,
             heading_tolerance_deg: g.heading_tolerance_deg,
         };
-        let system = System::new(Scenario { goal, ..first })?;
-        let planner = system.planner(&settings, overrides, t0, &|_| {})?;
+        let system = System::new(Scenario { goal, ..first }).map_err(ReshapeError::from)?;
+        let planner = system.planner(&settings, overrides, t0, &|_| {}).map_err(ReshapeError::from)?;
         let run = system.run_with(planner, start.clone(), settings, overrides, t0, &mut |_| {});
         if !run.solved() {
             let status = run.solution.reason.clone().unwrap_or_else(|| run.solution.status.name().to_string());
             let structure = system.sim.robot().name().to_string();
-            return Err(ReshapeError::NotReached { structure, x: g.position[0], y: g.position[1], status });
+            let why = ReshapeError::NotReached { structure, x: g.position[0], y: g.position[1], status }.to_string();
+            return Err(Failed { why, before: Some(Box::new(Leg { system, run })), change: None });
         }
         Some(Leg { system, run })
     };
     let state = before.as_ref().and_then(|l| l.run.replay.steps.last()).map_or(&start.state, |r| &r.end);
-    let target = System::new(next.clone())?;
-    let change = change_shape(
-        &home.sim,
-        state,
-        &target.sim,
-        Some(&sweep.sequence),
-        &SearchSettings::default(),
-        Some(RECORD_RATE_HZ),
-        Some(&stop),
-    )?;
+    let target = System::new(next.clone()).map_err(ReshapeError::from)?;
+    let (sequence, search) = (Some(&sweep.sequence), SearchSettings::default());
+    let change =
+        match change_shape_keeping(&home.sim, state, &target.sim, sequence, &search, Some(RECORD_RATE_HZ), Some(&stop))
+        {
+            Ok(c) => c,
+            Err(u) => return Err(Failed { why: u.why.to_string(), before: before.map(Box::new), change: Some(u) }),
+        };
     let pose = change.assemble.final_pose();
-    let system = System::new(Scenario { start: (pose.x, pose.y, pose.theta_deg), ..next })?;
-    let settings = system.settings(overrides)?;
+    let system =
+        System::new(Scenario { start: (pose.x, pose.y, pose.theta_deg), ..next }).map_err(ReshapeError::from)?;
+    let settings = system.settings(overrides).map_err(ReshapeError::from)?;
     let mut state = change.end().clone();
     state.time = 0.0;
-    let planner = system.planner(&settings, overrides, t0, &|_| {})?;
+    let planner = system.planner(&settings, overrides, t0, &|_| {}).map_err(ReshapeError::from)?;
     let run = system.run_with(planner, Node { state, pose }, settings, overrides, t0, &mut |_| {});
     Ok(Reshaped { home, switch, start, before, change, after: Leg { system, run } })
 }
@@ -155,7 +187,7 @@ pub struct Tried {
     pub alone: Result<Leg, String>,
     /// Each change tried: the structure it becomes (index into [`Scenario::structures`]),
     /// where, and how it went.
-    pub changes: Vec<(usize, Option<Switch>, Result<Reshaped, String>)>,
+    pub changes: Vec<(usize, Option<Switch>, Result<Reshaped, Failed>)>,
 }
 
 /// Which of [`Tried`] a scenario's plan is.
@@ -223,10 +255,11 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
     for (to, f) in found {
         match f {
             Ok((_, places)) if places.is_empty() => {
-                changes.push((to, None, Err("the change fits nowhere on the way".to_string())));
+                let why = "the change fits nowhere on the way".to_string();
+                changes.push((to, None, Err(Failed { why, before: None, change: None })));
             }
             Ok((sweep, places)) => jobs.extend(places.into_iter().map(|p| (to, p, sweep.clone()))),
-            Err(e) => changes.push((to, None, Err(e))),
+            Err(why) => changes.push((to, None, Err(Failed { why, before: None, change: None }))),
         }
     }
     let planned: Vec<_> = std::thread::scope(|s| {
@@ -234,8 +267,8 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
             .iter()
             .map(|(to, p, sweep)| s.spawn(move || plan_reshaped(scenario, *to, *p, sweep, overrides, t0)))
             .collect();
-        let join = |h: std::thread::ScopedJoinHandle<'_, Result<Reshaped, ReshapeError>>| {
-            h.join().map_err(|_| "the planner panicked".to_string()).and_then(|r| r.map_err(|e| e.to_string()))
+        let join = |h: std::thread::ScopedJoinHandle<'_, Result<Reshaped, Failed>>| {
+            h.join().unwrap_or_else(|_| Err(Failed { why: "the planner panicked".into(), before: None, change: None }))
         };
         handles.into_iter().map(join).collect()
     });

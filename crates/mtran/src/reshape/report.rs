@@ -334,9 +334,89 @@ impl Tried {
                     "reason": p.after.run.solution.reason,
                     "chosen": chosen,
                 }),
-                Err(e) => json!({"structures": [structures[0], structures[*to]], "switch": at, "solved": false, "error": e, "chosen": false}),
+                Err(e) => json!({
+                    "structures": [structures[0], structures[*to]],
+                    "switch": at,
+                    "solved": false,
+                    "error": e.why,
+                    "steps_before": e.before.as_ref().map(|l| l.run.path_inputs().len()),
+                    "motions_confirmed": e.change.as_ref().map(|c| c.motions.len()),
+                    "chosen": false,
+                }),
             });
         }
         Value::Array(rows)
+    }
+}
+
+impl super::plan::Failed {
+    /// Locomotion steps and reconfiguration motions confirmed before the plan was cut short.
+    pub fn progress(&self) -> usize {
+        self.before.as_ref().map_or(0, |l| l.run.path_inputs().len())
+            + self.change.as_ref().map_or(0, |c| c.motions.len())
+    }
+
+    /// Writes what was confirmed of a plan cut short into `dir`: `plan.json` (status
+    /// `stopped`, why, the legs confirmed, `tried`), the locomotion before the change under
+    /// `legs/` (its six files: a plan replayable to its last step) and the change's confirmed
+    /// motions in `legs/*-change/reconfig.json`.
+    pub fn write(&self, dir: &Path, scenario: &str, tried: Value) -> std::io::Result<()> {
+        let mut legs = Vec::new();
+        let before = self.before.as_ref().map(|l| (l, format!("1-{}", l.system.sim.robot().name())));
+        if let Some((l, d)) = &before {
+            legs.push(json!({
+                "kind": "locomotion",
+                "robot": l.system.sim.robot().name(),
+                "steps": l.run.path_inputs().len(),
+                "inputs": l.run.path_inputs(),
+                "seconds": l.seconds(),
+                "end": l.run.replay.final_pose,
+                "folder": format!("legs/{d}"),
+            }));
+        }
+        let change_dir = format!("{}-change", legs.len() + 1);
+        let record = self.change.as_ref().map(|c| {
+            let seq = c.sequence.clone().unwrap_or(crate::reconfig::Sequence { moves: vec![], expanded: 0, seen: 0 });
+            sequence_json(&seq, &c.motions)
+        });
+        if let (Some(c), Some(r)) = (&self.change, &record) {
+            let made: usize = c.motions.iter().map(|m| m.change.make.len() + m.change.release.len()).sum();
+            legs.push(json!({
+                "kind": "reconfiguration",
+                "finished": false,
+                "motions_confirmed": c.motions.len(),
+                "bond_changes": made,
+                "sequence": r,
+                "folder": format!("legs/{change_dir}"),
+            }));
+        }
+        let plan = json!({
+            "scenario": scenario,
+            "status": "stopped",
+            "solved": false,
+            "reason": self.why,
+            "counts": {
+                "path_steps": self.before.as_ref().map_or(0, |l| l.run.path_inputs().len()),
+                "reconfigurations": 0,
+                "motions": self.change.as_ref().map_or(0, |c| c.motions.len()),
+            },
+            "legs": legs,
+            "tried": tried,
+        });
+        let text = serde_json::to_string_pretty(&plan).map_err(std::io::Error::other)?;
+        crate::report::fill_atomically(dir, &|tmp| {
+            if let Some((l, d)) = &before {
+                l.run.write(&l.system, &tmp.join("legs").join(d))?;
+            }
+            if let Some(r) = &record {
+                let change = tmp.join("legs").join(&change_dir);
+                std::fs::create_dir_all(&change)?;
+                std::fs::write(
+                    change.join("reconfig.json"),
+                    serde_json::to_string_pretty(r).map_err(std::io::Error::other)?,
+                )?;
+            }
+            std::fs::write(tmp.join("plan.json"), &text)
+        })
     }
 }
