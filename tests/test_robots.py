@@ -101,3 +101,5 @@ def test_a_folded_robot_unfolds_to_pass_the_slot(tmp_path: Path) -> None:
     assert sorted(change["modules"]) == ["C1", "C2", "C3"]
     assert "no way from the start" in plan["tried"][0]["error"]
     assert (tmp_path / "out" / "replay.glb").exists() and (tmp_path / "out" / "plan.json").exists()
+    with pytest.raises(mtran.ScenarioError, match="plan it with mtran.plan_changing_shape"):
+        mtran.plan(scenario)

@@ -367,8 +367,10 @@ impl PyPlanResult {
 /// `weight`, `candidates`, ...), each checked against its range. The model
 /// planner reads motion models other than the built-in one from `model_dir` (default
 /// `models`) and builds a missing one only when `build_model` is true, within the time
-/// limit (a build that does not fit raises `ScenarioError`; `build_model()` has no limit). Releases the GIL;
-/// Ctrl-C stops it with `KeyboardInterrupt`.
+/// limit (a build that does not fit raises `ScenarioError`; `build_model()` has no limit). A
+/// scenario that lets the robot change its shape (`reconfigure: true`) raises `ScenarioError`:
+/// `plan_changing_shape()` plans it. Releases the GIL; Ctrl-C stops it with
+/// `KeyboardInterrupt`.
 #[pyfunction]
 #[pyo3(signature = (scenario, *, model_dir = None, build_model = false, **settings))]
 fn plan(
@@ -378,6 +380,11 @@ fn plan(
     build_model: bool,
     settings: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<PyPlanResult> {
+    if scenario.inner.reconfigure {
+        return Err(ScenarioError::new_err(
+            "this scenario lets the robot change its shape (reconfigure: true): plan it with mtran.plan_changing_shape",
+        ));
+    }
     let system = Arc::new(System::new(scenario.inner.clone()).map_err(scenario_error)?);
     let cancel = Arc::new(AtomicBool::new(false));
     let mut overrides = Overrides {

@@ -238,7 +238,10 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
             Ok(s.stance_footprints(overrides).map_err(|e| e.to_string())?.into_iter().map(|f| f.1).collect())
         };
         let (a, b) = (discs(&home)?, discs(&target)?);
-        let sweep = sweep_of(home.sim.robot(), target.sim.robot(), scenario.physics, &SearchSettings::default(), None)
+        let cancel = overrides.cancel.as_deref();
+        let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+        let search = SearchSettings::default();
+        let sweep = sweep_of(home.sim.robot(), target.sim.robot(), scenario.physics, &search, Some(&stop))
             .map_err(|e| e.to_string())?;
         let world = box_world(&scenario.bounds, &scenario.obstacles);
         let goal = scenario.goal.region();
