@@ -77,7 +77,7 @@ fn the_folded_robot_unfolds_to_pass_the_slot_and_the_plan_says_so_in_every_outpu
     assert_eq!(names, ["C1 A", "C1 B", "C1 link", "C2 A", "C2 B", "C2 link", "C3 A", "C3 B", "C3 link"]);
     let anim = doc.animations().next().expect("the motion");
     let mut largest = 0.0f32;
-    for ch in anim.channels() {
+    for ch in anim.channels().filter(|c| !c.target().node().name().unwrap_or("").starts_with("bond ")) {
         let reader = ch.reader(|b| Some(&buffers[b.index()]));
         let times: Vec<f32> = reader.read_inputs().unwrap().collect();
         if let Some(gltf::animation::util::ReadOutputs::Translations(t)) = reader.read_outputs() {
@@ -94,6 +94,20 @@ fn the_folded_robot_unfolds_to_pass_the_slot_and_the_plan_says_so_in_every_outpu
     }
     let u = mtran::mtran_core::units::U as f32;
     assert!(largest < 0.2 * u, "a part jumps {} u between frames", largest / u);
+    // A node per bond that held at any time (folded3's two, the two the motions made), shown
+    // while it holds: at the end caterpillar3's two, the other two under the ground.
+    let bonds: Vec<usize> =
+        doc.nodes().filter(|n| n.name().unwrap_or("").starts_with("bond ")).map(|n| n.index()).collect();
+    assert_eq!(bonds.len(), 4);
+    let mut shown_at_end = 0;
+    for ch in anim.channels().filter(|c| bonds.contains(&c.target().node().index())) {
+        let reader = ch.reader(|b| Some(&buffers[b.index()]));
+        if let Some(gltf::animation::util::ReadOutputs::Translations(t)) = reader.read_outputs() {
+            // The file's Y is up.
+            shown_at_end += usize::from(t.last().unwrap()[1] > 0.0);
+        }
+    }
+    assert_eq!(shown_at_end, 2, "caterpillar3 has two bonds");
     for svg in ["snapshots.svg", "tree.svg"] {
         let text = std::fs::read_to_string(out.join(svg)).unwrap();
         roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{svg}: {e}"));
