@@ -292,35 +292,40 @@ fn reshape(scenario: &Scenario, overrides: &Overrides, out: &Path, ctrl_c: &Ctrl
             eprintln!("keeps its shape: {}", leg.system.sim.robot().name());
             finish(&leg.system, &leg.run, out, Some(rows))
         }
-        Some(Chosen::Change(k)) => {
-            let Ok(p) = tried.changes[k].2.as_ref() else { return fail("the plan kept did not run") };
-            if let Err(e) = p.write(out, rows) {
-                return fail(format!("cannot write {}: {e}", out.display()));
-            }
-            let c = &p.change;
-            eprintln!(
-                "{}: {} steps as {}, {} to {} in {} motions ({:.1} s, {} bond changes), {} steps as {}; {:.0} s of motion; written to {}",
-                if p.solved() { "solved" } else { "not solved" },
-                p.before.as_ref().map_or(0, |l| l.run.path_inputs().len()),
-                c.from,
-                c.from,
-                c.to,
-                c.motions.len(),
-                c.seconds(),
-                c.bond_changes(),
-                p.after.run.path_inputs().len(),
-                c.to,
-                p.seconds(),
-                out.display()
-            );
-            if ctrl_c.cancelled() {
-                interrupted("stopped; what was confirmed is written")
-            } else if p.solved() {
-                ExitCode::SUCCESS
-            } else {
-                ExitCode::from(1)
-            }
-        }
+        Some(Chosen::Change(k)) => match tried.changes[k].2.as_ref() {
+            Ok(p) => write_change(p, rows, out, ctrl_c),
+            Err(_) => fail("the plan kept did not run"),
+        },
+    }
+}
+
+/// Writes a plan that changes shape, prints its summary and gives its exit code.
+fn write_change(p: &mtran::reshape::Reshaped, rows: serde_json::Value, out: &Path, ctrl_c: &CtrlC) -> ExitCode {
+    if let Err(e) = p.write(out, rows) {
+        return fail(format!("cannot write {}: {e}", out.display()));
+    }
+    let c = &p.change;
+    eprintln!(
+        "{}: {} steps as {}, {} to {} in {} motions ({:.1} s, {} bond changes), {} steps as {}; {:.0} s of motion; written to {}",
+        if p.solved() { "solved" } else { "not solved" },
+        p.before.as_ref().map_or(0, |l| l.run.path_inputs().len()),
+        c.from,
+        c.from,
+        c.to,
+        c.motions.len(),
+        c.seconds(),
+        c.bond_changes(),
+        p.after.run.path_inputs().len(),
+        c.to,
+        p.seconds(),
+        out.display()
+    );
+    if ctrl_c.cancelled() {
+        interrupted("stopped; what was confirmed is written")
+    } else if p.solved() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
     }
 }
 
