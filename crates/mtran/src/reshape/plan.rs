@@ -238,8 +238,9 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
             Ok(s.stance_footprints(overrides).map_err(|e| e.to_string())?.into_iter().map(|f| f.1).collect())
         };
         let (a, b) = (discs(&home)?, discs(&target)?);
-        let cancel = overrides.cancel.as_deref();
-        let stop = || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
+        // The search of a sequence stops with the cancel flag and the time limit.
+        let (cancel, deadline) = (overrides.cancel.as_deref(), settings.deadline(t0));
+        let stop = || Instant::now() >= deadline || cancel.is_some_and(|c| c.load(Ordering::Relaxed));
         let search = SearchSettings::default();
         let sweep = sweep_of(home.sim.robot(), target.sim.robot(), scenario.physics, &search, Some(&stop))
             .map_err(|e| e.to_string())?;

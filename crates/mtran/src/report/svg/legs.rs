@@ -70,7 +70,7 @@ pub(crate) fn legs_tree_svg(
         );
     }
     if !changes.is_empty() {
-        legend.push((Swatch::Ring(CHANGE), "where the shape changed (reconfiguration motions, physics)".into()));
+        legend.push((Swatch::Ring(CHANGE), "where the shape changed (in physics)".into()));
     }
     plot.start_goal(&mut o, system);
     legend.extend(scene_legend(system));
