@@ -170,6 +170,20 @@ fn structures_that_cannot_change_into_each_other_are_refused_with_what_is_wrong(
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("every structure needs as many as the first"));
     assert!(!dir.join("out").exists(), "nothing is written");
+    // A structure without a motion model (caterpillar3's description under another name):
+    // exit 2, the reason named, nothing written.
+    let robot = std::fs::read_to_string(root().join("scenarios/robots/caterpillar3.ron")).unwrap();
+    std::fs::write(dir.join("chain3.ron"), robot.replace("name: \"caterpillar3\"", "name: \"chain3\"")).unwrap();
+    let set = std::fs::read_to_string(root().join("crates/mtran-core/data/caterpillar3_learned.ron")).unwrap();
+    std::fs::write(dir.join("inputs.ron"), set).unwrap();
+    let unmodelled = text
+        .replace("(robot: Builtin(\"caterpillar3\"))", "(robot: File(\"chain3.ron\"), inputs: File(\"inputs.ron\"))");
+    std::fs::write(&bad, unmodelled).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_plan")).arg(&bad).arg("--out").arg(dir.join("out")).output().unwrap();
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{e}");
+    assert!(e.contains("no motion model for key"), "{e}");
+    assert!(!dir.join("out").exists(), "nothing is written");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
