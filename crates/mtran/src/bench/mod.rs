@@ -208,7 +208,17 @@ fn run_reshaping(
     let mut settings = spec.settings.clone();
     settings.extend([("seed", Value::Int(key.seed)), ("threads", Value::Int(spec.threads_per_run as u64))]);
     let overrides = Overrides { settings, cancel, ..Default::default() };
-    let tried = plan_changing_shape(scenario, &overrides)?;
+    let tried = match plan_changing_shape(scenario, &overrides) {
+        Ok(t) => t,
+        // As for a plain run: a start the seed moves into an obstacle is a run not solved.
+        Err(ScenarioError::BadStart { .. }) => {
+            let (x, y, _) = scenario.start;
+            let distance = scenario.goal.region().errors(x, y, 0.0).0;
+            let name = spec.planners[key.planner].name.clone();
+            return Ok(RunRecord::unstarted(scenario.name.clone(), name, key.seed, distance));
+        }
+        Err(e) => return Err(e),
+    };
     let planner = &spec.planners[key.planner].name;
     let chosen = tried.chosen().or_else(|| tried.alone.as_ref().ok().map(|_| Chosen::Alone));
     let p = match chosen {

@@ -226,8 +226,9 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
 
 /// Plans a scenario whose robot may change its shape ([`mtran::reshape`]): the first
 /// structure alone and each change of shape side by side; writes the solved plan of the
-/// shortest duration (or, if none solved, the plan that ended nearest the goal) with
-/// `plan.json`'s `tried` saying what else was planned.
+/// shortest duration (or, if none solved, the plan that ended nearest the goal; after Ctrl-C
+/// during a change, what that change confirmed; if no plan ran to its end, what the one that
+/// got furthest confirmed) with `plan.json`'s `tried` saying what else was planned.
 fn reshape(scenario: &Scenario, overrides: &Overrides, out: &Path, ctrl_c: &CtrlC) -> ExitCode {
     use mtran::reshape::{Chosen, plan_changing_shape};
     let t0 = Instant::now();
@@ -245,16 +246,19 @@ fn reshape(scenario: &Scenario, overrides: &Overrides, out: &Path, ctrl_c: &Ctrl
     for (k, row) in rows.as_array().into_iter().flatten().enumerate() {
         eprintln!("plan {k}: {row}");
     }
-    let nearest = || {
-        let after = tried.changes.iter().enumerate().filter_map(|(k, c)| c.2.as_ref().ok().map(|p| (k, p)));
-        let distance = |p: &mtran::reshape::Reshaped| {
-            let [x, y, _] = p.after.run.replay.final_pose;
-            let g = p.after.system.goal.position;
-            (x - g[0]).hypot(y - g[1])
-        };
-        after.min_by(|a, b| distance(a.1).total_cmp(&distance(b.1))).map(|(k, _)| Chosen::Change(k))
-    };
-    let pick = tried.chosen().or_else(|| tried.alone.as_ref().ok().map(|_| Chosen::Alone)).or_else(nearest);
+    // Nothing solved: the plan that ended nearest the goal, the structure alone or a change;
+    // after Ctrl-C, a change stopped midway is written instead (what it confirmed).
+    let distance = |pose: [f64; 3], goal: [f64; 2]| (pose[0] - goal[0]).hypot(pose[1] - goal[1]);
+    let alone_end =
+        tried.alone.as_ref().ok().map(|l| (Chosen::Alone, distance(l.run.replay.final_pose, l.system.goal.position)));
+    let changes_end = tried.changes.iter().enumerate().filter_map(|(k, c)| {
+        let p = c.2.as_ref().ok()?;
+        Some((Chosen::Change(k), distance(p.after.run.replay.final_pose, p.after.system.goal.position)))
+    });
+    let nearest = alone_end.into_iter().chain(changes_end).min_by(|a, b| a.1.total_cmp(&b.1)).map(|n| n.0);
+    let stopped_midway =
+        ctrl_c.cancelled() && tried.changes.iter().any(|c| c.2.as_ref().is_err_and(|f| f.change.is_some()));
+    let pick = tried.chosen().or(if stopped_midway { None } else { nearest });
     match pick {
         None => {
             // Nothing planned to its end: what was confirmed of the plan that got furthest

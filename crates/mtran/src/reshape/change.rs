@@ -36,7 +36,8 @@ pub struct Change {
     pub assemble: Rollout,
     /// Per module of `to`, in its order, the name of the module that plays it.
     pub modules: Vec<String>,
-    /// Seconds the search took.
+    /// Seconds the search of the sequence took (in a plan, the search made once for the
+    /// change's sweep, [`super::Sweep`], whose sequence every place reuses).
     pub search_seconds: f64,
 }
 

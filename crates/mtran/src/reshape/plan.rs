@@ -166,7 +166,7 @@ pub fn plan_reshaped(
     let change =
         match change_shape_keeping(&home.sim, state, &target.sim, sequence, &search, Some(RECORD_RATE_HZ), Some(&stop))
         {
-            Ok(c) => c,
+            Ok(c) => Change { search_seconds: sweep.search_seconds, ..c },
             Err(u) => return Err(Failed { why: u.why.to_string(), before: before.map(Box::new), change: Some(u) }),
         };
     let pose = change.assemble.final_pose();
@@ -248,25 +248,23 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
         let goal = scenario.goal.region();
         Ok((sweep.clone(), switches(&world, &a, &b, &sweep, start.pose, crate::planners::START_CLEARING, &goal)))
     };
+    // The structure alone runs beside the sweeps and then beside the changes: all of them
+    // within the one time limit.
     let others: Vec<usize> = (1..structures.len()).collect();
-    let (alone, found) = std::thread::scope(|s| {
-        let a = s.spawn(alone);
-        let found: Vec<_> = others.iter().map(|&to| (to, places(to))).collect();
-        (a.join().unwrap_or_else(|_| Err("the planner panicked".into())), found)
-    });
-    let mut jobs = Vec::new();
     let mut changes = Vec::new();
-    for (to, f) in found {
-        match f {
-            Ok((_, places)) if places.is_empty() => {
-                let why = "the change fits nowhere on the way".to_string();
-                changes.push((to, None, Err(Failed { why, before: None, change: None })));
+    let mut jobs = Vec::new();
+    let (alone, planned) = std::thread::scope(|s| {
+        let a = s.spawn(alone);
+        for to in others {
+            match places(to) {
+                Ok((_, places)) if places.is_empty() => {
+                    let why = "the change fits nowhere on the way".to_string();
+                    changes.push((to, None, Err(Failed { why, before: None, change: None })));
+                }
+                Ok((sweep, places)) => jobs.extend(places.into_iter().map(|p| (to, p, sweep.clone()))),
+                Err(why) => changes.push((to, None, Err(Failed { why, before: None, change: None }))),
             }
-            Ok((sweep, places)) => jobs.extend(places.into_iter().map(|p| (to, p, sweep.clone()))),
-            Err(why) => changes.push((to, None, Err(Failed { why, before: None, change: None }))),
         }
-    }
-    let planned: Vec<_> = std::thread::scope(|s| {
         let handles: Vec<_> = jobs
             .iter()
             .map(|(to, p, sweep)| s.spawn(move || plan_reshaped(scenario, *to, *p, sweep, overrides, t0)))
@@ -274,7 +272,8 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
         let join = |h: std::thread::ScopedJoinHandle<'_, Result<Reshaped, Failed>>| {
             h.join().unwrap_or_else(|_| Err(Failed { why: "the planner panicked".into(), before: None, change: None }))
         };
-        handles.into_iter().map(join).collect()
+        let planned: Vec<_> = handles.into_iter().map(join).collect();
+        (a.join().unwrap_or_else(|_| Err("the planner panicked".into())), planned)
     });
     for ((to, p, _), r) in jobs.into_iter().zip(planned) {
         changes.push((to, Some(p), r));

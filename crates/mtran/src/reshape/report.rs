@@ -83,7 +83,7 @@ impl Reshaped {
 
     /// Every recorded frame of the plan on one clock (from 0 at the start), its blocks in the
     /// order of the first structure's modules (so that each keeps its colour).
-    fn frames(&self) -> Result<Vec<Frame>, SimError> {
+    fn frames(&self) -> std::io::Result<Vec<Frame>> {
         let home = names_of(&self.home);
         let mut runs: Vec<(Vec<String>, Vec<Frame>)> = Vec::new();
         if let Some(l) = &self.before {
@@ -114,7 +114,9 @@ impl Reshaped {
                 }
                 let mut blocks = Vec::with_capacity(f.blocks.len());
                 for n in &home {
-                    let i = names.iter().position(|m| m == n).ok_or(SimError::OtherModules { robot: n.clone() })?;
+                    let i = names.iter().position(|m| m == n).ok_or_else(|| {
+                        std::io::Error::other(format!("module {n} is missing from a stretch of the motion"))
+                    })?;
                     blocks.extend_from_slice(&f.blocks[2 * i..2 * i + 2]);
                 }
                 out.push(Frame { time, blocks });
@@ -155,7 +157,7 @@ impl Reshaped {
     /// end, the new structure assembled) and of the locomotion after, each module in its
     /// colour throughout.
     pub fn snapshots_svg(&self) -> std::io::Result<String> {
-        let frames = self.frames().map_err(std::io::Error::other)?;
+        let frames = self.frames()?;
         let mut path: Vec<(f64, f64)> = Vec::new();
         if let Some(l) = &self.before {
             path.extend(l.run.replay.steps.iter().flat_map(|r| r.poses.iter()).map(|p| (p.x, p.y)));
@@ -357,7 +359,8 @@ impl super::plan::Failed {
     }
 
     /// Writes what was confirmed of a plan cut short into `dir`: `plan.json` (status
-    /// `stopped`, why, the legs confirmed, `tried`), the locomotion before the change under
+    /// `stopped` when the change was begun, `not_reached` when the locomotion before it did
+    /// not reach its place; why, the legs confirmed, `tried`), the locomotion before the change under
     /// `legs/` (its six files: a plan replayable to its last step) and the change's confirmed
     /// motions in `legs/*-change/reconfig.json`.
     pub fn write(&self, dir: &Path, scenario: &str, tried: Value) -> std::io::Result<()> {
@@ -392,7 +395,7 @@ impl super::plan::Failed {
         }
         let plan = json!({
             "scenario": scenario,
-            "status": "stopped",
+            "status": if self.change.is_some() { "stopped" } else { "not_reached" },
             "solved": false,
             "reason": self.why,
             "counts": {

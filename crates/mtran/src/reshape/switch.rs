@@ -32,6 +32,8 @@ pub struct Sweep {
     pub sequence: Sequence,
     /// Simulated seconds the change took in free space.
     pub seconds: f64,
+    /// Seconds the search of its sequence took (each plan reuses the sequence).
+    pub search_seconds: f64,
 }
 
 /// The change from `from` into `to` made once on flat ground with nothing around (settled at
@@ -62,7 +64,7 @@ pub fn sweep_of(
             }
         }
     }
-    Ok(Sweep { points, seconds: change.seconds(), sequence: change.sequence })
+    Ok(Sweep { points, seconds: change.seconds(), search_seconds: change.search_seconds, sequence: change.sequence })
 }
 
 /// A place to change shape: the goal of the locomotion before the change.
