@@ -10,7 +10,7 @@ mod svg;
 
 pub(crate) use glb::surroundings;
 pub use svg::{MAX_SNAPSHOTS, SequencePanel, sequence_svg};
-pub(crate) use svg::{legs_tree_svg, snapshots_page};
+pub(crate) use svg::{legs_tree_svg, snapshots_page, title_lines};
 
 use crate::replay::{Replay, UnderStep};
 use crate::system::{Node, System};

@@ -246,7 +246,8 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
             .map_err(|e| e.to_string())?;
         let world = box_world(&scenario.bounds, &scenario.obstacles);
         let goal = scenario.goal.region();
-        Ok((sweep.clone(), switches(&world, &a, &b, &sweep, start.pose, crate::planners::START_CLEARING, &goal)))
+        let places = switches(&world, &a, &b, &sweep, start.pose, crate::planners::START_CLEARING, &goal);
+        Ok((sweep, places))
     };
     // The structure alone runs beside the sweeps and then beside the changes: all of them
     // within the one time limit.

@@ -1,19 +1,49 @@
 //! What a plan that changes shape writes: `plan.json` (the legs, the change, the counts),
-//! `replay.glb` (every block and link through the change), `snapshots.svg`, and each leg's
-//! own outputs under `legs/`.
+//! `replay.glb` (every block and link through the change), `snapshots.svg` and `tree.svg`
+//! (both legs and the change on one field), and each leg's own outputs under `legs/`.
 
 use super::plan::{Leg, Reshaped, Tried};
-use crate::glb::{Stretch, motion_of, write_glb_changing};
+use crate::glb::{Stretch, write_glb_changing};
 use crate::reconfig::{sequence_json, sequence_panels};
 use crate::report::sequence_svg;
-use mtran_core::robot::Robot;
-use mtran_sim::{BodyFrame, Frame, SimError, Simulator};
+use mtran_core::robot::{Robot, RobotDescription};
+use mtran_sim::{BodyFrame, Frame, Rollout, Simulator};
 use serde_json::{Value, json};
-use std::fmt::Write as _;
 use std::path::Path;
 
-/// An owned stretch of the motion: a structure's simulator, who plays its modules, its frames.
-type Owned = (Simulator, Vec<String>, Vec<BodyFrame>);
+/// The simulator a piece of the motion runs in.
+#[derive(Clone, Copy)]
+enum In<'a> {
+    /// The first structure's.
+    Home,
+    /// One built for a structure a motion made ([`mtran_sim::SimState::topology`]).
+    Made(&'a RobotDescription),
+    /// The new structure's own.
+    Target,
+}
+
+/// A piece of the motion in one structure: where it runs, the module playing each of its
+/// modules, its rollouts, the part of them it is (the samples after `from` s and up to `to`
+/// s: a motion splits where its bond is made), and its shift onto the plan's clock.
+struct Piece<'a> {
+    at: In<'a>,
+    modules: Vec<String>,
+    rollouts: Vec<&'a Rollout>,
+    from: f64,
+    to: f64,
+    shift: f64,
+}
+
+impl Piece<'_> {
+    /// Whether a sample at `time` (the rollouts' clock) belongs to this piece.
+    fn holds(&self, time: f64) -> bool {
+        time > self.from && time <= self.to
+    }
+}
+
+fn names_in(d: &RobotDescription) -> Vec<String> {
+    d.modules.iter().map(|m| m.name.clone()).collect()
+}
 
 impl Reshaped {
     /// The folder names of the legs under `legs/`: the locomotion before (if any), the
@@ -27,52 +57,45 @@ impl Reshaped {
         )
     }
 
-    /// The motion stretch by stretch, each in the structure it is in: the locomotion before,
-    /// the move to the assembled angles, each reconfiguration motion (split where its bond
-    /// is made), the new structure's move to its assembled angles, the locomotion after.
-    fn stretches(&self) -> Result<Vec<Owned>, SimError> {
-        let home = &self.home.sim;
-        let names = |r: &Robot| r.description().modules.iter().map(|m| m.name.clone()).collect::<Vec<_>>();
-        let again = |sim: &Simulator| {
-            Simulator::new(sim.robot().clone(), *sim.config(), sim.obstacles().to_vec(), sim.bounds())
+    /// The motion piece by piece, each in the structure it is in: the locomotion before, the
+    /// move to the assembled angles, each reconfiguration motion (split where its bond is
+    /// made), the new structure's move to its assembled angles, the locomotion after.
+    fn pieces(&self) -> Vec<Piece<'_>> {
+        let all = |at, modules, rollouts, shift| Piece {
+            at,
+            modules,
+            rollouts,
+            from: f64::NEG_INFINITY,
+            to: f64::INFINITY,
+            shift,
         };
-        let of = |d: &mtran_core::robot::RobotDescription| -> Result<Owned, SimError> {
-            let robot = Robot::new(d.clone()).map_err(SimError::Rebond)?;
-            let n = names(&robot);
-            Ok((Simulator::new(robot, *home.config(), home.obstacles().to_vec(), home.bounds())?, n, vec![]))
-        };
-        let mut out: Vec<Owned> = Vec::new();
+        let home = names_of(&self.home);
+        let mut out = Vec::new();
         if let Some(l) = &self.before {
-            out.push((again(home)?, names(home.robot()), motion_of(&l.run.replay.steps)));
+            out.push(all(In::Home, home.clone(), l.run.replay.steps.iter().collect(), 0.0));
         }
-        out.push((again(home)?, names(home.robot()), self.change.prepare.bodies.clone()));
-        let mut at = None;
+        out.push(all(In::Home, home.clone(), vec![&self.change.prepare], 0.0));
+        let (mut at, mut modules) = (In::Home, home);
         for m in &self.change.motions {
             let t = m.rollout.bond_changes.first().map_or(f64::INFINITY, |e| e.time);
-            let (pre, post): (Vec<BodyFrame>, Vec<BodyFrame>) =
-                m.rollout.bodies.iter().cloned().partition(|f| f.time <= t);
-            let mut before = match at {
-                None => (again(home)?, names(home.robot()), vec![]),
-                Some(d) => of(d)?,
-            };
-            before.2 = pre;
-            out.push(before);
+            let rollouts = vec![&m.rollout];
+            out.push(Piece {
+                at,
+                modules: modules.clone(),
+                rollouts: rollouts.clone(),
+                from: f64::NEG_INFINITY,
+                to: t,
+                shift: 0.0,
+            });
             if let Some(d) = m.rollout.end.topology.as_deref() {
-                let mut after = of(d)?;
-                after.2 = post;
-                out.push(after);
-                at = Some(d);
+                (at, modules) = (In::Made(d), names_in(d));
             }
+            out.push(Piece { at, modules: modules.clone(), rollouts, from: t, to: f64::INFINITY, shift: 0.0 });
         }
-        let target = &self.after.system.sim;
-        out.push((again(target)?, self.change.modules.clone(), self.change.assemble.bodies.clone()));
-        let mut after = motion_of(&self.after.run.replay.steps);
-        for f in &mut after {
-            f.time += self.after_offset();
-        }
-        out.push((again(target)?, self.change.modules.clone(), after));
-        out.retain(|s| !s.2.is_empty());
-        Ok(out)
+        let modules = self.change.modules.clone();
+        out.push(all(In::Target, modules.clone(), vec![&self.change.assemble], 0.0));
+        out.push(all(In::Target, modules, self.after.run.replay.steps.iter().collect(), self.after_offset()));
+        out
     }
 
     /// Where the locomotion after the change starts on the plan's clock (its own starts at 0;
@@ -85,36 +108,16 @@ impl Reshaped {
     /// order of the first structure's modules (so that each keeps its colour).
     fn frames(&self) -> std::io::Result<Vec<Frame>> {
         let home = names_of(&self.home);
-        let mut runs: Vec<(Vec<String>, Vec<Frame>)> = Vec::new();
-        if let Some(l) = &self.before {
-            runs.push((home.clone(), l.run.replay.steps.iter().flat_map(|r| r.frames.iter().cloned()).collect()));
-        }
-        runs.push((home.clone(), self.change.prepare.frames.clone()));
-        let mut at = home.clone();
-        for m in &self.change.motions {
-            let t = m.rollout.bond_changes.first().map_or(f64::INFINITY, |e| e.time);
-            let (pre, post): (Vec<Frame>, Vec<Frame>) = m.rollout.frames.iter().cloned().partition(|f| f.time <= t);
-            runs.push((at.clone(), pre));
-            if let Some(d) = m.rollout.end.topology.as_deref() {
-                at = d.modules.iter().map(|m| m.name.clone()).collect();
-            }
-            runs.push((at.clone(), post));
-        }
-        runs.push((self.change.modules.clone(), self.change.assemble.frames.clone()));
-        let after = self.after.run.replay.steps.iter().flat_map(|r| r.frames.iter().cloned()).collect();
-        runs.push((self.change.modules.clone(), after));
-        let last = runs.len() - 1;
         let mut out: Vec<Frame> = Vec::new();
-        for (k, (names, frames)) in runs.into_iter().enumerate() {
-            let shift = if k == last { self.after_offset() } else { 0.0 };
-            for f in frames {
-                let time = f.time + shift;
+        for p in self.pieces() {
+            for f in p.rollouts.iter().flat_map(|r| r.frames.iter()).filter(|f| p.holds(f.time)) {
+                let time = f.time + p.shift;
                 if out.last().is_some_and(|l| time <= l.time) {
                     continue;
                 }
                 let mut blocks = Vec::with_capacity(f.blocks.len());
                 for n in &home {
-                    let i = names.iter().position(|m| m == n).ok_or_else(|| {
+                    let i = p.modules.iter().position(|m| m == n).ok_or_else(|| {
                         std::io::Error::other(format!("module {n} is missing from a stretch of the motion"))
                     })?;
                     blocks.extend_from_slice(&f.blocks[2 * i..2 * i + 2]);
@@ -142,14 +145,7 @@ impl Reshaped {
             c.to,
             self.seconds()
         );
-        let esc = |t: &str| t.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;");
-        let font = "font-family=\"DejaVu Sans, Helvetica, Arial, sans-serif\"";
-        let _ = writeln!(
-            o,
-            "<text id=\"title\" x=\"58\" y=\"20\" {font} font-size=\"15\" font-weight=\"bold\">{}</text>",
-            esc(&line1)
-        );
-        let _ = writeln!(o, "<text x=\"58\" y=\"38\" {font} font-size=\"12\" fill=\"#444\">{}</text>", esc(&line2));
+        crate::report::title_lines(o, &line1, &line2);
     }
 
     /// `snapshots.svg` of the whole plan ([`crate::report::MAX_SNAPSHOTS`] frames at most):
@@ -199,10 +195,35 @@ impl Reshaped {
     /// through both legs and the change, over the scenario's ground with its obstacles,
     /// start and goal.
     pub fn replay_glb(&self) -> std::io::Result<Vec<u8>> {
-        let owned = self.stretches().map_err(std::io::Error::other)?;
-        let stretches: Vec<Stretch<'_>> = owned
+        let pieces = self.pieces();
+        // A simulator for each structure a motion made; the two others are the legs' own.
+        let home = &self.home.sim;
+        let made: Vec<Option<Simulator>> = pieces
             .iter()
-            .map(|(sim, modules, frames)| Stretch { sim, modules: modules.clone(), frames: frames.clone() })
+            .map(|p| match p.at {
+                In::Made(d) => {
+                    let robot = Robot::new(d.clone()).map_err(std::io::Error::other)?;
+                    Simulator::new(robot, *home.config(), home.obstacles().to_vec(), home.bounds())
+                        .map(Some)
+                        .map_err(std::io::Error::other)
+                }
+                _ => Ok(None),
+            })
+            .collect::<std::io::Result<_>>()?;
+        let stretches: Vec<Stretch<'_>> = pieces
+            .iter()
+            .zip(&made)
+            .map(|(p, own)| {
+                let sim = match (&p.at, own) {
+                    (_, Some(s)) => s,
+                    (In::Target, None) => &self.after.system.sim,
+                    _ => home,
+                };
+                // A rollout's first sample repeats the one before's last: the writer drops it.
+                let frames = p.rollouts.iter().flat_map(|r| r.bodies.iter()).filter(|f| p.holds(f.time));
+                let frames = frames.map(|f| BodyFrame { time: f.time + p.shift, poses: f.poses.clone() }).collect();
+                Stretch { sim, modules: p.modules.clone(), frames }
+            })
             .collect();
         write_glb_changing(&stretches, &crate::report::surroundings(&self.home))
     }

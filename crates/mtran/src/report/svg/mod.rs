@@ -71,11 +71,16 @@ impl PlanRun {
             steps as f64 * self.settings.dt,
             self.wall_seconds
         );
-        let _ = writeln!(
-            o,
-            "<text id=\"title\" x=\"{LEFT}\" y=\"20\" {FONT} font-size=\"15\" font-weight=\"bold\">{}</text>",
-            xml(&line1)
-        );
-        let _ = writeln!(o, "<text x=\"{LEFT}\" y=\"38\" {FONT} font-size=\"12\" fill=\"#444\">{}</text>", xml(&line2));
+        title_lines(o, &line1, &line2);
     }
+}
+
+/// A figure's two title lines (escaped here), as every figure of a plan has them.
+pub(crate) fn title_lines(o: &mut String, line1: &str, line2: &str) {
+    let _ = writeln!(
+        o,
+        "<text id=\"title\" x=\"{LEFT}\" y=\"20\" {FONT} font-size=\"15\" font-weight=\"bold\">{}</text>",
+        xml(line1)
+    );
+    let _ = writeln!(o, "<text x=\"{LEFT}\" y=\"38\" {FONT} font-size=\"12\" fill=\"#444\">{}</text>", xml(line2));
 }
