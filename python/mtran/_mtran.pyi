@@ -404,6 +404,7 @@ def plan(
     max_unreached: Optional[int] = None,
     max_escapes: Optional[int] = None,
     narrow_margin: Optional[float] = None,
+    pose_heuristic: Optional[bool] = None,
     max_backtracks: Optional[int] = None,
     waypoint_ahead: Optional[float] = None,
     waypoint_tolerance: Optional[float] = None,

@@ -44,26 +44,9 @@ impl CostGrid {
         cell: f64,
     ) -> Self {
         let b = world;
-        let n =
-            [((b.max[0] - b.min[0]) / cell).ceil() as usize + 1, ((b.max[1] - b.min[1]) / cell).ceil() as usize + 1];
+        let n = grid_size(world, cell);
         let centre = |ix: usize, iy: usize| [b.min[0] + ix as f64 * cell, b.min[1] + iy as f64 * cell];
-        // Time per unit length through each cell (infinite: blocked).
-        let mut pace = vec![dt / vmax; n[0] * n[1]];
-        for iy in 0..n[1] {
-            for ix in 0..n[0] {
-                let [x, y] = centre(ix, iy);
-                for o in &world.obstacles {
-                    let d = o.footprint_distance(x, y);
-                    if !o.is_overhead() && d < clearance {
-                        pace[iy * n[0] + ix] = f64::INFINITY;
-                    } else if o.is_overhead() && d <= world.body_radius {
-                        let v = low_speed(o.underside);
-                        let p = if v > 0.0 { dt / v } else { f64::INFINITY };
-                        pace[iy * n[0] + ix] = pace[iy * n[0] + ix].max(p);
-                    }
-                }
-            }
-        }
+        let pace = pace(world, vmax, low_speed, dt, clearance, cell);
         let mut cost = vec![f64::INFINITY; n[0] * n[1]];
         let mut open = BinaryHeap::new();
         for iy in 0..n[1] {
@@ -145,9 +128,48 @@ impl CostGrid {
     }
 }
 
+/// The cells of a grid of `cell` over the bounds of `world`, across and along.
+pub(super) fn grid_size(world: &BoxWorld, cell: f64) -> [usize; 2] {
+    [
+        ((world.max[0] - world.min[0]) / cell).ceil() as usize + 1,
+        ((world.max[1] - world.min[1]) / cell).ceil() as usize + 1,
+    ]
+}
+
+/// Time per unit length through each cell of a grid of `cell` over `world` (infinite:
+/// blocked): a robot at `vmax` per step of `dt`, blocked within `clearance` of a wall, and
+/// under each overhead obstacle only as fast as `low_speed` of its underside.
+pub(super) fn pace(
+    world: &BoxWorld,
+    vmax: f64,
+    low_speed: &dyn Fn(f64) -> f64,
+    dt: f64,
+    clearance: f64,
+    cell: f64,
+) -> Vec<f64> {
+    let n = grid_size(world, cell);
+    let mut pace = vec![dt / vmax; n[0] * n[1]];
+    for iy in 0..n[1] {
+        for ix in 0..n[0] {
+            let [x, y] = [world.min[0] + ix as f64 * cell, world.min[1] + iy as f64 * cell];
+            for o in &world.obstacles {
+                let d = o.footprint_distance(x, y);
+                if !o.is_overhead() && d < clearance {
+                    pace[iy * n[0] + ix] = f64::INFINITY;
+                } else if o.is_overhead() && d <= world.body_radius {
+                    let v = low_speed(o.underside);
+                    let p = if v > 0.0 { dt / v } else { f64::INFINITY };
+                    pace[iy * n[0] + ix] = pace[iy * n[0] + ix].max(p);
+                }
+            }
+        }
+    }
+    pace
+}
+
 /// The 8 neighbours of cell `k` of a grid of `n` cells inside it, each with the length of the
 /// step to it (u).
-fn neighbours(n: [usize; 2], k: usize, cell: f64) -> impl Iterator<Item = (usize, f64)> {
+pub(super) fn neighbours(n: [usize; 2], k: usize, cell: f64) -> impl Iterator<Item = (usize, f64)> {
     let (ix, iy) = ((k % n[0]) as i64, (k / n[0]) as i64);
     [(-1, 0), (1, 0), (0, -1), (0, 1), (-1, -1), (-1, 1), (1, -1), (1, 1)].into_iter().filter_map(move |(dx, dy)| {
         let (jx, jy) = (ix + dx, iy + dy);

@@ -12,7 +12,8 @@
 //! Where things are, one stage per file: `roles.rs` (what a user implements), `world.rs`
 //! (the world and the footprint check), `steps.rs` (the lattice environment: primitives,
 //! modes, the ban key), `heuristic.rs` (the grid of the way still to go and the waypoints
-//! along it), `search.rs` (one search, given a view for its purpose), `execute.rs`
+//! along it), `posegrid.rs` (the same over headings, with the robot's body kept clear of
+//! the walls), `search.rs` (one search, given a view for its purpose), `execute.rs`
 //! (execution, confirmation, learning, re-anchoring, the repair decision), `recovery.rs`
 //! (when to head for a waypoint or give up), `planner.rs` (the loop, and the
 //! [`crate::Planner`] implementation).
@@ -21,6 +22,7 @@ mod execute;
 mod headway;
 mod heuristic;
 mod planner;
+mod posegrid;
 mod recovery;
 mod roles;
 mod route;

@@ -3,7 +3,8 @@
 
 use super::MIN_GAIN;
 use super::headway::Headway;
-use super::heuristic::{CostGrid, GRID_CLEARANCE};
+use super::heuristic::{CostGrid, GRID_CLEARANCE, pace};
+use super::posegrid::{PoseGrid, PoseGridSpec};
 use super::recovery::{Recovery, Replan};
 use super::roles::{MotionModel, StepExecutor};
 use super::search::View;
@@ -36,6 +37,8 @@ pub struct ModelPlanner<'a, S, E, M> {
     pub(super) steps: Steps<M>,
     /// The heuristic's grid toward the goal.
     pub(super) goal_grid: Option<CostGrid>,
+    /// The heading-aware grid toward the goal (`pose_heuristic`), where it could be built.
+    pub(super) pose_grid: Option<PoseGrid>,
     /// The grid the waypoints are picked on: toward the goal, keeping
     /// `route_clearance` from walls (built when first needed).
     pub(super) route: Option<CostGrid>,
@@ -91,7 +94,17 @@ where
     /// the limits.
     pub fn new(executor: &'a E, model: M, world: BoxWorld, goal: PoseGoal, settings: PlannerSettings) -> Self {
         let steps = Steps::new(model, world.has_overhead(), &settings.model);
-        ModelPlanner { executor, world, goal, settings, steps, goal_grid: None, route: None, _state: PhantomData }
+        ModelPlanner {
+            executor,
+            world,
+            goal,
+            settings,
+            steps,
+            goal_grid: None,
+            pose_grid: None,
+            route: None,
+            _state: PhantomData,
+        }
     }
 
     /// The model, as it has learned so far.
@@ -118,6 +131,17 @@ where
         CostGrid::build(&self.world, goal, self.steps.limits.0, low_speed, dt, clearance, cell)
     }
 
+    /// The heading-aware grid toward `goal` ([`PoseGrid`]), for the body every step covers
+    /// at its start; `None` where the steps have no such body or no pose of the goal is open.
+    fn pose_grid_to(&self, goal: &PoseGoal) -> Option<PoseGrid> {
+        let cell = self.settings.model.cell;
+        let dt = self.steps.model.step_duration();
+        let (vmax, wmax, _) = self.steps.limits;
+        let pace = pace(&self.world, vmax, &|u| self.steps.low_speed(u), dt, 0.0, cell);
+        let spec = PoseGridSpec { body: self.steps.body()?, wmax, dt, pace: &pace, cell };
+        PoseGrid::build(&self.world, goal, &spec)
+    }
+
     /// A view of the lattice priced by `grid`.
     pub(super) fn view<'v>(&'v self, grid: Option<&'v CostGrid>) -> View<'v, M> {
         View {
@@ -127,6 +151,7 @@ where
             grid,
             loose_first: None,
             durations: false,
+            pose: None,
         }
     }
 
@@ -180,6 +205,7 @@ where
         let from = self.executor.pose(&start).array();
         let headway = Headway::new(&grid, &goal, from, gain);
         self.goal_grid = Some(grid);
+        self.pose_grid = if self.settings.model.pose_heuristic { self.pose_grid_to(&aim) } else { None };
         self.route = None;
         let mut w = Walk {
             headway,

@@ -5,6 +5,7 @@
 //! decides whether it holds).
 
 use super::heuristic::CostGrid;
+use super::posegrid::PoseGrid;
 use super::roles::MotionModel;
 use super::steps::Steps;
 use super::world::BoxWorld;
@@ -25,6 +26,8 @@ pub(super) struct View<'a, M> {
     /// Whether every edge costs its duration alone (no switching cost): the search then
     /// minimises the path's duration.
     pub(super) durations: bool,
+    /// The heading-aware grid toward the goal, where the search aims at the goal.
+    pub(super) pose: Option<&'a PoseGrid>,
 }
 
 /// How the first step of a search from a state the model's footprints leave no way out of
@@ -84,7 +87,13 @@ impl<M: MotionModel> Lattice for View<'_, M> {
     }
 
     fn position_cost_to_go(&self, pose: [f64; 3]) -> Option<f64> {
-        self.grid.map(|g| g.at(pose[0], pose[1]))
+        let plane = self.grid.map(|g| g.at(pose[0], pose[1]));
+        // Where the pose grid has the pose closed (the shrunk body still touches a wall, or
+        // no way), the plane grid alone prices it.
+        match (plane, self.pose.map(|p| p.at(pose)).filter(|c| c.is_finite())) {
+            (Some(a), Some(b)) => Some(a.max(b)),
+            (plane, _) => plane,
+        }
     }
 }
 

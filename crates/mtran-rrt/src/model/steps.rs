@@ -245,6 +245,24 @@ impl<M: MotionModel> Steps<M> {
             .collect()
     }
 
+    /// The rectangle of body centres every searched step covers at its start (the
+    /// intersection of their first snapshots), in the robot's frame; `None` where there is
+    /// no such step or the rectangles do not meet.
+    pub(super) fn body(&self) -> Option<Rect> {
+        let n = self.model.inputs();
+        let mut body: Option<Rect> = None;
+        for s in 0..self.model.situations() {
+            for i in 0..n {
+                if !self.preds[s * n + i].is_some_and(|p| self.admits(&p)) {
+                    continue;
+                }
+                let Some(r) = self.model.swept(s, i, Follows::Other).first() else { continue };
+                body = Some(body.map_or(*r, |b| [b[0].max(r[0]), b[1].min(r[1]), b[2].max(r[2]), b[3].min(r[3])]));
+            }
+        }
+        body.filter(|b| b[0] <= b[1] && b[2] <= b[3])
+    }
+
     /// Recomputes the limits the heuristic divides by (after learning).
     pub(super) fn refresh_limits(&mut self) {
         let repeats: Vec<Primitive> = (0..self.model.inputs()).filter_map(|i| self.repeat_primitive(i)).collect();

@@ -55,14 +55,14 @@ pub struct BoxWorld {
 
 /// An oriented rectangle on the ground: centre, half extents, angle (radians).
 #[derive(Clone, Copy, Debug)]
-struct Obb {
-    c: [f64; 2],
-    h: [f64; 2],
-    a: f64,
+pub(super) struct Obb {
+    pub(super) c: [f64; 2],
+    pub(super) h: [f64; 2],
+    pub(super) a: f64,
 }
 
 impl Obb {
-    fn of(o: &BoxObstacle) -> Self {
+    pub(super) fn of(o: &BoxObstacle) -> Self {
         Obb { c: o.center, h: [o.size[0] / 2.0, o.size[1] / 2.0], a: o.yaw_deg.to_radians() }
     }
 
@@ -72,7 +72,7 @@ impl Obb {
     }
 
     /// Separating-axis test.
-    fn overlaps(&self, o: &Obb) -> bool {
+    pub(super) fn overlaps(&self, o: &Obb) -> bool {
         let (aa, ba) = (self.axes(), o.axes());
         let d = [o.c[0] - self.c[0], o.c[1] - self.c[1]];
         let dot = |u: [f64; 2], v: [f64; 2]| u[0] * v[0] + u[1] * v[1];

@@ -125,6 +125,8 @@ pub struct ModelSettings {
     /// The margin a search that ran out short of its target is repeated with (and every
     /// search after one that needed it).
     pub narrow_margin: f64,
+    /// Whether the searches toward the goal are priced by the heading-aware grid too.
+    pub pose_heuristic: bool,
     /// Steps back to an earlier executed state, where nothing leads on, per run.
     pub max_backtracks: usize,
     /// How far ahead along the grid's way a waypoint is put.
@@ -179,6 +181,7 @@ impl Default for PlannerSettings {
                 max_unreached: 0,
                 max_escapes: 0,
                 narrow_margin: 0.0,
+                pose_heuristic: false,
                 max_backtracks: 0,
                 waypoint_ahead: 0.0,
                 waypoint_tolerance: 0.0,

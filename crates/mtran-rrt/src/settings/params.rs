@@ -373,6 +373,16 @@ pub const PARAMS: &[Param] = &[
         model.narrow_margin
     ),
     p!(
+        pose_heuristic,
+        Model,
+        Bool,
+        true,
+        "Price the searches toward the goal with a grid over headings too, where a pose is open only where the \
+         robot's body (the rectangle every step covers at its start) fits beside the walls: a long robot then \
+         lines up with a gap before it reaches it and turns where there is room. Off: the plane grid alone.",
+        model.pose_heuristic
+    ),
+    p!(
         max_backtracks,
         Model,
         Int,

@@ -1,0 +1,208 @@
+//! The heading-aware part of the model planner's heuristic: the least time to the goal over
+//! a grid of poses (the lattice's cells across the plane, heading bins), where a pose is open
+//! only where the robot's body fits there beside the walls. It tells the search what the
+//! plane grid cannot: that a long robot passes a gap only lined up with it, and turns only
+//! where there is room to.
+//!
+//! The body is the rectangle every step of the model covers at its start (the intersection of
+//! their first snapshots: a rectangle the robot's body centres cover whatever its stance),
+//! shrunk so that it fits wherever some pose of the cell and bin fits, which keeps the time a
+//! lower bound: by how far the rectangle's corners move over half a bin of heading and half a
+//! cell's diagonal.
+
+use super::heuristic::{grid_size, neighbours as plane_neighbours};
+use super::roles::Rect;
+use super::world::{BoxWorld, Obb};
+use crate::se2::{PoseGoal, wrap_deg};
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
+
+/// The heading bins of the grid: 10 degrees each.
+pub const POSE_GRID_BINS: usize = 36;
+
+/// The least time to the goal from each pose of a grid of the bounds, with the robot's body
+/// kept clear of the walls (see the [module docs](self)).
+pub(super) struct PoseGrid {
+    min: [f64; 2],
+    n: [usize; 2],
+    cell: f64,
+    cost: Vec<f64>,
+}
+
+/// What a [`PoseGrid`] is built from besides the world and the goal.
+pub(super) struct PoseGridSpec<'a> {
+    /// The rectangle of body centres every step covers at its start, in the robot's frame.
+    pub(super) body: Rect,
+    /// The fastest step's turn (degrees) and a step's duration.
+    pub(super) wmax: f64,
+    pub(super) dt: f64,
+    /// Time per unit length through each cell of the plane grid (overhead obstacles slow
+    /// it), `n[0] * n[1]` of them, the plane grid's own cells.
+    pub(super) pace: &'a [f64],
+    /// The cell across the plane.
+    pub(super) cell: f64,
+}
+
+impl PoseGrid {
+    /// The grid toward `goal`; `None` where no pose of the goal region is open (the plane
+    /// grid alone then prices the way).
+    pub(super) fn build(world: &BoxWorld, goal: &PoseGoal, spec: &PoseGridSpec<'_>) -> Option<Self> {
+        let cell = spec.cell;
+        let n = grid_size(world, cell);
+        if spec.pace.len() != n[0] * n[1] {
+            return None;
+        }
+        let open = open_poses(world, n, spec);
+        let bin = 360.0 / POSE_GRID_BINS as f64;
+        let centre = |ix: usize, iy: usize| [world.min[0] + ix as f64 * cell, world.min[1] + iy as f64 * cell];
+        let mut cost = vec![f64::INFINITY; open.len()];
+        let mut queue = BinaryHeap::new();
+        for iy in 0..n[1] {
+            for ix in 0..n[0] {
+                let [x, y] = centre(ix, iy);
+                if (x - goal.position[0]).hypot(y - goal.position[1]) > goal.position_tolerance + cell {
+                    continue;
+                }
+                for b in 0..POSE_GRID_BINS {
+                    let k = (iy * n[0] + ix) * POSE_GRID_BINS + b;
+                    let off = wrap_deg(b as f64 * bin - goal.heading_deg).abs();
+                    if open[k] && off <= goal.heading_tolerance_deg + bin / 2.0 {
+                        cost[k] = 0.0;
+                        queue.push(Reverse((0f64.to_bits(), k)));
+                    }
+                }
+            }
+        }
+        if queue.is_empty() {
+            return None;
+        }
+        let turn = bin / spec.wmax * spec.dt;
+        while let Some(Reverse((c, k))) = queue.pop() {
+            let c = f64::from_bits(c);
+            if c > cost[k] {
+                continue;
+            }
+            let (p, b) = (k / POSE_GRID_BINS, k % POSE_GRID_BINS);
+            for (q, len) in plane_neighbours(n, p, cell) {
+                let step = len * 0.5 * (spec.pace[p] + spec.pace[q]);
+                for db in [0, 1, POSE_GRID_BINS - 1] {
+                    let j = q * POSE_GRID_BINS + (b + db) % POSE_GRID_BINS;
+                    let t = if db == 0 { step } else { step.max(turn) };
+                    if open[j] && c + t < cost[j] {
+                        cost[j] = c + t;
+                        queue.push(Reverse(((c + t).to_bits(), j)));
+                    }
+                }
+            }
+            for db in [1, POSE_GRID_BINS - 1] {
+                let j = p * POSE_GRID_BINS + (b + db) % POSE_GRID_BINS;
+                if open[j] && c + turn < cost[j] {
+                    cost[j] = c + turn;
+                    queue.push(Reverse(((c + turn).to_bits(), j)));
+                }
+            }
+        }
+        Some(PoseGrid { min: world.min, n, cell, cost })
+    }
+
+    /// The least time from `pose` (its nearest cell and bin) to the goal; infinite where
+    /// that pose is closed or has no way.
+    pub(super) fn at(&self, pose: [f64; 3]) -> f64 {
+        let ix = ((pose[0] - self.min[0]) / self.cell).round().clamp(0.0, (self.n[0] - 1) as f64) as usize;
+        let iy = ((pose[1] - self.min[1]) / self.cell).round().clamp(0.0, (self.n[1] - 1) as f64) as usize;
+        let bin = 360.0 / POSE_GRID_BINS as f64;
+        let b = ((pose[2].rem_euclid(360.0) / bin).round() as usize) % POSE_GRID_BINS;
+        self.cost[(iy * self.n[0] + ix) * POSE_GRID_BINS + b]
+    }
+}
+
+/// Which poses of the grid hold the shrunk body clear of every wall (overhead obstacles
+/// slow the way through `pace` instead), indexed `(cell) * POSE_GRID_BINS + bin`.
+fn open_poses(world: &BoxWorld, n: [usize; 2], spec: &PoseGridSpec<'_>) -> Vec<bool> {
+    let r = spec.body;
+    let cell = spec.cell;
+    let bin = (360.0 / POSE_GRID_BINS as f64).to_radians();
+    let (hl, hw) = ((r[1] - r[0]) as f64 / 2.0 + world.body_radius, (r[3] - r[2]) as f64 / 2.0 + world.body_radius);
+    let slack = cell * std::f64::consts::FRAC_1_SQRT_2;
+    let h = [(hl - hw * (bin / 2.0).sin() - slack).max(0.0), (hw - hl * (bin / 2.0).sin() - slack).max(0.0)];
+    let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
+    let reach = u.hypot(v) + h[0].hypot(h[1]);
+    let mut open = vec![true; n[0] * n[1] * POSE_GRID_BINS];
+    for o in world.obstacles.iter().filter(|o| !o.is_overhead()) {
+        let ob = Obb::of(o);
+        let extent = reach + 0.5 * o.size[0].hypot(o.size[1]);
+        let lo = |i: usize| ((o.center[i] - extent - world.min[i]) / cell).floor().max(0.0) as usize;
+        let hi = |i: usize| (((o.center[i] + extent - world.min[i]) / cell).ceil().max(0.0) as usize).min(n[i] - 1);
+        for iy in lo(1)..=hi(1) {
+            for ix in lo(0)..=hi(0) {
+                let (x, y) = (world.min[0] + ix as f64 * cell, world.min[1] + iy as f64 * cell);
+                for b in 0..POSE_GRID_BINS {
+                    let k = (iy * n[0] + ix) * POSE_GRID_BINS + b;
+                    if !open[k] {
+                        continue;
+                    }
+                    let a = b as f64 * bin;
+                    let (s, c) = a.sin_cos();
+                    let body = Obb { c: [x + c * u - s * v, y + s * u + c * v], h, a };
+                    if body.overlaps(&ob) {
+                        open[k] = false;
+                    }
+                }
+            }
+        }
+    }
+    open
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::heuristic::pace;
+    use super::super::world::BoxObstacle;
+    use super::*;
+
+    /// A wall across the field at x = 5 with a gap of `gap` u about y = 0, the goal beyond.
+    fn gap_grid(gap: f64) -> PoseGrid {
+        let half = 20.0;
+        let wall = |y: f64| BoxObstacle { center: [5.0, y], size: [1.0, 2.0 * half], yaw_deg: 0.0, underside: 0.0 };
+        let world = BoxWorld {
+            min: [-10.0, -10.0],
+            max: [20.0, 10.0],
+            obstacles: vec![wall(gap / 2.0 + half), wall(-gap / 2.0 - half)],
+            body_radius: 0.5,
+        };
+        let goal =
+            PoseGoal { position: [15.0, 0.0], heading_deg: 0.0, position_tolerance: 1.0, heading_tolerance_deg: 180.0 };
+        let cell = 0.25;
+        let pace = pace(&world, 1.0, &|_| 1.0, 1.0, 0.0, cell);
+        // A body 8 u long and 2 u across (centres 7 by 1 u, grown by 0.5 u) that turns 10
+        // deg a step: a quarter turn takes as long as 9 u of way.
+        let spec = PoseGridSpec { body: [-3.5, 3.5, -0.5, 0.5], wmax: 10.0, dt: 1.0, pace: &pace, cell };
+        PoseGrid::build(&world, &goal, &spec).expect("the goal region is open")
+    }
+
+    #[test]
+    fn a_long_body_passes_a_gap_only_lined_up_with_it() {
+        let g = gap_grid(3.0);
+        // In the gap: open along it, closed across it.
+        assert!(g.at([5.0, 0.0, 0.0]).is_finite());
+        assert!(g.at([5.0, 0.0, 90.0]).is_infinite());
+        // Before it, standing across: it must turn first, where there is room, so the way
+        // costs more than from the same place lined up.
+        let (along, across) = (g.at([-2.0, 0.0, 0.0]), g.at([-2.0, 0.0, 90.0]));
+        assert!(across > along + 0.5, "across {across}, along {along}");
+        // Still a lower bound: no less than the straight way to the goal region's edge (its
+        // cells reach a cell further).
+        assert!(along >= 17.0 - 1.0 - 0.25 - 1e-9, "{along}");
+    }
+
+    #[test]
+    fn a_gap_narrower_than_the_shrunk_body_is_closed_at_every_heading() {
+        // The shrunk body is 0.95 u across (1 u less the corners' swing over half a bin and
+        // half a cell's diagonal).
+        let g = gap_grid(0.8);
+        assert!((0..36).all(|b| g.at([-2.0, 0.0, b as f64 * 10.0]).is_infinite()));
+        // A wider one is open lined up, both ways along it.
+        let g = gap_grid(2.5);
+        assert!(g.at([-2.0, 0.0, 0.0]).is_finite() && g.at([-2.0, 0.0, 180.0]).is_finite());
+    }
+}
