@@ -29,3 +29,16 @@ def sim() -> mtran.Simulator:
 @pytest.fixture(scope="session")
 def settled(sim: mtran.Simulator) -> mtran.State:
     return sim.settle()
+
+
+@pytest.fixture()
+def default_sigint():  # type: ignore[no-untyped-def]
+    """Python's own Ctrl-C handler for one test (what a user at a prompt has), whatever an
+    earlier test in the same worker left installed, put back after it."""
+    import signal
+
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGINT, before)

@@ -110,9 +110,14 @@ def test_the_tree_does_not_depend_on_the_thread_count() -> None:
     assert np.array_equal(one.tree.edges, two.tree.edges)
 
 
+@pytest.mark.usefixtures("default_sigint")
 def test_ctrl_c_stops_planning() -> None:
-    # The tunnel takes the model planner some seconds: long enough to be interrupted.
-    s = mtran.Scenario.load(SCENARIOS / "tunnel.ron")
+    # The tunnel with a goal region smaller than any step can aim at, and the stuck rule off:
+    # the planner is still at work when the interrupt comes, however fast it gets.
+    d = mtran.Scenario.load(SCENARIOS / "tunnel.ron").to_dict()
+    d["goal"]["position_tolerance"] = 0.01
+    d["goal"]["heading_tolerance_deg"] = 0.1
+    s = mtran.Scenario.from_dict(d)
 
     def fire() -> None:
         time.sleep(1.0)
@@ -121,7 +126,7 @@ def test_ctrl_c_stops_planning() -> None:
     threading.Thread(target=fire, daemon=True).start()
     t0 = time.monotonic()
     with pytest.raises(KeyboardInterrupt):
-        mtran.plan(s, threads=2, max_iterations=10_000, time_limit=600)
+        mtran.plan(s, threads=2, max_iterations=10_000, time_limit=10, stuck_steps=1_000_000, stuck_seconds=600)
     assert time.monotonic() - t0 < 2.0
 
 

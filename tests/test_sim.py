@@ -89,6 +89,7 @@ def _interrupt_after(seconds: float) -> None:
     threading.Thread(target=fire, daemon=True).start()
 
 
+@pytest.mark.usefixtures("default_sigint")
 def test_ctrl_c_stops_a_long_run(sim: mtran.Simulator, settled: mtran.State) -> None:
     t0 = time.monotonic()
     _interrupt_after(0.5)
