@@ -49,9 +49,7 @@ impl PoseGrid {
     pub(super) fn build(world: &BoxWorld, goal: &PoseGoal, spec: &PoseGridSpec<'_>) -> Option<Self> {
         let cell = spec.cell;
         let n = grid_size(world, cell);
-        if spec.pace.len() != n[0] * n[1] {
-            return None;
-        }
+        debug_assert_eq!(spec.pace.len(), n[0] * n[1], "the pace of the plane grid's own cells");
         let open = open_poses(world, n, spec);
         let bin = 360.0 / POSE_GRID_BINS as f64;
         let centre = |ix: usize, iy: usize| [world.min[0] + ix as f64 * cell, world.min[1] + iy as f64 * cell];

@@ -119,13 +119,11 @@ where
         let (stats, explored) = (&mut w.stats, &mut w.explored);
         let after_refusal = w.recovery.escaping > 0;
         let narrow = self.settings.model.narrow_margin;
-        let narrow_view = || View {
-            margin: narrow,
-            pose: if toward_waypoint { None } else { self.pose_grid.as_ref() },
-            ..self.view(grid)
-        };
+        // The heading-aware grid prices the way to the goal only (a waypoint's heading is free).
         let pose = if toward_waypoint { None } else { self.pose_grid.as_ref() };
-        let view = if w.recovery.narrow { narrow_view() } else { View { pose, ..self.view(grid) } };
+        let base = || View { pose, ..self.view(grid) };
+        let narrow_view = || View { margin: narrow, ..base() };
+        let view = if w.recovery.narrow { narrow_view() } else { base() };
         let r = search_to(view, here, w.mode, target, toward_waypoint, after_refusal, &lattice, stop, stats, explored);
         if r.reached || r.stopped || w.recovery.narrow || narrow >= self.settings.model.margin {
             return r;
