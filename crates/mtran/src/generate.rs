@@ -23,7 +23,7 @@
 //! - `mixed`: two or three features of the others.
 
 use crate::error::ScenarioError;
-use crate::model::{MotionModel, StanceModel, box_world};
+use crate::model::{MotionModel, StanceModel, centre_world};
 use crate::scenario::{GoalSpec, InputSource, Scenario};
 use crate::system::{START_JITTER, START_JITTER_DEG, Start, System};
 use mtran_rrt::model::{BoxWorld, Disc, Footprint};
@@ -156,7 +156,9 @@ pub fn check_problem(s: &Scenario) -> Result<Option<Rejection>, ScenarioError> {
 }
 
 /// The resting footprints of the shipped `table1_evolved` model (every generated problem
-/// plans with that set): read once per set, not once per draw.
+/// plans with that set), as rectangles of block centres grown by the block's radius (the
+/// footprint the held-out set was drawn with, kept so that the same seeds draw the same
+/// problems): read once per set, not once per draw.
 struct Shapes {
     /// Of each stance.
     stances: Vec<Footprint>,
@@ -169,7 +171,8 @@ fn shipped_shapes() -> Result<Shapes, ScenarioError> {
     let model = MotionModel::builtin_table1_evolved()?.expect("the shipped table1_evolved model");
     let inputs: Vec<_> = mtran_core::input_set::InputSet::table1_evolved().iter().collect();
     let model = StanceModel::new(model, &inputs).expect("the shipped set's model");
-    Ok(Shapes { stances: model.footprints(), start: model.footprint(0).expect("the start has valid steps") })
+    let start = model.centre_footprint(0).expect("the start has valid steps");
+    Ok(Shapes { stances: model.centre_footprints(), start })
 }
 
 /// Whether the robot at rest at `start`, moved as far as a planning seed moves it (the
@@ -194,7 +197,7 @@ fn check(s: &Scenario, shapes: &Shapes) -> Result<Option<Rejection>, ScenarioErr
     if system.start(Start::Scenario).is_err() {
         return Ok(Some(Rejection::StartBlocked));
     }
-    let world = box_world(&s.bounds, &s.obstacles);
+    let world = centre_world(&s.bounds, &s.obstacles);
     if !seeded_start_clear(&world, s.start, &shapes.start) {
         return Ok(Some(Rejection::SeededStartBlocked));
     }

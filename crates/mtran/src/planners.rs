@@ -5,7 +5,7 @@
 
 use crate::error::ScenarioError;
 use crate::label::StanceLabel;
-use crate::model::{BLOCK_HALF_WIDTH, BuildProgress, MotionModel, MtranModelPlanner, StanceModel, box_world};
+use crate::model::{BuildProgress, MotionModel, MtranModelPlanner, StanceModel, box_world};
 use crate::overrides::Overrides;
 use crate::report::PlanRun;
 use crate::system::{Node, System};
@@ -80,7 +80,7 @@ impl System {
                 sy: o.size[1],
             });
         }
-        let discs: Vec<_> = footprints.iter().map(|f| f.disc(BLOCK_HALF_WIDTH)).collect();
+        let discs: Vec<_> = footprints.iter().map(|f| f.disc(0.0)).collect();
         let from = [self.scenario.start.0, self.scenario.start.1];
         let g = &self.goal;
         if !discs.is_empty() && !world.has_route(&discs, from, START_CLEARING, g.position, g.position_tolerance) {
@@ -183,6 +183,6 @@ impl System {
         let model = self.motion_model(&plain, None, &|_| {})?;
         let key = model.key;
         let model = StanceModel::new(model, &self.inputs).ok_or(crate::model::ModelError::Missing(key))?;
-        Ok(model.footprints().into_iter().map(|f| (f, f.disc(BLOCK_HALF_WIDTH))).collect())
+        Ok(model.footprints().into_iter().map(|f| (f, f.disc(0.0))).collect())
     }
 }

@@ -169,34 +169,86 @@ fn a_changed_byte_anywhere_in_a_model_file_is_refused_not_decoded() {
     assert!(e.to_string().contains("checksum"), "{e}");
 }
 
+/// A CRC-32 of everything a model holds but its key, its build time and its corner
+/// rectangles (what format 3 held).
+fn digest_without_corners(m: &MotionModel) -> (u32, usize) {
+    let strip =
+        |es: &[mtran::model::Entry]| es.iter().map(|e| (e.samples.clone(), e.rects.clone())).collect::<Vec<_>>();
+    let b =
+        postcard::to_allocvec(&(m.dt, m.inputs, &m.situations, strip(&m.entries), strip(&m.repeats), m.build_rollouts))
+            .unwrap();
+    (crc32fast::hash(&b), b.len())
+}
+
 #[test]
-fn the_key_names_the_physics_engine_and_the_build_and_the_shipped_models_were_rekeyed_unchanged() {
-    // The key covers what changes the physics beyond SimConfig: another engine version or
-    // build version is another key.
-    let system = System::new(scenario("fig11_obstacle_front")).unwrap();
-    let (robot, physics, dt) = (system.sim.robot(), system.sim.config(), system.scenario.planner.dt);
-    assert_ne!(
-        ModelKey::of(robot, &system.inputs, physics, dt),
-        ModelKey::of_format_2(robot, &system.inputs, physics, dt)
-    );
-    // The shipped models are the format-2 files they were (CRC-32 of each as committed
-    // before), their key the only change: put the old key and format back and the bytes are
-    // those files, bit for bit.
-    let table1 = InputSet::table1().iter().collect::<Vec<_>>();
-    let evolved = InputSet::evolved().iter().collect::<Vec<_>>();
-    let both = InputSet::table1_evolved().iter().collect::<Vec<_>>();
-    for (model, inputs, crc, len) in [
-        (MotionModel::builtin(), &table1, 0x5564194fu32, 1_955_108usize),
-        (MotionModel::builtin_evolved(), &evolved, 0xeef3956a, 17_499),
-        (MotionModel::builtin_table1_evolved(), &both, 0x4a7c804c, 1_972_303),
-    ] {
-        let mut m = model.unwrap().expect("a shipped model");
-        assert_eq!(m.key, ModelKey::of(robot, inputs, physics, dt), "re-keyed with the current key");
-        m.key = ModelKey::of_format_2(robot, inputs, physics, dt);
-        let mut v2 = b"MTRANMM\x01".to_vec();
-        v2.extend(postcard::to_allocvec(&(2u32, &m)).unwrap());
-        assert_eq!((v2.len(), crc32fast::hash(&v2)), (len, crc), "the entries are those of the format-2 file");
+fn the_shipped_models_were_rebuilt_with_the_blocks_corners_and_nothing_else_changed() {
+    // Digests of the format-3 models (built before the entries held the blocks' corners),
+    // computed on those files: the rebuild re-simulated every sample bit for bit.
+    let format3 = [
+        (MotionModel::builtin(), 0xe8b6fcb7u32, 1_955_082usize),
+        (MotionModel::builtin_evolved(), 0x9a2de83d, 17_473),
+        (MotionModel::builtin_table1_evolved(), 0x46a2aa10, 1_972_277),
+    ];
+    for (model, crc, len) in format3 {
+        let m = model.unwrap().expect("a shipped model");
+        assert_eq!(digest_without_corners(&m), (crc, len), "model {}", m.key);
+        assert!(m.entries.iter().chain(&m.repeats).all(|e| e.corners.len() == e.rects.len()));
     }
+    let learned = [
+        ("caterpillar9", 0x62aeb9e5u32, 8070usize),
+        ("caterpillar5", 0x8788d0ef, 8150),
+        ("caterpillar3", 0x69ba8ea9, 8874),
+        ("mini_walker", 0xe0e3e12d, 8803),
+        ("folded5", 0xdc58a215, 5970),
+        ("folded3", 0xa41cf746, 8142),
+    ];
+    for (robot, crc, len) in learned {
+        let mut s = Scenario::builtin_default();
+        s.robot = mtran::RobotSource::Builtin(robot.into());
+        s.inputs = None;
+        let system = System::new(s).unwrap();
+        let plain = Overrides { build_model: false, ..Overrides::default() };
+        let m = system.motion_model(&plain, None, &|_| {}).unwrap();
+        assert_eq!(digest_without_corners(&m), (crc, len), "{robot}");
+    }
+}
+
+#[test]
+fn the_corner_rectangles_hold_every_block_as_it_is_turned_and_are_narrower_than_centres_grown() {
+    use mtran::mtran_sim::{RolloutOptions, block_shape};
+    use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+    let m = builtin();
+    let system = System::new(Scenario::builtin_default()).unwrap();
+    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
+    let preps = prep_states(&sim, &system.inputs, &m.situations, m.dt).unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    for (c, prep) in preps.iter().enumerate() {
+        let i = rng.random_range(0..m.inputs);
+        let entry = m.entry(c, i);
+        for state in prep {
+            let r = sim.rollout(state, &system.inputs[i], m.dt, &RolloutOptions::default()).unwrap();
+            assert_eq!(r.frames.len(), entry.corners.len());
+            let p0 = r.poses[0];
+            for (f, k) in r.frames.iter().zip(&entry.corners) {
+                for b in &f.blocks {
+                    let q = UnitQuaternion::from_quaternion(Quaternion::new(b[6], b[3], b[4], b[5]));
+                    for p in block_shape(-0.5).into_iter().chain(block_shape(0.5)) {
+                        let w = q * Vector3::from(p);
+                        let [u, v] = p0.to_local(b[0] + w.x, b[1] + w.y);
+                        let inside = u >= k[0] as f64 - 1e-4 && u <= k[1] as f64 + 1e-4;
+                        assert!(inside && v >= k[2] as f64 - 1e-4 && v <= k[3] as f64 + 1e-4, "({u}, {v}) {k:?}");
+                    }
+                }
+            }
+        }
+    }
+    // The settled robot is 3 u across (three blocks side by side, square to its frame): its
+    // corners say so, where the centres grown by half a block's diagonal say 3.41 u.
+    let start = m.entry(0, 0);
+    let (k, r) = (start.corners[0], start.rects[0]);
+    let across = (k[3] - k[2]) as f64;
+    assert!((across - 3.0).abs() < 0.02, "{across}");
+    assert!((r[3] - r[2]) as f64 + 2.0 * mtran::model::BLOCK_RADIUS > 3.4);
 }
 
 #[test]

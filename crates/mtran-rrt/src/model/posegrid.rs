@@ -5,7 +5,7 @@
 //! where there is room to.
 //!
 //! The body is the rectangle every step of the model covers at its start (the intersection of
-//! their first snapshots: a rectangle the robot's body centres cover whatever its stance),
+//! their first snapshots: a rectangle the robot's bodies cover whatever its stance),
 //! shrunk so that it fits wherever some pose of the cell and bin fits, which keeps the time a
 //! lower bound: by how far the rectangle's corners move over half a bin of heading and half a
 //! cell's diagonal.
@@ -31,7 +31,8 @@ pub(super) struct PoseGrid {
 
 /// What a [`PoseGrid`] is built from besides the world and the goal.
 pub(super) struct PoseGridSpec<'a> {
-    /// The rectangle of body centres every step covers at its start, in the robot's frame.
+    /// The rectangle of the bodies (as the world's body radius has them) every step covers
+    /// at its start, in the robot's frame.
     pub(super) body: Rect,
     /// The fastest step's turn (degrees) and a step's duration.
     pub(super) wmax: f64,

@@ -20,7 +20,8 @@ pub struct Prediction {
 }
 
 /// A rectangle in the frame of a step's start: `[min forward, max forward, min left, max
-/// left]` of the robot's body centres at one snapshot of the step.
+/// left]` of the robot's bodies (their centres, or their full extent where the world's body
+/// radius is 0) at one snapshot of the step.
 pub type Rect = [f32; 4];
 
 /// Which prediction of an input a step uses: the input was just held (the same input as the
@@ -54,8 +55,8 @@ pub trait MotionModel {
     /// [`Follows::Itself`] the situation is the input's own and the repeat prediction is meant.
     fn predict(&self, situation: usize, input: usize, follows: Follows) -> Option<Prediction>;
     /// The swept footprint of the same step: per snapshot (the start first), the rectangle
-    /// holding the body centres of every valid sample. Grow it by the body radius of the
-    /// [`crate::model::BoxWorld`] for the bodies' extent.
+    /// holding the bodies of every valid sample: their centres, grown by the body radius of
+    /// the [`crate::model::BoxWorld`] for their extent, or their extent with a radius of 0.
     fn swept(&self, situation: usize, input: usize, follows: Follows) -> &[Rect];
     /// Learns an executed step: `observation` of `input` from `situation`.
     fn learn(&mut self, situation: usize, input: usize, follows: Follows, observation: &Self::Observation);

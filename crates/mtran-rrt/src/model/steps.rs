@@ -245,7 +245,7 @@ impl<M: MotionModel> Steps<M> {
             .collect()
     }
 
-    /// The rectangle of body centres every searched step covers at its start (the
+    /// The rectangle of the bodies every searched step covers at its start (the
     /// intersection of their first snapshots), in the robot's frame; `None` where there is
     /// no such step or the rectangles do not meet.
     pub(super) fn body(&self) -> Option<Rect> {

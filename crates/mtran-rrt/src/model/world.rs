@@ -38,9 +38,10 @@ impl BoxObstacle {
     }
 }
 
-/// The planner's world: the bounds, the obstacles, and the radius of one of the robot's
-/// bodies seen from above (a body's centre lies at least this far inside the footprint of
-/// anything it touches; for M-TRAN half a block's diagonal).
+/// The planner's world: the bounds, the obstacles, and how far the model's rectangles are
+/// grown for the robot's bodies: the radius of a body seen from above where the rectangles
+/// hold the bodies' centres (a body's centre lies at least this far inside the footprint of
+/// anything it touches), 0 where they hold the bodies' full extent (as M-TRAN's do).
 #[derive(Clone, Debug, PartialEq)]
 pub struct BoxWorld {
     /// Lower corner of the bounds, `(x, y)`.
@@ -49,7 +50,7 @@ pub struct BoxWorld {
     pub max: [f64; 2],
     /// The obstacles.
     pub obstacles: Vec<BoxObstacle>,
-    /// The radius of a body seen from above.
+    /// The radius of a body seen from above (0 for rectangles of the bodies' extent).
     pub body_radius: f64,
 }
 
@@ -127,10 +128,11 @@ impl BoxWorld {
 }
 
 /// A robot's resting footprint in one of its situations (a stance): the rectangle of its
-/// body centres in the frame of its pose, and its height.
+/// bodies (their centres or their extent, as [`BoxWorld::body_radius`] says) in the frame
+/// of its pose, and its height.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Footprint {
-    /// `[min forward, max forward, min left, max left]` of the body centres.
+    /// `[min forward, max forward, min left, max left]` of the bodies.
     pub rect: Rect,
     /// The robot's height in it (it passes under an overhead box higher than this).
     pub height: f64,
@@ -148,8 +150,8 @@ pub struct GoalBlocked {
 }
 
 impl BoxWorld {
-    /// The first obstacle a robot of `footprint` standing at `pose` overlaps (its body
-    /// centres' rectangle grown by the body radius), or `None` where it fits; overhead
+    /// The first obstacle a robot of `footprint` standing at `pose` overlaps (its bodies'
+    /// rectangle grown by the body radius), or `None` where it fits; overhead
     /// obstacles count only where they are lower than the footprint's height.
     pub fn footprint_blocked(&self, pose: [f64; 3], footprint: &Footprint) -> Option<usize> {
         let r = footprint.rect;

@@ -2,12 +2,8 @@
 //!
 //! ```text
 //! cargo run --release --bin model -- [SCENARIO] [--out FILE] [--threads N] [--inputs NAME|FILE]
-//!     [--robot NAME|FILE] [--extend BASE.mtm] [--rekey OLD.mtm]
+//!     [--robot NAME|FILE] [--extend BASE.mtm]
 //! ```
-//! With `--rekey`, a model file of the previous format (2, whose key did not name the physics
-//! engine) built for the same robot, input set, physics and `dt` is written in the current
-//! format with the current key, its entries unchanged (nothing is rolled out): only for a
-//! model built by the physics engine this mtran runs (`mtran_sim::PHYSICS_ENGINE`).
 //! With `--extend`, the model of a set whose first inputs are the base model's set is made
 //! from the base model by rolling out only the added inputs (seconds instead of minutes):
 //! `--inputs table1_evolved --extend crates/mtran/data/nine_module_table1.mtm` made the shipped
@@ -50,28 +46,6 @@ struct Args {
     /// the added inputs are rolled out.
     #[arg(long, value_name = "BASE.mtm")]
     extend: Option<PathBuf>,
-    /// A model file of format 2 to re-key (see above), instead of building.
-    #[arg(long, value_name = "OLD.mtm", conflicts_with = "extend")]
-    rekey: Option<PathBuf>,
-}
-
-/// Writes the format-2 model `old` of `system` to `out` with the current key.
-fn rekey(system: &System, old: &std::path::Path, out: &std::path::Path) -> ExitCode {
-    let (robot, physics, dt) = (system.sim.robot(), system.sim.config(), system.scenario.planner.dt);
-    let before = mtran::model::ModelKey::of_format_2(robot, &system.inputs, physics, dt);
-    let bytes = match std::fs::read(old) {
-        Ok(b) => b,
-        Err(e) => return fail(format!("{}: {e}", old.display())),
-    };
-    let model = match MotionModel::rekey_format_2(&bytes, before, system.model_key(), old) {
-        Ok(m) => m,
-        Err(e) => return fail(e),
-    };
-    if let Err(e) = model.write(out) {
-        return fail(e);
-    }
-    eprintln!("model {before} re-keyed as {}: written to {}", model.key, out.display());
-    ExitCode::SUCCESS
 }
 
 fn main() -> ExitCode {
@@ -99,9 +73,6 @@ fn main() -> ExitCode {
     };
     let key = system.model_key();
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("models").join(MotionModel::file_name(key)));
-    if let Some(old) = &args.rekey {
-        return rekey(&system, old, &out);
-    }
     let ctrl_c = CtrlC::install();
     eprintln!("building the motion model {key}: {} inputs", system.inputs.len());
     let bar = BuildBar::new("{bar:40} {pos}/{len} entries  {elapsed_precise} (eta {eta})");

@@ -149,7 +149,7 @@ fn entry_until(
     dt: f64,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Entry, ModelError> {
-    let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new() };
+    let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new(), corners: Vec::new() };
     for s in preps {
         entry.add(&roll(sim, s, input, dt, stop)?);
     }
@@ -172,7 +172,7 @@ fn repeat_until(
     dt: f64,
     stop: &(dyn Fn() -> bool + Sync),
 ) -> Result<Entry, ModelError> {
-    let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new() };
+    let mut entry = Entry { samples: Vec::with_capacity(preps.len()), rects: Vec::new(), corners: Vec::new() };
     for s in preps {
         let first = roll(sim, s, input, dt, stop)?;
         entry.add(&if first.is_valid() { roll(sim, &first.end, input, dt, stop)? } else { first });

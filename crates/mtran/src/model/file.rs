@@ -3,19 +3,23 @@
 //! the key again). Reading checks every part, so a changed byte anywhere is refused rather
 //! than decoded into other numbers, and [`MotionModel::read_for`] refuses a model built for
 //! another robot, input set, physics, physics engine, `dt` or build (a stale model is never
-//! used silently). A file of the previous format (2, without the checksum and the engine in
-//! its key) is refused with how to re-key it (`model --rekey`).
+//! used silently). A file of an earlier format (2, without the checksum and the engine in its
+//! key; 3, without the blocks' corners, [`super::Entry::corners`]) is refused with the command
+//! that rebuilds it.
 
 use super::{ModelKey, MotionModel};
 use std::path::{Path, PathBuf};
 use thiserror::Error;
 
 /// The version of the model file format (part of every [`ModelKey`]).
-pub const MODEL_FORMAT: u32 = 3;
+pub const MODEL_FORMAT: u32 = 4;
 
-/// The previous format: the magic number, then `postcard` of `(2, model)`; its key did not
-/// cover the physics engine or the build version.
+/// Format 2: the magic number, then `postcard` of `(2, model)`; its key did not cover the
+/// physics engine or the build version.
 const FORMAT_2: u32 = 2;
+
+/// Format 3: this layout, but its entries held the block centres' rectangles only.
+const FORMAT_3: u32 = 3;
 
 /// Bytes before the body: magic, format, key, checksum.
 const HEADER: usize = 8 + 4 + 8 + 4;
@@ -165,12 +169,10 @@ impl MotionModel {
         let format = word(0..4).map(|b| u32::from_le_bytes(b.try_into().expect("4 bytes")));
         match format {
             Some(MODEL_FORMAT) => {}
-            Some(FORMAT_2) => {
+            Some(v @ (FORMAT_2 | FORMAT_3)) => {
                 return Err(bad(format!(
-                    "format version {FORMAT_2}, this mtran reads {MODEL_FORMAT} (its key does not name the physics \
-                     engine): rebuild it with the `model` command, or re-key it with `model --rekey` if it was built \
-                     with {}",
-                    mtran_sim::PHYSICS_ENGINE
+                    "format version {v}, this mtran reads {MODEL_FORMAT} (its entries do not hold the blocks' \
+                     corners): rebuild it with the `model` command"
                 )));
             }
             Some(v) => return Err(bad(format!("format version {v}, this mtran reads {MODEL_FORMAT}"))),
@@ -190,26 +192,6 @@ impl MotionModel {
         if model.entries.len() != model.situations.len() * model.inputs || model.repeats.len() != model.inputs {
             return Err(bad("entry count does not match situations x inputs".into()));
         }
-        Ok(model)
-    }
-
-    /// A model from a file of the previous format (2) whose key is `old` (the format-2 key of
-    /// the scenario, [`ModelKey::of_format_2`]; a model of anything else is
-    /// [`ModelError::Stale`]), kept as it is but for its key, which becomes `key`: for a model
-    /// built by this physics engine before the key named it (`model --rekey`). Nothing but
-    /// the format and the key changes.
-    pub fn rekey_format_2(bytes: &[u8], old: ModelKey, key: ModelKey, path: &Path) -> Result<Self, ModelError> {
-        let bad = |why: String| ModelError::Format { path: path.to_path_buf(), why };
-        let body = bytes.strip_prefix(MAGIC.as_slice()).ok_or_else(|| bad("not an mtran motion model file".into()))?;
-        let (format, mut model): (u32, MotionModel) =
-            postcard::from_bytes(body).map_err(|e| bad(format!("not a format {FORMAT_2} model: {e}")))?;
-        if format != FORMAT_2 {
-            return Err(bad(format!("format version {format}, not {FORMAT_2}")));
-        }
-        if model.key != old {
-            return Err(ModelError::Stale { path: path.to_path_buf(), found: model.key, expected: old });
-        }
-        model.key = key;
         Ok(model)
     }
 

@@ -31,7 +31,7 @@ pub use build::{
 pub use file::{MODEL_FORMAT, ModelError};
 pub use mtran_rrt::model::{ModelStats, Prediction, Rect};
 pub use mtran_rrt::{Explored, wrap_deg};
-pub use planning::{MtranModelPlanner, StanceModel, box_world};
+pub use planning::{MtranModelPlanner, StanceModel, box_world, centre_world};
 
 use mtran_core::params::CoherentParams;
 use mtran_core::robot::Robot;
@@ -53,10 +53,6 @@ pub const PREP_SEED: u64 = 0x6d74_7261_6e30;
 /// inside the footprint of anything it touches.
 pub const BLOCK_RADIUS: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
-/// Half the least width of a block seen from above, u: whatever way it is turned, a block
-/// covers the disc of this radius about its centre (the shadow of the sphere inside it).
-pub const BLOCK_HALF_WIDTH: f64 = 0.5;
-
 /// What a model is a model of: the hash of the robot description, the input set (each input
 /// as enumerated), the physics settings, `dt`, the physics engine and its version
 /// ([`mtran_sim::PHYSICS_ENGINE`]) and the way models are built (file format,
@@ -72,7 +68,7 @@ impl std::fmt::Display for ModelKey {
 
 /// The version of the way models are built (the histories, the samples, what a sample
 /// records): part of every [`ModelKey`], raised whenever the build changes what it measures.
-pub const BUILD_VERSION: u32 = 1;
+pub const BUILD_VERSION: u32 = 2;
 
 #[derive(Serialize)]
 struct KeyMaterial<'a> {
@@ -95,34 +91,6 @@ impl ModelKey {
             format: MODEL_FORMAT,
             build: BUILD_VERSION,
             engine: mtran_sim::PHYSICS_ENGINE,
-            robot: robot.description(),
-            inputs,
-            physics,
-            dt,
-            settle: crate::system::SETTLE_SECONDS,
-            samples: SAMPLES,
-            seed: PREP_SEED,
-        };
-        Self::hash(&material)
-    }
-
-    /// The key the same model had in file format 2, before the key named the physics engine
-    /// and the build version (for re-keying a model built by this engine:
-    /// [`MotionModel::rekey_format_2`]).
-    pub fn of_format_2(robot: &Robot, inputs: &[CoherentParams], physics: &SimConfig, dt: f64) -> Self {
-        #[derive(Serialize)]
-        struct KeyMaterial2<'a> {
-            format: u32,
-            robot: &'a mtran_core::robot::RobotDescription,
-            inputs: &'a [CoherentParams],
-            physics: &'a SimConfig,
-            dt: f64,
-            settle: f64,
-            samples: usize,
-            seed: u64,
-        }
-        let material = KeyMaterial2 {
-            format: 2,
             robot: robot.description(),
             inputs,
             physics,
@@ -162,10 +130,15 @@ pub struct Entry {
     /// The physics samples, one per start state of the context (more once planning has
     /// taught the model, [`MotionModel::learn`]).
     pub samples: Vec<Sample>,
-    /// The swept footprint: per snapshot of the step (start, quarter points, end), the
-    /// rectangle holding every block centre of every valid sample, in the robot's frame at
-    /// the step's start. Grow it by [`BLOCK_RADIUS`] for the blocks' extent.
+    /// The swept footprint of the block centres: per snapshot of the step (start, quarter
+    /// points, end), the rectangle holding every block centre of every valid sample, in the
+    /// robot's frame at the step's start. Grown by [`BLOCK_RADIUS`] it holds the blocks
+    /// whichever way they are turned (the problem generator's footprint).
     pub rects: Vec<Rect>,
+    /// The swept footprint of the blocks themselves: per snapshot, the rectangle holding
+    /// every corner of every block's bounding cube (seen from above) of every valid sample,
+    /// in the same frame. It holds the blocks as they were turned (the planner's footprint).
+    pub corners: Vec<Rect>,
 }
 
 impl Entry {
@@ -200,32 +173,56 @@ impl Entry {
         let (sample, rects) = sample_of(rollout);
         self.samples.push(sample);
         if let Some(r) = rects {
-            merge_rects(&mut self.rects, &r);
+            merge_rects(&mut self.rects, &r.centres);
+            merge_rects(&mut self.corners, &r.corners);
         }
     }
 }
 
+/// A valid sample's per-snapshot rectangles (see [`Entry::rects`] and [`Entry::corners`]).
+pub(crate) struct SampleRects {
+    pub(crate) centres: Vec<Rect>,
+    pub(crate) corners: Vec<Rect>,
+}
+
+/// The corners of a block's bounding cube in its own frame, u.
+const CUBE_CORNERS: [[f64; 3]; 8] = {
+    let h = 0.5;
+    [[-h, -h, -h], [h, -h, -h], [-h, h, -h], [h, h, -h], [-h, -h, h], [h, -h, h], [-h, h, h], [h, h, h]]
+};
+
+/// A rectangle that holds nothing yet.
+const EMPTY_RECT: Rect = [f32::INFINITY, f32::NEG_INFINITY, f32::INFINITY, f32::NEG_INFINITY];
+
+/// `rect` grown to hold `(u, v)`.
+fn hold(rect: Rect, [u, v]: [f64; 2]) -> Rect {
+    let (u, v) = (u as f32, v as f32);
+    [rect[0].min(u), rect[1].max(u), rect[2].min(v), rect[3].max(v)]
+}
+
 /// The sample a rollout makes, and its per-snapshot rectangles when it was valid.
-pub(crate) fn sample_of(r: &Rollout) -> (Sample, Option<Vec<Rect>>) {
+pub(crate) fn sample_of(r: &Rollout) -> (Sample, Option<SampleRects>) {
     let (fwd, left, turn) = r.displacement();
     let sample = Sample { motion: [fwd, left, turn], max_height: r.max_height, valid: r.is_valid() };
     if !r.is_valid() {
         return (sample, None);
     }
     let p0 = r.poses[0];
-    let rects = r
-        .frames
-        .iter()
-        .map(|f| {
-            let mut rect = [f32::INFINITY, f32::NEG_INFINITY, f32::INFINITY, f32::NEG_INFINITY];
-            for b in &f.blocks {
-                let [u, v] = p0.to_local(b[0], b[1]).map(|c| c as f32);
-                rect = [rect[0].min(u), rect[1].max(u), rect[2].min(v), rect[3].max(v)];
+    let (mut centres, mut corners) = (Vec::with_capacity(r.frames.len()), Vec::with_capacity(r.frames.len()));
+    for f in &r.frames {
+        let (mut centre, mut corner) = (EMPTY_RECT, EMPTY_RECT);
+        for b in &f.blocks {
+            centre = hold(centre, p0.to_local(b[0], b[1]).into());
+            let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(b[6], b[3], b[4], b[5]));
+            for c in CUBE_CORNERS {
+                let w = q * nalgebra::Vector3::from(c);
+                corner = hold(corner, p0.to_local(b[0] + w.x, b[1] + w.y).into());
             }
-            rect
-        })
-        .collect();
-    (sample, Some(rects))
+        }
+        centres.push(centre);
+        corners.push(corner);
+    }
+    (sample, Some(SampleRects { centres, corners }))
 }
 
 /// Grows `into` to hold `more` (snapshot by snapshot).

@@ -34,9 +34,9 @@ impl StanceModel {
 
 impl StanceModel {
     /// The robot at rest in each situation (the start, each stance): the rectangle of its
-    /// block centres where its steps start, and its height, the least highest point of any
-    /// step from there (a lower bound on what it needs overhead). A situation with no valid
-    /// step has none.
+    /// blocks ([`super::Entry::corners`]) where its steps start, and its height, the least
+    /// highest point of any step from there (a lower bound on what it needs overhead). A
+    /// situation with no valid step has none.
     pub fn footprints(&self) -> Vec<Footprint> {
         (0..self.model.situations.len()).filter_map(|s| self.footprint(s)).collect()
     }
@@ -44,12 +44,27 @@ impl StanceModel {
     /// The robot at rest in `situation` (0: the start, as it settles), as [`Self::footprints`]
     /// has it; `None` where it has no valid step.
     pub fn footprint(&self, situation: usize) -> Option<Footprint> {
+        self.footprint_of(situation, |e| &e.corners)
+    }
+
+    /// [`Self::footprints`] with the rectangle of the block *centres* ([`super::Entry::rects`],
+    /// to be grown by [`BLOCK_RADIUS`]): the problem generator's footprints.
+    pub fn centre_footprints(&self) -> Vec<Footprint> {
+        (0..self.model.situations.len()).filter_map(|s| self.centre_footprint(s)).collect()
+    }
+
+    /// [`Self::footprint`] with the rectangle of the block centres.
+    pub fn centre_footprint(&self, situation: usize) -> Option<Footprint> {
+        self.footprint_of(situation, |e| &e.rects)
+    }
+
+    fn footprint_of(&self, situation: usize, rects: fn(&super::Entry) -> &Vec<Rect>) -> Option<Footprint> {
         let n = self.model.inputs;
-        let entries = (0..n).map(|i| self.model.entry(situation, i)).filter(|e| !e.rects.is_empty());
+        let entries = (0..n).map(|i| self.model.entry(situation, i)).filter(|e| !rects(e).is_empty());
         let mut rect = None;
         let mut height = f64::INFINITY;
         for e in entries {
-            rect.get_or_insert(e.rects[0]);
+            rect.get_or_insert(rects(e)[0]);
             let lowest = e.samples.iter().filter(|x| x.valid).map(|x| x.max_height).fold(f64::INFINITY, f64::min);
             height = height.min(lowest);
         }
@@ -85,8 +100,8 @@ impl mtran_rrt::model::MotionModel for StanceModel {
 
     fn swept(&self, situation: usize, input: usize, follows: Follows) -> &[Rect] {
         match follows {
-            Follows::Itself => &self.model.repeats[input].rects,
-            Follows::Other => &self.model.entry(situation, input).rects,
+            Follows::Itself => &self.model.repeats[input].corners,
+            Follows::Other => &self.model.entry(situation, input).corners,
         }
     }
 
@@ -120,14 +135,21 @@ impl StepExecutor<Node> for System {
 }
 
 /// The planner's world of a scenario: its bounds, its obstacles seen from above
-/// ([`Obstacle::footprint`]), and a block's radius.
+/// ([`Obstacle::footprint`]), and no body radius: the rectangles the planner reads
+/// ([`StanceModel::footprints`], the swept ones) hold the blocks' corners already.
 pub fn box_world(bounds: &Bounds, obstacles: &[Obstacle]) -> BoxWorld {
     BoxWorld {
         min: bounds.min,
         max: bounds.max,
         obstacles: obstacles.iter().map(Obstacle::footprint).collect(),
-        body_radius: BLOCK_RADIUS,
+        body_radius: 0.0,
     }
+}
+
+/// [`box_world`] for rectangles of block centres ([`StanceModel::centre_footprints`]): a
+/// body radius of [`BLOCK_RADIUS`].
+pub fn centre_world(bounds: &Bounds, obstacles: &[Obstacle]) -> BoxWorld {
+    BoxWorld { body_radius: BLOCK_RADIUS, ..box_world(bounds, obstacles) }
 }
 
 /// The model planner of `system` on `model` with `settings` (checked).
