@@ -143,11 +143,12 @@ fn a_dead_end_beside_a_wall_is_left_by_a_step_back_and_without_one_the_run_is_st
     // steps the model knows less well.)
     // A wall nearly along the way, left of it: the robot's strides take it beside the wall,
     // where every step physics tries swings a block into it (a problem of the generator's
-    // tuning set, seed 1).
+    // tuning set, seed 1, its wall moved 0.02 u toward the way: with the blocks' corners in
+    // the model, the robot passed the original wall without a dead end).
     let text = std::fs::read_to_string(root().join("scenarios/open_field.ron")).unwrap().replace(
         "goal: (pose: (18, 0, 0), position_tolerance: 1.5, heading_tolerance_deg: 30),",
         "goal: (pose: (17.296, -1.138, -31.03), position_tolerance: 1.5, heading_tolerance_deg: 30),
-         obstacles: [(center: (9.044, 3.321, 1.5), size: (0.505, 5.070, 3.0), yaw_deg: 81.05)],",
+         obstacles: [(center: (9.044, 3.3, 1.5), size: (0.505, 5.070, 3.0), yaw_deg: 81.05)],",
     );
     let system = System::new(Scenario::from_ron(&text, "dead_end.ron").unwrap()).unwrap();
     let run_with = |backtracks: u64| {
