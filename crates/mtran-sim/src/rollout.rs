@@ -27,6 +27,16 @@ pub struct Frame {
     pub blocks: Vec<[f64; 7]>,
 }
 
+impl Frame {
+    /// The point `p` of a block's own frame (u) where the block's entry of
+    /// [`Frame::blocks`] places it (u).
+    pub fn place(block: &[f64; 7], p: [f64; 3]) -> nalgebra::Vector3<f64> {
+        let b = block;
+        let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(b[6], b[3], b[4], b[5]));
+        nalgebra::Vector3::new(b[0], b[1], b[2]) + q * nalgebra::Vector3::from(p)
+    }
+}
+
 /// The result of [`Simulator::rollout`].
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Rollout {

@@ -215,8 +215,7 @@ fn the_shipped_models_were_rebuilt_with_the_blocks_corners_and_nothing_else_chan
 
 #[test]
 fn the_corner_rectangles_hold_every_block_as_it_is_turned_and_are_narrower_than_centres_grown() {
-    use mtran::mtran_sim::{RolloutOptions, block_shape};
-    use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+    use mtran::mtran_sim::{Frame, RolloutOptions, block_shape};
     let m = builtin();
     let system = System::new(Scenario::builtin_default()).unwrap();
     let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
@@ -231,10 +230,9 @@ fn the_corner_rectangles_hold_every_block_as_it_is_turned_and_are_narrower_than_
             let p0 = r.poses[0];
             for (f, k) in r.frames.iter().zip(&entry.corners) {
                 for b in &f.blocks {
-                    let q = UnitQuaternion::from_quaternion(Quaternion::new(b[6], b[3], b[4], b[5]));
                     for p in block_shape(-0.5).into_iter().chain(block_shape(0.5)) {
-                        let w = q * Vector3::from(p);
-                        let [u, v] = p0.to_local(b[0] + w.x, b[1] + w.y);
+                        let w = Frame::place(b, p);
+                        let [u, v] = p0.to_local(w.x, w.y);
                         let inside = u >= k[0] as f64 - 1e-4 && u <= k[1] as f64 + 1e-4;
                         assert!(inside && v >= k[2] as f64 - 1e-4 && v <= k[3] as f64 + 1e-4, "({u}, {v}) {k:?}");
                     }

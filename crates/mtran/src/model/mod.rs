@@ -213,10 +213,9 @@ pub(crate) fn sample_of(r: &Rollout) -> (Sample, Option<SampleRects>) {
         let (mut centre, mut corner) = (EMPTY_RECT, EMPTY_RECT);
         for b in &f.blocks {
             centre = hold(centre, p0.to_local(b[0], b[1]));
-            let q = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(b[6], b[3], b[4], b[5]));
             for c in CUBE_CORNERS {
-                let w = q * nalgebra::Vector3::from(c);
-                corner = hold(corner, p0.to_local(b[0] + w.x, b[1] + w.y));
+                let w = mtran_sim::Frame::place(b, c);
+                corner = hold(corner, p0.to_local(w.x, w.y));
             }
         }
         centres.push(centre);

@@ -6,7 +6,7 @@ use super::{BOTTOM, FONT, LEFT, LEGEND_W, OVERHEAD, PATH_RED, RIGHT, SCALE, TOP,
 use crate::report::PlanRun;
 use crate::system::System;
 use mtran_sim::Frame;
-use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 use std::fmt::Write as _;
 
 /// Most frames `snapshots.svg` draws.
@@ -276,10 +276,8 @@ pub(super) fn module_colour(m: usize) -> String {
 /// The points (u) of a block's shape ([`mtran_sim::block_shape`]) placed by its frame entry
 /// (`block_a`: the end is at the block's `-x`).
 fn block_outline(b: &[f64; 7], block_a: bool) -> Vec<Vector3<f64>> {
-    let q = UnitQuaternion::from_quaternion(Quaternion::new(b[6], b[3], b[4], b[5]));
-    let c = Vector3::new(b[0], b[1], b[2]);
     let end = if block_a { -1.0 } else { 1.0 };
-    mtran_sim::block_shape(end).iter().map(|p| c + q * Vector3::new(p[0], p[1], p[2])).collect()
+    mtran_sim::block_shape(end).into_iter().map(|p| mtran_sim::Frame::place(b, p)).collect()
 }
 
 /// Draws the blocks `order` of `frame` as the hulls of their outlines projected by
