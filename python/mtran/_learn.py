@@ -27,6 +27,7 @@ def learn(
     behaviours: Optional[Sequence[str]] = None,
     stance_values: Optional[Sequence[float]] = None,
     veer_deg: float = 10.0,
+    low_height: float = 1.2,
     threads: int = 0,
     executor: Optional[str] = None,
 ) -> dict[str, Any]:
@@ -41,10 +42,11 @@ def learn(
     turn, from the unseen start states), ``left_out``, ``rollouts`` and ``seconds``.
 
     ``behaviours`` are among ``forward``, ``backward``, ``turn_left``, ``turn_right``,
-    ``sideways_left``, ``sideways_right``, ``veer_left``, ``veer_right`` and ``low``
-    (default the first six; the veers, forward on an arc of about ``veer_deg`` per step, and
-    the low crawl are learned in the flat stance only); ``stance_values`` are the offsets
-    tried on every stance group (default -30, 0, 30 deg).
+    ``sideways_left``, ``sideways_right``, ``veer_left``, ``veer_right``, ``low``,
+    ``low_sideways_left`` and ``low_sideways_right`` (default the first six; the veers,
+    forward on an arc of about ``veer_deg`` per step, and the low crawls, forward or across
+    under ``low_height`` u when held, are learned in the flat stance only); ``stance_values``
+    are the offsets tried on every stance group (default -30, 0, 30 deg).
 
     ``executor``: ``None`` or ``"local"`` runs every search here, on ``threads`` threads (0:
     one per core); ``"ray"`` finds the stances here, sends each stance and behaviour's search
@@ -64,6 +66,7 @@ def learn(
         behaviours=behaviours,
         stance_values=stance_values,
         veer_deg=veer_deg,
+        low_height=low_height,
         threads=threads,
     )
     if executor == "ray":

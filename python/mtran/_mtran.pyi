@@ -439,6 +439,7 @@ def _learn(
     behaviours: Optional[Sequence[str]] = None,
     stance_values: Optional[Sequence[float]] = None,
     veer_deg: float = 10.0,
+    low_height: float = 1.2,
     threads: int = 0,
     list_tasks: bool = False,
     task: Optional[str] = None,

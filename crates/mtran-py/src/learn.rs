@@ -26,7 +26,7 @@ fn behaviour(name: &str) -> PyResult<Behaviour> {
 /// (`mtran::learn::learn_task`): how `mtran.learn` spreads the searches over Ray.
 #[pyfunction]
 #[pyo3(signature = (robot, out, *, seed = 1, generations = 25, stances = 2, starts = 2, check_starts = 3,
-    candidates = 6, tip_seconds = 20.0, behaviours = None, stance_values = None, veer_deg = 10.0, threads = 0,
+    candidates = 6, tip_seconds = 20.0, behaviours = None, stance_values = None, veer_deg = 10.0, low_height = 1.2, threads = 0,
     list_tasks = false, task = None))]
 #[allow(clippy::too_many_arguments)]
 fn _learn(
@@ -43,6 +43,7 @@ fn _learn(
     behaviours: Option<Vec<String>>,
     stance_values: Option<Vec<f64>>,
     veer_deg: f64,
+    low_height: f64,
     threads: usize,
     list_tasks: bool,
     task: Option<String>,
@@ -63,6 +64,7 @@ fn _learn(
         behaviours,
         stance_values: stance_values.unwrap_or(defaults.stance_values.clone()),
         veer_deg,
+        low_height,
         threads,
         ..defaults
     };

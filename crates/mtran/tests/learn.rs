@@ -66,6 +66,16 @@ fn a_small_learn_writes_a_set_of_the_robot_with_its_model_and_resumes() {
     assert!(first.resumed.is_empty());
     let again = learn(robot.clone(), &small(2), &a, &|_| {}, &|| false).unwrap();
     assert_eq!(again.inputs, first.inputs);
+    // The resumed inputs keep the robot's stance groups (a saved input once came back with
+    // every offset group as its stance, and its model's contexts split by the yaw offset).
+    for (x, y) in again.inputs.iter().zip(&first.inputs) {
+        assert_eq!(x.params.stance(), y.params.stance());
+    }
+    let model = |d: &PathBuf| {
+        let m = MotionModel::read(&d.join("caterpillar3_learned.mtm")).unwrap();
+        MotionModel { build_seconds: 0.0, ..m }
+    };
+    assert_eq!(model(&a), model(&b), "the resumed run's model is the fresh run's but for its build time");
     assert_eq!(again.fingerprint, first.fingerprint);
     assert_eq!(again.resumed, vec!["stances".to_string(), "flat-forward".to_string()]);
     // Other settings are another fingerprint: nothing is reused.
@@ -88,23 +98,32 @@ fn a_stopped_learn_says_so_and_keeps_nothing_half_done() {
 }
 
 #[test]
-fn the_veers_are_searched_in_the_flat_stance_only_and_bad_behaviours_or_aims_are_refused() {
+fn the_veers_and_low_crawls_are_searched_in_the_flat_stance_only_and_bad_behaviours_or_aims_are_refused() {
     let robot = Robot::builtin("caterpillar3").unwrap();
     let d = dir("veer");
     let settings = LearnSettings {
         stances: 2,
         stance_values: vec![-30.0, 0.0],
-        behaviours: vec![Behaviour::Forward, Behaviour::VeerLeft, Behaviour::VeerRight],
+        behaviours: vec![
+            Behaviour::Forward,
+            Behaviour::VeerLeft,
+            Behaviour::VeerRight,
+            Behaviour::LowSidewaysLeft,
+            Behaviour::LowSidewaysRight,
+        ],
         ..small(1)
     };
     let keys = learn_tasks(&robot, &settings, &d).unwrap();
-    let veers: Vec<&String> = keys.iter().filter(|k| k.contains("veer")).collect();
-    assert_eq!(keys.len(), 4, "forward in both stances, the veers in the first: {keys:?}");
+    let flat_only: Vec<&String> = keys.iter().filter(|k| k.contains("veer") || k.contains("low")).collect();
+    assert_eq!(keys.len(), 6, "forward in both stances, the veers and low crawls in the first: {keys:?}");
     assert!(
-        veers.len() == 2 && veers.iter().all(|k| k.starts_with(&format!("{}-", keys[0].split('-').next().unwrap())))
+        flat_only.len() == 4
+            && flat_only.iter().all(|k| k.starts_with(&format!("{}-", keys[0].split('-').next().unwrap())))
     );
-    let bad = LearnSettings { veer_deg: 0.0, ..settings };
+    let bad = LearnSettings { veer_deg: 0.0, ..settings.clone() };
     assert!(learn_tasks(&robot, &bad, &d).unwrap_err().to_string().contains("veer_deg"));
+    let bad = LearnSettings { low_height: -1.0, ..settings };
+    assert!(learn_tasks(&robot, &bad, &d).unwrap_err().to_string().contains("low_height"));
     let _ = std::fs::remove_dir_all(&d);
     // The command names the behaviour it does not know and exits 2.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_learn"))

@@ -196,7 +196,8 @@ fn the_shipped_models_were_rebuilt_with_the_blocks_corners_and_nothing_else_chan
     }
     let learned = [
         ("caterpillar9", 0x62aeb9e5u32, 8070usize),
-        ("caterpillar5", 0x8788d0ef, 8150),
+        // caterpillar5's set has been learned again since, with its low crawls (14 inputs, not
+        // 11): its model is another, checked by `caterpillar5s_low_crawl_rolls_across_...`.
         ("caterpillar3", 0x69ba8ea9, 8874),
         ("mini_walker", 0xe0e3e12d, 8803),
         ("folded5", 0xdc58a215, 5970),

@@ -109,3 +109,25 @@ fn every_structure_scenario_has_its_shipped_models_and_offers_its_structures() {
         }
     }
 }
+
+#[test]
+fn caterpillar5s_low_crawl_rolls_across_under_the_select_tunnels_roof() {
+    use mtran::mtran_rrt::Pose2;
+    use mtran::mtran_sim::{RolloutOptions, Simulator};
+    // The tunnel's underside is 1.2 u high; the chain, settled across the way 5.5 u before
+    // it (heading 90 deg: its right is +x), holds its low crawl to the right for 16 s.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/structures");
+    let s = Scenario::load(dir.join("select_tunnel.ron")).unwrap();
+    let robot = Robot::builtin("caterpillar5").unwrap();
+    let set = InputSet::builtin("caterpillar5_learned").unwrap();
+    let low = set.get(set.find("flat low_sideways_right").expect("a low crawl across")).unwrap();
+    let sim = Simulator::new(robot, s.physics, s.obstacles.clone(), None).unwrap();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 90.0 }, 1.0, None).unwrap();
+    let r = sim.rollout(&start, &low, 16.0, &RolloutOptions::default()).unwrap();
+    let end = r.poses.last().unwrap();
+    println!("low crawl: to x {:.2} u, highest point {:.2} u, {:?}", end.x, r.max_height, r.invalid);
+    assert_eq!(r.invalid, None, "it touches the roof or tips");
+    assert!(r.max_height < 1.2, "highest point {:.2} u", r.max_height);
+    // Through: the chain (1 u wide) ends past the tunnel's far edge, x = 12.
+    assert!(end.x > 12.5, "it reached x = {:.2} u", end.x);
+}

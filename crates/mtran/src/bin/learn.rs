@@ -4,6 +4,7 @@
 //! ```text
 //! cargo run --release --bin learn -- ROBOT [--out DIR] [--seed S] [--threads N]
 //!     [--generations G] [--stances K] [--behaviours forward,veer_left,...] [--veer-deg D]
+//!     [--low-height H]
 //!     [--fresh]
 //! ```
 //! `ROBOT` is a built-in robot's name (`simulate --list-robots`) or a robot description file.
@@ -48,12 +49,17 @@ struct Args {
     #[arg(long, default_value_t = LearnSettings::default().starts)]
     starts: usize,
     /// The behaviours to learn, comma-separated (default: forward, backward, turn_left,
-    /// turn_right, sideways_left, sideways_right; also veer_left, veer_right and low).
+    /// turn_right, sideways_left, sideways_right; also veer_left, veer_right, low,
+    /// low_sideways_left and low_sideways_right).
     #[arg(long, value_delimiter = ',', value_parser = behaviour)]
     behaviours: Option<Vec<Behaviour>>,
     /// The turn per step the veers aim at, degrees.
     #[arg(long, default_value_t = LearnSettings::default().veer_deg)]
     veer_deg: f64,
+    /// The height the low crawls keep under when held, u (they pass under a tunnel whose
+    /// underside is the planner's 0.02 u margin higher).
+    #[arg(long, default_value_t = LearnSettings::default().low_height)]
+    low_height: f64,
     /// Forget saved progress and start again.
     #[arg(long)]
     fresh: bool,
@@ -85,6 +91,7 @@ fn main() -> ExitCode {
         starts: args.starts,
         behaviours: args.behaviours.clone().unwrap_or_else(|| LearnSettings::default().behaviours),
         veer_deg: args.veer_deg,
+        low_height: args.low_height,
         ..LearnSettings::default()
     };
     let ctrl_c = CtrlC::install();

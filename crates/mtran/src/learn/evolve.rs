@@ -94,14 +94,15 @@ pub fn main_metric(b: Behaviour, m: &Motion) -> f64 {
         Behaviour::Backward => -m.dx,
         Behaviour::TurnLeft => m.turn,
         Behaviour::TurnRight => -m.turn,
-        Behaviour::SidewaysLeft => m.dy,
-        Behaviour::SidewaysRight => -m.dy,
+        Behaviour::SidewaysLeft | Behaviour::LowSidewaysLeft => m.dy,
+        Behaviour::SidewaysRight | Behaviour::LowSidewaysRight => -m.dy,
     }
 }
 
 /// The score of one rollout: the behaviour's motion less half the drift across it and
 /// 0.02 u per degree of turn (straight and sideways), or the degrees turned less one per u
-/// moved (turns); a low crawl loses 20 u per u its highest point rises above `low_height`;
+/// moved (turns); a low crawl (forward or sideways) loses 20 u per u its highest point rises
+/// above `low_height`;
 /// a veer is its forward motion less [`VEER_PENALTY`] per degree its turn misses
 /// `veer_deg`, its drift across free. The nine-module robot's evolved set was scored the same way (`python -m mtran.evolve`).
 /// Every behaviour also loses `rise_penalty` per u its highest point rises more than
@@ -114,16 +115,17 @@ pub fn score(b: Behaviour, m: &Motion, settings: &LearnSettings, rest_height: f6
     }
     let rise = settings.rise_penalty * (m.max_height - rest_height - settings.max_rise).max(0.0);
     let low_height = settings.low_height;
-    let main = main_metric(b, m) - rise;
+    let low = if b.is_low() { 20.0 * (m.max_height - low_height).max(0.0) } else { 0.0 };
+    let main = main_metric(b, m) - rise - low;
     match b {
         Behaviour::TurnLeft | Behaviour::TurnRight => main - m.dx.hypot(m.dy),
-        Behaviour::SidewaysLeft | Behaviour::SidewaysRight => main - 0.5 * m.dx.abs() - 0.02 * m.turn.abs(),
+        Behaviour::SidewaysLeft
+        | Behaviour::SidewaysRight
+        | Behaviour::LowSidewaysLeft
+        | Behaviour::LowSidewaysRight => main - 0.5 * m.dx.abs() - 0.02 * m.turn.abs(),
         // An arc moves across as it turns: only the turn is held to its aim.
         Behaviour::VeerLeft | Behaviour::VeerRight => main - VEER_PENALTY * (m.turn - b.veer(settings)).abs(),
-        _ => {
-            let s = main - 0.5 * m.dy.abs() - 0.02 * m.turn.abs();
-            if b == Behaviour::Low { s - 20.0 * (m.max_height - low_height).max(0.0) } else { s }
-        }
+        _ => main - 0.5 * m.dy.abs() - 0.02 * m.turn.abs(),
     }
 }
 
@@ -178,21 +180,41 @@ pub fn start_states(
     Ok((out, rollouts))
 }
 
-/// The motion of `p` from each of `starts`, `seconds` long, in parallel on `pool`.
+/// The motion of `p` from `start`, `seconds` long, as `behaviour` is scored: one rollout, or
+/// for a low crawl ([`Behaviour::is_low`]) the second of two in a row, since under a tunnel
+/// the robot holds the crawl and the first step, from a state another input left, only
+/// leads into it (it is valid only if both are). Also the rollouts it took.
+pub fn motion_of(
+    sim: &Simulator,
+    start: &SimState,
+    p: &CoherentParams,
+    seconds: f64,
+    behaviour: Behaviour,
+) -> Result<(Motion, usize), LearnError> {
+    let r = sim.rollout(start, p, seconds, &RolloutOptions::default())?;
+    if !behaviour.is_low() || r.invalid.is_some() {
+        return Ok((Motion::of(&r), 1));
+    }
+    let held = sim.rollout(&r.end, p, seconds, &RolloutOptions::default())?;
+    Ok((Motion::of(&held), 2))
+}
+
+/// The motion of `p` from each of `starts` ([`motion_of`]), in parallel on `pool`, and the
+/// rollouts they took.
 pub fn motions(
     sim: &Simulator,
     pool: &rayon::ThreadPool,
     p: &CoherentParams,
     starts: &[SimState],
     seconds: f64,
-) -> Result<Vec<Motion>, LearnError> {
+    behaviour: Behaviour,
+) -> Result<(Vec<Motion>, usize), LearnError> {
     use rayon::prelude::*;
-    pool.install(|| {
-        starts
-            .par_iter()
-            .map(|s| Ok(Motion::of(&sim.rollout(s, p, seconds, &RolloutOptions::default())?)))
-            .collect::<Result<Vec<_>, LearnError>>()
-    })
+    let each = pool.install(|| {
+        starts.par_iter().map(|s| motion_of(sim, s, p, seconds, behaviour)).collect::<Result<Vec<_>, LearnError>>()
+    })?;
+    let rollouts = each.iter().map(|(_, n)| n).sum();
+    Ok((each.into_iter().map(|(m, _)| m).collect(), rollouts))
 }
 
 /// An evaluated candidate of a search.
@@ -239,14 +261,14 @@ pub fn search(
     let objective = |x: &DVector<f64>| -> f64 {
         let x: Vec<f64> = x.iter().copied().collect();
         let p = params_of(sim.robot(), genes, &x, stance, settings.omega);
-        rollouts.fetch_add(starts.len(), Ordering::Relaxed);
         // One candidate's start states run one after the other: the generation's candidates
         // already fill the pool.
         let scores: Result<Vec<f64>, LearnError> = starts
             .iter()
             .map(|s| {
-                let r = sim.rollout(s, &p, seconds, &RolloutOptions::default())?;
-                Ok(score(behaviour, &Motion::of(&r), settings, stance.max_height))
+                let (m, n) = motion_of(sim, s, &p, seconds, behaviour)?;
+                rollouts.fetch_add(n, Ordering::Relaxed);
+                Ok(score(behaviour, &m, settings, stance.max_height))
             })
             .collect();
         let f = match scores {
@@ -317,5 +339,19 @@ mod tests {
         assert!(left(&moved(1.0, 0.0, -10.0)) < left(&moved(0.2, 0.0, 10.0)), "the wrong way loses");
         let right = score(Behaviour::VeerRight, &moved(1.0, 0.0, -10.0), &s, 1.0);
         assert!((right - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_low_sideways_crawl_scores_its_motion_across_less_20_u_per_u_above_the_low_height() {
+        let s = LearnSettings { low_height: 1.1, ..LearnSettings::default() };
+        let at = |dy: f64, h: f64| Motion { dx: 0.0, dy, turn: 0.0, max_height: h, valid: true };
+        assert!((score(Behaviour::LowSidewaysLeft, &at(0.8, 1.05), &s, 1.0) - 0.8).abs() < 1e-12);
+        assert!((score(Behaviour::LowSidewaysLeft, &at(0.8, 1.2), &s, 1.0) - (0.8 - 2.0)).abs() < 1e-9);
+        assert!((score(Behaviour::LowSidewaysRight, &at(-0.8, 1.05), &s, 1.0) - 0.8).abs() < 1e-12);
+        assert_eq!(
+            score(Behaviour::SidewaysLeft, &at(0.8, 1.2), &s, 1.0),
+            0.8,
+            "the plain sideways crawl pays for no height under max_rise"
+        );
     }
 }

@@ -74,11 +74,16 @@ pub enum Behaviour {
     VeerLeft,
     /// The same to the right.
     VeerRight,
+    /// Across the heading to the left, keeping under [`LearnSettings::low_height`]: how a
+    /// chain that cannot crawl forward low rolls under a tunnel.
+    LowSidewaysLeft,
+    /// The same to the right.
+    LowSidewaysRight,
 }
 
 impl Behaviour {
     /// Every behaviour, in the learned set's order.
-    pub const ALL: [Behaviour; 9] = [
+    pub const ALL: [Behaviour; 11] = [
         Behaviour::Forward,
         Behaviour::Backward,
         Behaviour::TurnLeft,
@@ -88,6 +93,8 @@ impl Behaviour {
         Behaviour::VeerLeft,
         Behaviour::VeerRight,
         Behaviour::Low,
+        Behaviour::LowSidewaysLeft,
+        Behaviour::LowSidewaysRight,
     ];
 
     /// Its name in the learned set: `forward`, `turn_left`, ...
@@ -102,13 +109,22 @@ impl Behaviour {
             Behaviour::Low => "low",
             Behaviour::VeerLeft => "veer_left",
             Behaviour::VeerRight => "veer_right",
+            Behaviour::LowSidewaysLeft => "low_sideways_left",
+            Behaviour::LowSidewaysRight => "low_sideways_right",
         }
     }
 
-    /// Whether it is learned in the first, flattest stance only ([`Behaviour::Low`] and the
-    /// veers: one stance's arcs line the robot up, and the flat stance is the narrowest).
+    /// Whether it is learned in the first, flattest stance only (the low crawls and the
+    /// veers: one stance's arcs line the robot up, and the flat stance is the narrowest and
+    /// lowest).
     pub fn first_stance_only(self) -> bool {
-        matches!(self, Behaviour::Low | Behaviour::VeerLeft | Behaviour::VeerRight)
+        self.is_low() || matches!(self, Behaviour::VeerLeft | Behaviour::VeerRight)
+    }
+
+    /// Whether it keeps under [`LearnSettings::low_height`]: [`Behaviour::Low`] and the low
+    /// sideways crawls.
+    pub fn is_low(self) -> bool {
+        matches!(self, Behaviour::Low | Behaviour::LowSidewaysLeft | Behaviour::LowSidewaysRight)
     }
 
     /// The turn per planner step it aims at, degrees (0 for all but the veers).
@@ -140,9 +156,9 @@ pub struct LearnSettings {
     pub stances: usize,
     /// The offsets tried on every stance group, degrees.
     pub stance_values: Vec<f64>,
-    /// The behaviours to evolve in every stance ([`Behaviour::Low`] and the veers only in the
+    /// The behaviours to evolve in every stance (the low crawls and the veers only in the
     /// flat one, [`Behaviour::first_stance_only`]); by default the first six of
-    /// [`Behaviour::ALL`], the veers and the low crawl on request.
+    /// [`Behaviour::ALL`], the veers and the low crawls on request.
     pub behaviours: Vec<Behaviour>,
     /// Start states per stance that the search scores on.
     pub starts: usize,
@@ -164,7 +180,9 @@ pub struct LearnSettings {
     /// The largest amplitude searched, and how far an offset that is not the stance may move
     /// from its hold value, degrees.
     pub max_amplitude: f64,
-    /// The height limit of [`Behaviour::Low`], u.
+    /// The height limit of the low crawls ([`Behaviour::is_low`]), u: the score pays 20 u
+    /// of motion per u above it, and a candidate that rises more than 0.05 u above it from
+    /// a start state the search never saw is refused.
     pub low_height: f64,
     /// The turn per planner step of [`Behaviour::VeerLeft`] and [`Behaviour::VeerRight`],
     /// degrees (the planner's heading cell: one cell per step).
@@ -303,6 +321,9 @@ impl LearnSettings {
         if !(self.veer_deg > 0.0 && self.veer_deg <= 90.0) {
             return bad("veer_deg must be in (0, 90] deg");
         }
+        if !(self.low_height > 0.0 && self.low_height <= 100.0) {
+            return bad("low_height must be in (0, 100] u");
+        }
         if !self.stance_values.iter().all(|v| v.abs() <= 90.0) {
             return bad("stance_values must be in [-90, 90] deg");
         }
@@ -357,6 +378,19 @@ fn begin(
     report.seconds.insert("stances".into(), t.elapsed().as_secs_f64());
     let genes = evolve::genes(robot, settings);
     Ok(Begun { sim, fine, pool, report, stances, genes })
+}
+
+/// `p`, saved in `progress/KEY.json`, in the robot's own space (its stance groups), with the
+/// same values.
+fn in_space(
+    robot: &Robot,
+    p: &mtran_core::params::CoherentParams,
+    key: &str,
+) -> Result<mtran_core::params::CoherentParams, LearnError> {
+    robot
+        .space()
+        .params(p.alpha(), p.beta(), p.phi(), p.omega())
+        .map_err(|e| LearnError::Settings(format!("progress/{key}.json: not an input of this robot: {e}")))
 }
 
 /// The searches of a run: each stance with each behaviour (the low crawl and the veers in
@@ -435,8 +469,12 @@ pub fn learn(
         let ((result, rollouts), reused) = output::cached(out, &key, &report.fingerprint, || {
             learn_one(&sim, &fine, &pool, &genes, task, settings, &tick, stop)
         })?;
+        let mut result = result;
         if reused {
-            report.resumed.push(key);
+            report.resumed.push(key.clone());
+            // A saved input comes back with every offset group as its stance: give it the
+            // robot's stance groups again, or the model's contexts would split by them.
+            result.input = result.input.map(|p| in_space(&robot, &p, &key)).transpose()?;
         }
         report.rollouts += rollouts;
         report.add(task.stance, task.behaviour, result);

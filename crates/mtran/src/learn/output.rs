@@ -113,6 +113,12 @@ impl LearnReport {
         for (k, i) in self.inputs.iter().enumerate() {
             s.push_str(&format!("//   {k}: {} ({:.2} {} per step)\n", i.name, i.per_step, i.behaviour.unit()));
         }
+        if self.inputs.iter().any(|i| i.behaviour.is_low()) {
+            s.push_str(&format!(
+                "// the low crawls keep under {} u when held (`learn --low-height`)\n",
+                self.settings.low_height
+            ));
+        }
         for st in &self.stances {
             s.push_str(&format!(
                 "// stance {}: offsets {:?}, reference {:.2} u high, {} blocks on the ground\n",

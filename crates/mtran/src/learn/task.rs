@@ -55,6 +55,16 @@ fn veer_missed(b: Behaviour, motions: &[Motion], settings: &LearnSettings) -> Op
         .then(|| format!("turns {turn:.1} deg per step from unseen start states, aiming at {aim:.1}"))
 }
 
+/// Why a low crawl is not low: its highest point from an unseen start state more than
+/// 0.05 u above [`LearnSettings::low_height`]. `None` for one that keeps under it and for
+/// every other behaviour.
+fn too_high(b: Behaviour, motions: &[Motion], settings: &LearnSettings) -> Option<String> {
+    let high = motions.iter().map(|m| m.max_height).fold(f64::MIN, f64::max);
+    (b.is_low() && high > settings.low_height + 0.05).then(|| {
+        format!("rises to {high:.2} u from an unseen start state, above the low height {:.2} u", settings.low_height)
+    })
+}
+
 /// The search and checks of one stance and behaviour.
 #[allow(clippy::too_many_arguments)]
 pub(super) fn learn_one(
@@ -99,8 +109,8 @@ pub(super) fn learn_one(
         let p = evolve::params_of(sim.robot(), genes, &c.x, task.stance, settings.omega);
         // Cheapest first: the planner's step from the unseen start states, then the fine
         // step, then the long run.
-        let coarse = evolve::motions(sim, pool, &p, &unseen, seconds)?;
-        rollouts += unseen.len();
+        let (coarse, n) = evolve::motions(sim, pool, &p, &unseen, seconds, task.behaviour)?;
+        rollouts += n;
         let a = per_step(&coarse);
         let unit = task.behaviour.unit();
         let mut why = if coarse.iter().any(|m| !m.valid) {
@@ -108,12 +118,12 @@ pub(super) fn learn_one(
         } else if a < need {
             Some(format!("{a:.2} {unit} per step from unseen start states, under {need}"))
         } else {
-            veer_missed(task.behaviour, &coarse, settings)
+            veer_missed(task.behaviour, &coarse, settings).or_else(|| too_high(task.behaviour, &coarse, settings))
         };
         let mut b = 0.0;
         if why.is_none() {
-            let fine_m = evolve::motions(fine, pool, &p, &unseen_fine, seconds)?;
-            rollouts += unseen.len();
+            let (fine_m, n) = evolve::motions(fine, pool, &p, &unseen_fine, seconds, task.behaviour)?;
+            rollouts += n;
             b = per_step(&fine_m);
             if fine_m.iter().any(|m| !m.valid) {
                 why = Some("invalid at the fine step".into());
@@ -122,8 +132,8 @@ pub(super) fn learn_one(
             }
         }
         if why.is_none() && task.behaviour.is_straight() {
-            let long = evolve::motions(sim, pool, &p, &unseen, settings.tip_seconds)?;
-            rollouts += unseen.len();
+            let (long, n) = evolve::motions(sim, pool, &p, &unseen, settings.tip_seconds, Behaviour::Forward)?;
+            rollouts += n;
             if long.iter().any(|m| !m.valid) {
                 why = Some(format!("tipped within {} s", settings.tip_seconds));
             }
@@ -159,5 +169,16 @@ mod tests {
         assert!(veer_missed(Behaviour::VeerRight, &[turned(10.0)], &s).is_some());
         assert!(veer_missed(Behaviour::VeerRight, &[turned(-14.0)], &s).is_none());
         assert!(veer_missed(Behaviour::Forward, &[turned(40.0)], &s).is_none(), "not a veer");
+    }
+
+    #[test]
+    fn a_low_crawl_that_rises_above_the_low_height_is_refused_and_nothing_else_is() {
+        let s = LearnSettings { low_height: 1.1, ..LearnSettings::default() };
+        let at = |h: f64| Motion { dx: 0.0, dy: 1.0, turn: 0.0, max_height: h, valid: true };
+        assert!(too_high(Behaviour::LowSidewaysLeft, &[at(1.1), at(1.14)], &s).is_none());
+        let why = too_high(Behaviour::LowSidewaysRight, &[at(1.1), at(1.2)], &s).unwrap();
+        assert!(why.contains("rises to 1.20 u") && why.contains("low height 1.10 u"), "{why}");
+        assert!(too_high(Behaviour::Low, &[at(1.3)], &s).is_some());
+        assert!(too_high(Behaviour::SidewaysLeft, &[at(2.3)], &s).is_none(), "not a low crawl");
     }
 }
