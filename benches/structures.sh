@@ -19,7 +19,7 @@ if [[ "${1:-}" == "--learn" ]]; then
         flags=()
         # caterpillar5 also learns its low crawls (scenarios/robots/README.md).
         if [[ "$r" == caterpillar5 ]]; then
-            flags=(--behaviours forward,backward,turn_left,turn_right,sideways_left,sideways_right,low,low_sideways_left,low_sideways_right --low-height 1.1)
+            flags=(--behaviours forward,backward,turn_left,turn_right,sideways_left,sideways_right,low,low_sideways_left,low_sideways_right,veer_left,veer_right --low-height 1.1)
         fi
         target/release/learn "$r" "${flags[@]}" --out "learned/$r" --fresh 2>/dev/null
         echo "learn $r: $(python3 -c "print(f'{$(date +%s.%N) - $start:.0f}')") s wall"

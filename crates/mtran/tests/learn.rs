@@ -120,6 +120,9 @@ fn the_veers_and_low_crawls_are_searched_in_the_flat_stance_only_and_bad_behavio
         flat_only.len() == 4
             && flat_only.iter().all(|k| k.starts_with(&format!("{}-", keys[0].split('-').next().unwrap())))
     );
+    // What the planner holds step after step is kept for what it does held.
+    assert!(Behaviour::ALL.iter().filter(|b| b.is_held()).all(|b| b.first_stance_only()));
+    assert!(Behaviour::VeerRight.is_held() && Behaviour::LowSidewaysLeft.is_held() && !Behaviour::TurnLeft.is_held());
     let bad = LearnSettings { veer_deg: 0.0, ..settings.clone() };
     assert!(learn_tasks(&robot, &bad, &d).unwrap_err().to_string().contains("veer_deg"));
     let bad = LearnSettings { low_height: -1.0, ..settings };

@@ -181,9 +181,9 @@ pub fn start_states(
 }
 
 /// The motion of `p` from `start`, `seconds` long, as `behaviour` is scored: one rollout, or
-/// for a low crawl ([`Behaviour::is_low`]) the second of two in a row, since under a tunnel
-/// the robot holds the crawl and the first step, from a state another input left, only
-/// leads into it (it is valid only if both are). Also the rollouts it took.
+/// for a low crawl or a veer ([`Behaviour::is_held`]) the second of two in a row, since the
+/// planner holds those (under a tunnel, lining up) and the first step, from a state another
+/// input left, only leads into it (it is valid only if both are). Also the rollouts it took.
 pub fn motion_of(
     sim: &Simulator,
     start: &SimState,
@@ -192,7 +192,7 @@ pub fn motion_of(
     behaviour: Behaviour,
 ) -> Result<(Motion, usize), LearnError> {
     let r = sim.rollout(start, p, seconds, &RolloutOptions::default())?;
-    if !behaviour.is_low() || r.invalid.is_some() {
+    if !behaviour.is_held() || r.invalid.is_some() {
         return Ok((Motion::of(&r), 1));
     }
     let held = sim.rollout(&r.end, p, seconds, &RolloutOptions::default())?;

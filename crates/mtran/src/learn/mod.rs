@@ -121,6 +121,14 @@ impl Behaviour {
         self.is_low() || matches!(self, Behaviour::VeerLeft | Behaviour::VeerRight)
     }
 
+    /// Whether it is scored and checked on the second of two held steps
+    /// ([`evolve::motion_of`]): the low crawls and the veers, which the planner holds step
+    /// after step (under a tunnel, lining up with a passage), so that what they do held is
+    /// what they are kept for.
+    pub fn is_held(self) -> bool {
+        self.first_stance_only()
+    }
+
     /// Whether it keeps under [`LearnSettings::low_height`]: [`Behaviour::Low`] and the low
     /// sideways crawls.
     pub fn is_low(self) -> bool {
