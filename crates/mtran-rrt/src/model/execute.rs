@@ -112,7 +112,9 @@ where
 
     /// Moves the rest of `plan` to start from `pose` (where the robot drifted to), each step
     /// the same motion from its new start; `false`, and `plan` untouched, where a moved step
-    /// would no longer keep clear of the obstacles.
+    /// would no longer keep clear of the obstacles, or where the plan ended in the goal region
+    /// and the moved one would not (a drift in heading turns the whole rest of the plan, so
+    /// the longer it is, the farther its end moves).
     pub fn reanchor(&self, plan: &mut VecDeque<LatticeStep>, pose: [f64; 3]) -> bool {
         let view = self.view(None);
         let mut from = pose;
@@ -124,6 +126,10 @@ where
             let to = apply(from, s.primitive.motion);
             moved.push(LatticeStep { from, to, ..*s });
             from = to;
+        }
+        let in_goal = |s: Option<&LatticeStep>| s.is_some_and(|s| self.goal.contains(s.to[0], s.to[1], s.to[2]));
+        if in_goal(plan.back()) && !in_goal(moved.last()) {
+            return false;
         }
         plan.clear();
         plan.extend(moved);

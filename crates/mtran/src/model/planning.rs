@@ -195,5 +195,18 @@ mod tests {
         let before = plan.clone();
         assert!(!planner.reanchor(&mut plan, [6.0 - prim.motion[0], 0.0, 0.0]));
         assert_eq!(plan, before);
+        // A plan that ends in the goal region (18, 0 within 1.5 u and 30 deg) is moved only
+        // where it still ends there: 0.2 u aside it does, 40 deg off it does not.
+        let goal = system.scenario.goal;
+        let near = [goal.pose.0 - prim.motion[0], goal.pose.1, goal.pose.2];
+        let mut plan = planned(near);
+        assert!(planner.reanchor(&mut plan, [near[0], near[1] + 0.2, near[2]]));
+        let mut plan = planned(near);
+        let before = plan.clone();
+        assert!(
+            !planner.reanchor(&mut plan, [near[0], near[1], near[2] + 40.0]),
+            "the moved plan ends off the goal's heading"
+        );
+        assert_eq!(plan, before);
     }
 }
