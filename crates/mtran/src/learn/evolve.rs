@@ -114,8 +114,7 @@ pub fn score(b: Behaviour, m: &Motion, settings: &LearnSettings, rest_height: f6
         return INVALID_SCORE;
     }
     let rise = settings.rise_penalty * (m.max_height - rest_height - settings.max_rise).max(0.0);
-    let low_height = settings.low_height;
-    let low = if b.is_low() { 20.0 * (m.max_height - low_height).max(0.0) } else { 0.0 };
+    let low = if b.is_low() { 20.0 * (m.max_height - settings.low_height).max(0.0) } else { 0.0 };
     let main = main_metric(b, m) - rise - low;
     match b {
         Behaviour::TurnLeft | Behaviour::TurnRight => main - m.dx.hypot(m.dy),
@@ -180,19 +179,19 @@ pub fn start_states(
     Ok((out, rollouts))
 }
 
-/// The motion of `p` from `start`, `seconds` long, as `behaviour` is scored: one rollout, or
-/// for a low crawl or a veer ([`Behaviour::is_held`]) the second of two in a row, since the
-/// planner holds those (under a tunnel, lining up) and the first step, from a state another
-/// input left, only leads into it (it is valid only if both are). Also the rollouts it took.
+/// The motion of `p` from `start`, `seconds` long: one rollout, or with `held` (a low crawl
+/// or a veer, [`Behaviour::is_held`]) the second of two in a row, since the planner holds
+/// those (under a tunnel, lining up) and the first step, from a state another input left,
+/// only leads into it (it is valid only if both are). Also the rollouts it took.
 pub fn motion_of(
     sim: &Simulator,
     start: &SimState,
     p: &CoherentParams,
     seconds: f64,
-    behaviour: Behaviour,
+    held: bool,
 ) -> Result<(Motion, usize), LearnError> {
     let r = sim.rollout(start, p, seconds, &RolloutOptions::default())?;
-    if !behaviour.is_held() || r.invalid.is_some() {
+    if !held || r.invalid.is_some() {
         return Ok((Motion::of(&r), 1));
     }
     let held = sim.rollout(&r.end, p, seconds, &RolloutOptions::default())?;
@@ -207,11 +206,11 @@ pub fn motions(
     p: &CoherentParams,
     starts: &[SimState],
     seconds: f64,
-    behaviour: Behaviour,
+    held: bool,
 ) -> Result<(Vec<Motion>, usize), LearnError> {
     use rayon::prelude::*;
     let each = pool.install(|| {
-        starts.par_iter().map(|s| motion_of(sim, s, p, seconds, behaviour)).collect::<Result<Vec<_>, LearnError>>()
+        starts.par_iter().map(|s| motion_of(sim, s, p, seconds, held)).collect::<Result<Vec<_>, LearnError>>()
     })?;
     let rollouts = each.iter().map(|(_, n)| n).sum();
     Ok((each.into_iter().map(|(m, _)| m).collect(), rollouts))
@@ -266,7 +265,7 @@ pub fn search(
         let scores: Result<Vec<f64>, LearnError> = starts
             .iter()
             .map(|s| {
-                let (m, n) = motion_of(sim, s, &p, seconds, behaviour)?;
+                let (m, n) = motion_of(sim, s, &p, seconds, behaviour.is_held())?;
                 rollouts.fetch_add(n, Ordering::Relaxed);
                 Ok(score(behaviour, &m, settings, stance.max_height))
             })

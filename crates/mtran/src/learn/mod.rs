@@ -474,10 +474,9 @@ pub fn learn(
         let key = task.key();
         let label = format!("{} {}", task.stance.name, task.behaviour.name());
         let tick = || progress(LearnProgress::Generation { task: label.clone(), done, total: tasks.len() });
-        let ((result, rollouts), reused) = output::cached(out, &key, &report.fingerprint, || {
+        let ((mut result, rollouts), reused) = output::cached(out, &key, &report.fingerprint, || {
             learn_one(&sim, &fine, &pool, &genes, task, settings, &tick, stop)
         })?;
-        let mut result = result;
         if reused {
             report.resumed.push(key.clone());
             // A saved input comes back with every offset group as its stance: give it the

@@ -109,7 +109,7 @@ pub(super) fn learn_one(
         let p = evolve::params_of(sim.robot(), genes, &c.x, task.stance, settings.omega);
         // Cheapest first: the planner's step from the unseen start states, then the fine
         // step, then the long run.
-        let (coarse, n) = evolve::motions(sim, pool, &p, &unseen, seconds, task.behaviour)?;
+        let (coarse, n) = evolve::motions(sim, pool, &p, &unseen, seconds, task.behaviour.is_held())?;
         rollouts += n;
         let a = per_step(&coarse);
         let unit = task.behaviour.unit();
@@ -122,7 +122,7 @@ pub(super) fn learn_one(
         };
         let mut b = 0.0;
         if why.is_none() {
-            let (fine_m, n) = evolve::motions(fine, pool, &p, &unseen_fine, seconds, task.behaviour)?;
+            let (fine_m, n) = evolve::motions(fine, pool, &p, &unseen_fine, seconds, task.behaviour.is_held())?;
             rollouts += n;
             b = per_step(&fine_m);
             if fine_m.iter().any(|m| !m.valid) {
@@ -132,7 +132,7 @@ pub(super) fn learn_one(
             }
         }
         if why.is_none() && task.behaviour.is_straight() {
-            let (long, n) = evolve::motions(sim, pool, &p, &unseen, settings.tip_seconds, Behaviour::Forward)?;
+            let (long, n) = evolve::motions(sim, pool, &p, &unseen, settings.tip_seconds, false)?;
             rollouts += n;
             if long.iter().any(|m| !m.valid) {
                 why = Some(format!("tipped within {} s", settings.tip_seconds));
