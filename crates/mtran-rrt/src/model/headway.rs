@@ -63,6 +63,12 @@ impl Headway {
         }
     }
 
+    /// Counts progress afresh from now, after `rollouts` executions (the walk goes on
+    /// another way: [`super::planner`]'s loosened trust rule).
+    pub(super) fn restart(&mut self, rollouts: usize) {
+        (self.at_rollouts, self.at_time) = (rollouts, Instant::now());
+    }
+
     /// Why the walk is stuck after `rollouts` executions, if it is: no progress within
     /// `steps` executions or `seconds`.
     pub(super) fn stuck(&self, rollouts: usize, steps: usize, seconds: f64) -> Option<String> {

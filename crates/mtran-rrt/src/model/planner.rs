@@ -4,7 +4,7 @@
 use super::MIN_GAIN;
 use super::headway::Headway;
 use super::heuristic::{CostGrid, GRID_CLEARANCE, pace};
-use super::posegrid::{PoseGrid, PoseGridSpec};
+use super::posegrid::{PoseGrid, PoseGridSpec, Ways, overhead_classes};
 use super::recovery::{Recovery, Replan};
 use super::roles::{MotionModel, StepExecutor};
 use super::search::View;
@@ -138,7 +138,10 @@ where
         let dt = self.steps.model.step_duration();
         let (vmax, wmax, _) = self.steps.limits;
         let pace = pace(&self.world, vmax, &|u| self.steps.low_speed(u), dt, 0.0, cell);
-        let spec = PoseGridSpec { body: self.steps.body()?, wmax, dt, pace: &pace, cell };
+        let (class, undersides) = overhead_classes(&self.world, cell);
+        let support: Vec<Vec<f64>> = undersides.iter().map(|&u| self.steps.support(u)).collect();
+        let ways = self.settings.model.directional.then_some(Ways { class: &class, support: &support });
+        let spec = PoseGridSpec { body: self.steps.body()?, wmax, dt, pace: &pace, cell, ways };
         PoseGrid::build(&self.world, goal, &spec)
     }
 
@@ -227,6 +230,12 @@ where
             }
             let here = self.here(&w);
             if let Some(reason) = self.limit_reached(&w, here, &stop, termination, t0) {
+                // Stuck on the steps the model trusts (going round in circles on them, say):
+                // once, plan on from the vertex nearest the goal with every step valid in
+                // all its samples before giving up.
+                if matches!(reason, Stop::Stuck) && self.loosen_when_stuck(&mut w) {
+                    continue;
+                }
                 break reason;
             }
             if w.plan.is_empty() {
@@ -306,6 +315,23 @@ where
         w.plan.clear();
         w.recovery.restart();
         w.stats.backtracks += 1;
+        true
+    }
+
+    /// Loosens the trust rule for a walk that is stuck (where the settings allow it and it
+    /// is not loosened yet) and moves the walk to the vertex nearest the goal along the way,
+    /// counting progress afresh; `false` where nothing changed.
+    fn loosen_when_stuck(&mut self, w: &mut Walk<S>) -> bool {
+        if !self.settings.model.untrusted || self.steps.is_loose() || !self.steps.loosen() {
+            return false;
+        }
+        let best = w.headway.best_vertex();
+        w.at = best;
+        w.mode = w.data.vertices[best].input.map_or(START_MODE, mode_after);
+        w.plan.clear();
+        w.recovery.restart();
+        w.headway.restart(w.rollouts);
+        w.stats.primitives = self.steps.primitive_count();
         true
     }
 

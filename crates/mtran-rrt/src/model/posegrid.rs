@@ -12,6 +12,7 @@
 
 use super::heuristic::{grid_size, neighbours as plane_neighbours};
 use super::roles::Rect;
+use super::steps::SUPPORT_DIRECTIONS;
 use super::world::{BoxWorld, Obb};
 use crate::se2::{PoseGoal, wrap_deg};
 use std::cmp::Reverse;
@@ -42,6 +43,51 @@ pub(super) struct PoseGridSpec<'a> {
     pub(super) pace: &'a [f64],
     /// The cell across the plane.
     pub(super) cell: f64,
+    /// Where the way's pace depends on which way the robot moves in its own frame: `None`
+    /// prices every direction by `pace` alone.
+    pub(super) ways: Option<Ways<'a>>,
+}
+
+/// How fast the robot moves along each direction of its own frame, by cell: a robot that
+/// rolls sideways and barely crawls ahead must turn before it goes a way it faces.
+pub(super) struct Ways<'a> {
+    /// The class of each cell of the plane grid (an index into `support`: in the open, or
+    /// under an overhead obstacle of some height).
+    pub(super) class: &'a [usize],
+    /// Per class, the most a step moves along each of [`SUPPORT_DIRECTIONS`] directions of
+    /// the robot's frame (u per step; [`super::steps::Steps::support`]).
+    pub(super) support: &'a [Vec<f64>],
+}
+
+impl Ways<'_> {
+    /// Time per unit length of a move by class, by the move's cell offsets
+    /// ([`offset_index`]) and by heading bin (of `bin` degrees), for steps of `dt`:
+    /// indexed `(class * 9 + offset) * POSE_GRID_BINS + bin`; infinite where no step moves
+    /// that way.
+    fn table(&self, bin: f64, dt: f64) -> Vec<f64> {
+        let per = 360.0 / SUPPORT_DIRECTIONS as f64;
+        let mut t = Vec::with_capacity(self.support.len() * 9 * POSE_GRID_BINS);
+        for support in self.support {
+            for d in 0..9 {
+                let (dx, dy) = ((d / 3) as f64 - 1.0, (d % 3) as f64 - 1.0);
+                let direction = dy.atan2(dx).to_degrees();
+                for b in 0..POSE_GRID_BINS {
+                    let at = ((direction - b as f64 * bin) / per).round() as i64;
+                    let v = support[at.rem_euclid(SUPPORT_DIRECTIONS as i64) as usize];
+                    t.push(if v > 1e-6 { dt / v } else { f64::INFINITY });
+                }
+            }
+        }
+        t
+    }
+}
+
+/// The index of the move from cell `from` to its neighbour `to` of a grid of `n` cells:
+/// `(dx + 1) * 3 + (dy + 1)` of its cell offsets.
+fn offset_index(n: [usize; 2], from: usize, to: usize) -> usize {
+    let dx = (to % n[0]) as i64 - (from % n[0]) as i64;
+    let dy = (to / n[0]) as i64 - (from / n[0]) as i64;
+    ((dx + 1) * 3 + (dy + 1)) as usize
 }
 
 impl PoseGrid {
@@ -76,6 +122,12 @@ impl PoseGrid {
             return None;
         }
         let turn = bin / spec.wmax * spec.dt;
+        // The directional pace by class, direction of the move (its cell offsets) and bin.
+        let table = spec.ways.as_ref().map(|w| w.table(bin, spec.dt));
+        let pace = |c: usize, d: usize, jb: usize| match (&table, &spec.ways) {
+            (Some(t), Some(w)) => spec.pace[c].max(t[(w.class[c] * 9 + d) * POSE_GRID_BINS + jb]),
+            _ => spec.pace[c],
+        };
         while let Some(Reverse((c, k))) = queue.pop() {
             let c = f64::from_bits(c);
             if c > cost[k] {
@@ -83,9 +135,12 @@ impl PoseGrid {
             }
             let (p, b) = (k / POSE_GRID_BINS, k % POSE_GRID_BINS);
             for (q, len) in plane_neighbours(n, p, cell) {
-                let step = len * 0.5 * (spec.pace[p] + spec.pace[q]);
+                // The robot moves from q to p (the costs are times to the goal).
+                let d = offset_index(n, q, p);
                 for db in [0, 1, POSE_GRID_BINS - 1] {
-                    let j = q * POSE_GRID_BINS + (b + db) % POSE_GRID_BINS;
+                    let jb = (b + db) % POSE_GRID_BINS;
+                    let j = q * POSE_GRID_BINS + jb;
+                    let step = len * 0.5 * (pace(p, d, jb) + pace(q, d, jb));
                     let t = if db == 0 { step } else { step.max(turn) };
                     if open[j] && c + t < cost[j] {
                         cost[j] = c + t;
@@ -113,6 +168,36 @@ impl PoseGrid {
         let b = ((pose[2].rem_euclid(360.0) / bin).round() as usize) % POSE_GRID_BINS;
         self.cost[(iy * self.n[0] + ix) * POSE_GRID_BINS + b]
     }
+}
+
+/// The classes of [`Ways`] for a plane grid of `cell` over `world`: per cell, the index of
+/// the lowest underside of the overhead obstacles within the body radius of it (as
+/// [`super::heuristic::pace`] slows the way under them), and the undersides (the first,
+/// infinite: the open).
+pub(super) fn overhead_classes(world: &BoxWorld, cell: f64) -> (Vec<usize>, Vec<f64>) {
+    let n = grid_size(world, cell);
+    let mut undersides = vec![f64::INFINITY];
+    for o in world.obstacles.iter().filter(|o| o.is_overhead()) {
+        if !undersides.contains(&o.underside) {
+            undersides.push(o.underside);
+        }
+    }
+    let mut class = vec![0; n[0] * n[1]];
+    for iy in 0..n[1] {
+        for ix in 0..n[0] {
+            let [x, y] = [world.min[0] + ix as f64 * cell, world.min[1] + iy as f64 * cell];
+            for o in
+                world.obstacles.iter().filter(|o| o.is_overhead() && o.footprint_distance(x, y) <= world.body_radius)
+            {
+                let c = undersides.iter().position(|&u| u == o.underside).expect("listed");
+                let k = iy * n[0] + ix;
+                if undersides[c] < undersides[class[k]] {
+                    class[k] = c;
+                }
+            }
+        }
+    }
+    (class, undersides)
 }
 
 /// Which poses of the grid hold the shrunk body clear of every wall (overhead obstacles
@@ -175,7 +260,7 @@ mod tests {
         let pace = pace(&world, 1.0, &|_| 1.0, 1.0, 0.0, cell);
         // A body 8 u long and 2 u across (centres 7 by 1 u, grown by 0.5 u) that turns 10
         // deg a step: a quarter turn takes as long as 9 u of way.
-        let spec = PoseGridSpec { body: [-3.5, 3.5, -0.5, 0.5], wmax: 10.0, dt: 1.0, pace: &pace, cell };
+        let spec = PoseGridSpec { body: [-3.5, 3.5, -0.5, 0.5], wmax: 10.0, dt: 1.0, pace: &pace, cell, ways: None };
         PoseGrid::build(&world, &goal, &spec).expect("the goal region is open")
     }
 
@@ -192,6 +277,39 @@ mod tests {
         // Still a lower bound: no less than the straight way to the goal region's edge (its
         // cells reach a cell further).
         assert!(along >= 17.0 - 1.0 - 0.25 - 1e-9, "{along}");
+    }
+
+    #[test]
+    fn a_robot_that_only_rolls_sideways_turns_before_it_goes_the_way_it_faces() {
+        // The open field, the goal 10 u ahead; a small body that turns 10 deg a step and
+        // moves 1 u a step to either side and nowhere else.
+        let world = BoxWorld { min: [-10.0, -10.0], max: [20.0, 10.0], obstacles: vec![], body_radius: 0.5 };
+        let goal =
+            PoseGoal { position: [10.0, 0.0], heading_deg: 0.0, position_tolerance: 1.0, heading_tolerance_deg: 180.0 };
+        let cell = 0.25;
+        let pace = pace(&world, 1.0, &|_| 1.0, 1.0, 0.0, cell);
+        let (class, undersides) = overhead_classes(&world, cell);
+        assert_eq!(undersides, vec![f64::INFINITY], "the open alone");
+        let sideways: Vec<f64> = (0..SUPPORT_DIRECTIONS)
+            .map(|k| (k as f64 * std::f64::consts::TAU / SUPPORT_DIRECTIONS as f64).sin().abs())
+            .collect();
+        let support = vec![sideways];
+        let ways = |on: bool| on.then_some(Ways { class: &class, support: &support });
+        let spec =
+            |on| PoseGridSpec { body: [0.0, 0.0, 0.0, 0.0], wmax: 10.0, dt: 1.0, pace: &pace, cell, ways: ways(on) };
+        let plain = PoseGrid::build(&world, &goal, &spec(false)).expect("open");
+        let rolling = PoseGrid::build(&world, &goal, &spec(true)).expect("open");
+        // Priced by the fastest step alone, the heading makes no odds: a turn is made on
+        // the way (8.75 u from the cell nearest the start to the goal region's edge).
+        let (a, b) = (plain.at([0.0, 0.0, 0.0]), plain.at([0.0, 0.0, 90.0]));
+        assert_eq!(a, b);
+        assert!((a - 8.75).abs() < 1e-9, "{a}");
+        // Rolling: standing across the way it goes at full speed, the same price; facing it,
+        // it must turn before it gets up to speed (a quarter turn is 9 steps of 10 deg, part
+        // of it made while it moves aslant).
+        let (facing, across) = (rolling.at([0.0, 0.0, 0.0]), rolling.at([0.0, 0.0, 90.0]));
+        assert!((across - b).abs() < 1e-9, "across {across}");
+        assert!(facing > across + 5.0, "facing {facing}, across {across}");
     }
 
     #[test]

@@ -38,7 +38,8 @@ pub(super) enum FirstStep {
     /// that would swing a body into a wall is still refused, one that only comes near is
     /// left to the execution.
     Tight,
-    /// Not checked: the execution decides.
+    /// Checked against the overhead obstacles alone ([`BoxWorld::step_clear_overhead`]): the
+    /// execution decides how near a wall it may come.
     Unchecked,
 }
 
@@ -57,7 +58,7 @@ impl<M: MotionModel> View<'_, M> {
             return false;
         }
         match self.loose_first {
-            Some((f, FirstStep::Unchecked)) if f == from => true,
+            Some((f, FirstStep::Unchecked)) if f == from => self.world.step_clear_overhead(from, &pred, swept),
             Some((f, FirstStep::Tight)) if f == from => self.world.step_clear_tight(from, &pred, swept),
             _ => self.world.step_clear(from, &pred, swept, self.margin),
         }
@@ -99,7 +100,8 @@ impl<M: MotionModel> Lattice for View<'_, M> {
 
 /// One search from `here` in `mode` for `target` over `view` (its `loose_first` is set
 /// here); where the checked footprints leave no way out of `here`, the search is repeated
-/// with the first step unchecked (the execution decides), or, right after the execution
+/// with the first step checked against the overhead obstacles alone (how near a wall it
+/// comes, the execution decides: [`FirstStep::Unchecked`]), or, right after the execution
 /// refused a step from here (`after_refusal`), first with it checked tight
 /// ([`FirstStep::Tight`]): a place where every step physics tried touched something is one
 /// where steps that swing a body into a wall must not be tried again. Counts go to `stats`,

@@ -92,6 +92,9 @@ pub(super) struct Steps<M> {
     loose: bool,
 }
 
+/// The directions of [`Steps::support`]: every 5 degrees.
+pub(super) const SUPPORT_DIRECTIONS: usize = 72;
+
 impl<M: MotionModel> Steps<M> {
     /// The lattice of `model` with the model planner's `settings` (cells, switching cost);
     /// `overhead`: whether the world has overhead obstacles (steps are then told apart by
@@ -193,6 +196,29 @@ impl<M: MotionModel> Steps<M> {
             .filter(|p| rule(p) && p.max_height + HEIGHT_MARGIN < underside)
             .map(|p| p.motion[0].hypot(p.motion[1]))
             .fold(0.0, f64::max)
+    }
+
+    /// How far the steps the search may take (every situation's, and each input held) move
+    /// the robot along each direction of its own frame, per step: at [`SUPPORT_DIRECTIONS`]
+    /// directions evenly round from straight ahead (counterclockwise), the most any one step
+    /// moves along it, never less than 0; only the steps whose highest point passes under
+    /// `underside` (infinite: in the open). A robot cannot move along a direction faster than
+    /// this without turning, whatever steps it combines (the bound of a convex hull).
+    pub(super) fn support(&self, underside: f64) -> Vec<f64> {
+        let steps: Vec<[f64; 2]> = self
+            .preds
+            .iter()
+            .chain(self.repeat_preds.iter())
+            .flatten()
+            .filter(|p| self.admits(p) && p.max_height + HEIGHT_MARGIN < underside)
+            .map(|p| [p.motion[0], p.motion[1]])
+            .collect();
+        (0..SUPPORT_DIRECTIONS)
+            .map(|k| {
+                let (s, c) = (k as f64 * std::f64::consts::TAU / SUPPORT_DIRECTIONS as f64).sin_cos();
+                steps.iter().map(|m| m[0] * c + m[1] * s).fold(0.0, f64::max)
+            })
+            .collect()
     }
 
     /// The fastest step valid in all its samples (however far they spread) whose highest

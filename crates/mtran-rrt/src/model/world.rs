@@ -103,6 +103,19 @@ impl BoxWorld {
     /// footprint, except overhead obstacles the step's highest point passes under with
     /// [`HEIGHT_MARGIN`] to spare.
     pub fn step_clear(&self, from: [f64; 3], pred: &Prediction, swept: &[Rect], margin: f64) -> bool {
+        self.step_clear_of(from, pred, swept, margin, false)
+    }
+
+    /// [`BoxWorld::step_clear`] over the obstacles the step meets: all of them, or
+    /// (`overhead_only`) only the overhead ones it rises into.
+    fn step_clear_of(
+        &self,
+        from: [f64; 3],
+        pred: &Prediction,
+        swept: &[Rect],
+        margin: f64,
+        overhead_only: bool,
+    ) -> bool {
         let start = Pose2::of(from);
         let turn = pred.turn_spread.to_radians().sin();
         for r in swept.iter().skip(1) {
@@ -115,7 +128,9 @@ impl BoxWorld {
                 a: from[2].to_radians(),
             };
             for o in &self.obstacles {
-                if o.is_overhead() && pred.max_height + HEIGHT_MARGIN < o.underside {
+                if (o.is_overhead() && pred.max_height + HEIGHT_MARGIN < o.underside)
+                    || (overhead_only && !o.is_overhead())
+                {
                     continue;
                 }
                 if obb.overlaps(&Obb::of(o)) {
@@ -218,6 +233,15 @@ impl BoxWorld {
         let tight = Prediction { spread: 0.0, turn_spread: 0.0, ..*pred };
         self.step_clear(from, &tight, swept, 0.0)
     }
+
+    /// [`BoxWorld::step_clear_tight`] against the overhead obstacles alone: a step may come
+    /// as near a wall as it likes (the execution decides), but not rise into an overhead
+    /// obstacle it passes under, which it would touch wherever it started (for a first step
+    /// whose checked footprints leave no way out).
+    pub fn step_clear_overhead(&self, from: [f64; 3], pred: &Prediction, swept: &[Rect]) -> bool {
+        let tight = Prediction { spread: 0.0, turn_spread: 0.0, ..*pred };
+        self.step_clear_of(from, &tight, swept, 0.0, true)
+    }
 }
 
 #[cfg(test)]
@@ -247,6 +271,29 @@ mod tests {
         assert!(world.step_clear([0.0, 0.0, 0.0], &pred, &swept, 0.1), "under a bar 1 u up");
         world.obstacles[0].underside = 0.51;
         assert!(!world.step_clear([0.0, 0.0, 0.0], &pred, &swept, 0.1), "not with less than the margin to spare");
+    }
+
+    #[test]
+    fn an_unchecked_first_step_may_come_near_a_wall_but_not_rise_into_a_bar_it_passes_under() {
+        let wall = BoxObstacle { center: [3.0, 0.0], size: [1.0, 4.0], yaw_deg: 0.0, underside: 0.0 };
+        let bar = BoxObstacle { center: [0.0, 6.0], size: [4.0, 2.0], yaw_deg: 0.0, underside: 1.0 };
+        let world = BoxWorld { min: [-10.0, -10.0], max: [10.0, 10.0], obstacles: vec![wall, bar], body_radius: 0.5 };
+        let step = |h: f64| Prediction {
+            motion: [2.0, 0.0, 0.0],
+            spread: 0.0,
+            turn_spread: 0.0,
+            max_height: h,
+            valid_fraction: 1.0,
+        };
+        let swept: [Rect; 2] = [[0.0, 0.0, 0.0, 0.0], [0.0, 2.0, 0.0, 0.0]];
+        // Into the wall: the full check refuses it, the overhead check leaves it to physics.
+        assert!(!world.step_clear([0.2, 0.0, 0.0], &step(0.5), &swept, 0.0));
+        assert!(world.step_clear_overhead([0.2, 0.0, 0.0], &step(0.5), &swept));
+        // Under the bar (1 u up): a step 0.5 u high passes, one 1.2 u high would touch it.
+        assert!(world.step_clear_overhead([-1.0, 6.0, 0.0], &step(0.5), &swept));
+        assert!(!world.step_clear_overhead([-1.0, 6.0, 0.0], &step(1.2), &swept));
+        // The bar's height margin counts too (0.99 u high leaves 0.01 u).
+        assert!(!world.step_clear_overhead([-1.0, 6.0, 0.0], &step(0.99), &swept));
     }
 
     #[test]

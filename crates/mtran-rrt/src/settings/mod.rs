@@ -127,6 +127,9 @@ pub struct ModelSettings {
     pub narrow_margin: f64,
     /// Whether the searches toward the goal are priced by the heading-aware grid too.
     pub pose_heuristic: bool,
+    /// Whether the heading-aware grid prices each way by how fast the robot's steps move
+    /// along it in the robot's own frame (else by its fastest step in any direction).
+    pub directional: bool,
     /// Steps back to an earlier executed state, where nothing leads on, per run.
     pub max_backtracks: usize,
     /// How far ahead along the grid's way a waypoint is put.
@@ -182,6 +185,7 @@ impl Default for PlannerSettings {
                 max_escapes: 0,
                 narrow_margin: 0.0,
                 pose_heuristic: false,
+                directional: false,
                 max_backtracks: 0,
                 waypoint_ahead: 0.0,
                 waypoint_tolerance: 0.0,

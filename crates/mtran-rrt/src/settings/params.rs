@@ -383,6 +383,17 @@ pub const PARAMS: &[Param] = &[
         model.pose_heuristic
     ),
     p!(
+        directional,
+        Model,
+        Bool,
+        true,
+        "With pose_heuristic: price each way on the grid over headings by how far the model's steps move the \
+         robot along it in its own frame (a caterpillar that rolls sideways and barely crawls ahead turns \
+         before it goes a way it faces; under an overhead obstacle only the steps that pass under it count). \
+         Off: every direction at the pace of the fastest step.",
+        model.directional
+    ),
+    p!(
         max_backtracks,
         Model,
         Int,

@@ -13,6 +13,7 @@ use crate::reconfig::SearchSettings;
 use crate::report::PlanRun;
 use crate::scenario::{GoalSpec, Scenario};
 use crate::system::{Node, Start, System};
+use mtran_rrt::model::{Disc, HEIGHT_MARGIN};
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 use thiserror::Error;
@@ -234,8 +235,11 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
     };
     let places = |to: usize| -> Result<(Sweep, Vec<Switch>), String> {
         let target = System::new(structures[to].clone()).map_err(|e| e.to_string())?;
+        // Each stance's disc needs the planner's height margin overhead too: a structure whose
+        // lowest step clears a tunnel by less than the margin is not planned under it.
         let discs = |s: &System| -> Result<Vec<_>, String> {
-            Ok(s.stance_footprints(overrides).map_err(|e| e.to_string())?.into_iter().map(|f| f.1).collect())
+            let footprints = s.stance_footprints(overrides).map_err(|e| e.to_string())?;
+            Ok(footprints.into_iter().map(|(_, d)| Disc { height: d.height + HEIGHT_MARGIN, ..d }).collect())
         };
         let (a, b) = (discs(&home)?, discs(&target)?);
         // The search of a sequence stops with the cancel flag and the time limit.
