@@ -405,6 +405,7 @@ def plan(
     max_escapes: Optional[int] = None,
     narrow_margin: Optional[float] = None,
     pose_heuristic: Optional[bool] = None,
+    directional: Optional[bool] = None,
     max_backtracks: Optional[int] = None,
     waypoint_ahead: Optional[float] = None,
     waypoint_tolerance: Optional[float] = None,
