@@ -9,6 +9,12 @@
 //! shrunk so that it fits wherever some pose of the cell and bin fits, which keeps the time a
 //! lower bound: by how far the rectangle's corners move over half a bin of heading and half a
 //! cell's diagonal.
+//!
+//! Each move across the grid is priced by how fast the robot goes that way in its own frame
+//! ([`Ways`]): no faster than the most any one of its steps moves along that direction,
+//! which no combination of steps beats without turning. A caterpillar that rolls 7 u a step
+//! sideways and crawls 0.5 u ahead then faces across its way before it sets off, and under a
+//! tunnel only the low steps count.
 
 use super::heuristic::{grid_size, neighbours as plane_neighbours};
 use super::roles::Rect;
