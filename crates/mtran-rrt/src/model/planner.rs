@@ -245,9 +245,11 @@ where
                     // Nowhere to go from here that the model trusts: back to where the
                     // step that led here started, if that may be.
                     Replan::Exhausted if self.backtrack(&mut w) => continue,
-                    // Nor a step back: plan on with the steps the model knows less well.
+                    // Nor a step back: plan on with the steps the model knows less well,
+                    // counting progress afresh.
                     Replan::Exhausted if self.settings.model.untrusted && self.steps.loosen() => {
                         w.recovery.restart();
+                        w.headway.restart(w.rollouts);
                         w.stats.primitives = self.steps.primitive_count();
                         continue;
                     }
