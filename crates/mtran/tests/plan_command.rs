@@ -190,3 +190,29 @@ fn bad_input_exits_2_with_one_line_and_keeps_earlier_output() {
     assert!(err.contains("no/such/file.ron"));
     let _ = std::fs::remove_dir_all(&tmp);
 }
+
+#[test]
+fn a_choice_of_structures_names_each_one_in_plan_json_the_refused_ones_too() {
+    let tmp = std::env::temp_dir().join(format!("mtran-plan-choice-{}", std::process::id()));
+    std::fs::create_dir_all(&tmp).unwrap();
+    let text = std::fs::read_to_string(root().join("scenarios/structures/select_slot.ron")).unwrap();
+    // Only the nine-module robot, which no way fits, and caterpillar3, which passes the slot.
+    let text = text
+        .replace("        (robot: Builtin(\"caterpillar5\")),\n", "")
+        .replace("        (robot: Builtin(\"mini_walker\")),\n", "");
+    let scenario = tmp.join("choice.ron");
+    std::fs::write(&scenario, text).unwrap();
+    let out = tmp.join("out");
+    let (code, err) = plan(&[scenario.to_str().unwrap(), "--threads", "1", "--out", out.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("plan.json")).unwrap()).unwrap();
+    let rows = v["structures"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0]["robot"], "nine_module");
+    assert_eq!(rows[0]["chosen"], false);
+    assert!(rows[0]["error"].as_str().unwrap().contains("no way from the start"), "{}", rows[0]);
+    assert_eq!(rows[1]["robot"], "caterpillar3");
+    assert_eq!(rows[1]["chosen"], true);
+    assert_eq!(rows[1]["solved"], true);
+    let _ = std::fs::remove_dir_all(&tmp);
+}

@@ -163,6 +163,7 @@ fn finish(system: &System, run: &PlanRun, out: &Path, structures: Option<serde_j
 /// solved, confirmed one of the shortest path duration (the first offered among equals; if
 /// none solved, the one whose path ended nearest the goal) as the run's result.
 fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: &CtrlC) -> ExitCode {
+    let names = structure_names(&structures);
     let runs: Vec<Result<(System, PlanRun), String>> = std::thread::scope(|scope| {
         let handles: Vec<_> =
             structures.into_iter().map(|s| scope.spawn(move || plan_one(s, overrides, false))).collect();
@@ -198,7 +199,7 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
                     "reason": run.solution.reason,
                 })
             }
-            Err(e) => serde_json::json!({ "error": e }),
+            Err(e) => serde_json::json!({ "robot": names[k], "error": e }),
         };
         eprintln!("structure {k}: {row}");
         rows.push(row);
@@ -224,6 +225,12 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
     finish(system, run, out, Some(v))
 }
 
+/// The robot's name of each offered structure, for plan.json's rows (a robot that did not
+/// load is named so: its row's error says why).
+fn structure_names(structures: &[Scenario]) -> Vec<String> {
+    structures.iter().map(|s| s.robot().map_or_else(|_| "(not loaded)".to_string(), |r| r.name().to_string())).collect()
+}
+
 /// Plans a scenario whose robot may change its shape ([`mtran::reshape`]): the first
 /// structure alone and each change of shape side by side; writes the solved plan of the
 /// shortest duration (or, if none solved, the plan that ended nearest the goal; after Ctrl-C
@@ -232,11 +239,7 @@ fn choose(structures: Vec<Scenario>, overrides: &Overrides, out: &Path, ctrl_c: 
 fn reshape(scenario: &Scenario, overrides: &Overrides, out: &Path, ctrl_c: &CtrlC) -> ExitCode {
     use mtran::reshape::{Chosen, plan_changing_shape};
     let t0 = Instant::now();
-    let names: Vec<String> = scenario
-        .structures()
-        .iter()
-        .map(|s| s.robot().map_or_else(|_| "(not loaded)".to_string(), |r| r.name().to_string()))
-        .collect();
+    let names = structure_names(&scenario.structures());
     let tried = match plan_changing_shape(scenario, overrides) {
         Ok(t) => t,
         Err(e) if ctrl_c.cancelled() => return interrupted(e),
