@@ -24,9 +24,12 @@ pub(super) struct Headway {
     best_vertex: usize,
     /// The least heading error seen within the position tolerance.
     best_turn: f64,
-    /// Executions made, and the moment, at the last progress.
+    /// Executions made, and the moment, from which progress is counted: the last progress,
+    /// or a [`Headway::restart`] after it.
     at_rollouts: usize,
     at_time: Instant,
+    /// Executions made at the last progress itself (what the stuck message reports).
+    progress_rollouts: usize,
 }
 
 impl Headway {
@@ -40,6 +43,7 @@ impl Headway {
             best_turn: f64::INFINITY,
             at_rollouts: 0,
             at_time: Instant::now(),
+            progress_rollouts: 0,
         };
         h.saw(grid, goal, pose, 0, 0);
         h
@@ -59,7 +63,7 @@ impl Headway {
             self.best_turn = dh;
         }
         if progress {
-            (self.at_rollouts, self.at_time) = (rollouts, Instant::now());
+            (self.at_rollouts, self.at_time, self.progress_rollouts) = (rollouts, Instant::now(), rollouts);
         }
     }
 
@@ -81,16 +85,45 @@ impl Headway {
         } else {
             (format!("{:.1} s", t.as_secs_f64()), "stuck_seconds")
         };
+        let afresh = if self.at_rollouts > self.progress_rollouts {
+            format!(", counted afresh from step {}, where the walk went on another way", self.at_rollouts)
+        } else {
+            String::new()
+        };
         Some(format!(
-            "no progress toward the goal in the last {what} ({limit}): the best was {:.2} u along the way from it, \
-             after {} steps",
+            "no progress toward the goal in the last {what} ({limit}{afresh}): the best was {:.2} u along the way \
+             from it, after {} steps",
             self.best_cost / self.gain * MIN_GAIN,
-            self.at_rollouts
+            self.progress_rollouts
         ))
     }
 
     /// The vertex nearest the goal along the way.
     pub(super) fn best_vertex(&self) -> usize {
         self.best_vertex
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::world::BoxWorld;
+    use super::*;
+
+    #[test]
+    fn a_walk_counted_afresh_still_says_when_it_last_made_progress() {
+        let field = BoxWorld { min: [-10.0, -10.0], max: [10.0, 10.0], obstacles: vec![], body_radius: 0.7 };
+        let goal =
+            PoseGoal { position: [8.0, 0.0], heading_deg: 0.0, position_tolerance: 0.6, heading_tolerance_deg: 30.0 };
+        let grid = CostGrid::build(&field, &goal, 1.0, &|_| 1.0, 1.0, 2.0, 0.25);
+        let gain = grid.at(0.0, 0.0) - grid.at(MIN_GAIN, 0.0);
+        let mut h = Headway::new(&grid, &goal, [0.0, 0.0, 0.0], gain);
+        h.saw(&grid, &goal, [2.0, 0.0, 0.0], 1, 40);
+        assert!(h.stuck(100, 80, 1e9).is_none(), "60 steps without progress: not yet");
+        h.restart(200);
+        assert!(h.stuck(250, 80, 1e9).is_none(), "counted afresh from step 200");
+        let why = h.stuck(280, 80, 1e9).expect("80 steps after the restart");
+        assert!(why.contains("after 40 steps"), "the last progress, not the restart: {why}");
+        assert!(why.contains("counted afresh from step 200"), "{why}");
+        assert_eq!(h.best_vertex(), 1);
     }
 }

@@ -14,7 +14,11 @@
 //! ([`Ways`]): no faster than the most any one of its steps moves along that direction,
 //! which no combination of steps beats without turning. A caterpillar that rolls 7 u a step
 //! sideways and crawls 0.5 u ahead then faces across its way before it sets off, and under a
-//! tunnel only the low steps count.
+//! tunnel only the low steps count. A move is priced at its bin's centre heading and the
+//! heading it starts at, so this part is not a strict lower bound: within a bin's 10 degrees
+//! a robot that only rolls sideways, 4.9 deg off its way, makes 0.6 u a step along it, where
+//! the grid has it turn first. The supports are those of the steps searched when the grid is
+//! built; a walk that loosens its trust rule later keeps them.
 
 use super::heuristic::{grid_size, neighbours as plane_neighbours};
 use super::roles::Rect;
