@@ -247,12 +247,7 @@ where
                     Replan::Exhausted if self.backtrack(&mut w) => continue,
                     // Nor a step back: plan on with the steps the model knows less well,
                     // counting progress afresh.
-                    Replan::Exhausted if self.settings.model.untrusted && self.steps.loosen() => {
-                        w.recovery.restart();
-                        w.headway.restart(w.rollouts);
-                        w.stats.primitives = self.steps.primitive_count();
-                        continue;
-                    }
+                    Replan::Exhausted if self.loosen(&mut w) => continue,
                     Replan::Exhausted => break Stop::Exhausted,
                 }
             }
@@ -320,20 +315,29 @@ where
         true
     }
 
-    /// Loosens the trust rule for a walk that is stuck (where the settings allow it and it
-    /// is not loosened yet) and moves the walk to the vertex nearest the goal along the way,
-    /// counting progress afresh; `false` where nothing changed.
+    /// Loosens the trust rule (where the settings allow it and it is not loosened yet) for a
+    /// walk that goes on from where it is, counting progress afresh; `false` where nothing
+    /// changed.
+    fn loosen(&mut self, w: &mut Walk<S>) -> bool {
+        if !self.settings.model.untrusted || !self.steps.loosen() {
+            return false;
+        }
+        w.recovery.restart();
+        w.headway.restart(w.rollouts);
+        w.stats.primitives = self.steps.primitive_count();
+        true
+    }
+
+    /// [`ModelPlanner::loosen`] for a walk that is stuck, which then goes on from the vertex
+    /// nearest the goal along the way.
     fn loosen_when_stuck(&mut self, w: &mut Walk<S>) -> bool {
-        if !self.settings.model.untrusted || self.steps.is_loose() || !self.steps.loosen() {
+        if !self.loosen(w) {
             return false;
         }
         let best = w.headway.best_vertex();
         w.at = best;
         w.mode = w.data.vertices[best].input.map_or(START_MODE, mode_after);
         w.plan.clear();
-        w.recovery.restart();
-        w.headway.restart(w.rollouts);
-        w.stats.primitives = self.steps.primitive_count();
         true
     }
 
