@@ -241,3 +241,25 @@ fn a_change_stopped_midway_keeps_the_motions_confirmed_before_the_stop() {
     // What was kept is what the whole change did up to there, bit for bit.
     assert_eq!(u.motions[0].rollout.end, whole.motions[0].rollout.end);
 }
+
+#[test]
+fn a_chain_folds_into_the_folded_structure_the_right_way_up() {
+    // The chains fold into folded3 and folded5 (the reverse of reshape_slot's change). The
+    // same bonds can be made with the fold lying upside down, which the folded structure's
+    // stances and gaits were not learned for, and which its hold counts as tipped: the search
+    // goes on to the fold that stands as the structure was described.
+    use mtran::mtran_core::robot::Robot;
+    use mtran::mtran_sim::{Pose2, SimConfig, Simulator};
+    use mtran::reconfig::SearchSettings;
+    use mtran::reshape::change_shape;
+    let sim = |name: &str| Simulator::new(Robot::builtin(name).unwrap(), SimConfig::default(), vec![], None).unwrap();
+    for (chain, folded, motions) in [("caterpillar3", "folded3", 1), ("caterpillar5", "folded5", 2)] {
+        let (a, b) = (sim(chain), sim(folded));
+        let start = a.settle(Pose2::new(0.0, 0.0, 0.0), 1.0, None).unwrap();
+        let c = change_shape(&a, &start, &b, None, &SearchSettings::default(), None, None)
+            .unwrap_or_else(|e| panic!("{chain} to {folded}: {e}"));
+        assert_eq!(c.motions.len(), motions, "{chain} to {folded}");
+        assert!(c.assemble.invalid.is_none(), "{folded} held its assembled angles standing");
+        assert_eq!(b.robot_of(c.end()).unwrap().name(), folded);
+    }
+}

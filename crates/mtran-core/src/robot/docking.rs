@@ -110,7 +110,9 @@ impl Robot {
     /// has a loop or is in two pieces.
     ///
     /// With [`BondChange::becomes`] set, the robot after the change is that structure played by
-    /// these modules ([`Robot::rebonded_as`]), or [`RobotError::NotStructure`].
+    /// these modules ([`Robot::rebonded_as`]), or [`RobotError::NotStructure`]; where they play
+    /// it in several ways, the one standing most nearly as the structure was described, `z`
+    /// being up ([`Recognition::up`](super::Recognition::up)).
     pub fn rebonded(
         &self,
         links: &[Isometry3<f64>],
@@ -134,8 +136,17 @@ impl Robot {
         let plain = self.rebonded_here(links, angles_deg, change)?;
         let Some(sd) = &change.becomes else { return Ok((plain, None)) };
         let structure = Robot::new(sd.clone())?;
-        let how = plain
-            .recognise(&structure)
+        // Of the ways the modules play it (a chain read from either end, either way up), the
+        // one standing most nearly as the structure was described, the first of those within
+        // 1e-6 of it: its stances and gaits were learned that way up.
+        let ways = plain.recognitions(&structure);
+        let up: Vec<f64> = ways.iter().map(|w| w.up(&structure, links).z).collect();
+        let best = up.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let how = ways
+            .into_iter()
+            .zip(&up)
+            .find(|(_, u)| **u >= best - 1e-6)
+            .map(|(w, _)| w)
             .ok_or_else(|| RobotError::NotStructure { structure: structure.name().to_string() })?;
         let mut desc = plain.as_structure(&structure, &how)?;
         desc.derived = Some(Derived { tolerance: BondTolerance::CONNECTOR, hold_beta: structure.hold.beta().to_vec() });

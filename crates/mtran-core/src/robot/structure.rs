@@ -87,6 +87,20 @@ pub struct Recognition {
     pub parts: Vec<Part>,
 }
 
+impl Recognition {
+    /// Which way is up for `structure` played so, with the modules' link frames `links` (in
+    /// the recognised robot's module order, any world frame whose `z` is up): the world
+    /// direction of the structure's own up (its assembled frame's `z`), placed by its reference
+    /// module's link. Its `z` component is 1 for the structure standing as it was described
+    /// (as its stances and gaits were learned), -1 for it lying upside down.
+    pub fn up(&self, structure: &Robot, links: &[Isometry3<f64>]) -> Vector3<f64> {
+        let body = &structure.bodies()[structure.reference_body()];
+        let reference = body.link_of.expect("the reference body is a link");
+        let part = &self.parts[reference];
+        (part.link(&links[part.module]) * body.pose.inverse()).rotation * Vector3::z()
+    }
+}
+
 impl Robot {
     /// How this robot is `structure`, if it is: its modules matched one to one with the
     /// structure's so that every bond of the structure is one of this robot's, between the
@@ -96,19 +110,29 @@ impl Robot {
     /// blocks and faces as they are named is found where there is one, the chain read the way
     /// it runs).
     pub fn recognise(&self, structure: &Robot) -> Option<Recognition> {
+        self.recognitions(structure).into_iter().next()
+    }
+
+    /// Every way this robot is `structure`, in [`Robot::recognise`]'s order (the first is
+    /// its answer), each once: a symmetric structure has several (a chain, read from either
+    /// end). Bonds do not say which way up a structure lies: [`Recognition::up`] does.
+    pub fn recognitions(&self, structure: &Robot) -> Vec<Recognition> {
         let n = self.module_count();
+        let mut out: Vec<Recognition> = Vec::new();
         if structure.module_count() != n || structure.desc.bonds.len() != self.desc.bonds.len() {
-            return None;
+            return out;
         }
         let ways = [(false, false), (false, true), (true, false), (true, true)];
         for (swap, flip) in ways {
             for root in 0..n {
                 if let Some(parts) = self.match_from(structure, Part { module: root, swap, flip }) {
-                    return Some(Recognition { structure: structure.name().to_string(), parts });
+                    if out.iter().all(|r| r.parts != parts) {
+                        out.push(Recognition { structure: structure.name().to_string(), parts });
+                    }
                 }
             }
         }
-        None
+        out
     }
 
     /// The match that has the structure's module 0 played by `root`, if there is one: each
@@ -372,6 +396,50 @@ mod tests {
         recognised_turned_round(&caterpillar5(), &[(1, false, true), (2, true, false), (3, true, true)]);
         let walker = Robot::nine_module();
         recognised_turned_round(&walker, &[(0, false, true), (1, true, false), (3, true, true), (8, false, true)]);
+    }
+
+    #[test]
+    fn a_shape_lying_upside_down_is_told_from_the_shape_standing() {
+        // folded3, a U lying flat: turned upside down it has the same bonds and footprint, but
+        // its stances and gaits were learned the right way up.
+        let folded = Robot::builtin("folded3").expect("built in");
+        let links_of = |r: &Robot| {
+            let mut links = vec![Isometry3::identity(); r.module_count()];
+            for b in r.bodies() {
+                if let Some(m) = b.link_of {
+                    links[m] = b.pose;
+                }
+            }
+            links
+        };
+        let links = links_of(&folded);
+        let ways = folded.recognitions(&folded);
+        assert_eq!(ways.len(), 1, "no other way of playing it: {ways:?}");
+        assert_eq!(Some(&ways[0]), folded.recognise(&folded).as_ref());
+        assert!((ways[0].up(&folded, &links).z - 1.0).abs() < 1e-9, "as described: upright");
+        let over = Isometry3::rotation(Vector3::x() * std::f64::consts::PI);
+        let upside_down: Vec<Isometry3<f64>> = links.iter().map(|l| over * l).collect();
+        assert!((ways[0].up(&folded, &upside_down).z + 1.0).abs() < 1e-9, "turned over: upside down");
+        // A chain of end-to-end bonds is read from either end, and either way up: turned a
+        // half turn about its length it is the same chain.
+        let c5 = caterpillar5();
+        let ways = c5.recognitions(&c5);
+        assert_eq!(ways.len(), 4, "{ways:?}");
+        let ups: Vec<f64> = ways.iter().map(|w| w.up(&c5, &links_of(&c5)).z.round()).collect();
+        // As described; turned about its length; end for end about its pitch axes (upside
+        // down); end for end about the vertical.
+        assert_eq!(ups, vec![1.0, -1.0, -1.0, 1.0], "{ways:?}");
+        // Taking over, the modules play it the right way up: lying upside down, every module
+        // plays its part turned over.
+        let over = Isometry3::rotation(Vector3::x() * std::f64::consts::PI);
+        let upside_down: Vec<Isometry3<f64>> = links_of(&c5).iter().map(|l| over * l).collect();
+        let angles: Vec<[f64; 2]> = c5.description().modules.iter().map(|m| m.angles).collect();
+        let change = super::super::BondChange { becomes: Some(c5.description().clone()), ..Default::default() };
+        let (_, parts) = c5.rebonded_as(&upside_down, &angles, &change).expect("the same chain");
+        let parts = parts.expect("a structure took over");
+        assert!(parts.iter().all(|p| p.flip && !p.swap), "{parts:?}");
+        let (_, parts) = c5.rebonded_as(&links_of(&c5), &angles, &change).expect("the same chain");
+        assert!(parts.expect("a structure took over").iter().all(|p| !p.flip && !p.swap));
     }
 
     #[test]

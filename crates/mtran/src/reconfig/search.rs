@@ -169,18 +169,23 @@ fn key_of(b: &Bond) -> BondKey {
 
 impl Config {
     /// Whether the configuration is `structure`: `robot`'s modules posed where its blocks are,
-    /// with its bonds, recognised as the structure.
-    fn is(&self, robot: &Robot, structure: &Robot) -> bool {
+    /// with its bonds, recognised as the structure standing as it was described, its up within
+    /// the tip angle (`up_cos`, its cosine) of the world's ([`Recognition::up`]): a structure
+    /// lying upside down has the same bonds, but its stances and gaits were learned the right
+    /// way up, and the physics would count it as tipped.
+    fn is(&self, robot: &Robot, structure: &Robot, up_cos: f64) -> bool {
         if self.bonds.len() != structure.description().bonds.len() {
             return false;
         }
         let mut desc = robot.description().clone();
         desc.bonds = self.bonds.clone();
+        let mut links = Vec::with_capacity(self.blocks.len());
         for ((m, blocks), q) in desc.modules.iter_mut().zip(&self.blocks).zip(&self.angles) {
             // Block A's frame is the link's moved to x = -1/2 and turned by q_A about y.
             let link = blocks[0]
                 * Isometry3::rotation(Vector3::y() * -q[0].to_radians())
                 * Isometry3::translation(0.5, 0.0, 0.0);
+            links.push(link);
             let (t, x, y) = (link.translation.vector, link.rotation * Vector3::x(), link.rotation * Vector3::y());
             // The physics may carry a joint a little past its range; a description may not.
             let angles = q.map(|a| a.clamp(-JOINT_LIMIT_DEG, JOINT_LIMIT_DEG));
@@ -188,7 +193,8 @@ impl Config {
         }
         desc.derived =
             Some(Derived { tolerance: BondTolerance::CONNECTOR, hold_beta: robot.hold_params().beta().to_vec() });
-        Robot::new(desc).ok().and_then(|r| r.recognise(structure)).is_some()
+        let Ok(r) = Robot::new(desc) else { return false };
+        r.recognitions(structure).iter().any(|how| how.up(structure, &links).z >= up_cos)
     }
 
     /// What identifies the configuration: its bonds, where each block's centre is (to a tenth
@@ -433,7 +439,8 @@ pub fn plan_reconfiguration_to(
             got: robot.module_count(),
         });
     }
-    let reached = |c: &Config| c.is(&robot, structure);
+    let up_cos = sim.config().tip_angle_deg.to_radians().cos();
+    let reached = |c: &Config| c.is(&robot, structure, up_cos);
     let h = |c: &Config| if settings.heuristic { kinds_missing(structure, &c.bonds) } else { 0 };
     search(sim, state, &robot, &reached, &h, settings, stop)
 }
