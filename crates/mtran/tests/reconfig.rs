@@ -351,6 +351,14 @@ fn the_reconfig_command_plans_confirms_and_writes_the_sequence_and_says_why_not(
     assert!(motions[0]["latch_distance"].as_f64().unwrap() <= 0.05, "{record}");
     assert!(std::fs::read_to_string(dir.join("reconfig.svg")).unwrap().contains("1 motion, each confirmed"));
     let _ = std::fs::remove_dir_all(&dir);
+    // From its assembled angles, folded3's yaw joints at their limit (+-90 deg, which the
+    // physics reads a hair past): it unfolds into caterpillar3 in two motions.
+    let (code, err) = run(&["folded3", "--to", "caterpillar3", "--assembled", "--out", out]);
+    assert_eq!(code, Some(0), "{err}");
+    let record: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("reconfig.json")).unwrap()).unwrap();
+    assert_eq!((record["confirmed"].as_bool(), record["motions"].as_array().map(Vec::len)), (Some(true), Some(2)));
+    let _ = std::fs::remove_dir_all(&dir);
     // What it refuses, each with exit code 2 and the reason, writing nothing.
     for (args, says) in [
         (vec!["caterpillar5", "--to", "caterpillar3"], "has 3 modules, the robot 5"),

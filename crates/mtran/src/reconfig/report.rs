@@ -77,20 +77,17 @@ pub fn sequence_json(seq: &Sequence, motions: &[Motion]) -> Value {
 }
 
 /// The robot settled at the origin, then (with `assembled`) its joints driven in 2 s to the
-/// angles its description is assembled at and held for a second: the start of a search
+/// angles its description is assembled at ([`assembled_path`](crate::reshape::assembled_path))
+/// and held for a second: the start of a search
 /// between library structures, whose descriptions give the shape each is drawn in.
 pub fn start_state(sim: &Simulator, assembled: bool) -> Result<SimState, SimError> {
     let settled = sim.settle(mtran_sim::Pose2 { x: 0.0, y: 0.0, theta_deg: 0.0 }, 1.0, None)?;
     if !assembled {
         return Ok(settled);
     }
-    let robot = sim.robot();
-    let now = sim.joint_angles_of(&settled)?;
-    let mut target = now.clone();
-    for j in robot.joints() {
-        let sign = robot.description().actuators[j.actuator].sign;
-        target[j.actuator] = sign * robot.description().modules[j.module].angles[j.block.index()];
-    }
-    let path = mtran_sim::JointPath { times: vec![0.0, 2.0], angles: vec![now, target] };
+    // The reshaping's own path to the assembled angles (a joint held a hair past its range
+    // starts at the limit), taken in 2 s.
+    let mut path = crate::reshape::assembled_path(sim, &settled)?;
+    path.times[1] = 2.0;
     Ok(sim.follow(&settled, &path, 1.0, &mtran_sim::RolloutOptions::default())?.end)
 }
