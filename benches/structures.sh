@@ -21,6 +21,10 @@ if [[ "${1:-}" == "--learn" ]]; then
         if [[ "$r" == caterpillar5 ]]; then
             flags=(--behaviours forward,backward,turn_left,turn_right,sideways_left,sideways_right,low,low_sideways_left,low_sideways_right,veer_left,veer_right --low-height 1.1)
         fi
+        # The mini walker also learns its veers.
+        if [[ "$r" == mini_walker ]]; then
+            flags=(--behaviours forward,backward,turn_left,turn_right,sideways_left,sideways_right,veer_left,veer_right)
+        fi
         target/release/learn "$r" "${flags[@]}" --out "learned/$r" --fresh 2>/dev/null
         echo "learn $r: $(python3 -c "print(f'{$(date +%s.%N) - $start:.0f}')") s wall"
     done

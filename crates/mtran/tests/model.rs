@@ -199,7 +199,8 @@ fn the_shipped_models_were_rebuilt_with_the_blocks_corners_and_nothing_else_chan
         // caterpillar5's set has been learned again since, with its low crawls (14 inputs, not
         // 11): its model is another, checked by `caterpillar5s_low_crawl_rolls_across_...`.
         ("caterpillar3", 0x69ba8ea9, 8874),
-        ("mini_walker", 0xe0e3e12d, 8803),
+        // mini_walker's set too has been learned again, with its veers (14 inputs, the 12
+        // before unchanged): `the_mini_walkers_veers_walk_ahead_...` checks them.
         ("folded5", 0xdc58a215, 5970),
         ("folded3", 0xa41cf746, 8142),
     ];

@@ -131,3 +131,29 @@ fn caterpillar5s_low_crawl_rolls_across_under_the_select_tunnels_roof() {
     // Through: the chain (1 u wide) ends past the tunnel's far edge, x = 12.
     assert!(end.x > 12.5, "it reached x = {:.2} u", end.x);
 }
+
+#[test]
+fn the_mini_walkers_veers_walk_ahead_on_a_gentle_arc_to_their_side() {
+    use mtran::mtran_rrt::Pose2;
+    use mtran::mtran_sim::{RolloutOptions, SimConfig, Simulator};
+    // Learned in its flat stance to go forward on an arc of about 10 deg a step (`learn
+    // --behaviours ...,veer_left,veer_right`): held for three 2 s steps from a start
+    // the search never saw (settled at 30 deg), each walks ahead at least 1 u a step and
+    // turns to its own side, less than a third as far as the walker's turns (59-120 deg).
+    let robot = Robot::builtin("mini_walker").unwrap();
+    let set = InputSet::builtin("mini_walker_learned").unwrap();
+    let sim = Simulator::new(robot, SimConfig::default(), vec![], None).unwrap();
+    let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: 30.0 }, 1.0, None).unwrap();
+    for (name, side) in [("flat veer_left", 1.0), ("flat veer_right", -1.0)] {
+        let veer = set.get(set.find(name).unwrap_or_else(|| panic!("{name}"))).unwrap();
+        let r = sim.rollout(&start, &veer, 6.0, &RolloutOptions::default()).unwrap();
+        let (a, b) = (r.poses.first().unwrap(), r.poses.last().unwrap());
+        let h = a.theta_deg.to_radians();
+        let ahead = (b.x - a.x) * h.cos() + (b.y - a.y) * h.sin();
+        let turn = (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0;
+        println!("{name}: {:.2} u ahead, {:.1} deg in 3 steps, {:?}", ahead, turn, r.invalid);
+        assert_eq!(r.invalid, None, "{name}");
+        assert!(ahead >= 3.0, "{name}: {ahead:.2} u ahead in 3 steps");
+        assert!(side * turn > 0.0 && side * turn < 3.0 * 20.0, "{name}: turned {turn:.1} deg in 3 steps");
+    }
+}
