@@ -35,7 +35,8 @@ print("| structure | best straight (u/step) | best turn (deg/step) | learn (s, 2
 print("|---|---|---|---|---|")
 for r in sys.argv[1:]:
     rep = json.load(open(f"benches/structures/{r}.json"))
-    straight = max((i for i in rep["inputs"] if "turn" not in i["behaviour"]), key=lambda i: i["per_step"])
+    straight = max((i for i in rep["inputs"] if "turn" not in i["behaviour"] and "veer" not in i["behaviour"]),
+                   key=lambda i: i["per_step"])
     turn = max((i for i in rep["inputs"] if "turn" in i["behaviour"]), key=lambda i: i["per_step"])
     print(f"| {r} | {straight['per_step']:.2f} ({straight['name']}) | {turn['per_step']:.1f} ({turn['name']}) "
           f"| {rep['seconds']['total']:.0f} | {rep['rollouts']} |")

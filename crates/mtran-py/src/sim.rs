@@ -358,7 +358,8 @@ impl PySimulator {
     /// A shortest sequence of reconfiguration motions from `state` to a configuration whose
     /// bonds are `target` (connector pairs), found by A* over the robot's connection graphs
     /// (`heuristic=False`: breadth-first), or, with `target` a `Robot` (a library structure),
-    /// to a configuration that is that structure (any module playing any of its parts; A* on
+    /// to a configuration that is that structure (any module playing any of its parts, the
+    /// structure standing within the tip angle of upright, as its gaits were learned; A* on
     /// the kinds of faces its bonds join, or breadth-first); and, with `confirm` (the
     /// default), every motion run in physics. A motion's module may carry up to `max_carried` modules bonded beyond
     /// its free block (0: every module moves alone). Returns a dict: `moves` (each

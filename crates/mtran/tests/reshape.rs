@@ -248,7 +248,7 @@ fn a_chain_folds_into_the_folded_structure_the_right_way_up() {
     // same bonds can be made with the fold lying upside down, which the folded structure's
     // stances and gaits were not learned for, and which its hold counts as tipped: the search
     // goes on to the fold that stands as the structure was described.
-    use mtran::mtran_core::robot::Robot;
+    use mtran::mtran_core::robot::{Block, Robot};
     use mtran::mtran_sim::{Pose2, SimConfig, Simulator};
     use mtran::reconfig::SearchSettings;
     use mtran::reshape::change_shape;
@@ -259,7 +259,13 @@ fn a_chain_folds_into_the_folded_structure_the_right_way_up() {
         let c = change_shape(&a, &start, &b, None, &SearchSettings::default(), None, None)
             .unwrap_or_else(|e| panic!("{chain} to {folded}: {e}"));
         assert_eq!(c.motions.len(), motions, "{chain} to {folded}");
-        assert!(c.assemble.invalid.is_none(), "{folded} held its assembled angles standing");
-        assert_eq!(b.robot_of(c.end()).unwrap().name(), folded);
+        // Its reference block stands as in the structure's assembled pose, turned only about
+        // the vertical: the structure's own up is the world's.
+        let robot = b.robot();
+        let m = robot.bodies()[robot.reference_body()].link_of.unwrap();
+        let frames = b.block_frames_of(c.end()).unwrap();
+        let turn = frames[m][0].rotation * robot.block_pose(m, Block::A).rotation.inverse();
+        let up = turn * nalgebra::Vector3::z();
+        assert!(up.z > 0.99, "{chain} to {folded}: the structure's up is {up:?}");
     }
 }

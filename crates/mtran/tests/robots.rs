@@ -136,8 +136,8 @@ fn caterpillar5s_low_crawl_rolls_across_under_the_select_tunnels_roof() {
 fn the_mini_walkers_veers_walk_ahead_on_a_gentle_arc_to_their_side() {
     use mtran::mtran_rrt::Pose2;
     use mtran::mtran_sim::{RolloutOptions, SimConfig, Simulator};
-    // Learned in its flat stance to go forward on an arc of about 10 deg a step (`learn
-    // --behaviours ...,veer_left,veer_right`): held for three 2 s steps from a start
+    // Learned in its flat stance aiming at an arc of 10 deg a step (`learn --behaviours
+    // ...,veer_left,veer_right`, `--veer-deg 10`): held for three 2 s steps from a start
     // the search never saw (settled at 30 deg), each walks ahead at least 1 u a step and
     // turns to its own side, less than a third as far as the walker's turns (59-120 deg).
     let robot = Robot::builtin("mini_walker").unwrap();

@@ -16,6 +16,10 @@ use crate::units::deg;
 use nalgebra::{Isometry3, Vector3};
 use serde::{Deserialize, Serialize};
 
+/// Tilts from upright within this many degrees of each other count as the same when a
+/// structure taking over is played the way that stands ([`Robot::rebonded_as`]).
+pub const UPRIGHT_TIE_DEG: f64 = 5.0;
+
 /// Bonds made and released at one instant ([`Robot::rebonded`]).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -98,7 +102,8 @@ impl Robot {
 
     /// The robot after `change`, its modules where they are now: `links` holds each module's
     /// link frame and `angles_deg` its physical joint angles `(q_A, q_B)` (degrees; clamped to
-    /// the joint range), in module order, in any one world frame (u).
+    /// the joint range), in module order, in any one world frame (u) whose `z` is up (which
+    /// way up a structure taking over stands is read in it).
     ///
     /// The result is a derived description ([`RobotDescription::derived`](super::RobotDescription::derived)):
     /// the same modules, actuators, oscillator edges, reference and heading, posed so that the
@@ -127,6 +132,10 @@ impl Robot {
     /// [`Part`] (this robot's module, turned how). The result is then the structure's
     /// description played by the modules ([`Robot::as_structure`]), assembled as the structure
     /// is, its bonds held to [`BondTolerance::CONNECTOR`] and its hold input the structure's.
+    /// Where the modules play it in several ways ([`Robot::recognitions`]), the first whose
+    /// tilt from upright ([`Recognition::up`](super::Recognition::up)) is within
+    /// [`UPRIGHT_TIE_DEG`] of the least tilted is taken. Where every way lies upside down the
+    /// structure still takes over, and the physics then counts the robot as tipped.
     pub fn rebonded_as(
         &self,
         links: &[Isometry3<f64>],
@@ -136,16 +145,17 @@ impl Robot {
         let plain = self.rebonded_here(links, angles_deg, change)?;
         let Some(sd) = &change.becomes else { return Ok((plain, None)) };
         let structure = Robot::new(sd.clone())?;
-        // Of the ways the modules play it (a chain read from either end, either way up), the
-        // one standing most nearly as the structure was described, the first of those within
-        // 1e-6 of it: its stances and gaits were learned that way up.
+        // Of the ways the modules play it (a chain read from either end, either way up), one
+        // standing as the structure was described: its stances and gaits were learned that
+        // way up. Near-ties go to the first, so that physics noise does not choose.
         let ways = plain.recognitions(&structure);
-        let up: Vec<f64> = ways.iter().map(|w| w.up(&structure, links).z).collect();
-        let best = up.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let tilt: Vec<f64> =
+            ways.iter().map(|w| w.up(&structure, links).z.clamp(-1.0, 1.0).acos().to_degrees()).collect();
+        let least = tilt.iter().copied().fold(f64::INFINITY, f64::min);
         let how = ways
             .into_iter()
-            .zip(&up)
-            .find(|(_, u)| **u >= best - 1e-6)
+            .zip(&tilt)
+            .find(|(_, t)| **t <= least + UPRIGHT_TIE_DEG)
             .map(|(w, _)| w)
             .ok_or_else(|| RobotError::NotStructure { structure: structure.name().to_string() })?;
         let mut desc = plain.as_structure(&structure, &how)?;

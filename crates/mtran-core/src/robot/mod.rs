@@ -32,7 +32,7 @@ pub use description::{
     ActuatorDesc, Block, BlockRef, Bond, BondTolerance, Connector, ConnectorError, Derived, EdgeDesc, Face, ModuleDesc,
     RobotDescription,
 };
-pub use docking::{Alignment, BondChange};
+pub use docking::{Alignment, BondChange, UPRIGHT_TIE_DEG};
 pub use error::RobotError;
 pub use geometry::{JOINT_LIMIT_DEG, block_frame};
 pub use structure::{Part, Recognition};

@@ -93,7 +93,12 @@ impl Recognition {
     /// direction of the structure's own up (its assembled frame's `z`), placed by its reference
     /// module's link. Its `z` component is 1 for the structure standing as it was described
     /// (as its stances and gaits were learned), -1 for it lying upside down.
+    ///
+    /// # Panics
+    /// Where the recognition was made for another structure, or `links` has fewer frames
+    /// than the recognised robot has modules.
     pub fn up(&self, structure: &Robot, links: &[Isometry3<f64>]) -> Vector3<f64> {
+        debug_assert_eq!(self.structure, structure.name(), "a recognition of another structure");
         let body = &structure.bodies()[structure.reference_body()];
         let reference = body.link_of.expect("the reference body is a link");
         let part = &self.parts[reference];
@@ -108,7 +113,8 @@ impl Robot {
     /// The first match in a fixed order: the structure's first module played unturned by this
     /// robot's first module that can, then turned (so that a match keeping every module's
     /// blocks and faces as they are named is found where there is one, the chain read the way
-    /// it runs).
+    /// it runs), whichever way up that has the structure lie: [`Robot::recognitions`] gives
+    /// every way, [`Recognition::up`] which way up each stands.
     pub fn recognise(&self, structure: &Robot) -> Option<Recognition> {
         self.recognitions(structure).into_iter().next()
     }
@@ -125,10 +131,10 @@ impl Robot {
         let ways = [(false, false), (false, true), (true, false), (true, true)];
         for (swap, flip) in ways {
             for root in 0..n {
+                // Each root and turn gives at most one match, and matches with other roots or
+                // turns differ in their first part: none is found twice.
                 if let Some(parts) = self.match_from(structure, Part { module: root, swap, flip }) {
-                    if out.iter().all(|r| r.parts != parts) {
-                        out.push(Recognition { structure: structure.name().to_string(), parts });
-                    }
+                    out.push(Recognition { structure: structure.name().to_string(), parts });
                 }
             }
         }
@@ -431,7 +437,6 @@ mod tests {
         assert_eq!(ups, vec![1.0, -1.0, -1.0, 1.0], "{ways:?}");
         // Taking over, the modules play it the right way up: lying upside down, every module
         // plays its part turned over.
-        let over = Isometry3::rotation(Vector3::x() * std::f64::consts::PI);
         let upside_down: Vec<Isometry3<f64>> = links_of(&c5).iter().map(|l| over * l).collect();
         let angles: Vec<[f64; 2]> = c5.description().modules.iter().map(|m| m.angles).collect();
         let change = super::super::BondChange { becomes: Some(c5.description().clone()), ..Default::default() };

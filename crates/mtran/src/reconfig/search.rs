@@ -170,7 +170,8 @@ fn key_of(b: &Bond) -> BondKey {
 impl Config {
     /// Whether the configuration is `structure`: `robot`'s modules posed where its blocks are,
     /// with its bonds, recognised as the structure standing as it was described, its up within
-    /// the tip angle (`up_cos`, its cosine) of the world's ([`Recognition::up`]): a structure
+    /// the tip angle (`up_cos`, its cosine) of the world's
+    /// ([`Recognition::up`](mtran_core::robot::Recognition::up)): a structure
     /// lying upside down has the same bonds, but its stances and gaits were learned the right
     /// way up, and the physics would count it as tipped.
     fn is(&self, robot: &Robot, structure: &Robot, up_cos: f64) -> bool {
@@ -419,8 +420,9 @@ pub fn plan_reconfiguration_until(
 }
 
 /// A shortest sequence of reconfiguration motions from `state` to a configuration that is
-/// `structure` ([`Robot::recognise`]: any of the robot's modules may play any of the
-/// structure's parts): A* with the heuristic the structure's bonds whose kinds of faces (end
+/// `structure` ([`Robot::recognitions`]: any of the robot's modules may play any of the
+/// structure's parts, the structure standing within the simulator's tip angle of upright,
+/// [`Recognition::up`](mtran_core::robot::Recognition::up)): A* with the heuristic the structure's bonds whose kinds of faces (end
 /// or side, each side) no bond has yet ([`SearchSettings::heuristic`]; it never
 /// overestimates, since a motion makes one bond), or breadth-first. Stopped as
 /// [`plan_reconfiguration_until`] is.
