@@ -21,7 +21,10 @@ if [[ "${1:-}" == "--learn" ]]; then
         if [[ "$r" == caterpillar5 ]]; then
             flags=(--behaviours forward,backward,turn_left,turn_right,sideways_left,sideways_right,low,low_sideways_left,low_sideways_right,veer_left,veer_right --low-height 1.1)
         fi
-        # The mini walker also learns its veers.
+        # caterpillar9 also learns its spins, the mini walker its veers.
+        if [[ "$r" == caterpillar9 ]]; then
+            flags=(--behaviours forward,backward,turn_left,turn_right,sideways_left,sideways_right,spin_left,spin_right)
+        fi
         if [[ "$r" == mini_walker ]]; then
             flags=(--behaviours forward,backward,turn_left,turn_right,sideways_left,sideways_right,veer_left,veer_right)
         fi

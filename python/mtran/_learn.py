@@ -43,9 +43,10 @@ def learn(
 
     ``behaviours`` are among ``forward``, ``backward``, ``turn_left``, ``turn_right``,
     ``sideways_left``, ``sideways_right``, ``veer_left``, ``veer_right``, ``low``,
-    ``low_sideways_left`` and ``low_sideways_right`` (default the first six; the veers,
-    forward on an arc of about ``veer_deg`` per step, and the low crawls, forward or across
-    under ``low_height`` u when held, are learned in the flat stance only); ``stance_values``
+    ``low_sideways_left``, ``low_sideways_right``, ``spin_left`` and ``spin_right`` (default
+    the first six; the veers, forward on an arc of about ``veer_deg`` per step, the low
+    crawls, forward or across under ``low_height`` u when held, and the spins, turning where
+    the robot stands, are learned in the flat stance only); ``stance_values``
     are the offsets tried on every stance group (default -30, 0, 30 deg).
 
     ``executor``: ``None`` or ``"local"`` runs every search here, on ``threads`` threads (0:

@@ -195,10 +195,11 @@ fn the_shipped_models_were_rebuilt_with_the_blocks_corners_and_nothing_else_chan
         assert!(m.entries.iter().chain(&m.repeats).all(|e| e.corners.len() == e.rects.len()));
     }
     let learned = [
-        ("caterpillar9", 0x62aeb9e5u32, 8070usize),
+        // caterpillar9's set has been learned again since, with its spins (13 inputs, the 11
+        // before unchanged): `caterpillar9s_spins_turn_it_left_...` checks them.
         // caterpillar5's set has been learned again since, with its low crawls (14 inputs, not
         // 11): its model is another, checked by `caterpillar5s_low_crawl_rolls_across_...`.
-        ("caterpillar3", 0x69ba8ea9, 8874),
+        ("caterpillar3", 0x69ba8ea9u32, 8874usize),
         // mini_walker's set too has been learned again, with its veers (14 inputs, the 12
         // before unchanged): `the_mini_walkers_veers_walk_ahead_...` checks them.
         ("folded5", 0xdc58a215, 5970),

@@ -157,3 +157,36 @@ fn the_mini_walkers_veers_walk_ahead_on_a_gentle_arc_to_their_side() {
         assert!(side * turn > 0.0 && side * turn < 3.0 * 20.0, "{name}: turned {turn:.1} deg in 3 steps");
     }
 }
+
+#[test]
+fn caterpillar9s_spins_turn_it_left_when_held_and_nudge_it_right() {
+    use mtran::mtran_rrt::Pose2;
+    use mtran::mtran_sim::{RolloutOptions, SimConfig, Simulator};
+    // Learned in the flat stance to turn where the chain stands (`learn --behaviours
+    // ...,spin_left,spin_right`: the turn less 10 deg per u the reference moves). Held three
+    // 2 s steps from starts the search never saw (settled at -20 and 45 deg), spin_left turns
+    // the chain left at least 10 deg a step, as a turn must; spin_right is a nudge: a few
+    // degrees right, its reference within 0.5 u a step of where it was. (Neither stays on the
+    // spot as the objective asks: spin_left carries the chain about as far per degree as its
+    // turns do, BENCHMARKS.md.)
+    let robot = Robot::builtin("caterpillar9").unwrap();
+    let set = InputSet::builtin("caterpillar9_learned").unwrap();
+    let sim = Simulator::new(robot, SimConfig::default(), vec![], None).unwrap();
+    for heading in [-20.0, 45.0] {
+        let start = sim.settle(Pose2 { x: 0.0, y: 0.0, theta_deg: heading }, 1.0, None).unwrap();
+        let held = |name: &str| {
+            let p = set.get(set.find(name).unwrap_or_else(|| panic!("{name}"))).unwrap();
+            let r = sim.rollout(&start, &p, 6.0, &RolloutOptions::default()).unwrap();
+            let (a, b) = (r.poses.first().unwrap().clone(), r.poses.last().unwrap().clone());
+            let turned = (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0;
+            println!("{heading} deg, {name}: {turned:.1} deg, {:.2} u in 3 steps", (b.x - a.x).hypot(b.y - a.y));
+            assert_eq!(r.invalid, None, "{name} from {heading} deg");
+            (turned, (b.x - a.x).hypot(b.y - a.y))
+        };
+        let (left, _) = held("flat spin_left");
+        assert!(left >= 3.0 * 10.0, "spin_left from {heading} deg: {left:.1} deg in 3 steps");
+        let (right, moved) = held("flat spin_right");
+        assert!(right < 0.0 && right > -3.0 * 10.0, "spin_right from {heading} deg: {right:.1} deg");
+        assert!(moved <= 3.0 * 0.5, "spin_right from {heading} deg moved {moved:.2} u");
+    }
+}

@@ -50,7 +50,7 @@ struct Args {
     starts: usize,
     /// The behaviours to learn, comma-separated (default: forward, backward, turn_left,
     /// turn_right, sideways_left, sideways_right; also veer_left, veer_right, low,
-    /// low_sideways_left and low_sideways_right).
+    /// low_sideways_left, low_sideways_right, spin_left and spin_right).
     #[arg(long, value_delimiter = ',', value_parser = behaviour)]
     behaviours: Option<Vec<Behaviour>>,
     /// The turn per step the veers aim at, degrees.

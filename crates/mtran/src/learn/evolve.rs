@@ -19,6 +19,12 @@ pub const INVALID_SCORE: f64 = -1000.0;
 /// so that hitting the turn weighs as much as moving. Fixed by that reading, not tuned.
 pub const VEER_PENALTY: f64 = 0.1;
 
+/// What each u a spin moves its reference costs its score, degrees of turn: a spin that
+/// drifts 1 u loses 10 degrees, about what the slowest learned turns give in a step, so that
+/// staying put weighs as much as turning (a turn loses 1 degree per u). Fixed by that
+/// reading, not tuned.
+pub const SPIN_PENALTY: f64 = 10.0;
+
 /// One searched parameter and its range.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Gene {
@@ -92,8 +98,8 @@ pub fn main_metric(b: Behaviour, m: &Motion) -> f64 {
     match b {
         Behaviour::Forward | Behaviour::Low | Behaviour::VeerLeft | Behaviour::VeerRight => m.dx,
         Behaviour::Backward => -m.dx,
-        Behaviour::TurnLeft => m.turn,
-        Behaviour::TurnRight => -m.turn,
+        Behaviour::TurnLeft | Behaviour::SpinLeft => m.turn,
+        Behaviour::TurnRight | Behaviour::SpinRight => -m.turn,
         Behaviour::SidewaysLeft | Behaviour::LowSidewaysLeft => m.dy,
         Behaviour::SidewaysRight | Behaviour::LowSidewaysRight => -m.dy,
     }
@@ -101,7 +107,7 @@ pub fn main_metric(b: Behaviour, m: &Motion) -> f64 {
 
 /// The score of one rollout: the behaviour's motion less half the drift across it and
 /// 0.02 u per degree of turn (straight and sideways), or the degrees turned less one per u
-/// moved (turns); a low crawl (forward or sideways) loses 20 u per u its highest point rises
+/// moved (turns), or less [`SPIN_PENALTY`] degrees per u (spins); a low crawl (forward or sideways) loses 20 u per u its highest point rises
 /// above `low_height`;
 /// a veer is its forward motion less [`VEER_PENALTY`] per degree its turn misses
 /// `veer_deg`, its drift across free. The nine-module robot's evolved set was scored the same way (`python -m mtran.evolve`).
@@ -118,6 +124,7 @@ pub fn score(b: Behaviour, m: &Motion, settings: &LearnSettings, rest_height: f6
     let main = main_metric(b, m) - rise - low;
     match b {
         Behaviour::TurnLeft | Behaviour::TurnRight => main - m.dx.hypot(m.dy),
+        Behaviour::SpinLeft | Behaviour::SpinRight => main - SPIN_PENALTY * m.dx.hypot(m.dy),
         Behaviour::SidewaysLeft
         | Behaviour::SidewaysRight
         | Behaviour::LowSidewaysLeft
@@ -338,6 +345,20 @@ mod tests {
         assert!(left(&moved(1.0, 0.0, -10.0)) < left(&moved(0.2, 0.0, 10.0)), "the wrong way loses");
         let right = score(Behaviour::VeerRight, &moved(1.0, 0.0, -10.0), &s, 1.0);
         assert!((right - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_spin_scores_its_turn_less_ten_degrees_per_unit_it_moves() {
+        let s = LearnSettings::default();
+        // 20 deg with the reference carried 1.5 u: a turn keeps 18.5, a spin 5.
+        let m = moved(1.2, 0.9, 20.0);
+        assert!((score(Behaviour::TurnLeft, &m, &s, 1.0) - 18.5).abs() < 1e-9);
+        assert!((score(Behaviour::SpinLeft, &m, &s, 1.0) - 5.0).abs() < 1e-9);
+        // A turn on the spot is what a spin wants; the other way is what the right one wants.
+        assert!((score(Behaviour::SpinLeft, &moved(0.0, 0.0, 20.0), &s, 1.0) - 20.0).abs() < 1e-9);
+        assert!((score(Behaviour::SpinRight, &moved(0.0, 0.0, -12.0), &s, 1.0) - 12.0).abs() < 1e-9);
+        assert!(!Behaviour::SpinLeft.is_straight() && Behaviour::SpinLeft.first_stance_only());
+        assert_eq!(Behaviour::SpinRight.unit(), "deg");
     }
 
     #[test]

@@ -79,11 +79,17 @@ pub enum Behaviour {
     LowSidewaysLeft,
     /// The same to the right.
     LowSidewaysRight,
+    /// Turning left where it stands: the turn less [`evolve::SPIN_PENALTY`] per u the
+    /// reference moves, for a robot whose turns carry it far (a long chain's swing a body
+    /// length), so that it can face the goal's heading once it is there.
+    SpinLeft,
+    /// The same to the right.
+    SpinRight,
 }
 
 impl Behaviour {
     /// Every behaviour, in the learned set's order.
-    pub const ALL: [Behaviour; 11] = [
+    pub const ALL: [Behaviour; 13] = [
         Behaviour::Forward,
         Behaviour::Backward,
         Behaviour::TurnLeft,
@@ -95,6 +101,8 @@ impl Behaviour {
         Behaviour::Low,
         Behaviour::LowSidewaysLeft,
         Behaviour::LowSidewaysRight,
+        Behaviour::SpinLeft,
+        Behaviour::SpinRight,
     ];
 
     /// Its name in the learned set: `forward`, `turn_left`, ...
@@ -111,20 +119,23 @@ impl Behaviour {
             Behaviour::VeerRight => "veer_right",
             Behaviour::LowSidewaysLeft => "low_sideways_left",
             Behaviour::LowSidewaysRight => "low_sideways_right",
+            Behaviour::SpinLeft => "spin_left",
+            Behaviour::SpinRight => "spin_right",
         }
     }
 
-    /// Whether it is learned in the first, flattest stance only (the low crawls and the
-    /// veers: one stance's arcs line the robot up, and the flat stance is the narrowest and
-    /// lowest).
+    /// Whether it is learned in the first, flattest stance only (the low crawls, the veers
+    /// and the spins: one stance's arcs and spins line the robot up, and the flat stance is
+    /// the narrowest and lowest).
     pub fn first_stance_only(self) -> bool {
-        self.is_low() || matches!(self, Behaviour::VeerLeft | Behaviour::VeerRight)
+        self.is_low()
+            || matches!(self, Behaviour::VeerLeft | Behaviour::VeerRight | Behaviour::SpinLeft | Behaviour::SpinRight)
     }
 
     /// Whether it is scored and checked on the second of two held steps
-    /// ([`evolve::motion_of`]): the low crawls and the veers, which the planner holds step
-    /// after step (under a tunnel, lining up with a passage), so that what they do held is
-    /// what they are kept for.
+    /// ([`evolve::motion_of`]): the low crawls, the veers and the spins, which the planner
+    /// holds step after step (under a tunnel, lining up with a passage, turning to the goal's
+    /// heading), so that what they do held is what they are kept for.
     pub fn is_held(self) -> bool {
         self.first_stance_only()
     }
@@ -146,7 +157,7 @@ impl Behaviour {
 
     /// Whether it goes straight (checked for [`LearnSettings::tip_seconds`] without tipping).
     pub fn is_straight(self) -> bool {
-        !matches!(self, Behaviour::TurnLeft | Behaviour::TurnRight)
+        !matches!(self, Behaviour::TurnLeft | Behaviour::TurnRight | Behaviour::SpinLeft | Behaviour::SpinRight)
     }
 
     /// The unit of its motion: `u` or `deg`.
@@ -166,7 +177,7 @@ pub struct LearnSettings {
     pub stance_values: Vec<f64>,
     /// The behaviours to evolve in every stance (the low crawls and the veers only in the
     /// flat one, [`Behaviour::first_stance_only`]); by default the first six of
-    /// [`Behaviour::ALL`], the veers and the low crawls on request.
+    /// [`Behaviour::ALL`], the veers, the low crawls and the spins on request.
     pub behaviours: Vec<Behaviour>,
     /// Start states per stance that the search scores on.
     pub starts: usize,
