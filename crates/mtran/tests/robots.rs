@@ -177,7 +177,7 @@ fn caterpillar9s_spins_turn_it_left_when_held_and_nudge_it_right() {
         let held = |name: &str| {
             let p = set.get(set.find(name).unwrap_or_else(|| panic!("{name}"))).unwrap();
             let r = sim.rollout(&start, &p, 6.0, &RolloutOptions::default()).unwrap();
-            let (a, b) = (r.poses.first().unwrap().clone(), r.poses.last().unwrap().clone());
+            let (a, b) = (*r.poses.first().unwrap(), *r.poses.last().unwrap());
             let turned = (b.theta_deg - a.theta_deg + 540.0).rem_euclid(360.0) - 180.0;
             println!("{heading} deg, {name}: {turned:.1} deg, {:.2} u in 3 steps", (b.x - a.x).hypot(b.y - a.y));
             assert_eq!(r.invalid, None, "{name} from {heading} deg");
