@@ -36,7 +36,8 @@ def learn(
     CMA-ES and checked at the fine physics step and over ``tip_seconds`` from start states the
     search never saw, the input set ``NAME_learned.ron`` and its motion model
     ``NAME_learned.mtm``, written into ``out`` with ``learn.json``; a stopped run resumes from
-    what it saved in ``out/progress``. Every random choice comes from ``seed``; the result
+    what it saved in ``out/progress``, and a run that only adds behaviours reuses the
+    searches it shares with the run before. Every random choice comes from ``seed``; the result
     does not depend on ``threads``. Returns the report (``learn.json``) as a dict: ``stances``,
     ``inputs`` (each with ``per_step``, its motion per planner step in u, or degrees for a
     turn, from the unseen start states), ``left_out``, ``rollouts`` and ``seconds``.

@@ -78,6 +78,15 @@ fn a_small_learn_writes_a_set_of_the_robot_with_its_model_and_resumes() {
     assert_eq!(model(&a), model(&b), "the resumed run's model is the fresh run's but for its build time");
     assert_eq!(again.fingerprint, first.fingerprint);
     assert_eq!(again.resumed, vec!["stances".to_string(), "flat-forward".to_string()]);
+    // A run that adds a behaviour reuses what it shares with the run before, bit for bit,
+    // and searches only the new one.
+    let more = LearnSettings { behaviours: vec![Behaviour::Forward, Behaviour::TurnLeft], ..small(2) };
+    let wider = learn(robot.clone(), &more, &a, &|_| {}, &|| false).unwrap();
+    assert_eq!(wider.fingerprint, first.fingerprint);
+    assert_eq!(wider.resumed, vec!["stances".to_string(), "flat-forward".to_string()]);
+    let forward = |r: &mtran::learn::LearnReport| r.inputs.iter().find(|i| i.name == "flat forward").cloned();
+    assert_eq!(forward(&wider), forward(&first));
+    assert!(wider.inputs.len() + wider.left_out.len() == 2, "{:?} {:?}", wider.inputs, wider.left_out);
     // Other settings are another fingerprint: nothing is reused.
     let other = learn(robot, &LearnSettings { seed: 2, ..small(2) }, &a, &|_| {}, &|| false).unwrap();
     assert!(other.resumed.is_empty() && other.fingerprint != first.fingerprint);

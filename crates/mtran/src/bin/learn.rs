@@ -13,7 +13,8 @@
 //! `learn.json` (the stances, each input's motion per step from start states the search never
 //! saw, at the planner's and the fine physics step, what was left out and why, rollouts and
 //! seconds per phase) into `--out` (default `learned/NAME`). A stopped run (Ctrl-C) keeps what
-//! finished in `DIR/progress/` and a rerun with the same robot and settings resumes from it;
+//! finished in `DIR/progress/` and a rerun with the same robot and settings resumes from it
+//! (one that only adds behaviours reuses the searches it shares with the run before);
 //! `--fresh` forgets it. Exit code 0: learned; 2: bad input or nothing learned; 130: stopped.
 
 use clap::Parser;

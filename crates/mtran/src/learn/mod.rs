@@ -27,7 +27,8 @@
 //!    named `"STANCE BEHAVIOUR"`), `NAME_learned.mtm` (its motion model for the default
 //!    physics and 2 s steps; also as `<key>.mtm`, so that `plan --model-dir OUT` finds it)
 //!    and `learn.json` (what was found and measured) in the output folder; each finished stance and behaviour is saved at once in `progress/`, so a run
-//!    that is stopped resumes where it was (same robot and settings).
+//!    that is stopped resumes where it was (same robot and settings; a run that only adds
+//!    behaviours reuses the searches it shares with the run before).
 //!
 //! Every random choice comes from [`LearnSettings::seed`]; the result does not depend on the
 //! number of threads (rollouts are deterministic and the optimiser sees its scores in order).

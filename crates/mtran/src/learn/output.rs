@@ -37,8 +37,11 @@ pub struct LearnReport {
     pub robot: String,
     /// The settings (threads aside, the fingerprint covers them).
     pub settings: LearnSettings,
-    /// A hash of the robot's description and the settings but `threads`: saved steps are
-    /// reused only under the same fingerprint.
+    /// A hash of the robot's description and the settings but `threads` and `behaviours`:
+    /// saved steps are reused only under the same fingerprint. Each saved step is one stance
+    /// or one stance and behaviour, whose search does not depend on the others learned beside
+    /// it (its random streams come from its stance and behaviour), so a run that adds a
+    /// behaviour reuses the searches it shares with the run before.
     pub fingerprint: String,
     /// The stances kept.
     pub stances: Vec<FoundStance>,
@@ -66,6 +69,7 @@ impl LearnReport {
         use std::hash::Hasher;
         let mut keyed = settings.clone();
         keyed.threads = 0;
+        keyed.behaviours.clear();
         let material = format!("{}\n{:?}", robot.description().to_ron(), keyed);
         let mut h = fnv::FnvHasher::default();
         h.write(material.as_bytes());
