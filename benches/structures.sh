@@ -38,9 +38,11 @@ print("| structure | best straight (u/step) | best turn (deg/step) | learn (s, 2
 print("|---|---|---|---|---|")
 for r in sys.argv[1:]:
     rep = json.load(open(f"benches/structures/{r}.json"))
-    straight = max((i for i in rep["inputs"] if "turn" not in i["behaviour"] and "veer" not in i["behaviour"]),
+    # Turns and spins are in degrees; veers go on an arc, neither straight nor a turn.
+    turning = lambda i: i["behaviour"].startswith(("turn_", "spin_"))
+    straight = max((i for i in rep["inputs"] if not turning(i) and "veer" not in i["behaviour"]),
                    key=lambda i: i["per_step"])
-    turn = max((i for i in rep["inputs"] if "turn" in i["behaviour"]), key=lambda i: i["per_step"])
+    turn = max((i for i in rep["inputs"] if turning(i)), key=lambda i: i["per_step"])
     print(f"| {r} | {straight['per_step']:.2f} ({straight['name']}) | {turn['per_step']:.1f} ({turn['name']}) "
           f"| {rep['seconds']['total']:.0f} | {rep['rollouts']} |")
 PY
