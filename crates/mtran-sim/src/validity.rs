@@ -82,7 +82,7 @@ const MAX_ANGULAR_SPEED: f32 = 200.0;
 impl Simulator {
     /// The cosine of the tip angle: Module 1 has tipped over when its up axis's vertical
     /// component falls below it.
-    pub(crate) fn tip_cos(&self) -> f64 {
+    pub fn tip_cos(&self) -> f64 {
         self.config.tip_angle_deg.to_radians().cos()
     }
 

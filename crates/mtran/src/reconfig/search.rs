@@ -441,7 +441,7 @@ pub fn plan_reconfiguration_to(
             got: robot.module_count(),
         });
     }
-    let up_cos = sim.config().tip_angle_deg.to_radians().cos();
+    let up_cos = sim.tip_cos();
     let reached = |c: &Config| c.is(&robot, structure, up_cos);
     let h = |c: &Config| if settings.heuristic { kinds_missing(structure, &c.bonds) } else { 0 };
     search(sim, state, &robot, &reached, &h, settings, stop)
