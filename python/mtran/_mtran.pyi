@@ -413,6 +413,9 @@ def plan(
     stuck_steps: Optional[int] = None,
     stuck_seconds: Optional[float] = None,
     untrusted: Optional[bool] = None,
+    physics_rollouts: Optional[int] = None,
+    physics_after: Optional[int] = None,
+    physics_after_seconds: Optional[float] = None,
 ) -> PlanResult: ...
 
 def plan_changing_shape(

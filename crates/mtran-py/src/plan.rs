@@ -302,7 +302,7 @@ impl PyPlanResult {
     /// The `counts` of `plan.json` as a dict: `iterations`, `nodes`, `rollouts` (physics
     /// rollouts made to plan), `trapped`; for the model planner also `searches`, `repairs`,
     /// `expansions`, `model_edges`, `discarded`, `primitives`, `waypoints`, `backtracks`,
-    /// `untrusted`.
+    /// `untrusted`, `physics_searches`, `physics_reached`, `physics_rollouts`.
     #[getter]
     fn counts<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let json = py.import("json")?;

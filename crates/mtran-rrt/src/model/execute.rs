@@ -4,16 +4,25 @@
 //! tolerances, the rest of the plan is either moved to where the robot is (re-anchored) or
 //! dropped (a repair).
 
-use super::ModelStats;
 use super::planner::{ModelPlanner, Walk};
 use super::roles::{Execution, MotionModel, StepExecutor, Verdict};
-use super::steps::{BanKey, mode_after, trusted};
+use super::steps::{mode_after, trusted};
 use crate::data::{Discarded, Vertex};
 use crate::lattice::{LatticeStep, apply};
 use crate::roles::Stop;
 use crate::se2::PoseGoal;
 use std::collections::VecDeque;
 use std::time::Instant;
+
+/// What executing one step gave ([`ModelPlanner::run_step`]).
+pub(super) enum Ran {
+    /// The stop condition ended it: nothing happened.
+    Stopped,
+    /// Physics refused it; `failed` where it could not even be carried out.
+    Refused { failed: bool },
+    /// It joined the tree as `vertex`, ending at `pose`.
+    Joined { vertex: usize, pose: [f64; 3] },
+}
 
 /// How far an executed step may end from where the plan put it.
 struct Drift {
@@ -42,41 +51,19 @@ where
         // What the model expects of the step: its samples' spread, before it learns this one.
         let expected = self.steps.prediction_of(w.mode, input).0;
         let spread = expected.map_or((0.0, 0.0), |p| (p.spread, p.turn_spread));
-        let tr = Instant::now();
-        let done = self.executor.execute(&w.data.vertices[w.at].state, input, self.settings.dt, &|| stop().is_some());
-        w.propagation += tr.elapsed();
-        w.rollouts += 1;
-        let ban = self.steps.ban_key(here, w.mode, input);
-        let joined = w.data.vertices.len();
-        let discarded = |w: &mut Walk<S>, reason: String| {
-            w.data.discarded.push(Discarded { from: w.at, input, reason });
-        };
-        match done {
-            Execution::Stopped => return false,
-            Execution::Failed(reason) => {
-                discarded(w, reason);
-                self.discard(&mut w.stats, &mut w.plan, Some(ban));
+        match self.run_step(w, w.at, w.mode, here, input, stop) {
+            Ran::Stopped => return false,
+            Ran::Refused { failed } => {
+                // The rest of the plan goes: the next search is a repair.
+                w.stats.repairs += 1;
+                w.plan.clear();
                 w.recovery.stepped(false);
-                return false;
-            }
-            Execution::Done { verdict: Verdict::Blocked(reason), .. } => {
-                discarded(w, reason);
-                self.discard(&mut w.stats, &mut w.plan, Some(ban));
-            }
-            Execution::Done { verdict: Verdict::Unfit(reason), observation, .. } => {
-                // Tipped or blew up: a property of the input from here, which the model learns.
-                discarded(w, reason);
-                self.steps.learn(w.mode, input, &observation);
-                self.discard(&mut w.stats, &mut w.plan, None);
-            }
-            Execution::Done { verdict: Verdict::Valid, observation, state } => {
-                if self.steps.is_loose() && expected.is_some_and(|p| !trusted(&p)) {
-                    w.stats.untrusted += 1;
+                if failed {
+                    return false;
                 }
-                self.steps.learn(w.mode, input, &observation);
-                let pose = self.executor.pose(&state).array();
-                w.data.vertices.push(Vertex { state, parent: Some(w.at), input: Some(input) });
-                w.at = w.data.vertices.len() - 1;
+            }
+            Ran::Joined { vertex, pose } => {
+                w.at = vertex;
                 w.mode = mode_after(input);
                 on_step(input);
                 let drift = self.drift(&step, pose, spread);
@@ -84,10 +71,64 @@ where
                     w.plan.clear();
                     w.stats.repairs += 1;
                 }
+                w.recovery.stepped(true);
             }
         }
-        w.recovery.stepped(w.data.vertices.len() > joined);
         true
+    }
+
+    /// Executes `input` from vertex `from` (at `here`, in lattice `mode`) and records what it
+    /// gave: a step refused by the executor is listed as discarded (one that touched
+    /// something, or could not be carried out, is banned from that lattice cell; one that
+    /// tipped is learnt); an accepted one becomes a new vertex, child of `from`, and teaches
+    /// the model. The walk's place is not changed.
+    pub(super) fn run_step(
+        &mut self,
+        w: &mut Walk<S>,
+        from: usize,
+        mode: usize,
+        here: [f64; 3],
+        input: usize,
+        stop: &dyn Fn() -> Option<Stop>,
+    ) -> Ran {
+        let expected = self.steps.prediction_of(mode, input).0;
+        let tr = Instant::now();
+        let done = self.executor.execute(&w.data.vertices[from].state, input, self.settings.dt, &|| stop().is_some());
+        w.propagation += tr.elapsed();
+        w.rollouts += 1;
+        let ban = self.steps.ban_key(here, mode, input);
+        let refused = |w: &mut Walk<S>, reason: String| {
+            w.data.discarded.push(Discarded { from, input, reason });
+            w.stats.discarded += 1;
+        };
+        match done {
+            Execution::Stopped => Ran::Stopped,
+            Execution::Failed(reason) => {
+                refused(w, reason);
+                self.steps.ban(ban);
+                Ran::Refused { failed: true }
+            }
+            Execution::Done { verdict: Verdict::Blocked(reason), .. } => {
+                refused(w, reason);
+                self.steps.ban(ban);
+                Ran::Refused { failed: false }
+            }
+            Execution::Done { verdict: Verdict::Unfit(reason), observation, .. } => {
+                // Tipped or blew up: a property of the input from here, which the model learns.
+                refused(w, reason);
+                self.steps.learn(mode, input, &observation);
+                Ran::Refused { failed: false }
+            }
+            Execution::Done { verdict: Verdict::Valid, observation, state } => {
+                if self.steps.is_loose() && expected.is_some_and(|p| !trusted(&p)) {
+                    w.stats.untrusted += 1;
+                }
+                self.steps.learn(mode, input, &observation);
+                let pose = self.executor.pose(&state).array();
+                w.data.vertices.push(Vertex { state, parent: Some(from), input: Some(input) });
+                Ran::Joined { vertex: w.data.vertices.len() - 1, pose }
+            }
+        }
     }
 
     /// How far `pose` (where the step ended) is from where the plan put it, against the
@@ -97,17 +138,6 @@ where
         let (dp, dh) = planned.errors(pose[0], pose[1], pose[2]);
         let (rd, rh) = (self.settings.model.replan_distance, self.settings.model.replan_heading_deg);
         Drift { drifted: dp > rd || dh > rh, astray: dp > rd + spread || dh > rh + turn_spread }
-    }
-
-    /// Drops a step that was refused: the rest of the plan goes (the next search is a
-    /// repair), and a step that touched something is not taken from that lattice cell again.
-    fn discard(&mut self, stats: &mut ModelStats, plan: &mut VecDeque<LatticeStep>, ban: Option<BanKey>) {
-        stats.discarded += 1;
-        stats.repairs += 1;
-        plan.clear();
-        if let Some(b) = ban {
-            self.steps.ban(b);
-        }
     }
 
     /// Moves the rest of `plan` to start from `pose` (where the robot drifted to), each step

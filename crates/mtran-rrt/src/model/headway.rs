@@ -102,6 +102,22 @@ impl Headway {
     pub(super) fn best_vertex(&self) -> usize {
         self.best_vertex
     }
+
+    /// Its grid cost-to-go.
+    pub(super) fn best_cost(&self) -> f64 {
+        self.best_cost
+    }
+
+    /// The grid cost of [`MIN_GAIN`].
+    pub(super) fn gain(&self) -> f64 {
+        self.gain
+    }
+
+    /// Whether `steps` executions or `seconds` have passed, after `rollouts` executions,
+    /// since progress was last counted (the last progress, or a restart).
+    pub(super) fn stalled(&self, rollouts: usize, steps: usize, seconds: f64) -> bool {
+        rollouts - self.at_rollouts >= steps || self.at_time.elapsed() >= Duration::from_secs_f64(seconds)
+    }
 }
 
 #[cfg(test)]

@@ -21,6 +21,7 @@
 mod execute;
 mod headway;
 mod heuristic;
+mod physical;
 mod planner;
 mod posegrid;
 mod recovery;
@@ -32,6 +33,7 @@ mod world;
 
 pub use headway::{MIN_GAIN, MIN_TURN_GAIN_DEG};
 pub use heuristic::GRID_CLEARANCE;
+pub use physical::{PHYSICS_CANDIDATES, PHYSICS_REACH};
 pub use planner::{ModelPath, ModelPlanner};
 pub use roles::{Execution, Follows, MotionModel, Prediction, Rect, StepExecutor, Verdict};
 pub use route::{Disc, ROUTE_CELL, RouteField};
@@ -89,6 +91,12 @@ pub struct ModelStats {
     /// Executed steps accepted in physics, once the walk has loosened the trust rule (nothing
     /// trusted led on: the `untrusted` setting), whose prediction the rule does not admit.
     pub untrusted: usize,
+    /// Physics searches run where the walk had stalled (`physics_rollouts`).
+    pub physics_searches: usize,
+    /// Of them, those that carried the robot as far as they aimed.
+    pub physics_reached: usize,
+    /// Physics rollouts the physics searches made (part of the run's rollouts).
+    pub physics_rollouts: usize,
 }
 
 impl ModelStats {
@@ -104,6 +112,9 @@ impl ModelStats {
             ("waypoints", self.waypoints),
             ("backtracks", self.backtracks),
             ("untrusted", self.untrusted),
+            ("physics_searches", self.physics_searches),
+            ("physics_reached", self.physics_reached),
+            ("physics_rollouts", self.physics_rollouts),
         ]
         .into_iter()
         .map(|(n, v)| (n.to_string(), v))

@@ -6,7 +6,7 @@ use super::headway::Headway;
 use super::heuristic::{CostGrid, GRID_CLEARANCE, pace};
 use super::posegrid::{PoseGrid, PoseGridSpec, Ways, overhead_classes};
 use super::recovery::{Recovery, Replan};
-use super::roles::{MotionModel, StepExecutor};
+use super::roles::{MotionModel, Rect, StepExecutor};
 use super::search::View;
 use super::steps::{START_MODE, Steps, mode_after};
 use super::world::BoxWorld;
@@ -17,14 +17,14 @@ use crate::lattice::LatticeStep;
 use crate::roles::{Stop, Termination};
 use crate::se2::PoseGoal;
 use crate::settings::PlannerSettings;
-use std::collections::VecDeque;
+use std::collections::{HashSet, VecDeque};
 use std::marker::PhantomData;
 use std::time::{Duration, Instant};
 
 /// How far from the start a way to the goal on the heuristic's grid is looked for before a
 /// walk is refused as having none, u: the start's own cell may be within the grid's clearance
 /// of a wall, a cell beyond a thin wall only makes the check more lenient.
-const NO_WAY_RADIUS: f64 = 1.5;
+pub(super) const NO_WAY_RADIUS: f64 = 1.5;
 
 /// The model planner of one problem: the model (it learns as it plans), the lattice made of
 /// it, the executor every step goes through, the world the steps are checked against and
@@ -42,6 +42,11 @@ pub struct ModelPlanner<'a, S, E, M> {
     /// The grid the waypoints are picked on: toward the goal, keeping
     /// `route_clearance` from walls (built when first needed).
     pub(super) route: Option<CostGrid>,
+    /// The grids the physics search is priced on, built when first needed: toward the
+    /// goal, keeping the half width of the robot's narrowest stance from walls, and over
+    /// headings for that stance's whole footprint (`None` inside where the model has no
+    /// steps to measure the robot by, or the goal region does not hold it).
+    pub(super) physics_grid: Option<Option<(CostGrid, Option<PoseGrid>)>>,
     _state: PhantomData<fn(S)>,
 }
 
@@ -80,6 +85,8 @@ pub(super) struct Walk<S> {
     pub(super) explored: Vec<Explored>,
     /// Set when the walk stopped before its first step: no way to the goal on the grid.
     pub(super) no_way: Option<String>,
+    /// The vertices a physics search has started from.
+    pub(super) physics_tried: HashSet<usize>,
 }
 
 impl<'a, S, E, M> ModelPlanner<'a, S, E, M>
@@ -103,6 +110,7 @@ where
             goal_grid: None,
             pose_grid: None,
             route: None,
+            physics_grid: None,
             _state: PhantomData,
         }
     }
@@ -134,6 +142,12 @@ where
     /// The heading-aware grid toward `goal` ([`PoseGrid`]), for the body every step covers
     /// at its start; `None` where the steps have no such body or no pose of the goal is open.
     fn pose_grid_to(&self, goal: &PoseGoal) -> Option<PoseGrid> {
+        self.pose_grid_with(goal, self.steps.body()?, false)
+    }
+
+    /// [`ModelPlanner::pose_grid_to`] for the robot's `body` (in its frame); `goal_open`
+    /// seeds every pose of the goal region, whether the body fits there or not.
+    pub(super) fn pose_grid_with(&self, goal: &PoseGoal, body: Rect, goal_open: bool) -> Option<PoseGrid> {
         let cell = self.settings.model.cell;
         let dt = self.steps.model.step_duration();
         let (vmax, wmax, _) = self.steps.limits;
@@ -141,7 +155,7 @@ where
         let (class, undersides) = overhead_classes(&self.world, cell);
         let support: Vec<Vec<f64>> = undersides.iter().map(|&u| self.steps.support(u)).collect();
         let ways = self.settings.model.directional.then_some(Ways { class: &class, support: &support });
-        let spec = PoseGridSpec { body: self.steps.body()?, wmax, dt, pace: &pace, cell, ways };
+        let spec = PoseGridSpec { body, wmax, dt, pace: &pace, cell, ways, goal_open };
         PoseGrid::build(&self.world, goal, &spec)
     }
 
@@ -185,9 +199,24 @@ where
         self.steps.lattice().weight
     }
 
+    /// The share of the goal region the searches aim at (`goal_shrink` of its tolerances).
+    pub(super) fn aim(&self) -> PoseGoal {
+        let shrink = self.settings.model.goal_shrink;
+        PoseGoal {
+            position_tolerance: self.goal.position_tolerance * shrink,
+            heading_tolerance_deg: self.goal.heading_tolerance_deg * shrink,
+            ..self.goal
+        }
+    }
+
     /// The pose of the vertex the walk stands at.
     pub(super) fn here(&self, w: &Walk<S>) -> [f64; 3] {
-        self.executor.pose(&w.data.vertices[w.at].state).array()
+        self.here_of(w, w.at)
+    }
+
+    /// The pose of vertex `v` of the walk's tree.
+    pub(super) fn here_of(&self, w: &Walk<S>, v: usize) -> [f64; 3] {
+        self.executor.pose(&w.data.vertices[v].state).array()
     }
 
     /// Plans from `start` and executes step by step until the goal region is reached or a
@@ -198,11 +227,7 @@ where
         let t0 = Instant::now();
         let stop = || termination.interrupted(t0);
         let goal = self.goal;
-        let aim = PoseGoal {
-            position_tolerance: goal.position_tolerance * self.settings.model.goal_shrink,
-            heading_tolerance_deg: goal.heading_tolerance_deg * self.settings.model.goal_shrink,
-            ..goal
-        };
+        let aim = self.aim();
         let grid = self.grid_to(&aim, GRID_CLEARANCE);
         let gain = MIN_GAIN * self.steps.model.step_duration() / self.steps.limits.0;
         let from = self.executor.pose(&start).array();
@@ -210,6 +235,7 @@ where
         self.goal_grid = Some(grid);
         self.pose_grid = if self.settings.model.pose_heuristic { self.pose_grid_to(&aim) } else { None };
         self.route = None;
+        self.physics_grid = None;
         let mut w = Walk {
             headway,
             data: PlannerData::rooted(start),
@@ -222,18 +248,34 @@ where
             explored: Vec::new(),
             stats: ModelStats { primitives: self.steps.primitive_count(), ..Default::default() },
             no_way: None,
+            physics_tried: HashSet::new(),
         };
         w.no_way = self.no_way(&aim, from);
         let reason = loop {
             if w.no_way.is_some() {
                 break Stop::Exhausted;
             }
+            let mut on_step = |i: usize| {
+                if let Some(f) = events.on_step.as_deref_mut() {
+                    f(i)
+                }
+            };
+            // Stalled (no progress for `physics_after` steps or `physics_after_seconds`):
+            // once from each best vertex, search on in physics itself.
+            let m = &self.settings.model;
+            if w.headway.stalled(w.rollouts, m.physics_after, m.physics_after_seconds)
+                && self.physics_search(&mut w, &stop, &mut on_step)
+            {
+                continue;
+            }
             let here = self.here(&w);
             if let Some(reason) = self.limit_reached(&w, here, &stop, termination, t0) {
                 // Stuck on the steps the model trusts (going round in circles on them, say):
                 // once, plan on from the vertex nearest the goal with every step valid in
                 // all its samples before giving up.
-                if matches!(reason, Stop::Stuck) && self.loosen_when_stuck(&mut w) {
+                if matches!(reason, Stop::Stuck)
+                    && (self.loosen_when_stuck(&mut w) || self.physics_search(&mut w, &stop, &mut on_step))
+                {
                     continue;
                 }
                 break reason;
@@ -248,14 +290,11 @@ where
                     // Nor a step back: plan on with the steps the model knows less well,
                     // counting progress afresh.
                     Replan::Exhausted if self.loosen(&mut w) => continue,
+                    // Nor that: search on in physics from the best vertex, if not yet.
+                    Replan::Exhausted if self.physics_search(&mut w, &stop, &mut on_step) => continue,
                     Replan::Exhausted => break Stop::Exhausted,
                 }
             }
-            let mut on_step = |i: usize| {
-                if let Some(f) = events.on_step.as_deref_mut() {
-                    f(i)
-                }
-            };
             if !self.execute(&mut w, here, &stop, &mut on_step) {
                 continue;
             }

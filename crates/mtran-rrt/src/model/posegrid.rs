@@ -56,6 +56,9 @@ pub(super) struct PoseGridSpec<'a> {
     /// Where the way's pace depends on which way the robot moves in its own frame: `None`
     /// prices every direction by `pace` alone.
     pub(super) ways: Option<Ways<'a>>,
+    /// Whether the goal region's poses count as open even where the body does not fit
+    /// there (a body longer than the region leaves room for: the goal test is on the pose).
+    pub(super) goal_open: bool,
 }
 
 /// How fast the robot moves along each direction of its own frame, by cell: a robot that
@@ -121,7 +124,7 @@ impl PoseGrid {
                 for b in 0..POSE_GRID_BINS {
                     let k = (iy * n[0] + ix) * POSE_GRID_BINS + b;
                     let off = wrap_deg(b as f64 * bin - goal.heading_deg).abs();
-                    if open[k] && off <= goal.heading_tolerance_deg + bin / 2.0 {
+                    if (open[k] || spec.goal_open) && off <= goal.heading_tolerance_deg + bin / 2.0 {
                         cost[k] = 0.0;
                         queue.push(Reverse((0f64.to_bits(), k)));
                     }
@@ -270,7 +273,7 @@ mod tests {
         let pace = pace(&world, 1.0, &|_| 1.0, 1.0, 0.0, cell);
         // A body 8 u long and 2 u across (centres 7 by 1 u, grown by 0.5 u) that turns 10
         // deg a step: a quarter turn takes as long as 9 u of way.
-        let spec = PoseGridSpec { body: [-3.5, 3.5, -0.5, 0.5], wmax: 10.0, dt: 1.0, pace: &pace, cell, ways: None };
+        let spec = PoseGridSpec { body: [-3.5, 3.5, -0.5, 0.5], wmax: 10.0, dt: 1.0, pace: &pace, cell, ways: None, goal_open: false };
         PoseGrid::build(&world, &goal, &spec).expect("the goal region is open")
     }
 
@@ -306,7 +309,7 @@ mod tests {
         let support = vec![sideways];
         let ways = |on: bool| on.then_some(Ways { class: &class, support: &support });
         let spec =
-            |on| PoseGridSpec { body: [0.0, 0.0, 0.0, 0.0], wmax: 10.0, dt: 1.0, pace: &pace, cell, ways: ways(on) };
+            |on| PoseGridSpec { body: [0.0, 0.0, 0.0, 0.0], wmax: 10.0, dt: 1.0, pace: &pace, cell, ways: ways(on), goal_open: false };
         let plain = PoseGrid::build(&world, &goal, &spec(false)).expect("open");
         let rolling = PoseGrid::build(&world, &goal, &spec(true)).expect("open");
         // Priced by the fastest step alone, the heading makes no odds: a turn is made on

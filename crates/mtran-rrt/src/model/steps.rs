@@ -289,6 +289,22 @@ impl<M: MotionModel> Steps<M> {
         body.filter(|b| b[0] <= b[1] && b[2] <= b[3])
     }
 
+    /// The robot's footprint in its narrowest stance: per situation, the rectangle of the
+    /// admitted steps' start snapshots (their union), and of those the one least wide from
+    /// the robot's centre to its farther side.
+    pub(super) fn narrowest_body(&self) -> Option<Rect> {
+        let n = self.model.inputs();
+        let half_width = |r: &Rect| f64::from(r[2].abs().max(r[3].abs()));
+        (0..self.model.situations())
+            .filter_map(|s| {
+                (0..n)
+                    .filter(|&i| self.preds[s * n + i].is_some_and(|p| self.admits(&p)))
+                    .filter_map(|i| self.model.swept(s, i, Follows::Other).first().copied())
+                    .reduce(|a, b| [a[0].min(b[0]), a[1].max(b[1]), a[2].min(b[2]), a[3].max(b[3])])
+            })
+            .min_by(|a, b| half_width(a).total_cmp(&half_width(b)))
+    }
+
     /// Recomputes the limits the heuristic divides by (after learning).
     pub(super) fn refresh_limits(&mut self) {
         let repeats: Vec<Primitive> = (0..self.model.inputs()).filter_map(|i| self.repeat_primitive(i)).collect();

@@ -145,6 +145,12 @@ pub struct ModelSettings {
     /// Whether, where nothing the model trusts leads on, the walk plans on with the steps
     /// valid in all their samples whatever their spread.
     pub untrusted: bool,
+    /// The most physics rollouts one physics search may spend (0: none is run).
+    pub physics_rollouts: usize,
+    /// Executed steps without progress after which the walk runs a physics search.
+    pub physics_after: usize,
+    /// Seconds without progress after which the walk runs a physics search.
+    pub physics_after_seconds: f64,
 }
 
 impl Default for PlannerSettings {
@@ -193,6 +199,9 @@ impl Default for PlannerSettings {
                 stuck_steps: 0,
                 stuck_seconds: 0.0,
                 untrusted: false,
+                physics_rollouts: 0,
+                physics_after: 0,
+                physics_after_seconds: 0.0,
             },
         };
         for p in PARAMS {

@@ -474,4 +474,42 @@ pub const PARAMS: &[Param] = &[
          `counts.untrusted` says how many such steps the path took.",
         model.untrusted
     ),
+    p!(
+        physics_rollouts,
+        Model,
+        Int,
+        240,
+        Range::closed(0.0, MAX_COUNT),
+        "",
+        "0: off",
+        "The most physics rollouts one physics search may spend: where the walk has made no progress for \
+         physics_after executed steps or physics_after_seconds, or is about to stop, a best-first search whose every edge is executed in \
+         physics carries the robot from its best state one body length nearer the goal (through an opening that \
+         drifting steps of the model do not land square in); once per best state.",
+        model.physics_rollouts
+    ),
+    p!(
+        physics_after,
+        Model,
+        Int,
+        12,
+        Range::closed(1.0, MAX_COUNT),
+        "",
+        "",
+        "Executed steps without progress toward the goal (as for stuck_steps) after which the walk runs a \
+         physics search (physics_rollouts).",
+        model.physics_after
+    ),
+    p!(
+        physics_after_seconds,
+        Model,
+        Float,
+        10.0,
+        Range::open_closed(0.0, MAX_TIME_LIMIT),
+        "s",
+        "",
+        "Seconds without progress toward the goal after which the walk runs a physics search (as physics_after; \
+         searches on the model that find no way count here, not there).",
+        model.physics_after_seconds
+    ),
 ];
