@@ -32,6 +32,8 @@ pub struct Unicycle {
     /// An input that topples the unicycle once it is past `x` = this input's second field
     /// (`(input, x)`): unfit, as a robot that tips over, which the model learns.
     pub topples: Option<(usize, f64)>,
+    /// How far the slip may turn it off its input's turn rate either way, deg/s.
+    pub turn_slip: f64,
 }
 
 /// One execution as the model learns it: the pose at the start, at the quarter points and
@@ -45,7 +47,7 @@ impl Unicycle {
         let wall = BoxObstacle { center: [5.0, 0.0], size: [1.0, 6.0], yaw_deg: 0.0, underside: 0.0 };
         let world = BoxWorld { min: [-2.0, -8.0], max: [14.0, 8.0], obstacles: vec![wall], body_radius: 0.3 };
         let rough = Some(BoxObstacle { center: [3.0, -2.8], size: [1.0, 1.0], yaw_deg: 0.0, underside: 0.0 });
-        Self { inputs, world, rough, seed, stalled: false, topples: None }
+        Self { inputs, world, rough, seed, stalled: false, topples: None, turn_slip: 4.0 }
     }
 
     /// The slip of a step from `from` with `input`: a factor on the speed and a turn rate
@@ -55,7 +57,7 @@ impl Unicycle {
         let bits = from.x.to_bits() ^ from.y.to_bits().rotate_left(21) ^ from.theta_deg.to_bits().rotate_left(42);
         let mut rng = ChaCha8Rng::seed_from_u64(self.seed ^ bits ^ (input as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
         let factor = if rng.random::<f64>() < 0.2 { 0.5 } else { 1.0 + 0.1 * (rng.random::<f64>() - 0.5) };
-        (factor, 8.0 * (rng.random::<f64>() - 0.5))
+        (factor, 2.0 * self.turn_slip * (rng.random::<f64>() - 0.5))
     }
 
     fn touches(&self, o: &BoxObstacle, p: &Pose2) -> bool {
@@ -121,6 +123,7 @@ impl Learned {
             seed: unicycle.seed,
             stalled: false,
             topples: None,
+            turn_slip: unicycle.turn_slip,
         };
         let n = unicycle.inputs.len();
         let mut model = Learned { dt, motions: vec![Vec::new(); n], unfit: vec![0; n], swept: vec![Vec::new(); n] };

@@ -157,3 +157,83 @@ fn a_wall_across_the_whole_field_is_said_at_once() {
     assert!(why.contains("no way to the goal"), "{why}");
     assert_eq!(planned.data.count("searches"), Some(0), "nothing searched: {:?}", planned.data.counts);
 }
+
+/// The width of the gap of [`through_a_gap`], u.
+const GAP: f64 = 1.05;
+
+/// How far the slip of [`through_a_gap`]'s unicycle turns it off its input, deg/s.
+const TURN_SLIP: f64 = 12.0;
+
+/// A unicycle of fifteen inputs (three speeds, five turn rates down to 5 deg/s, so that it
+/// can line up with a gap) whose wall, at `x` = 5, is split by a gap [`GAP`] wide at
+/// `y` = 0; the wall's two pieces reach the field's edges, so the gap is the only way.
+fn through_a_gap() -> Unicycle {
+    let mut unicycle = Unicycle::new(7);
+    unicycle.inputs = [0.25, 0.5, 1.0].iter().flat_map(|&v| [-20.0, -5.0, 0.0, 5.0, 20.0].map(|w| [v, w])).collect();
+    let wall = unicycle.world.obstacles[0];
+    let half = (unicycle.world.max[1] - GAP / 2.0) / 2.0;
+    unicycle.world.obstacles = [1.0, -1.0]
+        .map(|side| mtran_rrt::model::BoxObstacle {
+            center: [wall.center[0], side * (GAP / 2.0 + half)],
+            size: [wall.size[0], 2.0 * half],
+            ..wall
+        })
+        .to_vec();
+    unicycle.rough = None;
+    unicycle.turn_slip = TURN_SLIP;
+    unicycle
+}
+
+/// Plans [`through_a_gap`]'s unicycle from the origin to `(12, 0)` as the example does, its
+/// model learned from its own inputs in open ground.
+fn plan_through_a_gap(settings: PlannerSettings) -> (Unicycle, mtran_rrt::Planned<mtran_rrt::Pose2>) {
+    use mtran_rrt::{Events, Planner, Pose2, PoseGoal, Termination};
+    let unicycle = through_a_gap();
+    let model = example::Learned::from_rollouts(&unicycle, 3, 2.0);
+    let goal =
+        PoseGoal { position: [12.0, 0.0], heading_deg: 0.0, position_tolerance: 1.0, heading_tolerance_deg: 30.0 };
+    let settings = PlannerSettings {
+        dt: 2.0,
+        termination: mtran_rrt::settings::Limits { max_iterations: 400, ..settings.termination },
+        model: mtran_rrt::settings::ModelSettings { margin: 0.2, ..settings.model },
+        ..settings
+    };
+    let planned = mtran_rrt::model::ModelPlanner::new(&unicycle, model, unicycle.world.clone(), goal, settings).solve(
+        Pose2::new(0.0, 0.0, 0.0),
+        &Termination::iterations(400),
+        &mut Events::progress(&mut |_| {}),
+    );
+    (unicycle, planned)
+}
+
+#[test]
+fn a_walk_that_stalls_at_a_narrow_gap_searches_on_in_physics_and_gets_through() {
+    // A gap 1.05 u wide for a unicycle 0.6 u across whose wheels slip (up to 12 deg/s off
+    // its turn rate): its model's steps, their spread kept clear of the gap's sides, rarely
+    // lead through, and the executed ones drift; the walk stalls in front of the gap and
+    // the physics search executes its way on.
+    let settings = PlannerSettings::default();
+    let (unicycle, planned) = plan_through_a_gap(settings);
+    let (s, data) = (&planned.solution, &planned.data);
+    let count = |name: &str| data.count(name).expect("a model planner count");
+    println!("{:?} after {} executions: {:?}", s.status, s.rollouts, data.counts);
+    assert_eq!(s.status, PlannerStatus::Exact, "{:?}", s.reason);
+    assert!(count("physics_searches") >= 1 && count("physics_reached") >= 1, "{:?}", data.counts);
+    assert!(count("physics_rollouts") <= count("physics_searches") * settings.model.physics_rollouts);
+    assert!(count("physics_rollouts") < s.rollouts, "part of the run's rollouts: {:?}", data.counts);
+    // Every vertex, the physics search's branches included, is the execution of its input
+    // from its parent: the path replays step by step, valid, through the gap to the goal.
+    for (v, vx) in data.vertices.iter().enumerate().skip(1) {
+        let (parent, input) = (vx.parent.expect("a parent"), vx.input.expect("an input"));
+        match unicycle.execute(&data.vertices[parent].state, input, 2.0, &|| false) {
+            Execution::Done { state, verdict: Verdict::Valid, .. } => assert_eq!(state, vx.state, "vertex {v}"),
+            _ => panic!("the step to vertex {v} is not valid when executed again"),
+        }
+    }
+    let end = data.vertices[*s.path.last().expect("a path")].state;
+    assert!(end.x > 10.5, "ends near the goal: {end:?}");
+    assert!(s.path.iter().any(|&v| data.vertices[v].state.x > 5.5), "through the wall at x = 5");
+    // The same again, vertex for vertex.
+    let (_, again) = plan_through_a_gap(settings);
+    assert_eq!(again.data.vertices, data.vertices);
+}

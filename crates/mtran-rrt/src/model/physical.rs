@@ -105,7 +105,7 @@ where
     /// the walk now stands somewhere new (the state it reached, or, short of it, the search's
     /// state nearest the goal along the way where that was progress), with its plan and
     /// recovery cleared. `on_step` hears the inputs from the walk's place to the state it
-    /// reached, where the search started at the walk's place.
+    /// reached, where that state is on a branch from it.
     pub(super) fn physics_search(
         &mut self,
         w: &mut Walk<S>,
@@ -196,14 +196,15 @@ where
             None if w.headway.best_vertex() != best_before => w.headway.best_vertex(),
             None => return false,
         };
-        if start == w.at {
-            let mut branch = Vec::new();
-            let mut v = end;
-            while v != start {
-                let vx = &w.data.vertices[v];
-                branch.extend(vx.input);
-                v = vx.parent.expect("a branch from the search's start");
-            }
+        // The path grows by the branch from the walk's place, where `end` is on one (else the
+        // caller replays the path anew).
+        let mut branch = Vec::new();
+        let mut v = Some(end);
+        while let Some(u) = v.filter(|&u| u != w.at) {
+            branch.extend(w.data.vertices[u].input);
+            v = w.data.vertices[u].parent;
+        }
+        if v.is_some() {
             branch.iter().rev().for_each(|&i| on_step(i));
         }
         w.at = end;
