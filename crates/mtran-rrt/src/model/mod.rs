@@ -15,7 +15,8 @@
 //! along it), `posegrid.rs` (the same over headings, with the robot's body kept clear of
 //! the walls), `search.rs` (one search, given a view for its purpose), `execute.rs`
 //! (execution, confirmation, learning, re-anchoring, the repair decision), `recovery.rs`
-//! (when to head for a waypoint or give up), `planner.rs` (the loop, and the
+//! (when to head for a waypoint or give up), `physical.rs` (the physics search of a walk
+//! that has stalled: best-first, every edge executed), `planner.rs` (the loop, and the
 //! [`crate::Planner`] implementation).
 
 mod execute;

@@ -137,7 +137,10 @@ where
         let mut seen = HashSet::new();
         let mut states = vec![first];
         let pose0 = self.here_of(w, start);
-        let wide = self.physics_grid.as_ref().and_then(Option::as_ref)
+        let wide = self
+            .physics_grid
+            .as_ref()
+            .and_then(Option::as_ref)
             .is_some_and(|g| g.0.min_near(pose0[0], pose0[1], NO_WAY_RADIUS).is_finite());
         seen.insert(cell_key(pose0, self.steps.situation(first.mode), &lattice));
         open.push((Reverse(0u64), Reverse(0usize)));

@@ -273,7 +273,15 @@ mod tests {
         let pace = pace(&world, 1.0, &|_| 1.0, 1.0, 0.0, cell);
         // A body 8 u long and 2 u across (centres 7 by 1 u, grown by 0.5 u) that turns 10
         // deg a step: a quarter turn takes as long as 9 u of way.
-        let spec = PoseGridSpec { body: [-3.5, 3.5, -0.5, 0.5], wmax: 10.0, dt: 1.0, pace: &pace, cell, ways: None, goal_open: false };
+        let spec = PoseGridSpec {
+            body: [-3.5, 3.5, -0.5, 0.5],
+            wmax: 10.0,
+            dt: 1.0,
+            pace: &pace,
+            cell,
+            ways: None,
+            goal_open: false,
+        };
         PoseGrid::build(&world, &goal, &spec).expect("the goal region is open")
     }
 
@@ -308,8 +316,15 @@ mod tests {
             .collect();
         let support = vec![sideways];
         let ways = |on: bool| on.then_some(Ways { class: &class, support: &support });
-        let spec =
-            |on| PoseGridSpec { body: [0.0, 0.0, 0.0, 0.0], wmax: 10.0, dt: 1.0, pace: &pace, cell, ways: ways(on), goal_open: false };
+        let spec = |on| PoseGridSpec {
+            body: [0.0, 0.0, 0.0, 0.0],
+            wmax: 10.0,
+            dt: 1.0,
+            pace: &pace,
+            cell,
+            ways: ways(on),
+            goal_open: false,
+        };
         let plain = PoseGrid::build(&world, &goal, &spec(false)).expect("open");
         let rolling = PoseGrid::build(&world, &goal, &spec(true)).expect("open");
         // Priced by the fastest step alone, the heading makes no odds: a turn is made on
