@@ -37,8 +37,11 @@ pub struct Planned<S> {
 pub trait Planner<S> {
     /// A short name for reports and logs (`model planner`, `RRT`).
     fn name(&self) -> &'static str;
-    /// Whether a step, once on the path, never leaves it (the model planner: every step is
-    /// executed before it joins); the RRT's path is only known at the end.
+    /// Whether the path is streamed as it grows ([`Events::on_step`]; the model planner:
+    /// every step is executed before it joins); the RRT's path is only known at the end. A
+    /// walk that goes on from another branch (a step back from a dead end, a physics search
+    /// that ends beside the walk's place) leaves what was streamed behind, so a caller
+    /// compares the stream with the returned path.
     fn path_only_grows(&self) -> bool {
         false
     }

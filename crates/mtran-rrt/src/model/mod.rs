@@ -34,7 +34,7 @@ mod world;
 
 pub use headway::{MIN_GAIN, MIN_TURN_GAIN_DEG};
 pub use heuristic::GRID_CLEARANCE;
-pub use physical::{PHYSICS_CANDIDATES, PHYSICS_REACH};
+pub use physical::{PHYSICS_CANDIDATES, PHYSICS_REACH, PHYSICS_TIE};
 pub use planner::{ModelPath, ModelPlanner};
 pub use roles::{Execution, Follows, MotionModel, Prediction, Rect, StepExecutor, Verdict};
 pub use route::{Disc, ROUTE_CELL, RouteField};

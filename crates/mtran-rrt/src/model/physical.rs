@@ -3,14 +3,16 @@
 //! the model goes through it, but each executed step drifts from its prediction and the
 //! walk, repairing, dithers in front of it. The physics search starts at the walk's best
 //! vertex (nearest the goal along the way), ranks the model's steps from each state it
-//! reached by where the model says they end (cost so far plus the weighted cost-to-go of the
-//! heuristic and heading-aware grids, checked against the walls with the body alone: the
-//! execution decides how near a wall a step may come), executes the best
-//! [`PHYSICS_CANDIDATES`] of them, and goes on from the executed state of least cost so
-//! far plus weighted cost-to-go, until one is [`PHYSICS_REACH`] body lengths nearer the goal
+//! reached by the cost-to-go where the model says they end (on grids for the robot's
+//! narrowest stance, `physics_view`; checked against the walls with the body
+//! alone: the execution decides how near a wall a step may come), executes the best
+//! [`PHYSICS_CANDIDATES`] of them, and goes on from the executed state of least cost-to-go
+//! (greedy, [`PHYSICS_TIE`]), until one is [`PHYSICS_REACH`] body lengths nearer the goal
 //! along the way than the walk's best (or in the goal region), or `physics_rollouts` are
-//! spent. Every state it reaches was executed, so its branches join the walk's tree and the
-//! walk goes on from the state it reached.
+//! spent. The way the walk came to its best vertex is searched on too, after everything
+//! nearer the goal: a step back where nothing leads on. Every state it reaches was executed,
+//! so its branches join the walk's tree, and the walk goes on from the state it reached, or
+//! short of it from the search's state nearest the goal where that was progress.
 
 use super::MIN_GAIN;
 use super::execute::Ran;
@@ -23,8 +25,8 @@ use crate::roles::Stop;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashSet};
 
-/// The model's steps executed from each state the physics search expands: the best by
-/// predicted cost, one per predicted end cell.
+/// How many of the model's steps the physics search executes from each state it expands:
+/// the best by predicted cost-to-go, one per predicted end cell.
 pub const PHYSICS_CANDIDATES: usize = 6;
 
 /// How much nearer the goal along the way than the walk's best a physics search must carry
@@ -34,7 +36,7 @@ pub const PHYSICS_REACH: f64 = 1.0;
 /// How much the cost so far counts beside the cost-to-go in the physics search's order
 /// (greedy: near an opening the steps that line the robot up gain little cost-to-go each,
 /// and weighted A* there would try every small move from every state before it goes on).
-const PHYSICS_TIE: f64 = 0.01;
+pub const PHYSICS_TIE: f64 = 0.01;
 
 /// The predicted end cells by which candidates count as one: cells of this many lattice
 /// cells across the plane (and the lattice's heading cell).
@@ -110,6 +112,7 @@ where
         &mut self,
         w: &mut Walk<S>,
         stop: &dyn Fn() -> Option<Stop>,
+        spent: &dyn Fn(usize) -> bool,
         on_step: &mut dyn FnMut(usize),
     ) -> bool {
         let budget = self.settings.model.physics_rollouts;
@@ -119,7 +122,13 @@ where
         }
         let (true, Some(body)) = (self.goal_grid.is_some(), self.steps.body()) else { return false };
         let length = f64::from((body[1] - body[0]).max(body[3] - body[2])) + 2.0 * self.world.body_radius;
-        let target = w.headway.best_cost() - w.headway.gain() * PHYSICS_REACH * length / MIN_GAIN;
+        // Where no vertex has had a way on the grid yet, only the goal region will do.
+        let best_cost = w.headway.best_cost();
+        let target = if best_cost.is_finite() {
+            best_cost - w.headway.gain() * PHYSICS_REACH * length / MIN_GAIN
+        } else {
+            f64::NEG_INFINITY
+        };
         w.stats.physics_searches += 1;
         if self.physics_grid.is_none() {
             let aim = self.aim();
@@ -132,7 +141,7 @@ where
         let lattice = *self.steps.lattice();
         let mode_of = |w: &Walk<S>, v: usize| w.data.vertices[v].input.map_or(START_MODE, mode_after);
         let first = Reached { vertex: start, mode: mode_of(w, start), g: 0.0 };
-        let (best_before, rollouts_before) = (w.headway.best_vertex(), w.rollouts);
+        let (best_before, rollouts_before) = (start, w.rollouts);
         let mut open = BinaryHeap::new();
         let mut seen = HashSet::new();
         let mut states = vec![first];
@@ -170,6 +179,7 @@ where
                     || w.rollouts >= limits.max_rollouts
                     || w.data.vertices.len() >= limits.max_nodes
                     || stop().is_some()
+                    || spent(w.rollouts)
                 {
                     break 'search;
                 }
@@ -196,7 +206,11 @@ where
         w.stats.physics_rollouts += w.rollouts - rollouts_before;
         let end = match reached {
             Some(r) => r.vertex,
-            None if w.headway.best_vertex() != best_before => w.headway.best_vertex(),
+            // Short of it, the search's best state where that was progress (by the
+            // headway's least gain: a lesser gain would leave the walk stalled there).
+            None if w.headway.best_vertex() != best_before && w.headway.best_cost() <= best_cost - w.headway.gain() => {
+                w.headway.best_vertex()
+            }
             None => return false,
         };
         // The path grows by the branch from the walk's place, where `end` is on one (else the

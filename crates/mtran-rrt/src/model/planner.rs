@@ -260,25 +260,26 @@ where
                     f(i)
                 }
             };
-            // Stalled (no progress for `physics_after` steps or `physics_after_seconds`):
-            // once from each best vertex, search on in physics itself.
-            let m = &self.settings.model;
-            if w.headway.stalled(w.rollouts, m.physics_after, m.physics_after_seconds)
-                && self.physics_search(&mut w, &stop, &mut on_step)
-            {
-                continue;
-            }
+            let spent = |rollouts: usize| termination.check(rollouts, t0).is_some();
             let here = self.here(&w);
             if let Some(reason) = self.limit_reached(&w, here, &stop, termination, t0) {
                 // Stuck on the steps the model trusts (going round in circles on them, say):
                 // once, plan on from the vertex nearest the goal with every step valid in
-                // all its samples before giving up.
+                // all its samples before giving up; else search on in physics from there.
                 if matches!(reason, Stop::Stuck)
-                    && (self.loosen_when_stuck(&mut w) || self.physics_search(&mut w, &stop, &mut on_step))
+                    && (self.loosen_when_stuck(&mut w) || self.physics_search(&mut w, &stop, &spent, &mut on_step))
                 {
                     continue;
                 }
                 break reason;
+            }
+            // Stalled (no progress for `physics_after` steps or `physics_after_seconds`):
+            // once from each best vertex, search on in physics itself.
+            let m = &self.settings.model;
+            if w.headway.stalled(w.rollouts, m.physics_after, m.physics_after_seconds)
+                && self.physics_search(&mut w, &stop, &spent, &mut on_step)
+            {
+                continue;
             }
             if w.plan.is_empty() {
                 match self.replan(&mut w, here, &aim, &stop) {
@@ -291,7 +292,7 @@ where
                     // counting progress afresh.
                     Replan::Exhausted if self.loosen(&mut w) => continue,
                     // Nor that: search on in physics from the best vertex, if not yet.
-                    Replan::Exhausted if self.physics_search(&mut w, &stop, &mut on_step) => continue,
+                    Replan::Exhausted if self.physics_search(&mut w, &stop, &spent, &mut on_step) => continue,
                     Replan::Exhausted => break Stop::Exhausted,
                 }
             }

@@ -478,14 +478,17 @@ pub const PARAMS: &[Param] = &[
         physics_rollouts,
         Model,
         Int,
-        240,
+        0,
         Range::closed(0.0, MAX_COUNT),
         "",
         "0: off",
         "The most physics rollouts one physics search may spend: where the walk has made no progress for \
-         physics_after executed steps or physics_after_seconds, or is about to stop, a best-first search whose every edge is executed in \
+         physics_after executed steps or physics_after_seconds, or would stop as stuck or with nothing left to \
+         try, a best-first search whose every edge is executed in \
          physics carries the robot from its best state one body length nearer the goal (through an opening that \
-         drifting steps of the model do not land square in); once per best state.",
+         drifting steps of the model do not land square in); once per best state. Off by default: 240 solved 7 \
+         more of 26 runs at narrow openings of a tuning set, but 7 fewer of the 204 held-out problems \
+         (BENCHMARKS.md).",
         model.physics_rollouts
     ),
     p!(
@@ -509,7 +512,8 @@ pub const PARAMS: &[Param] = &[
         "s",
         "",
         "Seconds without progress toward the goal after which the walk runs a physics search (as physics_after; \
-         searches on the model that find no way count here, not there).",
+         searches on the model that find no way count here, not there; like stuck_seconds, it makes a run \
+         depend on how fast the machine is).",
         model.physics_after_seconds
     ),
 ];
