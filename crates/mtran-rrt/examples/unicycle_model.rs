@@ -203,11 +203,12 @@ pub fn plan(seed: u64) -> (Unicycle, Planned<State>) {
     plan_with(Unicycle::new(seed), PlannerSettings::default())
 }
 
-/// The model planner of the example for `unicycle`, its motion model learned from a
-/// unicycle of the same seed moving freely in open ground, with `settings` (their `dt`,
-/// `margin` and `max_iterations` set here).
+/// The model planner of the example for `unicycle`, its motion model learned from the same
+/// unicycle moving freely in open ground (its inputs, seed and slip; no wall, no rough
+/// patch, wheels that grip), with `settings` (their `dt`, `margin` and `max_iterations` set
+/// here).
 pub fn planner(unicycle: &Unicycle, settings: PlannerSettings) -> ModelPlanner<'_, State, Unicycle, Learned> {
-    let model = Learned::from_rollouts(&Unicycle::new(unicycle.seed), 3, 2.0);
+    let model = Learned::from_rollouts(unicycle, 3, 2.0);
     let goal =
         PoseGoal { position: [12.0, 0.0], heading_deg: 0.0, position_tolerance: 1.0, heading_tolerance_deg: 30.0 };
     let settings = PlannerSettings {

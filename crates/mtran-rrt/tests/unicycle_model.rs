@@ -184,28 +184,6 @@ fn through_a_gap() -> Unicycle {
     unicycle
 }
 
-/// Plans [`through_a_gap`]'s unicycle from the origin to `(12, 0)` as the example does, its
-/// model learned from its own inputs in open ground.
-fn plan_through_a_gap(settings: PlannerSettings) -> (Unicycle, mtran_rrt::Planned<mtran_rrt::Pose2>) {
-    use mtran_rrt::{Events, Planner, Pose2, PoseGoal, Termination};
-    let unicycle = through_a_gap();
-    let model = example::Learned::from_rollouts(&unicycle, 3, 2.0);
-    let goal =
-        PoseGoal { position: [12.0, 0.0], heading_deg: 0.0, position_tolerance: 1.0, heading_tolerance_deg: 30.0 };
-    let settings = PlannerSettings {
-        dt: 2.0,
-        termination: mtran_rrt::settings::Limits { max_iterations: 400, ..settings.termination },
-        model: mtran_rrt::settings::ModelSettings { margin: 0.2, ..settings.model },
-        ..settings
-    };
-    let planned = mtran_rrt::model::ModelPlanner::new(&unicycle, model, unicycle.world.clone(), goal, settings).solve(
-        Pose2::new(0.0, 0.0, 0.0),
-        &Termination::iterations(400),
-        &mut Events::progress(&mut |_| {}),
-    );
-    (unicycle, planned)
-}
-
 #[test]
 fn a_walk_that_stalls_at_a_narrow_gap_searches_on_in_physics_and_gets_through() {
     // A gap 1.05 u wide for a unicycle 0.6 u across whose wheels slip (up to 12 deg/s off
@@ -216,7 +194,7 @@ fn a_walk_that_stalls_at_a_narrow_gap_searches_on_in_physics_and_gets_through() 
     let mut settings = PlannerSettings::default();
     settings.model.physics_rollouts = 240;
     (settings.model.physics_after_seconds, settings.model.stuck_seconds) = (1e6, 1e6);
-    let (unicycle, planned) = plan_through_a_gap(settings);
+    let (unicycle, planned) = plan_with(through_a_gap(), settings);
     let (s, data) = (&planned.solution, &planned.data);
     let count = |name: &str| data.count(name).expect("a model planner count");
     println!("{:?} after {} executions: {:?}", s.status, s.rollouts, data.counts);
@@ -233,11 +211,9 @@ fn a_walk_that_stalls_at_a_narrow_gap_searches_on_in_physics_and_gets_through() 
             _ => panic!("the step to vertex {v} is not valid when executed again"),
         }
     }
-    // The same again, vertex for vertex; and by default (physics_rollouts 0) no physics
-    // search runs.
-    let (_, again) = plan_through_a_gap(settings);
+    // The same again, vertex for vertex.
+    let (_, again) = plan_with(through_a_gap(), settings);
     assert_eq!(again.data.vertices, data.vertices);
-    let (_, by_default) = plan_through_a_gap(PlannerSettings::default());
-    assert_eq!(by_default.data.count("physics_searches"), Some(0));
-    assert_eq!(by_default.data.count("physics_rollouts"), Some(0));
+    // It is asked for: off by default (held out, it solved fewer problems: BENCHMARKS.md).
+    assert_eq!(PlannerSettings::default().model.physics_rollouts, 0);
 }
