@@ -76,10 +76,10 @@ impl Headway {
     /// Why the walk is stuck after `rollouts` executions, if it is: no progress within
     /// `steps` executions or `seconds`.
     pub(super) fn stuck(&self, rollouts: usize, steps: usize, seconds: f64) -> Option<String> {
-        let (n, t) = (rollouts - self.at_rollouts, self.at_time.elapsed());
-        if n < steps && t < Duration::from_secs_f64(seconds) {
+        if !self.stalled(rollouts, steps, seconds) {
             return None;
         }
+        let (n, t) = (rollouts - self.at_rollouts, self.at_time.elapsed());
         let (what, limit) = if n >= steps {
             (format!("{n} executed steps"), "stuck_steps")
         } else {

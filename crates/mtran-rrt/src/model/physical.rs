@@ -16,10 +16,12 @@
 
 use super::MIN_GAIN;
 use super::execute::Ran;
+use super::heuristic::CostGrid;
 use super::planner::{ModelPlanner, NO_WAY_RADIUS, Walk};
+use super::posegrid::PoseGrid;
 use super::roles::{MotionModel, StepExecutor};
 use super::search::{FirstStep, View};
-use super::steps::{START_MODE, mode_after};
+use super::steps::{half_width, mode_after};
 use crate::lattice::{Lattice, Primitive, apply, cell_key};
 use crate::roles::Stop;
 use std::cmp::Reverse;
@@ -62,13 +64,18 @@ where
     /// goal's own grid where that one has no way from near the search's start: `wide`
     /// says which); the first step from `from` checked with the body alone.
     fn physics_view(&self, from: [f64; 3], wide: bool) -> View<'_, M> {
-        let grids = self.physics_grid.as_ref().and_then(Option::as_ref).filter(|_| wide);
+        let grids = self.physics_grids().filter(|_| wide);
         View {
             loose_first: Some((from, FirstStep::Tight)),
             margin: 0.0,
             pose: grids.map_or(self.pose_grid.as_ref(), |g| g.1.as_ref().or(self.pose_grid.as_ref())),
             ..self.view(grids.map(|g| &g.0).or(self.goal_grid.as_ref()))
         }
+    }
+
+    /// The physics search's grids, where they were built and the model has a stance.
+    fn physics_grids(&self) -> Option<&(CostGrid, Option<PoseGrid>)> {
+        self.physics_grid.as_ref().and_then(Option::as_ref)
     }
 
     /// The cost-to-go of `pose` on `view`, `None` where no way leads on.
@@ -82,13 +89,13 @@ where
     fn physics_candidates(&self, view: &View<'_, M>, pose: [f64; 3], mode: usize, g: f64) -> Vec<(f64, Primitive)> {
         let mut edges = Vec::new();
         self.steps.edges(mode, &mut edges);
-        let mut ranked: Vec<(f64, f64, Primitive)> = edges
+        let mut ranked: Vec<(f64, [f64; 3], Primitive)> = edges
             .into_iter()
             .filter(|p| view.step_valid(pose, mode, p))
             .filter_map(|p| {
                 let to = apply(pose, p.motion);
                 let h = Self::physics_h(view, to)?;
-                Some((h + PHYSICS_TIE * (g + p.cost), g + p.cost, p))
+                Some((h + PHYSICS_TIE * (g + p.cost), to, p))
             })
             .collect();
         ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.2.input.cmp(&b.2.input)));
@@ -97,9 +104,9 @@ where
         let mut cells = HashSet::new();
         ranked
             .into_iter()
-            .filter(|(_, _, p)| cells.insert(cell_key(apply(pose, p.motion), 0, &coarse)))
+            .filter(|(_, to, _)| cells.insert(cell_key(*to, 0, &coarse)))
             .take(PHYSICS_CANDIDATES)
-            .map(|(_, g, p)| (g, p))
+            .map(|(_, _, p)| (g + p.cost, p))
             .collect()
     }
 
@@ -133,24 +140,19 @@ where
         if self.physics_grid.is_none() {
             let aim = self.aim();
             self.physics_grid = Some(self.steps.narrowest_body().map(|body| {
-                let half_width = f64::from(body[2].abs().max(body[3].abs())) + self.world.body_radius;
-                (self.grid_to(&aim, half_width), self.pose_grid_with(&aim, body, true))
+                let clearance = half_width(&body) + self.world.body_radius;
+                (self.grid_to(&aim, clearance), self.pose_grid_with(&aim, body, true))
             }));
         }
         let goal = self.goal;
         let lattice = *self.steps.lattice();
-        let mode_of = |w: &Walk<S>, v: usize| w.data.vertices[v].input.map_or(START_MODE, mode_after);
-        let first = Reached { vertex: start, mode: mode_of(w, start), g: 0.0 };
-        let (best_before, rollouts_before) = (start, w.rollouts);
+        let first = Reached { vertex: start, mode: w.mode_of(start), g: 0.0 };
+        let rollouts_before = w.rollouts;
         let mut open = BinaryHeap::new();
         let mut seen = HashSet::new();
         let mut states = vec![first];
         let pose0 = self.here_of(w, start);
-        let wide = self
-            .physics_grid
-            .as_ref()
-            .and_then(Option::as_ref)
-            .is_some_and(|g| g.0.min_near(pose0[0], pose0[1], NO_WAY_RADIUS).is_finite());
+        let wide = self.physics_grids().is_some_and(|g| g.0.min_near(pose0[0], pose0[1], NO_WAY_RADIUS).is_finite());
         seen.insert(cell_key(pose0, self.steps.situation(first.mode), &lattice));
         open.push((Reverse(0u64), Reverse(0usize)));
         // The way the walk came to its best vertex, to step back along where nothing leads
@@ -158,7 +160,7 @@ where
         let mut back = w.data.vertices[start].parent;
         while let Some(v) = back {
             let pose = self.here_of(w, v);
-            let mode = mode_of(w, v);
+            let mode = w.mode_of(v);
             if seen.insert(cell_key(pose, self.steps.situation(mode), &lattice))
                 && let Some(h) = Self::physics_h(&self.physics_view(pose, wide), pose)
             {
@@ -167,7 +169,6 @@ where
             }
             back = w.data.vertices[v].parent;
         }
-        let limits = self.settings.termination;
         let mut reached = None;
         'search: while let Some((_, Reverse(i))) = open.pop() {
             let s = states[i];
@@ -175,9 +176,7 @@ where
             let candidates = self.physics_candidates(&self.physics_view(pose, wide), pose, s.mode, s.g);
             for (g, p) in candidates {
                 if w.rollouts - rollouts_before >= budget
-                    || w.rollouts >= limits.max_iterations
-                    || w.rollouts >= limits.max_rollouts
-                    || w.data.vertices.len() >= limits.max_nodes
+                    || self.count_limit(w).is_some()
                     || stop().is_some()
                     || spent(w.rollouts)
                 {
@@ -190,7 +189,7 @@ where
                 let grid = self.goal_grid.as_ref().expect("checked above");
                 w.headway.saw(grid, &goal, to, vertex, w.rollouts);
                 if goal.contains(to[0], to[1], to[2]) || grid.at(to[0], to[1]) <= target {
-                    reached = Some(Reached { vertex, mode, g });
+                    reached = Some(vertex);
                     break 'search;
                 }
                 if !seen.insert(cell_key(to, self.steps.situation(mode), &lattice)) {
@@ -205,10 +204,10 @@ where
         }
         w.stats.physics_rollouts += w.rollouts - rollouts_before;
         let end = match reached {
-            Some(r) => r.vertex,
+            Some(vertex) => vertex,
             // Short of it, the search's best state where that was progress (by the
             // headway's least gain: a lesser gain would leave the walk stalled there).
-            None if w.headway.best_vertex() != best_before && w.headway.best_cost() <= best_cost - w.headway.gain() => {
+            None if w.headway.best_vertex() != start && w.headway.best_cost() <= best_cost - w.headway.gain() => {
                 w.headway.best_vertex()
             }
             None => return false,
@@ -225,7 +224,7 @@ where
             branch.iter().rev().for_each(|&i| on_step(i));
         }
         w.at = end;
-        w.mode = mode_of(w, end);
+        w.mode = w.mode_of(end);
         w.plan.clear();
         w.recovery.restart();
         if reached.is_some() {

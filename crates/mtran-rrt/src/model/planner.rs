@@ -89,6 +89,14 @@ pub(super) struct Walk<S> {
     pub(super) physics_tried: HashSet<usize>,
 }
 
+impl<S> Walk<S> {
+    /// The lattice mode of vertex `v`: after the input that led to it (the start's mode at
+    /// the root).
+    pub(super) fn mode_of(&self, v: usize) -> usize {
+        self.data.vertices[v].input.map_or(START_MODE, mode_after)
+    }
+}
+
 impl<'a, S, E, M> ModelPlanner<'a, S, E, M>
 where
     E: StepExecutor<S>,
@@ -345,7 +353,7 @@ where
         if w.stats.backtracks >= self.settings.model.max_backtracks {
             return false;
         }
-        let mode = w.data.vertices[parent].input.map_or(START_MODE, mode_after);
+        let mode = w.mode_of(parent);
         let pose = self.executor.pose(&w.data.vertices[parent].state).array();
         self.steps.ban(self.steps.ban_key(pose, mode, input));
         (w.at, w.mode) = (parent, mode);
@@ -376,7 +384,7 @@ where
         }
         let best = w.headway.best_vertex();
         w.at = best;
-        w.mode = w.data.vertices[best].input.map_or(START_MODE, mode_after);
+        w.mode = w.mode_of(best);
         w.plan.clear();
         true
     }
@@ -444,17 +452,31 @@ where
         if let Some(s) = stop().or_else(|| termination.check(w.rollouts, t0)) {
             return Some(s);
         }
-        if w.rollouts >= self.settings.termination.max_iterations {
-            return Some(Stop::Iterations);
-        }
-        if w.rollouts >= self.settings.termination.max_rollouts {
-            return Some(Stop::Rollouts);
-        }
-        if w.data.vertices.len() >= self.settings.termination.max_nodes {
-            return Some(Stop::Nodes);
+        if let Some(s) = self.count_limit(w) {
+            return Some(s);
         }
         let m = &self.settings.model;
         w.headway.stuck(w.rollouts, m.stuck_steps, m.stuck_seconds).map(|_| Stop::Stuck)
+    }
+}
+
+impl<S, E, M> ModelPlanner<'_, S, E, M>
+where
+    E: StepExecutor<S>,
+    M: MotionModel<Observation = E::Observation>,
+{
+    /// The limit on executions, rollouts or vertices the walk has reached, if any.
+    pub(super) fn count_limit(&self, w: &Walk<S>) -> Option<Stop> {
+        let t = &self.settings.termination;
+        if w.rollouts >= t.max_iterations {
+            Some(Stop::Iterations)
+        } else if w.rollouts >= t.max_rollouts {
+            Some(Stop::Rollouts)
+        } else if w.data.vertices.len() >= t.max_nodes {
+            Some(Stop::Nodes)
+        } else {
+            None
+        }
     }
 }
 

@@ -43,6 +43,11 @@ fn valid_always(p: &Prediction) -> bool {
     p.valid_fraction >= 1.0
 }
 
+/// How far a rectangle in the robot's frame reaches to the farther side, u.
+pub(super) fn half_width(r: &Rect) -> f64 {
+    f64::from(r[2].abs().max(r[3].abs()))
+}
+
 /// The share of the searched steps that move less than the pace [`derived_weight`] takes.
 const PACE_QUANTILE: f64 = 0.75;
 
@@ -294,7 +299,6 @@ impl<M: MotionModel> Steps<M> {
     /// the robot's centre to its farther side.
     pub(super) fn narrowest_body(&self) -> Option<Rect> {
         let n = self.model.inputs();
-        let half_width = |r: &Rect| f64::from(r[2].abs().max(r[3].abs()));
         (0..self.model.situations())
             .filter_map(|s| {
                 (0..n)
