@@ -1,10 +1,14 @@
 //! Whether a robot can get from one place to another at all: a way on a grid for the discs
 //! the robot covers at rest, past the walls and under the overhead obstacles it fits under.
 //! Used to refuse a problem before planning (no way for the robot's narrowest stance) and by
-//! problem generators to keep only problems that have one.
+//! problem generators to keep only problems that have one. [`BoxWorld::has_pose_route`] asks
+//! the same of the robot's whole footprint, its length and the room it needs to turn
+//! included.
 
-use super::world::{BoxWorld, Footprint};
-use std::collections::VecDeque;
+use super::world::{BoxWorld, Footprint, Obb};
+use crate::se2::{PoseGoal, turn_deg};
+use std::cmp::Reverse;
+use std::collections::{BinaryHeap, VecDeque};
 
 /// The grid cell of [`BoxWorld::has_route`], in the world's unit (for M-TRAN 0.25 u: a
 /// quarter block, finer than any passage a block passes through).
@@ -131,6 +135,128 @@ impl BoxWorld {
     }
 }
 
+/// The cell across the plane of [`BoxWorld::has_pose_route`], in the world's unit.
+pub const POSE_ROUTE_CELL: f64 = 0.1;
+
+/// The heading bin of [`BoxWorld::has_pose_route`], degrees.
+pub const POSE_ROUTE_BIN_DEG: f64 = 2.5;
+
+impl BoxWorld {
+    /// Whether the robot can get from the pose `from` to a pose of `goal` at all, its whole
+    /// footprint kept clear of the walls (and of the overhead obstacles lower than it), on a
+    /// grid of poses ([`POSE_ROUTE_CELL`] across the plane, [`POSE_ROUTE_BIN_DEG`] of
+    /// heading, each pose joined to its four neighbours across the plane and its two in
+    /// heading). A long robot passes a slot only lined up with it and turns only where there
+    /// is room; the disc of [`BoxWorld::has_route`] sees neither.
+    ///
+    /// A pose of the grid is open where one of `footprints`, shrunk by how far its points move
+    /// within the pose's cell and bin (half the cell's diagonal, and the chord of half a bin
+    /// at its farthest corner from the reference), fits at the cell's centre and bin's
+    /// heading. So a cell and bin that hold the robot somewhere in one of its stances are
+    /// open, and so is every cell a continuous motion of the robot passes: where this says
+    /// no, no motion gets there (it does not check that the robot can make the turns and
+    /// moves the grid takes, and it takes the robot's bodies to cover its resting footprint
+    /// wherever it is). The reference stays inside the bounds. The way starts at `from`'s
+    /// cell and bin whatever is there, and at every open pose within `from_radius` of it in
+    /// the same bin (a robot that starts beside a wall, as [`BoxWorld::has_route`] has it); a
+    /// goal pose is one whose cell and bin come within the goal's tolerances.
+    pub fn has_pose_route(&self, footprints: &[Footprint], from: [f64; 3], from_radius: f64, goal: &PoseGoal) -> bool {
+        let (cell, bin) = (POSE_ROUTE_CELL, POSE_ROUTE_BIN_DEG);
+        let bins = (360.0 / bin).round() as usize;
+        let n = [((self.max[0] - self.min[0]) / cell) as usize + 1, ((self.max[1] - self.min[1]) / cell) as usize + 1];
+        let index = |p: [f64; 3]| -> [usize; 3] {
+            let ix = ((p[0] - self.min[0]) / cell).round().clamp(0.0, (n[0] - 1) as f64) as usize;
+            let iy = ((p[1] - self.min[1]) / cell).round().clamp(0.0, (n[1] - 1) as f64) as usize;
+            [ix, iy, (p[2].rem_euclid(360.0) / bin).round() as usize % bins]
+        };
+        let at =
+            |k: [usize; 3]| [self.min[0] + k[0] as f64 * cell, self.min[1] + k[1] as f64 * cell, k[2] as f64 * bin];
+        let shrunk: Vec<(Footprint, f64, f64)> = footprints
+            .iter()
+            .map(|f| {
+                let r = f.rect;
+                let far = [r[0], r[1]]
+                    .iter()
+                    .flat_map(|&u| [r[2], r[3]].map(|v| (u as f64).hypot(v as f64)))
+                    .fold(0.0, f64::max)
+                    + self.body_radius;
+                let shrink = cell * std::f64::consts::FRAC_1_SQRT_2 + 2.0 * far * (bin / 4.0).to_radians().sin();
+                (*f, self.body_radius - shrink, far)
+            })
+            .collect();
+        // Each obstacle with the radius of its circumscribed circle, and each footprint's
+        // reach from the reference: a pose farther than both from an obstacle's centre
+        // cannot touch it.
+        let boxes: Vec<(Obb, f64, bool, f64)> = self
+            .obstacles
+            .iter()
+            .map(|o| (Obb::of(o), o.size[0].hypot(o.size[1]) / 2.0, o.is_overhead(), o.underside))
+            .collect();
+        let open = |p: [f64; 3]| {
+            shrunk.iter().any(|(f, grow, far)| {
+                let r = f.rect;
+                let c = crate::se2::Pose2::of(p).to_world([(r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0]);
+                let h = [((r[1] - r[0]) as f64 / 2.0 + grow).max(0.0), ((r[3] - r[2]) as f64 / 2.0 + grow).max(0.0)];
+                let obb = Obb { c, h, a: p[2].to_radians() };
+                boxes.iter().all(|(b, radius, overhead, underside)| {
+                    (*overhead && *underside > f.height)
+                        || (b.c[0] - p[0]).hypot(b.c[1] - p[1]) > radius + far
+                        || !obb.overlaps(b)
+                })
+            })
+        };
+        let reach = goal.position_tolerance + cell * std::f64::consts::FRAC_1_SQRT_2;
+        let turn = goal.heading_tolerance_deg + bin / 2.0;
+        let is_goal = |p: [f64; 3]| {
+            (p[0] - goal.position[0]).hypot(p[1] - goal.position[1]) <= reach
+                && turn_deg(p[2], goal.heading_deg).abs() <= turn
+        };
+        let flat = |k: [usize; 3]| (k[2] * n[1] + k[1]) * n[0] + k[0];
+        let mut seen = vec![false; n[0] * n[1] * bins];
+        let start = index(from);
+        seen[flat(start)] = true;
+        // Greedy best first by the distance left: any order finds a way where there is one,
+        // and this one finds it soon in the open.
+        let key = |p: [f64; 3]| Reverse(((p[0] - goal.position[0]).hypot(p[1] - goal.position[1]) * 1e3) as u64);
+        let mut todo = BinaryHeap::from([(key(at(start)), start)]);
+        let near = (from_radius / cell).ceil() as usize;
+        for ix in start[0].saturating_sub(near)..=(start[0] + near).min(n[0] - 1) {
+            for iy in start[1].saturating_sub(near)..=(start[1] + near).min(n[1] - 1) {
+                let (k, p) = ([ix, iy, start[2]], at([ix, iy, start[2]]));
+                if !seen[flat(k)] && (p[0] - from[0]).hypot(p[1] - from[1]) <= from_radius && open(p) {
+                    seen[flat(k)] = true;
+                    todo.push((key(p), k));
+                }
+            }
+        }
+        while let Some((_, k)) = todo.pop() {
+            let p = at(k);
+            if is_goal(p) && (k == start || open(p)) {
+                return true;
+            }
+            let turn = |d: usize| Some([k[0], k[1], (k[2] + d) % bins]);
+            let along = |i: usize, d: i64| {
+                let m = k[i] as i64 + d;
+                (m >= 0 && m < n[i] as i64).then(|| {
+                    let mut j = k;
+                    j[i] = m as usize;
+                    j
+                })
+            };
+            for j in
+                [turn(1), turn(bins - 1), along(0, -1), along(0, 1), along(1, -1), along(1, 1)].into_iter().flatten()
+            {
+                let q = at(j);
+                if !seen[flat(j)] && open(q) {
+                    seen[flat(j)] = true;
+                    todo.push((key(q), j));
+                }
+            }
+        }
+        false
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -167,6 +293,69 @@ mod tests {
         let (from, to) = ([-5.0, 0.0], [5.0, 0.0]);
         assert!(w.has_route(&[Disc { radius: 0.5, height: 1.1 }], from, 0.0, to, 0.0));
         assert!(!w.has_route(&[Disc { radius: 0.5, height: 1.3 }], from, 0.0, to, 0.0));
+    }
+
+    /// A closed room 20 u long (x from -10 to 10) and `width` wide, its walls 1 u thick.
+    fn room(width: f64) -> BoxWorld {
+        let side = |y: f64| BoxObstacle { center: [0.0, y], size: [22.0, 1.0], yaw_deg: 0.0, underside: 0.0 };
+        let end = |x: f64| BoxObstacle { center: [x, 0.0], size: [1.0, width + 2.0], yaw_deg: 0.0, underside: 0.0 };
+        BoxWorld {
+            min: [-12.0, -10.0],
+            max: [12.0, 10.0],
+            obstacles: vec![side(width / 2.0 + 0.5), side(-width / 2.0 - 0.5), end(10.5), end(-10.5)],
+            body_radius: 0.25,
+        }
+    }
+
+    /// A robot 8 u long and 3 u wide (its bodies' rectangle about its reference, grown by
+    /// the world's body radius to that), 1 u high.
+    fn long_robot() -> Footprint {
+        Footprint { rect: [-3.75, 3.75, -1.25, 1.25], height: 1.0 }
+    }
+
+    fn goal(x: f64, y: f64, heading_deg: f64) -> PoseGoal {
+        PoseGoal { position: [x, y], heading_deg, position_tolerance: 1.5, heading_tolerance_deg: 30.0 }
+    }
+
+    #[test]
+    fn a_long_robot_turns_round_only_where_there_is_room() {
+        let robot = [long_robot()];
+        let from = [-5.0, 0.0, 0.0];
+        // 4 u wide: along it, but not round; its width's disc (1.5 u) goes everywhere in it.
+        let narrow = room(4.0);
+        assert!(narrow.has_pose_route(&robot, from, 0.0, &goal(5.0, 0.0, 0.0)));
+        assert!(!narrow.has_pose_route(&robot, from, 0.0, &goal(5.0, 0.0, 180.0)));
+        assert!(narrow.has_route(&[robot[0].disc(0.25)], [from[0], from[1]], 0.0, [5.0, 0.0], 0.0));
+        // 9 u wide: room to turn round (its half diagonal is 4.27 u).
+        assert!(room(9.0).has_pose_route(&robot, from, 0.0, &goal(5.0, 0.0, 180.0)));
+    }
+
+    #[test]
+    fn a_long_robot_passes_a_slot_lined_up_with_it_and_not_one_narrower_than_itself() {
+        let robot = [long_robot()];
+        let (from, to) = ([-5.0, 0.0, 90.0], goal(5.0, 0.0, 90.0));
+        // Facing along the wall, it turns to pass the 4 u slot and back beyond it.
+        assert!(slot(4.0).has_pose_route(&robot, from, 0.0, &to));
+        assert!(!slot(2.5).has_pose_route(&robot, from, 0.0, &to));
+        // Overhead, a footprint passes under a bar higher than itself only.
+        let mut w = slot(20.0);
+        w.obstacles = vec![BoxObstacle { center: [0.0, 0.0], size: [2.0, 20.0], yaw_deg: 0.0, underside: 1.2 }];
+        assert!(w.has_pose_route(&robot, from, 0.0, &to));
+        let tall = Footprint { height: 1.3, ..robot[0] };
+        assert!(!w.has_pose_route(&[tall], from, 0.0, &to));
+        // Either footprint may hold a pose.
+        assert!(w.has_pose_route(&[tall, robot[0]], from, 0.0, &to));
+    }
+
+    #[test]
+    fn a_long_robot_beside_a_wall_at_the_start_leaves_it_through_the_poses_near_it() {
+        // Its side 0.5 u into the room's wall: the way starts there, and goes on from the
+        // open poses within the start's radius.
+        let w = room(9.0);
+        let robot = [long_robot()];
+        let from = [-5.0, 3.5, 0.0];
+        assert!(!w.has_pose_route(&robot, from, 0.0, &goal(5.0, 0.0, 0.0)));
+        assert!(w.has_pose_route(&robot, from, 1.5, &goal(5.0, 0.0, 0.0)));
     }
 
     #[test]

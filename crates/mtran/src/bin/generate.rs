@@ -7,7 +7,8 @@
 //! ```
 //! Problem `i` of the set comes from the seed and `i` alone (`mtran::generate`); each is
 //! checked before it is written (a free start, a goal region that holds the robot, a way for
-//! its narrowest stance), and the draws rejected are counted by reason. Exit code 0: written;
+//! its narrowest stance and one for its whole footprint, turns included), and the draws
+//! rejected are counted by reason. Exit code 0: written;
 //! 2: bad arguments or a family that cannot be drawn.
 
 use clap::Parser;
