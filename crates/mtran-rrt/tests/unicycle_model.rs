@@ -217,3 +217,23 @@ fn a_walk_that_stalls_at_a_narrow_gap_searches_on_in_physics_and_gets_through() 
     // It is asked for: off by default (held out, it solved fewer problems: BENCHMARKS.md).
     assert_eq!(PlannerSettings::default().model.physics_rollouts, 0);
 }
+
+#[test]
+fn a_goal_region_whose_middle_is_taken_is_reached_where_the_robot_fits() {
+    // A post 0.4 u square on the goal (12, 0), whose tolerance is 1 u: the unicycle (0.3 u
+    // in radius) kept 0.2 u from it fits nowhere within the 0.6 u the searches aim at
+    // (goal_shrink 0.6), only in a ring of the region beyond. The searches aim at the
+    // least larger share of the region where it fits, and the walk ends in the region,
+    // clear of the post.
+    let mut unicycle = Unicycle::new(7);
+    let post = mtran_rrt::model::BoxObstacle { center: [12.0, 0.0], size: [0.4, 0.4], yaw_deg: 0.0, underside: 0.0 };
+    unicycle.world.obstacles.push(post);
+    let settings = PlannerSettings::default();
+    assert_eq!(settings.model.goal_shrink, 0.6);
+    let (_, planned) = plan_with(unicycle, settings);
+    let s = &planned.solution;
+    assert_eq!(s.status, PlannerStatus::Exact, "{:?}", s.reason);
+    let end = planned.data.vertices[*s.path.last().expect("a path")].state;
+    let d = (end.x - 12.0).hypot(end.y);
+    assert!((0.6..=1.0).contains(&d), "ends {d} u from the goal, outside the share the searches aim at");
+}

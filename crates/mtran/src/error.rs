@@ -93,6 +93,27 @@ pub enum ScenarioError {
         /// The stances tried (the motion model's situations).
         stances: usize,
     },
+    /// No way leads from the start to a pose of the goal region for the robot's whole
+    /// footprint, in any of its stances: it fits through no opening lined up with it, or has
+    /// no room to turn to the goal's heading ([`mtran_rrt::model::BoxWorld::has_pose_route`]).
+    #[error(
+        "no way from the start to a pose of the goal region for this robot's whole footprint: in the shortest of its \
+         {stances} stances it is {length:.2} u long and {width:.2} u across, and on a grid of poses ({cell} u, {bin} deg) \
+         no way lines it up through the openings and turns it only where there is room; widen the passages, move the \
+         goal, widen its heading tolerance or offer a smaller structure"
+    )]
+    NoPoseRoute {
+        /// The shortest stance's length (its blocks' rectangle along its heading), u.
+        length: f64,
+        /// That stance's width, u.
+        width: f64,
+        /// The stances tried (the motion model's situations).
+        stances: usize,
+        /// The grid's cell across the plane, u.
+        cell: f64,
+        /// The grid's heading bin, degrees.
+        bin: f64,
+    },
     /// A scenario that allows changes of shape (`reconfigure: true`) with structures it cannot
     /// change between: fewer than two, or one with another number of modules than the first.
     #[error("reconfigure: {0}")]

@@ -216,7 +216,7 @@ fn check(s: &Scenario, shapes: &Shapes) -> Result<Option<Rejection>, ScenarioErr
     if !route(&world, footprints, [s.start.0, s.start.1], system.goal.position) {
         return Ok(Some(Rejection::NoRoute));
     }
-    if !world.has_pose_route(footprints, [s.start.0, s.start.1, s.start.2], 0.0, &system.goal) {
+    if !world.has_pose_route(footprints, [s.start.0, s.start.1, s.start.2], (0.0, 0.0), &system.goal) {
         return Ok(Some(Rejection::NoPoseRoute));
     }
     Ok(None)

@@ -87,6 +87,22 @@ impl System {
             let narrowest = discs.iter().map(|d| d.radius).fold(f64::INFINITY, f64::min);
             return Err(ScenarioError::NoRoute { width: 2.0 * narrowest, stances: footprints.len() });
         }
+        let start = [self.scenario.start.0, self.scenario.start.1, self.scenario.start.2];
+        if !footprints.is_empty()
+            && !world.has_pose_route(&footprints, start, (START_CLEARING, crate::system::START_JITTER_DEG), g)
+        {
+            let size =
+                |f: &mtran_rrt::model::Footprint| ((f.rect[1] - f.rect[0]) as f64, (f.rect[3] - f.rect[2]) as f64);
+            let (length, width) =
+                footprints.iter().map(size).fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
+            return Err(ScenarioError::NoPoseRoute {
+                length,
+                width,
+                stances: footprints.len(),
+                cell: world.pose_route_cell(),
+                bin: mtran_rrt::model::POSE_ROUTE_BIN_DEG,
+            });
+        }
         Ok(ModelPlanner::new(self, model, world, self.goal, settings))
     }
 

@@ -48,11 +48,14 @@ fn a_blocked_start_a_goal_nothing_fits_in_and_a_field_without_a_way_are_rejected
     assert_eq!(check_problem(&with_obstacles(&wall(9.0, 0.0, 24.0), goal)).unwrap(), Some(Rejection::NoRoute));
     let gap = format!("{}, {}", wall(9.0, -7.5, 9.0), wall(9.0, 7.5, 9.0));
     assert_eq!(check_problem(&with_obstacles(&gap, goal)).unwrap(), None);
-    // Through that gap into a pocket 4 u deep closed by a second wall: a pose facing along
-    // the pocket holds the robot, and its narrowest stance's disc has a way there, but the
-    // robot (8 u long) cannot turn to face along the pocket once through.
-    let pocket = format!("{gap}, {}", wall(14.0, 0.0, 24.0));
-    let along = "(11.75, 0, 90)";
+    // A wall 6 u thick with a corridor 4 u wide through it, into a room 4 u deep closed by
+    // a second wall across the field: a pose facing along the room holds the robot, and its
+    // narrowest stance's disc has a way there, but the robot (8 u long) cannot turn to it.
+    let block =
+        |x: f64, y: f64, sx: f64, sy: f64| format!("(center: ({x}, {y}, 1.5), size: ({sx}, {sy}, 3), yaw_deg: 0)");
+    let pocket =
+        format!("{}, {}, {}", block(9.0, 7.0, 6.0, 10.0), block(9.0, -7.0, 6.0, 10.0), block(16.5, 0.0, 1.0, 24.0));
+    let along = "(14, 0, 90)";
     assert_eq!(check_problem(&with_obstacles(&pocket, along)).unwrap(), Some(Rejection::NoPoseRoute));
     // Under a bar 1.72 u up (the lowest crawl passes) there is a way; a bar 1 u up blocks.
     let bar = |z: f64| format!("(center: (9, 0, {z}), size: (2, 24, 1), yaw_deg: 0)");

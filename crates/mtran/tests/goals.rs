@@ -1,4 +1,5 @@
-//! Goals a run cannot reach are said at once; a run that gets nowhere stops as stuck; each
+//! Goals a run cannot reach are said at once (no pose of the goal region fits, no way for
+//! the robot's width, no way for its whole footprint); a run that gets nowhere stops as stuck; each
 //! step physics refused is on record with why.
 
 use mtran::{Overrides, Scenario, ScenarioError, Start, System};
@@ -78,6 +79,36 @@ fn a_slot_narrower_than_the_robot_in_every_stance_is_refused_before_planning() {
     assert!(t0.elapsed().as_secs_f64() < 5.0, "refused at once: {:?}", t0.elapsed());
     // A slot 4 u wide lets it through: not refused.
     let system = System::new(open_field_with(&wall(4.0), goal)).unwrap();
+    let start = system.start(Start::Scenario).unwrap();
+    system.run(start, &Overrides::default(), &mut |_| {}).expect("plans");
+}
+
+#[test]
+fn a_goal_the_robot_cannot_turn_to_in_the_room_it_has_is_refused_before_planning() {
+    // A wall 6 u thick across the field (x from 4 to 10) with a corridor 4 u wide through
+    // it, into a room closed by a second wall across the field: 4 u deep, so the robot
+    // (about 8 u long and 3 u wide) fits in it facing along it (within 10 deg), but it
+    // cannot turn to that: through the corridor it faces along the corridor, and it is
+    // out of it only once it would be beyond the room's far wall.
+    let block =
+        |x: f64, y: f64, sx: f64, sy: f64| format!("(center: ({x}, {y}, 1.5), size: ({sx}, {sy}, 3), yaw_deg: 0)");
+    let corridor = format!("{}, {}", block(7.0, 7.0, 6.0, 10.0), block(7.0, -7.0, 6.0, 10.0));
+    let pocket = |far: f64| format!("{corridor}, {}", block(far, 0.0, 1.0, 24.0));
+    let goal = |x: f64| format!("(pose: ({x}, 0, 90), position_tolerance: 1.5, heading_tolerance_deg: 10)");
+    let system = System::new(open_field_with(&pocket(14.5), &goal(12.0))).unwrap();
+    let start = system.start(Start::Scenario).unwrap();
+    let t0 = Instant::now();
+    let e = system.run(start, &Overrides::default(), &mut |_| {}).err().expect("refused");
+    match &e {
+        ScenarioError::NoPoseRoute { length, width, stances, .. } => {
+            assert!(*length > 6.0 && (2.5..3.5).contains(width) && *stances == 4, "{e}")
+        }
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("turns it only where there is room"), "{e}");
+    assert!(t0.elapsed().as_secs_f64() < 5.0, "refused at once: {:?}", t0.elapsed());
+    // A room 9 u deep has room to turn in: not refused.
+    let system = System::new(open_field_with(&pocket(19.5), &goal(14.5))).unwrap();
     let start = system.start(Start::Scenario).unwrap();
     system.run(start, &Overrides::default(), &mut |_| {}).expect("plans");
 }

@@ -9,7 +9,7 @@ use super::recovery::{Recovery, Replan};
 use super::roles::{MotionModel, Rect, StepExecutor};
 use super::search::View;
 use super::steps::{START_MODE, Steps, mode_after};
-use super::world::BoxWorld;
+use super::world::{BoxWorld, Footprint};
 use super::{Explored, ModelStats};
 use crate::base::{Events, Planned, Planner};
 use crate::data::{PlannerData, PlannerStatus, Progress, Solution};
@@ -207,14 +207,31 @@ where
         self.steps.lattice().weight
     }
 
-    /// The share of the goal region the searches aim at (`goal_shrink` of its tolerances).
+    /// The share of the goal region the searches aim at: `goal_shrink` of its tolerances,
+    /// or, where no pose of that share holds the robot in any of its stances with the
+    /// planner's margin (a long robot whose goal lies near a wall: its far end would be in
+    /// the wall), the least larger share, in tenths of the tolerances, where one does. The
+    /// whole region at most; where even it holds none, `goal_shrink`'s share.
     pub(super) fn aim(&self) -> PoseGoal {
-        let shrink = self.settings.model.goal_shrink;
-        PoseGoal {
-            position_tolerance: self.goal.position_tolerance * shrink,
-            heading_tolerance_deg: self.goal.heading_tolerance_deg * shrink,
+        let share = |k: f64| PoseGoal {
+            position_tolerance: self.goal.position_tolerance * k,
+            heading_tolerance_deg: self.goal.heading_tolerance_deg * k,
             ..self.goal
+        };
+        let shrink = self.settings.model.goal_shrink;
+        let m = self.settings.model.margin as f32;
+        // Overhead obstacles left out: a stance lower than a bar over the goal passes under.
+        let footprints: Vec<Footprint> = self
+            .steps
+            .bodies()
+            .iter()
+            .map(|r| Footprint { rect: [r[0] - m, r[1] + m, r[2] - m, r[3] + m], height: f64::INFINITY })
+            .collect();
+        let fits = |k: f64| self.world.goal_fits(&share(k), &footprints).is_ok();
+        if footprints.is_empty() || fits(shrink) {
+            return share(shrink);
         }
+        (1..=10).map(|t| t as f64 / 10.0).filter(|&k| k > shrink).find(|&k| fits(k)).map_or(share(shrink), share)
     }
 
     /// The pose of the vertex the walk stands at.

@@ -240,7 +240,7 @@ fn open_poses(world: &BoxWorld, n: [usize; 2], spec: &PoseGridSpec<'_>) -> Vec<b
                     }
                     let a = b as f64 * bin;
                     let (s, c) = a.sin_cos();
-                    let body = Obb { c: [x + c * u - s * v, y + s * u + c * v], h, a };
+                    let body = Obb::turned([x + c * u - s * v, y + s * u + c * v], h, (s, c));
                     if body.overlaps(&ob) {
                         open[k] = false;
                     }

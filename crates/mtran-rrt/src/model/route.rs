@@ -135,17 +135,30 @@ impl BoxWorld {
     }
 }
 
-/// The cell across the plane of [`BoxWorld::has_pose_route`], in the world's unit.
+/// The cell across the plane of [`BoxWorld::has_pose_route`], in the world's unit: the
+/// finest it takes ([`BoxWorld::pose_route_cell`]).
 pub const POSE_ROUTE_CELL: f64 = 0.1;
+
+/// The most poses the grid of [`BoxWorld::has_pose_route`] holds: a larger field gets a
+/// coarser cell (the paper's field, 30 x 24 u, has 10.4 million at [`POSE_ROUTE_CELL`]).
+pub const POSE_ROUTE_MAX_POSES: f64 = 16e6;
 
 /// The heading bin of [`BoxWorld::has_pose_route`], degrees.
 pub const POSE_ROUTE_BIN_DEG: f64 = 2.5;
 
 impl BoxWorld {
+    /// The cell across the plane of [`BoxWorld::has_pose_route`] for this world's bounds:
+    /// [`POSE_ROUTE_CELL`], or coarser where the bounds would hold more than
+    /// [`POSE_ROUTE_MAX_POSES`] poses.
+    pub fn pose_route_cell(&self) -> f64 {
+        let area = (self.max[0] - self.min[0]) * (self.max[1] - self.min[1]);
+        POSE_ROUTE_CELL.max((area * 360.0 / POSE_ROUTE_BIN_DEG / POSE_ROUTE_MAX_POSES).sqrt())
+    }
+
     /// Whether the robot can get from the pose `from` to a pose of `goal` at all, its whole
     /// footprint kept clear of the walls (and of the overhead obstacles lower than it), on a
-    /// grid of poses ([`POSE_ROUTE_CELL`] across the plane, [`POSE_ROUTE_BIN_DEG`] of
-    /// heading, each pose joined to its four neighbours across the plane and its two in
+    /// grid of poses ([`BoxWorld::pose_route_cell`] across the plane, [`POSE_ROUTE_BIN_DEG`]
+    /// of heading, each pose joined to its four neighbours across the plane and its two in
     /// heading). A long robot passes a slot only lined up with it and turns only where there
     /// is room; the disc of [`BoxWorld::has_route`] sees neither.
     ///
@@ -157,11 +170,18 @@ impl BoxWorld {
     /// no, no motion gets there (it does not check that the robot can make the turns and
     /// moves the grid takes, and it takes the robot's bodies to cover its resting footprint
     /// wherever it is). The reference stays inside the bounds. The way starts at `from`'s
-    /// cell and bin whatever is there, and at every open pose within `from_radius` of it in
-    /// the same bin (a robot that starts beside a wall, as [`BoxWorld::has_route`] has it); a
-    /// goal pose is one whose cell and bin come within the goal's tolerances.
-    pub fn has_pose_route(&self, footprints: &[Footprint], from: [f64; 3], from_radius: f64, goal: &PoseGoal) -> bool {
-        let (cell, bin) = (POSE_ROUTE_CELL, POSE_ROUTE_BIN_DEG);
+    /// cell and bin whatever is there, and at every open pose within `from_radius` of it and
+    /// `from_turn_deg` of its heading (a robot that starts beside a wall, or anywhere a
+    /// planning seed moves it, as [`BoxWorld::has_route`] has it); a goal pose is one whose
+    /// cell and bin come within the goal's tolerances.
+    pub fn has_pose_route(
+        &self,
+        footprints: &[Footprint],
+        from: [f64; 3],
+        (from_radius, from_turn_deg): (f64, f64),
+        goal: &PoseGoal,
+    ) -> bool {
+        let (cell, bin) = (self.pose_route_cell(), POSE_ROUTE_BIN_DEG);
         let bins = (360.0 / bin).round() as usize;
         let n = [((self.max[0] - self.min[0]) / cell) as usize + 1, ((self.max[1] - self.min[1]) / cell) as usize + 1];
         let index = |p: [f64; 3]| -> [usize; 3] {
@@ -192,16 +212,19 @@ impl BoxWorld {
             .iter()
             .map(|o| (Obb::of(o), o.size[0].hypot(o.size[1]) / 2.0, o.is_overhead(), o.underside))
             .collect();
-        let open = |p: [f64; 3]| {
+        let turns: Vec<(f64, f64)> = (0..bins).map(|b| (b as f64 * bin).to_radians().sin_cos()).collect();
+        let open = |p: [f64; 3], b: usize| {
+            let (sn, co) = turns[b];
             shrunk.iter().any(|(f, grow, far)| {
                 let r = f.rect;
-                let c = crate::se2::Pose2::of(p).to_world([(r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0]);
+                let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
+                let c = [p[0] + co * u - sn * v, p[1] + sn * u + co * v];
                 let h = [((r[1] - r[0]) as f64 / 2.0 + grow).max(0.0), ((r[3] - r[2]) as f64 / 2.0 + grow).max(0.0)];
-                let obb = Obb { c, h, a: p[2].to_radians() };
-                boxes.iter().all(|(b, radius, overhead, underside)| {
+                let body = Obb::turned(c, h, (sn, co));
+                boxes.iter().all(|(o, radius, overhead, underside)| {
                     (*overhead && *underside > f.height)
-                        || (b.c[0] - p[0]).hypot(b.c[1] - p[1]) > radius + far
-                        || !obb.overlaps(b)
+                        || (o.c[0] - p[0]).hypot(o.c[1] - p[1]) > radius + far
+                        || !body.overlaps(o)
                 })
             })
         };
@@ -219,19 +242,22 @@ impl BoxWorld {
         // and this one finds it soon in the open.
         let key = |p: [f64; 3]| Reverse(((p[0] - goal.position[0]).hypot(p[1] - goal.position[1]) * 1e3) as u64);
         let mut todo = BinaryHeap::from([(key(at(start)), start)]);
-        let near = (from_radius / cell).ceil() as usize;
+        let (near, turn) = ((from_radius / cell).ceil() as usize, (from_turn_deg / bin).round() as usize);
         for ix in start[0].saturating_sub(near)..=(start[0] + near).min(n[0] - 1) {
             for iy in start[1].saturating_sub(near)..=(start[1] + near).min(n[1] - 1) {
-                let (k, p) = ([ix, iy, start[2]], at([ix, iy, start[2]]));
-                if !seen[flat(k)] && (p[0] - from[0]).hypot(p[1] - from[1]) <= from_radius && open(p) {
-                    seen[flat(k)] = true;
-                    todo.push((key(p), k));
+                for d in 0..=2 * turn.min(bins / 2) {
+                    let k = [ix, iy, (start[2] + bins + d - turn.min(bins / 2)) % bins];
+                    let p = at(k);
+                    if !seen[flat(k)] && (p[0] - from[0]).hypot(p[1] - from[1]) <= from_radius && open(p, k[2]) {
+                        seen[flat(k)] = true;
+                        todo.push((key(p), k));
+                    }
                 }
             }
         }
         while let Some((_, k)) = todo.pop() {
             let p = at(k);
-            if is_goal(p) && (k == start || open(p)) {
+            if is_goal(p) && (k == start || open(p, k[2])) {
                 return true;
             }
             let turn = |d: usize| Some([k[0], k[1], (k[2] + d) % bins]);
@@ -247,7 +273,7 @@ impl BoxWorld {
                 [turn(1), turn(bins - 1), along(0, -1), along(0, 1), along(1, -1), along(1, 1)].into_iter().flatten()
             {
                 let q = at(j);
-                if !seen[flat(j)] && open(q) {
+                if !seen[flat(j)] && open(q, j[2]) {
                     seen[flat(j)] = true;
                     todo.push((key(q), j));
                 }
@@ -323,11 +349,11 @@ mod tests {
         let from = [-5.0, 0.0, 0.0];
         // 4 u wide: along it, but not round; its width's disc (1.5 u) goes everywhere in it.
         let narrow = room(4.0);
-        assert!(narrow.has_pose_route(&robot, from, 0.0, &goal(5.0, 0.0, 0.0)));
-        assert!(!narrow.has_pose_route(&robot, from, 0.0, &goal(5.0, 0.0, 180.0)));
+        assert!(narrow.has_pose_route(&robot, from, (0.0, 0.0), &goal(5.0, 0.0, 0.0)));
+        assert!(!narrow.has_pose_route(&robot, from, (0.0, 0.0), &goal(5.0, 0.0, 180.0)));
         assert!(narrow.has_route(&[robot[0].disc(0.25)], [from[0], from[1]], 0.0, [5.0, 0.0], 0.0));
         // 9 u wide: room to turn round (its half diagonal is 4.27 u).
-        assert!(room(9.0).has_pose_route(&robot, from, 0.0, &goal(5.0, 0.0, 180.0)));
+        assert!(room(9.0).has_pose_route(&robot, from, (0.0, 0.0), &goal(5.0, 0.0, 180.0)));
     }
 
     #[test]
@@ -335,16 +361,30 @@ mod tests {
         let robot = [long_robot()];
         let (from, to) = ([-5.0, 0.0, 90.0], goal(5.0, 0.0, 90.0));
         // Facing along the wall, it turns to pass the 4 u slot and back beyond it.
-        assert!(slot(4.0).has_pose_route(&robot, from, 0.0, &to));
-        assert!(!slot(2.5).has_pose_route(&robot, from, 0.0, &to));
+        assert!(slot(4.0).has_pose_route(&robot, from, (0.0, 0.0), &to));
+        assert!(!slot(2.5).has_pose_route(&robot, from, (0.0, 0.0), &to));
         // Overhead, a footprint passes under a bar higher than itself only.
         let mut w = slot(20.0);
         w.obstacles = vec![BoxObstacle { center: [0.0, 0.0], size: [2.0, 20.0], yaw_deg: 0.0, underside: 1.2 }];
-        assert!(w.has_pose_route(&robot, from, 0.0, &to));
+        assert!(w.has_pose_route(&robot, from, (0.0, 0.0), &to));
         let tall = Footprint { height: 1.3, ..robot[0] };
-        assert!(!w.has_pose_route(&[tall], from, 0.0, &to));
+        assert!(!w.has_pose_route(&[tall], from, (0.0, 0.0), &to));
         // Either footprint may hold a pose.
-        assert!(w.has_pose_route(&[tall, robot[0]], from, 0.0, &to));
+        assert!(w.has_pose_route(&[tall, robot[0]], from, (0.0, 0.0), &to));
+    }
+
+    #[test]
+    fn a_large_field_gets_a_coarser_pose_grid_and_keeps_its_answers() {
+        let robot = [long_robot()];
+        let mut w = room(4.0);
+        assert_eq!(w.pose_route_cell(), POSE_ROUTE_CELL);
+        // 200 x 200 u: 0.6 u cells keep the grid within its poses.
+        (w.min, w.max) = ([-100.0, -100.0], [100.0, 100.0]);
+        let cell = w.pose_route_cell();
+        assert!((0.55..0.65).contains(&cell), "{cell}");
+        let from = [-5.0, 0.0, 0.0];
+        assert!(w.has_pose_route(&robot, from, (0.0, 0.0), &goal(5.0, 0.0, 0.0)));
+        assert!(!w.has_pose_route(&robot, from, (0.0, 0.0), &goal(5.0, 0.0, 180.0)));
     }
 
     #[test]
@@ -354,8 +394,8 @@ mod tests {
         let w = room(9.0);
         let robot = [long_robot()];
         let from = [-5.0, 3.5, 0.0];
-        assert!(!w.has_pose_route(&robot, from, 0.0, &goal(5.0, 0.0, 0.0)));
-        assert!(w.has_pose_route(&robot, from, 1.5, &goal(5.0, 0.0, 0.0)));
+        assert!(!w.has_pose_route(&robot, from, (0.0, 0.0), &goal(5.0, 0.0, 0.0)));
+        assert!(w.has_pose_route(&robot, from, (1.5, 0.0), &goal(5.0, 0.0, 0.0)));
     }
 
     #[test]

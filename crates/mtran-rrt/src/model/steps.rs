@@ -294,10 +294,9 @@ impl<M: MotionModel> Steps<M> {
         body.filter(|b| b[0] <= b[1] && b[2] <= b[3])
     }
 
-    /// The robot's footprint in its narrowest stance: per situation, the rectangle of the
-    /// admitted steps' start snapshots (their union), and of those the one least wide from
-    /// the robot's centre to its farther side.
-    pub(super) fn narrowest_body(&self) -> Option<Rect> {
+    /// The robot's footprint in each situation that has an admitted step: the rectangle of
+    /// the admitted steps' start snapshots (their union).
+    pub(super) fn bodies(&self) -> Vec<Rect> {
         let n = self.model.inputs();
         (0..self.model.situations())
             .filter_map(|s| {
@@ -306,7 +305,13 @@ impl<M: MotionModel> Steps<M> {
                     .filter_map(|i| self.model.swept(s, i, Follows::Other).first().copied())
                     .reduce(|a, b| [a[0].min(b[0]), a[1].max(b[1]), a[2].min(b[2]), a[3].max(b[3])])
             })
-            .min_by(|a, b| half_width(a).total_cmp(&half_width(b)))
+            .collect()
+    }
+
+    /// The robot's footprint in its narrowest stance: of [`Steps::bodies`], the one least
+    /// wide from the robot's centre to its farther side.
+    pub(super) fn narrowest_body(&self) -> Option<Rect> {
+        self.bodies().into_iter().min_by(|a, b| half_width(a).total_cmp(&half_width(b)))
     }
 
     /// Recomputes the limits the heuristic divides by (after learning).

@@ -54,27 +54,33 @@ pub struct BoxWorld {
     pub body_radius: f64,
 }
 
-/// An oriented rectangle on the ground: centre, half extents, angle (radians).
+/// An oriented rectangle on the ground: centre, half extents, and its axes (those of its
+/// angle, worked out once).
 #[derive(Clone, Copy, Debug)]
 pub(super) struct Obb {
     pub(super) c: [f64; 2],
     pub(super) h: [f64; 2],
-    pub(super) a: f64,
+    axes: [[f64; 2]; 2],
 }
 
 impl Obb {
-    pub(super) fn of(o: &BoxObstacle) -> Self {
-        Obb { c: o.center, h: [o.size[0] / 2.0, o.size[1] / 2.0], a: o.yaw_deg.to_radians() }
+    /// The rectangle at angle `a` (radians).
+    pub(super) fn new(c: [f64; 2], h: [f64; 2], a: f64) -> Self {
+        Self::turned(c, h, a.sin_cos())
     }
 
-    fn axes(&self) -> [[f64; 2]; 2] {
-        let (s, c) = self.a.sin_cos();
-        [[c, s], [-s, c]]
+    /// The rectangle at the angle of sine and cosine `(s, co)`.
+    pub(super) fn turned(c: [f64; 2], h: [f64; 2], (s, co): (f64, f64)) -> Self {
+        Obb { c, h, axes: [[co, s], [-s, co]] }
+    }
+
+    pub(super) fn of(o: &BoxObstacle) -> Self {
+        Self::new(o.center, [o.size[0] / 2.0, o.size[1] / 2.0], o.yaw_deg.to_radians())
     }
 
     /// Separating-axis test.
     pub(super) fn overlaps(&self, o: &Obb) -> bool {
-        let (aa, ba) = (self.axes(), o.axes());
+        let (aa, ba) = (self.axes, o.axes);
         let d = [o.c[0] - self.c[0], o.c[1] - self.c[1]];
         let dot = |u: [f64; 2], v: [f64; 2]| u[0] * v[0] + u[1] * v[1];
         aa.iter().chain(ba.iter()).all(|&ax| {
@@ -122,11 +128,11 @@ impl BoxWorld {
             let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
             let reach = (r[0].abs().max(r[1].abs()) as f64).hypot(r[2].abs().max(r[3].abs()) as f64);
             let grow = self.body_radius + margin + pred.spread + reach * turn;
-            let obb = Obb {
-                c: start.to_world([u, v]),
-                h: [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
-                a: from[2].to_radians(),
-            };
+            let obb = Obb::new(
+                start.to_world([u, v]),
+                [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
+                from[2].to_radians(),
+            );
             for o in &self.obstacles {
                 if (o.is_overhead() && pred.max_height + HEIGHT_MARGIN < o.underside)
                     || (overhead_only && !o.is_overhead())
@@ -173,11 +179,11 @@ impl BoxWorld {
         let p = Pose2::of(pose);
         let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
         let grow = self.body_radius;
-        let obb = Obb {
-            c: p.to_world([u, v]),
-            h: [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
-            a: pose[2].to_radians(),
-        };
+        let obb = Obb::new(
+            p.to_world([u, v]),
+            [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
+            pose[2].to_radians(),
+        );
         self.obstacles
             .iter()
             .position(|o| !(o.is_overhead() && o.underside > footprint.height) && obb.overlaps(&Obb::of(o)))

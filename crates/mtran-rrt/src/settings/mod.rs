@@ -114,7 +114,8 @@ pub struct ModelSettings {
     pub cell: f64,
     /// Lattice cell of heading, degrees.
     pub heading_cell_deg: f64,
-    /// The share of the goal's tolerances the search aims at.
+    /// The share of the goal's tolerances the search aims at (grown where no pose of it
+    /// holds the robot: `ModelPlanner`'s aim).
     pub goal_shrink: f64,
     /// What switching input costs on top of the step, in steps.
     pub switch_cost: f64,

@@ -320,7 +320,8 @@ pub const PARAMS: &[Param] = &[
         "",
         "",
         "The share of the goal's tolerances the search aims at, so that the execution, which drifts from the \
-         model, still ends inside them.",
+         model, still ends inside them; where no pose of that share holds the robot with the margin (a long robot \
+         whose goal lies near a wall), the least larger share, in tenths, that does.",
         model.goal_shrink
     ),
     p!(
