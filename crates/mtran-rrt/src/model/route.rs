@@ -5,7 +5,7 @@
 //! the same of the robot's whole footprint, its length and the room it needs to turn
 //! included.
 
-use super::world::{BoxWorld, Footprint, Obb};
+use super::world::{BoxObstacle, BoxWorld, Footprint, Obb};
 use crate::se2::{PoseGoal, turn_deg};
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, VecDeque};
@@ -90,11 +90,7 @@ impl BoxWorld {
     /// Whether one of `discs` fits at `(x, y)`: clear of the walls, and of the overhead
     /// obstacles lower than that disc's height.
     pub fn disc_fits(&self, discs: &[Disc], x: f64, y: f64) -> bool {
-        discs.iter().any(|d| {
-            self.obstacles
-                .iter()
-                .all(|o| (o.is_overhead() && o.underside > d.height) || o.footprint_distance(x, y) > d.radius)
-        })
+        discs.iter().any(|d| self.obstacles.iter().all(|o| o.clears(d.height) || o.footprint_distance(x, y) > d.radius))
     }
 
     /// Every cell a way of [`BoxWorld::has_route`] leads to from `from`, with its cell steps
@@ -207,32 +203,22 @@ impl BoxWorld {
         // Each obstacle with the radius of its circumscribed circle, and each footprint's
         // reach from the reference: a pose farther than both from an obstacle's centre
         // cannot touch it.
-        let boxes: Vec<(Obb, f64, bool, f64)> = self
-            .obstacles
-            .iter()
-            .map(|o| (Obb::of(o), o.size[0].hypot(o.size[1]) / 2.0, o.is_overhead(), o.underside))
-            .collect();
-        let turns: Vec<(f64, f64)> = (0..bins).map(|b| (b as f64 * bin).to_radians().sin_cos()).collect();
+        let boxes: Vec<(&BoxObstacle, Obb, f64)> =
+            self.obstacles.iter().map(|o| (o, Obb::of(o), o.size[0].hypot(o.size[1]) / 2.0)).collect();
+        let headings: Vec<(f64, f64)> = (0..bins).map(|b| (b as f64 * bin).to_radians().sin_cos()).collect();
         let open = |p: [f64; 3], b: usize| {
-            let (sn, co) = turns[b];
             shrunk.iter().any(|(f, grow, far)| {
-                let r = f.rect;
-                let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
-                let c = [p[0] + co * u - sn * v, p[1] + sn * u + co * v];
-                let h = [((r[1] - r[0]) as f64 / 2.0 + grow).max(0.0), ((r[3] - r[2]) as f64 / 2.0 + grow).max(0.0)];
-                let body = Obb::turned(c, h, (sn, co));
-                boxes.iter().all(|(o, radius, overhead, underside)| {
-                    (*overhead && *underside > f.height)
-                        || (o.c[0] - p[0]).hypot(o.c[1] - p[1]) > radius + far
-                        || !body.overlaps(o)
+                let body = Obb::of_rect(&f.rect, [p[0], p[1]], headings[b], *grow);
+                boxes.iter().all(|(o, ob, radius)| {
+                    o.clears(f.height) || (ob.c[0] - p[0]).hypot(ob.c[1] - p[1]) > radius + far || !body.overlaps(ob)
                 })
             })
         };
         let reach = goal.position_tolerance + cell * std::f64::consts::FRAC_1_SQRT_2;
-        let turn = goal.heading_tolerance_deg + bin / 2.0;
+        let reach_deg = goal.heading_tolerance_deg + bin / 2.0;
         let is_goal = |p: [f64; 3]| {
             (p[0] - goal.position[0]).hypot(p[1] - goal.position[1]) <= reach
-                && turn_deg(p[2], goal.heading_deg).abs() <= turn
+                && turn_deg(p[2], goal.heading_deg).abs() <= reach_deg
         };
         let flat = |k: [usize; 3]| (k[2] * n[1] + k[1]) * n[0] + k[0];
         let mut seen = vec![false; n[0] * n[1] * bins];
@@ -242,11 +228,12 @@ impl BoxWorld {
         // and this one finds it soon in the open.
         let key = |p: [f64; 3]| Reverse(((p[0] - goal.position[0]).hypot(p[1] - goal.position[1]) * 1e3) as u64);
         let mut todo = BinaryHeap::from([(key(at(start)), start)]);
-        let (near, turn) = ((from_radius / cell).ceil() as usize, (from_turn_deg / bin).round() as usize);
+        let near = (from_radius / cell).ceil() as usize;
+        let near_bins = ((from_turn_deg / bin).round() as usize).min(bins / 2);
         for ix in start[0].saturating_sub(near)..=(start[0] + near).min(n[0] - 1) {
             for iy in start[1].saturating_sub(near)..=(start[1] + near).min(n[1] - 1) {
-                for d in 0..=2 * turn.min(bins / 2) {
-                    let k = [ix, iy, (start[2] + bins + d - turn.min(bins / 2)) % bins];
+                for d in 0..=2 * near_bins {
+                    let k = [ix, iy, (start[2] + bins + d - near_bins) % bins];
                     let p = at(k);
                     if !seen[flat(k)] && (p[0] - from[0]).hypot(p[1] - from[1]) <= from_radius && open(p, k[2]) {
                         seen[flat(k)] = true;
@@ -260,7 +247,7 @@ impl BoxWorld {
             if is_goal(p) && (k == start || open(p, k[2])) {
                 return true;
             }
-            let turn = |d: usize| Some([k[0], k[1], (k[2] + d) % bins]);
+            let turned = |d: usize| Some([k[0], k[1], (k[2] + d) % bins]);
             let along = |i: usize, d: i64| {
                 let m = k[i] as i64 + d;
                 (m >= 0 && m < n[i] as i64).then(|| {
@@ -269,8 +256,9 @@ impl BoxWorld {
                     j
                 })
             };
-            for j in
-                [turn(1), turn(bins - 1), along(0, -1), along(0, 1), along(1, -1), along(1, 1)].into_iter().flatten()
+            for j in [turned(1), turned(bins - 1), along(0, -1), along(0, 1), along(1, -1), along(1, 1)]
+                .into_iter()
+                .flatten()
             {
                 let q = at(j);
                 if !seen[flat(j)] && open(q, j[2]) {

@@ -36,6 +36,11 @@ impl BoxObstacle {
     pub fn is_overhead(&self) -> bool {
         self.underside > 0.0
     }
+
+    /// Whether a robot `height` high passes under it.
+    pub fn clears(&self, height: f64) -> bool {
+        self.is_overhead() && self.underside > height
+    }
 }
 
 /// The planner's world: the bounds, the obstacles, and how far the model's rectangles are
@@ -72,6 +77,15 @@ impl Obb {
     /// The rectangle at the angle of sine and cosine `(s, co)`.
     pub(super) fn turned(c: [f64; 2], h: [f64; 2], (s, co): (f64, f64)) -> Self {
         Obb { c, h, axes: [[co, s], [-s, co]] }
+    }
+
+    /// The rectangle `r` of a robot's frame grown by `grow` on every side (to no less than a
+    /// line), with the robot's reference at `at`, turned by the angle of sine and cosine
+    /// `(s, co)`.
+    pub(super) fn of_rect(r: &Rect, at: [f64; 2], (s, co): (f64, f64), grow: f64) -> Self {
+        let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
+        let h = [((r[1] - r[0]) as f64 / 2.0 + grow).max(0.0), ((r[3] - r[2]) as f64 / 2.0 + grow).max(0.0)];
+        Self::turned([at[0] + co * u - s * v, at[1] + s * u + co * v], h, (s, co))
     }
 
     pub(super) fn of(o: &BoxObstacle) -> Self {
@@ -122,17 +136,12 @@ impl BoxWorld {
         margin: f64,
         overhead_only: bool,
     ) -> bool {
-        let start = Pose2::of(from);
+        let heading = from[2].to_radians().sin_cos();
         let turn = pred.turn_spread.to_radians().sin();
         for r in swept.iter().skip(1) {
-            let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
             let reach = (r[0].abs().max(r[1].abs()) as f64).hypot(r[2].abs().max(r[3].abs()) as f64);
             let grow = self.body_radius + margin + pred.spread + reach * turn;
-            let obb = Obb::new(
-                start.to_world([u, v]),
-                [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
-                from[2].to_radians(),
-            );
+            let obb = Obb::of_rect(r, [from[0], from[1]], heading, grow);
             for o in &self.obstacles {
                 if (o.is_overhead() && pred.max_height + HEIGHT_MARGIN < o.underside)
                     || (overhead_only && !o.is_overhead())
@@ -175,18 +184,8 @@ impl BoxWorld {
     /// rectangle grown by the body radius), or `None` where it fits; overhead
     /// obstacles count only where they are lower than the footprint's height.
     pub fn footprint_blocked(&self, pose: [f64; 3], footprint: &Footprint) -> Option<usize> {
-        let r = footprint.rect;
-        let p = Pose2::of(pose);
-        let (u, v) = ((r[0] + r[1]) as f64 / 2.0, (r[2] + r[3]) as f64 / 2.0);
-        let grow = self.body_radius;
-        let obb = Obb::new(
-            p.to_world([u, v]),
-            [(r[1] - r[0]) as f64 / 2.0 + grow, (r[3] - r[2]) as f64 / 2.0 + grow],
-            pose[2].to_radians(),
-        );
-        self.obstacles
-            .iter()
-            .position(|o| !(o.is_overhead() && o.underside > footprint.height) && obb.overlaps(&Obb::of(o)))
+        let obb = Obb::of_rect(&footprint.rect, [pose[0], pose[1]], pose[2].to_radians().sin_cos(), self.body_radius);
+        self.obstacles.iter().position(|o| !o.clears(footprint.height) && obb.overlaps(&Obb::of(o)))
     }
 
     /// Whether some pose of `goal` (positions every 0.1 of the position tolerance across it,
