@@ -15,8 +15,10 @@
 //! the search counts the edges it tried.
 
 use crate::se2::{Pose2, PoseGoal};
+use rustc_hash::FxHashMap;
 use std::cmp::Reverse;
-use std::collections::{BinaryHeap, HashMap};
+use std::collections::BinaryHeap;
+use std::collections::hash_map::Entry;
 
 /// A motion primitive: one input, the motion it makes from a mode, and where it leads.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -169,9 +171,9 @@ pub fn search(
     let cell = |p: &[f64; 3], c: usize| cell_key(*p, lattice.class(c), settings);
     let mut nodes = vec![SNode { pose: start, mode, g: 0.0, parent: None }];
     let mut out = LatticeResult { explored: vec![(start, None)], ..Default::default() };
-    let mut best_g: HashMap<CellKey, f64> = HashMap::new();
-    best_g.insert(cell(&start, mode), 0.0);
-    let mut closed: HashMap<CellKey, ()> = HashMap::new();
+    // Per lattice cell reached: the least cost to it so far, and whether it was expanded.
+    let mut seen: FxHashMap<CellKey, (f64, bool)> = FxHashMap::default();
+    seen.insert(cell(&start, mode), (0.0, false));
     // Ordered by f, then by insertion (deterministic ties); f >= 0, so its bits order it.
     let mut open = BinaryHeap::new();
     open.push(Reverse(((settings.weight * h(&start)).to_bits(), 0usize)));
@@ -188,24 +190,36 @@ pub fn search(
             break;
         }
         let (pose, ctx, g) = (nodes[i].pose, nodes[i].mode, nodes[i].g);
-        if closed.insert(cell(&pose, ctx), ()).is_some() {
+        let expanded = &mut seen.entry(cell(&pose, ctx)).or_insert((g, false)).1;
+        if std::mem::replace(expanded, true) {
             continue;
         }
         out.expansions += 1;
         edges.clear();
         lattice.edges(ctx, &mut edges);
+        let from = Pose2::of(pose);
+        let turned = from.sin_cos();
         for prim in &edges {
             out.edges += 1;
-            let to = apply(pose, prim.motion);
-            let key = cell(&to, prim.next);
+            let to = from.apply_turned(turned, prim.motion).array();
             let g2 = g + prim.cost;
-            if closed.contains_key(&key) || best_g.get(&key).is_some_and(|&b| b <= g2) {
-                continue;
+            // Skipped where that cell was expanded or reached as cheaply already; else
+            // entered at this cost once the step is valid.
+            match seen.entry(cell(&to, prim.next)) {
+                Entry::Occupied(e) if e.get().1 || e.get().0 <= g2 => continue,
+                Entry::Occupied(mut e) => {
+                    if !lattice.valid(pose, ctx, prim) {
+                        continue;
+                    }
+                    e.get_mut().0 = g2;
+                }
+                Entry::Vacant(e) => {
+                    if !lattice.valid(pose, ctx, prim) {
+                        continue;
+                    }
+                    e.insert((g2, false));
+                }
             }
-            if !lattice.valid(pose, ctx, prim) {
-                continue;
-            }
-            best_g.insert(key, g2);
             let j = nodes.len();
             nodes.push(SNode { pose: to, mode: prim.next, g: g2, parent: Some((i, *prim)) });
             out.explored.push((to, Some(i)));

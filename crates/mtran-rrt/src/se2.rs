@@ -57,7 +57,18 @@ impl Pose2 {
     /// The pose reached by `motion` (`[forward, left, turn in degrees]` in this pose's own
     /// frame), its heading wrapped into `[-180, 180)`.
     pub fn apply(self, motion: [f64; 3]) -> Self {
-        let (s, c) = self.theta_deg.to_radians().sin_cos();
+        self.apply_turned(self.sin_cos(), motion)
+    }
+
+    /// The sine and cosine of the heading, `(sin, cos)`: what [`Pose2::apply_turned`] takes,
+    /// worked out once for many motions from the same pose.
+    pub fn sin_cos(self) -> (f64, f64) {
+        self.theta_deg.to_radians().sin_cos()
+    }
+
+    /// [`Pose2::apply`] with the heading's sine and cosine given ([`Pose2::sin_cos`]); the
+    /// same result to the bit.
+    pub fn apply_turned(self, (s, c): (f64, f64), motion: [f64; 3]) -> Self {
         let t = self.theta_deg + motion[2];
         Self {
             x: self.x + c * motion[0] - s * motion[1],

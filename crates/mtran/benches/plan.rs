@@ -1,8 +1,12 @@
 //! End-to-end planning: one plan of fig11 at a fixed seed and iteration budget, and the
-//! rate of candidate rollouts with 1 and 2 threads (parallel efficiency).
+//! rate of candidate rollouts with 1 and 2 threads (parallel efficiency); and the model
+//! planner's search alone (no physics): fig11 with the default input set, one weighted A*
+//! search of the lattice from the start to the goal at weight 1 and at weight 4, each capped
+//! at 100,000 expansions (the work is the same on every machine: it prints the expansions).
 //!
-//! `cargo bench -p mtran --bench plan`. Besides criterion's timings it prints rollouts per
-//! second for each thread count and the efficiency of 2 threads against 1.
+//! `cargo bench -p mtran --bench plan [-- model_search]`. Besides criterion's timings it
+//! prints rollouts per second for each thread count and the efficiency of 2 threads against
+//! 1, and expansions per second of the search.
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use mtran::{Overrides, Scenario, Start, System};
@@ -58,5 +62,33 @@ fn plan(c: &mut Criterion) {
     println!("plan/parallel_efficiency 2 threads: {:.0}%", 100.0 * rates[1] / (2.0 * rates[0]));
 }
 
-criterion_group!(benches, plan);
+fn model_search(c: &mut Criterion) {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/fig11_obstacle_front.ron");
+    let system = System::new(Scenario::load(path).expect("shipped scenario")).expect("valid scenario");
+    let overrides = Overrides::default().with("seed", 1).expect("a declared parameter");
+    let settings = system.settings(&overrides).expect("valid settings");
+    let start = system.start(Start::Seeded(&settings)).expect("start").pose.array();
+    let model = system.motion_model(&overrides, None, &|_| {}).expect("the shipped model");
+    let planner = system.model_planner(model, settings).expect("a model planner");
+    let mut g = c.benchmark_group("model_search");
+    g.sample_size(10);
+    for weight in [1.0, 4.0] {
+        let r = planner.model_path(start, weight, 100_000, &|| false);
+        let t0 = Instant::now();
+        planner.model_path(start, weight, 100_000, &|| false);
+        println!(
+            "model_search/fig11_weight{weight}: {} expansions, reached {}, {} steps, {:.0} expansions/s",
+            r.expansions,
+            r.reached,
+            r.steps,
+            r.expansions as f64 / t0.elapsed().as_secs_f64()
+        );
+        g.bench_function(format!("fig11_weight{weight}_100k_expansions"), |b| {
+            b.iter(|| planner.model_path(start, weight, 100_000, &|| false))
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, plan, model_search);
 criterion_main!(benches);

@@ -63,6 +63,8 @@ struct Measured {
     label: String,
     steps: usize,
     reference: Option<usize>,
+    /// The same search at the planner's own weight and budget (model only, no physics).
+    weighted: Option<usize>,
     expansions: usize,
     seconds: f64,
 }
@@ -75,10 +77,12 @@ fn measure(spec: &BenchSpec, key: &mtran::bench::RunKey, steps: usize, a: &Args)
     let t0 = Instant::now();
     let limit = Duration::from_secs_f64(a.seconds);
     let r = planner.model_path(start.pose.array(), 1.0, a.expansions, &|| t0.elapsed() > limit);
+    let own = planner.model_path(start.pose.array(), planner.weight(), settings.model.max_expansions, &|| false);
     Ok(Measured {
         label: format!("{} seed {}", system.scenario.name, key.seed),
         steps,
         reference: r.reached.then_some(r.steps),
+        weighted: own.reached.then_some(own.steps),
         expansions: r.expansions,
         seconds: t0.elapsed().as_secs_f64(),
     })
@@ -123,7 +127,7 @@ fn main() {
         pool.install(|| solved.par_iter().map(|(k, steps)| measure(&spec, k, *steps, &a)).collect());
     let mut ratios = Vec::new();
     let mut unfinished = 0;
-    println!("run,path_steps,reference_steps,ratio,expansions,seconds");
+    println!("run,path_steps,reference_steps,ratio,weighted_steps,expansions,seconds");
     for m in &measured {
         match m {
             Ok(m) => {
@@ -134,11 +138,12 @@ fn main() {
                 }
                 let show = |v: Option<String>| v.unwrap_or_default();
                 println!(
-                    "{},{},{},{},{},{:.1}",
+                    "{},{},{},{},{},{},{:.1}",
                     m.label,
                     m.steps,
                     show(m.reference.map(|r| r.to_string())),
                     show(ratio.map(|x| format!("{x:.2}"))),
+                    show(m.weighted.map(|r| r.to_string())),
                     m.expansions,
                     m.seconds
                 );

@@ -8,7 +8,8 @@ use super::{MERGE_CELL, MERGE_HEADING_DEG, MERGE_HEIGHT};
 use super::{TRUSTED_SHARE, TRUSTED_SPREAD};
 use crate::lattice::{LatticeSettings, Primitive, cell_key, limits_of};
 use crate::settings::ModelSettings;
-use std::collections::{HashMap, HashSet};
+use rustc_hash::FxHashSet;
+use std::collections::HashMap;
 
 /// The lattice's mode of the start: no input has acted yet. After input `l` the mode is
 /// `1 + l`.
@@ -83,7 +84,7 @@ pub(super) struct Steps<M> {
     /// Per input, the situation it leads to.
     next: Vec<usize>,
     /// Steps seen to collide.
-    banned: HashSet<BanKey>,
+    banned: FxHashSet<BanKey>,
     /// [`crate::Lattice::limits`] of every primitive.
     pub(super) limits: (f64, f64, f64),
     /// The lattice's cells (and weight, budget) and the switching cost.
@@ -115,7 +116,7 @@ impl<M: MotionModel> Steps<M> {
             preds,
             repeat_preds,
             next,
-            banned: HashSet::new(),
+            banned: FxHashSet::default(),
             limits: (1.0, 1.0, 1.0),
             lattice: LatticeSettings {
                 weight: settings.weight,
@@ -368,7 +369,7 @@ impl<M: MotionModel> Steps<M> {
 
     /// Whether that step was seen to collide.
     pub(super) fn is_banned(&self, pose: [f64; 3], mode: usize, input: usize) -> bool {
-        self.banned.contains(&self.ban_key(pose, mode, input))
+        !self.banned.is_empty() && self.banned.contains(&self.ban_key(pose, mode, input))
     }
 
     /// Bans a step seen to collide.

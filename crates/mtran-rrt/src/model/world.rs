@@ -10,6 +10,11 @@ use crate::se2::Pose2;
 /// sample's swing). Fixed: it is the rounding of a measurement, not a trade-off.
 pub const HEIGHT_MARGIN: f64 = 0.02;
 
+/// How much farther apart than the sum of their radii the circles round two rectangles must
+/// be for [`BoxWorld::step_clear`] to call them apart without the separating-axis test: room
+/// for the rounding of either test, so that the answer is the test's own.
+const CIRCLE_SLACK: f64 = 1e-6;
+
 /// A box obstacle as the planner sees it from above.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct BoxObstacle {
@@ -142,10 +147,17 @@ impl BoxWorld {
             let reach = (r[0].abs().max(r[1].abs()) as f64).hypot(r[2].abs().max(r[3].abs()) as f64);
             let grow = self.body_radius + margin + pred.spread + reach * turn;
             let obb = Obb::of_rect(r, [from[0], from[1]], heading, grow);
+            let radius = obb.h[0].hypot(obb.h[1]);
             for o in &self.obstacles {
                 if (o.is_overhead() && pred.max_height + HEIGHT_MARGIN < o.underside)
                     || (overhead_only && !o.is_overhead())
                 {
+                    continue;
+                }
+                // The circles round the two rectangles apart (with room for rounding): the
+                // rectangles are too, and the obstacle's axes need not be worked out.
+                let apart = radius + o.size[0].hypot(o.size[1]) / 2.0 + CIRCLE_SLACK;
+                if (obb.c[0] - o.center[0]).hypot(obb.c[1] - o.center[1]) > apart {
                     continue;
                 }
                 if obb.overlaps(&Obb::of(o)) {
