@@ -151,6 +151,15 @@ pub fn cell_key(pose: [f64; 3], class: usize, settings: &LatticeSettings) -> Cel
     (x, y, h, class)
 }
 
+/// A [`CellKey`] in 16 bytes, as a search keeps it: each part saturated to 32 bits, so two
+/// cells share a key only more than 2^31 cells from the origin (far outside any bounds the
+/// settings allow).
+fn packed((x, y, h, class): CellKey) -> u128 {
+    let part = |v: i64| u128::from(v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32 as u32);
+    let class = u128::from(u32::try_from(class).unwrap_or(u32::MAX));
+    part(x) | part(y) << 32 | part(h) << 64 | class << 96
+}
+
 /// Searches `lattice` from `start` in `mode` to `goal`; `stop` is asked before every
 /// expansion.
 pub fn search(
@@ -168,11 +177,11 @@ pub fn search(
         let position = lattice.position_cost_to_go(*p).unwrap_or((dp - goal.position_tolerance).max(0.0) / vmax * cmin);
         turn.max(position)
     };
-    let cell = |p: &[f64; 3], c: usize| cell_key(*p, lattice.class(c), settings);
+    let cell = |p: &[f64; 3], c: usize| packed(cell_key(*p, lattice.class(c), settings));
     let mut nodes = vec![SNode { pose: start, mode, g: 0.0, parent: None }];
     let mut out = LatticeResult { explored: vec![(start, None)], ..Default::default() };
     // Per lattice cell reached: the least cost to it so far, and whether it was expanded.
-    let mut seen: FxHashMap<CellKey, (f64, bool)> = FxHashMap::default();
+    let mut seen: FxHashMap<u128, (f64, bool)> = FxHashMap::default();
     seen.insert(cell(&start, mode), (0.0, false));
     // Ordered by f, then by insertion (deterministic ties); f >= 0, so its bits order it.
     let mut open = BinaryHeap::new();

@@ -147,7 +147,7 @@ impl BoxWorld {
             let reach = (r[0].abs().max(r[1].abs()) as f64).hypot(r[2].abs().max(r[3].abs()) as f64);
             let grow = self.body_radius + margin + pred.spread + reach * turn;
             let obb = Obb::of_rect(r, [from[0], from[1]], heading, grow);
-            let radius = obb.h[0].hypot(obb.h[1]);
+            let radius = (obb.h[0] * obb.h[0] + obb.h[1] * obb.h[1]).sqrt();
             for o in &self.obstacles {
                 if (o.is_overhead() && pred.max_height + HEIGHT_MARGIN < o.underside)
                     || (overhead_only && !o.is_overhead())
@@ -156,8 +156,9 @@ impl BoxWorld {
                 }
                 // The circles round the two rectangles apart (with room for rounding): the
                 // rectangles are too, and the obstacle's axes need not be worked out.
-                let apart = radius + o.size[0].hypot(o.size[1]) / 2.0 + CIRCLE_SLACK;
-                if (obb.c[0] - o.center[0]).hypot(obb.c[1] - o.center[1]) > apart {
+                let apart = radius + (o.size[0] * o.size[0] + o.size[1] * o.size[1]).sqrt() / 2.0 + CIRCLE_SLACK;
+                let (dx, dy) = (obb.c[0] - o.center[0], obb.c[1] - o.center[1]);
+                if dx * dx + dy * dy > apart * apart {
                     continue;
                 }
                 if obb.overlaps(&Obb::of(o)) {
