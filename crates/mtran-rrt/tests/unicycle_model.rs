@@ -5,8 +5,8 @@
 mod example;
 
 use example::{Unicycle, plan, plan_with, planner};
-use mtran_rrt::model::{Execution, StepExecutor, Verdict};
-use mtran_rrt::{PlannerSettings, PlannerStatus};
+use mtran_rrt::model::{BoxObstacle, Execution, StepExecutor, Verdict};
+use mtran_rrt::{Events, Planner, PlannerSettings, PlannerStatus, Termination};
 
 #[test]
 fn the_model_planner_gets_the_unicycle_round_the_wall_repairing_and_discarding_on_the_way() {
@@ -236,4 +236,86 @@ fn a_goal_region_whose_middle_is_taken_is_reached_where_the_robot_fits() {
     let end = planned.data.vertices[*s.path.last().expect("a path")].state;
     let d = (end.x - 12.0).hypot(end.y);
     assert!((0.6..=1.0).contains(&d), "ends {d} u from the goal, outside the share the searches aim at");
+}
+
+/// The unicycle's executor, keeping a log of every execution: where it started and whether
+/// it was accepted.
+struct Logged<'a> {
+    unicycle: &'a Unicycle,
+    log: std::sync::Mutex<Vec<(mtran_rrt::Pose2, bool)>>,
+}
+
+impl StepExecutor<mtran_rrt::Pose2> for Logged<'_> {
+    type Observation = example::Trace;
+
+    fn execute(
+        &self,
+        from: &mtran_rrt::Pose2,
+        input: usize,
+        duration: f64,
+        stop: &dyn Fn() -> bool,
+    ) -> Execution<mtran_rrt::Pose2, example::Trace> {
+        let done = self.unicycle.execute(from, input, duration, stop);
+        let valid = matches!(done, Execution::Done { verdict: Verdict::Valid, .. });
+        self.log.lock().expect("the log").push((*from, valid));
+        done
+    }
+
+    fn pose(&self, state: &mtran_rrt::Pose2) -> mtran_rrt::Pose2 {
+        *state
+    }
+}
+
+#[test]
+fn a_walk_refused_step_after_step_where_it_stands_steps_back() {
+    // Rough ground across the whole field, unknown to the planner: from where the unicycle
+    // stands before it, every step it tries is refused. Past `max_escapes` refusals in a row
+    // the walk steps back instead of trying every input there.
+    let band = BoxObstacle { center: [3.0, 0.0], size: [1.0, 16.0], yaw_deg: 0.0, underside: 0.0 };
+    let unicycle = Unicycle { rough: Some(band), ..Unicycle::new(7) };
+    let longest_run_refused_in_place = |max_escapes: usize| {
+        let mut settings = PlannerSettings::default();
+        settings.model.max_escapes = max_escapes;
+        // Steps back enough for the whole walk (the default 8 are spent before its end).
+        settings.model.max_backtracks = 1000;
+        let logged = Logged { unicycle: &unicycle, log: Default::default() };
+        // The example's planner (`planner`), executing through the log.
+        let model = example::Learned::from_rollouts(&unicycle, 3, 2.0);
+        let goal = mtran_rrt::PoseGoal {
+            position: [12.0, 0.0],
+            heading_deg: 0.0,
+            position_tolerance: 1.0,
+            heading_tolerance_deg: 30.0,
+        };
+        settings.dt = 2.0;
+        settings.termination.max_iterations = 200;
+        settings.model.margin = 0.2;
+        let planned = mtran_rrt::model::ModelPlanner::new(&logged, model, unicycle.world.clone(), goal, settings)
+            .solve(
+                mtran_rrt::Pose2::new(0.0, 0.0, 0.0),
+                &Termination::iterations(200),
+                &mut Events::progress(&mut |_| {}),
+            );
+        assert_ne!(planned.solution.status, PlannerStatus::Exact, "the band closes the way");
+        let (mut longest, mut run, mut last) = (0, 0, None);
+        for &(from, valid) in logged.log.lock().expect("the log").iter() {
+            run = if valid {
+                0
+            } else if last == Some(from) {
+                run + 1
+            } else {
+                1
+            };
+            last = (!valid).then_some(from);
+            longest = usize::max(longest, run);
+        }
+        println!("max_escapes {max_escapes}: {:?}; longest run of refusals in place {longest}", planned.data.counts);
+        (longest, planned.data.count("backtracks").expect("a count"))
+    };
+    let (longest, backtracks) = longest_run_refused_in_place(2);
+    assert!(longest <= 3, "at most max_escapes + 1 refusals in a row where it stood, not {longest}");
+    assert!(backtracks >= 1, "it stepped back");
+    // With the default (16, more than the unicycle's nine inputs) every input is tried there.
+    let (longest, _) = longest_run_refused_in_place(16);
+    assert!(longest > 3, "{longest}");
 }

@@ -306,6 +306,11 @@ where
             {
                 continue;
             }
+            // Refused step after step where it stands: back to where the step that led
+            // here started, if that may be.
+            if w.plan.is_empty() && w.recovery.cornered() && self.backtrack(&mut w) {
+                continue;
+            }
             if w.plan.is_empty() {
                 match self.replan(&mut w, here, &aim, &stop) {
                     Replan::Planned => {}

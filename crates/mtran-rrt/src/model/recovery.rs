@@ -77,6 +77,14 @@ impl Recovery {
         }
     }
 
+    /// Whether more steps in a row than `max_escapes` were refused where the walk stands: a
+    /// place the model's checks let it plan from but physics lets nothing leave (say at the
+    /// bounds' edge, where every step carries the reference out midway), so that the walk
+    /// had better step back from it.
+    pub(super) fn cornered(&self) -> bool {
+        self.escaping > self.max_escapes
+    }
+
     /// Whether a search for the goal that ran out should be followed by one for a waypoint.
     fn wants_waypoint(&self) -> bool {
         self.astray || self.unreached > self.max_unreached
