@@ -357,7 +357,8 @@ pub const PARAMS: &[Param] = &[
         "",
         "",
         "Steps discarded in a row whose following searches do not count toward max_unreached (a discarded step \
-         is banned where it started, so the next search has one way fewer).",
+         is banned where it started, so the next search has one way fewer); past this many refused in a row \
+         where it stands, the walk steps back from there as from a dead end (max_backtracks).",
         model.max_escapes
     ),
     p!(
