@@ -152,8 +152,8 @@ pub fn cell_key(pose: [f64; 3], class: usize, settings: &LatticeSettings) -> Cel
 }
 
 /// A [`CellKey`] in 16 bytes, as a search keeps it: each part saturated to 32 bits, so two
-/// cells share a key only more than 2^31 cells from the origin (far outside any bounds the
-/// settings allow).
+/// cells share a key only more than 2^31 cells from the origin (2 x 10^8 u at the default
+/// 0.1 u cell, far beyond any field planned in).
 fn packed((x, y, h, class): CellKey) -> u128 {
     let part = |v: i64| u128::from(v.clamp(i64::from(i32::MIN), i64::from(i32::MAX)) as i32 as u32);
     let class = u128::from(u32::try_from(class).unwrap_or(u32::MAX));
