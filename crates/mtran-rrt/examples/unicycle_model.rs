@@ -208,6 +208,16 @@ pub fn plan(seed: u64) -> (Unicycle, Planned<State>) {
 /// patch, wheels that grip), with `settings` (their `dt`, `margin` and `max_iterations` set
 /// here).
 pub fn planner(unicycle: &Unicycle, settings: PlannerSettings) -> ModelPlanner<'_, State, Unicycle, Learned> {
+    planner_through(unicycle, unicycle, settings)
+}
+
+/// [`planner`], its steps executed by `executor` (the unicycle itself, or something that
+/// watches it).
+pub fn planner_through<'a, E: StepExecutor<State, Observation = Trace>>(
+    executor: &'a E,
+    unicycle: &Unicycle,
+    settings: PlannerSettings,
+) -> ModelPlanner<'a, State, E, Learned> {
     let model = Learned::from_rollouts(unicycle, 3, 2.0);
     let goal =
         PoseGoal { position: [12.0, 0.0], heading_deg: 0.0, position_tolerance: 1.0, heading_tolerance_deg: 30.0 };
@@ -217,7 +227,7 @@ pub fn planner(unicycle: &Unicycle, settings: PlannerSettings) -> ModelPlanner<'
         model: mtran_rrt::settings::ModelSettings { margin: 0.2, ..settings.model },
         ..settings
     };
-    ModelPlanner::new(unicycle, model, unicycle.world.clone(), goal, settings)
+    ModelPlanner::new(executor, model, unicycle.world.clone(), goal, settings)
 }
 
 /// Plans `unicycle` as [`plan`] does, with the [`planner`] of `settings`.

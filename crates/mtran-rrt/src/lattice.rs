@@ -214,21 +214,11 @@ pub fn search(
             let g2 = g + prim.cost;
             // Skipped where that cell was expanded or reached as cheaply already; else
             // entered at this cost once the step is valid.
-            match seen.entry(cell(&to, prim.next)) {
-                Entry::Occupied(e) if e.get().1 || e.get().0 <= g2 => continue,
-                Entry::Occupied(mut e) => {
-                    if !lattice.valid(pose, ctx, prim) {
-                        continue;
-                    }
-                    e.get_mut().0 = g2;
-                }
-                Entry::Vacant(e) => {
-                    if !lattice.valid(pose, ctx, prim) {
-                        continue;
-                    }
-                    e.insert((g2, false));
-                }
+            let entry = seen.entry(cell(&to, prim.next));
+            if matches!(&entry, Entry::Occupied(e) if e.get().1 || e.get().0 <= g2) || !lattice.valid(pose, ctx, prim) {
+                continue;
             }
+            entry.and_modify(|v| v.0 = g2).or_insert((g2, false));
             let j = nodes.len();
             nodes.push(SNode { pose: to, mode: prim.next, g: g2, parent: Some((i, *prim)) });
             out.explored.push((to, Some(i)));

@@ -4,7 +4,7 @@
 #[path = "../examples/unicycle_model.rs"]
 mod example;
 
-use example::{Unicycle, plan, plan_with, planner};
+use example::{Unicycle, plan, plan_with, planner, planner_through};
 use mtran_rrt::model::{BoxObstacle, Execution, StepExecutor, Verdict};
 use mtran_rrt::{Events, Planner, PlannerSettings, PlannerStatus, Termination};
 
@@ -279,23 +279,11 @@ fn a_walk_refused_step_after_step_where_it_stands_steps_back() {
         // Steps back enough for the whole walk (the default 8 are spent before its end).
         settings.model.max_backtracks = 1000;
         let logged = Logged { unicycle: &unicycle, log: Default::default() };
-        // The example's planner (`planner`), executing through the log.
-        let model = example::Learned::from_rollouts(&unicycle, 3, 2.0);
-        let goal = mtran_rrt::PoseGoal {
-            position: [12.0, 0.0],
-            heading_deg: 0.0,
-            position_tolerance: 1.0,
-            heading_tolerance_deg: 30.0,
-        };
-        settings.dt = 2.0;
-        settings.termination.max_iterations = 200;
-        settings.model.margin = 0.2;
-        let planned = mtran_rrt::model::ModelPlanner::new(&logged, model, unicycle.world.clone(), goal, settings)
-            .solve(
-                mtran_rrt::Pose2::new(0.0, 0.0, 0.0),
-                &Termination::iterations(200),
-                &mut Events::progress(&mut |_| {}),
-            );
+        let planned = planner_through(&logged, &unicycle, settings).solve(
+            mtran_rrt::Pose2::new(0.0, 0.0, 0.0),
+            &Termination::iterations(200),
+            &mut Events::progress(&mut |_| {}),
+        );
         assert_ne!(planned.solution.status, PlannerStatus::Exact, "the band closes the way");
         let (mut longest, mut run, mut last) = (0, 0, None);
         for &(from, valid) in logged.log.lock().expect("the log").iter() {

@@ -227,7 +227,7 @@ fn open_poses(world: &BoxWorld, n: [usize; 2], spec: &PoseGridSpec<'_>) -> Vec<b
     let mut open = vec![true; n[0] * n[1] * POSE_GRID_BINS];
     for o in world.obstacles.iter().filter(|o| !o.is_overhead()) {
         let ob = Obb::of(o);
-        let extent = reach + 0.5 * o.size[0].hypot(o.size[1]);
+        let extent = reach + o.half_diagonal();
         let lo = |i: usize| ((o.center[i] - extent - world.min[i]) / cell).floor().max(0.0) as usize;
         let hi = |i: usize| (((o.center[i] + extent - world.min[i]) / cell).ceil().max(0.0) as usize).min(n[i] - 1);
         for iy in lo(1)..=hi(1) {

@@ -204,7 +204,7 @@ impl BoxWorld {
         // reach from the reference: a pose farther than both from an obstacle's centre
         // cannot touch it.
         let boxes: Vec<(&BoxObstacle, Obb, f64)> =
-            self.obstacles.iter().map(|o| (o, Obb::of(o), o.size[0].hypot(o.size[1]) / 2.0)).collect();
+            self.obstacles.iter().map(|o| (o, Obb::of(o), o.half_diagonal())).collect();
         let headings: Vec<(f64, f64)> = (0..bins).map(|b| (b as f64 * bin).to_radians().sin_cos()).collect();
         let open = |p: [f64; 3], b: usize| {
             shrunk.iter().any(|(f, grow, far)| {

@@ -42,6 +42,11 @@ impl BoxObstacle {
         self.underside > 0.0
     }
 
+    /// The radius of the circle round its footprint (half its diagonal).
+    pub fn half_diagonal(&self) -> f64 {
+        self.size[0].hypot(self.size[1]) / 2.0
+    }
+
     /// Whether a robot `height` high passes under it.
     pub fn clears(&self, height: f64) -> bool {
         self.is_overhead() && self.underside > height
@@ -149,14 +154,12 @@ impl BoxWorld {
             let obb = Obb::of_rect(r, [from[0], from[1]], heading, grow);
             let radius = (obb.h[0] * obb.h[0] + obb.h[1] * obb.h[1]).sqrt();
             for o in &self.obstacles {
-                if (o.is_overhead() && pred.max_height + HEIGHT_MARGIN < o.underside)
-                    || (overhead_only && !o.is_overhead())
-                {
+                if o.clears(pred.max_height + HEIGHT_MARGIN) || (overhead_only && !o.is_overhead()) {
                     continue;
                 }
                 // The circles round the two rectangles apart (with room for rounding): the
                 // rectangles are too, and the obstacle's axes need not be worked out.
-                let apart = radius + (o.size[0] * o.size[0] + o.size[1] * o.size[1]).sqrt() / 2.0 + CIRCLE_SLACK;
+                let apart = radius + o.half_diagonal() + CIRCLE_SLACK;
                 let (dx, dy) = (obb.c[0] - o.center[0], obb.c[1] - o.center[1]);
                 if dx * dx + dy * dy > apart * apart {
                     continue;
