@@ -416,6 +416,7 @@ def plan(
     physics_rollouts: Optional[int] = None,
     physics_after: Optional[int] = None,
     physics_after_seconds: Optional[float] = None,
+    improve_weight: Optional[float] = None,
 ) -> PlanResult: ...
 
 def plan_changing_shape(

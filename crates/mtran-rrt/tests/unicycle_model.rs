@@ -307,3 +307,54 @@ fn a_walk_refused_step_after_step_where_it_stands_steps_back() {
     let (longest, _) = longest_run_refused_in_place(16);
     assert!(longest > 3, "{longest}");
 }
+
+#[test]
+fn a_second_walk_at_a_lower_weight_keeps_the_shorter_path_within_the_runs_limits() {
+    // The first walk searches greedily (weight 8); the second walks the problem again from
+    // the start with plain A* (improve_weight 1) and is kept where it ends shorter. With the
+    // slip of seed 4 it does (with seed 7's, the slip makes the second as long as the first,
+    // and it stops once it cannot end shorter).
+    let mut greedy = PlannerSettings::default();
+    greedy.model.weight = 8.0;
+    greedy.model.improve_weight = 0.0;
+    let (_, one) = plan_with(Unicycle::new(4), greedy);
+    let improving = PlannerSettings { model: mtran_rrt::settings::ModelSettings { improve_weight: 1.0, ..greedy.model }, ..greedy };
+    let (unicycle, two) = plan_with(Unicycle::new(4), improving);
+    let (a, b) = (&one.solution, &two.solution);
+    println!("one walk: {} steps, {} executions; two: {} steps, {} executions, {:?}", a.path.len() - 1, a.rollouts, b.path.len() - 1, b.rollouts, two.data.counts);
+    assert_eq!(a.status, PlannerStatus::Exact);
+    assert_eq!(b.status, PlannerStatus::Exact);
+    assert_eq!(one.data.count("improve_rollouts"), None, "one walk only");
+    let extra = two.data.count("improve_rollouts").expect("the second walk's executions");
+    // The first walk is the same walk; the run's executions are both walks'.
+    assert!(extra > 0);
+    assert_eq!(b.rollouts, a.rollouts + extra);
+    assert_eq!(b.iterations, a.iterations + extra);
+    // The second walk's path is kept, and it is shorter.
+    assert_eq!(two.data.count("improved"), Some(1), "{:?}", two.data.counts);
+    assert!(b.path.len() < a.path.len(), "{} against {} steps", b.path.len() - 1, a.path.len() - 1);
+    // It is what was executed: its inputs again from the start give its states, in the goal.
+    let mut at = two.data.vertices[0].state;
+    for &v in &b.path[1..] {
+        let input = two.data.vertices[v].input.expect("a path step has an input");
+        match unicycle.execute(&at, input, 2.0, &|| false) {
+            Execution::Done { state, verdict: Verdict::Valid, .. } => {
+                assert_eq!(state, two.data.vertices[v].state);
+                at = state;
+            }
+            _ => panic!("step to vertex {v} no longer valid"),
+        }
+    }
+    assert!(at.x > 10.5, "ends near the goal: {at:?}");
+    // The run's iteration limit counts both walks: with two executions to spare after the
+    // first, the second stops there and the first walk's path is kept.
+    let limit = a.rollouts + 2;
+    let capped = planner(&unicycle, improving).solve(
+        mtran_rrt::Pose2::new(0.0, 0.0, 0.0),
+        &Termination::iterations(limit),
+        &mut Events::progress(&mut |_| {}),
+    );
+    assert!(capped.solution.rollouts <= limit, "{} executions, the limit is {limit}", capped.solution.rollouts);
+    assert_eq!(capped.solution.path.len(), a.path.len());
+    assert_eq!(capped.data.count("improved"), Some(0));
+}

@@ -26,6 +26,11 @@ use std::time::{Duration, Instant};
 /// of a wall, a cell beyond a thin wall only makes the check more lenient.
 pub(super) const NO_WAY_RADIUS: f64 = 1.5;
 
+/// The share of the first walk's steps that the second walk's plan to the goal must keep
+/// within to go on ([`ModelPlanner::improve`]): executed paths were about a tenth longer
+/// than the plans they started from.
+pub const IMPROVE_SHARE: f64 = 0.9;
+
 /// The model planner of one problem: the model (it learns as it plans), the lattice made of
 /// it, the executor every step goes through, the world the steps are checked against and
 /// the goal. Plan with [`Planner::solve`].
@@ -87,9 +92,17 @@ pub(super) struct Walk<S> {
     pub(super) no_way: Option<String>,
     /// The vertices a physics search has started from.
     pub(super) physics_tried: HashSet<usize>,
+    /// Executions made by the walks before this one in the same run (the limits count them
+    /// all).
+    pub(super) before: usize,
 }
 
 impl<S> Walk<S> {
+    /// Executions made in the run so far, this walk's and the walks' before it.
+    pub(super) fn run_rollouts(&self) -> usize {
+        self.before + self.rollouts
+    }
+
     /// The lattice mode of vertex `v`: after the input that led to it (the start's mode at
     /// the root).
     pub(super) fn mode_of(&self, v: usize) -> usize {
@@ -248,8 +261,21 @@ where
     /// limit stops it: `termination` (asked every executed step, every expansion of a search
     /// and, through `stop`, every moment of an execution), `max_iterations` executions,
     /// `max_rollouts`, `max_nodes` vertices.
-    fn walk(&mut self, start: S, termination: &Termination, events: &mut Events<'_>) -> Planned<S> {
-        let t0 = Instant::now();
+    ///
+    /// The run started at `t0`, and walks before this one made `before` executions (the
+    /// time and iteration limits count from the run's start). Where `beat` is given (a path
+    /// of so many steps is known), the walk stops as soon as it cannot end shorter: its
+    /// steps so far and the fewest the heuristic's grid allows from where it stands reach
+    /// `beat`, or it has executed `beat` steps more than that.
+    fn walk(
+        &mut self,
+        start: S,
+        termination: &Termination,
+        events: &mut Events<'_>,
+        t0: Instant,
+        before: usize,
+        beat: Option<usize>,
+    ) -> Planned<S> {
         let stop = || termination.interrupted(t0);
         let goal = self.goal;
         let aim = self.aim();
@@ -274,6 +300,7 @@ where
             stats: ModelStats { primitives: self.steps.primitive_count(), ..Default::default() },
             no_way: None,
             physics_tried: HashSet::new(),
+            before,
         };
         w.no_way = self.no_way(&aim, from);
         let reason = loop {
@@ -285,8 +312,11 @@ where
                     f(i)
                 }
             };
-            let spent = |rollouts: usize| termination.check(rollouts, t0).is_some();
+            let spent = |rollouts: usize| termination.check(before + rollouts, t0).is_some();
             let here = self.here(&w);
+            if beat.is_some_and(|n| self.cannot_beat(&w, here, n)) {
+                break Stop::Iterations;
+            }
             if let Some(reason) = self.limit_reached(&w, here, &stop, termination, t0) {
                 // Stuck on the steps the model trusts (going round in circles on them, say):
                 // once, plan on from the vertex nearest the goal with every step valid in
@@ -325,6 +355,11 @@ where
                     Replan::Exhausted if self.physics_search(&mut w, &stop, &spent, &mut on_step) => continue,
                     Replan::Exhausted => break Stop::Exhausted,
                 }
+                // A walk that must beat a known path stops where its own plan to the goal
+                // is not shorter.
+                if beat.is_some_and(|n| self.plan_cannot_beat(&w, &aim, n)) {
+                    break Stop::Iterations;
+                }
             }
             if !self.execute(&mut w, here, &stop, &mut on_step) {
                 continue;
@@ -334,9 +369,9 @@ where
                 w.headway.saw(grid, &goal, p, w.at, w.rollouts);
             }
             (events.progress)(&Progress {
-                iterations: w.rollouts,
+                iterations: w.run_rollouts(),
                 nodes: w.data.vertices.len(),
-                rollouts: w.rollouts,
+                rollouts: w.run_rollouts(),
                 best_distance: goal.errors(p[0], p[1], p[2]).0,
                 elapsed: t0.elapsed(),
             });
@@ -458,6 +493,67 @@ where
         Planned { solution, data: w.data }
     }
 
+    /// Whether a walk that must end in fewer than `beat` steps cannot any more: the steps from
+    /// the start to where it stands and the fewest the heuristic's grid allows from `here`
+    /// (its cost-to-go at the fastest step's pace, one step spared for the aim's share of
+    /// the region) make `beat`, or it has executed `beat` steps more than the path has.
+    fn cannot_beat(&self, w: &Walk<S>, here: [f64; 3], beat: usize) -> bool {
+        let depth = w.data.path_to(w.at).len() - 1;
+        let dt = self.steps.model.step_duration();
+        let to_go = self.goal_grid.as_ref().map_or(0.0, |g| g.at(here[0], here[1]));
+        let fewest = if to_go.is_finite() { (to_go / dt).floor().max(1.0) as usize - 1 } else { usize::MAX / 2 };
+        depth + fewest >= beat || w.rollouts >= depth + beat
+    }
+
+    /// Whether the walk's plan, where it ends in `aim`, leads there in more than
+    /// [`IMPROVE_SHARE`] of `beat` steps, counting the steps from the start to where the walk
+    /// stands: executed, a plan drifts and is repaired, so one that saves less is unlikely to
+    /// end shorter.
+    fn plan_cannot_beat(&self, w: &Walk<S>, aim: &PoseGoal, beat: usize) -> bool {
+        let Some(end) = w.plan.back().map(|s| s.to) else { return false };
+        let steps = w.data.path_to(w.at).len() - 1 + w.plan.len();
+        aim.contains(end[0], end[1], end[2]) && steps as f64 > IMPROVE_SHARE * beat as f64
+    }
+
+    /// After a walk that reached the goal, the problem walked again from `start` with the
+    /// searches weighted [`ModelSettings::improve_weight`] (nearer the shortest on the
+    /// model, and slower to find), where that is below the walk's own weight: the second
+    /// walk stops once it cannot end shorter ([`ModelPlanner::cannot_beat`]) or a limit of
+    /// the run is reached, and the shorter of the two exact paths is kept. The counts of
+    /// executions and times are the run's, both walks together; `improve_rollouts` says how
+    /// many executions the second took, `improved` whether its path was kept.
+    ///
+    /// [`ModelSettings::improve_weight`]: crate::settings::ModelSettings::improve_weight
+    fn improve(
+        &mut self,
+        first: Planned<S>,
+        start: S,
+        termination: &Termination,
+        events: &mut Events<'_>,
+        t0: Instant,
+    ) -> Planned<S> {
+        let weight = self.settings.model.improve_weight;
+        if first.solution.status != PlannerStatus::Exact || weight <= 0.0 || weight >= self.weight() {
+            return first;
+        }
+        let steps = first.solution.path.len() - 1;
+        let saved = self.steps.reweight(weight);
+        let mut progress = Events::progress(&mut *events.progress);
+        let second = self.walk(start, termination, &mut progress, t0, first.solution.rollouts, Some(steps));
+        self.steps.restore_weight(saved);
+        let extra = second.solution.rollouts;
+        let better = second.solution.status == PlannerStatus::Exact && second.solution.path.len() < first.solution.path.len();
+        let (mut kept, other) = if better { (second, first) } else { (first, second) };
+        let s = &mut kept.solution;
+        s.rollouts += other.solution.rollouts;
+        s.iterations += other.solution.iterations;
+        s.propagation_time += other.solution.propagation_time;
+        s.elapsed = t0.elapsed();
+        kept.data.counts.push(("improve_rollouts".to_string(), extra));
+        kept.data.counts.push(("improved".to_string(), usize::from(better)));
+        kept
+    }
+
     /// Why the walk ends at `here`, if it does: the goal reached, `stop()` (deadline or
     /// cancel), `termination`'s iteration limit, or a limit on executions, rollouts or nodes.
     fn limit_reached(
@@ -471,7 +567,7 @@ where
         if self.goal.contains(here[0], here[1], here[2]) {
             return Some(Stop::Solved);
         }
-        if let Some(s) = stop().or_else(|| termination.check(w.rollouts, t0)) {
+        if let Some(s) = stop().or_else(|| termination.check(w.run_rollouts(), t0)) {
             return Some(s);
         }
         if let Some(s) = self.count_limit(w) {
@@ -490,9 +586,9 @@ where
     /// The limit on executions, rollouts or vertices the walk has reached, if any.
     pub(super) fn count_limit(&self, w: &Walk<S>) -> Option<Stop> {
         let t = &self.settings.termination;
-        if w.rollouts >= t.max_iterations {
+        if w.run_rollouts() >= t.max_iterations {
             Some(Stop::Iterations)
-        } else if w.rollouts >= t.max_rollouts {
+        } else if w.run_rollouts() >= t.max_rollouts {
             Some(Stop::Rollouts)
         } else if w.data.vertices.len() >= t.max_nodes {
             Some(Stop::Nodes)
@@ -502,7 +598,7 @@ where
     }
 }
 
-impl<S, E, M> Planner<S> for ModelPlanner<'_, S, E, M>
+impl<S: Clone, E, M> Planner<S> for ModelPlanner<'_, S, E, M>
 where
     E: StepExecutor<S>,
     M: MotionModel<Observation = E::Observation>,
@@ -516,6 +612,8 @@ where
     }
 
     fn solve(&mut self, start: S, termination: &Termination, events: &mut Events<'_>) -> Planned<S> {
-        self.walk(start, termination, events)
+        let t0 = Instant::now();
+        let first = self.walk(start.clone(), termination, events, t0, 0, None);
+        self.improve(first, start, termination, events, t0)
     }
 }

@@ -182,6 +182,26 @@ impl<M: MotionModel> Steps<M> {
             || (0..self.model.inputs()).any(|l| self.repeat_preds[l].is_some_and(|p| !trusted(&p) && valid_always(&p)))
     }
 
+    /// Prepares the steps for another walk of the same run: the trust rule as at the start
+    /// (not loosened) and the searches weighted `weight`; gives back the weight and whether
+    /// it was derived, for [`Steps::restore_weight`]. What the model learnt and the steps
+    /// banned stay.
+    pub(super) fn reweight(&mut self, weight: f64) -> (f64, bool) {
+        if self.loose {
+            self.loose = false;
+            self.primitives = self.select_primitives(self.overhead);
+            self.refresh_limits();
+        }
+        let saved = (self.lattice.weight, self.derived);
+        (self.lattice.weight, self.derived) = (weight, false);
+        saved
+    }
+
+    /// Puts back the weight [`Steps::reweight`] gave back.
+    pub(super) fn restore_weight(&mut self, (weight, derived): (f64, bool)) {
+        (self.lattice.weight, self.derived) = (weight, derived);
+    }
+
     /// Whether the trust rule has been loosened.
     pub(super) fn is_loose(&self) -> bool {
         self.loose

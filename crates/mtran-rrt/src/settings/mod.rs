@@ -152,6 +152,9 @@ pub struct ModelSettings {
     pub physics_after: usize,
     /// Seconds without progress after which the walk runs a physics search.
     pub physics_after_seconds: f64,
+    /// The weight of a second walk from the start once the first has reached the goal,
+    /// kept where its path is shorter (0, or not below the first walk's weight: none).
+    pub improve_weight: f64,
 }
 
 impl Default for PlannerSettings {
@@ -203,6 +206,7 @@ impl Default for PlannerSettings {
                 physics_rollouts: 0,
                 physics_after: 0,
                 physics_after_seconds: 0.0,
+                improve_weight: 0.0,
             },
         };
         for p in PARAMS {

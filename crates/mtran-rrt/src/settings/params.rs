@@ -518,4 +518,18 @@ pub const PARAMS: &[Param] = &[
          depend on how fast the machine is).",
         model.physics_after_seconds
     ),
+    p!(
+        improve_weight,
+        Model,
+        Float,
+        4.0,
+        Range::closed(0.0, 100.0),
+        "",
+        "0: off",
+        "Once the walk has reached the goal, the problem is walked again from the start with the searches \
+         weighted this (nearer the shortest path on the model, slower to find), where that is below the first \
+         walk's weight; the second walk stops as soon as it cannot end in fewer steps, and the shorter of the two \
+         exact paths is kept (counts improve_rollouts and improved). 0: one walk.",
+        model.improve_weight
+    ),
 ];
