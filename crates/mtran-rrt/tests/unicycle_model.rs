@@ -318,10 +318,18 @@ fn a_second_walk_at_a_lower_weight_keeps_the_shorter_path_within_the_runs_limits
     greedy.model.weight = 8.0;
     greedy.model.improve_weight = 0.0;
     let (_, one) = plan_with(Unicycle::new(4), greedy);
-    let improving = PlannerSettings { model: mtran_rrt::settings::ModelSettings { improve_weight: 1.0, ..greedy.model }, ..greedy };
+    let improving =
+        PlannerSettings { model: mtran_rrt::settings::ModelSettings { improve_weight: 1.0, ..greedy.model }, ..greedy };
     let (unicycle, two) = plan_with(Unicycle::new(4), improving);
     let (a, b) = (&one.solution, &two.solution);
-    println!("one walk: {} steps, {} executions; two: {} steps, {} executions, {:?}", a.path.len() - 1, a.rollouts, b.path.len() - 1, b.rollouts, two.data.counts);
+    println!(
+        "one walk: {} steps, {} executions; two: {} steps, {} executions, {:?}",
+        a.path.len() - 1,
+        a.rollouts,
+        b.path.len() - 1,
+        b.rollouts,
+        two.data.counts
+    );
     assert_eq!(a.status, PlannerStatus::Exact);
     assert_eq!(b.status, PlannerStatus::Exact);
     assert_eq!(one.data.count("improve_rollouts"), None, "one walk only");

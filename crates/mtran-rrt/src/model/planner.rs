@@ -542,7 +542,8 @@ where
         let second = self.walk(start, termination, &mut progress, t0, first.solution.rollouts, Some(steps));
         self.steps.restore_weight(saved);
         let extra = second.solution.rollouts;
-        let better = second.solution.status == PlannerStatus::Exact && second.solution.path.len() < first.solution.path.len();
+        let better =
+            second.solution.status == PlannerStatus::Exact && second.solution.path.len() < first.solution.path.len();
         let (mut kept, other) = if better { (second, first) } else { (first, second) };
         let s = &mut kept.solution;
         s.rollouts += other.solution.rollouts;

@@ -522,14 +522,16 @@ pub const PARAMS: &[Param] = &[
         improve_weight,
         Model,
         Float,
-        4.0,
+        0.0,
         Range::closed(0.0, 100.0),
         "",
         "0: off",
         "Once the walk has reached the goal, the problem is walked again from the start with the searches \
          weighted this (nearer the shortest path on the model, slower to find), where that is below the first \
          walk's weight; the second walk stops as soon as it cannot end in fewer steps, and the shorter of the two \
-         exact paths is kept (counts improve_rollouts and improved). 0: one walk.",
+         exact paths is kept (counts improve_rollouts and improved). Off (0) by default: with 4, the held-out \
+         problems' paths were 21 steps against 24 (median) and 1.39x the plain A* path on the model against \
+         1.54x, but the median run took 5.9 s against 3.2 s (BENCHMARKS.md).",
         model.improve_weight
     ),
 ];

@@ -41,6 +41,7 @@ fn value(rng: &mut ChaCha8Rng, name: &str) -> Option<Value> {
         "route_clearance" => Value::Float(rng.random_range(0.0..=3.0)),
         "stuck_steps" => Value::Int(rng.random_range(5..=100)),
         "threads" => Value::Int(rng.random_range(1..=3)),
+        "improve_weight" => Value::Float(rng.random_range(0.0..=8.0)),
         _ => return None,
     })
 }
