@@ -40,7 +40,8 @@ pub trait Planner<S> {
     /// Whether the path is streamed as it grows ([`Events::on_step`]; the model planner:
     /// every step is executed before it joins); the RRT's path is only known at the end. A
     /// walk that goes on from another branch (a step back from a dead end, a physics search
-    /// that ends beside the walk's place) leaves what was streamed behind, so a caller
+    /// that ends beside the walk's place) leaves what was streamed behind, and a second walk
+    /// whose path is kept (the model planner's `improve_weight`) streams nothing, so a caller
     /// compares the stream with the returned path.
     fn path_only_grows(&self) -> bool {
         false

@@ -26,9 +26,10 @@ use std::time::{Duration, Instant};
 /// of a wall, a cell beyond a thin wall only makes the check more lenient.
 pub(super) const NO_WAY_RADIUS: f64 = 1.5;
 
-/// The share of the first walk's steps that the second walk's plan to the goal must keep
-/// within to go on ([`ModelPlanner::improve`]): executed paths were about a tenth longer
-/// than the plans they started from.
+/// The share of the first walk's steps that the second walk's plan to the goal (steps
+/// already executed included) must keep within for the second walk to go on (with
+/// [`ModelSettings::improve_weight`](crate::settings::ModelSettings::improve_weight)):
+/// executed paths were about a tenth longer than the plans they started from.
 pub const IMPROVE_SHARE: f64 = 0.9;
 
 /// The model planner of one problem: the model (it learns as it plans), the lattice made of
@@ -101,6 +102,16 @@ impl<S> Walk<S> {
     /// Executions made in the run so far, this walk's and the walks' before it.
     pub(super) fn run_rollouts(&self) -> usize {
         self.before + self.rollouts
+    }
+
+    /// Steps from the start to the vertex the walk stands at.
+    pub(super) fn depth(&self) -> usize {
+        let mut at = self.at;
+        let mut depth = 0;
+        while let Some(p) = self.data.vertices[at].parent {
+            (at, depth) = (p, depth + 1);
+        }
+        depth
     }
 
     /// The lattice mode of vertex `v`: after the input that led to it (the start's mode at
@@ -264,9 +275,9 @@ where
     ///
     /// The run started at `t0`, and walks before this one made `before` executions (the
     /// time and iteration limits count from the run's start). Where `beat` is given (a path
-    /// of so many steps is known), the walk stops as soon as it cannot end shorter: its
-    /// steps so far and the fewest the heuristic's grid allows from where it stands reach
-    /// `beat`, or it has executed `beat` steps more than that.
+    /// of so many steps is known), the walk stops as soon as it cannot end shorter
+    /// ([`ModelPlanner::cannot_beat`] where it stands, [`ModelPlanner::plan_cannot_beat`]
+    /// after each search).
     fn walk(
         &mut self,
         start: S,
@@ -314,7 +325,7 @@ where
             };
             let spent = |rollouts: usize| termination.check(before + rollouts, t0).is_some();
             let here = self.here(&w);
-            if beat.is_some_and(|n| self.cannot_beat(&w, here, n)) {
+            if beat.is_some_and(|n| !goal.contains(here[0], here[1], here[2]) && self.cannot_beat(&w, here, n)) {
                 break Stop::Iterations;
             }
             if let Some(reason) = self.limit_reached(&w, here, &stop, termination, t0) {
@@ -493,15 +504,19 @@ where
         Planned { solution, data: w.data }
     }
 
-    /// Whether a walk that must end in fewer than `beat` steps cannot any more: the steps from
-    /// the start to where it stands and the fewest the heuristic's grid allows from `here`
-    /// (its cost-to-go at the fastest step's pace, one step spared for the aim's share of
-    /// the region) make `beat`, or it has executed `beat` steps more than the path has.
+    /// Whether a walk that must end in fewer than `beat` steps, standing at `here` outside
+    /// the goal region, cannot any more: the steps from the start to where it stands and
+    /// the fewest the heuristic's grid allows from `here` make `beat`, or it has executed
+    /// `beat` steps more than its path has. The fewest is the grid's cost-to-go at the
+    /// fastest step's pace, less one step, and none in a cell the grid has no way from
+    /// (within its clearance of a wall, say, where the walk may still stand); not a strict
+    /// bound (the grid is 8-connected and measured to the aim, a share of the region), so a
+    /// walk that would have ended a step or so shorter may be stopped.
     fn cannot_beat(&self, w: &Walk<S>, here: [f64; 3], beat: usize) -> bool {
-        let depth = w.data.path_to(w.at).len() - 1;
+        let depth = w.depth();
         let dt = self.steps.model.step_duration();
         let to_go = self.goal_grid.as_ref().map_or(0.0, |g| g.at(here[0], here[1]));
-        let fewest = if to_go.is_finite() { (to_go / dt).floor().max(1.0) as usize - 1 } else { usize::MAX / 2 };
+        let fewest = if to_go.is_finite() { ((to_go / dt).floor() as usize).saturating_sub(1) } else { 0 };
         depth + fewest >= beat || w.rollouts >= depth + beat
     }
 
@@ -511,7 +526,7 @@ where
     /// end shorter.
     fn plan_cannot_beat(&self, w: &Walk<S>, aim: &PoseGoal, beat: usize) -> bool {
         let Some(end) = w.plan.back().map(|s| s.to) else { return false };
-        let steps = w.data.path_to(w.at).len() - 1 + w.plan.len();
+        let steps = w.depth() + w.plan.len();
         aim.contains(end[0], end[1], end[2]) && steps as f64 > IMPROVE_SHARE * beat as f64
     }
 
@@ -519,9 +534,11 @@ where
     /// searches weighted [`ModelSettings::improve_weight`] (nearer the shortest on the
     /// model, and slower to find), where that is below the walk's own weight: the second
     /// walk stops once it cannot end shorter ([`ModelPlanner::cannot_beat`]) or a limit of
-    /// the run is reached, and the shorter of the two exact paths is kept. The counts of
-    /// executions and times are the run's, both walks together; `improve_rollouts` says how
-    /// many executions the second took, `improved` whether its path was kept.
+    /// the run is reached, and the shorter of the two exact paths is kept, with its walk's
+    /// tree, discarded steps and counts. The solution's executions, iterations and times are
+    /// the run's, both walks together (its `trapped` is the kept walk's);
+    /// `improve_rollouts` says how many executions the second walk took, `improved` whether
+    /// its path was kept.
     ///
     /// [`ModelSettings::improve_weight`]: crate::settings::ModelSettings::improve_weight
     fn improve(

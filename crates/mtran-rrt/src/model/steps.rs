@@ -171,10 +171,8 @@ impl<M: MotionModel> Steps<M> {
         if self.loose {
             return false;
         }
-        self.loose = true;
         let before = self.primitive_count();
-        self.primitives = self.select_primitives(self.overhead);
-        self.refresh_limits();
+        self.set_loose(true);
         if self.derived {
             self.derive_weight();
         }
@@ -188,13 +186,19 @@ impl<M: MotionModel> Steps<M> {
     /// banned stay.
     pub(super) fn reweight(&mut self, weight: f64) -> (f64, bool) {
         if self.loose {
-            self.loose = false;
-            self.primitives = self.select_primitives(self.overhead);
-            self.refresh_limits();
+            self.set_loose(false);
         }
         let saved = (self.lattice.weight, self.derived);
         (self.lattice.weight, self.derived) = (weight, false);
         saved
+    }
+
+    /// Sets the trust rule (`loose`: every step valid in all its samples is searched) and
+    /// selects the primitives and limits again by it.
+    fn set_loose(&mut self, loose: bool) {
+        self.loose = loose;
+        self.primitives = self.select_primitives(self.overhead);
+        self.refresh_limits();
     }
 
     /// Puts back the weight [`Steps::reweight`] gave back.
