@@ -159,6 +159,19 @@ def test_the_model_planner_is_the_default_and_counts_its_work() -> None:
     assert json.loads(other.to_json())["start"] != json.loads(r.to_json())["start"]
 
 
+def test_a_second_walk_is_kept_where_it_is_shorter_and_its_work_is_counted() -> None:
+    s = mtran.Scenario.load(SCENARIOS / "open_field.ron")
+    one = mtran.plan(s, seed=3)
+    two = mtran.plan(s, seed=3, improve_weight=4)
+    assert one.status == two.status == "exact"
+    assert "improved" not in one.counts
+    # The first walk is the same; the run's executions are both walks'.
+    assert two.counts["rollouts"] == one.counts["rollouts"] + two.counts["improve_rollouts"]
+    # Here the second walk's path is kept: 5 steps against 7.
+    assert two.counts["improved"] == 1
+    assert len(two.path) < len(one.path)
+
+
 SMALL_INPUTS = {
     "axes": [
         {"name": "alpha", "choices": {"Tied": {"params": ["alpha1", "alpha2", "alpha3", "alpha4"], "values": [[10]]}}},
