@@ -124,6 +124,16 @@ impl<S> PlannerData<S> {
         self.vertices.iter().enumerate().filter_map(|(i, v)| Some((v.parent?, i, v.input?)))
     }
 
+    /// Steps from the start to vertex `end` (one fewer than [`PlannerData::path_to`]'s
+    /// vertices, without building the path).
+    pub fn depth(&self, end: usize) -> usize {
+        let (mut at, mut depth) = (end, 0);
+        while let Some(p) = self.vertices[at].parent {
+            (at, depth) = (p, depth + 1);
+        }
+        depth
+    }
+
     /// Vertex indices from the start to `end`.
     pub fn path_to(&self, end: usize) -> Vec<usize> {
         let mut path = vec![end];

@@ -104,16 +104,6 @@ impl<S> Walk<S> {
         self.before + self.rollouts
     }
 
-    /// Steps from the start to the vertex the walk stands at.
-    pub(super) fn depth(&self) -> usize {
-        let mut at = self.at;
-        let mut depth = 0;
-        while let Some(p) = self.data.vertices[at].parent {
-            (at, depth) = (p, depth + 1);
-        }
-        depth
-    }
-
     /// The lattice mode of vertex `v`: after the input that led to it (the start's mode at
     /// the root).
     pub(super) fn mode_of(&self, v: usize) -> usize {
@@ -513,7 +503,7 @@ where
     /// bound (the grid is 8-connected and measured to the aim, a share of the region), so a
     /// walk that would have ended a step or so shorter may be stopped.
     fn cannot_beat(&self, w: &Walk<S>, here: [f64; 3], beat: usize) -> bool {
-        let depth = w.depth();
+        let depth = w.data.depth(w.at);
         let dt = self.steps.model.step_duration();
         let to_go = self.goal_grid.as_ref().map_or(0.0, |g| g.at(here[0], here[1]));
         let fewest = if to_go.is_finite() { ((to_go / dt).floor() as usize).saturating_sub(1) } else { 0 };
@@ -526,7 +516,7 @@ where
     /// end shorter.
     fn plan_cannot_beat(&self, w: &Walk<S>, aim: &PoseGoal, beat: usize) -> bool {
         let Some(end) = w.plan.back().map(|s| s.to) else { return false };
-        let steps = w.depth() + w.plan.len();
+        let steps = w.data.depth(w.at) + w.plan.len();
         aim.contains(end[0], end[1], end[2]) && steps as f64 > IMPROVE_SHARE * beat as f64
     }
 
