@@ -28,6 +28,8 @@ def learn(
     stance_values: Optional[Sequence[float]] = None,
     veer_deg: float = 10.0,
     low_height: float = 1.2,
+    max_amplitude: float = 30.0,
+    max_rise: float = 1.0,
     threads: int = 0,
     executor: Optional[str] = None,
 ) -> dict[str, Any]:
@@ -48,7 +50,10 @@ def learn(
     the first six; the veers, forward on an arc of about ``veer_deg`` per step, the low
     crawls, forward or across under ``low_height`` u when held, and the spins, turning where
     the robot stands, are learned in the flat stance only); ``stance_values``
-    are the offsets tried on every stance group (default -30, 0, 30 deg).
+    are the offsets tried on every stance group (default -30, 0, 30 deg). ``max_amplitude`` is
+    the largest joint amplitude searched, and how far an offset that is not the stance may move
+    from its hold value (degrees, at most 90); a gait whose highest point rises more than
+    ``max_rise`` u above its stance's at rest pays for it in its score.
 
     ``executor``: ``None`` or ``"local"`` runs every search here, on ``threads`` threads (0:
     one per core); ``"ray"`` finds the stances here, sends each stance and behaviour's search
@@ -69,6 +74,8 @@ def learn(
         stance_values=stance_values,
         veer_deg=veer_deg,
         low_height=low_height,
+        max_amplitude=max_amplitude,
+        max_rise=max_rise,
         threads=threads,
     )
     if executor == "ray":

@@ -196,6 +196,8 @@ class Rollout:
     @property
     def max_height(self) -> float: ...
     @property
+    def gait_height(self) -> float: ...
+    @property
     def bond_changes(self) -> list[dict[str, Any]]: ...
     @property
     def final_pose(self) -> _Pose: ...
@@ -445,6 +447,8 @@ def _learn(
     stance_values: Optional[Sequence[float]] = None,
     veer_deg: float = 10.0,
     low_height: float = 1.2,
+    max_amplitude: float = 30.0,
+    max_rise: float = 1.0,
     threads: int = 0,
     list_tasks: bool = False,
     task: Optional[str] = None,

@@ -26,7 +26,7 @@ fn behaviour(name: &str) -> PyResult<Behaviour> {
 /// (`mtran::learn::learn_task`): how `mtran.learn` spreads the searches over Ray.
 #[pyfunction]
 #[pyo3(signature = (robot, out, *, seed = 1, generations = 25, stances = 2, starts = 2, check_starts = 3,
-    candidates = 6, tip_seconds = 20.0, behaviours = None, stance_values = None, veer_deg = 10.0, low_height = 1.2, threads = 0,
+    candidates = 6, tip_seconds = 20.0, behaviours = None, stance_values = None, veer_deg = 10.0, low_height = 1.2, max_amplitude = 30.0, max_rise = 1.0, threads = 0,
     list_tasks = false, task = None))]
 #[allow(clippy::too_many_arguments)]
 fn _learn(
@@ -44,6 +44,8 @@ fn _learn(
     stance_values: Option<Vec<f64>>,
     veer_deg: f64,
     low_height: f64,
+    max_amplitude: f64,
+    max_rise: f64,
     threads: usize,
     list_tasks: bool,
     task: Option<String>,
@@ -65,6 +67,8 @@ fn _learn(
         stance_values: stance_values.unwrap_or(defaults.stance_values.clone()),
         veer_deg,
         low_height,
+        max_amplitude,
+        max_rise,
         threads,
         ..defaults
     };

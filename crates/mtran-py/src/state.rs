@@ -187,6 +187,7 @@ pub struct PyRollout {
     samples: Samples,
     invalid: Option<Invalid>,
     max_height: f64,
+    gait_height: f64,
     bond_changes: Vec<mtran_sim::BondEvent>,
 }
 
@@ -242,6 +243,14 @@ impl PyRollout {
         self.max_height
     }
 
+    /// Highest point of the robot during the rollout once it is no higher than it comes in
+    /// the rollout's second half, u: a start posture higher than anything the motion itself
+    /// reaches later left out (what a motion model's sample records as the step's height).
+    #[getter]
+    fn gait_height(&self) -> f64 {
+        self.gait_height
+    }
+
     /// The changes of bonds made during the rollout (its `docks`), in order: dicts with
     /// `time` (s), `distance` (u, the largest between two faces it bonded), `make` and
     /// `release` (connector pairs) and `becomes` (the name of the structure it formed, or
@@ -279,6 +288,13 @@ impl PyRollout {
     pub(crate) fn from_rollout(r: Rollout, n_joints: usize) -> Self {
         let mut samples = Samples::new(n_joints);
         samples.push(&r, false);
-        Self { end: r.end, samples, invalid: r.invalid, max_height: r.max_height, bond_changes: r.bond_changes }
+        Self {
+            end: r.end,
+            samples,
+            invalid: r.invalid,
+            max_height: r.max_height,
+            gait_height: r.gait_height,
+            bond_changes: r.bond_changes,
+        }
     }
 }

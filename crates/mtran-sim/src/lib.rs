@@ -26,7 +26,7 @@ mod world;
 pub use config::{Bounds, GRAVITY, MotorConfig, Obstacle, SimConfig};
 pub use geometry::block_shape;
 pub use path::JointPath;
-pub use rollout::BondEvent;
+pub use rollout::{BondEvent, gait_height};
 pub use simulator::{BodyMass, SimError, Simulator};
 pub use state::{BodyFrame, BodyPose, Frame, Invalid, Pose2, Rollout, RolloutOptions, SimState};
 

@@ -52,6 +52,13 @@ pub struct Rollout {
     pub joints: Vec<Vec<f64>>,
     /// Highest point of the robot above the ground over the rollout, u.
     pub max_height: f64,
+    /// Highest point of the robot above the ground over the rollout's physics steps from the
+    /// first at which it is no higher than it comes in the rollout's second half, u
+    /// ([`gait_height`]): the posture the rollout started in is left out where that was
+    /// higher than anything the motion itself reaches later (a robot starting mid-stride from
+    /// another gait, legs raised), and a rise during the motion is always in it.
+    #[serde(default)]
+    pub gait_height: f64,
     /// A few snapshots of the robot for drawing (start, quarter points, end).
     pub frames: Vec<Frame>,
     /// What made the motion invalid, if anything (the rollout stops there).
@@ -86,6 +93,17 @@ pub struct BodyFrame {
     pub time: f64,
     /// Per body: translation (m) and unit quaternion `(x, y, z, w)`.
     pub poses: Vec<BodyPose>,
+}
+
+/// The highest of `heights` (a robot's highest point after each physics step of a rollout,
+/// at least one) from the first that is no higher than the
+/// highest of the second half on: a start posture higher than anything the motion reaches
+/// later is left out, and while the robot comes down from it; a rise anywhere after that is
+/// kept.
+pub fn gait_height(heights: &[f64]) -> f64 {
+    let later = heights[heights.len() / 2..].iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let from = heights.iter().position(|&h| h <= later).unwrap_or(0);
+    heights[from..].iter().copied().fold(f64::NEG_INFINITY, f64::max)
 }
 
 impl Rollout {
@@ -305,6 +323,9 @@ impl Simulator {
         let tip_cos = self.tip_cos();
         let mut time = state.time;
         let mut out = sim.first_sample(state, &world.sets);
+        // The robot's highest point after every physics step (the first sample's is that of
+        // the colliders before the first step places them where the restored bodies are).
+        let mut heights = Vec::with_capacity(steps);
         if bodies_every.is_some() {
             out.bodies.push(sim.body_frame(&world.sets, state.time));
         }
@@ -332,7 +353,9 @@ impl Simulator {
                     .blocks_through_each_other(&world.sets)
                     .map(|(first, second)| Invalid::SelfCollision { first, second });
             }
-            out.max_height = out.max_height.max(sim.height(&world.sets));
+            let height = sim.height(&world.sets);
+            heights.push(height);
+            out.max_height = out.max_height.max(height);
             let last = step == steps || invalid.is_some();
             let sample = samples_due(step) > samples_due(step - 1) || last;
             sim.record(&mut out, &world.sets, time, sample, frame_marks.contains(&step) || last);
@@ -367,6 +390,7 @@ impl Simulator {
             }
         }
         out.end = sim.capture(&world.sets, &world.osc, params, time);
+        out.gait_height = if heights.is_empty() { out.max_height } else { gait_height(&heights) };
         Ok(out)
     }
 
@@ -472,6 +496,7 @@ impl Simulator {
             poses: vec![self.pose_of(&poses)],
             joints: vec![self.joint_angles(sets)],
             max_height: self.height(sets),
+            gait_height: self.height(sets),
             frames: vec![self.frame(&poses, state.time)],
             invalid: None,
             bodies: Vec::new(),
@@ -587,5 +612,29 @@ fn composed(first: Option<&[(usize, f64)]>, then: Vec<(usize, f64)>) -> Vec<(usi
     match first {
         None => then,
         Some(before) => then.iter().map(|&(j, f)| (before[j].0, before[j].1 * f)).collect(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::gait_height;
+
+    #[test]
+    fn a_start_posture_higher_than_the_motion_ever_comes_again_is_left_out() {
+        // Starting mid-stride at 2.6 u, coming down within the first steps, then a gait
+        // whose highest point is 1.6 u, in both halves.
+        let tall_start = [2.6, 2.2, 1.7, 1.3, 1.6, 1.3, 1.4, 1.3, 1.6, 1.2];
+        assert_eq!(gait_height(&tall_start), 1.6);
+        // Left out only until the robot first comes down to the second half's highest point.
+        assert_eq!(gait_height(&[2.6, 2.2, 1.9, 1.5, 1.4, 1.3, 1.4, 1.5, 1.4, 1.2]), 1.5);
+        // A rise during the motion is always kept: from the ground up to a stance...
+        let rising = [1.0, 1.2, 1.5, 1.9, 2.4, 2.5, 2.5, 2.4, 2.5, 2.5];
+        assert_eq!(gait_height(&rising), 2.5);
+        // ...and a bump in the first half after a low start, though the second half is lower.
+        let bump = [1.0, 1.1, 2.2, 1.2, 1.1, 1.0, 1.1, 1.0, 1.1, 1.0];
+        assert_eq!(gait_height(&bump), 2.2);
+        // A start as high as the second half reaches is the motion's own height.
+        assert_eq!(gait_height(&[2.0, 1.5, 1.5, 2.0, 1.8, 2.0]), 2.0);
+        assert_eq!(gait_height(&[1.25]), 1.25);
     }
 }

@@ -134,8 +134,12 @@ fn the_veers_and_low_crawls_are_searched_in_the_flat_stance_only_and_bad_behavio
     assert!(Behaviour::VeerRight.is_held() && Behaviour::LowSidewaysLeft.is_held() && !Behaviour::TurnLeft.is_held());
     let bad = LearnSettings { veer_deg: 0.0, ..settings.clone() };
     assert!(learn_tasks(&robot, &bad, &d).unwrap_err().to_string().contains("veer_deg"));
-    let bad = LearnSettings { low_height: -1.0, ..settings };
+    let bad = LearnSettings { low_height: -1.0, ..settings.clone() };
     assert!(learn_tasks(&robot, &bad, &d).unwrap_err().to_string().contains("low_height"));
+    let bad = LearnSettings { max_rise: -0.5, ..settings.clone() };
+    assert!(learn_tasks(&robot, &bad, &d).unwrap_err().to_string().contains("max_rise"));
+    let bad = LearnSettings { max_amplitude: 120.0, ..settings };
+    assert!(learn_tasks(&robot, &bad, &d).unwrap_err().to_string().contains("max_amplitude"));
     let _ = std::fs::remove_dir_all(&d);
     // The command names the behaviour it does not know and exits 2.
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_learn"))
@@ -146,4 +150,13 @@ fn the_veers_and_low_crawls_are_searched_in_the_flat_stance_only_and_bad_behavio
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("veer_up") && err.contains("veer_left"), "{err}");
+    // A search range out of bounds is refused by name before anything runs.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_learn"))
+        .args(["caterpillar3", "--max-amplitude", "95", "--out"])
+        .arg(dir("amp-cli"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("max_amplitude"), "{err}");
 }

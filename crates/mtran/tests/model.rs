@@ -107,6 +107,28 @@ fn entries_of_the_shipped_model_resimulate_bit_for_bit() {
 }
 
 #[test]
+fn a_steps_height_leaves_out_the_tall_posture_its_start_state_inherited() {
+    use mtran::mtran_sim::RolloutOptions;
+    let m = builtin();
+    let system = System::new(Scenario::builtin_default()).unwrap();
+    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
+    let preps = prep_states(&sim, &system.inputs, &m.situations, m.dt).unwrap();
+    let flat = m.situations.iter().position(|s| s.name == "stance 0/0/0/0").unwrap();
+    // The flat stance's third start state is where Table I's inputs 1102 and 1472 left the
+    // robot mid-stride: at its first physics step it is 2.64 u high, and within a fraction of
+    // a second it lies low again. The step's own height leaves that posture out.
+    let r = sim.rollout(&preps[flat][2], &system.inputs[0], m.dt, &RolloutOptions::default()).unwrap();
+    assert!(r.max_height > 2.6, "{}", r.max_height);
+    assert!(r.gait_height < 1.8, "{}", r.gait_height);
+    assert_eq!(m.entry(flat, 0).samples[2].max_height, r.gait_height);
+    // So Table I's flat steps, searched under a bar 2.09 u high, are not all refused as they
+    // were when every one of them counted that posture: 637 of the 2160 pass under it in the
+    // shipped model (build version 3), against none in build version 2's.
+    let low = (0..m.inputs).filter(|&i| m.entry(flat, i).prediction().is_some_and(|p| p.max_height < 2.09)).count();
+    assert_eq!(low, 637, "flat steps under 2.09 u, of {}", m.inputs);
+}
+
+#[test]
 fn a_stale_corrupt_or_foreign_model_file_is_refused_with_its_reason() {
     let m = builtin();
     let dir = std::env::temp_dir().join(format!("mtran-model-test-{}", std::process::id()));
@@ -169,11 +191,17 @@ fn a_changed_byte_anywhere_in_a_model_file_is_refused_not_decoded() {
     assert!(e.to_string().contains("checksum"), "{e}");
 }
 
-/// A CRC-32 of everything a model holds but its key, its build time and its corner
-/// rectangles (what format 3 held).
-fn digest_without_corners(m: &MotionModel) -> (u32, usize) {
-    let strip =
-        |es: &[mtran::model::Entry]| es.iter().map(|e| (e.samples.clone(), e.rects.clone())).collect::<Vec<_>>();
+/// A CRC-32 of everything a model holds but its key, its build time and its samples' heights
+/// (what build version 2 measured differently), and the length of what it hashed.
+fn digest_without_heights(m: &MotionModel) -> (u32, usize) {
+    let strip = |es: &[mtran::model::Entry]| {
+        es.iter()
+            .map(|e| {
+                let samples: Vec<([f64; 3], bool)> = e.samples.iter().map(|s| (s.motion, s.valid)).collect();
+                (samples, e.rects.clone(), e.corners.clone())
+            })
+            .collect::<Vec<_>>()
+    };
     let b =
         postcard::to_allocvec(&(m.dt, m.inputs, &m.situations, strip(&m.entries), strip(&m.repeats), m.build_rollouts))
             .unwrap();
@@ -181,38 +209,26 @@ fn digest_without_corners(m: &MotionModel) -> (u32, usize) {
 }
 
 #[test]
-fn the_shipped_models_were_rebuilt_with_the_blocks_corners_and_nothing_else_changed() {
-    // Digests of the format-3 models (built before the entries held the blocks' corners),
-    // computed on those files: the rebuild re-simulated every sample bit for bit.
-    let format3 = [
-        (MotionModel::builtin(), 0xe8b6fcb7u32, 1_955_082usize),
-        (MotionModel::builtin_evolved(), 0x9a2de83d, 17_473),
-        (MotionModel::builtin_table1_evolved(), 0x46a2aa10, 1_972_277),
+fn the_shipped_models_were_rebuilt_with_gait_heights_and_nothing_else_changed() {
+    // Digests of the build-version-2 files (whose samples' heights held the start posture),
+    // computed on those files: the rebuild re-simulated every motion, validity and swept
+    // rectangle bit for bit; only the heights are new.
+    let version2 = [
+        ("nine_module_table1", 0x454bafe9u32, 2_570_682usize),
+        ("nine_module_evolved", 0x1ad4f4a3, 22_888),
+        ("nine_module_table1_evolved", 0x14b53498, 2_593_292),
+        ("caterpillar3_learned", 0x3cbfbd46, 11_610),
+        ("caterpillar5_learned", 0x31a057aa, 15_418),
+        ("caterpillar9_learned", 0xe7d7b532, 12_402),
+        ("folded3_learned", 0x4d8fdfc8, 10_650),
+        ("folded5_learned", 0x3cd6a825, 7_794),
+        ("mini_walker_learned", 0x7b49f3ef, 13_363),
     ];
-    for (model, crc, len) in format3 {
-        let m = model.unwrap().expect("a shipped model");
-        assert_eq!(digest_without_corners(&m), (crc, len), "model {}", m.key);
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("data");
+    for (name, crc, len) in version2 {
+        let m = MotionModel::read(&data.join(format!("{name}.mtm"))).unwrap();
+        assert_eq!(digest_without_heights(&m), (crc, len), "model {name} ({})", m.key);
         assert!(m.entries.iter().chain(&m.repeats).all(|e| e.corners.len() == e.rects.len()));
-    }
-    let learned = [
-        // caterpillar9's set has been learned again since, with its spins (13 inputs, the 11
-        // before unchanged): `caterpillar9s_spins_turn_it_left_...` checks them.
-        // caterpillar5's set has been learned again since, with its low crawls (14 inputs, not
-        // 11): its model is another, checked by `caterpillar5s_low_crawl_rolls_across_...`.
-        ("caterpillar3", 0x69ba8ea9u32, 8874usize),
-        // mini_walker's set too has been learned again, with its veers (14 inputs, the 12
-        // before unchanged): `the_mini_walkers_veers_walk_ahead_...` checks them.
-        ("folded5", 0xdc58a215, 5970),
-        ("folded3", 0xa41cf746, 8142),
-    ];
-    for (robot, crc, len) in learned {
-        let mut s = Scenario::builtin_default();
-        s.robot = mtran::RobotSource::Builtin(robot.into());
-        s.inputs = None;
-        let system = System::new(s).unwrap();
-        let plain = Overrides { build_model: false, ..Overrides::default() };
-        let m = system.motion_model(&plain, None, &|_| {}).unwrap();
-        assert_eq!(digest_without_corners(&m), (crc, len), "{robot}");
     }
 }
 

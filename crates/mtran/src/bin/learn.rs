@@ -61,6 +61,14 @@ struct Args {
     /// underside is the planner's 0.02 u margin higher).
     #[arg(long, default_value_t = LearnSettings::default().low_height)]
     low_height: f64,
+    /// The largest joint amplitude the search tries, and how far an offset that is not the
+    /// stance may move from its hold value, degrees (at most 90).
+    #[arg(long, default_value_t = LearnSettings::default().max_amplitude)]
+    max_amplitude: f64,
+    /// How far a gait's highest point may rise above its stance's at rest before its score
+    /// pays for it, u.
+    #[arg(long, default_value_t = LearnSettings::default().max_rise)]
+    max_rise: f64,
     /// Forget saved progress and start again.
     #[arg(long)]
     fresh: bool,
@@ -81,9 +89,6 @@ fn main() -> ExitCode {
         Err(e) => return fail(e),
     };
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("learned").join(robot.name()));
-    if args.fresh {
-        let _ = std::fs::remove_dir_all(out.join("progress"));
-    }
     let settings = LearnSettings {
         seed: args.seed,
         threads: args.threads,
@@ -93,8 +98,16 @@ fn main() -> ExitCode {
         behaviours: args.behaviours.clone().unwrap_or_else(|| LearnSettings::default().behaviours),
         veer_deg: args.veer_deg,
         low_height: args.low_height,
+        max_amplitude: args.max_amplitude,
+        max_rise: args.max_rise,
         ..LearnSettings::default()
     };
+    if let Err(e) = settings.validate() {
+        return fail(e);
+    }
+    if args.fresh {
+        let _ = std::fs::remove_dir_all(out.join("progress"));
+    }
     let ctrl_c = CtrlC::install();
     let bar = ProgressBar::new(0);
     bar.set_style(

@@ -347,6 +347,13 @@ impl LearnSettings {
         if !self.stance_values.iter().all(|v| v.abs() <= 90.0) {
             return bad("stance_values must be in [-90, 90] deg");
         }
+        if !(self.max_rise >= 0.0
+            && self.max_rise <= 100.0
+            && self.rise_penalty >= 0.0
+            && self.rise_penalty.is_finite())
+        {
+            return bad("max_rise must be in [0, 100] u and rise_penalty finite and not negative");
+        }
         Ok(())
     }
 }

@@ -68,7 +68,8 @@ impl std::fmt::Display for ModelKey {
 
 /// The version of the way models are built (the histories, the samples, what a sample
 /// records): part of every [`ModelKey`], raised whenever the build changes what it measures.
-pub const BUILD_VERSION: u32 = 2;
+/// 3: a sample's height leaves out the start posture it inherited ([`Sample::max_height`]).
+pub const BUILD_VERSION: u32 = 3;
 
 #[derive(Serialize)]
 struct KeyMaterial<'a> {
@@ -117,7 +118,11 @@ pub struct Sample {
     /// Motion of Module 1 in the robot's frame at the step's start: forward (u), left (u),
     /// turn (degrees, in `[-180, 180)`).
     pub motion: [f64; 3],
-    /// Highest point of the robot above the ground during the step, u.
+    /// Highest point of the robot above the ground during the step, u, the posture the step
+    /// started in left out where that was higher than anything the step itself reaches later
+    /// ([`mtran_sim::Rollout::gait_height`]): a context's start state may be one another
+    /// input left mid-stride with its legs raised, which says nothing of how high this
+    /// input's step goes from the posture the robot is in (under a bar, a low one).
     pub max_height: f64,
     /// Whether the step was valid (did not tip over or blow up; the model is built on open
     /// ground).
@@ -203,7 +208,7 @@ fn hold(rect: Rect, [u, v]: [f64; 2]) -> Rect {
 /// The sample a rollout makes, and its per-snapshot rectangles when it was valid.
 pub(crate) fn sample_of(r: &Rollout) -> (Sample, Option<SampleRects>) {
     let (fwd, left, turn) = r.displacement();
-    let sample = Sample { motion: [fwd, left, turn], max_height: r.max_height, valid: r.is_valid() };
+    let sample = Sample { motion: [fwd, left, turn], max_height: r.gait_height, valid: r.is_valid() };
     if !r.is_valid() {
         return (sample, None);
     }
