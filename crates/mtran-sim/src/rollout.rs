@@ -490,13 +490,14 @@ impl Simulator {
     /// A rollout holding only its start: the first sample and frame, ending where it starts.
     fn first_sample(&self, state: &SimState, sets: &Sets) -> Rollout {
         let poses = self.body_poses(sets);
+        let height = self.height(sets);
         Rollout {
             end: state.clone(),
             times: vec![state.time],
             poses: vec![self.pose_of(&poses)],
             joints: vec![self.joint_angles(sets)],
-            max_height: self.height(sets),
-            gait_height: self.height(sets),
+            max_height: height,
+            gait_height: height,
             frames: vec![self.frame(&poses, state.time)],
             invalid: None,
             bodies: Vec::new(),
