@@ -8,6 +8,7 @@ use mtran::model::{
 };
 use mtran::mtran_core::input_set::InputSet;
 use mtran::mtran_rrt::{PlannerKind, PlannerStatus};
+use mtran::mtran_sim::{SimState, Simulator};
 use mtran::{Overrides, Scenario, ScenarioError, Start, System};
 use rand::{RngExt, SeedableRng};
 use std::path::Path;
@@ -22,6 +23,15 @@ fn builtin() -> MotionModel {
 
 fn combined() -> MotionModel {
     MotionModel::builtin_table1_evolved().unwrap().expect("the library ships the model of Table I and the evolved set")
+}
+
+/// The system of `scenario`, the simulator a model of it is built with, and the start states
+/// of each of `m`'s contexts, as the build made them.
+fn contexts_of(scenario: Scenario, m: &MotionModel) -> (System, Simulator, Vec<Vec<SimState>>) {
+    let system = System::new(scenario).unwrap();
+    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
+    let preps = prep_states(&sim, &system.inputs, &m.situations, m.dt).unwrap();
+    (system, sim, preps)
 }
 
 #[test]
@@ -61,9 +71,7 @@ fn the_model_of_table1_and_the_evolved_set_extends_table1s_and_its_new_entries_r
     }
     assert_eq!(&u.repeats[..n], &t.repeats[..]);
     // The evolved inputs' entries are physics from the same start states.
-    let system = System::new(scenario("open_field")).unwrap();
-    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
-    let preps = prep_states(&sim, &system.inputs, &u.situations, u.dt).unwrap();
+    let (system, sim, preps) = contexts_of(scenario("open_field"), &u);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(19);
     for (c, prep) in preps.iter().enumerate() {
         let i = rng.random_range(n..u.inputs);
@@ -85,9 +93,7 @@ fn the_model_of_table1_and_the_evolved_set_extends_table1s_and_its_new_entries_r
 #[test]
 fn entries_of_the_shipped_model_resimulate_bit_for_bit() {
     let m = builtin();
-    let system = System::new(Scenario::builtin_default()).unwrap();
-    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
-    let preps = prep_states(&sim, &system.inputs, &m.situations, m.dt).unwrap();
+    let (system, sim, preps) = contexts_of(Scenario::builtin_default(), &m);
     // Two entries from every context, chosen by a fixed seed.
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(14);
     for (c, prep) in preps.iter().enumerate() {
@@ -110,9 +116,7 @@ fn entries_of_the_shipped_model_resimulate_bit_for_bit() {
 fn a_steps_height_leaves_out_the_tall_posture_its_start_state_inherited() {
     use mtran::mtran_sim::RolloutOptions;
     let m = builtin();
-    let system = System::new(Scenario::builtin_default()).unwrap();
-    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
-    let preps = prep_states(&sim, &system.inputs, &m.situations, m.dt).unwrap();
+    let (system, sim, preps) = contexts_of(Scenario::builtin_default(), &m);
     let flat = m.situations.iter().position(|s| s.name == "stance 0/0/0/0").unwrap();
     // The flat stance's third start state is where Table I's inputs 1102 and 1472 left the
     // robot mid-stride: at its first physics step it is 2.64 u high, and within a fraction of
@@ -236,9 +240,7 @@ fn the_shipped_models_were_rebuilt_with_gait_heights_and_nothing_else_changed() 
 fn the_corner_rectangles_hold_every_block_as_it_is_turned_and_are_narrower_than_centres_grown() {
     use mtran::mtran_sim::{Frame, RolloutOptions, block_shape};
     let m = builtin();
-    let system = System::new(Scenario::builtin_default()).unwrap();
-    let sim = model_simulator(system.sim.robot(), *system.sim.config()).unwrap();
-    let preps = prep_states(&sim, &system.inputs, &m.situations, m.dt).unwrap();
+    let (system, sim, preps) = contexts_of(Scenario::builtin_default(), &m);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
     for (c, prep) in preps.iter().enumerate() {
         let i = rng.random_range(0..m.inputs);
