@@ -27,6 +27,7 @@ def learn(
     behaviours: Optional[Sequence[str]] = None,
     stance_values: Optional[Sequence[float]] = None,
     veer_deg: float = 10.0,
+    spin_penalty: float = 10.0,
     low_height: float = 1.2,
     max_amplitude: float = 30.0,
     max_rise: float = 1.0,
@@ -49,7 +50,8 @@ def learn(
     ``low_sideways_left``, ``low_sideways_right``, ``spin_left`` and ``spin_right`` (default
     the first six; the veers, forward on an arc of about ``veer_deg`` per step, the low
     crawls, forward or across under ``low_height`` u when held, and the spins, turning where
-    the robot stands, are learned in the flat stance only); ``stance_values``
+    the robot stands, are learned in the flat stance only; a spin's score loses
+    ``spin_penalty`` degrees of turn per u its reference moves); ``stance_values``
     are the offsets tried on every stance group (default -30, 0, 30 deg). ``max_amplitude`` is
     the largest joint amplitude searched, and how far an offset that is not the stance may move
     from its hold value (degrees, at most 90); a gait whose highest point rises more than
@@ -73,6 +75,7 @@ def learn(
         behaviours=behaviours,
         stance_values=stance_values,
         veer_deg=veer_deg,
+        spin_penalty=spin_penalty,
         low_height=low_height,
         max_amplitude=max_amplitude,
         max_rise=max_rise,

@@ -446,6 +446,7 @@ def _learn(
     behaviours: Optional[Sequence[str]] = None,
     stance_values: Optional[Sequence[float]] = None,
     veer_deg: float = 10.0,
+    spin_penalty: float = 10.0,
     low_height: float = 1.2,
     max_amplitude: float = 30.0,
     max_rise: float = 1.0,

@@ -26,7 +26,7 @@ fn behaviour(name: &str) -> PyResult<Behaviour> {
 /// (`mtran::learn::learn_task`): how `mtran.learn` spreads the searches over Ray.
 #[pyfunction]
 #[pyo3(signature = (robot, out, *, seed = 1, generations = 25, stances = 2, starts = 2, check_starts = 3,
-    candidates = 6, tip_seconds = 20.0, behaviours = None, stance_values = None, veer_deg = 10.0, low_height = 1.2, max_amplitude = 30.0, max_rise = 1.0, threads = 0,
+    candidates = 6, tip_seconds = 20.0, behaviours = None, stance_values = None, veer_deg = 10.0, spin_penalty = 10.0, low_height = 1.2, max_amplitude = 30.0, max_rise = 1.0, threads = 0,
     list_tasks = false, task = None))]
 #[allow(clippy::too_many_arguments)]
 fn _learn(
@@ -43,6 +43,7 @@ fn _learn(
     behaviours: Option<Vec<String>>,
     stance_values: Option<Vec<f64>>,
     veer_deg: f64,
+    spin_penalty: f64,
     low_height: f64,
     max_amplitude: f64,
     max_rise: f64,
@@ -66,6 +67,7 @@ fn _learn(
         behaviours,
         stance_values: stance_values.unwrap_or(defaults.stance_values.clone()),
         veer_deg,
+        spin_penalty,
         low_height,
         max_amplitude,
         max_rise,

@@ -57,6 +57,9 @@ struct Args {
     /// The turn per step the veers aim at, degrees.
     #[arg(long, default_value_t = LearnSettings::default().veer_deg)]
     veer_deg: f64,
+    /// What each u a spin moves the robot's reference costs its score, degrees of turn.
+    #[arg(long, default_value_t = LearnSettings::default().spin_penalty)]
+    spin_penalty: f64,
     /// The height the low crawls keep under when held, u (they pass under a tunnel whose
     /// underside is the planner's 0.02 u margin higher).
     #[arg(long, default_value_t = LearnSettings::default().low_height)]
@@ -97,6 +100,7 @@ fn main() -> ExitCode {
         starts: args.starts,
         behaviours: args.behaviours.clone().unwrap_or_else(|| LearnSettings::default().behaviours),
         veer_deg: args.veer_deg,
+        spin_penalty: args.spin_penalty,
         low_height: args.low_height,
         max_amplitude: args.max_amplitude,
         max_rise: args.max_rise,

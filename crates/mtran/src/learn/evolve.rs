@@ -22,7 +22,7 @@ pub const VEER_PENALTY: f64 = 0.1;
 /// What each u a spin moves its reference costs its score, degrees of turn: a spin that
 /// drifts 1 u loses 10 degrees, about what the slowest learned turns give in a step, so that
 /// staying put weighs as much as turning (a turn loses 1 degree per u). Fixed by that
-/// reading, not tuned.
+/// reading, not tuned. The default of `learn --spin-penalty`.
 pub const SPIN_PENALTY: f64 = 10.0;
 
 /// One searched parameter and its range.
@@ -107,7 +107,7 @@ pub fn main_metric(b: Behaviour, m: &Motion) -> f64 {
 
 /// The score of one rollout: the behaviour's motion less half the drift across it and
 /// 0.02 u per degree of turn (straight and sideways), or the degrees turned less one per u
-/// moved (turns), or less [`SPIN_PENALTY`] degrees per u (spins); a low crawl (forward or sideways) loses 20 u per u its highest point rises
+/// moved (turns), or less `spin_penalty` degrees per u (spins, [`SPIN_PENALTY`] by default); a low crawl (forward or sideways) loses 20 u per u its highest point rises
 /// above `low_height`;
 /// a veer is its forward motion less [`VEER_PENALTY`] per degree its turn misses
 /// `veer_deg`, its drift across free. The nine-module robot's evolved set was scored the same way (`python -m mtran.evolve`).
@@ -124,7 +124,7 @@ pub fn score(b: Behaviour, m: &Motion, settings: &LearnSettings, rest_height: f6
     let main = main_metric(b, m) - rise - low;
     match b {
         Behaviour::TurnLeft | Behaviour::TurnRight => main - m.dx.hypot(m.dy),
-        Behaviour::SpinLeft | Behaviour::SpinRight => main - SPIN_PENALTY * m.dx.hypot(m.dy),
+        Behaviour::SpinLeft | Behaviour::SpinRight => main - settings.spin_penalty * m.dx.hypot(m.dy),
         Behaviour::SidewaysLeft
         | Behaviour::SidewaysRight
         | Behaviour::LowSidewaysLeft
@@ -354,6 +354,11 @@ mod tests {
         let m = moved(1.2, 0.9, 20.0);
         assert!((score(Behaviour::TurnLeft, &m, &s, 1.0) - 18.5).abs() < 1e-9);
         assert!((score(Behaviour::SpinLeft, &m, &s, 1.0) - 5.0).abs() < 1e-9);
+        // `spin_penalty` sets the price: at 30 deg per u the same spin scores 20 - 45.
+        let strict = LearnSettings { spin_penalty: 30.0, ..s.clone() };
+        assert!((score(Behaviour::SpinLeft, &m, &strict, 1.0) + 25.0).abs() < 1e-9);
+        assert!((score(Behaviour::TurnLeft, &m, &strict, 1.0) - 18.5).abs() < 1e-9, "a turn does not pay it");
+        assert!(LearnSettings { spin_penalty: -1.0, ..s.clone() }.validate().is_err());
         // A turn on the spot is what a spin wants; the other way is what the right one wants.
         assert!((score(Behaviour::SpinLeft, &moved(0.0, 0.0, 20.0), &s, 1.0) - 20.0).abs() < 1e-9);
         assert!((score(Behaviour::SpinRight, &moved(0.0, 0.0, -12.0), &s, 1.0) - 12.0).abs() < 1e-9);

@@ -207,6 +207,10 @@ pub struct LearnSettings {
     /// The turn per planner step of [`Behaviour::VeerLeft`] and [`Behaviour::VeerRight`],
     /// degrees (the planner's heading cell: one cell per step).
     pub veer_deg: f64,
+    /// What each u a spin ([`Behaviour::SpinLeft`], [`Behaviour::SpinRight`]) moves its
+    /// reference costs its score, degrees of turn ([`evolve::SPIN_PENALTY`] by default).
+    #[serde(default = "default_spin_penalty")]
+    pub spin_penalty: f64,
     /// How far a gait's highest point may rise above its stance's at rest before its score
     /// pays for it, u ([`evolve::score`]).
     pub max_rise: f64,
@@ -228,6 +232,11 @@ pub struct LearnSettings {
     pub threads: usize,
 }
 
+/// [`LearnSettings::spin_penalty`] of a report written before the setting existed.
+fn default_spin_penalty() -> f64 {
+    evolve::SPIN_PENALTY
+}
+
 impl Default for LearnSettings {
     fn default() -> Self {
         Self {
@@ -246,6 +255,7 @@ impl Default for LearnSettings {
             max_amplitude: 30.0,
             low_height: 1.2,
             veer_deg: 10.0,
+            spin_penalty: evolve::SPIN_PENALTY,
             max_rise: 1.0,
             rise_penalty: 2.0,
             fine_dt: 1.0 / 1200.0,
@@ -340,6 +350,9 @@ impl LearnSettings {
         }
         if !(self.veer_deg > 0.0 && self.veer_deg <= 90.0) {
             return bad("veer_deg must be in (0, 90] deg");
+        }
+        if !(self.spin_penalty >= 0.0 && self.spin_penalty <= 1000.0) {
+            return bad("spin_penalty must be in [0, 1000] deg per u");
         }
         if !(self.low_height > 0.0 && self.low_height <= 100.0) {
             return bad("low_height must be in (0, 100] u");
