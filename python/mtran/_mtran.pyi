@@ -416,6 +416,7 @@ def plan(
     stuck_seconds: Optional[float] = None,
     untrusted: Optional[bool] = None,
     physics_rollouts: Optional[int] = None,
+    untrusted_physics_rollouts: Optional[int] = None,
     physics_after: Optional[int] = None,
     physics_after_seconds: Optional[float] = None,
     improve_weight: Optional[float] = None,

@@ -219,6 +219,32 @@ fn a_walk_that_stalls_at_a_narrow_gap_searches_on_in_physics_and_gets_through() 
 }
 
 #[test]
+fn a_model_that_trusts_few_of_its_held_steps_gets_the_physics_search_by_default() {
+    use mtran_rrt::model::UNTRUSTED_HOLD_SHARE;
+    let defaults = PlannerSettings::default();
+    assert_eq!(defaults.model.untrusted_physics_rollouts, 240);
+    // The unicycle of the other tests: its steps spread little, so it is trusted and the
+    // physics search stays off unless asked for.
+    let grips = Unicycle::new(7);
+    let p = planner(&grips, defaults);
+    assert!(p.trusted_hold_share() >= UNTRUSTED_HOLD_SHARE, "{}", p.trusted_hold_share());
+    assert_eq!(p.physics_budget(), 0);
+    // Wheels that slip up to 60 deg/s: every step spreads too far to be trusted.
+    let slips = Unicycle { turn_slip: 60.0, ..Unicycle::new(7) };
+    let p = planner(&slips, defaults);
+    assert!(p.trusted_hold_share() < UNTRUSTED_HOLD_SHARE, "{}", p.trusted_hold_share());
+    assert_eq!(p.physics_budget(), 240);
+    // physics_rollouts, where set, holds for any model; untrusted_physics_rollouts 0 is off.
+    let mut asked = defaults;
+    asked.model.physics_rollouts = 100;
+    assert_eq!(planner(&slips, asked).physics_budget(), 100);
+    assert_eq!(planner(&grips, asked).physics_budget(), 100);
+    let mut off = defaults;
+    off.model.untrusted_physics_rollouts = 0;
+    assert_eq!(planner(&slips, off).physics_budget(), 0);
+}
+
+#[test]
 fn a_goal_region_whose_middle_is_taken_is_reached_where_the_robot_fits() {
     // A post 0.4 u square on the goal (12, 0), whose tolerance is 1 u: the unicycle (0.3 u
     // in radius) kept 0.2 u from it fits nowhere within the 0.6 u the searches aim at

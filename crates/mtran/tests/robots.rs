@@ -111,6 +111,38 @@ fn every_structure_scenario_has_its_shipped_models_and_offers_its_structures() {
 }
 
 #[test]
+fn only_caterpillar9s_model_trusts_so_few_of_its_held_steps_that_its_walks_search_in_physics() {
+    // The physics search is off by default (physics_rollouts 0) but runs with
+    // untrusted_physics_rollouts where fewer than half of a model's held steps are trusted:
+    // of the shipped models, caterpillar9's alone (none of its 13), so every other robot's
+    // plans are as before.
+    use mtran::Overrides;
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    for (file, inputs, physics) in [
+        ("scenarios/open_field.ron", None, false),
+        ("scenarios/open_field.ron", Some("table1"), false),
+        ("scenarios/structures/open_field_caterpillar9.ron", None, true),
+        ("scenarios/structures/open_field_caterpillar5.ron", None, false),
+        ("scenarios/structures/open_field_caterpillar3.ron", None, false),
+        ("scenarios/structures/open_field_mini_walker.ron", None, false),
+    ] {
+        let mut s = Scenario::load(dir.join(file)).unwrap();
+        if let Some(set) = inputs {
+            s.inputs = Some(mtran::InputSource::Builtin(set.into()));
+        }
+        let system = System::new(s).unwrap();
+        let overrides = Overrides::default();
+        let settings = system.settings(&overrides).unwrap();
+        let model = system.motion_model(&overrides, None, &|_| {}).unwrap();
+        let planner = system.model_planner(model, settings).unwrap();
+        let share = planner.trusted_hold_share();
+        println!("{file} {inputs:?}: {share:.3} of the held steps trusted, budget {}", planner.physics_budget());
+        assert_eq!(share < mtran::mtran_rrt::model::UNTRUSTED_HOLD_SHARE, physics, "{file}: {share}");
+        assert_eq!(planner.physics_budget(), if physics { settings.model.untrusted_physics_rollouts } else { 0 });
+    }
+}
+
+#[test]
 fn caterpillar5s_low_crawl_rolls_across_under_the_select_tunnels_roof() {
     use mtran::mtran_rrt::Pose2;
     use mtran::mtran_sim::{RolloutOptions, Simulator};

@@ -36,6 +36,7 @@ pub use headway::{MIN_GAIN, MIN_TURN_GAIN_DEG};
 pub use heuristic::GRID_CLEARANCE;
 pub use physical::{PHYSICS_CANDIDATES, PHYSICS_REACH, PHYSICS_TIE};
 pub use planner::{IMPROVE_SHARE, ModelPath, ModelPlanner};
+
 pub use roles::{Execution, Follows, MotionModel, Prediction, Rect, StepExecutor, Verdict};
 pub use route::{Disc, POSE_ROUTE_BIN_DEG, POSE_ROUTE_CELL, POSE_ROUTE_MAX_POSES, ROUTE_CELL, RouteField};
 pub use steps::{START_MODE, derived_weight, mode_after};
@@ -54,6 +55,13 @@ pub const TRUSTED_SPREAD: f64 = 0.1;
 
 /// ... plus this share of the step's length.
 pub const TRUSTED_SHARE: f64 = 0.3;
+
+/// Below this share of its held steps trusted (an input repeated from where it ends, the
+/// step a walk takes most), a motion model is one the walk cannot lean on, and the physics
+/// search runs with `untrusted_physics_rollouts` where `physics_rollouts` is 0. Fixed at a
+/// half by reading the shipped models' shares, not tuned: caterpillar9's is 0 (none of 13),
+/// every other shipped model's 0.81 or more (the nine-module robot's 0.87).
+pub const UNTRUSTED_HOLD_SHARE: f64 = 0.5;
 
 /// Near-equal primitives are merged when their mean motions fall in the same cell of this
 /// size (forward and left) ... Fixed, with the two below: merging only removes steps that

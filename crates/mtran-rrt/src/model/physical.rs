@@ -122,7 +122,7 @@ where
         spent: &dyn Fn(usize) -> bool,
         on_step: &mut dyn FnMut(usize),
     ) -> bool {
-        let budget = self.settings.model.physics_rollouts;
+        let budget = self.physics_budget;
         let start = w.headway.best_vertex();
         if budget == 0 || !w.physics_tried.insert(start) {
             return false;

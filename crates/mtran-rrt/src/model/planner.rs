@@ -1,7 +1,6 @@
 //! The model planner's loop: check the goal and the limits, search when the plan has run
 //! out ([`super::recovery`]), execute the plan's next step ([`super::execute`]), report.
 
-use super::MIN_GAIN;
 use super::headway::Headway;
 use super::heuristic::{CostGrid, GRID_CLEARANCE, pace};
 use super::posegrid::{PoseGrid, PoseGridSpec, Ways, overhead_classes};
@@ -11,6 +10,7 @@ use super::search::View;
 use super::steps::{START_MODE, Steps, mode_after};
 use super::world::{BoxWorld, Footprint};
 use super::{Explored, ModelStats};
+use super::{MIN_GAIN, UNTRUSTED_HOLD_SHARE};
 use crate::base::{Events, Planned, Planner};
 use crate::data::{PlannerData, PlannerStatus, Progress, Solution};
 use crate::lattice::LatticeStep;
@@ -53,6 +53,10 @@ pub struct ModelPlanner<'a, S, E, M> {
     /// headings for that stance's whole footprint (`None` inside where the model has no
     /// steps to measure the robot by, or the goal region does not hold it).
     pub(super) physics_grid: Option<Option<(CostGrid, Option<PoseGrid>)>>,
+    /// The most rollouts one physics search may spend (0: none runs): `physics_rollouts`,
+    /// or where that is 0 and the model trusts few of its held steps
+    /// ([`UNTRUSTED_HOLD_SHARE`]), `untrusted_physics_rollouts`.
+    pub(super) physics_budget: usize,
     _state: PhantomData<fn(S)>,
 }
 
@@ -123,12 +127,19 @@ where
     /// the limits.
     pub fn new(executor: &'a E, model: M, world: BoxWorld, goal: PoseGoal, settings: PlannerSettings) -> Self {
         let steps = Steps::new(model, world.has_overhead(), &settings.model);
+        let m = &settings.model;
+        let physics_budget = if m.physics_rollouts > 0 || steps.trusted_hold_share() >= UNTRUSTED_HOLD_SHARE {
+            m.physics_rollouts
+        } else {
+            m.untrusted_physics_rollouts
+        };
         ModelPlanner {
             executor,
             world,
             goal,
             settings,
             steps,
+            physics_budget,
             goal_grid: None,
             pose_grid: None,
             route: None,
@@ -140,6 +151,18 @@ where
     /// The model, as it has learned so far.
     pub fn model(&self) -> &M {
         &self.steps.model
+    }
+
+    /// The share of the model's held steps (each input repeated from where it ends) that
+    /// the walk trusts; below [`UNTRUSTED_HOLD_SHARE`] the physics search runs with
+    /// `untrusted_physics_rollouts` where `physics_rollouts` is 0.
+    pub fn trusted_hold_share(&self) -> f64 {
+        self.steps.trusted_hold_share()
+    }
+
+    /// The most rollouts one physics search of this planner may spend (0: none runs).
+    pub fn physics_budget(&self) -> usize {
+        self.physics_budget
     }
 
     /// The primitives searched from each situation (after merging near-equal steps).

@@ -158,6 +158,16 @@ impl<M: MotionModel> Steps<M> {
         if self.loose { valid_always(p) } else { trusted(p) }
     }
 
+    /// The share of the inputs with a held step (the input repeated from where it ends)
+    /// whose held step is [`trusted`]; 1 where no input has one.
+    pub(super) fn trusted_hold_share(&self) -> f64 {
+        let held: Vec<&Prediction> = self.repeat_preds.iter().flatten().collect();
+        if held.is_empty() {
+            return 1.0;
+        }
+        held.iter().filter(|p| trusted(p)).count() as f64 / held.len() as f64
+    }
+
     /// How many primitives the lattice holds in all its modes.
     pub(super) fn primitive_count(&self) -> usize {
         self.primitives.iter().map(Vec::len).sum()

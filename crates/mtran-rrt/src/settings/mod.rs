@@ -148,6 +148,9 @@ pub struct ModelSettings {
     pub untrusted: bool,
     /// The most physics rollouts one physics search may spend (0: none is run).
     pub physics_rollouts: usize,
+    /// The physics search's budget where `physics_rollouts` is 0 and the model trusts few of
+    /// its held steps ([`crate::model::UNTRUSTED_HOLD_SHARE`]; 0: none is run there either).
+    pub untrusted_physics_rollouts: usize,
     /// Executed steps without progress after which the walk runs a physics search.
     pub physics_after: usize,
     /// Seconds without progress after which the walk runs a physics search.
@@ -204,6 +207,7 @@ impl Default for PlannerSettings {
                 stuck_seconds: 0.0,
                 untrusted: false,
                 physics_rollouts: 0,
+                untrusted_physics_rollouts: 0,
                 physics_after: 0,
                 physics_after_seconds: 0.0,
                 improve_weight: 0.0,

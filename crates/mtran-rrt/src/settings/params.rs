@@ -494,6 +494,20 @@ pub const PARAMS: &[Param] = &[
         model.physics_rollouts
     ),
     p!(
+        untrusted_physics_rollouts,
+        Model,
+        Int,
+        240,
+        Range::closed(0.0, MAX_COUNT),
+        "",
+        "0: off",
+        "The physics search's budget (as for physics_rollouts) where physics_rollouts is 0 and fewer than half \
+         of the motion model's held steps (each input repeated from where it ends) are trusted: a model that \
+         trusts so little leaves the places where its walk stalls to physics. Of the shipped models only \
+         caterpillar9's is so (none of its 13 held steps is trusted; every other model trusts 81% or more).",
+        model.untrusted_physics_rollouts
+    ),
+    p!(
         physics_after,
         Model,
         Int,
