@@ -189,8 +189,9 @@ impl System {
 
 impl System {
     /// The footprints of the stances of this system's motion model (found as
-    /// [`System::motion_model`] finds it, never built here), each with its disc of the route
-    /// check ([`mtran_rrt::model::Footprint::disc`]).
+    /// [`System::motion_model`] finds it, never built here), each at the height the planner
+    /// lets it pass under ([`StanceModel::passing_footprints`]), with its disc of the route
+    /// check ([`mtran_rrt::model::Footprint::disc`]): where a change of shape may be planned.
     pub fn stance_footprints(
         &self,
         overrides: &Overrides,
@@ -199,6 +200,6 @@ impl System {
         let model = self.motion_model(&plain, None, &|_| {})?;
         let key = model.key;
         let model = StanceModel::new(model, &self.inputs).ok_or(crate::model::ModelError::Missing(key))?;
-        Ok(model.footprints().into_iter().map(|f| (f, f.disc(0.0))).collect())
+        Ok(model.passing_footprints().into_iter().map(|f| (f, f.disc(0.0))).collect())
     }
 }

@@ -269,3 +269,33 @@ fn a_chain_folds_into_the_folded_structure_the_right_way_up() {
         assert!(up.z > 0.99, "{chain} to {folded}: the structure's up is {up:?}");
     }
 }
+
+#[test]
+fn a_change_of_shape_is_offered_only_where_the_structure_before_may_walk() {
+    // reshape_tunnel: every step folded5's model holds rises above the roof (underside
+    // 1.2 u), so its walks are refused under it. The stances' discs the places of a change
+    // are picked on say the same: folded5's way from the start ends at the roof, and
+    // caterpillar5's lowest stance passes under it.
+    use mtran::System;
+    use mtran::mtran_rrt::model::HEIGHT_MARGIN;
+    let s = Scenario::load(root().join("scenarios/structures/reshape_tunnel.ron")).unwrap();
+    let structures = s.structures();
+    let discs = |i: usize| -> Vec<_> {
+        let system = System::new(structures[i].clone()).unwrap();
+        let footprints = system.stance_footprints(&Overrides::default()).unwrap();
+        footprints
+            .into_iter()
+            .map(|(_, d)| mtran::mtran_rrt::model::Disc { height: d.height + HEIGHT_MARGIN, ..d })
+            .collect()
+    };
+    let lowest = |d: &[mtran::mtran_rrt::model::Disc]| d.iter().map(|d| d.height).fold(f64::INFINITY, f64::min);
+    let (folded, chain) = (discs(0), discs(1));
+    println!("lowest with the margin: folded5 {:.2} u, caterpillar5 {:.2} u", lowest(&folded), lowest(&chain));
+    assert!(lowest(&folded) >= 1.2, "folded5 is not let under the roof: {:.2}", lowest(&folded));
+    assert!(lowest(&chain) < 1.2, "caterpillar5 is: {:.2}", lowest(&chain));
+    let world = mtran::model::box_world(&s.bounds, &s.obstacles);
+    let reached: Vec<[f64; 2]> = world.route_field(&folded, [0.0, 0.0], 1.0).reached().map(|(p, _)| p).collect();
+    assert!(!reached.is_empty());
+    let furthest = reached.iter().map(|p| p[0]).fold(f64::MIN, f64::max);
+    assert!(furthest < 6.0, "folded5's way reaches x = {furthest:.2} (the roof is at 6-12)");
+}

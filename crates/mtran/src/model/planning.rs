@@ -47,6 +47,30 @@ impl StanceModel {
         self.footprint_of(situation, |e| &e.corners)
     }
 
+    /// [`Self::footprints`] with each height the one the planner lets the robot pass under
+    /// from there: the least highest point, over all its samples, of a step valid in every
+    /// sample (an input's held step included where it keeps the robot in that situation).
+    /// Where the footprints' own height is a lower bound on what the robot needs overhead,
+    /// this is what its walks are allowed: an overhead obstacle whose underside is not above
+    /// it (less the planner's margin) closes the way for them. Situations as in
+    /// [`Self::footprints`].
+    pub fn passing_footprints(&self) -> Vec<Footprint> {
+        let held = |s: usize| {
+            let entries = (0..self.model.inputs).filter_map(|i| self.model.entry(s, i).prediction());
+            let repeats = (0..self.model.inputs)
+                .filter(|&i| self.next[i] == s)
+                .filter_map(|i| self.model.repeats[i].prediction());
+            entries
+                .chain(repeats)
+                .filter(|p| p.valid_fraction >= 1.0)
+                .map(|p| p.max_height)
+                .fold(f64::INFINITY, f64::min)
+        };
+        (0..self.model.situations.len())
+            .filter_map(|s| self.footprint(s).map(|f| Footprint { height: held(s).max(f.height), ..f }))
+            .collect()
+    }
+
     /// [`Self::footprints`] with the rectangle of the block *centres* ([`super::Entry::rects`],
     /// to be grown by [`BLOCK_RADIUS`]): the problem generator's footprints.
     pub fn centre_footprints(&self) -> Vec<Footprint> {
