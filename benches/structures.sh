@@ -3,16 +3,16 @@
 # the nine-module robot, what `learn` measured (from its shipped report,
 # benches/structures/NAME.json: the straight and turning inputs' motion per 2 s step from
 # start states the search never saw, and the time it took), then its open field and fig11's
-# wall over seeds 1-10 (benches/sweeps/structures.ron), then the selection scenarios
-# (scenarios/structures/select_*.ron) over seeds 1-10: which structure each run chose, and
-# its planning time.
+# wall (caterpillar9 also under fig12's bar) over seeds 1-10 (benches/sweeps/structures.ron),
+# then the selection scenarios (scenarios/structures/select_*.ron) over seeds 1-10: which
+# structure each run chose, and its planning time.
 #
 #   bash benches/structures.sh [--learn]     # --learn: run `learn` on each structure first,
-#                                            # timed, into learned/NAME (about 30 min)
+#                                            # timed, into learned/NAME (about 35 min)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet --bin learn --bin plan --bin bench
-robots="caterpillar9 caterpillar5 caterpillar3 mini_walker"
+robots="caterpillar9 caterpillar5 caterpillar3 mini_walker folded5 folded3"
 if [[ "${1:-}" == "--learn" ]]; then
     for r in $robots; do
         start=$(date +%s.%N)

@@ -88,7 +88,7 @@ fn every_structure_scenario_has_its_shipped_models_and_offers_its_structures() {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../scenarios/structures");
     let mut files: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().path()).collect();
     files.sort();
-    assert_eq!(files.len(), 14, "{files:?}");
+    assert_eq!(files.len(), 18, "{files:?}");
     for f in &files {
         let s = Scenario::load(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
         let structures = s.structures();
