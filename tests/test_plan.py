@@ -172,6 +172,17 @@ def test_a_second_walk_is_kept_where_it_is_shorter_and_its_work_is_counted() -> 
     assert len(two.path) < len(one.path)
 
 
+def test_a_model_that_trusts_few_of_its_held_steps_searches_in_physics_unless_told_not_to() -> None:
+    # caterpillar9's model trusts none of its held steps, so its walks run the physics search
+    # (untrusted_physics_rollouts, 240) where they stall; 0 turns it off.
+    s = mtran.Scenario.load(SCENARIOS / "structures" / "open_field_caterpillar9.ron")
+    on = mtran.plan(s, seed=6)
+    off = mtran.plan(s, seed=6, untrusted_physics_rollouts=0, max_iterations=30)
+    assert on.status == "exact"
+    assert on.counts["physics_searches"] >= 1 and on.counts["physics_rollouts"] > 0
+    assert off.counts["physics_searches"] == 0 and off.counts["physics_rollouts"] == 0
+
+
 SMALL_INPUTS = {
     "axes": [
         {"name": "alpha", "choices": {"Tied": {"params": ["alpha1", "alpha2", "alpha3", "alpha4"], "values": [[10]]}}},
