@@ -277,17 +277,10 @@ fn a_change_of_shape_is_offered_only_where_the_structure_before_may_walk() {
     // are picked on say the same: folded5's way from the start ends at the roof, and
     // caterpillar5's lowest stance passes under it.
     use mtran::System;
-    use mtran::mtran_rrt::model::HEIGHT_MARGIN;
+    use mtran::reshape::route_discs;
     let s = Scenario::load(root().join("scenarios/structures/reshape_tunnel.ron")).unwrap();
     let structures = s.structures();
-    let discs = |i: usize| -> Vec<_> {
-        let system = System::new(structures[i].clone()).unwrap();
-        let footprints = system.stance_footprints(&Overrides::default()).unwrap();
-        footprints
-            .into_iter()
-            .map(|(_, d)| mtran::mtran_rrt::model::Disc { height: d.height + HEIGHT_MARGIN, ..d })
-            .collect()
-    };
+    let discs = |i: usize| route_discs(&System::new(structures[i].clone()).unwrap(), &Overrides::default()).unwrap();
     let lowest = |d: &[mtran::mtran_rrt::model::Disc]| d.iter().map(|d| d.height).fold(f64::INFINITY, f64::min);
     let (folded, chain) = (discs(0), discs(1));
     println!("lowest with the margin: folded5 {:.2} u, caterpillar5 {:.2} u", lowest(&folded), lowest(&chain));

@@ -36,7 +36,6 @@ pub use headway::{MIN_GAIN, MIN_TURN_GAIN_DEG};
 pub use heuristic::GRID_CLEARANCE;
 pub use physical::{PHYSICS_CANDIDATES, PHYSICS_REACH, PHYSICS_TIE};
 pub use planner::{IMPROVE_SHARE, ModelPath, ModelPlanner};
-
 pub use roles::{Execution, Follows, MotionModel, Prediction, Rect, StepExecutor, Verdict};
 pub use route::{Disc, POSE_ROUTE_BIN_DEG, POSE_ROUTE_CELL, POSE_ROUTE_MAX_POSES, ROUTE_CELL, RouteField};
 pub use steps::{START_MODE, derived_weight, mode_after};

@@ -161,11 +161,9 @@ impl<M: MotionModel> Steps<M> {
     /// The share of the inputs with a held step (the input repeated from where it ends)
     /// whose held step is [`trusted`]; 1 where no input has one.
     pub(super) fn trusted_hold_share(&self) -> f64 {
-        let held: Vec<&Prediction> = self.repeat_preds.iter().flatten().collect();
-        if held.is_empty() {
-            return 1.0;
-        }
-        held.iter().filter(|p| trusted(p)).count() as f64 / held.len() as f64
+        let held = self.repeat_preds.iter().flatten();
+        let (n, kept) = held.fold((0, 0), |(n, k), p| (n + 1, k + usize::from(trusted(p))));
+        if n == 0 { 1.0 } else { kept as f64 / n as f64 }
     }
 
     /// How many primitives the lattice holds in all its modes.

@@ -55,11 +55,12 @@ impl StanceModel {
     /// it (less the planner's margin) closes the way for them. Situations as in
     /// [`Self::footprints`].
     pub fn passing_footprints(&self) -> Vec<Footprint> {
+        use mtran_rrt::model::MotionModel as _;
         let held = |s: usize| {
-            let entries = (0..self.model.inputs).filter_map(|i| self.model.entry(s, i).prediction());
+            let entries = (0..self.model.inputs).filter_map(|i| self.predict(s, i, Follows::Other));
             let repeats = (0..self.model.inputs)
                 .filter(|&i| self.next[i] == s)
-                .filter_map(|i| self.model.repeats[i].prediction());
+                .filter_map(|i| self.predict(s, i, Follows::Itself));
             entries
                 .chain(repeats)
                 .filter(|p| p.valid_fraction >= 1.0)

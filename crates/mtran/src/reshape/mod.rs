@@ -12,5 +12,6 @@ pub use change::{
 };
 pub use plan::{Chosen, Failed, Leg, ReshapeError, Reshaped, Tried, plan_changing_shape, plan_reshaped};
 pub use switch::{
-    SWEEP_MARGIN, SWITCH_HEADING_TOLERANCE_DEG, SWITCH_POSITION_TOLERANCE, Sweep, Switch, sweep_of, switches,
+    SWEEP_MARGIN, SWITCH_HEADING_TOLERANCE_DEG, SWITCH_POSITION_TOLERANCE, Sweep, Switch, route_discs, sweep_of,
+    switches,
 };

@@ -4,7 +4,7 @@
 //! its shape ([`plan_changing_shape`]).
 
 use super::change::{Change, ChangeError, Unfinished, change_shape_keeping};
-use super::switch::{Sweep, Switch, sweep_of, switches};
+use super::switch::{Sweep, Switch, route_discs, sweep_of, switches};
 use crate::error::ScenarioError;
 use crate::glb::RECORD_RATE_HZ;
 use crate::model::box_world;
@@ -13,7 +13,6 @@ use crate::reconfig::SearchSettings;
 use crate::report::PlanRun;
 use crate::scenario::{GoalSpec, Scenario};
 use crate::system::{Node, Start, System};
-use mtran_rrt::model::{Disc, HEIGHT_MARGIN};
 use std::sync::atomic::Ordering;
 use std::time::Instant;
 use thiserror::Error;
@@ -235,12 +234,7 @@ pub fn plan_changing_shape(scenario: &Scenario, overrides: &Overrides) -> Result
     };
     let places = |to: usize| -> Result<(Sweep, Vec<Switch>), String> {
         let target = System::new(structures[to].clone()).map_err(|e| e.to_string())?;
-        // Each stance's disc needs the planner's height margin overhead too: a structure whose
-        // lowest step clears a tunnel by less than the margin is not planned under it.
-        let discs = |s: &System| -> Result<Vec<_>, String> {
-            let footprints = s.stance_footprints(overrides).map_err(|e| e.to_string())?;
-            Ok(footprints.into_iter().map(|(_, d)| Disc { height: d.height + HEIGHT_MARGIN, ..d }).collect())
-        };
+        let discs = |s: &System| route_discs(s, overrides).map_err(|e| e.to_string());
         let (a, b) = (discs(&home)?, discs(&target)?);
         // The search of a sequence stops with the cancel flag and the time limit.
         let (cancel, deadline) = (overrides.cancel.as_deref(), settings.deadline(t0));

@@ -2,10 +2,13 @@
 //! change once in free space) and the places where it fits on the way ([`switches`]).
 
 use super::change::{ChangeError, change_shape};
+use crate::error::ScenarioError;
+use crate::overrides::Overrides;
 use crate::reconfig::{SearchSettings, Sequence};
+use crate::system::System;
 use mtran_core::robot::Robot;
 use mtran_rrt::PoseGoal;
-use mtran_rrt::model::{BoxWorld, Disc};
+use mtran_rrt::model::{BoxWorld, Disc, HEIGHT_MARGIN};
 use mtran_sim::{Pose2, Rollout, RolloutOptions, SimConfig, Simulator};
 
 /// How far the robot may be from the planned place of a change, u (the locomotion before it
@@ -111,6 +114,15 @@ impl Sweep {
             })
         })
     }
+}
+
+/// The discs of `system`'s stances that the places of a change are picked on
+/// ([`switches`]): each at the height the planner lets the stance pass under
+/// ([`System::stance_footprints`]) plus the planner's height margin, so that a structure
+/// whose lowest step clears a tunnel by less than the margin is not routed under it.
+pub fn route_discs(system: &System, overrides: &Overrides) -> Result<Vec<Disc>, ScenarioError> {
+    let footprints = system.stance_footprints(overrides)?;
+    Ok(footprints.into_iter().map(|(_, d)| Disc { height: d.height + HEIGHT_MARGIN, ..d }).collect())
 }
 
 /// The places to change shape on the way from `start` to `goal`: at the start itself, if
